@@ -1,0 +1,25 @@
+cmake_minimum_required(VERSION 3.22)
+project(aftc VERSION 0.1.0 LANGUAGES C CXX Fortran)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(AFTC_BUILD_TESTS "Build the test suite" ON)
+
+add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-Wall> $<$<COMPILE_LANGUAGE:CXX>:-Wextra>)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/common/cmake)
+include(AftcDependencies)
+
+enable_testing()
+
+add_subdirectory(common)
+add_subdirectory(components)
+if(AFTC_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,66 @@
+// The whole design of aftc for one vehicle: model, Controller I (H-infinity), observer
+// (Theorem 1), and their verification. Components call design() at start-up or load the same
+// result from a gains file (gains_file.hpp).
+#pragma once
+
+#include "aftc/controller_synthesis.hpp"
+#include "aftc/halfcar_model.hpp"
+#include "aftc/observer_synthesis.hpp"
+#include "aftc/vehicle_config.hpp"
+
+namespace aftc {
+
+/// Pole extremes of a closed loop [rad/s].
+struct PoleSummary {
+  double max_real = 0;      ///< largest real part (< 0: stable)
+  double min_real = 0;      ///< most negative real part
+  double max_modulus = 0;   ///< fastest pole
+  double min_modulus = 0;   ///< slowest pole
+};
+PoleSummary summarize_poles(const Matrix& A);
+
+/// Gains and verified figures. Everything the run-time components need is in K, L and M.
+struct DesignResult {
+  VehicleConfig config;
+  Controller K;  ///< Controller I: Ac 12x12, Bc 12x4, Cc 2x12, Dc 2x4
+  Matrix L;      ///< observer gain 10x4
+  Matrix M;      ///< fault gain 2x2 (uC = -M f_hat)
+
+  // Verified figures (recomputed after synthesis, or stored in a gains file).
+  double gamma_opt = 0;
+  double gamma = 0;
+  double hinf_norm_verified = 0;      ///< AB13DD norm of the regularised design loop
+  double hinf_norm_sweep = 0;         ///< same, frequency sweep
+  double hinf_peak_frequency_rad_s = 0;
+  double passive_norm = 0;            ///< K = 0
+  double beta = 0;
+  double observer_norm_verified = 0;  ///< ||T_f~w|| AB13DD
+  double observer_norm_sweep = 0;
+  ObserverMethod observer_method = ObserverMethod::Riccati;
+  bool closed_loop_stable = false;
+  PoleSummary controller_loop_poles;  ///< plant + Controller I
+  PoleSummary observer_poles;         ///< Aef - L Ce
+  int sb10fd_calls = 0;
+  double elapsed_s = 0;               ///< wall time of synthesis and verification
+};
+
+/// Synthesizes Controller I and the observer for `config` and verifies both (stability, AB13DD
+/// norms cross-checked by frequency sweeps). Throws DesignError if any check fails.
+DesignResult design(const VehicleConfig& config);
+
+/// Figures of the digital implementation at a sample rate: Controller I and the observer
+/// discretized exactly (ZOH, discretize.hpp), the plant too, and the sampled loops' stability.
+struct SampledFigures {
+  double rate_hz = 0;
+  double controller_loop_spectral_radius = 0;  ///< ZOH plant + discrete Controller I (< 1: stable)
+  double observer_spectral_radius = 0;         ///< discrete observer error dynamics (< 1: stable)
+};
+/// Preconditions: rate_hz > 0. Throws std::invalid_argument otherwise.
+SampledFigures sampled_figures(const DesignResult& design, double rate_hz);
+
+/// Re-verifies stored gains against the model of `result.config` (used on gains files): checks
+/// closed-loop stability, recomputes the norms, and throws DesignError if a norm exceeds its
+/// bound (gamma, beta) or differs from the stored figure by more than 1e-6 relative.
+void verify_design(DesignResult& result);
+
+}  // namespace aftc

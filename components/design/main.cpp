@@ -1,0 +1,126 @@
+// aftc-design: synthesizes Controller I (weighted H-infinity, SLICOT SB10FD + verified gamma
+// bisection) and the fault observer (Theorem 1: Riccati H-infinity filter or DSDP LMI) for a
+// vehicle, verifies both, prints a design report and writes a gains file.
+//
+//   aftc-design [--config vehicle.yaml] [--rate HZ] [--out gains.yaml|gains.json] [--json]
+//
+// Exit codes: 0 design verified, 2 bad usage or input file, 1 design failed verification.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "aftc/config_error.hpp"
+#include "aftc/design.hpp"
+#include "aftc/gains_file.hpp"
+
+namespace {
+
+nlohmann::json report_json(const aftc::DesignResult& d, const aftc::SampledFigures& s) {
+  auto poles = [](const aftc::PoleSummary& p) {
+    return nlohmann::json{{"max_real", p.max_real}, {"min_real", p.min_real},
+                          {"max_modulus", p.max_modulus}, {"min_modulus", p.min_modulus}};
+  };
+  return {{"gamma_opt", d.gamma_opt},
+          {"gamma", d.gamma},
+          {"gamma_backoff", d.config.design.controller.gamma_backoff},
+          {"hinf_norm_verified", d.hinf_norm_verified},
+          {"hinf_norm_sweep", d.hinf_norm_sweep},
+          {"hinf_peak_frequency_rad_s", d.hinf_peak_frequency_rad_s},
+          {"passive_norm", d.passive_norm},
+          {"beta", d.beta},
+          {"observer_method", aftc::to_string(d.observer_method)},
+          {"observer_norm_verified", d.observer_norm_verified},
+          {"observer_norm_sweep", d.observer_norm_sweep},
+          {"observer_gain_max_abs", d.L.cwiseAbs().maxCoeff()},
+          {"controller_order", d.K.Ac.rows()},
+          {"controller_dc_max_abs", d.K.Dc.cwiseAbs().maxCoeff()},
+          {"closed_loop_stable", d.closed_loop_stable},
+          {"controller_loop_poles", poles(d.controller_loop_poles)},
+          {"observer_poles", poles(d.observer_poles)},
+          {"sample_rate_hz", s.rate_hz},
+          {"sampled_controller_loop_spectral_radius", s.controller_loop_spectral_radius},
+          {"sampled_observer_spectral_radius", s.observer_spectral_radius},
+          {"sb10fd_calls", d.sb10fd_calls},
+          {"elapsed_s", d.elapsed_s}};
+}
+
+void print_report(const aftc::DesignResult& d, const aftc::SampledFigures& s, const std::string& source) {
+  std::printf("aftc-design: %s\n\n", source.c_str());
+  std::printf("Controller I (weighted H-infinity, SB10FD + verified bisection, eps_reg = %g)\n",
+              d.config.design.controller.eps_reg);
+  std::printf("  gamma_opt                 %.6f   (%d SB10FD calls)\n", d.gamma_opt, d.sb10fd_calls);
+  std::printf("  gamma used                %.6f   (%.3f x gamma_opt)\n", d.gamma,
+              d.config.design.controller.gamma_backoff);
+  std::printf("  verified ||Tzw||  AB13DD  %.6f   at %.3f rad/s\n", d.hinf_norm_verified,
+              d.hinf_peak_frequency_rad_s);
+  std::printf("                    sweep   %.6f\n", d.hinf_norm_sweep);
+  std::printf("  passive (K = 0) norm      %.6f   (gamma_opt / passive = %.5f)\n", d.passive_norm,
+              d.gamma_opt / d.passive_norm);
+  std::printf("  order %ld, max|Dc| = %.3g\n", static_cast<long>(d.K.Ac.rows()), d.K.Dc.cwiseAbs().maxCoeff());
+  std::printf("  loop poles: Re in [%.4g, %.4g], |p| in [%.4g, %.4g] rad/s\n",
+              d.controller_loop_poles.min_real, d.controller_loop_poles.max_real,
+              d.controller_loop_poles.min_modulus, d.controller_loop_poles.max_modulus);
+  std::printf("\nObserver (Theorem 1, method %s, eps_obs = %g)\n", aftc::to_string(d.observer_method),
+              d.config.design.observer.eps_obs);
+  std::printf("  beta                      %.4f\n", d.beta);
+  std::printf("  verified ||Tf~w|| AB13DD  %.6f\n", d.observer_norm_verified);
+  std::printf("                    sweep   %.6f\n", d.observer_norm_sweep);
+  std::printf("  max|L| = %.4g; poles: Re in [%.4g, %.4g], |p| in [%.4g, %.4g] rad/s\n",
+              d.L.cwiseAbs().maxCoeff(), d.observer_poles.min_real, d.observer_poles.max_real,
+              d.observer_poles.min_modulus, d.observer_poles.max_modulus);
+  std::printf("\nSampled at %.1f Hz (exact ZOH): controller loop spectral radius %.9f, observer %.9f\n",
+              s.rate_hz, s.controller_loop_spectral_radius, s.observer_spectral_radius);
+  std::printf("Closed loop stable: %s\n", d.closed_loop_stable ? "yes" : "NO");
+  std::printf("Design time: %.3f s\n", d.elapsed_s);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"aftc-design: H-infinity Controller I and fault-observer synthesis for the half-car"};
+  std::string config_path;
+  std::string out_path;
+  double rate_hz = 1000.0;
+  bool json = false;
+  app.add_option("--config", config_path, "vehicle/design YAML (default: built-in paper Table 1)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--rate", rate_hz, "sample rate for the digital implementation [Hz]")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--out", out_path, "write the gains file (YAML, or JSON if it ends in .json)");
+  app.add_flag("--json", json, "print the report as JSON");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : 2;
+  }
+
+  try {
+    aftc::VehicleConfig config;
+    std::string source = "built-in defaults (paper Table 1)";
+    if (!config_path.empty()) {
+      config = aftc::load_vehicle_config(config_path);
+      source = config_path;
+    }
+    const aftc::DesignResult d = aftc::design(config);
+    const aftc::SampledFigures s = aftc::sampled_figures(d, rate_hz);
+    if (!out_path.empty()) aftc::write_gains_file(d, out_path);
+    if (json) {
+      std::cout << report_json(d, s).dump(2) << std::endl;
+    } else {
+      print_report(d, s, source);
+      if (!out_path.empty()) std::printf("Gains written to %s\n", out_path.c_str());
+    }
+    return 0;
+  } catch (const aftc::ConfigError& e) {
+    std::fprintf(stderr, "aftc-design: error: %s\n", e.what());
+    return 2;
+  } catch (const aftc::DesignError& e) {
+    std::fprintf(stderr, "aftc-design: design failed: %s\n", e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "aftc-design: error: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,15 @@
+# Tier 1: pure unit tests (no DDS).
+file(GLOB AFTC_UNIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
+add_executable(aftc_unit_tests ${AFTC_UNIT_TEST_SOURCES})
+target_link_libraries(aftc_unit_tests PRIVATE aftc_design GTest::gtest_main)
+target_compile_definitions(aftc_unit_tests PRIVATE
+  AFTC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  AFTC_DESIGN_EXE="$<TARGET_FILE:aftc-design>")
+include(GoogleTest)
+gtest_discover_tests(aftc_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+# The aftc-design CLI end to end (exit codes, report, gains file).
+add_test(NAME cli.aftc_design
+  COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:aftc-design> -DSRC=${PROJECT_SOURCE_DIR}
+          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_design -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_aftc_design.cmake)
+set_tests_properties(cli.aftc_design PROPERTIES LABELS cli)
