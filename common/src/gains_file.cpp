@@ -18,25 +18,25 @@ namespace {
 constexpr const char* kFormat = "aftc-gains";
 constexpr int kVersion = 1;
 
-nlohmann::json matrix_json(const Matrix& m) {
-  nlohmann::json rows = nlohmann::json::array();
+nlohmann::ordered_json matrix_json(const Matrix& m) {
+  nlohmann::ordered_json rows = nlohmann::ordered_json::array();
   for (Eigen::Index i = 0; i < m.rows(); ++i) {
-    nlohmann::json row = nlohmann::json::array();
+    nlohmann::ordered_json row = nlohmann::ordered_json::array();
     for (Eigen::Index j = 0; j < m.cols(); ++j) row.push_back(m(i, j));
     rows.push_back(row);
   }
   return rows;
 }
 
-nlohmann::json poles_json(const PoleSummary& p) {
+nlohmann::ordered_json poles_json(const PoleSummary& p) {
   return {{"max_real", p.max_real}, {"min_real", p.min_real}, {"max_modulus", p.max_modulus},
           {"min_modulus", p.min_modulus}};
 }
 
-nlohmann::json to_json(const DesignResult& d) {
+nlohmann::ordered_json to_json(const DesignResult& d) {
   const VehicleParams& v = d.config.vehicle;
   const DesignConfig& c = d.config.design;
-  nlohmann::json j;
+  nlohmann::ordered_json j;
   j["format"] = kFormat;
   j["version"] = kVersion;
   j["vehicle"] = {{"ms", v.ms},   {"muf", v.muf}, {"mur", v.mur}, {"Iy", v.Iy},
@@ -69,7 +69,7 @@ nlohmann::json to_json(const DesignResult& d) {
   return j;
 }
 
-void emit_yaml(YAML::Emitter& out, const nlohmann::json& j, bool flow) {
+void emit_yaml(YAML::Emitter& out, const nlohmann::ordered_json& j, bool flow) {
   if (j.is_object()) {
     out << YAML::BeginMap;
     for (auto it = j.begin(); it != j.end(); ++it) {
@@ -163,7 +163,7 @@ VehicleConfig read_design_config(const YamlMap& root) {
 }  // namespace
 
 std::string gains_to_string(const DesignResult& design, const std::string& format) {
-  const nlohmann::json j = to_json(design);
+  const nlohmann::ordered_json j = to_json(design);
   if (format == "json") return j.dump(2) + "\n";
   if (format != "yaml") throw std::invalid_argument("gains_to_string: format must be yaml or json");
   YAML::Emitter out;

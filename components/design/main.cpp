@@ -16,9 +16,9 @@
 
 namespace {
 
-nlohmann::json report_json(const aftc::DesignResult& d, const aftc::SampledFigures& s) {
+nlohmann::ordered_json report_json(const aftc::DesignResult& d, const aftc::SampledFigures& s) {
   auto poles = [](const aftc::PoleSummary& p) {
-    return nlohmann::json{{"max_real", p.max_real}, {"min_real", p.min_real},
+    return nlohmann::ordered_json{{"max_real", p.max_real}, {"min_real", p.min_real},
                           {"max_modulus", p.max_modulus}, {"min_modulus", p.min_modulus}};
   };
   return {{"gamma_opt", d.gamma_opt},

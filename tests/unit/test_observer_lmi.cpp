@@ -74,8 +74,10 @@ TEST(ObserverLmi, PaperModelGainSatisfiesTheorem1) {
   const ObserverErrorMatrices e = lmi_test_error_system(aug, L);
   EXPECT_LT(spectral_abscissa(e.A), 0.0);
 
-  // Certificate P for Theorem 1 (see the file comment), independent of DSDP.
-  const double eps = 1e-6;
+  // Certificate P for Theorem 1 (see the file comment), independent of DSDP. The margin eps is
+  // limited by the ill-scaled states (no stabilising solution from ~1e-4 up) and must stay well
+  // above the Riccati residual (~5e-7 here).
+  const double eps = 1e-5;
   const Matrix P = stabilising_riccati_solution(
       e.A, e.B * e.B.transpose() / (kBeta * kBeta),
       e.C.transpose() * e.C + eps * Matrix::Identity(kAugmentedStates, kAugmentedStates));
@@ -93,8 +95,16 @@ TEST(ObserverLmi, PaperModelGainSatisfiesTheorem1) {
   lmi.block(n + q, 0, kFaults, n) = e.C;
   lmi.block(n, n, q, q) = -kBeta * kBeta * Matrix::Identity(q, q);
   lmi.bottomRightCorner(kFaults, kFaults) = -Matrix::Identity(kFaults, kFaults);
+  // The LMI's eigenvalues near zero are tiny in absolute terms (the data spans ~1e-8..1e4), so the
+  // well-conditioned Schur complement is checked as well: LMI < 0 <=> it is < 0 (given -beta^2 I,
+  // -I < 0), and by construction it equals -eps I up to the Riccati residual.
   const Eigen::SelfAdjointEigenSolver<Matrix> lmi_eig(lmi, Eigen::EigenvaluesOnly);
   EXPECT_LT(lmi_eig.eigenvalues().maxCoeff(), 0.0);
+  const Matrix PB = P * e.B;
+  const Matrix schur_complement = e.A.transpose() * P + P * e.A +
+                                  PB * PB.transpose() / (kBeta * kBeta) + e.C.transpose() * e.C;
+  const Eigen::SelfAdjointEigenSolver<Matrix> schur_eig(schur_complement, Eigen::EigenvaluesOnly);
+  EXPECT_LT(schur_eig.eigenvalues().maxCoeff(), -0.5 * eps);
 }
 
 TEST(ObserverLmi, RejectsInvalidArguments) {

@@ -1,0 +1,48 @@
+// Performance metrics of a run: RMS, peak, ISO 2631-1 frequency weighting Wk with its
+// weighted RMS and vibration dose value, fault-estimation error and detection delay.
+#pragma once
+
+#include <complex>
+#include <vector>
+
+namespace aftc {
+
+/// sqrt(mean(x^2)) over all samples (the paper's RMS, section 4.2); 0 for an empty series.
+double rms(const std::vector<double>& x);
+/// max |x|.
+double peak_abs(const std::vector<double>& x);
+
+/// ISO 2631-1:1997 Annex A weighting Wk (vertical whole-body, seated), as a continuous
+/// transfer function: band limiting (f1 = 0.4 Hz, f2 = 100 Hz, Q = 1/sqrt 2) times the
+/// acceleration-velocity transition (f3 = f4 = 12.5 Hz, Q4 = 0.63) times the upward step
+/// (f5 = 2.37 Hz, Q5 = 0.91, f6 = 3.35 Hz, Q6 = 0.91).
+std::complex<double> iso2631_wk_response(double frequency_hz);
+
+/// Filters a uniformly sampled acceleration [m/s^2] with Wk (exact/bilinear discretization
+/// with prewarping, state kept in the filter; sample_rate_hz >= 400 for accuracy).
+std::vector<double> iso2631_wk_filter(const std::vector<double>& accel, double sample_rate_hz);
+
+/// Wk-weighted RMS [m/s^2] and vibration dose value VDV = (integral aw^4 dt)^(1/4) [m/s^1.75].
+struct ComfortMetrics {
+  double wk_rms = 0;
+  double vdv = 0;
+};
+ComfortMetrics iso2631_comfort(const std::vector<double>& accel, double sample_rate_hz);
+
+/// Fault estimation quality for one actuator (series sampled alike).
+struct FaultEstimationMetrics {
+  double rms_true = 0;
+  double rms_estimate = 0;
+  double rms_error = 0;
+  double error_percent_of_rms = 0;  ///< 100 rms_error / rms_true (0 if no fault)
+  double max_abs_error = 0;
+};
+FaultEstimationMetrics fault_estimation_metrics(const std::vector<double>& f_true,
+                                                const std::vector<double>& f_estimate);
+
+/// Time from fault onset (first sample with |f_true| > onset_threshold) to the first sample
+/// at or after it where `detected` is true; negative if never detected (or no fault).
+double detection_delay_s(const std::vector<double>& time_s, const std::vector<double>& f_true,
+                         const std::vector<bool>& detected, double onset_threshold);
+
+}  // namespace aftc

@@ -1,0 +1,107 @@
+// Gains files: exact round trip (YAML and JSON), refusal of mismatched or damaged files.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include "aftc/config_error.hpp"
+#include "aftc/gains_file.hpp"
+#include "design_fixture.hpp"
+
+using namespace aftc;
+using aftc::test::paper_design;
+
+namespace {
+std::string temp(const std::string& name) { return testing::TempDir() + "/" + name; }
+std::string slurp(const std::string& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+}  // namespace
+
+TEST(GainsFile, RoundTripIsExact) {
+  for (const std::string name : {"gains.yaml", "gains.json"}) {
+    const std::string path = temp(name);
+    write_gains_file(paper_design(), path);
+    const DesignResult r = load_gains_for(path, VehicleConfig{});
+    EXPECT_EQ(r.K.Ac, paper_design().K.Ac) << name;
+    EXPECT_EQ(r.K.Bc, paper_design().K.Bc) << name;
+    EXPECT_EQ(r.K.Cc, paper_design().K.Cc) << name;
+    EXPECT_EQ(r.K.Dc, paper_design().K.Dc) << name;
+    EXPECT_EQ(r.L, paper_design().L) << name;
+    EXPECT_EQ(r.M, paper_design().M) << name;
+    EXPECT_EQ(r.gamma, paper_design().gamma) << name;
+    EXPECT_NEAR(r.hinf_norm_verified, paper_design().hinf_norm_verified, 1e-9);
+  }
+}
+
+TEST(GainsFile, RefusesOtherVehicle) {
+  const std::string path = temp("gains_vehicle.yaml");
+  write_gains_file(paper_design(), path);
+  VehicleConfig heavier;
+  heavier.vehicle.ms = 720.0;
+  try {
+    load_gains_for(path, heavier);
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.field(), "vehicle.ms");
+    EXPECT_NE(std::string(e.what()).find("720"), std::string::npos) << e.what();
+  }
+  VehicleConfig other_m;
+  other_m.design.fault_gain_n = 100.0;
+  EXPECT_THROW(load_gains_for(path, other_m), ConfigError);
+}
+
+TEST(GainsFile, RefusesWrongDimensionsAndBadNumbers) {
+  const std::string good = gains_to_string(paper_design(), "yaml");
+  const std::string path = temp("gains_bad.yaml");
+  // Drop the last row of L: 9 rows instead of 10.
+  {
+    std::string text = good;
+    const auto lpos = text.find("\n  L:");
+    ASSERT_NE(lpos, std::string::npos);
+    const auto mpos = text.find("\n  M:", lpos);
+    const auto last_row = text.rfind("\n    - ", mpos);
+    text.erase(last_row, mpos - last_row);
+    std::ofstream(path) << text;
+    try {
+      read_gains_file(path);
+      FAIL();
+    } catch (const ConfigError& e) {
+      EXPECT_EQ(e.field(), "observer.L") << e.what();
+    }
+  }
+  // A non-number inside Ac.
+  {
+    std::string text = good;
+    const auto pos = text.find("Ac:");
+    const auto bracket = text.find('[', pos);
+    text.replace(bracket + 1, 1, "x");
+    std::ofstream(path) << text;
+    EXPECT_THROW(read_gains_file(path), ConfigError);
+  }
+  // Wrong format tag.
+  {
+    std::string text = std::regex_replace(good, std::regex("aftc-gains"), "something-else");
+    std::ofstream(path) << text;
+    try {
+      read_gains_file(path);
+      FAIL();
+    } catch (const ConfigError& e) {
+      EXPECT_EQ(e.field(), "format");
+    }
+  }
+}
+
+TEST(GainsFile, TamperedGainsFailVerification) {
+  DesignResult tampered = paper_design();
+  tampered.K.Bc *= 40.0;
+  const std::string path = temp("gains_tampered.json");
+  write_gains_file(tampered, path);
+  EXPECT_NO_THROW(read_gains_file(path));  // well-formed
+  EXPECT_THROW(load_gains_for(path, VehicleConfig{}), ConfigError);
+  EXPECT_NE(slurp(path).find("\"Ac\""), std::string::npos);
+}
