@@ -16,4 +16,7 @@ target_include_directories(aftc_design PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/includ
                                        PRIVATE ${DSDP_INCLUDE_DIR})
 target_link_libraries(aftc_design
   PUBLIC Eigen3::Eigen yaml-cpp
-  PRIVATE nlohmann_json::nlohmann_json ${SLICOT_LIBRARY} ${DSDP_LIBRARY} ${LAPACK_LIBRARIES} gfortran m)
+  PUBLIC nlohmann_json::nlohmann_json PRIVATE ${SLICOT_LIBRARY} ${DSDP_LIBRARY} ${LAPACK_LIBRARIES} gfortran m)
+target_sources(aftc_design PRIVATE src/ode_integrator.cpp src/plant_core.cpp src/observer_core.cpp src/controller_core.cpp src/scenario.cpp src/simulation.cpp src/run_report.cpp)
+target_link_libraries(aftc_design PUBLIC SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunlinsoldense_shared SUNDIALS::sunmatrixdense_shared)
+target_sources(aftc_design PRIVATE src/road.cpp src/fault_schedule.cpp src/metrics.cpp)

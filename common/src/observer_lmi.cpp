@@ -12,9 +12,12 @@
 //              [[Z, Y1'], [Y1, P1]] >= 0                                      (block 2, p + n)
 //   L = P1^-1 Y1
 //
-// with Fe~ = [Fe, 0] (n x q) and De = [0, eps_obs I] (p x q), i.e. w~ = [d, delta, v]. The last
-// constraint is the Schur complement of Z >= Y1' P1^-1 Y1 = L' P1 L: it bounds the gain, without
-// which min trace(P1) is ill-posed (the LMI admits arbitrarily large gains).
+// with Fe~ = [Fe, 0] (n x q), De = [0, eps_obs I] (p x q), i.e. w~ = [d, delta, v], and strictness
+// margins eps_P = eps_M = 1e-6 (both are active at the optimum: P1's smallest eigenvalue is
+// eps_P, so P1 is ill-conditioned, ~4e9 on the paper model, and L is best verified afterwards by
+// the caller's H-infinity norm check). The last constraint is the Schur complement of
+// Z >= Y1' P1^-1 Y1 = L' P1 L: it bounds the gain, without which min trace(P1) is ill-posed (the
+// LMI admits arbitrarily large gains).
 //
 // DSDP solves the dual form  max b'y  s.t.  C_j - sum_i y_i A_ij >= 0  for each block j, so each
 // block is written as C_j - sum_i y_i A_ij with b = -(objective coefficients).
@@ -45,17 +48,17 @@
 namespace aftc {
 namespace {
 
-constexpr int kNoiseInputs = kMeasurements;                                   // v
-constexpr int kObserverInputs = kRoadInputs + kFaults + kNoiseInputs;         // w~ = [d, delta, v]
-constexpr int kLmiSize = kAugmentedStates + kObserverInputs + kFaults;       // 20
-constexpr int kGainBlockSize = kMeasurements + kAugmentedStates;             // 14
+constexpr int kNoiseInputs = kMeasurements;                             // v
+constexpr int kObserverInputs = kRoadInputs + kFaults + kNoiseInputs;   // w~ = [d, delta, v]
+constexpr int kLmiSize = kAugmentedStates + kObserverInputs + kFaults;  // 20
+constexpr int kGainBlockSize = kMeasurements + kAugmentedStates;        // 14
 
-constexpr int kP1Count = kAugmentedStates * (kAugmentedStates + 1) / 2;     // 55
-constexpr int kY1Count = kAugmentedStates * kMeasurements;                   // 40
-constexpr int kZCount = kMeasurements * (kMeasurements + 1) / 2;             // 10
+constexpr int kP1Count = kAugmentedStates * (kAugmentedStates + 1) / 2;  // 55
+constexpr int kY1Count = kAugmentedStates * kMeasurements;               // 40
+constexpr int kZCount = kMeasurements * (kMeasurements + 1) / 2;         // 10
 constexpr int kY1Offset = kP1Count;
 constexpr int kZOffset = kP1Count + kY1Count;
-constexpr int kVariableCount = kP1Count + kY1Count + kZCount;               // 105
+constexpr int kVariableCount = kP1Count + kY1Count + kZCount;  // 105
 
 enum Block : int { kPositivityBlock = 0, kLmiBlock = 1, kGainBlock = 2, kBlockCount = 3 };
 
@@ -104,9 +107,11 @@ struct BlockData {
 class DsdpSolver {
  public:
   explicit DsdpSolver(int variable_count) {
-    if (DSDPCreate(variable_count, &solver_) != 0 || solver_ == nullptr) {
-      solver_ = nullptr;
-      throw DesignError("lmi_observer_gain: DSDPCreate failed");
+    const int info = DSDPCreate(variable_count, &solver_);
+    if (info != 0 || solver_ == nullptr) {
+      if (solver_ != nullptr) DSDPDestroy(solver_);  // the destructor does not run on a throw
+      throw DesignError("lmi_observer_gain: DSDPCreate failed with error code " +
+                        std::to_string(info));
     }
   }
   ~DsdpSolver() {
@@ -123,44 +128,57 @@ class DsdpSolver {
 
 void check_dsdp(int info, const char* call) {
   if (info != 0) {
-    throw DesignError(std::string("lmi_observer_gain: DSDP call ") + call + " returned error code " +
-                      std::to_string(info));
+    throw DesignError(std::string("lmi_observer_gain: DSDP call ") + call +
+                      " returned error code " + std::to_string(info));
   }
 }
 
 const char* describe(DSDPTerminationReason reason) {
   switch (reason) {
-    case DSDP_CONVERGED: return "converged";
-    case DSDP_INFEASIBLE_START: return "infeasible start";
-    case DSDP_SMALL_STEPS: return "short steps (numerical difficulties)";
-    case DSDP_INDEFINITE_SCHUR_MATRIX: return "indefinite Schur matrix";
-    case DSDP_MAX_IT: return "iteration limit reached";
-    case DSDP_NUMERICAL_ERROR: return "numerical error";
-    case DSDP_UPPERBOUND: return "objective bound reached";
-    case DSDP_USER_TERMINATION: return "user termination";
-    case CONTINUE_ITERATING: return "not finished";
+    case DSDP_CONVERGED:
+      return "converged";
+    case DSDP_INFEASIBLE_START:
+      return "infeasible start";
+    case DSDP_SMALL_STEPS:
+      return "short steps (numerical difficulties)";
+    case DSDP_INDEFINITE_SCHUR_MATRIX:
+      return "indefinite Schur matrix";
+    case DSDP_MAX_IT:
+      return "iteration limit reached";
+    case DSDP_NUMERICAL_ERROR:
+      return "numerical error";
+    case DSDP_UPPERBOUND:
+      return "objective bound reached";
+    case DSDP_USER_TERMINATION:
+      return "user termination";
+    case CONTINUE_ITERATING:
+      return "not finished";
   }
   return "unknown reason";
 }
 
 const char* describe(DSDPSolutionType type) {
   switch (type) {
-    case DSDP_PDUNKNOWN: return "feasibility unknown";
-    case DSDP_PDFEASIBLE: return "primal and dual feasible";
-    case DSDP_UNBOUNDED: return "dual unbounded (primal infeasible)";
-    case DSDP_INFEASIBLE: return "dual infeasible (LMI infeasible)";
+    case DSDP_PDUNKNOWN:
+      return "feasibility unknown";
+    case DSDP_PDFEASIBLE:
+      return "primal and dual feasible";
+    case DSDP_UNBOUNDED:
+      return "dual unbounded (primal infeasible)";
+    case DSDP_INFEASIBLE:
+      return "dual infeasible (LMI infeasible)";
   }
   return "unknown solution type";
 }
 
-/// Linear part of the LMI matrix  [[Aef'P1 + P1 Aef - Ce'Y1' - Y1 Ce, P1 Fe~ - Y1 De, 0], [*, 0, 0],
-/// [*, *, 0]]  for given P1, Y1.
+/// Linear part of the LMI matrix for given P1, Y1:
+///   [[Aef'P1 + P1 Aef - Ce'Y1' - Y1 Ce, P1 Fe~ - Y1 De, 0], [*, 0, 0], [*, *, 0]].
 Matrix lmi_linear_part(const AugmentedFaultModel& aug, const Matrix& FeT, const Matrix& De,
                        const Matrix& P1, const Matrix& Y1) {
   constexpr int n = kAugmentedStates;
   Matrix M = Matrix::Zero(kLmiSize, kLmiSize);
-  M.topLeftCorner(n, n) = aug.Aef.transpose() * P1 + P1 * aug.Aef - aug.Ce.transpose() * Y1.transpose() -
-                          Y1 * aug.Ce;
+  M.topLeftCorner(n, n) =
+      aug.Aef.transpose() * P1 + P1 * aug.Aef - aug.Ce.transpose() * Y1.transpose() - Y1 * aug.Ce;
   const Matrix coupling = P1 * FeT - Y1 * De;
   M.block(0, n, n, kObserverInputs) = coupling;
   M.block(n, 0, kObserverInputs, n) = coupling.transpose();
@@ -303,10 +321,10 @@ Matrix lmi_observer_gain(const AugmentedFaultModel& aug, double beta, double eps
   check_dsdp(SDPConeSetBlockSize(cone, kLmiBlock, kLmiSize), "SDPConeSetBlockSize");
   check_dsdp(SDPConeSetBlockSize(cone, kGainBlock, kGainBlockSize), "SDPConeSetBlockSize");
   for (const BlockData& d : data) {
-    check_dsdp(SDPConeSetASparseVecMat(cone, d.block, d.variable, d.size, 1.0, 0,
-                                       d.matrix.index.data(), d.matrix.value.data(),
-                                       static_cast<int>(d.matrix.index.size())),
-               "SDPConeSetASparseVecMat");
+    check_dsdp(
+        SDPConeSetASparseVecMat(cone, d.block, d.variable, d.size, 1.0, 0, d.matrix.index.data(),
+                                d.matrix.value.data(), static_cast<int>(d.matrix.index.size())),
+        "SDPConeSetASparseVecMat");
   }
 
   check_dsdp(DSDPSetup(dsdp), "DSDPSetup");

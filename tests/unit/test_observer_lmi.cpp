@@ -52,7 +52,8 @@ Matrix stabilising_riccati_solution(const Matrix& A, const Matrix& R, const Matr
   Eigen::MatrixXcd basis(2 * n, n);
   Eigen::Index found = 0;
   for (Eigen::Index k = 0; k < 2 * n; ++k) {
-    if (eig.eigenvalues()(k).real() < 0 && found < n) basis.col(found++) = eig.eigenvectors().col(k);
+    if (eig.eigenvalues()(k).real() < 0 && found < n)
+      basis.col(found++) = eig.eigenvectors().col(k);
   }
   if (found != n) return Matrix();
   const Eigen::MatrixXcd X1 = basis.topRows(n);
@@ -101,8 +102,8 @@ TEST(ObserverLmi, PaperModelGainSatisfiesTheorem1) {
   const Eigen::SelfAdjointEigenSolver<Matrix> lmi_eig(lmi, Eigen::EigenvaluesOnly);
   EXPECT_LT(lmi_eig.eigenvalues().maxCoeff(), 0.0);
   const Matrix PB = P * e.B;
-  const Matrix schur_complement = e.A.transpose() * P + P * e.A +
-                                  PB * PB.transpose() / (kBeta * kBeta) + e.C.transpose() * e.C;
+  const Matrix schur_complement =
+      e.A.transpose() * P + P * e.A + PB * PB.transpose() / (kBeta * kBeta) + e.C.transpose() * e.C;
   const Eigen::SelfAdjointEigenSolver<Matrix> schur_eig(schur_complement, Eigen::EigenvaluesOnly);
   EXPECT_LT(schur_eig.eigenvalues().maxCoeff(), -0.5 * eps);
 }

@@ -1,15 +1,20 @@
 // Actuator faults: a time-ordered schedule of events per actuator, and the state machine that
 // turns a commanded force into the applied force.
 //
-//   applied_i(t) = effectiveness_i * (stuck_i ? stuck_force_i : u_cmd_i) + offset_i(t)
+//   applied_i(t) = stuck_i ? stuck_force_i : effectiveness_i * u_cmd_i + offset_i(t)
 //
 // offset_i(t) is piecewise linear (the paper's exosystem xf' = delta: slope-switching ramps)
 // plus steps. Events (amplitudes in newtons):
-//   ramp      value = slope [N/s] from t on (slope 0 holds the current offset)
+//   ramp      value = slope [N/s] from t on (slope 0 holds the current offset); the offset is
+//             continuous: offset(t) = offset(t_e) + slope (t - t_e)
 //   offset    value = step to this offset [N] (slope reset to 0)
 //   loss      value = effectiveness in [0, 1] (1 = healthy)
-//   stuck     the actuator holds the force it applied at t (value ignored)
+//   stuck     the actuator holds the force it applied at t_e, stuck_force = eff u_cmd(t_e) +
+//             offset(t_e) (value ignored): offset and effectiveness are frozen into it, offset()
+//             stays at offset(t_e), and ramp/offset/loss/stuck events are ignored until 'clear'
 //   clear     back to healthy: offset 0, slope 0, effectiveness 1, not stuck
+// Events with the same time are applied in schedule order (constructor: stable sort; add():
+// after the pending events with that time). Actuator::Both applies an event to both.
 // The true fault in the paper's sense is the equivalent additive force applied_i - u_cmd_i;
 // divided by the fault gain (M = 50 N) it is in the paper's fault units.
 #pragma once
@@ -25,8 +30,8 @@ enum class FaultKind { Ramp, Offset, Loss, Stuck, Clear };
 
 const char* to_string(Actuator a);
 const char* to_string(FaultKind k);
-/// Parse "front" | "rear" | "both" and "ramp" | "offset" | "loss" | "stuck" | "clear";
-/// return false on an unknown name.
+/// Parse "front" | "rear" | "both" and "ramp" | "offset" | "loss" | "stuck" | "clear"
+/// (case-insensitive); return false on an unknown name (out unchanged).
 bool parse_actuator(const std::string& s, Actuator& out);
 bool parse_fault_kind(const std::string& s, FaultKind& out);
 
@@ -49,8 +54,10 @@ class ActuatorFaults {
   explicit ActuatorFaults(std::vector<FaultEvent> schedule = {});
 
   /// Adds an event at run time (e.g. a fault command). Returns false (and changes nothing) if
-  /// the event is invalid or lies before the last processed time; noexcept: no allocation if
-  /// capacity allows (reserve() first on real-time paths).
+  /// the event is invalid or lies before the last processed time (the largest t given to
+  /// advance_to; an event at exactly that time is accepted and applied by the next advance_to);
+  /// noexcept: no allocation if capacity allows and the id fits std::string's small buffer
+  /// (15 chars), reserve() first on real-time paths; false if an allocation fails.
   bool add(const FaultEvent& e) noexcept;
   void reserve(std::size_t n) { schedule_.reserve(n); }
 
@@ -70,7 +77,7 @@ class ActuatorFaults {
 
   double effectiveness(int i) const noexcept { return eff_[i]; }
   bool stuck(int i) const noexcept { return stuck_[i]; }
-  /// True if any actuator is currently faulty (offset != 0, slope != 0, eff < 1 or stuck).
+  /// True if any actuator is currently faulty (|offset| > 1e-9 N, slope != 0, eff < 1 or stuck).
   bool any_active() const noexcept;
 
  private:

@@ -20,6 +20,9 @@ std::complex<double> iso2631_wk_response(double frequency_hz);
 
 /// Filters a uniformly sampled acceleration [m/s^2] with Wk (exact/bilinear discretization
 /// with prewarping, state kept in the filter; sample_rate_hz >= 400 for accuracy).
+/// Implementation: the four second-order sections, each corner frequency prewarped, bilinear
+/// transform, zero initial state. Throws std::invalid_argument if sample_rate_hz < 30 Hz; below
+/// 222 Hz the 100 Hz band limit is left to the sampling.
 std::vector<double> iso2631_wk_filter(const std::vector<double>& accel, double sample_rate_hz);
 
 /// Wk-weighted RMS [m/s^2] and vibration dose value VDV = (integral aw^4 dt)^(1/4) [m/s^1.75].
@@ -29,7 +32,8 @@ struct ComfortMetrics {
 };
 ComfortMetrics iso2631_comfort(const std::vector<double>& accel, double sample_rate_hz);
 
-/// Fault estimation quality for one actuator (series sampled alike).
+/// Fault estimation quality for one actuator (series sampled alike; std::invalid_argument if
+/// the lengths differ). Error = estimate - true.
 struct FaultEstimationMetrics {
   double rms_true = 0;
   double rms_estimate = 0;
@@ -41,7 +45,8 @@ FaultEstimationMetrics fault_estimation_metrics(const std::vector<double>& f_tru
                                                 const std::vector<double>& f_estimate);
 
 /// Time from fault onset (first sample with |f_true| > onset_threshold) to the first sample
-/// at or after it where `detected` is true; negative if never detected (or no fault).
+/// at or after it where `detected` is true; negative (-1) if never detected (or no fault).
+/// std::invalid_argument if the three series differ in length.
 double detection_delay_s(const std::vector<double>& time_s, const std::vector<double>& f_true,
                          const std::vector<bool>& detected, double onset_threshold);
 

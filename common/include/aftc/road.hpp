@@ -10,9 +10,16 @@
 //             with Gq(n0) from the ISO 8608 class (A..H: 16e-6 * 4^k m^3, C = 256e-6) or given
 //             explicitly; n0 = 0.1 1/m. Seeded (std::mt19937_64 + normal distribution), generated
 //             on a fixed grid of dt = grid_step_s with the exact discretization of the filter.
+//             w has a one-sided PSD of 1 (E[w(t)w(t')] = delta(t-t')/2), which makes the road's
+//             one-sided spatial PSD ISO 8608's Gd(n) = Gq(n0) (n0/n)^2 (for n >> cutoff_per_m).
+//             q(0) = 0; the grid covers [0, duration + rear delay] and its last value is held.
 //  - csv:     a recorded profile: either time-based columns "t, zr_front, zr_rear" [s, m, m] or
-//             distance-based "x, zr" [m, m] replayed at the speed (rear from the same track).
-// Rear wheel: identical to the front (the paper) or delayed by (a + b)/v (a real car).
+//             distance-based "x, zr" [m, m] replayed at the speed: the front wheel is at x = v t
+//             (rear from the same track). Optional header line (exactly those names), '#'
+//             comment lines and blank lines are skipped, at least two rows, first column
+//             strictly increasing. Linear interpolation between rows.
+// Rear wheel: identical to the front (the paper) or delayed by (a + b)/v (a real car). A
+// time-based csv always uses its own zr_rear column (rear_delayed is ignored for it).
 #pragma once
 
 #include <cstdint>
@@ -61,7 +68,8 @@ class RoadProfile {
   /// random: linear interpolation on the grid). noexcept: usable from ODE right-hand sides.
   RoadSample at(double t) const noexcept;
 
-  /// Times where the profile has a kink or jump (bump start/end, rear copies), for the solver.
+  /// Times in [0, duration] where the profile has a kink or jump, sorted: bump start/end, csv
+  /// first/last row, and their rear copies; for the solver.
   const std::vector<double>& breakpoints() const noexcept { return breakpoints_; }
 
   const RoadConfig& config() const noexcept { return config_; }

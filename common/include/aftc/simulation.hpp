@@ -1,0 +1,58 @@
+// The single-process reference run: plant, observer and controller cores stepped together
+// exactly as the distributed components step them (sampled mode), or integrated together with
+// the plant by CVODE (continuous mode, the paper's setting).
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "aftc/design.hpp"
+#include "aftc/metrics.hpp"
+#include "aftc/scenario.hpp"
+
+namespace aftc {
+
+/// One recorded sample (at the record rate, 1 kHz by default).
+struct SimRecord {
+  double t = 0;
+  double road_f = 0, road_r = 0;
+  std::array<double, kMeasurements> y{};
+  PlantTruth truth;
+  std::array<double, 2> u{}, uN{}, uC{};
+  std::array<double, 2> f_true{};  ///< true fault in fault units (force - u_cmd)/M
+  std::array<double, 2> f_hat{};   ///< estimate used at this sample [fault units]
+  bool detected = false;
+  bool compensation_on = false;
+};
+
+/// The indicators of report.json ("rms" keys), in this order.
+extern const std::vector<std::string> kIndicatorNames;  // zs_ddot phi_ddot defl_f defl_r tire_load_f tire_load_r u_f u_r
+
+struct CaseMetrics {
+  std::map<std::string, double> rms;
+  std::map<std::string, double> peak;
+  ComfortMetrics comfort;             ///< ISO 2631-1 Wk on zs''
+  FaultEstimationMetrics fault_front, fault_rear;
+  double detection_delay_s = -1;      ///< < 0: not detected (or no fault)
+  double compensation_on_fraction = 0;
+};
+
+struct CaseResult {
+  SimCase sim_case;
+  std::vector<SimRecord> records;
+  CaseMetrics metrics;
+  long integrator_steps = 0;
+  int status = 0;  ///< 0 ok, else the plant's failure flag (records hold the valid prefix)
+};
+
+/// Runs one case. Throws std::invalid_argument on inconsistent settings (rates).
+CaseResult run_case(const Scenario& scenario, const DesignResult& design, const SimCase& sim_case);
+
+CaseMetrics compute_metrics(const std::vector<SimRecord>& records, double record_rate_hz);
+
+/// Steps of the loop and record intervals: rate and record rate must be integer multiples of
+/// one another. Returns an empty string if consistent, else the reason.
+std::string check_rates(double rate_hz, double record_rate_hz);
+
+}  // namespace aftc
