@@ -13,3 +13,14 @@ add_test(NAME cli.aftc_design
   COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:aftc-design> -DSRC=${PROJECT_SOURCE_DIR}
           -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_design -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_aftc_design.cmake)
 set_tests_properties(cli.aftc_design PROPERTIES LABELS cli)
+
+# The paper's studies end to end (single process, no DDS): the acceptance claims.
+add_executable(aftc_study_tests study/test_paper_study.cpp)
+target_link_libraries(aftc_study_tests PRIVATE aftc_design GTest::gtest_main)
+target_compile_definitions(aftc_study_tests PRIVATE AFTC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(aftc_study_tests PROPERTIES LABELS study DISCOVERY_TIMEOUT 60)
+
+add_test(NAME cli.aftc_sim
+  COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:aftc-sim> -DDESIGN=$<TARGET_FILE:aftc-design> -DSRC=${PROJECT_SOURCE_DIR}
+          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_sim -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_aftc_sim.cmake)
+set_tests_properties(cli.aftc_sim PROPERTIES LABELS cli)

@@ -220,7 +220,12 @@ RoadProfile::RoadProfile(const RoadConfig& config, double duration_s) : config_(
     //   q[k+1] = e^{-a h} q[k] + sqrt(S (1 - e^{-2 a h}) / (2 a)) N(0, 1),   q[0] = 0,
     // stationary variance S / (2 a) = pi n0^2 Gq / (2 cutoff) [m^2] (class C: sigma = 19 mm).
     const double a = 2.0 * kPi * config_.cutoff_per_m * v;
-    const double intensity = 2.0 * kPi * kPi * kIsoN0PerM * kIsoN0PerM * gq * v;
+    double intensity = 2.0 * kPi * kPi * kIsoN0PerM * kIsoN0PerM * gq * v;
+    if (config_.white_noise == "unit_intensity") {
+      intensity *= 2.0;
+    } else if (config_.white_noise != "iso8608") {
+      bad_parameter("white_noise", config_.white_noise, "must be iso8608 or unit_intensity");
+    }
     const double decay = std::exp(-a * h);
     const double step_variance = a > 0 ? intensity * (-std::expm1(-2.0 * a * h)) / (2.0 * a) : intensity * h;
     const double noise_std = std::sqrt(step_variance);

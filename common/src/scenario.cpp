@@ -25,7 +25,7 @@ const auto positive = [](double v) { return v > 0; };
 
 void read_road(const YamlMap& r, Scenario& s) {
   r.reject_unknown({"type", "speed_kmh", "speed_m_s", "height_m", "length_m", "start_s", "iso_class",
-                    "roughness_gq_m3", "cutoff_per_m", "grid_step_s", "csv", "rear", "seed"});
+                    "roughness_gq_m3", "cutoff_per_m", "grid_step_s", "csv", "rear", "seed", "white_noise"});
   RoadConfig& c = s.road;
   r.read("type", c.type, {"flat", "bump", "random", "csv"});
   if (r.has("speed_kmh") && r.has("speed_m_s")) r.fail("speed_kmh", "", "give speed_kmh or speed_m_s, not both");
@@ -39,6 +39,7 @@ void read_road(const YamlMap& r, Scenario& s) {
   r.read("iso_class", c.iso_class, {"A", "B", "C", "D", "E", "F", "G", "H"});
   r.read("roughness_gq_m3", c.roughness_gq_m3, [](double v) { return v >= 0 && v < 1; }, "must be in [0, 1) m^3");
   r.read("cutoff_per_m", c.cutoff_per_m, [](double v) { return v >= 0; }, "must be >= 0");
+  r.read("white_noise", c.white_noise, {"iso8608", "unit_intensity"});
   r.read("grid_step_s", c.grid_step_s, [](double v) { return v > 0 && v <= 0.01; }, "must be in (0, 0.01] s");
   int seed = -1;
   r.read("seed", seed, [](int v) { return v >= 0; }, "must be >= 0");
@@ -160,7 +161,10 @@ Scenario load_scenario(const std::string& path) {
     std::string vehicle;
     root.read("vehicle", vehicle);
     s.vehicle_path = resolve(path, vehicle);
-    s.vehicle = load_vehicle_config(s.vehicle_path);
+    if (!std::filesystem::is_regular_file(s.vehicle_path)) {
+      root.fail("vehicle", vehicle, "vehicle config not found (looked for " + s.vehicle_path + ")");
+    }
+    s.vehicle = load_vehicle_config(s.vehicle_path);  // its own errors name the vehicle file
   }
   root.read("duration_s", s.duration_s, [](double v) { return v > 0 && v <= 3600; }, "must be in (0, 3600] s");
   root.read("rate_hz", s.rate_hz, [](double v) { return v >= 10 && v <= 100000; }, "must be in [10, 100000] Hz");
@@ -195,6 +199,8 @@ Scenario load_scenario(const std::string& path) {
     RoadProfile probe(s.road, s.duration_s);
   } catch (const std::invalid_argument& e) {
     throw ConfigError(path, "road", "", e.what());
+  } catch (const ConfigError& e) {
+    throw ConfigError(path, e.field(), e.value(), std::string("road profile: ") + e.what());
   }
   return s;
 }

@@ -12,21 +12,7 @@
 #include <vector>
 
 #include "aftc/fault_schedule.hpp"
-
-// Counting replacement of the global allocation functions (array, nothrow and sized forms
-// forward to these), to check the real-time paths do not allocate.
-namespace {
-std::atomic<bool> g_count_allocations{false};
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t size) {
-  if (g_count_allocations.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size ? size : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#include "alloc_counter.hpp"
 
 using namespace aftc;
 
@@ -34,13 +20,7 @@ namespace {
 
 constexpr double kFaultUnitN = 50.0;  // M: one paper fault unit [N]
 
-/// Counts the allocations made while it is alive.
-struct AllocationCounter {
-  long start;
-  AllocationCounter() : start(g_allocations.load()) { g_count_allocations = true; }
-  ~AllocationCounter() { g_count_allocations = false; }
-  long count() const { return g_allocations.load() - start; }
-};
+using aftc::test::AllocationCounter;
 
 FaultEvent event(double t, Actuator a, FaultKind k, double value = 0.0) {
   FaultEvent e;

@@ -40,7 +40,13 @@ struct RoadConfig {
   double roughness_gq_m3 = 0.0;   ///< Gq(n0) [m^3]; 0: from iso_class
   double cutoff_per_m = 0.011;    ///< f0 / v [1/m]
   std::uint64_t seed = 1;
-  double grid_step_s = 1e-4;      ///< generation grid of the random road [s]
+  /// Generation grid of the random road [s]. The default equals the 1 kHz loop period so that the
+  /// kinks of the linear interpolation fall on step boundaries, where the plant restarts anyway.
+  double grid_step_s = 1e-3;
+  /// How the paper's "unit white noise" w(t) is read: "iso8608" (default: one-sided unit PSD, so
+  /// the road has exactly its class's roughness Gd(n) = Gq (n0/n)^2) or "unit_intensity"
+  /// (E[w(t) w(t')] = delta(t - t'), what randn/sqrt(dt) gives: twice the class's PSD).
+  std::string white_noise = "iso8608";
   // csv
   std::string csv_path;
   // rear wheel

@@ -1,0 +1,75 @@
+// Scenario files: the shipped ones load; bad ones name file, field and value.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "aftc/config_error.hpp"
+#include "aftc/scenario.hpp"
+
+using namespace aftc;
+
+namespace {
+std::string write(const std::string& name, const std::string& text) {
+  const std::string path = testing::TempDir() + "/" + name;
+  std::ofstream(path) << text;
+  return path;
+}
+void expect_error(const std::string& yaml, const std::string& field, const std::string& value) {
+  const std::string path = write("bad_scenario.yaml", yaml);
+  try {
+    load_scenario(path);
+    FAIL() << "accepted: " << yaml;
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.field(), field) << e.what();
+    EXPECT_NE(std::string(e.what()).find(value), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+  }
+}
+const std::string kRoad = "road: {type: bump, speed_kmh: 45}\n";
+}  // namespace
+
+TEST(Scenario, ShippedScenariosLoad) {
+  const std::string dir = std::string(AFTC_SOURCE_DIR) + "/deploy/scenarios";
+  int n = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    if (entry.path().extension() != ".yaml") continue;
+    EXPECT_NO_THROW(load_scenario(entry.path().string())) << entry.path();
+    ++n;
+  }
+  EXPECT_GE(n, 6);
+  const Scenario bump = load_scenario(dir + "/paper-bump.yaml");
+  EXPECT_EQ(bump.cases.size(), 6u);
+  EXPECT_NEAR(bump.road.speed_m_s, 12.5, 1e-12);
+  EXPECT_EQ(bump.faults.size(), 3u);
+}
+
+TEST(Scenario, PaperUnitsAreConvertedToNewtons) {
+  const Scenario s = load_scenario(write("units.yaml", kRoad + "fault:\n  unit: paper\n  events:\n    - {t: 1, kind: ramp, value: 2}\n"));
+  ASSERT_EQ(s.faults.size(), 1u);
+  EXPECT_DOUBLE_EQ(s.faults[0].value, 100.0);  // 2 units/s x 50 N
+  EXPECT_EQ(s.faults[0].actuator, Actuator::Both);
+}
+
+TEST(Scenario, BadFilesNameFileFieldAndValue) {
+  expect_error("road: {type: cobblestone, speed_kmh: 45}\n", "road.type", "cobblestone");
+  expect_error(kRoad + "duration_s: -10\n", "duration_s", "-10");
+  expect_error(kRoad + "fault:\n  events:\n    - {t: 1, actuator: middle, kind: ramp, value: 1}\n",
+               "fault.events[0].actuator", "middle");
+  expect_error(kRoad + "fault:\n  events:\n    - {t: 1, kind: melt}\n", "fault.events[0].kind", "melt");
+  expect_error(kRoad + "fault:\n  events:\n    - {t: 1, kind: loss, value: 1.5}\n", "fault.events[0].value", "1.5");
+  expect_error(kRoad + "fault:\n  events:\n    - {t: 20, kind: clear}\n", "fault.events[0].t", "20");
+  expect_error(kRoad + "rate_hz: 300\n", "rate_hz", "300");
+  expect_error(kRoad + "time_mode: warp\n", "time_mode", "warp");
+  expect_error(kRoad + "cases:\n  - {controller: III}\n", "cases[0].controller", "III");
+  expect_error(kRoad + "cases:\n  - {controller: I}\n  - {controller: I}\n", "cases[1].name", "I_nofault");
+  expect_error(kRoad + "diagnosis: {on_threshold: 0.1, off_threshold: 0.2}\n", "diagnosis.off_threshold", "");
+  expect_error(kRoad + "plant: {rtol: 2}\n", "plant.rtol", "2");
+  expect_error(kRoad + "speed: 3\n", "speed", "");
+  expect_error("road: {type: random}\n", "road.speed_kmh", "");
+  expect_error("duration_s: 10\n", "road", "");
+  expect_error(kRoad + "vehicle: nowhere.yaml\n", "vehicle", "nowhere.yaml");
+  expect_error("road: {type: bump, speed_kmh: 45\n", "<file>", "");
+  expect_error("road: {type: csv, speed_kmh: 45, csv: missing.csv}\n", "road.csv_path", "missing.csv");
+  expect_error("road: {type: random, speed_kmh: 45, white_noise: pink}\n", "road.white_noise", "pink");
+}
