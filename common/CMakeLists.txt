@@ -20,3 +20,4 @@ target_link_libraries(aftc_design
 target_sources(aftc_design PRIVATE src/ode_integrator.cpp src/plant_core.cpp src/observer_core.cpp src/controller_core.cpp src/scenario.cpp src/simulation.cpp src/run_report.cpp)
 target_link_libraries(aftc_design PUBLIC SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunlinsoldense_shared SUNDIALS::sunmatrixdense_shared)
 target_sources(aftc_design PRIVATE src/road.cpp src/fault_schedule.cpp src/metrics.cpp)
+add_subdirectory(dds)

@@ -1,2 +1,7 @@
+add_subdirectory(common)
 add_subdirectory(design)
 add_subdirectory(sim)
+add_subdirectory(plant)
+add_subdirectory(observer)
+add_subdirectory(controller)
+add_subdirectory(supervisor)

@@ -24,3 +24,9 @@ add_test(NAME cli.aftc_sim
   COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:aftc-sim> -DDESIGN=$<TARGET_FILE:aftc-design> -DSRC=${PROJECT_SOURCE_DIR}
           -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_sim -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_aftc_sim.cmake)
 set_tests_properties(cli.aftc_sim PROPERTIES LABELS cli)
+
+# Figures like the paper's 4-9 from a run directory (python3-matplotlib).
+add_test(NAME cli.plots
+  COMMAND ${CMAKE_COMMAND} -DSIM=$<TARGET_FILE:aftc-sim> -DSRC=${PROJECT_SOURCE_DIR}
+          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_plots -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_plots.cmake)
+set_tests_properties(cli.plots PROPERTIES LABELS cli)

@@ -287,6 +287,7 @@ double RoadProfile::front_at(double t) const noexcept {
 }
 
 RoadSample RoadProfile::at(double t) const noexcept {
+  if (config_.repeat && duration_s_ > 0 && t >= duration_s_) t = std::fmod(t, duration_s_);
   RoadSample s;
   s.front_m = front_at(t);
   if (separate_rear_) {

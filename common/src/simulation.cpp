@@ -185,7 +185,8 @@ CaseResult run_case(const Scenario& s, const DesignResult& design, const SimCase
       }
       for (long sub = 0; sub < records_per_loop; ++sub) {
         const double t0 = t + sub * T / records_per_loop;
-        const double t1 = sub + 1 == records_per_loop ? t + T : t + (sub + 1) * T / records_per_loop;
+        // Step boundaries are k T exactly (the distributed plant computes them the same way).
+        const double t1 = sub + 1 == records_per_loop ? (k + 1) * T : t + (sub + 1) * T / records_per_loop;
         const std::array<double, kMeasurements> y_now = sub == 0 ? y : plant.measurement();
         const int flag = plant.step(out.u, t0, t1);
         if (flag < 0) {

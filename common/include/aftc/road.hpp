@@ -49,6 +49,8 @@ struct RoadConfig {
   std::string white_noise = "iso8608";
   // csv
   std::string csv_path;
+  /// Repeat the profile with period duration_s (for runs without an end, e.g. a live demo).
+  bool repeat = false;
   // rear wheel
   bool rear_delayed = false;      ///< false: rear = front (paper); true: rear(t) = front(t - (a+b)/v)
   double wheelbase_m = 2.7;       ///< a + b, used when rear_delayed

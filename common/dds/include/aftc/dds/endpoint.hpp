@@ -1,0 +1,152 @@
+// Typed DataWriter/DataReader wrappers. Listeners are attached to the endpoints themselves with
+// an explicit status mask (NOTES.md: participant-level listeners crash on writer deadlines) and
+// are noexcept; received samples are handed to a callback.
+#pragma once
+
+#include <fastdds/dds/core/status/StatusMask.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <atomic>
+#include <functional>
+#include <string>
+
+#include "aftc/dds/participant.hpp"
+
+namespace aftc::dds {
+
+struct EndpointInfo {
+  std::string topic;
+  std::string profile;
+  double deadline_ms = 0;   ///< 0: none
+  bool deadline_derived = false;
+};
+
+template <class T, class PubSubType>
+class Writer final : public eprosima::fastdds::dds::DataWriterListener {
+ public:
+  /// rate_hz > 0: periodic topic, deadline derived from it if the profile has none.
+  Writer(Participant& p, const std::string& topic, const std::string& profile, double rate_hz = 0) {
+    using namespace eprosima::fastdds::dds;
+    auto* t = p.topic(topic, TypeSupport(new PubSubType()));
+    DataWriterQos qos = p.writer_qos(profile);
+    info_ = apply_deadline(qos.deadline(), rate_hz, topic, profile);
+    writer_ = p.publisher()->create_datawriter(
+        t, qos, this, StatusMask::offered_deadline_missed() << StatusMask::publication_matched());
+    if (!writer_) throw DdsError("cannot create a writer on '" + topic + "' with profile '" + profile + "'");
+    publisher_ = p.publisher();
+  }
+  ~Writer() override {
+    if (writer_) {
+      writer_->set_listener(nullptr);
+      publisher_->delete_datawriter(writer_);
+    }
+  }
+  Writer(const Writer&) = delete;
+  Writer& operator=(const Writer&) = delete;
+
+  bool write(T& sample) noexcept { return writer_->write(&sample); }
+  int matched() const noexcept { return matched_.load(); }
+  unsigned long long deadline_missed() const noexcept { return deadline_missed_.load(); }
+  const EndpointInfo& info() const noexcept { return info_; }
+  eprosima::fastdds::dds::DataWriter* get() const noexcept { return writer_; }
+
+  void on_publication_matched(eprosima::fastdds::dds::DataWriter*,
+                              const eprosima::fastdds::dds::PublicationMatchedStatus& s) noexcept override {
+    matched_ = s.current_count;
+  }
+  void on_offered_deadline_missed(eprosima::fastdds::dds::DataWriter*,
+                                  const eprosima::fastdds::dds::OfferedDeadlineMissedStatus&) noexcept override {
+    ++deadline_missed_;
+  }
+
+ private:
+  static EndpointInfo apply_deadline(eprosima::fastdds::dds::DeadlineQosPolicy& d, double rate_hz,
+                                     const std::string& topic, const std::string& profile) {
+    EndpointInfo info{topic, profile, 0, false};
+    if (d.period == eprosima::fastrtps::c_TimeInfinite && rate_hz > 0) {
+      d.period = derived_deadline(rate_hz);
+      info.deadline_derived = true;
+    }
+    if (d.period != eprosima::fastrtps::c_TimeInfinite) info.deadline_ms = d.period.to_ns() * 1e-6;
+    return info;
+  }
+  eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
+  eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
+  std::atomic<int> matched_{0};
+  std::atomic<unsigned long long> deadline_missed_{0};
+  EndpointInfo info_;
+  template <class, class> friend class Reader;
+};
+
+template <class T, class PubSubType>
+class Reader final : public eprosima::fastdds::dds::DataReaderListener {
+ public:
+  using Callback = std::function<void(const T&)>;
+
+  Reader(Participant& p, const std::string& topic, const std::string& profile, Callback callback,
+         double rate_hz = 0)
+      : callback_(std::move(callback)) {
+    using namespace eprosima::fastdds::dds;
+    auto* t = p.topic(topic, TypeSupport(new PubSubType()));
+    DataReaderQos qos = p.reader_qos(profile);
+    info_ = Writer<T, PubSubType>::apply_deadline(qos.deadline(), rate_hz, topic, profile);
+    reader_ = p.subscriber()->create_datareader(
+        t, qos, this,
+        StatusMask::data_available() << StatusMask::requested_deadline_missed() << StatusMask::subscription_matched()
+                                     << StatusMask::liveliness_changed());
+    if (!reader_) throw DdsError("cannot create a reader on '" + topic + "' with profile '" + profile + "'");
+    subscriber_ = p.subscriber();
+  }
+  ~Reader() override {
+    if (reader_) {
+      reader_->set_listener(nullptr);
+      subscriber_->delete_datareader(reader_);
+    }
+  }
+  Reader(const Reader&) = delete;
+  Reader& operator=(const Reader&) = delete;
+
+  int matched() const noexcept { return matched_.load(); }
+  unsigned long long deadline_missed() const noexcept { return deadline_missed_.load(); }
+  unsigned long long received() const noexcept { return received_.load(); }
+  const EndpointInfo& info() const noexcept { return info_; }
+
+  void on_data_available(eprosima::fastdds::dds::DataReader* r) noexcept override {
+    T sample;
+    eprosima::fastdds::dds::SampleInfo info;
+    while (r->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      ++received_;
+      try {
+        callback_(sample);
+      } catch (...) {
+        ++callback_errors_;
+      }
+    }
+  }
+  void on_subscription_matched(eprosima::fastdds::dds::DataReader*,
+                               const eprosima::fastdds::dds::SubscriptionMatchedStatus& s) noexcept override {
+    matched_ = s.current_count;
+  }
+  void on_requested_deadline_missed(eprosima::fastdds::dds::DataReader*,
+                                    const eprosima::fastdds::dds::RequestedDeadlineMissedStatus&) noexcept override {
+    ++deadline_missed_;
+  }
+  unsigned long long callback_errors() const noexcept { return callback_errors_.load(); }
+
+ private:
+  using ReturnCode_t = eprosima::fastrtps::types::ReturnCode_t;
+  Callback callback_;
+  eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
+  eprosima::fastdds::dds::DataReader* reader_ = nullptr;
+  std::atomic<int> matched_{0};
+  std::atomic<unsigned long long> deadline_missed_{0};
+  std::atomic<unsigned long long> received_{0};
+  std::atomic<unsigned long long> callback_errors_{0};
+  EndpointInfo info_;
+};
+
+}  // namespace aftc::dds

@@ -1,0 +1,76 @@
+// Thin DDS layer (Fast DDS 2.9.1): one DomainParticipant per process, created from the XML QoS
+// profiles in deploy/qos/ (the code never silently overrides them), topic names with a prefix
+// (tests use unique ones), and typed writers/readers with counted deadline misses.
+#pragma once
+
+#include <fastdds/dds/core/policy/QosPolicies.hpp>
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <string>
+
+namespace aftc::dds {
+
+struct ParticipantOptions {
+  int domain_id = 0;
+  std::string qos_file;                 ///< XML profiles file (deploy/qos/aftc_qos.xml)
+  std::string participant_profile = "aftc_participant";
+  std::string name = "aftc";            ///< participant name (component)
+  std::string topic_prefix = "aftc";    ///< topics are "<prefix>/<name>"
+};
+
+/// Raised when DDS entities cannot be created (bad profile, bad domain, ...).
+class DdsError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class Participant {
+ public:
+  /// Loads the XML file (throws DdsError naming the file if it does not load), creates the
+  /// participant from the profile with the given domain id, and a publisher and a subscriber.
+  explicit Participant(const ParticipantOptions& options);
+  ~Participant();
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+
+  eprosima::fastdds::dds::DomainParticipant* get() const noexcept { return participant_; }
+  eprosima::fastdds::dds::Publisher* publisher() const noexcept { return publisher_; }
+  eprosima::fastdds::dds::Subscriber* subscriber() const noexcept { return subscriber_; }
+  const ParticipantOptions& options() const noexcept { return options_; }
+
+  /// The topic "<prefix>/<name>" of the given type, created once and shared.
+  eprosima::fastdds::dds::Topic* topic(const std::string& name, eprosima::fastdds::dds::TypeSupport type);
+
+  /// QoS of a data_writer / data_reader profile of the XML file; throws DdsError if unknown.
+  eprosima::fastdds::dds::DataWriterQos writer_qos(const std::string& profile) const;
+  eprosima::fastdds::dds::DataReaderQos reader_qos(const std::string& profile) const;
+
+ private:
+  ParticipantOptions options_;
+  eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
+  eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
+  eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
+  std::mutex mutex_;
+  std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
+};
+
+/// Deadline for a periodic topic at a loop rate, used only when the XML profile leaves the
+/// deadline infinite: 3 periods, and at least 3 ms (2.9.1 rounds the deadline timer down to
+/// whole milliseconds and fires ~1 ms early; NOTES.md).
+eprosima::fastrtps::Duration_t derived_deadline(double rate_hz);
+
+/// Wall-clock now (CLOCK_MONOTONIC) in nanoseconds.
+long long monotonic_ns() noexcept;
+
+/// Fills the host name and process id for health messages.
+std::string host_name();
+
+}  // namespace aftc::dds

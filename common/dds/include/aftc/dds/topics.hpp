@@ -1,0 +1,50 @@
+// Topic names and the conversions between the IDL types and the pure cores' types.
+//
+//   topic            type             writer       readers                       QoS profile
+//   sensor           SensorSample     plant        controller, observer          periodic
+//   truth            PlantTruth       plant        supervisor                    truth
+//   command          ForceCommand     controller   plant, observer, supervisor   periodic
+//   estimate         FaultEstimate    observer     controller, supervisor        periodic
+//   fault_command    FaultCommand     supervisor   plant                         fault_command
+//   mode_command     ModeCommand      supervisor   controller                    state_command
+//   run_control      RunControl       supervisor   plant, observer, controller   state_command
+//   health           ComponentHealth  everyone     supervisor (and peers)        health
+#pragma once
+
+#include <string>
+
+#include "aftc/controller_core.hpp"
+#include "aftc/fault_schedule.hpp"
+#include "aftcPubSubTypes.h"
+
+namespace aftc::dds {
+
+namespace topic {
+inline const std::string kSensor = "sensor";
+inline const std::string kTruth = "truth";
+inline const std::string kCommand = "command";
+inline const std::string kEstimate = "estimate";
+inline const std::string kFaultCommand = "fault_command";
+inline const std::string kModeCommand = "mode_command";
+inline const std::string kRunControl = "run_control";
+inline const std::string kHealth = "health";
+}  // namespace topic
+
+enum class HealthState : unsigned char { Starting = 0, Ready = 1, Running = 2, Degraded = 3, Stopping = 4 };
+const char* to_string(HealthState s);
+
+enum class RunAction : unsigned char { Stop = 0, Prepare = 1, Start = 2 };
+enum class Timing : unsigned char { Realtime = 0, Lockstep = 1 };
+
+inline unsigned char to_wire(ControllerType c) { return static_cast<unsigned char>(c); }
+inline unsigned char to_wire(CompensationMode m) { return static_cast<unsigned char>(m); }
+/// Returns false for a value outside the enum.
+bool from_wire(unsigned char v, ControllerType& out);
+bool from_wire(unsigned char v, CompensationMode& out);
+
+/// FaultCommand <-> FaultEvent (time = at_time_s; the caller maps "now").
+/// Returns an empty string if the command is valid, else the reason it is refused.
+std::string to_fault_event(const aftc_msgs::FaultCommand& c, FaultEvent& out);
+aftc_msgs::FaultCommand to_fault_command(const FaultEvent& e, unsigned vehicle_id, unsigned run_id);
+
+}  // namespace aftc::dds

@@ -1,0 +1,93 @@
+#include "aftc/dds/participant.hpp"
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastrtps/xmlparser/XMLProfileManager.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <filesystem>
+
+namespace aftc::dds {
+
+using namespace eprosima::fastdds::dds;
+using ReturnCode_t = eprosima::fastrtps::types::ReturnCode_t;
+
+Participant::Participant(const ParticipantOptions& o) : options_(o) {
+  auto* factory = DomainParticipantFactory::get_instance();
+  if (o.qos_file.empty() || !std::filesystem::is_regular_file(o.qos_file)) {
+    throw DdsError("QoS profiles file not found: '" + o.qos_file + "'");
+  }
+  if (factory->load_XML_profiles_file(o.qos_file) != ReturnCode_t::RETCODE_OK) {
+    throw DdsError(o.qos_file + ": the QoS XML profiles do not load (malformed XML or unknown element)");
+  }
+  DomainParticipantQos qos;
+  if (factory->get_participant_qos_from_profile(o.participant_profile, qos) != ReturnCode_t::RETCODE_OK) {
+    throw DdsError(o.qos_file + ": no participant profile '" + o.participant_profile + "'");
+  }
+  qos.name(o.name);
+  participant_ = factory->create_participant(o.domain_id, qos);
+  if (!participant_) {
+    throw DdsError("cannot create a DDS participant in domain " + std::to_string(o.domain_id) +
+                   " with profile '" + o.participant_profile + "'");
+  }
+  publisher_ = participant_->create_publisher(PUBLISHER_QOS_DEFAULT);
+  subscriber_ = participant_->create_subscriber(SUBSCRIBER_QOS_DEFAULT);
+  if (!publisher_ || !subscriber_) throw DdsError("cannot create DDS publisher/subscriber");
+}
+
+Participant::~Participant() {
+  if (!participant_) return;
+  participant_->delete_contained_entities();
+  DomainParticipantFactory::get_instance()->delete_participant(participant_);
+}
+
+Topic* Participant::topic(const std::string& name, TypeSupport type) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const std::string full = options_.topic_prefix + "/" + name;
+  auto it = topics_.find(full);
+  if (it != topics_.end()) return it->second;
+  if (type.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
+    // Already registered (several topics of one type) is fine; anything else shows at create_topic.
+  }
+  Topic* t = participant_->create_topic(full, type.get_type_name(), TOPIC_QOS_DEFAULT);
+  if (!t) throw DdsError("cannot create topic '" + full + "'");
+  topics_[full] = t;
+  return t;
+}
+
+DataWriterQos Participant::writer_qos(const std::string& profile) const {
+  DataWriterQos qos;
+  if (publisher_->get_datawriter_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK) {
+    throw DdsError(options_.qos_file + ": no data_writer profile '" + profile + "'");
+  }
+  return qos;
+}
+
+DataReaderQos Participant::reader_qos(const std::string& profile) const {
+  DataReaderQos qos;
+  if (subscriber_->get_datareader_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK) {
+    throw DdsError(options_.qos_file + ": no data_reader profile '" + profile + "'");
+  }
+  return qos;
+}
+
+eprosima::fastrtps::Duration_t derived_deadline(double rate_hz) {
+  const double seconds = std::max(3e-3, 3.0 / rate_hz);
+  const auto ns = static_cast<long long>(seconds * 1e9);
+  return eprosima::fastrtps::Duration_t(static_cast<int32_t>(ns / 1000000000LL),
+                                        static_cast<uint32_t>(ns % 1000000000LL));
+}
+
+long long monotonic_ns() noexcept {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<long long>(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
+}
+
+std::string host_name() {
+  char buf[256] = {0};
+  if (gethostname(buf, sizeof buf - 1) != 0) return "unknown";
+  return buf;
+}
+
+}  // namespace aftc::dds

@@ -1,0 +1,117 @@
+#include "process.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <csignal>
+#include <thread>
+
+#include "aftc/config_error.hpp"
+#include "aftc/gains_file.hpp"
+
+#ifndef AFTC_SOURCE_DIR
+#define AFTC_SOURCE_DIR "."
+#endif
+
+namespace aftc::app {
+
+namespace {
+std::atomic<bool> g_stop{false};
+extern "C" void on_stop_signal(int) { g_stop.store(true); }
+}  // namespace
+
+void install_signal_handlers() {
+  struct sigaction sa {};
+  sa.sa_handler = on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  std::signal(SIGPIPE, SIG_IGN);
+}
+bool stop_requested() noexcept { return g_stop.load(); }
+void request_stop() noexcept { g_stop.store(true); }
+
+bool sleep_unless_stopped(double seconds) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (std::chrono::steady_clock::now() < end) {
+    if (stop_requested()) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return !stop_requested();
+}
+
+std::string default_qos_file() { return std::string(AFTC_SOURCE_DIR) + "/deploy/qos/aftc_qos.xml"; }
+
+void add_common_options(CLI::App& app, CommonOptions& o) {
+  app.add_option("--domain", o.domain, "DDS domain id")->check(CLI::Range(0, 232));
+  app.add_option("--vehicle-id", o.vehicle_id, "vehicle id (topic key)")->check(CLI::Range(0u, 1000000u));
+  app.add_option("--qos", o.qos_file, "QoS XML profiles (default: deploy/qos/aftc_qos.xml)")->check(CLI::ExistingFile);
+  app.add_option("--topic-prefix", o.topic_prefix, "topic name prefix (tests use unique ones)");
+  app.add_option("--config", o.config, "vehicle/design YAML")->check(CLI::ExistingFile);
+  app.add_option("--gains", o.gains, "gains file from aftc-design (default: synthesize at start)")->check(CLI::ExistingFile);
+  app.add_option("--scenario", o.scenario, "scenario YAML (road, faults, plant options, rate)")->check(CLI::ExistingFile);
+  app.add_option("--rate", o.rate_hz, "loop rate [Hz]")->check(CLI::Range(10.0, 100000.0));
+  app.add_option("--log-level", o.log_level, "trace|debug|info|warn|error")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
+}
+
+void setup_logging(const std::string& component, const std::string& level) {
+  spdlog::set_pattern("[%H:%M:%S.%e] [" + component + "] [%^%l%$] %v");
+  spdlog::set_level(spdlog::level::from_str(level));
+}
+
+dds::ParticipantOptions participant_options(const CommonOptions& o, const std::string& component) {
+  dds::ParticipantOptions p;
+  p.domain_id = o.domain;
+  p.qos_file = o.qos_file.empty() ? default_qos_file() : o.qos_file;
+  p.name = "aftc-" + component;
+  p.topic_prefix = o.topic_prefix;
+  return p;
+}
+
+VehicleConfig vehicle_config(const CommonOptions& o) {
+  if (!o.config.empty()) return load_vehicle_config(o.config);
+  if (!o.scenario.empty()) return load_scenario(o.scenario).vehicle;
+  return VehicleConfig{};
+}
+
+DesignResult load_design(const CommonOptions& o, const VehicleConfig& vehicle) {
+  if (!o.gains.empty()) {
+    DesignResult d = load_gains_for(o.gains, vehicle);
+    spdlog::info("gains loaded from {} (gamma {:.4f}, observer norm {:.4f})", o.gains, d.gamma, d.observer_norm_verified);
+    return d;
+  }
+  DesignResult d = design(vehicle);
+  spdlog::info("design synthesized in {:.3f} s (gamma {:.4f}, observer norm {:.4f})", d.elapsed_s, d.gamma,
+               d.observer_norm_verified);
+  return d;
+}
+
+int parse(CLI::App& app, int argc, char** argv) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? kExitOk : kExitUsage;
+  }
+  return -1;
+}
+
+int run_guarded(const std::string& component, const std::function<int()>& body) {
+  try {
+    return body();
+  } catch (const ConfigError& e) {
+    spdlog::error("{}", e.what());
+    std::fprintf(stderr, "aftc-%s: error: %s\n", component.c_str(), e.what());
+    return kExitUsage;
+  } catch (const dds::DdsError& e) {
+    spdlog::error("{}", e.what());
+    std::fprintf(stderr, "aftc-%s: DDS error: %s\n", component.c_str(), e.what());
+    return kExitUsage;
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    std::fprintf(stderr, "aftc-%s: error: %s\n", component.c_str(), e.what());
+    return kExitFailure;
+  }
+}
+
+}  // namespace aftc::app

@@ -1,0 +1,64 @@
+// Process-level helpers shared by the aftc executables: clean stop on SIGINT/SIGTERM, the
+// options every component takes, loading the design (synthesize or --gains), exit codes.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <atomic>
+#include <string>
+
+#include "aftc/design.hpp"
+#include "aftc/dds/participant.hpp"
+#include "aftc/scenario.hpp"
+
+namespace aftc::app {
+
+constexpr int kExitOk = 0;
+constexpr int kExitFailure = 1;
+constexpr int kExitUsage = 2;     ///< bad usage or input
+constexpr int kExitNotFound = 3;  ///< components not found in time
+
+/// Installs SIGINT/SIGTERM handlers that set the stop flag.
+void install_signal_handlers();
+bool stop_requested() noexcept;
+void request_stop() noexcept;
+/// Sleeps up to `seconds`, returning early (false) when a stop is requested.
+bool sleep_unless_stopped(double seconds);
+
+struct CommonOptions {
+  int domain = 0;
+  unsigned vehicle_id = 1;
+  std::string qos_file;       ///< default: <source>/deploy/qos/aftc_qos.xml
+  std::string topic_prefix = "aftc";
+  std::string config;         ///< vehicle YAML (default: paper Table 1)
+  std::string gains;          ///< gains file (default: synthesize at start)
+  std::string scenario;       ///< scenario YAML (plant: road, faults, plant options)
+  double rate_hz = 1000.0;
+  std::string log_level = "info";
+};
+
+/// Adds --domain --vehicle-id --qos --topic-prefix --config --gains --scenario --rate --log-level.
+void add_common_options(CLI::App& app, CommonOptions& o);
+
+/// Sets up spdlog (level, pattern naming the component).
+void setup_logging(const std::string& component, const std::string& level);
+
+/// Participant options from the common options.
+dds::ParticipantOptions participant_options(const CommonOptions& o, const std::string& component);
+
+/// The vehicle configuration: from --scenario's vehicle, else --config, else Table 1.
+VehicleConfig vehicle_config(const CommonOptions& o);
+
+/// The design: loaded from --gains (refused unless it matches the vehicle) or synthesized.
+DesignResult load_design(const CommonOptions& o, const VehicleConfig& vehicle);
+
+/// The default QoS file shipped with the sources.
+std::string default_qos_file();
+
+/// Parses argv with CLI11; returns -1 to continue, else the exit code (help: 0, errors: 2).
+int parse(CLI::App& app, int argc, char** argv);
+
+/// Runs `body` and maps exceptions to exit codes with a clear message: ConfigError and
+/// CLI/DDS profile errors -> 2, others -> 1.
+int run_guarded(const std::string& component, const std::function<int()>& body);
+
+}  // namespace aftc::app

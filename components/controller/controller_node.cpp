@@ -1,0 +1,231 @@
+#include "controller_node.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+
+#include "../common/process.hpp"
+
+namespace aftc::controller {
+
+ControllerNode::ControllerNode(const ControllerNodeConfig& config, const DesignResult& design, dds::Participant& p)
+    : config_(config),
+      core_(design, config.rate_hz, config.diagnosis, config.type, config.mode),
+      command_writer_(p, dds::topic::kCommand, "periodic_writer", config.rate_hz),
+      health_(p, config.vehicle_id, "controller") {
+  const unsigned vid = config.vehicle_id;
+  sensor_reader_ = std::make_unique<dds::Reader<aftc_msgs::SensorSample, aftc_msgs::SensorSamplePubSubType>>(
+      p, dds::topic::kSensor, "periodic_reader",
+      [this, vid](const aftc_msgs::SensorSample& s) {
+        if (s.vehicle_id() != vid) return;
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (samples_.size() > 256) samples_.pop_front();
+        samples_.push_back(s);
+        cv_.notify_all();
+      },
+      config.rate_hz);
+  estimate_reader_ = std::make_unique<dds::Reader<aftc_msgs::FaultEstimate, aftc_msgs::FaultEstimatePubSubType>>(
+      p, dds::topic::kEstimate, "periodic_reader",
+      [this, vid](const aftc_msgs::FaultEstimate& e) {
+        if (e.vehicle_id() != vid) return;
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (e.run_id() != run_id_) return;
+        if (estimates_.size() > 256) estimates_.erase(estimates_.begin());
+        estimates_[e.seq()] = e;
+        if (!latest_estimate_ || e.seq() >= latest_estimate_->seq()) latest_estimate_ = e;
+        cv_.notify_all();
+      },
+      config.rate_hz);
+  mode_reader_ = std::make_unique<dds::Reader<aftc_msgs::ModeCommand, aftc_msgs::ModeCommandPubSubType>>(
+      p, dds::topic::kModeCommand, "state_command_reader", [this, vid](const aftc_msgs::ModeCommand& m) {
+        if (m.vehicle_id() != vid) return;
+        std::lock_guard<std::mutex> lock(mutex_);
+        mode_inbox_ = m;
+        cv_.notify_all();
+      });
+  run_reader_ = std::make_unique<dds::Reader<aftc_msgs::RunControl, aftc_msgs::RunControlPubSubType>>(
+      p, dds::topic::kRunControl, "state_command_reader", [this, vid](const aftc_msgs::RunControl& r) {
+        if (r.vehicle_id() != vid) return;
+        std::lock_guard<std::mutex> lock(mutex_);
+        run_inbox_ = r;
+        cv_.notify_all();
+      });
+  command_.vehicle_id(vid);
+  spdlog::info("command deadline {:.1f} ms ({})", command_writer_.info().deadline_ms,
+               command_writer_.info().deadline_derived ? "derived from the rate" : "from the profile");
+}
+
+ControllerNode::~ControllerNode() {
+  sensor_reader_.reset();
+  estimate_reader_.reset();
+  mode_reader_.reset();
+  run_reader_.reset();
+}
+
+void ControllerNode::reset_for_run(unsigned run_id, dds::Timing timing) {
+  core_.reset();
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    run_id_ = run_id;
+    estimates_.clear();
+    latest_estimate_.reset();
+    while (!samples_.empty() && samples_.front().run_id() != run_id) samples_.pop_front();
+  }
+  timing_ = timing;
+  have_run_ = true;
+  last_seq_ = 0;
+  latency_us_.reset();
+}
+
+bool ControllerNode::process_sample(const aftc_msgs::SensorSample& s) {
+  const unsigned long long k = s.seq();
+  ControllerInput in;
+  for (int i = 0; i < 4; ++i) in.y[i] = s.y()[i];
+  in.estimate_valid = true;
+  if (k == 0) {
+    in.f_hat = {0, 0};  // the observer starts from zero: f_hat_0 = 0 exactly
+  } else if (timing_ == dds::Timing::Lockstep) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    while (true) {
+      auto it = estimates_.find(k);
+      if (it != estimates_.end()) {
+        in.f_hat = {it->second.f_hat()[0], it->second.f_hat()[1]};
+        in.residual_norm = it->second.residual_norm();
+        estimates_.erase(estimates_.begin(), it);
+        break;
+      }
+      if (app::stop_requested() || run_inbox_) return false;
+      cv_.wait_for(lock, std::chrono::milliseconds(20));
+    }
+  } else {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (latest_estimate_ && latest_estimate_->seq() + config_.estimate_stale_samples >= k) {
+      in.f_hat = {latest_estimate_->f_hat()[0], latest_estimate_->f_hat()[1]};
+      in.residual_norm = latest_estimate_->residual_norm();
+    } else {
+      in.estimate_valid = false;
+      ++stale_estimates_;
+    }
+  }
+  ControllerOutput out;
+  if (!core_.step(in, s.t_s(), out)) {
+    ++rejected_inputs_;
+    spdlog::warn("sample {} rejected (non-finite value); no command sent", k);
+    return true;
+  }
+  last_output_ = out;
+  command_.run_id(s.run_id());
+  command_.seq(k);
+  command_.t_s(s.t_s());
+  command_.sample_stamp_ns(s.stamp_ns());
+  for (int i = 0; i < 2; ++i) {
+    command_.u()[i] = out.u[i];
+    command_.uN()[i] = out.uN[i];
+    command_.uC()[i] = out.uC[i];
+    command_.f_hat_used()[i] = in.f_hat[i];
+  }
+  command_.compensation_weight(out.compensation_weight);
+  command_.compensation_on(out.compensation_on);
+  command_.fault_detected(out.fault_detected);
+  command_.estimate_valid(in.estimate_valid);
+  command_.controller_type(dds::to_wire(core_.type()));
+  command_.compensation_mode(dds::to_wire(core_.mode()));
+  command_.stamp_ns(dds::monotonic_ns());
+  command_writer_.write(command_);
+  latency_us_.record((command_.stamp_ns() - s.stamp_ns()) * 1e-3);
+  last_seq_ = k;
+  ++processed_;
+  ++rate_window_count_;
+  return true;
+}
+
+int ControllerNode::run() {
+  rate_window_ns_ = dds::monotonic_ns();
+  while (!app::stop_requested()) {
+    std::optional<aftc_msgs::RunControl> control;
+    std::optional<aftc_msgs::ModeCommand> mode;
+    std::optional<aftc_msgs::SensorSample> sample;
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      cv_.wait_for(lock, std::chrono::milliseconds(20),
+                   [&] { return !samples_.empty() || run_inbox_ || mode_inbox_; });
+      control.swap(run_inbox_);
+      mode.swap(mode_inbox_);
+      if (!samples_.empty()) {
+        sample = samples_.front();
+        samples_.pop_front();
+      }
+    }
+    if (mode) {
+      ControllerType t;
+      CompensationMode m;
+      if (dds::from_wire(mode->controller_type(), t) && dds::from_wire(mode->compensation_mode(), m)) {
+        core_.set_type(t);
+        core_.set_mode(m);
+        spdlog::info("mode '{}': controller {}, compensation {}", std::string(mode->id()), to_string(t), to_string(m));
+      } else {
+        ++rejected_inputs_;
+        spdlog::warn("mode command '{}' rejected: unknown controller/compensation value", std::string(mode->id()));
+      }
+    }
+    if (control && static_cast<dds::RunAction>(control->action()) != dds::RunAction::Stop) {
+      if (!have_run_ || control->run_id() != run_id_ ||
+          static_cast<dds::RunAction>(control->action()) == dds::RunAction::Prepare) {
+        ControllerType t;
+        CompensationMode m;
+        if (dds::from_wire(control->controller_type(), t)) core_.set_type(t);
+        if (dds::from_wire(control->compensation_mode(), m)) core_.set_mode(m);
+        if (!(have_run_ && control->run_id() == run_id_ && last_seq_ > 0)) {
+          reset_for_run(control->run_id(), control->timing() == 1 ? dds::Timing::Lockstep : dds::Timing::Realtime);
+          prepared_ns_ = dds::monotonic_ns();
+          spdlog::info("run {} '{}' prepared: controller {}, compensation {}", control->run_id(),
+                       std::string(control->case_name()), to_string(core_.type()), to_string(core_.mode()));
+        }
+      }
+    }
+    if (sample && have_run_ && sample->run_id() != run_id_ && dds::monotonic_ns() - prepared_ns_ < 1000000000LL) {
+      sample.reset();  // a straggler of the previous run, just after a prepare
+    }
+    if (sample) {
+      if (!have_run_ || sample->run_id() != run_id_) {
+        // A run we were not prepared for (live system, or we restarted): join it.
+        reset_for_run(sample->run_id(), dds::Timing::Realtime);
+        spdlog::info("joined run {} at sample {} (realtime)", sample->run_id(), sample->seq());
+      }
+      if (!process_sample(*sample)) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        samples_.push_front(*sample);  // interrupted by a control message: retry after it
+      }
+    }
+    if (health_.due()) {
+      const long long now = dds::monotonic_ns();
+      measured_rate_hz_ = rate_window_count_ / std::max(1e-9, (now - rate_window_ns_) * 1e-9);
+      rate_window_ns_ = now;
+      rate_window_count_ = 0;
+      auto& h = health_.message();
+      const auto lat = latency_us_.summary();
+      h.state(static_cast<unsigned char>(have_run_ ? dds::HealthState::Running : dds::HealthState::Ready));
+      h.detail(have_run_ ? "run " + std::to_string(run_id_) : std::string("waiting for samples"));
+      h.run_id(run_id_);
+      h.seq(last_seq_);
+      h.loop_rate_hz(measured_rate_hz_);
+      h.deadline_missed_reader(sensor_reader_->deadline_missed());
+      h.deadline_missed_writer(command_writer_.deadline_missed());
+      h.rejected_inputs(rejected_inputs_);
+      h.latency_p50_us(lat.p50);
+      h.latency_p99_us(lat.p99);
+      h.latency_max_us(lat.max);
+      h.f_hat() = {command_.f_hat_used()[0], command_.f_hat_used()[1]};
+      h.compensation_on(last_output_.compensation_on);
+      h.controller_type(dds::to_wire(core_.type()));
+      h.compensation_mode(dds::to_wire(core_.mode()));
+      health_.publish();
+    }
+  }
+  health_.publish_state(dds::HealthState::Stopping, "stopping");
+  spdlog::info("stopped cleanly ({} commands, {} rejected inputs, {} stale estimates)", processed_, rejected_inputs_,
+               stale_estimates_);
+  return app::kExitOk;
+}
+
+}  // namespace aftc::controller

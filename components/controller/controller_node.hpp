@@ -1,0 +1,76 @@
+// aftc-controller: Controller I (discretized weighted H-infinity K) plus fault compensation
+// uC = -w M f_hat (Controller II) with the diagnosis, over DDS.
+//
+// Topics in : sensor (SensorSample, y per period), estimate (FaultEstimate, f_hat_k [fault
+//             units]), mode_command (ModeCommand), run_control (RunControl)
+// Topics out: command (ForceCommand, u = uN + uC [N], one per sample, seq = the sample's),
+//             health (ComponentHealth, 10 Hz: sample -> command latency)
+// Rates     : driven by the samples (the loop rate). lockstep: command k waits for estimate k;
+//             realtime: the latest estimate is used if it is at most `estimate_stale_samples` old,
+//             else compensation is withheld (Controller I only) and the command says so.
+#pragma once
+
+#include <condition_variable>
+#include <deque>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+
+#include "aftc/controller_core.hpp"
+#include "aftc/dds/health.hpp"
+#include "aftc/latency_stats.hpp"
+
+namespace aftc::controller {
+
+struct ControllerNodeConfig {
+  unsigned vehicle_id = 1;
+  double rate_hz = 1000.0;
+  DiagnosisConfig diagnosis;
+  ControllerType type = ControllerType::II;
+  CompensationMode mode = CompensationMode::Auto;
+  int estimate_stale_samples = 5;
+};
+
+class ControllerNode {
+ public:
+  ControllerNode(const ControllerNodeConfig& config, const DesignResult& design, dds::Participant& p);
+  ~ControllerNode();
+  int run();
+
+ private:
+  void reset_for_run(unsigned run_id, dds::Timing timing);
+  bool process_sample(const aftc_msgs::SensorSample& s);
+
+  ControllerNodeConfig config_;
+  ControllerCore core_;
+  dds::Writer<aftc_msgs::ForceCommand, aftc_msgs::ForceCommandPubSubType> command_writer_;
+  dds::HealthPublisher health_;
+  std::unique_ptr<dds::Reader<aftc_msgs::SensorSample, aftc_msgs::SensorSamplePubSubType>> sensor_reader_;
+  std::unique_ptr<dds::Reader<aftc_msgs::FaultEstimate, aftc_msgs::FaultEstimatePubSubType>> estimate_reader_;
+  std::unique_ptr<dds::Reader<aftc_msgs::ModeCommand, aftc_msgs::ModeCommandPubSubType>> mode_reader_;
+  std::unique_ptr<dds::Reader<aftc_msgs::RunControl, aftc_msgs::RunControlPubSubType>> run_reader_;
+
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  std::deque<aftc_msgs::SensorSample> samples_;
+  std::map<unsigned long long, aftc_msgs::FaultEstimate> estimates_;  // current run, by seq
+  std::optional<aftc_msgs::FaultEstimate> latest_estimate_;
+  std::optional<aftc_msgs::ModeCommand> mode_inbox_;
+  std::optional<aftc_msgs::RunControl> run_inbox_;
+
+  unsigned run_id_ = 0;
+  dds::Timing timing_ = dds::Timing::Realtime;
+  bool have_run_ = false;
+  long long prepared_ns_ = 0;  ///< when a run control last prepared a run
+  unsigned long long last_seq_ = 0;
+  aftc_msgs::ForceCommand command_;
+  ControllerOutput last_output_;
+  LatencyStats latency_us_;
+  unsigned long long rejected_inputs_ = 0, stale_estimates_ = 0, processed_ = 0;
+  long long rate_window_ns_ = 0;
+  unsigned long long rate_window_count_ = 0;
+  double measured_rate_hz_ = 0;
+};
+
+}  // namespace aftc::controller

@@ -1,0 +1,186 @@
+#include "observer_node.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include "../common/process.hpp"
+
+namespace aftc::observer {
+
+ObserverNode::ObserverNode(const ObserverNodeConfig& config, const DesignResult& design, dds::Participant& p)
+    : config_(config),
+      core_(design, config.rate_hz),
+      diagnosis_(config.diagnosis, config.rate_hz),
+      estimate_writer_(p, dds::topic::kEstimate, "periodic_writer", config.rate_hz),
+      health_(p, config.vehicle_id, "observer") {
+  const unsigned vid = config.vehicle_id;
+  sensor_reader_ = std::make_unique<dds::Reader<aftc_msgs::SensorSample, aftc_msgs::SensorSamplePubSubType>>(
+      p, dds::topic::kSensor, "periodic_reader",
+      [this, vid](const aftc_msgs::SensorSample& s) {
+        if (s.vehicle_id() != vid) return;
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (s.run_id() != run_id_) {
+          // Another run: join it only if it is not a straggler of the run we were just told to
+          // leave (a grace period after each prepare).
+          if (dds::monotonic_ns() - prepared_ns_ > 1000000000LL) {
+            latest_sample_run_ = s.run_id();
+            sample_run_seen_ = true;
+          }
+          cv_.notify_all();
+          return;
+        }
+        if (samples_.size() > 256) samples_.erase(samples_.begin());
+        if (next_k_ == kUnaligned) next_k_ = s.seq();  // joined a running run: start here
+        samples_[s.seq()] = s;
+        cv_.notify_all();
+      },
+      config.rate_hz);
+  command_reader_ = std::make_unique<dds::Reader<aftc_msgs::ForceCommand, aftc_msgs::ForceCommandPubSubType>>(
+      p, dds::topic::kCommand, "periodic_reader",
+      [this, vid](const aftc_msgs::ForceCommand& c) {
+        if (c.vehicle_id() != vid) return;
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (c.run_id() != run_id_) return;
+        if (commands_.size() > 256) commands_.erase(commands_.begin());
+        commands_[c.seq()] = c;
+        cv_.notify_all();
+      },
+      config.rate_hz);
+  run_reader_ = std::make_unique<dds::Reader<aftc_msgs::RunControl, aftc_msgs::RunControlPubSubType>>(
+      p, dds::topic::kRunControl, "state_command_reader", [this, vid](const aftc_msgs::RunControl& r) {
+        if (r.vehicle_id() != vid) return;
+        std::lock_guard<std::mutex> lock(mutex_);
+        run_inbox_ = r;
+        cv_.notify_all();
+      });
+  estimate_.vehicle_id(vid);
+  spdlog::info("estimate deadline {:.1f} ms ({})", estimate_writer_.info().deadline_ms,
+               estimate_writer_.info().deadline_derived ? "derived from the rate" : "from the profile");
+}
+
+ObserverNode::~ObserverNode() {
+  sensor_reader_.reset();
+  command_reader_.reset();
+  run_reader_.reset();
+}
+
+void ObserverNode::reset_for_run(unsigned run_id, bool from_start) {
+  core_.reset();
+  diagnosis_.reset();
+  std::lock_guard<std::mutex> lock(mutex_);
+  run_id_ = run_id;
+  have_run_ = true;
+  latest_sample_run_ = run_id;
+  sample_run_seen_ = false;
+  if (from_start) prepared_ns_ = dds::monotonic_ns();
+  next_k_ = from_start ? 0 : kUnaligned;
+  u_prev_ = {0, 0};
+  for (auto it = samples_.begin(); it != samples_.end();) it = it->second.run_id() != run_id ? samples_.erase(it) : std::next(it);
+  commands_.clear();
+}
+
+int ObserverNode::run() {
+  rate_window_ns_ = dds::monotonic_ns();
+  while (!app::stop_requested()) {
+    std::optional<aftc_msgs::RunControl> control;
+    std::optional<aftc_msgs::SensorSample> sample;
+    std::optional<aftc_msgs::ForceCommand> command;
+    bool join = false;
+    unsigned join_run = 0;
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      auto ready = [&] {
+        if (run_inbox_) return true;
+        if (sample_run_seen_ && (!have_run_ || latest_sample_run_ != run_id_) && samples_.empty()) return true;
+        auto s = samples_.find(next_k_);
+        if (s == samples_.end()) return false;
+        if (commands_.count(next_k_)) return true;
+        // Realtime: command k never came (the plant held u_{k-1}); a later sample proves it.
+        return samples_.count(next_k_ + 2) > 0;
+      };
+      cv_.wait_for(lock, std::chrono::milliseconds(20), ready);
+      control.swap(run_inbox_);
+      if (!control && sample_run_seen_ && (!have_run_ || latest_sample_run_ != run_id_)) {
+        join = true;
+        join_run = latest_sample_run_;
+      }
+      auto s = samples_.find(next_k_);
+      if (!control && !join && s != samples_.end()) {
+        auto c = commands_.find(next_k_);
+        if (c != commands_.end()) {
+          sample = s->second;
+          command = c->second;
+          samples_.erase(samples_.begin(), std::next(s));
+          commands_.erase(commands_.begin(), std::next(c));
+        } else if (samples_.count(next_k_ + 2)) {
+          sample = s->second;
+          samples_.erase(samples_.begin(), std::next(s));
+        }
+      }
+    }
+    if (control && static_cast<dds::RunAction>(control->action()) == dds::RunAction::Prepare) {
+      reset_for_run(control->run_id(), true);
+      spdlog::info("run {} '{}' prepared", control->run_id(), std::string(control->case_name()));
+    } else if (control && static_cast<dds::RunAction>(control->action()) == dds::RunAction::Start &&
+               (!have_run_ || control->run_id() != run_id_)) {
+      reset_for_run(control->run_id(), true);
+    }
+    if (join) {
+      reset_for_run(join_run, false);  // start from the next sample that arrives (state zero there)
+      spdlog::info("joined run {} (realtime)", join_run);
+    }
+    if (sample) {
+      std::array<double, 4> y{};
+      for (int i = 0; i < 4; ++i) y[i] = sample->y()[i];
+      std::array<double, 2> u = u_prev_;
+      if (command) {
+        u = {command->u()[0], command->u()[1]};
+      } else {
+        ++held_commands_;
+      }
+      ObserverOutput out;
+      if (!core_.step(y, u, out)) {
+        ++rejected_inputs_;
+        spdlog::warn("sample {} rejected (non-finite value)", sample->seq());
+      } else {
+        u_prev_ = u;
+        const bool detected = diagnosis_.update(std::max(std::abs(out.f_hat[0]), std::abs(out.f_hat[1])));
+        estimate_.run_id(sample->run_id());
+        estimate_.seq(sample->seq() + 1);
+        estimate_.t_s(sample->t_s() + core_.sample_time_s());
+        estimate_.f_hat() = {out.f_hat[0], out.f_hat[1]};
+        estimate_.residual() = {out.residual[0], out.residual[1], out.residual[2], out.residual[3]};
+        estimate_.residual_norm(out.residual_norm);
+        estimate_.detected(detected);
+        estimate_.stamp_ns(dds::monotonic_ns());
+        estimate_writer_.write(estimate_);
+        ++processed_;
+        ++rate_window_count_;
+      }
+      next_k_ = sample->seq() + 1;
+    }
+    if (health_.due()) {
+      const long long now = dds::monotonic_ns();
+      auto& h = health_.message();
+      h.state(static_cast<unsigned char>(have_run_ ? dds::HealthState::Running : dds::HealthState::Ready));
+      h.detail(have_run_ ? "run " + std::to_string(run_id_) : std::string("waiting for samples"));
+      h.run_id(run_id_);
+      h.seq(next_k_);
+      h.loop_rate_hz(rate_window_count_ / std::max(1e-9, (now - rate_window_ns_) * 1e-9));
+      rate_window_ns_ = now;
+      rate_window_count_ = 0;
+      h.deadline_missed_reader(sensor_reader_->deadline_missed() + command_reader_->deadline_missed());
+      h.deadline_missed_writer(estimate_writer_.deadline_missed());
+      h.rejected_inputs(rejected_inputs_);
+      h.late_commands(held_commands_);
+      h.f_hat() = {estimate_.f_hat()[0], estimate_.f_hat()[1]};
+      h.compensation_on(estimate_.detected());
+      health_.publish();
+    }
+  }
+  health_.publish_state(dds::HealthState::Stopping, "stopping");
+  spdlog::info("stopped cleanly ({} estimates, {} held commands, {} rejected inputs)", processed_, held_commands_,
+               rejected_inputs_);
+  return app::kExitOk;
+}
+
+}  // namespace aftc::observer

@@ -1,0 +1,67 @@
+// aftc-observer: the augmented H-infinity fault observer (Theorem 1), discretized exactly, over DDS.
+//
+// Topics in : sensor (SensorSample y_k), command (ForceCommand u_k), run_control (RunControl)
+// Topics out: estimate (FaultEstimate: f_hat_{k+1} [fault units] from y_k and u_k, residual of k,
+//             detected flag), health (ComponentHealth, 10 Hz)
+// Rates     : one estimate per sample. f_hat_{k+1} depends on data up to k only, so it is computed
+//             while the plant integrates step k: the observer is off the critical path.
+#pragma once
+
+#include <condition_variable>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+
+#include "aftc/controller_core.hpp"
+#include "aftc/dds/health.hpp"
+#include "aftc/observer_core.hpp"
+
+namespace aftc::observer {
+
+struct ObserverNodeConfig {
+  unsigned vehicle_id = 1;
+  double rate_hz = 1000.0;
+  DiagnosisConfig diagnosis;  ///< for the `detected` flag of the estimates
+};
+
+class ObserverNode {
+ public:
+  ObserverNode(const ObserverNodeConfig& config, const DesignResult& design, dds::Participant& p);
+  ~ObserverNode();
+  int run();
+
+ private:
+  /// from_start: the run begins at sample 0; else align to the next sample that arrives.
+  void reset_for_run(unsigned run_id, bool from_start);
+  static constexpr unsigned long long kUnaligned = ~0ULL;
+
+  ObserverNodeConfig config_;
+  ObserverCore core_;
+  FaultDiagnosis diagnosis_;
+  dds::Writer<aftc_msgs::FaultEstimate, aftc_msgs::FaultEstimatePubSubType> estimate_writer_;
+  dds::HealthPublisher health_;
+  std::unique_ptr<dds::Reader<aftc_msgs::SensorSample, aftc_msgs::SensorSamplePubSubType>> sensor_reader_;
+  std::unique_ptr<dds::Reader<aftc_msgs::ForceCommand, aftc_msgs::ForceCommandPubSubType>> command_reader_;
+  std::unique_ptr<dds::Reader<aftc_msgs::RunControl, aftc_msgs::RunControlPubSubType>> run_reader_;
+
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  std::map<unsigned long long, aftc_msgs::SensorSample> samples_;   // by seq
+  std::map<unsigned long long, aftc_msgs::ForceCommand> commands_;  // by seq
+  std::optional<aftc_msgs::RunControl> run_inbox_;
+  unsigned latest_sample_run_ = 0;
+  bool sample_run_seen_ = false;
+  long long prepared_ns_ = 0;  ///< when a run control last prepared a run
+
+  unsigned run_id_ = 0;
+  bool have_run_ = false;
+  unsigned long long next_k_ = 0;
+  std::array<double, 2> u_prev_{0, 0};
+  aftc_msgs::FaultEstimate estimate_;
+  unsigned long long processed_ = 0, held_commands_ = 0, rejected_inputs_ = 0;
+  long long rate_window_ns_ = 0;
+  unsigned long long rate_window_count_ = 0;
+};
+
+}  // namespace aftc::observer

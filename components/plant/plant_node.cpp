@@ -1,0 +1,335 @@
+#include "plant_node.hpp"
+
+#include <spdlog/spdlog.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <cmath>
+
+#include "../common/process.hpp"
+
+namespace aftc::plant {
+
+namespace {
+void sleep_until_ns(long long t_ns) {
+  timespec ts{};
+  ts.tv_sec = t_ns / 1000000000LL;
+  ts.tv_nsec = t_ns % 1000000000LL;
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+  }
+}
+bool finite2(const std::array<double, 2>& v) { return std::isfinite(v[0]) && std::isfinite(v[1]); }
+}  // namespace
+
+PlantNode::PlantNode(const PlantNodeConfig& config, dds::Participant& p)
+    : config_(config),
+      model_(build_halfcar_model(config.scenario.vehicle.vehicle)),
+      period_s_(1.0 / config.rate_hz),
+      sensor_writer_(p, dds::topic::kSensor, "periodic_writer", config.rate_hz),
+      truth_writer_(p, dds::topic::kTruth, "truth_writer", 0),
+      health_writer_(p, dds::topic::kHealth, "health_writer", 0) {
+  command_reader_ = std::make_unique<dds::Reader<aftc_msgs::ForceCommand, aftc_msgs::ForceCommandPubSubType>>(
+      p, dds::topic::kCommand, "periodic_reader", [this](const aftc_msgs::ForceCommand& c) { on_command(c); },
+      config.rate_hz);
+  fault_reader_ = std::make_unique<dds::Reader<aftc_msgs::FaultCommand, aftc_msgs::FaultCommandPubSubType>>(
+      p, dds::topic::kFaultCommand, "fault_command_reader",
+      [this](const aftc_msgs::FaultCommand& c) { on_fault_command(c); });
+  run_reader_ = std::make_unique<dds::Reader<aftc_msgs::RunControl, aftc_msgs::RunControlPubSubType>>(
+      p, dds::topic::kRunControl, "state_command_reader", [this](const aftc_msgs::RunControl& r) { on_run_control(r); });
+  spdlog::info("sensor deadline {:.1f} ms ({}), command deadline {:.1f} ms", sensor_writer_.info().deadline_ms,
+               sensor_writer_.info().deadline_derived ? "derived from the rate" : "from the profile",
+               command_reader_->info().deadline_ms);
+  health_.vehicle_id(config.vehicle_id);
+  health_.component_name("plant");
+  health_.host(dds::host_name());
+  health_.pid(static_cast<int32_t>(getpid()));
+  sample_.vehicle_id(config.vehicle_id);
+  truth_.vehicle_id(config.vehicle_id);
+}
+
+PlantNode::~PlantNode() {
+  // Readers first: no callback may run into a half-destroyed node.
+  command_reader_.reset();
+  fault_reader_.reset();
+  run_reader_.reset();
+}
+
+void PlantNode::on_command(const aftc_msgs::ForceCommand& c) {
+  if (c.vehicle_id() != config_.vehicle_id) return;  // another vehicle on the same domain
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (c.run_id() != run_.id) return;
+  if (commands_.size() > 64) commands_.erase(commands_.begin());
+  commands_[c.seq()] = c;
+  cv_.notify_all();
+}
+
+void PlantNode::on_fault_command(const aftc_msgs::FaultCommand& c) {
+  if (c.vehicle_id() != config_.vehicle_id) return;
+  std::lock_guard<std::mutex> lock(mutex_);
+  fault_inbox_.push_back(c);
+  cv_.notify_all();
+}
+
+void PlantNode::on_run_control(const aftc_msgs::RunControl& r) {
+  if (r.vehicle_id() != config_.vehicle_id) return;
+  std::lock_guard<std::mutex> lock(mutex_);
+  run_inbox_ = r;
+  cv_.notify_all();
+}
+
+void PlantNode::prepare(unsigned run_id, dds::Timing timing, double duration_s, const std::string& name) {
+  RoadConfig road = config_.scenario.road;
+  const double road_duration = duration_s > 0 ? duration_s : config_.scenario.duration_s;
+  road.repeat = duration_s <= 0;  // a run without an end drives the scenario's road again and again
+  auto new_road = std::make_unique<RoadProfile>(road, road_duration);
+  std::vector<FaultEvent> faults = pending_faults_[run_id];
+  auto core = std::make_unique<PlantCore>(model_, config_.scenario.plant, *new_road, faults);
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    run_.id = run_id;
+    commands_.clear();
+  }
+  run_.core = std::move(core);
+  run_.road = std::move(new_road);
+  run_.timing = timing;
+  run_.duration_s = duration_s;
+  run_.case_name = name;
+  run_.k = 0;
+  run_.started = false;
+  u_held_ = {0, 0};
+  missing_streak_ = 0;
+  round_trip_us_.reset();
+  spdlog::info("run {} '{}' prepared ({}, {} s, {} scheduled fault events)", run_id, name,
+               timing == dds::Timing::Lockstep ? "lockstep" : "realtime", duration_s, faults.size());
+}
+
+void PlantNode::apply_fault(const aftc_msgs::FaultCommand& c) {
+  // The same command can arrive twice (from the sender and from the supervisor that keeps the
+  // fault state for late joiners): apply each id once per run.
+  const std::string id(c.id());
+  if (!id.empty() && !applied_fault_ids_.insert(std::to_string(c.run_id()) + "/" + id).second) return;
+  ++fault_commands_received_;
+  FaultEvent e;
+  std::string reason = dds::to_fault_event(c, e);
+  const bool for_current = c.run_id() == 0 || (run_.core && c.run_id() == run_.id);
+  if (reason.empty() && for_current && run_.core) {
+    const double now = run_.core->time();
+    if (e.time_s < 0) e.time_s = now;
+    if (e.time_s + 1e-12 < now) {
+      reason = "event time " + std::to_string(e.time_s) + " s is in the past (now " + std::to_string(now) + " s)";
+    } else if (!run_.core->faults().add(e)) {
+      reason = "refused by the fault schedule";
+    }
+  } else if (reason.empty()) {
+    if (e.time_s < 0) e.time_s = 0;
+    auto& list = pending_faults_[c.run_id()];
+    if (list.size() >= 1024) reason = "too many pending events for run " + std::to_string(c.run_id());
+    else list.push_back(e);
+  }
+  health_.last_fault_command_id(std::string(c.id()));
+  health_.last_fault_command_accepted(reason.empty());
+  health_.last_fault_command_reason(reason.substr(0, 95));
+  if (reason.empty()) {
+    spdlog::info("fault command '{}' accepted: {} {} value {} at {} s (run {})", std::string(c.id()),
+                 to_string(e.actuator), to_string(e.kind), e.value, e.time_s, c.run_id());
+  } else {
+    ++rejected_inputs_;
+    spdlog::warn("fault command '{}' rejected: {}", std::string(c.id()), reason);
+  }
+}
+
+void PlantNode::handle_controls() {
+  std::deque<aftc_msgs::FaultCommand> faults;
+  std::optional<aftc_msgs::RunControl> control;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    faults.swap(fault_inbox_);
+    control.swap(run_inbox_);
+  }
+  // Run control before faults scheduled for the run it prepares? Faults for run R are stored
+  // as pending and picked up by prepare(R); faults for the running run are added directly.
+  for (const auto& f : faults) apply_fault(f);
+  if (!control) return;
+  const auto action = static_cast<dds::RunAction>(control->action());
+  const auto timing = control->timing() == 1 ? dds::Timing::Lockstep : dds::Timing::Realtime;
+  if (action == dds::RunAction::Stop) {
+    if (run_.core) spdlog::info("run {} stopped at sample {}", run_.id, run_.k);
+    run_.started = false;
+    run_.core.reset();
+  } else if (action == dds::RunAction::Prepare) {
+    if (!(run_.core && run_.id == control->run_id() && !run_.started)) {
+      prepare(control->run_id(), timing, control->duration_s(), std::string(control->case_name()));
+    }
+  } else if (action == dds::RunAction::Start) {
+    if (!run_.core || run_.id != control->run_id()) {
+      prepare(control->run_id(), timing, control->duration_s(), std::string(control->case_name()));
+    }
+    if (!run_.started) {
+      run_.started = true;
+      run_.t0_ns = dds::monotonic_ns();
+      rate_window_start_ns_ = run_.t0_ns;
+      rate_window_k_ = 0;
+      spdlog::info("run {} started", run_.id);
+      publish_sample();
+    }
+  }
+}
+
+void PlantNode::publish_sample() {
+  const auto& y = run_.core->measurement();
+  sample_.run_id(run_.id);
+  sample_.seq(run_.k);
+  sample_.t_s(run_.k * period_s_);
+  for (int i = 0; i < 4; ++i) sample_.y()[i] = y[i];
+  sample_.stamp_ns(dds::monotonic_ns());
+  sensor_writer_.write(sample_);
+}
+
+bool PlantNode::wait_command(unsigned long long k, long long deadline_ns, aftc_msgs::ForceCommand& out) {
+  std::unique_lock<std::mutex> lock(mutex_);
+  while (true) {
+    auto it = commands_.find(k);
+    if (it != commands_.end()) {
+      out = it->second;
+      commands_.erase(commands_.begin(), std::next(it));
+      return true;
+    }
+    if (app::stop_requested() || run_inbox_ || !fault_inbox_.empty()) return false;
+    const long long now = dds::monotonic_ns();
+    if (deadline_ns > 0 && now >= deadline_ns) return false;
+    const long long wait_ns = deadline_ns > 0 ? deadline_ns - now : 20000000LL;
+    cv_.wait_for(lock, std::chrono::nanoseconds(wait_ns));
+  }
+}
+
+void PlantNode::step_once() {
+  const unsigned long long k = run_.k;
+  const bool lockstep = run_.timing == dds::Timing::Lockstep;
+  aftc_msgs::ForceCommand cmd;
+  bool got = false;
+  bool late = false, missing = false;
+  if (lockstep) {
+    got = wait_command(k, 0, cmd);
+    if (!got) return;  // control message or stop arrived: handle it, then wait again
+  } else {
+    const long long tick_ns = run_.t0_ns + static_cast<long long>(std::llround(k * period_s_ * 1e9));
+    const long long budget_ns = tick_ns + static_cast<long long>(config_.command_budget_fraction * period_s_ * 1e9);
+    while (!(got = wait_command(k, budget_ns, cmd)) && dds::monotonic_ns() < budget_ns && !app::stop_requested()) {
+      handle_controls();  // a control message woke us up
+      if (!run_.started) return;
+    }
+  }
+  std::array<double, 2> u = u_held_;
+  if (got) {
+    const std::array<double, 2> received{cmd.u()[0], cmd.u()[1]};
+    if (finite2(received)) {
+      u = received;
+      missing_streak_ = 0;
+      round_trip_us_.record((dds::monotonic_ns() - sample_.stamp_ns()) * 1e-3);
+    } else {
+      ++rejected_inputs_;
+      late = true;
+    }
+  } else {
+    ++late_commands_;
+    late = true;
+    ++missing_streak_;
+  }
+  if (late && !got) {
+    spdlog::debug("command {} late: holding the previous one", k);
+  }
+  u_held_ = u;
+  const double t0 = k * period_s_, t1 = (k + 1) * period_s_;
+  const int flag = run_.core->step(u, t0, t1);
+  if (flag < 0) {
+    spdlog::error("plant integration failed at t = {} s (CVODE flag {}); run {} stopped", t0, flag, run_.id);
+    run_.started = false;
+    return;
+  }
+  const PlantTruth& s = run_.core->truth();
+  truth_.run_id(run_.id);
+  truth_.seq(k);
+  truth_.t_s(t0);
+  for (int i = 0; i < 8; ++i) truth_.x()[i] = s.x[i];
+  truth_.y() = sample_.y();
+  truth_.zs_ddot(s.zs_ddot);
+  truth_.phi_ddot(s.phi_ddot);
+  truth_.defl() = {s.defl_f, s.defl_r};
+  truth_.tire_load() = {s.tire_load_f, s.tire_load_r};
+  truth_.road() = {s.road_f, s.road_r};
+  truth_.u_cmd() = {s.u_cmd[0], s.u_cmd[1]};
+  truth_.force() = {s.force[0], s.force[1]};
+  truth_.fault_n() = {s.fault_n[0], s.fault_n[1]};
+  truth_.command_late(late);
+  truth_.command_missing(missing);
+  truth_writer_.write(truth_);
+  run_.k = k + 1;
+  ++rate_window_k_;
+  if (run_.duration_s > 0 && run_.k * period_s_ >= run_.duration_s - 1e-12) {
+    spdlog::info("run {} '{}' finished: {} samples, {} late commands", run_.id, run_.case_name, run_.k, late_commands_);
+    run_.started = false;
+    return;
+  }
+  if (!lockstep) {
+    sleep_until_ns(run_.t0_ns + static_cast<long long>(std::llround(run_.k * period_s_ * 1e9)));
+  }
+  publish_sample();
+}
+
+void PlantNode::publish_health() {
+  const long long now = dds::monotonic_ns();
+  if (now - last_health_ns_ < 100000000LL) return;
+  last_health_ns_ = now;
+  if (now - rate_window_start_ns_ > 0 && rate_window_k_ > 0) {
+    measured_rate_hz_ = rate_window_k_ / ((now - rate_window_start_ns_) * 1e-9);
+  }
+  rate_window_start_ns_ = now;
+  rate_window_k_ = 0;
+  const auto lat = round_trip_us_.summary();
+  using dds::HealthState;
+  const HealthState state = run_.started ? HealthState::Running : run_.core ? HealthState::Ready : HealthState::Ready;
+  health_.state(static_cast<unsigned char>(state));
+  health_.detail(run_.core ? ("run " + std::to_string(run_.id) + " '" + run_.case_name + "' t = " +
+                              std::to_string(run_.k * period_s_).substr(0, 8) + " s")
+                           : std::string("idle"));
+  health_.run_id(run_.id);
+  health_.seq(run_.k);
+  health_.loop_rate_hz(run_.started ? measured_rate_hz_ : 0.0);
+  health_.deadline_missed_reader(command_reader_->deadline_missed());
+  health_.deadline_missed_writer(sensor_writer_.deadline_missed());
+  health_.late_commands(late_commands_);
+  health_.rejected_inputs(rejected_inputs_);
+  health_.latency_p50_us(lat.p50);
+  health_.latency_p99_us(lat.p99);
+  health_.latency_max_us(lat.max);
+  health_.fault_commands_received(fault_commands_received_);
+  if (run_.core) health_.fault_n() = {run_.core->truth().fault_n[0], run_.core->truth().fault_n[1]};
+  health_writer_.write(health_);
+}
+
+int PlantNode::run() {
+  if (config_.autostart) {
+    prepare(1, config_.autostart_timing, config_.autostart_duration_s, "autostart");
+    run_.started = true;
+    run_.t0_ns = dds::monotonic_ns();
+    rate_window_start_ns_ = run_.t0_ns;
+    publish_sample();
+  }
+  while (!app::stop_requested()) {
+    handle_controls();
+    if (run_.started && run_.core) {
+      step_once();
+    } else {
+      std::unique_lock<std::mutex> lock(mutex_);
+      cv_.wait_for(lock, std::chrono::milliseconds(20), [&] { return run_inbox_ || !fault_inbox_.empty(); });
+    }
+    publish_health();
+  }
+  health_.state(static_cast<unsigned char>(dds::HealthState::Stopping));
+  health_.detail("stopping");
+  health_writer_.write(health_);
+  spdlog::info("stopped cleanly ({} late commands, {} rejected inputs)", late_commands_, rejected_inputs_);
+  return app::kExitOk;
+}
+
+}  // namespace aftc::plant

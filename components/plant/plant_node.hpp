@@ -1,0 +1,101 @@
+// aftc-plant: the half-car plant core (CVODE) with its road and actuator faults, over DDS.
+//
+// Topics in : command (ForceCommand, u [N], per sample), fault_command (FaultCommand, reliable
+//             transient-local), run_control (RunControl)
+// Topics out: sensor (SensorSample, y = [zs' m/s, phi' rad/s, defl_f m, defl_r m], one per loop
+//             period), truth (PlantTruth, one per period), health (ComponentHealth, 10 Hz)
+// Rates     : the loop rate (default 1 kHz). realtime: paced by CLOCK_MONOTONIC with absolute
+//             deadlines; a command that has not arrived within the budget is counted late and the
+//             previous one is held. lockstep: step k waits for command k (deterministic).
+#pragma once
+
+#include <condition_variable>
+#include <deque>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <set>
+
+#include "aftc/dds/endpoint.hpp"
+#include "aftc/dds/topics.hpp"
+#include "aftc/latency_stats.hpp"
+#include "aftc/plant_core.hpp"
+#include "aftc/scenario.hpp"
+
+namespace aftc::plant {
+
+struct PlantNodeConfig {
+  Scenario scenario;               ///< road, plant options, duration (the vehicle comes from it too)
+  unsigned vehicle_id = 1;
+  double rate_hz = 1000.0;
+  dds::Timing autostart_timing = dds::Timing::Realtime;
+  bool autostart = false;          ///< start run 1 at once (no supervisor needed), road repeating
+  double autostart_duration_s = 0; ///< <= 0: until stopped
+  double command_budget_fraction = 0.8;  ///< realtime: wait this fraction of a period for u_k
+};
+
+class PlantNode {
+ public:
+  PlantNode(const PlantNodeConfig& config, dds::Participant& participant);
+  ~PlantNode();
+  /// Runs until a stop is requested. Returns the process exit code.
+  int run();
+
+ private:
+  struct Run {
+    unsigned id = 0;
+    dds::Timing timing = dds::Timing::Lockstep;
+    double duration_s = 0;
+    std::string case_name;
+    std::unique_ptr<RoadProfile> road;
+    std::unique_ptr<PlantCore> core;
+    unsigned long long k = 0;
+    bool started = false;
+    long long t0_ns = 0;           ///< realtime: wall time of tick 0
+  };
+
+  void on_command(const aftc_msgs::ForceCommand& c);
+  void on_fault_command(const aftc_msgs::FaultCommand& c);
+  void on_run_control(const aftc_msgs::RunControl& r);
+  void handle_controls();
+  void prepare(unsigned run_id, dds::Timing timing, double duration_s, const std::string& name);
+  void step_once();
+  bool wait_command(unsigned long long k, long long deadline_ns, aftc_msgs::ForceCommand& out);
+  void publish_sample();
+  void publish_health();
+  void apply_fault(const aftc_msgs::FaultCommand& c);
+
+  PlantNodeConfig config_;
+  HalfCarModel model_;
+  double period_s_;
+  dds::Writer<aftc_msgs::SensorSample, aftc_msgs::SensorSamplePubSubType> sensor_writer_;
+  dds::Writer<aftc_msgs::PlantTruth, aftc_msgs::PlantTruthPubSubType> truth_writer_;
+  dds::Writer<aftc_msgs::ComponentHealth, aftc_msgs::ComponentHealthPubSubType> health_writer_;
+  std::unique_ptr<dds::Reader<aftc_msgs::ForceCommand, aftc_msgs::ForceCommandPubSubType>> command_reader_;
+  std::unique_ptr<dds::Reader<aftc_msgs::FaultCommand, aftc_msgs::FaultCommandPubSubType>> fault_reader_;
+  std::unique_ptr<dds::Reader<aftc_msgs::RunControl, aftc_msgs::RunControlPubSubType>> run_reader_;
+
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  std::map<unsigned long long, aftc_msgs::ForceCommand> commands_;  // by seq, current run only
+  std::deque<aftc_msgs::FaultCommand> fault_inbox_;
+  std::optional<aftc_msgs::RunControl> run_inbox_;
+
+  Run run_;
+  std::map<unsigned, std::vector<FaultEvent>> pending_faults_;
+  std::set<std::string> applied_fault_ids_;  // "<run>/<id>"  // by run id (0: the live system)
+  std::array<double, 2> u_held_{0, 0};
+  aftc_msgs::SensorSample sample_;
+  aftc_msgs::PlantTruth truth_;
+  aftc_msgs::ComponentHealth health_;
+  LatencyStats round_trip_us_;
+  unsigned long long late_commands_ = 0, rejected_inputs_ = 0, missing_streak_ = 0;
+  unsigned long fault_commands_received_ = 0;
+  long long last_health_ns_ = 0;
+  long long rate_window_start_ns_ = 0;
+  unsigned long long rate_window_k_ = 0;
+  double measured_rate_hz_ = 0;
+};
+
+}  // namespace aftc::plant

@@ -1,0 +1,266 @@
+#include "supervisor.hpp"
+
+#include <cstdio>
+#include <sstream>
+#include <thread>
+
+#include "../common/process.hpp"
+
+namespace aftc::supervisor {
+
+SupervisorLink::SupervisorLink(dds::Participant& p, unsigned vehicle_id, bool record, bool keep_fault_state)
+    : vehicle_id_(vehicle_id) {
+  fault_writer_ = std::make_unique<dds::Writer<aftc_msgs::FaultCommand, aftc_msgs::FaultCommandPubSubType>>(
+      p, dds::topic::kFaultCommand, "fault_command_writer");
+  mode_writer_ = std::make_unique<dds::Writer<aftc_msgs::ModeCommand, aftc_msgs::ModeCommandPubSubType>>(
+      p, dds::topic::kModeCommand, "state_command_writer");
+  run_writer_ = std::make_unique<dds::Writer<aftc_msgs::RunControl, aftc_msgs::RunControlPubSubType>>(
+      p, dds::topic::kRunControl, "state_command_writer");
+  health_reader_ = std::make_unique<dds::Reader<aftc_msgs::ComponentHealth, aftc_msgs::ComponentHealthPubSubType>>(
+      p, dds::topic::kHealth, "health_reader", [this](const aftc_msgs::ComponentHealth& h) {
+        if (h.vehicle_id() != vehicle_id_) return;
+        std::lock_guard<std::mutex> lock(mutex_);
+        health_[std::string(h.component_name())] = HealthEntry{h, dds::monotonic_ns()};
+        cv_.notify_all();
+      });
+  if (record) {
+    truth_reader_ = std::make_unique<dds::Reader<aftc_msgs::PlantTruth, aftc_msgs::PlantTruthPubSubType>>(
+        p, dds::topic::kTruth, "truth_reader", [this](const aftc_msgs::PlantTruth& t) {
+          if (t.vehicle_id() != vehicle_id_) return;
+          std::lock_guard<std::mutex> lock(mutex_);
+          if (!recording_ || t.run_id() != recording_run_) return;
+          truth_[t.seq()] = t;
+          last_progress_ns_ = dds::monotonic_ns();
+          cv_.notify_all();
+        });
+    command_reader_ = std::make_unique<dds::Reader<aftc_msgs::ForceCommand, aftc_msgs::ForceCommandPubSubType>>(
+        p, dds::topic::kCommand, "periodic_reader", [this](const aftc_msgs::ForceCommand& c) {
+          if (c.vehicle_id() != vehicle_id_) return;
+          std::lock_guard<std::mutex> lock(mutex_);
+          if (!recording_ || c.run_id() != recording_run_) return;
+          commands_[c.seq()] = c;
+          last_progress_ns_ = dds::monotonic_ns();
+          cv_.notify_all();
+        });
+  }
+  if (keep_fault_state) {
+    // Keeps the live system's fault commands (from short-lived `inject` processes) in this
+    // process's transient-local history, so that a restarted plant still receives them.
+    fault_reader_ = std::make_unique<dds::Reader<aftc_msgs::FaultCommand, aftc_msgs::FaultCommandPubSubType>>(
+        p, dds::topic::kFaultCommand, "fault_command_reader", [this](const aftc_msgs::FaultCommand& c) {
+          if (c.vehicle_id() != vehicle_id_ || c.run_id() != 0) return;
+          const std::string id(c.id());
+          bool fresh = false;
+          {
+            std::lock_guard<std::mutex> lock(mutex_);
+            fresh = fault_state_.emplace(id, c).second;
+            if (c.kind() == static_cast<unsigned char>(FaultKind::Clear) && c.actuator() == 2) fault_state_.clear();
+          }
+          if (fresh) {
+            aftc_msgs::FaultCommand copy = c;
+            fault_writer_->write(copy);
+          }
+        });
+  }
+}
+
+SupervisorLink::~SupervisorLink() {
+  health_reader_.reset();
+  truth_reader_.reset();
+  command_reader_.reset();
+  fault_reader_.reset();
+}
+
+std::map<std::string, HealthEntry> SupervisorLink::health() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return health_;
+}
+
+bool SupervisorLink::alive(const std::string& component, double alive_s) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  auto it = health_.find(component);
+  if (it == health_.end()) return false;
+  const auto state = static_cast<dds::HealthState>(it->second.msg.state());
+  return state != dds::HealthState::Stopping && dds::monotonic_ns() - it->second.received_ns < alive_s * 1e9;
+}
+
+std::vector<std::string> SupervisorLink::wait_alive(const std::vector<std::string>& names, double timeout_s) const {
+  const long long end = dds::monotonic_ns() + static_cast<long long>(timeout_s * 1e9);
+  while (true) {
+    std::vector<std::string> missing;
+    for (const auto& n : names) if (!alive(n)) missing.push_back(n);
+    if (missing.empty() || dds::monotonic_ns() > end || app::stop_requested()) return missing;
+    std::unique_lock<std::mutex> lock(mutex_);
+    cv_.wait_for(lock, std::chrono::milliseconds(50));
+  }
+}
+
+bool SupervisorLink::wait_health(const std::string& component,
+                                 const std::function<bool(const aftc_msgs::ComponentHealth&)>& pred,
+                                 double timeout_s) const {
+  const long long end = dds::monotonic_ns() + static_cast<long long>(timeout_s * 1e9);
+  std::unique_lock<std::mutex> lock(mutex_);
+  while (true) {
+    auto it = health_.find(component);
+    if (it != health_.end() && pred(it->second.msg)) return true;
+    if (dds::monotonic_ns() > end || app::stop_requested()) return false;
+    cv_.wait_for(lock, std::chrono::milliseconds(50));
+  }
+}
+
+void SupervisorLink::start_recording(unsigned run_id) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  recording_ = true;
+  recording_run_ = run_id;
+  truth_.clear();
+  commands_.clear();
+  last_progress_ns_ = dds::monotonic_ns();
+}
+
+std::size_t SupervisorLink::recorded(std::size_t* truths, std::size_t* commands) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (truths) *truths = truth_.size();
+  if (commands) *commands = commands_.size();
+  return std::min(truth_.size(), commands_.size());
+}
+
+bool SupervisorLink::wait_recorded(std::size_t n, double stall_timeout_s) const {
+  std::unique_lock<std::mutex> lock(mutex_);
+  while (std::min(truth_.size(), commands_.size()) < n) {
+    if (app::stop_requested()) return false;
+    if (dds::monotonic_ns() - last_progress_ns_ > stall_timeout_s * 1e9) return false;
+    cv_.wait_for(lock, std::chrono::milliseconds(50));
+  }
+  return true;
+}
+
+std::map<unsigned long long, aftc_msgs::PlantTruth> SupervisorLink::take_truth() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  recording_ = false;
+  return std::move(truth_);
+}
+
+std::map<unsigned long long, aftc_msgs::ForceCommand> SupervisorLink::take_commands() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  recording_ = false;
+  return std::move(commands_);
+}
+
+unsigned long long SupervisorLink::truth_deadline_missed() const {
+  return truth_reader_ ? truth_reader_->deadline_missed() : 0;
+}
+
+std::vector<SimRecord> join_records(const std::map<unsigned long long, aftc_msgs::PlantTruth>& truth,
+                                    const std::map<unsigned long long, aftc_msgs::ForceCommand>& commands,
+                                    double fault_unit_n, std::size_t expected, TransportStats& stats) {
+  std::vector<SimRecord> records;
+  records.reserve(expected);
+  LatencyStats latency(std::max<std::size_t>(1, expected));
+  for (std::size_t k = 0; k < expected; ++k) {
+    auto t = truth.find(k);
+    auto c = commands.find(k);
+    if (t == truth.end() || c == commands.end()) {
+      ++stats.missing_truth;
+      continue;
+    }
+    const aftc_msgs::PlantTruth& m = t->second;
+    const aftc_msgs::ForceCommand& cmd = c->second;
+    SimRecord r;
+    r.t = m.t_s();
+    r.road_f = m.road()[0];
+    r.road_r = m.road()[1];
+    for (int i = 0; i < 4; ++i) r.y[i] = m.y()[i];
+    PlantTruth& s = r.truth;
+    s.t = m.t_s();
+    for (int i = 0; i < 8; ++i) s.x[i] = m.x()[i];
+    s.zs_ddot = m.zs_ddot();
+    s.phi_ddot = m.phi_ddot();
+    s.defl_f = m.defl()[0];
+    s.defl_r = m.defl()[1];
+    s.tire_load_f = m.tire_load()[0];
+    s.tire_load_r = m.tire_load()[1];
+    s.road_f = r.road_f;
+    s.road_r = r.road_r;
+    s.u_cmd = {m.u_cmd()[0], m.u_cmd()[1]};
+    s.force = {m.force()[0], m.force()[1]};
+    s.fault_n = {m.fault_n()[0], m.fault_n()[1]};
+    // The force really applied decides the record: if the plant held the previous command, the
+    // record shows the held command.
+    r.u = s.u_cmd;
+    r.uN = {cmd.uN()[0], cmd.uN()[1]};
+    r.uC = {cmd.uC()[0], cmd.uC()[1]};
+    r.f_true = {s.fault_n[0] / fault_unit_n, s.fault_n[1] / fault_unit_n};
+    r.f_hat = {cmd.f_hat_used()[0], cmd.f_hat_used()[1]};
+    r.detected = cmd.fault_detected();
+    r.compensation_on = cmd.compensation_on();
+    if (m.command_late()) ++stats.late_commands;
+    latency.record((cmd.stamp_ns() - cmd.sample_stamp_ns()) * 1e-3);
+    records.push_back(r);
+  }
+  stats.samples = records.size();
+  stats.sensor_to_command_us = latency.summary();
+  return records;
+}
+
+std::string status_table(const SupervisorLink& link, double alive_s) {
+  const auto health = link.health();
+  std::ostringstream out;
+  char line[512];
+  std::snprintf(line, sizeof line, "%-11s %-5s %-16s %7s %-9s %8s %11s %7s %6s %17s  %s\n", "component", "alive",
+                "host", "pid", "state", "rate Hz", "dl miss r/w", "late", "bad in", "latency p50/p99us", "detail");
+  out << line;
+  const long long now = dds::monotonic_ns();
+  for (const std::string name : {"plant", "observer", "controller"}) {
+    auto it = health.find(name);
+    if (it == health.end()) {
+      std::snprintf(line, sizeof line, "%-11s %-5s %s\n", name.c_str(), "NO", "(never heard)");
+      out << line;
+      continue;
+    }
+    const auto& h = it->second.msg;
+    const double age = (now - it->second.received_ns) * 1e-9;
+    const bool alive = link.alive(name, alive_s);
+    char dl[32], lat[40];
+    std::snprintf(dl, sizeof dl, "%llu/%llu", static_cast<unsigned long long>(h.deadline_missed_reader()),
+                  static_cast<unsigned long long>(h.deadline_missed_writer()));
+    std::snprintf(lat, sizeof lat, "%.0f/%.0f", h.latency_p50_us(), h.latency_p99_us());
+    std::snprintf(line, sizeof line, "%-11s %-5s %-16.16s %7d %-9s %8.1f %11s %7llu %6llu %17s  %s%s\n", name.c_str(),
+                  alive ? "yes" : "NO", std::string(h.host()).c_str(), h.pid(),
+                  dds::to_string(static_cast<dds::HealthState>(h.state())), h.loop_rate_hz(), dl,
+                  static_cast<unsigned long long>(h.late_commands()), static_cast<unsigned long long>(h.rejected_inputs()),
+                  lat, std::string(h.detail()).c_str(),
+                  alive ? "" : (" (last heard " + std::to_string(age).substr(0, 5) + " s ago)").c_str());
+    out << line;
+  }
+  auto plant = health.find("plant");
+  auto obs = health.find("observer");
+  auto ctl = health.find("controller");
+  out << "vehicle " << link.vehicle_id() << ": ";
+  if (plant != health.end()) {
+    const auto& h = plant->second.msg;
+    std::snprintf(line, sizeof line, "fault %+.1f N / %+.1f N (front/rear)", h.fault_n()[0], h.fault_n()[1]);
+    out << line;
+    if (!std::string(h.last_fault_command_id()).empty()) {
+      out << ", last fault command '" << std::string(h.last_fault_command_id()) << "' "
+          << (h.last_fault_command_accepted() ? "accepted" : "REJECTED: " + std::string(h.last_fault_command_reason()));
+    }
+  } else {
+    out << "fault ?";
+  }
+  if (obs != health.end()) {
+    std::snprintf(line, sizeof line, "; f_hat %+.3f / %+.3f units", obs->second.msg.f_hat()[0], obs->second.msg.f_hat()[1]);
+    out << line;
+  }
+  if (ctl != health.end()) {
+    ControllerType t = ControllerType::II;
+    CompensationMode m = CompensationMode::Auto;
+    dds::from_wire(ctl->second.msg.controller_type(), t);
+    dds::from_wire(ctl->second.msg.compensation_mode(), m);
+    out << "; controller " << to_string(t) << ", compensation " << to_string(m) << " ("
+        << (ctl->second.msg.compensation_on() ? "ON" : "off") << ")";
+  }
+  out << "\n";
+  return out.str();
+}
+
+}  // namespace aftc::supervisor

@@ -1,0 +1,98 @@
+// aftc-supervisor: the operator's CLI and monitor.
+//
+// Topics in : health (ComponentHealth of every component), truth (PlantTruth) and command
+//             (ForceCommand) while recording a run, fault_command (to keep the fault state)
+// Topics out: fault_command (FaultCommand), mode_command (ModeCommand), run_control (RunControl)
+// Rates     : health 10 Hz per component; status/watch tables at 1 Hz.
+#pragma once
+
+#include <chrono>
+#include <condition_variable>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <vector>
+
+#include "aftc/dds/endpoint.hpp"
+#include "aftc/dds/topics.hpp"
+#include "aftc/latency_stats.hpp"
+#include "aftc/simulation.hpp"
+
+namespace aftc::supervisor {
+
+struct HealthEntry {
+  aftc_msgs::ComponentHealth msg;
+  long long received_ns = 0;
+};
+
+/// The DDS side of the supervisor: writers for commands and a live table of component health.
+class SupervisorLink {
+ public:
+  SupervisorLink(dds::Participant& p, unsigned vehicle_id, bool record, bool keep_fault_state);
+  ~SupervisorLink();
+
+  /// Components known (by name) with their last health; alive if heard within `alive_s`.
+  std::map<std::string, HealthEntry> health() const;
+  bool alive(const std::string& component, double alive_s = 1.0) const;
+  /// Waits until every named component is alive, or the timeout. Returns the missing ones.
+  std::vector<std::string> wait_alive(const std::vector<std::string>& names, double timeout_s) const;
+  /// Waits until `pred(health of component)` holds, or the timeout.
+  bool wait_health(const std::string& component, const std::function<bool(const aftc_msgs::ComponentHealth&)>& pred,
+                   double timeout_s) const;
+
+  void send(aftc_msgs::FaultCommand& c) { fault_writer_->write(c); }
+  void send(aftc_msgs::ModeCommand& m) { mode_writer_->write(m); }
+  void send(aftc_msgs::RunControl& r) { run_writer_->write(r); }
+  int run_control_matched() const { return run_writer_->matched(); }
+  int fault_matched() const { return fault_writer_->matched(); }
+
+  // Recording (run): truth and commands of one run, by sample index.
+  void start_recording(unsigned run_id);
+  std::size_t recorded(std::size_t* truths, std::size_t* commands) const;
+  bool wait_recorded(std::size_t n, double stall_timeout_s) const;
+  std::map<unsigned long long, aftc_msgs::PlantTruth> take_truth();
+  std::map<unsigned long long, aftc_msgs::ForceCommand> take_commands();
+  unsigned long long truth_deadline_missed() const;
+
+  unsigned vehicle_id() const { return vehicle_id_; }
+
+ private:
+  unsigned vehicle_id_;
+  mutable std::mutex mutex_;
+  mutable std::condition_variable cv_;
+  std::map<std::string, HealthEntry> health_;
+  unsigned recording_run_ = 0;
+  bool recording_ = false;
+  std::map<unsigned long long, aftc_msgs::PlantTruth> truth_;
+  std::map<unsigned long long, aftc_msgs::ForceCommand> commands_;
+  long long last_progress_ns_ = 0;
+  std::map<std::string, aftc_msgs::FaultCommand> fault_state_;  // kept and republished
+
+  std::unique_ptr<dds::Writer<aftc_msgs::FaultCommand, aftc_msgs::FaultCommandPubSubType>> fault_writer_;
+  std::unique_ptr<dds::Writer<aftc_msgs::ModeCommand, aftc_msgs::ModeCommandPubSubType>> mode_writer_;
+  std::unique_ptr<dds::Writer<aftc_msgs::RunControl, aftc_msgs::RunControlPubSubType>> run_writer_;
+  std::unique_ptr<dds::Reader<aftc_msgs::ComponentHealth, aftc_msgs::ComponentHealthPubSubType>> health_reader_;
+  std::unique_ptr<dds::Reader<aftc_msgs::PlantTruth, aftc_msgs::PlantTruthPubSubType>> truth_reader_;
+  std::unique_ptr<dds::Reader<aftc_msgs::ForceCommand, aftc_msgs::ForceCommandPubSubType>> command_reader_;
+  std::unique_ptr<dds::Reader<aftc_msgs::FaultCommand, aftc_msgs::FaultCommandPubSubType>> fault_reader_;
+};
+
+/// The status table (one line per component, then the vehicle's fault/estimate/compensation).
+std::string status_table(const SupervisorLink& link, double alive_s = 1.0);
+
+/// Statistics of a recorded run over DDS.
+struct TransportStats {
+  std::size_t samples = 0;
+  std::size_t late_commands = 0;       ///< plant held the previous command
+  std::size_t missing_truth = 0;       ///< samples whose truth/command never arrived
+  LatencySummary sensor_to_command_us; ///< controller stamp - sample stamp (same host)
+  unsigned long long deadline_missed_reader = 0, deadline_missed_writer = 0;
+};
+
+/// Joins truth and commands of a run into the records aftc-sim writes. Fills stats.
+std::vector<SimRecord> join_records(const std::map<unsigned long long, aftc_msgs::PlantTruth>& truth,
+                                    const std::map<unsigned long long, aftc_msgs::ForceCommand>& commands,
+                                    double fault_unit_n, std::size_t expected, TransportStats& stats);
+
+}  // namespace aftc::supervisor
