@@ -30,3 +30,17 @@ add_test(NAME cli.plots
   COMMAND ${CMAKE_COMMAND} -DSIM=$<TARGET_FILE:aftc-sim> -DSRC=${PROJECT_SOURCE_DIR}
           -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_plots -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_plots.cmake)
 set_tests_properties(cli.plots PROPERTIES LABELS cli)
+
+# Tier 2: in-process DDS tests.
+add_executable(aftc_dds_tests dds/test_dds_inprocess.cpp)
+target_link_libraries(aftc_dds_tests PRIVATE aftc_dds GTest::gtest_main)
+target_compile_definitions(aftc_dds_tests PRIVATE AFTC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(aftc_dds_tests PROPERTIES LABELS dds DISCOVERY_TIMEOUT 60)
+
+# Tier 3: multi-process tests over loopback DDS, each with its own domain id and topic prefix.
+set(AFTC_DDS_TEST_DOMAIN 60)
+foreach(t lockstep_equals_sim realtime_inject stopped_writer supervisor_cli)
+  add_test(NAME dds.${t} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dds/test_${t}.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${AFTC_DDS_TEST_DOMAIN})
+  set_tests_properties(dds.${t} PROPERTIES LABELS multiprocess TIMEOUT 300)
+  math(EXPR AFTC_DDS_TEST_DOMAIN "${AFTC_DDS_TEST_DOMAIN} + 1")
+endforeach()

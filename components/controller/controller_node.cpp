@@ -21,6 +21,7 @@ ControllerNode::ControllerNode(const ControllerNodeConfig& config, const DesignR
         std::lock_guard<std::mutex> lock(mutex_);
         if (samples_.size() > 256) samples_.pop_front();
         samples_.push_back(s);
+        drain_locked();  // process in the listener: the shortest path from sample to command
         cv_.notify_all();
       },
       config.rate_hz);
@@ -33,6 +34,7 @@ ControllerNode::ControllerNode(const ControllerNodeConfig& config, const DesignR
         if (estimates_.size() > 256) estimates_.erase(estimates_.begin());
         estimates_[e.seq()] = e;
         if (!latest_estimate_ || e.seq() >= latest_estimate_->seq()) latest_estimate_ = e;
+        drain_locked();
         cv_.notify_all();
       },
       config.rate_hz);
@@ -64,20 +66,35 @@ ControllerNode::~ControllerNode() {
 
 void ControllerNode::reset_for_run(unsigned run_id, dds::Timing timing) {
   core_.reset();
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    run_id_ = run_id;
-    estimates_.clear();
-    latest_estimate_.reset();
-    while (!samples_.empty() && samples_.front().run_id() != run_id) samples_.pop_front();
-  }
+  run_id_ = run_id;
+  estimates_.clear();
+  latest_estimate_.reset();
+  while (!samples_.empty() && samples_.front().run_id() != run_id) samples_.pop_front();
   timing_ = timing;
   have_run_ = true;
   last_seq_ = 0;
   latency_us_.reset();
 }
 
-bool ControllerNode::process_sample(const aftc_msgs::SensorSample& s) {
+void ControllerNode::drain_locked() {
+  while (!samples_.empty()) {
+    const aftc_msgs::SensorSample s = samples_.front();
+    if (have_run_ && s.run_id() != run_id_ && dds::monotonic_ns() - prepared_ns_ < 1000000000LL) {
+      samples_.pop_front();  // a straggler of the previous run, just after a prepare
+      continue;
+    }
+    if (!have_run_ || s.run_id() != run_id_) {
+      // A run we were not prepared for (live system, or we restarted): join it.
+      reset_for_run(s.run_id(), dds::Timing::Realtime);
+      spdlog::info("joined run {} at sample {} (realtime)", s.run_id(), s.seq());
+    }
+    if (timing_ == dds::Timing::Lockstep && s.seq() > 0 && !estimates_.count(s.seq())) return;  // wait for f_hat_k
+    samples_.pop_front();
+    process_sample(s);
+  }
+}
+
+void ControllerNode::process_sample(const aftc_msgs::SensorSample& s) {
   const unsigned long long k = s.seq();
   ControllerInput in;
   for (int i = 0; i < 4; ++i) in.y[i] = s.y()[i];
@@ -85,33 +102,22 @@ bool ControllerNode::process_sample(const aftc_msgs::SensorSample& s) {
   if (k == 0) {
     in.f_hat = {0, 0};  // the observer starts from zero: f_hat_0 = 0 exactly
   } else if (timing_ == dds::Timing::Lockstep) {
-    std::unique_lock<std::mutex> lock(mutex_);
-    while (true) {
-      auto it = estimates_.find(k);
-      if (it != estimates_.end()) {
-        in.f_hat = {it->second.f_hat()[0], it->second.f_hat()[1]};
-        in.residual_norm = it->second.residual_norm();
-        estimates_.erase(estimates_.begin(), it);
-        break;
-      }
-      if (app::stop_requested() || run_inbox_) return false;
-      cv_.wait_for(lock, std::chrono::milliseconds(20));
-    }
+    auto it = estimates_.find(k);
+    in.f_hat = {it->second.f_hat()[0], it->second.f_hat()[1]};
+    in.residual_norm = it->second.residual_norm();
+    estimates_.erase(estimates_.begin(), it);
+  } else if (latest_estimate_ && latest_estimate_->seq() + config_.estimate_stale_samples >= k) {
+    in.f_hat = {latest_estimate_->f_hat()[0], latest_estimate_->f_hat()[1]};
+    in.residual_norm = latest_estimate_->residual_norm();
   } else {
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (latest_estimate_ && latest_estimate_->seq() + config_.estimate_stale_samples >= k) {
-      in.f_hat = {latest_estimate_->f_hat()[0], latest_estimate_->f_hat()[1]};
-      in.residual_norm = latest_estimate_->residual_norm();
-    } else {
-      in.estimate_valid = false;
-      ++stale_estimates_;
-    }
+    in.estimate_valid = false;
+    ++stale_estimates_;
   }
   ControllerOutput out;
   if (!core_.step(in, s.t_s(), out)) {
     ++rejected_inputs_;
     spdlog::warn("sample {} rejected (non-finite value); no command sent", k);
-    return true;
+    return;
   }
   last_output_ = out;
   command_.run_id(s.run_id());
@@ -136,26 +142,17 @@ bool ControllerNode::process_sample(const aftc_msgs::SensorSample& s) {
   last_seq_ = k;
   ++processed_;
   ++rate_window_count_;
-  return true;
 }
 
 int ControllerNode::run() {
   rate_window_ns_ = dds::monotonic_ns();
   while (!app::stop_requested()) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    cv_.wait_for(lock, std::chrono::milliseconds(20), [&] { return run_inbox_ || mode_inbox_; });
     std::optional<aftc_msgs::RunControl> control;
     std::optional<aftc_msgs::ModeCommand> mode;
-    std::optional<aftc_msgs::SensorSample> sample;
-    {
-      std::unique_lock<std::mutex> lock(mutex_);
-      cv_.wait_for(lock, std::chrono::milliseconds(20),
-                   [&] { return !samples_.empty() || run_inbox_ || mode_inbox_; });
-      control.swap(run_inbox_);
-      mode.swap(mode_inbox_);
-      if (!samples_.empty()) {
-        sample = samples_.front();
-        samples_.pop_front();
-      }
-    }
+    control.swap(run_inbox_);
+    mode.swap(mode_inbox_);
     if (mode) {
       ControllerType t;
       CompensationMode m;
@@ -169,34 +166,19 @@ int ControllerNode::run() {
       }
     }
     if (control && static_cast<dds::RunAction>(control->action()) != dds::RunAction::Stop) {
-      if (!have_run_ || control->run_id() != run_id_ ||
-          static_cast<dds::RunAction>(control->action()) == dds::RunAction::Prepare) {
-        ControllerType t;
-        CompensationMode m;
+      ControllerType t;
+      CompensationMode m;
+      const bool fresh = !(have_run_ && control->run_id() == run_id_ && last_seq_ > 0);
+      if (fresh) {
         if (dds::from_wire(control->controller_type(), t)) core_.set_type(t);
         if (dds::from_wire(control->compensation_mode(), m)) core_.set_mode(m);
-        if (!(have_run_ && control->run_id() == run_id_ && last_seq_ > 0)) {
-          reset_for_run(control->run_id(), control->timing() == 1 ? dds::Timing::Lockstep : dds::Timing::Realtime);
-          prepared_ns_ = dds::monotonic_ns();
-          spdlog::info("run {} '{}' prepared: controller {}, compensation {}", control->run_id(),
-                       std::string(control->case_name()), to_string(core_.type()), to_string(core_.mode()));
-        }
+        reset_for_run(control->run_id(), control->timing() == 1 ? dds::Timing::Lockstep : dds::Timing::Realtime);
+        prepared_ns_ = dds::monotonic_ns();
+        spdlog::info("run {} '{}' prepared: controller {}, compensation {}", control->run_id(),
+                     std::string(control->case_name()), to_string(core_.type()), to_string(core_.mode()));
       }
     }
-    if (sample && have_run_ && sample->run_id() != run_id_ && dds::monotonic_ns() - prepared_ns_ < 1000000000LL) {
-      sample.reset();  // a straggler of the previous run, just after a prepare
-    }
-    if (sample) {
-      if (!have_run_ || sample->run_id() != run_id_) {
-        // A run we were not prepared for (live system, or we restarted): join it.
-        reset_for_run(sample->run_id(), dds::Timing::Realtime);
-        spdlog::info("joined run {} at sample {} (realtime)", sample->run_id(), sample->seq());
-      }
-      if (!process_sample(*sample)) {
-        std::lock_guard<std::mutex> lock(mutex_);
-        samples_.push_front(*sample);  // interrupted by a control message: retry after it
-      }
-    }
+    drain_locked();
     if (health_.due()) {
       const long long now = dds::monotonic_ns();
       measured_rate_hz_ = rate_window_count_ / std::max(1e-9, (now - rate_window_ns_) * 1e-9);

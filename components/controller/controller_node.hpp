@@ -39,8 +39,10 @@ class ControllerNode {
   int run();
 
  private:
+  // All three need mutex_ held. The listeners call drain_locked() themselves.
   void reset_for_run(unsigned run_id, dds::Timing timing);
-  bool process_sample(const aftc_msgs::SensorSample& s);
+  void drain_locked();
+  void process_sample(const aftc_msgs::SensorSample& s);
 
   ControllerNodeConfig config_;
   ControllerCore core_;

@@ -31,6 +31,7 @@ ObserverNode::ObserverNode(const ObserverNodeConfig& config, const DesignResult&
         if (samples_.size() > 256) samples_.erase(samples_.begin());
         if (next_k_ == kUnaligned) next_k_ = s.seq();  // joined a running run: start here
         samples_[s.seq()] = s;
+        drain_locked();
         cv_.notify_all();
       },
       config.rate_hz);
@@ -42,6 +43,7 @@ ObserverNode::ObserverNode(const ObserverNodeConfig& config, const DesignResult&
         if (c.run_id() != run_id_) return;
         if (commands_.size() > 256) commands_.erase(commands_.begin());
         commands_[c.seq()] = c;
+        drain_locked();
         cv_.notify_all();
       },
       config.rate_hz);
@@ -66,7 +68,6 @@ ObserverNode::~ObserverNode() {
 void ObserverNode::reset_for_run(unsigned run_id, bool from_start) {
   core_.reset();
   diagnosis_.reset();
-  std::lock_guard<std::mutex> lock(mutex_);
   run_id_ = run_id;
   have_run_ = true;
   latest_sample_run_ = run_id;
@@ -78,86 +79,67 @@ void ObserverNode::reset_for_run(unsigned run_id, bool from_start) {
   commands_.clear();
 }
 
+void ObserverNode::drain_locked() {
+  while (have_run_ && next_k_ != kUnaligned) {
+    auto s = samples_.find(next_k_);
+    if (s == samples_.end()) return;
+    auto c = commands_.find(next_k_);
+    std::array<double, 2> u = u_prev_;
+    if (c != commands_.end()) {
+      u = {c->second.u()[0], c->second.u()[1]};
+    } else if (samples_.count(next_k_ + 2)) {
+      ++held_commands_;  // realtime: command k never came, the plant held u_{k-1}
+    } else {
+      return;  // wait for command k
+    }
+    const aftc_msgs::SensorSample sample = s->second;
+    samples_.erase(samples_.begin(), std::next(s));
+    if (c != commands_.end()) commands_.erase(commands_.begin(), std::next(c));
+    next_k_ = sample.seq() + 1;
+    std::array<double, 4> y{};
+    for (int i = 0; i < 4; ++i) y[i] = sample.y()[i];
+    ObserverOutput out;
+    if (!core_.step(y, u, out)) {
+      ++rejected_inputs_;
+      spdlog::warn("sample {} rejected (non-finite value)", sample.seq());
+      continue;
+    }
+    u_prev_ = u;
+    const bool detected = diagnosis_.update(std::max(std::abs(out.f_hat[0]), std::abs(out.f_hat[1])));
+    estimate_.run_id(sample.run_id());
+    estimate_.seq(sample.seq() + 1);
+    estimate_.t_s(sample.t_s() + core_.sample_time_s());
+    estimate_.f_hat() = {out.f_hat[0], out.f_hat[1]};
+    estimate_.residual() = {out.residual[0], out.residual[1], out.residual[2], out.residual[3]};
+    estimate_.residual_norm(out.residual_norm);
+    estimate_.detected(detected);
+    estimate_.stamp_ns(dds::monotonic_ns());
+    estimate_writer_.write(estimate_);
+    ++processed_;
+    ++rate_window_count_;
+  }
+}
+
 int ObserverNode::run() {
   rate_window_ns_ = dds::monotonic_ns();
   while (!app::stop_requested()) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    cv_.wait_for(lock, std::chrono::milliseconds(20), [&] {
+      return run_inbox_ || (sample_run_seen_ && (!have_run_ || latest_sample_run_ != run_id_));
+    });
     std::optional<aftc_msgs::RunControl> control;
-    std::optional<aftc_msgs::SensorSample> sample;
-    std::optional<aftc_msgs::ForceCommand> command;
-    bool join = false;
-    unsigned join_run = 0;
-    {
-      std::unique_lock<std::mutex> lock(mutex_);
-      auto ready = [&] {
-        if (run_inbox_) return true;
-        if (sample_run_seen_ && (!have_run_ || latest_sample_run_ != run_id_) && samples_.empty()) return true;
-        auto s = samples_.find(next_k_);
-        if (s == samples_.end()) return false;
-        if (commands_.count(next_k_)) return true;
-        // Realtime: command k never came (the plant held u_{k-1}); a later sample proves it.
-        return samples_.count(next_k_ + 2) > 0;
-      };
-      cv_.wait_for(lock, std::chrono::milliseconds(20), ready);
-      control.swap(run_inbox_);
-      if (!control && sample_run_seen_ && (!have_run_ || latest_sample_run_ != run_id_)) {
-        join = true;
-        join_run = latest_sample_run_;
+    control.swap(run_inbox_);
+    if (control) {
+      const auto action = static_cast<dds::RunAction>(control->action());
+      if (action == dds::RunAction::Prepare || (action == dds::RunAction::Start && (!have_run_ || control->run_id() != run_id_))) {
+        reset_for_run(control->run_id(), true);
+        spdlog::info("run {} '{}' prepared", control->run_id(), std::string(control->case_name()));
       }
-      auto s = samples_.find(next_k_);
-      if (!control && !join && s != samples_.end()) {
-        auto c = commands_.find(next_k_);
-        if (c != commands_.end()) {
-          sample = s->second;
-          command = c->second;
-          samples_.erase(samples_.begin(), std::next(s));
-          commands_.erase(commands_.begin(), std::next(c));
-        } else if (samples_.count(next_k_ + 2)) {
-          sample = s->second;
-          samples_.erase(samples_.begin(), std::next(s));
-        }
-      }
+    } else if (sample_run_seen_ && (!have_run_ || latest_sample_run_ != run_id_)) {
+      reset_for_run(latest_sample_run_, false);  // start from the next sample that arrives (state zero there)
+      spdlog::info("joined run {} (realtime)", run_id_);
     }
-    if (control && static_cast<dds::RunAction>(control->action()) == dds::RunAction::Prepare) {
-      reset_for_run(control->run_id(), true);
-      spdlog::info("run {} '{}' prepared", control->run_id(), std::string(control->case_name()));
-    } else if (control && static_cast<dds::RunAction>(control->action()) == dds::RunAction::Start &&
-               (!have_run_ || control->run_id() != run_id_)) {
-      reset_for_run(control->run_id(), true);
-    }
-    if (join) {
-      reset_for_run(join_run, false);  // start from the next sample that arrives (state zero there)
-      spdlog::info("joined run {} (realtime)", join_run);
-    }
-    if (sample) {
-      std::array<double, 4> y{};
-      for (int i = 0; i < 4; ++i) y[i] = sample->y()[i];
-      std::array<double, 2> u = u_prev_;
-      if (command) {
-        u = {command->u()[0], command->u()[1]};
-      } else {
-        ++held_commands_;
-      }
-      ObserverOutput out;
-      if (!core_.step(y, u, out)) {
-        ++rejected_inputs_;
-        spdlog::warn("sample {} rejected (non-finite value)", sample->seq());
-      } else {
-        u_prev_ = u;
-        const bool detected = diagnosis_.update(std::max(std::abs(out.f_hat[0]), std::abs(out.f_hat[1])));
-        estimate_.run_id(sample->run_id());
-        estimate_.seq(sample->seq() + 1);
-        estimate_.t_s(sample->t_s() + core_.sample_time_s());
-        estimate_.f_hat() = {out.f_hat[0], out.f_hat[1]};
-        estimate_.residual() = {out.residual[0], out.residual[1], out.residual[2], out.residual[3]};
-        estimate_.residual_norm(out.residual_norm);
-        estimate_.detected(detected);
-        estimate_.stamp_ns(dds::monotonic_ns());
-        estimate_writer_.write(estimate_);
-        ++processed_;
-        ++rate_window_count_;
-      }
-      next_k_ = sample->seq() + 1;
-    }
+    drain_locked();
     if (health_.due()) {
       const long long now = dds::monotonic_ns();
       auto& h = health_.message();

@@ -33,7 +33,8 @@ class ObserverNode {
 
  private:
   /// from_start: the run begins at sample 0; else align to the next sample that arrives.
-  void reset_for_run(unsigned run_id, bool from_start);
+  void reset_for_run(unsigned run_id, bool from_start);  // needs mutex_
+  void drain_locked();  // processes every sample whose command is there; needs mutex_
   static constexpr unsigned long long kUnaligned = ~0ULL;
 
   ObserverNodeConfig config_;

@@ -56,6 +56,16 @@ PlantNode::~PlantNode() {
 
 void PlantNode::on_command(const aftc_msgs::ForceCommand& c) {
   if (c.vehicle_id() != config_.vehicle_id) return;  // another vehicle on the same domain
+  {
+    // Lockstep: step right here in the listener, the shortest path from command k to sample k+1.
+    std::lock_guard<std::mutex> step_lock(step_mutex_);
+    if (run_.started && run_.core && run_.timing == dds::Timing::Lockstep && c.run_id() == run_.id &&
+        c.seq() == run_.k) {
+      advance_locked(true, c);
+      if (run_.started) publish_sample();
+      return;
+    }
+  }
   std::lock_guard<std::mutex> lock(mutex_);
   if (c.run_id() != run_.id) return;
   if (commands_.size() > 64) commands_.erase(commands_.begin());
@@ -148,6 +158,7 @@ void PlantNode::handle_controls() {
   }
   // Run control before faults scheduled for the run it prepares? Faults for run R are stored
   // as pending and picked up by prepare(R); faults for the running run are added directly.
+  std::lock_guard<std::mutex> step_lock(step_mutex_);
   for (const auto& f : faults) apply_fault(f);
   if (!control) return;
   const auto action = static_cast<dds::RunAction>(control->action());
@@ -202,23 +213,40 @@ bool PlantNode::wait_command(unsigned long long k, long long deadline_ns, aftc_m
   }
 }
 
-void PlantNode::step_once() {
-  const unsigned long long k = run_.k;
-  const bool lockstep = run_.timing == dds::Timing::Lockstep;
+void PlantNode::step_once_realtime() {
+  unsigned long long k;
+  long long tick_ns;
+  {
+    std::lock_guard<std::mutex> step_lock(step_mutex_);
+    if (!run_.started || !run_.core) return;
+    k = run_.k;
+    tick_ns = run_.t0_ns + static_cast<long long>(std::llround(k * period_s_ * 1e9));
+  }
+  const long long budget_ns = tick_ns + static_cast<long long>(config_.command_budget_fraction * period_s_ * 1e9);
   aftc_msgs::ForceCommand cmd;
   bool got = false;
-  bool late = false, missing = false;
-  if (lockstep) {
-    got = wait_command(k, 0, cmd);
-    if (!got) return;  // control message or stop arrived: handle it, then wait again
-  } else {
-    const long long tick_ns = run_.t0_ns + static_cast<long long>(std::llround(k * period_s_ * 1e9));
-    const long long budget_ns = tick_ns + static_cast<long long>(config_.command_budget_fraction * period_s_ * 1e9);
-    while (!(got = wait_command(k, budget_ns, cmd)) && dds::monotonic_ns() < budget_ns && !app::stop_requested()) {
-      handle_controls();  // a control message woke us up
-      if (!run_.started) return;
-    }
+  while (!(got = wait_command(k, budget_ns, cmd)) && dds::monotonic_ns() < budget_ns && !app::stop_requested()) {
+    handle_controls();  // a control message woke us up
+    std::lock_guard<std::mutex> step_lock(step_mutex_);
+    if (!run_.started || run_.k != k) return;
   }
+  long long next_tick_ns;
+  {
+    std::lock_guard<std::mutex> step_lock(step_mutex_);
+    if (!run_.started || run_.k != k) return;
+    advance_locked(got, cmd);
+    if (!run_.started) return;
+    next_tick_ns = run_.t0_ns + static_cast<long long>(std::llround(run_.k * period_s_ * 1e9));
+  }
+  sleep_until_ns(next_tick_ns);
+  std::lock_guard<std::mutex> step_lock(step_mutex_);
+  if (run_.started) publish_sample();
+}
+
+void PlantNode::advance_locked(bool got, const aftc_msgs::ForceCommand& cmd) {
+  const unsigned long long k = run_.k;
+  bool late = false;
+  const bool missing = false;
   std::array<double, 2> u = u_held_;
   if (got) {
     const std::array<double, 2> received{cmd.u()[0], cmd.u()[1]};
@@ -234,8 +262,6 @@ void PlantNode::step_once() {
     ++late_commands_;
     late = true;
     ++missing_streak_;
-  }
-  if (late && !got) {
     spdlog::debug("command {} late: holding the previous one", k);
   }
   u_held_ = u;
@@ -262,23 +288,27 @@ void PlantNode::step_once() {
   truth_.fault_n() = {s.fault_n[0], s.fault_n[1]};
   truth_.command_late(late);
   truth_.command_missing(missing);
+  if (got) {  // else the previous command's fields stay: it is the one held
+    truth_.uN() = cmd.uN();
+    truth_.uC() = cmd.uC();
+    truth_.f_hat_used() = cmd.f_hat_used();
+    truth_.fault_detected(cmd.fault_detected());
+    truth_.compensation_on(cmd.compensation_on());
+    truth_.command_latency_ns(cmd.stamp_ns() - cmd.sample_stamp_ns());
+  }
   truth_writer_.write(truth_);
   run_.k = k + 1;
   ++rate_window_k_;
   if (run_.duration_s > 0 && run_.k * period_s_ >= run_.duration_s - 1e-12) {
     spdlog::info("run {} '{}' finished: {} samples, {} late commands", run_.id, run_.case_name, run_.k, late_commands_);
     run_.started = false;
-    return;
   }
-  if (!lockstep) {
-    sleep_until_ns(run_.t0_ns + static_cast<long long>(std::llround(run_.k * period_s_ * 1e9)));
-  }
-  publish_sample();
 }
 
 void PlantNode::publish_health() {
   const long long now = dds::monotonic_ns();
   if (now - last_health_ns_ < 100000000LL) return;
+  std::lock_guard<std::mutex> step_lock(step_mutex_);
   last_health_ns_ = now;
   if (now - rate_window_start_ns_ > 0 && rate_window_k_ > 0) {
     measured_rate_hz_ = rate_window_k_ / ((now - rate_window_start_ns_) * 1e-9);
@@ -309,6 +339,7 @@ void PlantNode::publish_health() {
 
 int PlantNode::run() {
   if (config_.autostart) {
+    std::lock_guard<std::mutex> step_lock(step_mutex_);
     prepare(1, config_.autostart_timing, config_.autostart_duration_s, "autostart");
     run_.started = true;
     run_.t0_ns = dds::monotonic_ns();
@@ -317,8 +348,13 @@ int PlantNode::run() {
   }
   while (!app::stop_requested()) {
     handle_controls();
-    if (run_.started && run_.core) {
-      step_once();
+    bool realtime_running;
+    {
+      std::lock_guard<std::mutex> step_lock(step_mutex_);
+      realtime_running = run_.started && run_.core && run_.timing == dds::Timing::Realtime;
+    }
+    if (realtime_running) {
+      step_once_realtime();
     } else {
       std::unique_lock<std::mutex> lock(mutex_);
       cv_.wait_for(lock, std::chrono::milliseconds(20), [&] { return run_inbox_ || !fault_inbox_.empty(); });

@@ -60,7 +60,9 @@ class PlantNode {
   void on_run_control(const aftc_msgs::RunControl& r);
   void handle_controls();
   void prepare(unsigned run_id, dds::Timing timing, double duration_s, const std::string& name);
-  void step_once();
+  void step_once_realtime();
+  /// One plant step with command k (or, if !got, the held one); publishes truth k. Needs step_mutex_.
+  void advance_locked(bool got, const aftc_msgs::ForceCommand& cmd);
   bool wait_command(unsigned long long k, long long deadline_ns, aftc_msgs::ForceCommand& out);
   void publish_sample();
   void publish_health();
@@ -76,7 +78,8 @@ class PlantNode {
   std::unique_ptr<dds::Reader<aftc_msgs::FaultCommand, aftc_msgs::FaultCommandPubSubType>> fault_reader_;
   std::unique_ptr<dds::Reader<aftc_msgs::RunControl, aftc_msgs::RunControlPubSubType>> run_reader_;
 
-  std::mutex mutex_;
+  std::mutex step_mutex_;  ///< guards run_ and the plant core (loop thread and command listener)
+  std::mutex mutex_;       ///< guards the inboxes below
   std::condition_variable cv_;
   std::map<unsigned long long, aftc_msgs::ForceCommand> commands_;  // by seq, current run only
   std::deque<aftc_msgs::FaultCommand> fault_inbox_;

@@ -43,6 +43,7 @@ struct Options {
   bool autostart = false, watch = false, restart = true;
   // watch
   int count = 0;
+  bool json = false;
 };
 
 std::string make_id(const std::string& prefix) {
@@ -142,7 +143,11 @@ int cmd_status(const Options& o, bool watch) {
   supervisor::SupervisorLink link(p, o.common.vehicle_id, false, false);
   if (!watch) {
     const auto missing = link.wait_alive(kComponents, std::min(o.wait_s, 3.0));
-    std::cout << supervisor::status_table(link) << std::flush;
+    if (o.json) {
+      std::cout << supervisor::status_json(link).dump(2) << std::endl;
+    } else {
+      std::cout << supervisor::status_table(link) << std::flush;
+    }
     return missing.empty() ? app::kExitOk : app::kExitNotFound;
   }
   int shown = 0;
@@ -231,11 +236,10 @@ int cmd_run(const Options& o) {
     const bool complete = link.wait_recorded(expected, lockstep ? 10.0 : 2.0);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_case).count();
     auto truth = link.take_truth();
-    auto commands = link.take_commands();
     supervisor::TransportStats stats;
     CaseResult result;
     result.sim_case = c;
-    result.records = supervisor::join_records(truth, commands, design.config.design.fault_gain_n, expected, stats);
+    result.records = supervisor::to_records(truth, design.config.design.fault_gain_n, expected, stats);
     result.metrics = compute_metrics(result.records, s.record_rate_hz);
     if (!complete) {
       result.status = -300;
@@ -390,6 +394,7 @@ int supervisor_main(int argc, char** argv) {
   cli.add_option("--wait", o.wait_s, "how long to wait for components [s]")->check(CLI::Range(0.1, 600.0));
   cli.add_option("--timeout", o.timeout_s, "how long to wait for acknowledgements [s]")->check(CLI::Range(0.1, 600.0));
   cli.require_subcommand(1);
+  cli.fallthrough();  // common options may also follow the subcommand
   auto* launch = cli.add_subcommand("launch", "start plant, observer and controller here and supervise them");
   launch->add_flag("--autostart", o.autostart, "the plant starts a live real-time run at once");
   launch->add_flag("--watch", o.watch, "print the status table every second");
@@ -412,7 +417,8 @@ int supervisor_main(int argc, char** argv) {
   auto* mode = cli.add_subcommand("mode", "switch the controller and compensation mode");
   mode->add_option("--controller", o.controller, "passive | I | II")->check(CLI::IsMember({"passive", "I", "II"}));
   mode->add_option("--compensation", o.compensation, "auto | on | off")->check(CLI::IsMember({"auto", "on", "off"}));
-  cli.add_subcommand("status", "one table: components, health, fault, estimate, compensation");
+  auto* status = cli.add_subcommand("status", "one table: components, health, fault, estimate, compensation");
+  status->add_flag("--json", o.json, "print JSON instead of the table");
   auto* watch = cli.add_subcommand("watch", "the status table, live");
   watch->add_option("--count", o.count, "stop after N tables (0: until Ctrl-C)");
   if (const int rc = app::parse(cli, argc, argv); rc >= 0) return rc;

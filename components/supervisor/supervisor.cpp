@@ -33,15 +33,6 @@ SupervisorLink::SupervisorLink(dds::Participant& p, unsigned vehicle_id, bool re
           last_progress_ns_ = dds::monotonic_ns();
           cv_.notify_all();
         });
-    command_reader_ = std::make_unique<dds::Reader<aftc_msgs::ForceCommand, aftc_msgs::ForceCommandPubSubType>>(
-        p, dds::topic::kCommand, "periodic_reader", [this](const aftc_msgs::ForceCommand& c) {
-          if (c.vehicle_id() != vehicle_id_) return;
-          std::lock_guard<std::mutex> lock(mutex_);
-          if (!recording_ || c.run_id() != recording_run_) return;
-          commands_[c.seq()] = c;
-          last_progress_ns_ = dds::monotonic_ns();
-          cv_.notify_all();
-        });
   }
   if (keep_fault_state) {
     // Keeps the live system's fault commands (from short-lived `inject` processes) in this
@@ -67,7 +58,6 @@ SupervisorLink::SupervisorLink(dds::Participant& p, unsigned vehicle_id, bool re
 SupervisorLink::~SupervisorLink() {
   health_reader_.reset();
   truth_reader_.reset();
-  command_reader_.reset();
   fault_reader_.reset();
 }
 
@@ -113,20 +103,17 @@ void SupervisorLink::start_recording(unsigned run_id) {
   recording_ = true;
   recording_run_ = run_id;
   truth_.clear();
-  commands_.clear();
   last_progress_ns_ = dds::monotonic_ns();
 }
 
-std::size_t SupervisorLink::recorded(std::size_t* truths, std::size_t* commands) const {
+std::size_t SupervisorLink::recorded() const {
   std::lock_guard<std::mutex> lock(mutex_);
-  if (truths) *truths = truth_.size();
-  if (commands) *commands = commands_.size();
-  return std::min(truth_.size(), commands_.size());
+  return truth_.size();
 }
 
 bool SupervisorLink::wait_recorded(std::size_t n, double stall_timeout_s) const {
   std::unique_lock<std::mutex> lock(mutex_);
-  while (std::min(truth_.size(), commands_.size()) < n) {
+  while (truth_.size() < n) {
     if (app::stop_requested()) return false;
     if (dds::monotonic_ns() - last_progress_ns_ > stall_timeout_s * 1e9) return false;
     cv_.wait_for(lock, std::chrono::milliseconds(50));
@@ -140,31 +127,22 @@ std::map<unsigned long long, aftc_msgs::PlantTruth> SupervisorLink::take_truth()
   return std::move(truth_);
 }
 
-std::map<unsigned long long, aftc_msgs::ForceCommand> SupervisorLink::take_commands() {
-  std::lock_guard<std::mutex> lock(mutex_);
-  recording_ = false;
-  return std::move(commands_);
-}
-
 unsigned long long SupervisorLink::truth_deadline_missed() const {
   return truth_reader_ ? truth_reader_->deadline_missed() : 0;
 }
 
-std::vector<SimRecord> join_records(const std::map<unsigned long long, aftc_msgs::PlantTruth>& truth,
-                                    const std::map<unsigned long long, aftc_msgs::ForceCommand>& commands,
-                                    double fault_unit_n, std::size_t expected, TransportStats& stats) {
+std::vector<SimRecord> to_records(const std::map<unsigned long long, aftc_msgs::PlantTruth>& truth,
+                                  double fault_unit_n, std::size_t expected, TransportStats& stats) {
   std::vector<SimRecord> records;
   records.reserve(expected);
   LatencyStats latency(std::max<std::size_t>(1, expected));
   for (std::size_t k = 0; k < expected; ++k) {
     auto t = truth.find(k);
-    auto c = commands.find(k);
-    if (t == truth.end() || c == commands.end()) {
+    if (t == truth.end()) {
       ++stats.missing_truth;
       continue;
     }
     const aftc_msgs::PlantTruth& m = t->second;
-    const aftc_msgs::ForceCommand& cmd = c->second;
     SimRecord r;
     r.t = m.t_s();
     r.road_f = m.road()[0];
@@ -187,14 +165,14 @@ std::vector<SimRecord> join_records(const std::map<unsigned long long, aftc_msgs
     // The force really applied decides the record: if the plant held the previous command, the
     // record shows the held command.
     r.u = s.u_cmd;
-    r.uN = {cmd.uN()[0], cmd.uN()[1]};
-    r.uC = {cmd.uC()[0], cmd.uC()[1]};
+    r.uN = {m.uN()[0], m.uN()[1]};
+    r.uC = {m.uC()[0], m.uC()[1]};
     r.f_true = {s.fault_n[0] / fault_unit_n, s.fault_n[1] / fault_unit_n};
-    r.f_hat = {cmd.f_hat_used()[0], cmd.f_hat_used()[1]};
-    r.detected = cmd.fault_detected();
-    r.compensation_on = cmd.compensation_on();
+    r.f_hat = {m.f_hat_used()[0], m.f_hat_used()[1]};
+    r.detected = m.fault_detected();
+    r.compensation_on = m.compensation_on();
     if (m.command_late()) ++stats.late_commands;
-    latency.record((cmd.stamp_ns() - cmd.sample_stamp_ns()) * 1e-3);
+    latency.record(m.command_latency_ns() * 1e-3);
     records.push_back(r);
   }
   stats.samples = records.size();
@@ -261,6 +239,40 @@ std::string status_table(const SupervisorLink& link, double alive_s) {
   }
   out << "\n";
   return out.str();
+}
+
+nlohmann::ordered_json status_json(const SupervisorLink& link, double alive_s) {
+  nlohmann::ordered_json j;
+  j["vehicle_id"] = link.vehicle_id();
+  const long long now = dds::monotonic_ns();
+  for (const auto& [name, e] : link.health()) {
+    const auto& h = e.msg;
+    j["components"][name] = {
+        {"alive", link.alive(name, alive_s)},
+        {"age_s", (now - e.received_ns) * 1e-9},
+        {"host", std::string(h.host())},
+        {"pid", h.pid()},
+        {"state", dds::to_string(static_cast<dds::HealthState>(h.state()))},
+        {"detail", std::string(h.detail())},
+        {"run_id", h.run_id()},
+        {"seq", h.seq()},
+        {"loop_rate_hz", h.loop_rate_hz()},
+        {"deadline_missed_reader", h.deadline_missed_reader()},
+        {"deadline_missed_writer", h.deadline_missed_writer()},
+        {"late_commands", h.late_commands()},
+        {"rejected_inputs", h.rejected_inputs()},
+        {"latency_us", {{"p50", h.latency_p50_us()}, {"p99", h.latency_p99_us()}, {"max", h.latency_max_us()}}},
+        {"fault_commands_received", h.fault_commands_received()},
+        {"last_fault_command", {{"id", std::string(h.last_fault_command_id())},
+                                {"accepted", h.last_fault_command_accepted()},
+                                {"reason", std::string(h.last_fault_command_reason())}}},
+        {"fault_n", {h.fault_n()[0], h.fault_n()[1]}},
+        {"f_hat", {h.f_hat()[0], h.f_hat()[1]}},
+        {"compensation_on", h.compensation_on()},
+        {"controller_type", h.controller_type()},
+        {"compensation_mode", h.compensation_mode()}};
+  }
+  return j;
 }
 
 }  // namespace aftc::supervisor

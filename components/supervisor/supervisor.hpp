@@ -1,7 +1,7 @@
 // aftc-supervisor: the operator's CLI and monitor.
 //
-// Topics in : health (ComponentHealth of every component), truth (PlantTruth) and command
-//             (ForceCommand) while recording a run, fault_command (to keep the fault state)
+// Topics in : health (ComponentHealth of every component), truth (PlantTruth, with the command
+//             it applied) while recording a run, fault_command (to keep the fault state)
 // Topics out: fault_command (FaultCommand), mode_command (ModeCommand), run_control (RunControl)
 // Rates     : health 10 Hz per component; status/watch tables at 1 Hz.
 #pragma once
@@ -12,6 +12,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <nlohmann/json.hpp>
 #include <vector>
 
 #include "aftc/dds/endpoint.hpp"
@@ -49,10 +50,9 @@ class SupervisorLink {
 
   // Recording (run): truth and commands of one run, by sample index.
   void start_recording(unsigned run_id);
-  std::size_t recorded(std::size_t* truths, std::size_t* commands) const;
+  std::size_t recorded() const;
   bool wait_recorded(std::size_t n, double stall_timeout_s) const;
   std::map<unsigned long long, aftc_msgs::PlantTruth> take_truth();
-  std::map<unsigned long long, aftc_msgs::ForceCommand> take_commands();
   unsigned long long truth_deadline_missed() const;
 
   unsigned vehicle_id() const { return vehicle_id_; }
@@ -65,7 +65,6 @@ class SupervisorLink {
   unsigned recording_run_ = 0;
   bool recording_ = false;
   std::map<unsigned long long, aftc_msgs::PlantTruth> truth_;
-  std::map<unsigned long long, aftc_msgs::ForceCommand> commands_;
   long long last_progress_ns_ = 0;
   std::map<std::string, aftc_msgs::FaultCommand> fault_state_;  // kept and republished
 
@@ -74,12 +73,14 @@ class SupervisorLink {
   std::unique_ptr<dds::Writer<aftc_msgs::RunControl, aftc_msgs::RunControlPubSubType>> run_writer_;
   std::unique_ptr<dds::Reader<aftc_msgs::ComponentHealth, aftc_msgs::ComponentHealthPubSubType>> health_reader_;
   std::unique_ptr<dds::Reader<aftc_msgs::PlantTruth, aftc_msgs::PlantTruthPubSubType>> truth_reader_;
-  std::unique_ptr<dds::Reader<aftc_msgs::ForceCommand, aftc_msgs::ForceCommandPubSubType>> command_reader_;
   std::unique_ptr<dds::Reader<aftc_msgs::FaultCommand, aftc_msgs::FaultCommandPubSubType>> fault_reader_;
 };
 
 /// The status table (one line per component, then the vehicle's fault/estimate/compensation).
 std::string status_table(const SupervisorLink& link, double alive_s = 1.0);
+
+/// The same as JSON: {"components": {name: {alive, host, pid, state, ...}}} for scripts and tests.
+nlohmann::ordered_json status_json(const SupervisorLink& link, double alive_s = 1.0);
 
 /// Statistics of a recorded run over DDS.
 struct TransportStats {
@@ -90,9 +91,9 @@ struct TransportStats {
   unsigned long long deadline_missed_reader = 0, deadline_missed_writer = 0;
 };
 
-/// Joins truth and commands of a run into the records aftc-sim writes. Fills stats.
-std::vector<SimRecord> join_records(const std::map<unsigned long long, aftc_msgs::PlantTruth>& truth,
-                                    const std::map<unsigned long long, aftc_msgs::ForceCommand>& commands,
-                                    double fault_unit_n, std::size_t expected, TransportStats& stats);
+/// Turns the truth of a run (which carries the command it applied) into the records aftc-sim
+/// writes. Fills stats.
+std::vector<SimRecord> to_records(const std::map<unsigned long long, aftc_msgs::PlantTruth>& truth,
+                                  double fault_unit_n, std::size_t expected, TransportStats& stats);
 
 }  // namespace aftc::supervisor

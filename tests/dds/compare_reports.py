@@ -1,0 +1,54 @@
+#!/usr/bin/env python3
+"""Compares the per-case figures of two report.json files (aftc-sim vs a run over DDS).
+
+Usage: compare_reports.py A B [REL_TOL]. Exits 1 listing every number that differs by more
+than REL_TOL relative (default 1e-12; 0 demands bit-for-bit equality)."""
+import json
+import sys
+
+SKIP = {"elapsed_s", "integrator_steps", "csv", "status"}
+
+
+def walk(a, b, path, tol, out):
+    if isinstance(a, dict):
+        for k, v in a.items():
+            if k in SKIP:
+                continue
+            if k not in b:
+                out.append(f"{path}.{k}: missing in the second report")
+                continue
+            walk(v, b[k], f"{path}.{k}", tol, out)
+    elif isinstance(a, list):
+        if len(a) != len(b):
+            out.append(f"{path}: {len(a)} vs {len(b)} entries")
+        for i, (x, y) in enumerate(zip(a, b)):
+            walk(x, y, f"{path}[{i}]", tol, out)
+    elif isinstance(a, bool) or isinstance(a, str):
+        if a != b:
+            out.append(f"{path}: {a!r} vs {b!r}")
+    elif isinstance(a, (int, float)):
+        diff = abs(a - b)
+        if diff > tol * max(abs(a), abs(b)) and not (tol == 0 and diff == 0):
+            out.append(f"{path}: {a!r} vs {b!r} (relative {diff / max(abs(a), 1e-300):.3g})")
+
+
+def main():
+    if len(sys.argv) < 3:
+        print(__doc__)
+        return 2
+    a = json.load(open(sys.argv[1]))
+    b = json.load(open(sys.argv[2]))
+    tol = float(sys.argv[3]) if len(sys.argv) > 3 else 1e-12
+    out = []
+    walk(a["cases"], b["cases"], "cases", tol, out)
+    for line in out[:40]:
+        print(line)
+    if out:
+        print(f"{len(out)} difference(s) above {tol}")
+        return 1
+    print(f"reports agree ({len(a['cases'])} cases, tolerance {tol})")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,42 @@
+# Shared helpers of the multi-process DDS tests (sourced). Every test uses its own domain id and
+# topic prefix, starts components in the background, and kills them on exit (also on failure).
+set -euo pipefail
+BUILD="$1"; SRC="$2"; DOMAIN="$3"
+BIN="$BUILD/components"
+WORK="$BUILD/tests/dds_work/$(basename "$0" .sh)"
+PREFIX="t$(basename "$0" .sh | tr -c 'a-z0-9\n' '_')_$$"
+rm -rf "$WORK"; mkdir -p "$WORK"
+PIDS=()
+COMMON=(--domain "$DOMAIN" --topic-prefix "$PREFIX" --log-level warn)
+
+cleanup() {
+  local rc=$?
+  for pid in "${PIDS[@]:-}"; do [ -n "$pid" ] && kill -TERM "$pid" 2>/dev/null || true; done
+  for pid in "${PIDS[@]:-}"; do
+    [ -n "$pid" ] || continue
+    for _ in $(seq 50); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
+    kill -KILL "$pid" 2>/dev/null || true
+  done
+  if [ $rc -ne 0 ]; then
+    echo "---- logs of $(basename "$0") (exit $rc)"; for f in "$WORK"/*.log; do [ -f "$f" ] && { echo "== $f"; tail -n 30 "$f"; }; done
+  fi
+  exit $rc
+}
+trap cleanup EXIT INT TERM
+
+# start NAME ARGS...: runs $BIN/NAME/aftc-NAME in the background, log in $WORK/NAME.log
+start() {
+  local name="$1"; shift
+  "$BIN/$name/aftc-$name" "${COMMON[@]}" "$@" > "$WORK/$name.log" 2>&1 &
+  PIDS+=($!)
+  eval "PID_${name}=$!"
+}
+
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+# json FILE EXPR: evaluates a python expression on the parsed JSON (as j)
+json() { /usr/bin/python3 -c "import json,sys; j=json.load(open(sys.argv[1])); print($2)" "$1"; }
+
+supervisor() { "$BIN/supervisor/aftc-supervisor" "${COMMON[@]}" "$@"; }
+
+"$BIN/design/aftc-design" --out "$WORK/gains.yaml" > /dev/null

@@ -1,0 +1,160 @@
+// Tier 2: in-process DDS tests (own domain id and topic prefix per test). Types round trip, the
+// QoS profiles give the intended policies, bad profiles fail clearly, missed deadlines are
+// counted on both sides when a writer stops.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <fstream>
+#include <thread>
+
+#include "aftc/dds/endpoint.hpp"
+#include "aftc/dds/topics.hpp"
+
+using namespace std::chrono_literals;
+
+// Inside namespace aftc so that `dds` names aftc::dds (a global `dds` from Fast DDS is ambiguous).
+namespace aftc {
+namespace {
+
+int test_domain(int offset) { return 150 + (getpid() % 40) + offset; }
+
+dds::ParticipantOptions options(int offset, const std::string& name) {
+  dds::ParticipantOptions o;
+  o.domain_id = test_domain(offset);
+  o.qos_file = std::string(AFTC_SOURCE_DIR) + "/deploy/qos/aftc_qos.xml";
+  o.name = name;
+  o.topic_prefix = "test" + std::to_string(getpid()) + "_" + std::to_string(offset);
+  return o;
+}
+
+template <class Pred>
+bool wait_for(Pred pred, std::chrono::milliseconds timeout) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while (!pred()) {
+    if (std::chrono::steady_clock::now() > end) return false;
+    std::this_thread::sleep_for(2ms);
+  }
+  return true;
+}
+
+}  // namespace
+
+TEST(DdsInProcess, SensorSampleRoundTrip) {
+  dds::Participant a(options(0, "writer")), b(options(0, "reader"));
+  std::atomic<int> got{0};
+  aftc_msgs::SensorSample last;
+  std::mutex m;
+  dds::Reader<aftc_msgs::SensorSample, aftc_msgs::SensorSamplePubSubType> reader(
+      b, dds::topic::kSensor, "periodic_reader", [&](const aftc_msgs::SensorSample& s) {
+        std::lock_guard<std::mutex> lock(m);
+        last = s;
+        ++got;
+      });
+  dds::Writer<aftc_msgs::SensorSample, aftc_msgs::SensorSamplePubSubType> writer(a, dds::topic::kSensor, "periodic_writer", 1000.0);
+  ASSERT_TRUE(wait_for([&] { return writer.matched() > 0 && reader.matched() > 0; }, 5000ms));
+  aftc_msgs::SensorSample s;
+  s.vehicle_id(7);
+  s.run_id(3);
+  s.seq(123456789012ULL);
+  s.t_s(1.25);
+  s.stamp_ns(42);
+  s.y() = {0.1, -0.2, 0.003, -0.004};
+  ASSERT_TRUE(writer.write(s));
+  ASSERT_TRUE(wait_for([&] { return got.load() > 0; }, 2000ms));
+  std::lock_guard<std::mutex> lock(m);
+  EXPECT_EQ(last.vehicle_id(), 7u);
+  EXPECT_EQ(last.run_id(), 3u);
+  EXPECT_EQ(last.seq(), 123456789012ULL);
+  EXPECT_EQ(last.t_s(), 1.25);
+  EXPECT_EQ(last.y(), s.y());
+}
+
+TEST(DdsInProcess, FaultCommandConversionRoundTrip) {
+  FaultEvent e{2.5, Actuator::Rear, FaultKind::Loss, 0.4, "abc"};
+  const aftc_msgs::FaultCommand c = dds::to_fault_command(e, 9, 11);
+  FaultEvent back;
+  EXPECT_EQ(dds::to_fault_event(c, back), "");
+  EXPECT_EQ(back.time_s, 2.5);
+  EXPECT_EQ(back.actuator, Actuator::Rear);
+  EXPECT_EQ(back.kind, FaultKind::Loss);
+  EXPECT_EQ(back.value, 0.4);
+  EXPECT_EQ(back.id, "abc");
+  aftc_msgs::FaultCommand bad = c;
+  bad.actuator(7);
+  EXPECT_NE(dds::to_fault_event(bad, back).find("actuator"), std::string::npos);
+  bad = c;
+  bad.value(1.5);  // effectiveness > 1
+  EXPECT_NE(dds::to_fault_event(bad, back), "");
+}
+
+TEST(DdsInProcess, ProfilesGiveTheIntendedQos) {
+  dds::Participant p(options(1, "qos"));
+  using namespace eprosima::fastdds::dds;
+  const DataWriterQos periodic = p.writer_qos("periodic_writer");
+  EXPECT_EQ(periodic.reliability().kind, RELIABLE_RELIABILITY_QOS);
+  EXPECT_EQ(periodic.durability().kind, VOLATILE_DURABILITY_QOS);
+  EXPECT_EQ(periodic.history().kind, KEEP_LAST_HISTORY_QOS);
+  EXPECT_EQ(periodic.history().depth, 16);
+  EXPECT_EQ(periodic.deadline().period, eprosima::fastrtps::c_TimeInfinite);  // derived from the rate in code
+  const DataWriterQos fault = p.writer_qos("fault_command_writer");
+  EXPECT_EQ(fault.reliability().kind, RELIABLE_RELIABILITY_QOS);
+  EXPECT_EQ(fault.durability().kind, TRANSIENT_LOCAL_DURABILITY_QOS);
+  EXPECT_EQ(fault.history().depth, 64);
+  const DataReaderQos state = p.reader_qos("state_command_reader");
+  EXPECT_EQ(state.durability().kind, TRANSIENT_LOCAL_DURABILITY_QOS);
+  EXPECT_EQ(state.history().depth, 1);
+  const DataReaderQos health = p.reader_qos("health_reader");
+  EXPECT_EQ(health.deadline().period.to_ns(), 500000000LL);
+  EXPECT_EQ(p.reader_qos("truth_reader").history().depth, 4000);
+  // Derived deadlines: 3 periods, never below 3 ms (2.9.1 rounds timers to whole ms).
+  EXPECT_EQ(dds::derived_deadline(1000.0).to_ns(), 3000000LL);
+  EXPECT_EQ(dds::derived_deadline(5000.0).to_ns(), 3000000LL);
+  EXPECT_EQ(dds::derived_deadline(100.0).to_ns(), 30000000LL);
+  dds::Writer<aftc_msgs::SensorSample, aftc_msgs::SensorSamplePubSubType> w(p, dds::topic::kSensor, "periodic_writer", 1000.0);
+  EXPECT_TRUE(w.info().deadline_derived);
+  EXPECT_DOUBLE_EQ(w.info().deadline_ms, 3.0);
+  EXPECT_THROW(p.writer_qos("no_such_profile"), dds::DdsError);
+}
+
+TEST(DdsInProcess, BadProfilesFileFailsClearly) {
+  dds::ParticipantOptions o = options(2, "bad");
+  o.qos_file = testing::TempDir() + "/broken_qos.xml";
+  std::ofstream(o.qos_file) << "<dds><profiles><participant profile_name=\"x\"><rtps><bogus/></rtps></participant>";
+  try {
+    dds::Participant p(o);
+    FAIL() << "a malformed profiles file was accepted";
+  } catch (const dds::DdsError& e) {
+    EXPECT_NE(std::string(e.what()).find("broken_qos.xml"), std::string::npos) << e.what();
+  }
+  o.qos_file = "/nonexistent/qos.xml";
+  EXPECT_THROW(dds::Participant p(o), dds::DdsError);
+  o = options(2, "bad");
+  o.participant_profile = "not_there";
+  EXPECT_THROW(dds::Participant p(o), dds::DdsError);
+}
+
+TEST(DdsInProcess, StoppedWriterProducesCountedDeadlineMisses) {
+  dds::Participant a(options(3, "writer")), b(options(3, "reader"));
+  std::atomic<int> got{0};
+  dds::Reader<aftc_msgs::SensorSample, aftc_msgs::SensorSamplePubSubType> reader(
+      b, dds::topic::kSensor, "periodic_reader", [&](const aftc_msgs::SensorSample&) { ++got; }, 1000.0);
+  dds::Writer<aftc_msgs::SensorSample, aftc_msgs::SensorSamplePubSubType> writer(a, dds::topic::kSensor, "periodic_writer", 1000.0);
+  ASSERT_TRUE(wait_for([&] { return writer.matched() > 0 && reader.matched() > 0; }, 5000ms));
+  aftc_msgs::SensorSample s;
+  s.vehicle_id(1);
+  for (int k = 0; k < 200; ++k) {  // 0.2 s at 1 kHz: no misses expected while it flows
+    s.seq(k);
+    writer.write(s);
+    std::this_thread::sleep_for(1ms);
+  }
+  ASSERT_TRUE(wait_for([&] { return got.load() >= 190; }, 2000ms));
+  const auto reader_before = reader.deadline_missed();
+  std::this_thread::sleep_for(100ms);  // the writer stops: 3 ms deadline
+  EXPECT_GT(reader.deadline_missed(), reader_before);
+  EXPECT_GE(reader.deadline_missed(), 5u);
+  EXPECT_GE(writer.deadline_missed(), 5u);
+}
+
+}  // namespace aftc

@@ -1,0 +1,18 @@
+#!/usr/bin/env bash
+# A writer stopped on purpose (SIGSTOP of the plant) produces counted deadline misses on the
+# reader side (the controller's sensor reader), visible in `aftc-supervisor status`.
+source "$(dirname "$0")/lib.sh"
+SCEN="$SRC/deploy/scenarios/paper-bump.yaml"
+for c in observer controller; do start "$c" --scenario "$SCEN" --gains "$WORK/gains.yaml"; done
+start plant --scenario "$SCEN" --autostart
+supervisor --wait 30 status --json > "$WORK/before.json" || { cat "$WORK/before.json"; fail "components not up"; }
+sleep 1
+supervisor status --json > "$WORK/before.json"
+BEFORE=$(json "$WORK/before.json" "j['components']['controller']['deadline_missed_reader']")
+kill -STOP "$PID_plant"; sleep 0.5; kill -CONT "$PID_plant"
+sleep 1.5
+supervisor status --json > "$WORK/after.json" || fail "status after SIGCONT failed"
+AFTER=$(json "$WORK/after.json" "j['components']['controller']['deadline_missed_reader']")
+echo "controller sensor deadline misses: before $BEFORE, after $AFTER"
+[ "$AFTER" -gt "$BEFORE" ] || fail "stopping the plant produced no counted deadline miss"
+[ "$(json "$WORK/after.json" "j['components']['plant']['alive']")" = True ] || fail "plant not alive after SIGCONT"

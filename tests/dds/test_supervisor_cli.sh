@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# aftc-supervisor's exit codes and messages: 3 when components are not found in time, 2 for bad
+# usage and invalid faults, 0 with the plant's acknowledgement; mode switching; status table.
+source "$(dirname "$0")/lib.sh"
+set +e
+supervisor --wait 1 status > "$WORK/none.txt" 2>&1; [ $? -eq 3 ] || fail "status without components should exit 3"
+supervisor --wait 1 --timeout 1 inject --kind offset --value 10 > /dev/null 2>&1; [ $? -eq 3 ] || fail "inject without a plant should exit 3"
+supervisor --no-such-option status > /dev/null 2>&1; [ $? -eq 2 ] || fail "unknown option should exit 2"
+supervisor inject --kind melt > /dev/null 2>&1; [ $? -eq 2 ] || fail "unknown fault kind should exit 2"
+supervisor inject --kind loss --value 1.5 > "$WORK/loss.txt" 2>&1; [ $? -eq 2 ] || fail "effectiveness 1.5 should exit 2"
+grep -qi "effectiveness" "$WORK/loss.txt" || fail "no reason given for effectiveness 1.5: $(cat "$WORK/loss.txt")"
+supervisor mode --controller III > /dev/null 2>&1; [ $? -eq 2 ] || fail "unknown controller should exit 2"
+supervisor run /nonexistent.yaml > /dev/null 2>&1; [ $? -eq 2 ] || fail "missing scenario should exit 2"
+set -e
+SCEN="$SRC/deploy/scenarios/paper-bump.yaml"
+for c in observer controller; do start "$c" --scenario "$SCEN" --gains "$WORK/gains.yaml"; done
+start plant --scenario "$SCEN" --autostart
+supervisor --wait 30 status > "$WORK/status.txt" || { cat "$WORK/status.txt"; fail "status should exit 0 with all components"; }
+for w in plant observer controller "compensation auto"; do grep -q "$w" "$WORK/status.txt" || fail "status lacks '$w'"; done
+supervisor inject --actuator rear --kind ramp --value 50 --id cli-ramp > "$WORK/inject.txt" || fail "inject failed"
+grep -q "cli-ramp' accepted" "$WORK/inject.txt" || fail "no acknowledgement: $(cat "$WORK/inject.txt")"
+supervisor clear --actuator rear > "$WORK/clear.txt" || fail "clear failed"
+supervisor mode --controller I --compensation off > "$WORK/mode.txt" || fail "mode failed"
+grep -q "controller now: I, compensation off" "$WORK/mode.txt" || fail "mode not confirmed: $(cat "$WORK/mode.txt")"
+supervisor status > "$WORK/status2.txt"
+grep -q "controller I, compensation off" "$WORK/status2.txt" || fail "status does not show the new mode"
+supervisor watch --count 1 > "$WORK/watch.txt" || fail "watch failed"
+grep -q "plant" "$WORK/watch.txt" || fail "watch printed no table"
+echo "supervisor CLI checks passed"
