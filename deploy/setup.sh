@@ -9,6 +9,7 @@ packages=(
   cmake make g++ gfortran pkg-config
   libeigen3-dev libsundials-dev libslicot-dev libdsdp-dev liblapack-dev libblas-dev
   libyaml-cpp-dev libcli11-dev libspdlog-dev nlohmann-json3-dev libgtest-dev
+  libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
   python3 python3-matplotlib
 )
 missing=()

@@ -10,6 +10,7 @@
 // Exit codes: 0 ok, 1 failure (e.g. command rejected), 2 bad usage or input, 3 components not found in time.
 #include <signal.h>
 #include <spdlog/spdlog.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -306,11 +307,12 @@ struct Child {
 };
 
 pid_t spawn(const Child& c) {
+  std::vector<char*> args;  // built before fork: the child only calls execv
+  for (const auto& a : c.argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
   const pid_t pid = fork();
   if (pid == 0) {
-    std::vector<char*> args;
-    for (const auto& a : c.argv) args.push_back(const_cast<char*>(a.c_str()));
-    args.push_back(nullptr);
+    prctl(PR_SET_PDEATHSIG, SIGTERM);  // if the supervisor dies, its components stop too
     execv(args[0], args.data());
     _exit(127);
   }
@@ -358,6 +360,7 @@ int cmd_launch(const Options& o) {
         }
       }
     }
+    link.republish_fault_state();
     if (o.watch && std::chrono::steady_clock::now() - last_table > std::chrono::seconds(1)) {
       std::cout << supervisor::status_table(link) << std::flush;
       last_table = std::chrono::steady_clock::now();

@@ -40,19 +40,21 @@ SupervisorLink::SupervisorLink(dds::Participant& p, unsigned vehicle_id, bool re
     fault_reader_ = std::make_unique<dds::Reader<aftc_msgs::FaultCommand, aftc_msgs::FaultCommandPubSubType>>(
         p, dds::topic::kFaultCommand, "fault_command_reader", [this](const aftc_msgs::FaultCommand& c) {
           if (c.vehicle_id() != vehicle_id_ || c.run_id() != 0) return;
-          const std::string id(c.id());
-          bool fresh = false;
-          {
-            std::lock_guard<std::mutex> lock(mutex_);
-            fresh = fault_state_.emplace(id, c).second;
-            if (c.kind() == static_cast<unsigned char>(FaultKind::Clear) && c.actuator() == 2) fault_state_.clear();
-          }
-          if (fresh) {
-            aftc_msgs::FaultCommand copy = c;
-            fault_writer_->write(copy);
-          }
+          // Our own republished copies come back here too (intraprocess): each id once. The
+          // write happens later on the supervisor's thread, never inside this listener.
+          std::lock_guard<std::mutex> lock(mutex_);
+          if (fault_ids_seen_.insert(std::string(c.id())).second) pending_republish_.push_back(c);
         });
   }
+}
+
+void SupervisorLink::republish_fault_state() {
+  std::vector<aftc_msgs::FaultCommand> pending;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    pending.swap(pending_republish_);
+  }
+  for (auto& c : pending) fault_writer_->write(c);
 }
 
 SupervisorLink::~SupervisorLink() {

@@ -12,6 +12,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <nlohmann/json.hpp>
 #include <vector>
 
@@ -57,6 +58,11 @@ class SupervisorLink {
 
   unsigned vehicle_id() const { return vehicle_id_; }
 
+  /// keep_fault_state: writes the live fault commands seen since the last call into this
+  /// process's transient-local history (so that a restarted plant still gets them). Call from the
+  /// supervisor's own thread.
+  void republish_fault_state();
+
  private:
   unsigned vehicle_id_;
   mutable std::mutex mutex_;
@@ -66,7 +72,8 @@ class SupervisorLink {
   bool recording_ = false;
   std::map<unsigned long long, aftc_msgs::PlantTruth> truth_;
   long long last_progress_ns_ = 0;
-  std::map<std::string, aftc_msgs::FaultCommand> fault_state_;  // kept and republished
+  std::set<std::string> fault_ids_seen_;                  // live fault commands seen (kept)
+  std::vector<aftc_msgs::FaultCommand> pending_republish_;  // to write into our own history
 
   std::unique_ptr<dds::Writer<aftc_msgs::FaultCommand, aftc_msgs::FaultCommandPubSubType>> fault_writer_;
   std::unique_ptr<dds::Writer<aftc_msgs::ModeCommand, aftc_msgs::ModeCommandPubSubType>> mode_writer_;

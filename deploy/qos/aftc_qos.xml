@@ -15,6 +15,11 @@
 
     <participant profile_name="aftc_participant">
       <rtps>
+        <!-- send buffers may grow: with a fixed pool, 2.9.1 can deadlock at shutdown when several
+             threads (listeners writing, discovery) wait for a buffer at once (seen here) -->
+        <allocation>
+          <send_buffers><preallocated_number>8</preallocated_number><dynamic>true</dynamic></send_buffers>
+        </allocation>
         <useBuiltinTransports>false</useBuiltinTransports>
         <userTransports><transport_id>aftc_udp_loopback</transport_id></userTransports>
         <builtin>

@@ -116,6 +116,11 @@ TEST(DdsInProcess, ProfilesGiveTheIntendedQos) {
   EXPECT_TRUE(w.info().deadline_derived);
   EXPECT_DOUBLE_EQ(w.info().deadline_ms, 3.0);
   EXPECT_THROW(p.writer_qos("no_such_profile"), dds::DdsError);
+  eprosima::fastdds::dds::DomainParticipantQos pq;
+  ASSERT_EQ(p.get()->get_qos(pq), eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK);
+  EXPECT_TRUE(pq.allocation().send_buffers.dynamic);
+  EXPECT_EQ(pq.wire_protocol().builtin.discovery_config.leaseDuration.seconds, 1);
+  EXPECT_FALSE(pq.transport().use_builtin_transports);  // loopback UDP only
 }
 
 TEST(DdsInProcess, BadProfilesFileFailsClearly) {
