@@ -1,3 +1,6 @@
 # Benchmarks: built with the project, run by hand (not tests). See bench/RESULTS.md.
 add_executable(aftc-bench-design bench_design.cpp)
 target_link_libraries(aftc-bench-design PRIVATE aftc_design)
+add_executable(aftc-bench-sim bench_sim.cpp)
+target_link_libraries(aftc-bench-sim PRIVATE aftc_design)
+target_compile_definitions(aftc-bench-sim PRIVATE AFTC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
