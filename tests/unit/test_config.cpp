@@ -3,6 +3,7 @@
 
 #include <fstream>
 #include <string>
+#include <unistd.h>
 
 #include "aftc/config_error.hpp"
 #include "aftc/vehicle_config.hpp"
@@ -11,14 +12,15 @@ using namespace aftc;
 
 namespace {
 std::string write_temp(const std::string& name, const std::string& text) {
-  const std::string path = testing::TempDir() + "/" + name;
+  // Tests run in parallel processes (ctest -j): every file name is unique to its test.
+  const std::string path = testing::TempDir() + "/" + std::to_string(getpid()) + "_" + name;
   std::ofstream(path) << text;
   return path;
 }
 
 /// Expects a ConfigError whose message names the file, the field and the value.
 void expect_error(const std::string& yaml, const std::string& field, const std::string& value) {
-  const std::string path = write_temp("bad_vehicle.yaml", yaml);
+  const std::string path = write_temp(std::string(testing::UnitTest::GetInstance()->current_test_info()->name()) + "_" + "bad_vehicle.yaml", yaml);
   try {
     load_vehicle_config(path);
     FAIL() << "no error for: " << yaml;

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <unistd.h>
 #include <regex>
 #include <sstream>
 
@@ -13,7 +14,8 @@ using namespace aftc;
 using aftc::test::paper_design;
 
 namespace {
-std::string temp(const std::string& name) { return testing::TempDir() + "/" + name; }
+// Unique per process: ctest runs the tests of this file in parallel processes.
+std::string temp(const std::string& name) { return testing::TempDir() + "/" + std::to_string(getpid()) + "_" + name; }
 std::string slurp(const std::string& p) {
   std::ifstream in(p);
   std::stringstream s;

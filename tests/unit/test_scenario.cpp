@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <unistd.h>
 
 #include "aftc/config_error.hpp"
 #include "aftc/scenario.hpp"
@@ -11,12 +12,13 @@ using namespace aftc;
 
 namespace {
 std::string write(const std::string& name, const std::string& text) {
-  const std::string path = testing::TempDir() + "/" + name;
+  // Tests run in parallel processes (ctest -j): every file name is unique to its process.
+  const std::string path = testing::TempDir() + "/" + std::to_string(getpid()) + "_" + name;
   std::ofstream(path) << text;
   return path;
 }
 void expect_error(const std::string& yaml, const std::string& field, const std::string& value) {
-  const std::string path = write("bad_scenario.yaml", yaml);
+  const std::string path = write(std::string(testing::UnitTest::GetInstance()->current_test_info()->name()) + "_" + "bad_scenario.yaml", yaml);
   try {
     load_scenario(path);
     FAIL() << "accepted: " << yaml;
