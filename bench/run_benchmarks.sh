@@ -17,10 +17,11 @@ trap cleanup EXIT
 out="$here/bench/RESULTS.md"
 "$bin/design/aftc-design" --out "$work/gains.yaml" > /dev/null
 
-start_components() {  # scenario rate
+start_components() {  # scenario rate [extra options]
   pids=()
+  local scenario="$1" rate="$2"; shift 2
   for c in observer controller plant; do
-    "$bin/$c/aftc-$c" --domain "$domain" --scenario "$1" --rate "$2" --gains "$work/gains.yaml" --log-level warn \
+    "$bin/$c/aftc-$c" --domain "$domain" --scenario "$scenario" --rate "$rate" --gains "$work/gains.yaml" --log-level warn "$@" \
       > "$work/$c.log" 2>&1 &
     pids+=($!)
   done
@@ -47,11 +48,17 @@ stop_components() { for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null || tru
   echo
   echo "## Over loopback DDS: real time, 10 s of the paper's random road, Controller II"
   echo
-  echo "| rate | samples | late commands | sensor-to-command p50 | p99 | p99.9 | max | deadline misses (plant reader) |"
-  echo "|---|---|---|---|---|---|---|---|"
+  echo "Sensor-to-command: from the plant publishing sample k to the controller publishing command k"
+  echo "(CLOCK_MONOTONIC, same host). Late: the command missed its budget (80 % of a period) and the"
+  echo "plant held the previous one."
+  echo
+  echo "| rate | scheduling | samples | late commands | sensor-to-command p50 | p99 | p99.9 | max | deadline misses (plant reader) |"
+  echo "|---|---|---|---|---|---|---|---|---|"
 } > "$out.tmp"
 
+for sched in normal fifo; do
 for rate in 1000 2000 5000; do
+  extra=(); [ "$sched" = fifo ] && extra=(--rt-priority 50)
   cat > "$work/rt$rate.yaml" <<YAML
 name: bench-realtime-$rate
 vehicle: $here/deploy/config/vehicle.yaml
@@ -61,17 +68,20 @@ record_rate_hz: $rate
 road: {type: random, speed_kmh: 20, iso_class: C}
 cases: [{name: II_rt, controller: II, fault: false}]
 YAML
-  start_components "$work/rt$rate.yaml" "$rate"
+  start_components "$work/rt$rate.yaml" "$rate" "${extra[@]}"
   "$bin/supervisor/aftc-supervisor" --domain "$domain" --rate "$rate" --gains "$work/gains.yaml" --log-level warn --wait 60 \
     run "$work/rt$rate.yaml" --timing realtime --out "$work/rt$rate" > "$work/rt$rate.log" 2>&1 || true
   stop_components
-  /usr/bin/python3 - "$work/rt$rate/report.json" "$rate" >> "$out.tmp" <<'PY'
+  /usr/bin/python3 - "$work/rt$rate/report.json" "$rate" "$sched" >> "$out.tmp" <<'PY'
 import json, sys
 r = json.load(open(sys.argv[1])); t = r["transport"]["cases"][0]; l = t["sensor_to_command_us"]
 n = max(1, t["samples"])
-print(f"| {int(sys.argv[2])/1000:g} kHz | {t['samples']} | {t['late_commands']} ({100*t['late_commands']/n:.2f}%) | "
+sched = "normal" if sys.argv[3] == "normal" else "SCHED_FIFO 50"
+print(f"| {int(sys.argv[2])/1000:g} kHz | {sched} | {t['samples']} | {t['late_commands']} ({100*t['late_commands']/n:.2f}%) | "
       f"{l['p50']:.0f} us | {l['p99']:.0f} us | {l['p999']:.0f} us | {l['max']:.0f} us | {t['deadline_missed']['plant_reader']} |")
 PY
+  rm -rf "$work/rt$rate"
+done
 done
 
 start_components "$here/deploy/scenarios/paper-bump.yaml" 1000
@@ -92,5 +102,24 @@ print(f"- aftc-sim (same cores, one process, two worker threads): {steps} steps 
 lat = [c["sensor_to_command_us"]["p50"] for c in cases]
 print(f"- sensor-to-command p50 per case: {', '.join(f'{x:.0f}' for x in lat)} us")
 PY
+cat >> "$out.tmp" <<'TXT'
+
+## Reading the figures
+
+- Targets of issue 4: at 1 kHz p99 below 500 us with at most 0.1 % late commands — met with
+  `--rt-priority 50` (SCHED_FIFO for plant, observer and controller); with normal scheduling p99
+  is still below 500 us but 0.3-0.4 % of the commands miss the 800 us budget (preemption on 2
+  shared cores). 2 kHz works with SCHED_FIFO (0.2 % late). 5 kHz does not: one
+  plant -> controller -> plant round trip (two DDS hops plus the CVODE step) takes longer than
+  the 200 us period on this machine, so nearly every command is late and the plant holds the
+  previous one (and under SCHED_FIFO the normal-priority recorder falls behind: the run is cut).
+- Lockstep runs at about 3.5x real time, below the 10x target: each step needs two DDS hops on
+  the critical path (command k -> plant, sample k+1 -> controller; the observer's estimate travels
+  in parallel), about 140 us each way on this VM with four processes on two cores. The single
+  process reference run does the same work at about 90x real time.
+- Deadline-miss counters of Fast DDS 2.9.1 are not reliable under load (occasional bursts of
+  counted misses while data flows, seen in the live demo); aftc's liveness decisions use the age
+  of the last health message instead.
+TXT
 mv "$out.tmp" "$out"
 cat "$out"

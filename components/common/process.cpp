@@ -4,6 +4,9 @@
 
 #include <chrono>
 #include <csignal>
+#include <cstring>
+#include <sched.h>
+#include <sys/mman.h>
 #include <thread>
 
 #include "aftc/config_error.hpp"
@@ -51,6 +54,8 @@ void add_common_options(CLI::App& app, CommonOptions& o) {
   app.add_option("--gains", o.gains, "gains file from aftc-design (default: synthesize at start)")->check(CLI::ExistingFile);
   app.add_option("--scenario", o.scenario, "scenario YAML (road, faults, plant options, rate)")->check(CLI::ExistingFile);
   app.add_option("--rate", o.rate_hz, "loop rate [Hz]")->check(CLI::Range(10.0, 100000.0));
+  app.add_option("--rt-priority", o.rt_priority, "SCHED_FIFO priority 1-99 for this process (0: normal scheduling)")
+      ->check(CLI::Range(0, 99));
   app.add_option("--log-level", o.log_level, "trace|debug|info|warn|error")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
 }
@@ -85,6 +90,18 @@ DesignResult load_design(const CommonOptions& o, const VehicleConfig& vehicle) {
   spdlog::info("design synthesized in {:.3f} s (gamma {:.4f}, observer norm {:.4f})", d.elapsed_s, d.gamma,
                d.observer_norm_verified);
   return d;
+}
+
+void apply_realtime_priority(int priority) {
+  if (priority <= 0) return;
+  sched_param p{};
+  p.sched_priority = priority;
+  if (sched_setscheduler(0, SCHED_FIFO, &p) != 0) {
+    spdlog::warn("--rt-priority {}: SCHED_FIFO refused ({}); running with normal scheduling", priority, std::strerror(errno));
+    return;
+  }
+  if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0) spdlog::warn("mlockall failed ({})", std::strerror(errno));
+  spdlog::info("running with SCHED_FIFO priority {}", priority);
 }
 
 int parse(CLI::App& app, int argc, char** argv) {

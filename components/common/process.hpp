@@ -34,7 +34,12 @@ struct CommonOptions {
   std::string scenario;       ///< scenario YAML (plant: road, faults, plant options)
   double rate_hz = 1000.0;
   std::string log_level = "info";
+  int rt_priority = 0;        ///< > 0: SCHED_FIFO priority for the whole process (needs root/CAP_SYS_NICE)
 };
+
+/// Applies --rt-priority before any thread is created (DDS threads inherit it) and locks memory.
+/// Logs a warning and carries on without it if the system refuses.
+void apply_realtime_priority(int priority);
 
 /// Adds --domain --vehicle-id --qos --topic-prefix --config --gains --scenario --rate --log-level.
 void add_common_options(CLI::App& app, CommonOptions& o);

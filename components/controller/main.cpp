@@ -24,6 +24,7 @@ int component_main(int argc, char** argv) {
   if (const int rc = app::parse(cli, argc, argv); rc >= 0) return rc;
   app::setup_logging("controller", common.log_level);
   app::install_signal_handlers();
+  app::apply_realtime_priority(common.rt_priority);
   return app::run_guarded("controller", [&] {
     controller::ControllerNodeConfig config;
     config.vehicle_id = common.vehicle_id;

@@ -20,6 +20,7 @@ int component_main(int argc, char** argv) {
   if (const int rc = app::parse(cli, argc, argv); rc >= 0) return rc;
   app::setup_logging("observer", common.log_level);
   app::install_signal_handlers();
+  app::apply_realtime_priority(common.rt_priority);
   return app::run_guarded("observer", [&] {
     observer::ObserverNodeConfig config;
     config.vehicle_id = common.vehicle_id;

@@ -323,6 +323,7 @@ int cmd_launch(const Options& o) {
   const app::CommonOptions& c = o.common;
   if (c.scenario.empty()) throw ConfigError("--scenario", "--scenario", "", "launch needs the scenario the plant drives");
   std::vector<std::string> shared = {"--domain", std::to_string(c.domain), "--vehicle-id", std::to_string(c.vehicle_id),
+                                     "--rt-priority", std::to_string(c.rt_priority),
                                      "--topic-prefix", c.topic_prefix, "--rate", std::to_string(c.rate_hz),
                                      "--scenario", c.scenario, "--log-level", c.log_level};
   if (!c.qos_file.empty()) shared.insert(shared.end(), {"--qos", c.qos_file});
