@@ -38,20 +38,10 @@ ControllerNode::ControllerNode(const ControllerNodeConfig& config, const DesignR
         cv_.notify_all();
       },
       config.rate_hz);
-  mode_reader_ = std::make_unique<dds::Reader<aftc_msgs::ModeCommand, aftc_msgs::ModeCommandPubSubType>>(
-      p, dds::topic::kModeCommand, "state_command_reader", [this, vid](const aftc_msgs::ModeCommand& m) {
-        if (m.vehicle_id() != vid) return;
-        std::lock_guard<std::mutex> lock(mutex_);
-        mode_inbox_ = m;
-        cv_.notify_all();
-      });
-  run_reader_ = std::make_unique<dds::Reader<aftc_msgs::RunControl, aftc_msgs::RunControlPubSubType>>(
-      p, dds::topic::kRunControl, "state_command_reader", [this, vid](const aftc_msgs::RunControl& r) {
-        if (r.vehicle_id() != vid) return;
-        std::lock_guard<std::mutex> lock(mutex_);
-        run_inbox_ = r;
-        cv_.notify_all();
-      });
+  mode_reader_ = dds::latest_sample_reader<aftc_msgs::ModeCommand, aftc_msgs::ModeCommandPubSubType>(
+      p, dds::topic::kModeCommand, "state_command_reader", config.vehicle_id, mutex_, cv_, mode_inbox_);
+  run_reader_ = dds::latest_sample_reader<aftc_msgs::RunControl, aftc_msgs::RunControlPubSubType>(
+      p, dds::topic::kRunControl, "state_command_reader", config.vehicle_id, mutex_, cv_, run_inbox_);
   command_.vehicle_id(vid);
   spdlog::info("command deadline {:.1f} ms ({})", command_writer_.info().deadline_ms,
                command_writer_.info().deadline_derived ? "derived from the rate" : "from the profile");

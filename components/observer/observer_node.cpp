@@ -47,13 +47,8 @@ ObserverNode::ObserverNode(const ObserverNodeConfig& config, const DesignResult&
         cv_.notify_all();
       },
       config.rate_hz);
-  run_reader_ = std::make_unique<dds::Reader<aftc_msgs::RunControl, aftc_msgs::RunControlPubSubType>>(
-      p, dds::topic::kRunControl, "state_command_reader", [this, vid](const aftc_msgs::RunControl& r) {
-        if (r.vehicle_id() != vid) return;
-        std::lock_guard<std::mutex> lock(mutex_);
-        run_inbox_ = r;
-        cv_.notify_all();
-      });
+  run_reader_ = dds::latest_sample_reader<aftc_msgs::RunControl, aftc_msgs::RunControlPubSubType>(
+      p, dds::topic::kRunControl, "state_command_reader", config.vehicle_id, mutex_, cv_, run_inbox_);
   estimate_.vehicle_id(vid);
   spdlog::info("estimate deadline {:.1f} ms ({})", estimate_writer_.info().deadline_ms,
                estimate_writer_.info().deadline_derived ? "derived from the rate" : "from the profile");

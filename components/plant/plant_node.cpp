@@ -34,8 +34,8 @@ PlantNode::PlantNode(const PlantNodeConfig& config, dds::Participant& p)
   fault_reader_ = std::make_unique<dds::Reader<aftc_msgs::FaultCommand, aftc_msgs::FaultCommandPubSubType>>(
       p, dds::topic::kFaultCommand, "fault_command_reader",
       [this](const aftc_msgs::FaultCommand& c) { on_fault_command(c); });
-  run_reader_ = std::make_unique<dds::Reader<aftc_msgs::RunControl, aftc_msgs::RunControlPubSubType>>(
-      p, dds::topic::kRunControl, "state_command_reader", [this](const aftc_msgs::RunControl& r) { on_run_control(r); });
+  run_reader_ = dds::latest_sample_reader<aftc_msgs::RunControl, aftc_msgs::RunControlPubSubType>(
+      p, dds::topic::kRunControl, "state_command_reader", config_.vehicle_id, mutex_, cv_, run_inbox_);
   spdlog::info("sensor deadline {:.1f} ms ({}), command deadline {:.1f} ms", sensor_writer_.info().deadline_ms,
                sensor_writer_.info().deadline_derived ? "derived from the rate" : "from the profile",
                command_reader_->info().deadline_ms);
@@ -77,13 +77,6 @@ void PlantNode::on_fault_command(const aftc_msgs::FaultCommand& c) {
   if (c.vehicle_id() != config_.vehicle_id) return;
   std::lock_guard<std::mutex> lock(mutex_);
   fault_inbox_.push_back(c);
-  cv_.notify_all();
-}
-
-void PlantNode::on_run_control(const aftc_msgs::RunControl& r) {
-  if (r.vehicle_id() != config_.vehicle_id) return;
-  std::lock_guard<std::mutex> lock(mutex_);
-  run_inbox_ = r;
   cv_.notify_all();
 }
 

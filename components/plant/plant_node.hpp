@@ -57,7 +57,6 @@ class PlantNode {
 
   void on_command(const aftc_msgs::ForceCommand& c);
   void on_fault_command(const aftc_msgs::FaultCommand& c);
-  void on_run_control(const aftc_msgs::RunControl& r);
   void handle_controls();
   void prepare(unsigned run_id, dds::Timing timing, double duration_s, const std::string& name);
   void step_once_realtime();

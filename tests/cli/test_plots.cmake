@@ -12,14 +12,7 @@ find_program(PYTHON3 NAMES python3)
 if(NOT PYTHON3)
   message(FATAL_ERROR "python3 not found on PATH")
 endif()
-function(expect_exit code)
-  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  if(NOT rc EQUAL ${code})
-    message(FATAL_ERROR "expected exit ${code}, got ${rc}: ${ARGN}\nstdout: ${out}\nstderr: ${err}")
-  endif()
-  set(last_out "${out}" PARENT_SCOPE)
-  set(last_err "${err}" PARENT_SCOPE)
-endfunction()
+include(${CMAKE_CURRENT_LIST_DIR}/common.cmake)
 
 # The paper's bump study (deploy/scenarios/paper-bump.yaml) squeezed into 2 s: the same bump and
 # ramp slopes (+5 then -5 units/s), the triangle peaking at 3.5 units at 1.0 s and ending at 1.7 s.

@@ -10,6 +10,10 @@
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <atomic>
+#include <condition_variable>
+#include <memory>
+#include <mutex>
+#include <optional>
 #include <functional>
 #include <string>
 
@@ -148,5 +152,20 @@ class Reader final : public eprosima::fastdds::dds::DataReaderListener {
   std::atomic<unsigned long long> callback_errors_{0};
   EndpointInfo info_;
 };
+
+/// A reader that keeps the latest sample for `vehicle_id` in `slot` (written under `mutex`, then
+/// `cv` is notified): the inbox of command-like topics (mode, run control) of the nodes.
+template <class T, class PubSubType>
+std::unique_ptr<Reader<T, PubSubType>> latest_sample_reader(Participant& p, const std::string& topic,
+                                                             const std::string& profile, unsigned vehicle_id,
+                                                             std::mutex& mutex, std::condition_variable& cv,
+                                                             std::optional<T>& slot) {
+  return std::make_unique<Reader<T, PubSubType>>(p, topic, profile, [&mutex, &cv, &slot, vehicle_id](const T& sample) {
+    if (sample.vehicle_id() != vehicle_id) return;
+    std::lock_guard<std::mutex> lock(mutex);
+    slot = sample;
+    cv.notify_all();
+  });
+}
 
 }  // namespace aftc::dds
