@@ -101,6 +101,7 @@ void PlantNode::prepare(unsigned run_id, dds::Timing timing, double duration_s, 
   run_.started = false;
   u_held_ = {0, 0};
   missing_streak_ = 0;
+  safe_state_ = false;
   round_trip_us_.reset();
   spdlog::info("run {} '{}' prepared ({}, {} s, {} scheduled fault events)", run_id, name,
                timing == dds::Timing::Lockstep ? "lockstep" : "realtime", duration_s, faults.size());
@@ -239,7 +240,6 @@ void PlantNode::step_once_realtime() {
 void PlantNode::advance_locked(bool got, const aftc_msgs::ForceCommand& cmd) {
   const unsigned long long k = run_.k;
   bool late = false;
-  const bool missing = false;
   std::array<double, 2> u = u_held_;
   if (got) {
     const std::array<double, 2> received{cmd.u()[0], cmd.u()[1]};
@@ -257,6 +257,18 @@ void PlantNode::advance_locked(bool got, const aftc_msgs::ForceCommand& cmd) {
     ++missing_streak_;
     spdlog::debug("command {} late: holding the previous one", k);
   }
+  // Controller lost: after `safe_state_periods` periods without a command the actuators go to
+  // the safe state, zero force (the passive suspension), until commands come back.
+  const bool missing = missing_streak_ >= static_cast<unsigned long long>(config_.safe_state_periods);
+  if (missing) {
+    if (missing_streak_ == static_cast<unsigned long long>(config_.safe_state_periods)) {
+      spdlog::warn("no command for {} periods: actuators to the safe state (zero force)", missing_streak_);
+    }
+    u = {0.0, 0.0};
+  } else if (got && safe_state_) {
+    spdlog::info("commands are back: actuators follow the controller again");
+  }
+  safe_state_ = missing;
   u_held_ = u;
   const double t0 = k * period_s_, t1 = (k + 1) * period_s_;
   const int flag = run_.core->step(u, t0, t1);
@@ -310,11 +322,15 @@ void PlantNode::publish_health() {
   rate_window_k_ = 0;
   const auto lat = round_trip_us_.summary();
   using dds::HealthState;
-  const HealthState state = run_.started ? HealthState::Running : run_.core ? HealthState::Ready : HealthState::Ready;
+  const HealthState state = !run_.started ? HealthState::Ready
+                            : safe_state_  ? HealthState::Degraded
+                                           : HealthState::Running;
   health_.state(static_cast<unsigned char>(state));
-  health_.detail(run_.core ? ("run " + std::to_string(run_.id) + " '" + run_.case_name + "' t = " +
-                              std::to_string(run_.k * period_s_).substr(0, 8) + " s")
-                           : std::string("idle"));
+  std::string detail = run_.core ? ("run " + std::to_string(run_.id) + " '" + run_.case_name + "' t = " +
+                                    std::to_string(run_.k * period_s_).substr(0, 8) + " s")
+                                 : std::string("idle");
+  if (run_.started && safe_state_) detail = "no controller: actuators at zero force; " + detail;
+  health_.detail(detail.substr(0, 95));
   health_.run_id(run_.id);
   health_.seq(run_.k);
   health_.loop_rate_hz(run_.started ? measured_rate_hz_ : 0.0);

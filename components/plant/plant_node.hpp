@@ -6,7 +6,9 @@
 //             period), truth (PlantTruth, one per period), health (ComponentHealth, 10 Hz)
 // Rates     : the loop rate (default 1 kHz). realtime: paced by CLOCK_MONOTONIC with absolute
 //             deadlines; a command that has not arrived within the budget is counted late and the
-//             previous one is held. lockstep: step k waits for command k (deterministic).
+//             previous one is held; after 5 periods without any, the actuators go to the safe state
+//             (zero force, the passive suspension) until commands return. lockstep: step k waits
+//             for command k (deterministic).
 #pragma once
 
 #include <condition_variable>
@@ -33,6 +35,7 @@ struct PlantNodeConfig {
   bool autostart = false;          ///< start run 1 at once (no supervisor needed), road repeating
   double autostart_duration_s = 0; ///< <= 0: until stopped
   double command_budget_fraction = 0.8;  ///< realtime: wait this fraction of a period for u_k
+  int safe_state_periods = 5;            ///< realtime: periods without a command before zero force
 };
 
 class PlantNode {
@@ -93,6 +96,7 @@ class PlantNode {
   aftc_msgs::ComponentHealth health_;
   LatencyStats round_trip_us_;
   unsigned long long late_commands_ = 0, rejected_inputs_ = 0, missing_streak_ = 0;
+  bool safe_state_ = false;  ///< actuators at zero force because the controller is silent
   unsigned long fault_commands_received_ = 0;
   long long last_health_ns_ = 0;
   long long rate_window_start_ns_ = 0;

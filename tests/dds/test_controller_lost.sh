@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# Controller lost (SIGKILL) in a live real-time system: the plant notices within a bound, puts
+# the actuators in the safe state (zero force) and says so in its health; when a controller comes
+# back the plant follows it again.
+source "$(dirname "$0")/lib.sh"
+SCEN="$SRC/deploy/scenarios/paper-bump.yaml"
+start observer --scenario "$SCEN" --gains "$WORK/gains.yaml"
+start controller --scenario "$SCEN" --gains "$WORK/gains.yaml"
+start plant --scenario "$SCEN" --autostart
+supervisor --wait 30 status --json > "$WORK/up.json" || fail "components not up"
+sleep 1
+kill -KILL "$PID_controller"
+# Bound: 5 periods (5 ms) in the plant; the health that says so is published at 10 Hz, and the
+# status query itself takes a discovery round: allow 3 s for the whole observation.
+deadline=$((SECONDS + 3)); state=""
+while [ $SECONDS -lt $deadline ]; do
+  supervisor status --json > "$WORK/lost.json" 2>/dev/null || true
+  state=$(json "$WORK/lost.json" "j['components']['plant']['state']")
+  [ "$state" = degraded ] && break
+done
+[ "$state" = degraded ] || fail "plant did not enter the safe state after the controller was killed (state '$state')"
+json "$WORK/lost.json" "j['components']['plant']['detail']" | grep -q "zero force" || fail "safe state not explained"
+start controller --scenario "$SCEN" --gains "$WORK/gains.yaml"
+deadline=$((SECONDS + 20)); state=""
+while [ $SECONDS -lt $deadline ]; do
+  supervisor status --json > "$WORK/back.json" 2>/dev/null || true
+  state=$(json "$WORK/back.json" "j['components']['plant']['state']")
+  [ "$state" = running ] && break
+  sleep 0.2
+done
+[ "$state" = running ] || fail "plant did not follow the restarted controller (state '$state')"
+echo "controller lost: safe state entered and left"
