@@ -25,6 +25,14 @@ std::array<double, kFaults> ObserverCore::f_hat() const noexcept {
   return {s_hat_(kStates), s_hat_(kStates + 1)};
 }
 
+void ObserverCore::correct_last_input(const std::array<double, kInputs>& u_used,
+                                      const std::array<double, kInputs>& u_applied) noexcept {
+  Eigen::Matrix<double, kInputs, 1> du;
+  for (int i = 0; i < kInputs; ++i) du(i) = u_applied[i] - u_used[i];
+  if (!du.allFinite()) return;
+  s_hat_.noalias() += Bd_.leftCols<kInputs>() * du;
+}
+
 bool ObserverCore::step(const std::array<double, kMeasurements>& y, const std::array<double, kInputs>& u,
                         ObserverOutput& out) noexcept {
   Eigen::Matrix<double, kInputs + kMeasurements, 1> in;

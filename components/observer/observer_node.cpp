@@ -70,6 +70,7 @@ void ObserverNode::reset_for_run(unsigned run_id, bool from_start) {
   if (from_start) prepared_ns_ = dds::monotonic_ns();
   next_k_ = from_start ? 0 : kUnaligned;
   u_prev_ = {0, 0};
+  have_u_used_ = false;
   for (auto it = samples_.begin(); it != samples_.end();) it = it->second.run_id() != run_id ? samples_.erase(it) : std::next(it);
   commands_.clear();
 }
@@ -91,6 +92,13 @@ void ObserverNode::drain_locked() {
     samples_.erase(samples_.begin(), std::next(s));
     if (c != commands_.end()) commands_.erase(commands_.begin(), std::next(c));
     next_k_ = sample.seq() + 1;
+    // The plant tells what it really applied over the previous step: if a late command was
+    // replaced by the held one, correct the state (exact, the observer is linear in u).
+    const std::array<double, 2> applied{sample.u_applied_prev()[0], sample.u_applied_prev()[1]};
+    if (have_u_used_ && applied != u_used_) {
+      core_.correct_last_input(u_used_, applied);
+      ++corrections_;
+    }
     std::array<double, 4> y{};
     for (int i = 0; i < 4; ++i) y[i] = sample.y()[i];
     ObserverOutput out;
@@ -100,6 +108,8 @@ void ObserverNode::drain_locked() {
       continue;
     }
     u_prev_ = u;
+    u_used_ = u;
+    have_u_used_ = true;
     const bool detected = diagnosis_.update(std::max(std::abs(out.f_hat[0]), std::abs(out.f_hat[1])));
     estimate_.run_id(sample.run_id());
     estimate_.seq(sample.seq() + 1);
@@ -155,8 +165,8 @@ int ObserverNode::run() {
     }
   }
   health_.publish_state(dds::HealthState::Stopping, "stopping");
-  spdlog::info("stopped cleanly ({} estimates, {} held commands, {} rejected inputs)", processed_, held_commands_,
-               rejected_inputs_);
+  spdlog::info("stopped cleanly ({} estimates, {} held commands, {} input corrections, {} rejected inputs)", processed_,
+               held_commands_, corrections_, rejected_inputs_);
   return app::kExitOk;
 }
 

@@ -59,6 +59,9 @@ class ObserverNode {
   bool have_run_ = false;
   unsigned long long next_k_ = 0;
   std::array<double, 2> u_prev_{0, 0};
+  std::array<double, 2> u_used_{0, 0};  ///< input of the last observer step
+  bool have_u_used_ = false;
+  unsigned long long corrections_ = 0;  ///< steps corrected to the input the plant really applied
   aftc_msgs::FaultEstimate estimate_;
   unsigned long long processed_ = 0, held_commands_ = 0, rejected_inputs_ = 0;
   long long rate_window_ns_ = 0;

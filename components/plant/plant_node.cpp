@@ -186,6 +186,7 @@ void PlantNode::publish_sample() {
   sample_.seq(run_.k);
   sample_.t_s(run_.k * period_s_);
   for (int i = 0; i < 4; ++i) sample_.y()[i] = y[i];
+  sample_.u_applied_prev() = {u_held_[0], u_held_[1]};
   sample_.stamp_ns(dds::monotonic_ns());
   sensor_writer_.write(sample_);
 }

@@ -133,3 +133,21 @@ TEST(Cores, StepsDoNotAllocate) {
   }
   EXPECT_EQ(counter.count(), 0);
 }
+
+TEST(ObserverCore, InputCorrectionIsExact) {
+  // A late command the plant replaced by the held one: correcting the last step to the input
+  // really applied gives the state of an observer that knew it from the start.
+  ObserverCore right(paper_design(), 1000.0), corrected(paper_design(), 1000.0);
+  ObserverOutput out;
+  const std::array<double, 4> y{0.01, -0.002, 0.004, 0.003};
+  right.step(y, {120.0, -80.0}, out);
+  corrected.step(y, {500.0, 20.0}, out);
+  corrected.correct_last_input({500.0, 20.0}, {120.0, -80.0});
+  for (int k = 0; k < 5; ++k) {
+    ObserverOutput a, b;
+    right.step(y, {10.0, 10.0}, a);
+    corrected.step(y, {10.0, 10.0}, b);
+    EXPECT_NEAR(a.f_hat[0], b.f_hat[0], 1e-9 * (1 + std::abs(a.f_hat[0])));
+    EXPECT_NEAR(a.f_hat[1], b.f_hat[1], 1e-9 * (1 + std::abs(a.f_hat[1])));
+  }
+}

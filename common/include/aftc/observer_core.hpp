@@ -32,6 +32,10 @@ class ObserverCore {
   /// Processes sample k. Returns false (state unchanged) if any input is not finite.
   bool step(const std::array<double, kMeasurements>& y, const std::array<double, kInputs>& u,
             ObserverOutput& out) noexcept;
+  /// The last step used input u_used, but u_applied was really applied (a late command the plant
+  /// replaced by the held one): corrects the state exactly, s_hat += Bd_u (u_applied - u_used).
+  void correct_last_input(const std::array<double, kInputs>& u_used,
+                          const std::array<double, kInputs>& u_applied) noexcept;
   /// Current estimate f_hat_k (before step k).
   std::array<double, kFaults> f_hat() const noexcept;
   double sample_time_s() const noexcept { return T_; }
