@@ -62,6 +62,8 @@ void ControllerNode::reset_for_run(unsigned run_id, dds::Timing timing) {
   while (!samples_.empty() && samples_.front().run_id() != run_id) samples_.pop_front();
   timing_ = timing;
   have_run_ = true;
+  observer_lost_ = false;
+  fresh_streak_ = 0;
   last_seq_ = 0;
   latency_us_.reset();
 }
@@ -99,9 +101,20 @@ void ControllerNode::process_sample(const aftc_msgs::SensorSample& s) {
   } else if (latest_estimate_ && latest_estimate_->seq() + config_.estimate_stale_samples >= k) {
     in.f_hat = {latest_estimate_->f_hat()[0], latest_estimate_->f_hat()[1]};
     in.residual_norm = latest_estimate_->residual_norm();
+    // After a loss, a returning observer starts from zero: trust it only once it has settled.
+    if (observer_lost_ && ++fresh_streak_ >= static_cast<unsigned long long>(config_.settle_samples)) {
+      observer_lost_ = false;
+      spdlog::info("observer estimates settled ({} fresh samples): compensation allowed again", fresh_streak_);
+    }
+    in.estimate_valid = !observer_lost_;
   } else {
     in.estimate_valid = false;
     ++stale_estimates_;
+    fresh_streak_ = 0;
+    if (!observer_lost_ && k > static_cast<unsigned long long>(config_.estimate_stale_samples)) {
+      observer_lost_ = true;
+      spdlog::warn("no fresh fault estimate at sample {}: observer lost, Controller I only", k);
+    }
   }
   ControllerOutput out;
   if (!core_.step(in, s.t_s(), out)) {
@@ -176,8 +189,12 @@ int ControllerNode::run() {
       rate_window_count_ = 0;
       auto& h = health_.message();
       const auto lat = latency_us_.summary();
-      h.state(static_cast<unsigned char>(have_run_ ? dds::HealthState::Running : dds::HealthState::Ready));
-      h.detail(have_run_ ? "run " + std::to_string(run_id_) : std::string("waiting for samples"));
+      h.state(static_cast<unsigned char>(!have_run_ ? dds::HealthState::Ready
+                                         : observer_lost_ ? dds::HealthState::Degraded
+                                                          : dds::HealthState::Running));
+      h.detail(!have_run_      ? std::string("waiting for samples")
+               : observer_lost_ ? "observer lost: Controller I only (run " + std::to_string(run_id_) + ")"
+                                : "run " + std::to_string(run_id_));
       h.run_id(run_id_);
       h.seq(last_seq_);
       h.loop_rate_hz(measured_rate_hz_);

@@ -7,7 +7,9 @@
 //             health (ComponentHealth, 10 Hz: sample -> command latency)
 // Rates     : driven by the samples (the loop rate). lockstep: command k waits for estimate k;
 //             realtime: the latest estimate is used if it is at most `estimate_stale_samples` old,
-//             else compensation is withheld (Controller I only) and the command says so.
+//             else the observer counts as lost: compensation is withheld (Controller I only), the
+//             commands and the health say so, and it resumes only after `settle_samples` fresh
+//             estimates of a returning observer.
 #pragma once
 
 #include <condition_variable>
@@ -29,7 +31,8 @@ struct ControllerNodeConfig {
   DiagnosisConfig diagnosis;
   ControllerType type = ControllerType::II;
   CompensationMode mode = CompensationMode::Auto;
-  int estimate_stale_samples = 5;
+  int estimate_stale_samples = 5;  ///< realtime: older estimates count as lost (5 periods)
+  int settle_samples = 500;        ///< after a loss: fresh estimates needed before compensating again
 };
 
 class ControllerNode {
@@ -65,6 +68,8 @@ class ControllerNode {
   dds::Timing timing_ = dds::Timing::Realtime;
   bool have_run_ = false;
   long long prepared_ns_ = 0;  ///< when a run control last prepared a run
+  bool observer_lost_ = false;           ///< realtime: estimates stale; compensation withheld
+  unsigned long long fresh_streak_ = 0;  ///< fresh estimates since the observer came back
   unsigned long long last_seq_ = 0;
   aftc_msgs::ForceCommand command_;
   ControllerOutput last_output_;

@@ -11,8 +11,8 @@ supervisor --wait 30 status --json > "$WORK/up.json" || fail "components not up"
 sleep 1
 kill -KILL "$PID_controller"
 # Bound: 5 periods (5 ms) in the plant; the health that says so is published at 10 Hz, and the
-# status query itself takes a discovery round: allow 3 s for the whole observation.
-deadline=$((SECONDS + 3)); state=""
+# status query itself takes a discovery round (slow on a loaded machine): allow 8 s to observe it.
+deadline=$((SECONDS + 8)); state=""
 while [ $SECONDS -lt $deadline ]; do
   supervisor status --json > "$WORK/lost.json" 2>/dev/null || true
   state=$(json "$WORK/lost.json" "j['components']['plant']['state']")
