@@ -143,6 +143,7 @@ void ControllerNode::process_sample(const aftc_msgs::SensorSample& s) {
   command_writer_.write(command_);
   latency_us_.record((command_.stamp_ns() - s.stamp_ns()) * 1e-3);
   last_seq_ = k;
+  last_sample_ns_ = dds::monotonic_ns();
   ++processed_;
   ++rate_window_count_;
 }
@@ -189,10 +190,15 @@ int ControllerNode::run() {
       rate_window_count_ = 0;
       auto& h = health_.message();
       const auto lat = latency_us_.summary();
+      // Plant lost (or a run ended): no sample for 10 periods and at least 100 ms.
+      const double silent_s = (now - last_sample_ns_) * 1e-9;
+      const bool plant_silent = have_run_ && processed_ > 0 && silent_s > std::max(0.1, 10.0 / config_.rate_hz);
       h.state(static_cast<unsigned char>(!have_run_ ? dds::HealthState::Ready
-                                         : observer_lost_ ? dds::HealthState::Degraded
-                                                          : dds::HealthState::Running));
+                                         : (observer_lost_ || plant_silent) ? dds::HealthState::Degraded
+                                                                            : dds::HealthState::Running));
       h.detail(!have_run_      ? std::string("waiting for samples")
+               : plant_silent   ? "no samples from the plant for " + std::to_string(silent_s).substr(0, 5) +
+                                    " s (last sample " + std::to_string(last_seq_) + "): no commands"
                : observer_lost_ ? "observer lost: Controller I only (run " + std::to_string(run_id_) + ")"
                                 : "run " + std::to_string(run_id_));
       h.run_id(run_id_);

@@ -68,6 +68,7 @@ class ControllerNode {
   dds::Timing timing_ = dds::Timing::Realtime;
   bool have_run_ = false;
   long long prepared_ns_ = 0;  ///< when a run control last prepared a run
+  long long last_sample_ns_ = 0;         ///< wall time of the last sample processed
   bool observer_lost_ = false;           ///< realtime: estimates stale; compensation withheld
   unsigned long long fresh_streak_ = 0;  ///< fresh estimates since the observer came back
   unsigned long long last_seq_ = 0;

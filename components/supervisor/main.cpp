@@ -21,6 +21,7 @@
 
 #include "../common/process.hpp"
 #include "aftc/config_error.hpp"
+#include "aftc/gains_file.hpp"
 #include "aftc/run_report.hpp"
 #include "supervisor.hpp"
 
@@ -322,6 +323,12 @@ pid_t spawn(const Child& c) {
 int cmd_launch(const Options& o) {
   const app::CommonOptions& c = o.common;
   if (c.scenario.empty()) throw ConfigError("--scenario", "--scenario", "", "launch needs the scenario the plant drives");
+  // Validate every input the components will read before starting any of them: nothing is
+  // started half-way (bad files exit 2 here, naming file, field and value).
+  const Scenario scenario = load_scenario(c.scenario);
+  const VehicleConfig vehicle = c.config.empty() ? scenario.vehicle : load_vehicle_config(c.config);
+  if (!c.gains.empty()) load_gains_for(c.gains, vehicle);
+  dds::Participant p(app::participant_options(o.common, "supervisor"));  // the QoS file loads
   std::vector<std::string> shared = {"--domain", std::to_string(c.domain), "--vehicle-id", std::to_string(c.vehicle_id),
                                      "--rt-priority", std::to_string(c.rt_priority),
                                      "--topic-prefix", c.topic_prefix, "--rate", std::to_string(c.rate_hz),
@@ -338,12 +345,11 @@ int cmd_launch(const Options& o) {
     if (ch.name == "plant" && o.autostart) ch.argv.push_back("--autostart");
     children.push_back(ch);
   }
+  supervisor::SupervisorLink link(p, o.common.vehicle_id, false, true);
   for (auto& ch : children) {
     ch.pid = spawn(ch);
     spdlog::info("started {} (pid {})", ch.name, ch.pid);
   }
-  dds::Participant p(app::participant_options(o.common, "supervisor"));
-  supervisor::SupervisorLink link(p, o.common.vehicle_id, false, true);
   const auto missing = link.wait_alive(kComponents, o.wait_s);
   if (!missing.empty()) spdlog::warn("not all components up after {} s", o.wait_s);
   auto last_table = std::chrono::steady_clock::now();

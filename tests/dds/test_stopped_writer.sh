@@ -9,7 +9,16 @@ supervisor --wait 30 status --json > "$WORK/before.json" || { cat "$WORK/before.
 sleep 1
 supervisor status --json > "$WORK/before.json"
 BEFORE=$(json "$WORK/before.json" "j['components']['controller']['deadline_missed_reader']")
-kill -STOP "$PID_plant"; sleep 0.5; kill -CONT "$PID_plant"
+kill -STOP "$PID_plant"
+# While the plant is frozen the controller has nothing to act on and says so.
+deadline=$((SECONDS + 6)); seen=""
+while [ $SECONDS -lt $deadline ]; do
+  supervisor status --json > "$WORK/frozen.json" 2>/dev/null || true
+  seen=$(json "$WORK/frozen.json" "j['components']['controller']['detail']")
+  case "$seen" in *"no samples from the plant"*) break;; esac
+done
+kill -CONT "$PID_plant"
+case "$seen" in *"no samples from the plant"*) ;; *) fail "controller did not report the silent plant (detail '$seen')";; esac
 sleep 1.5
 supervisor status --json > "$WORK/after.json" || fail "status after SIGCONT failed"
 AFTER=$(json "$WORK/after.json" "j['components']['controller']['deadline_missed_reader']")

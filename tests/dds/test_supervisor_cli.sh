@@ -11,6 +11,13 @@ supervisor inject --kind loss --value 1.5 > "$WORK/loss.txt" 2>&1; [ $? -eq 2 ] 
 grep -qi "effectiveness" "$WORK/loss.txt" || fail "no reason given for effectiveness 1.5: $(cat "$WORK/loss.txt")"
 supervisor mode --controller III > /dev/null 2>&1; [ $? -eq 2 ] || fail "unknown controller should exit 2"
 supervisor run /nonexistent.yaml > /dev/null 2>&1; [ $? -eq 2 ] || fail "missing scenario should exit 2"
+# launch validates everything before it starts anything.
+printf 'road: {type: bump, speed_kmh: -45}\n' > "$WORK/bad_launch.yaml"
+supervisor --scenario "$WORK/bad_launch.yaml" launch > "$WORK/launch_bad.txt" 2>&1; [ $? -eq 2 ] || fail "launch with a bad scenario should exit 2"
+grep -q "road.speed_kmh" "$WORK/launch_bad.txt" || fail "launch error does not name the field: $(cat "$WORK/launch_bad.txt")"
+printf 'vehicle: {ms: 750}\nroad: {type: bump, speed_kmh: 45}\n' > "$WORK/heavy.yaml"
+supervisor --scenario "$WORK/heavy.yaml" --gains "$WORK/gains.yaml" launch > "$WORK/launch_heavy.txt" 2>&1; [ $? -eq 2 ] || fail "launch with mismatched gains should exit 2"
+pgrep -f -- "--topic-prefix $PREFIX" > /dev/null && fail "a component was started by a launch that failed validation"
 set -e
 SCEN="$SRC/deploy/scenarios/paper-bump.yaml"
 for c in observer controller; do start "$c" --scenario "$SCEN" --gains "$WORK/gains.yaml"; done
