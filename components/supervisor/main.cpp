@@ -16,6 +16,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <thread>
 
@@ -235,7 +236,29 @@ int cmd_run(const Options& o) {
     rcmsg.action(static_cast<unsigned char>(dds::RunAction::Start));
     link.send(rcmsg);
     const auto t_case = std::chrono::steady_clock::now();
-    const bool complete = link.wait_recorded(expected, lockstep ? 10.0 : 2.0);
+    // Record while it runs: the case's CSV grows in chunks flushed every 100 ms, so that a killed
+    // supervisor leaves a valid prefix (at most a torn last line, which readers drop).
+    const std::string csv_path = out_dir + "/" + c.name + ".csv";
+    bool complete = false;
+    {
+      std::ofstream csv(csv_path, std::ios::trunc);
+      if (!csv) throw std::runtime_error("cannot write " + csv_path);
+      csv << csv_header() << '\n';
+      unsigned long long next = 0;
+      std::vector<aftc_msgs::PlantTruth> chunk;
+      while (true) {
+        chunk.clear();
+        const bool alive = link.poll_contiguous(next, 0.1, lockstep ? 10.0 : 2.0, chunk);
+        for (const auto& m : chunk) csv << csv_line(supervisor::to_record(m, design.config.design.fault_gain_n)) << '\n';
+        csv.flush();
+        next += chunk.size();
+        if (link.recorded() >= expected) {
+          complete = true;
+          break;
+        }
+        if (!alive) break;
+      }
+    }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_case).count();
     auto truth = link.take_truth();
     supervisor::TransportStats stats;
@@ -249,7 +272,7 @@ int cmd_run(const Options& o) {
       std::fprintf(stderr, "aftc-supervisor: case %s incomplete: %zu of %zu samples recorded\n", c.name.c_str(),
                    result.records.size(), expected);
     }
-    write_case_csv(out_dir + "/" + c.name + ".csv", result.records);
+    write_case_csv(csv_path, result.records);  // the final, complete file (atomic)
     const auto h = link.health();
     transport.push_back({{"case", c.name},
                          {"samples", stats.samples},
@@ -270,6 +293,11 @@ int cmd_run(const Options& o) {
                 stats.sensor_to_command_us.p50, stats.sensor_to_command_us.p99);
     std::fflush(stdout);
     results.push_back(std::move(result));
+    // report.json after every case (atomically): a killed supervisor keeps the finished cases.
+    auto partial = make_report(s, design, results,
+                               std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count());
+    partial["transport"] = {{"timing", o.timing}, {"domain", o.common.domain}, {"cases", transport}};
+    write_file_atomically(out_dir + "/report.json", partial.dump(2) + "\n");
     if (!complete) break;
   }
   aftc_msgs::RunControl stop;

@@ -113,14 +113,13 @@ std::size_t SupervisorLink::recorded() const {
   return truth_.size();
 }
 
-bool SupervisorLink::wait_recorded(std::size_t n, double stall_timeout_s) const {
+bool SupervisorLink::poll_contiguous(unsigned long long next, double wait_s, double stall_timeout_s,
+                                     std::vector<aftc_msgs::PlantTruth>& out) const {
   std::unique_lock<std::mutex> lock(mutex_);
-  while (truth_.size() < n) {
-    if (app::stop_requested()) return false;
-    if (dds::monotonic_ns() - last_progress_ns_ > stall_timeout_s * 1e9) return false;
-    cv_.wait_for(lock, std::chrono::milliseconds(50));
-  }
-  return true;
+  cv_.wait_for(lock, std::chrono::duration<double>(wait_s), [&] { return truth_.count(next) > 0; });
+  for (auto it = truth_.find(next); it != truth_.end() && it->first == next; ++it, ++next) out.push_back(it->second);
+  if (app::stop_requested()) return false;
+  return dds::monotonic_ns() - last_progress_ns_ <= stall_timeout_s * 1e9;
 }
 
 std::map<unsigned long long, aftc_msgs::PlantTruth> SupervisorLink::take_truth() {
@@ -131,6 +130,38 @@ std::map<unsigned long long, aftc_msgs::PlantTruth> SupervisorLink::take_truth()
 
 unsigned long long SupervisorLink::truth_deadline_missed() const {
   return truth_reader_ ? truth_reader_->deadline_missed() : 0;
+}
+
+SimRecord to_record(const aftc_msgs::PlantTruth& m, double fault_unit_n) {
+  SimRecord r;
+  r.t = m.t_s();
+  r.road_f = m.road()[0];
+  r.road_r = m.road()[1];
+  for (int i = 0; i < 4; ++i) r.y[i] = m.y()[i];
+  PlantTruth& s = r.truth;
+  s.t = m.t_s();
+  for (int i = 0; i < 8; ++i) s.x[i] = m.x()[i];
+  s.zs_ddot = m.zs_ddot();
+  s.phi_ddot = m.phi_ddot();
+  s.defl_f = m.defl()[0];
+  s.defl_r = m.defl()[1];
+  s.tire_load_f = m.tire_load()[0];
+  s.tire_load_r = m.tire_load()[1];
+  s.road_f = r.road_f;
+  s.road_r = r.road_r;
+  s.u_cmd = {m.u_cmd()[0], m.u_cmd()[1]};
+  s.force = {m.force()[0], m.force()[1]};
+  s.fault_n = {m.fault_n()[0], m.fault_n()[1]};
+  // The force really applied decides the record: if the plant held the previous command, the
+  // record shows the held command.
+  r.u = s.u_cmd;
+  r.uN = {m.uN()[0], m.uN()[1]};
+  r.uC = {m.uC()[0], m.uC()[1]};
+  r.f_true = {s.fault_n[0] / fault_unit_n, s.fault_n[1] / fault_unit_n};
+  r.f_hat = {m.f_hat_used()[0], m.f_hat_used()[1]};
+  r.detected = m.fault_detected();
+  r.compensation_on = m.compensation_on();
+  return r;
 }
 
 std::vector<SimRecord> to_records(const std::map<unsigned long long, aftc_msgs::PlantTruth>& truth,
@@ -145,34 +176,7 @@ std::vector<SimRecord> to_records(const std::map<unsigned long long, aftc_msgs::
       continue;
     }
     const aftc_msgs::PlantTruth& m = t->second;
-    SimRecord r;
-    r.t = m.t_s();
-    r.road_f = m.road()[0];
-    r.road_r = m.road()[1];
-    for (int i = 0; i < 4; ++i) r.y[i] = m.y()[i];
-    PlantTruth& s = r.truth;
-    s.t = m.t_s();
-    for (int i = 0; i < 8; ++i) s.x[i] = m.x()[i];
-    s.zs_ddot = m.zs_ddot();
-    s.phi_ddot = m.phi_ddot();
-    s.defl_f = m.defl()[0];
-    s.defl_r = m.defl()[1];
-    s.tire_load_f = m.tire_load()[0];
-    s.tire_load_r = m.tire_load()[1];
-    s.road_f = r.road_f;
-    s.road_r = r.road_r;
-    s.u_cmd = {m.u_cmd()[0], m.u_cmd()[1]};
-    s.force = {m.force()[0], m.force()[1]};
-    s.fault_n = {m.fault_n()[0], m.fault_n()[1]};
-    // The force really applied decides the record: if the plant held the previous command, the
-    // record shows the held command.
-    r.u = s.u_cmd;
-    r.uN = {m.uN()[0], m.uN()[1]};
-    r.uC = {m.uC()[0], m.uC()[1]};
-    r.f_true = {s.fault_n[0] / fault_unit_n, s.fault_n[1] / fault_unit_n};
-    r.f_hat = {m.f_hat_used()[0], m.f_hat_used()[1]};
-    r.detected = m.fault_detected();
-    r.compensation_on = m.compensation_on();
+    SimRecord r = to_record(m, fault_unit_n);
     if (m.command_late()) ++stats.late_commands;
     latency.record(m.command_latency_ns() * 1e-3);
     records.push_back(r);

@@ -52,7 +52,10 @@ class SupervisorLink {
   // Recording (run): truth and commands of one run, by sample index.
   void start_recording(unsigned run_id);
   std::size_t recorded() const;
-  bool wait_recorded(std::size_t n, double stall_timeout_s) const;
+  /// Waits up to `wait_s` for new truth, then copies the contiguous run from `next` on into `out`.
+  /// Returns false if the recording stalled for `stall_timeout_s` (or a stop was requested).
+  bool poll_contiguous(unsigned long long next, double wait_s, double stall_timeout_s,
+                       std::vector<aftc_msgs::PlantTruth>& out) const;
   std::map<unsigned long long, aftc_msgs::PlantTruth> take_truth();
   unsigned long long truth_deadline_missed() const;
 
@@ -98,8 +101,10 @@ struct TransportStats {
   unsigned long long deadline_missed_reader = 0, deadline_missed_writer = 0;
 };
 
-/// Turns the truth of a run (which carries the command it applied) into the records aftc-sim
-/// writes. Fills stats.
+/// One record of aftc-sim's kind from a truth sample (which carries the command it applied).
+SimRecord to_record(const aftc_msgs::PlantTruth& truth, double fault_unit_n);
+
+/// Turns the truth of a run into the records aftc-sim writes. Fills stats.
 std::vector<SimRecord> to_records(const std::map<unsigned long long, aftc_msgs::PlantTruth>& truth,
                                   double fault_unit_n, std::size_t expected, TransportStats& stats);
 
