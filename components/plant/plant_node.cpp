@@ -29,7 +29,12 @@ PlantNode::PlantNode(const PlantNodeConfig& config, dds::Participant& p)
       truth_writer_(p, dds::topic::kTruth, "truth_writer", 0),
       health_writer_(p, dds::topic::kHealth, "health_writer", 0) {
   command_reader_ = std::make_unique<dds::Reader<aftc_msgs::ForceCommand, aftc_msgs::ForceCommandPubSubType>>(
-      p, dds::topic::kCommand, "periodic_reader", [this](const aftc_msgs::ForceCommand& c) { on_command(c); },
+      p, dds::topic::kCommand, "periodic_reader",
+      [this](const aftc_msgs::ForceCommand& c, const eprosima::fastdds::dds::SampleInfo& info) {
+        if (c.vehicle_id() != config_.vehicle_id) return;  // another vehicle on the same domain
+        if (!accept_writer(info.publication_handle)) return;
+        on_command(c);
+      },
       config.rate_hz);
   fault_reader_ = std::make_unique<dds::Reader<aftc_msgs::FaultCommand, aftc_msgs::FaultCommandPubSubType>>(
       p, dds::topic::kFaultCommand, "fault_command_reader",
@@ -54,8 +59,27 @@ PlantNode::~PlantNode() {
   run_reader_.reset();
 }
 
+bool PlantNode::accept_writer(const eprosima::fastrtps::rtps::InstanceHandle_t& writer) {
+  // One controller per vehicle: the plant follows the first command writer it hears and refuses
+  // any other while the first one is alive (silent for less than 0.5 s) — two command streams
+  // are never mixed. The refusal is counted and shown in the health.
+  std::lock_guard<std::mutex> lock(writer_mutex_);
+  const long long now = dds::monotonic_ns();
+  if (!controller_writer_set_ || now - controller_writer_seen_ns_ > 500000000LL) {
+    if (controller_writer_set_ && controller_writer_ != writer) spdlog::info("following a new controller");
+    controller_writer_ = writer;
+    controller_writer_set_ = true;
+  }
+  if (writer == controller_writer_) {
+    controller_writer_seen_ns_ = now;
+    return true;
+  }
+  if (foreign_commands_++ == 0) spdlog::warn("a second controller publishes commands for vehicle {}: refused", config_.vehicle_id);
+  foreign_command_ns_ = now;
+  return false;
+}
+
 void PlantNode::on_command(const aftc_msgs::ForceCommand& c) {
-  if (c.vehicle_id() != config_.vehicle_id) return;  // another vehicle on the same domain
   {
     // Lockstep: step right here in the listener, the shortest path from command k to sample k+1.
     std::lock_guard<std::mutex> step_lock(step_mutex_);
@@ -331,6 +355,12 @@ void PlantNode::publish_health() {
                                     std::to_string(run_.k * period_s_).substr(0, 8) + " s")
                                  : std::string("idle");
   if (run_.started && safe_state_) detail = "no controller: actuators at zero force; " + detail;
+  {
+    std::lock_guard<std::mutex> lock(writer_mutex_);
+    if (foreign_commands_ > 0 && now - foreign_command_ns_ < 1000000000LL) {
+      detail = "second controller refused (" + std::to_string(foreign_commands_) + " commands); " + detail;
+    }
+  }
   health_.detail(detail.substr(0, 95));
   health_.run_id(run_.id);
   health_.seq(run_.k);
@@ -338,7 +368,7 @@ void PlantNode::publish_health() {
   health_.deadline_missed_reader(command_reader_->deadline_missed());
   health_.deadline_missed_writer(sensor_writer_.deadline_missed());
   health_.late_commands(late_commands_);
-  health_.rejected_inputs(rejected_inputs_);
+  health_.rejected_inputs(rejected_inputs_ + foreign_commands_);
   health_.latency_p50_us(lat.p50);
   health_.latency_p99_us(lat.p99);
   health_.latency_max_us(lat.max);

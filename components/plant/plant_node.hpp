@@ -8,7 +8,8 @@
 //             deadlines; a command that has not arrived within the budget is counted late and the
 //             previous one is held; after 5 periods without any, the actuators go to the safe state
 //             (zero force, the passive suspension) until commands return. lockstep: step k waits
-//             for command k (deterministic).
+//             for command k (deterministic). One controller per vehicle: commands from a second
+//             writer are refused while the first is alive.
 #pragma once
 
 #include <condition_variable>
@@ -59,6 +60,7 @@ class PlantNode {
   };
 
   void on_command(const aftc_msgs::ForceCommand& c);
+  bool accept_writer(const eprosima::fastrtps::rtps::InstanceHandle_t& writer);
   void on_fault_command(const aftc_msgs::FaultCommand& c);
   void handle_controls();
   void prepare(unsigned run_id, dds::Timing timing, double duration_s, const std::string& name);
@@ -97,6 +99,12 @@ class PlantNode {
   LatencyStats round_trip_us_;
   unsigned long long late_commands_ = 0, rejected_inputs_ = 0, missing_streak_ = 0;
   bool safe_state_ = false;  ///< actuators at zero force because the controller is silent
+  std::mutex writer_mutex_;  ///< guards the controller-writer lock below
+  eprosima::fastrtps::rtps::InstanceHandle_t controller_writer_;
+  bool controller_writer_set_ = false;
+  long long controller_writer_seen_ns_ = 0;
+  unsigned long long foreign_commands_ = 0;  ///< commands refused from a second controller
+  long long foreign_command_ns_ = 0;
   unsigned long fault_commands_received_ = 0;
   long long last_health_ns_ = 0;
   long long rate_window_start_ns_ = 0;

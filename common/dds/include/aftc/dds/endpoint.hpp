@@ -15,6 +15,7 @@
 #include <mutex>
 #include <optional>
 #include <functional>
+#include <type_traits>
 #include <string>
 
 #include "aftc/dds/participant.hpp"
@@ -88,11 +89,13 @@ class Writer final : public eprosima::fastdds::dds::DataWriterListener {
 template <class T, class PubSubType>
 class Reader final : public eprosima::fastdds::dds::DataReaderListener {
  public:
-  using Callback = std::function<void(const T&)>;
+  /// Receives each valid sample with its SampleInfo (publication handle = which writer sent it).
+  using Callback = std::function<void(const T&, const eprosima::fastdds::dds::SampleInfo&)>;
 
-  Reader(Participant& p, const std::string& topic, const std::string& profile, Callback callback,
-         double rate_hz = 0)
-      : callback_(std::move(callback)) {
+  /// `callback` takes (const T&) or (const T&, const SampleInfo&).
+  template <class F>
+  Reader(Participant& p, const std::string& topic, const std::string& profile, F&& callback, double rate_hz = 0)
+      : callback_(adapt(std::forward<F>(callback))) {
     using namespace eprosima::fastdds::dds;
     auto* t = p.topic(topic, TypeSupport(new PubSubType()));
     DataReaderQos qos = p.reader_qos(profile);
@@ -125,7 +128,7 @@ class Reader final : public eprosima::fastdds::dds::DataReaderListener {
       if (!info.valid_data) continue;
       ++received_;
       try {
-        callback_(sample);
+        callback_(sample, info);
       } catch (...) {
         ++callback_errors_;
       }
@@ -142,6 +145,14 @@ class Reader final : public eprosima::fastdds::dds::DataReaderListener {
   unsigned long long callback_errors() const noexcept { return callback_errors_.load(); }
 
  private:
+  template <class F>
+  static Callback adapt(F&& f) {
+    if constexpr (std::is_invocable_v<F&, const T&, const eprosima::fastdds::dds::SampleInfo&>) {
+      return Callback(std::forward<F>(f));
+    } else {
+      return [g = std::forward<F>(f)](const T& sample, const eprosima::fastdds::dds::SampleInfo&) mutable { g(sample); };
+    }
+  }
   using ReturnCode_t = eprosima::fastrtps::types::ReturnCode_t;
   Callback callback_;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
