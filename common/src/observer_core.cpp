@@ -25,6 +25,11 @@ std::array<double, kFaults> ObserverCore::f_hat() const noexcept {
   return {s_hat_(kStates), s_hat_(kStates + 1)};
 }
 
+std::array<double, kMeasurements> ObserverCore::predicted_measurement() const noexcept {
+  const Eigen::Matrix<double, kMeasurements, 1> y = Ce_ * s_hat_;
+  return {y(0), y(1), y(2), y(3)};
+}
+
 void ObserverCore::correct_last_input(const std::array<double, kInputs>& u_used,
                                       const std::array<double, kInputs>& u_applied) noexcept {
   Eigen::Matrix<double, kInputs, 1> du;

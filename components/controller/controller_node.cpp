@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "../common/process.hpp"
+#include "aftc/input_checks.hpp"
 
 namespace aftc::controller {
 
@@ -64,6 +65,7 @@ void ControllerNode::reset_for_run(unsigned run_id, dds::Timing timing) {
   have_run_ = true;
   observer_lost_ = false;
   fresh_streak_ = 0;
+  processed_in_run_ = false;
   last_seq_ = 0;
   latency_us_.reset();
 }
@@ -80,9 +82,26 @@ void ControllerNode::drain_locked() {
       reset_for_run(s.run_id(), dds::Timing::Realtime);
       spdlog::info("joined run {} at sample {} (realtime)", s.run_id(), s.seq());
     }
+    if (processed_in_run_ && s.seq() <= last_seq_) {
+      samples_.pop_front();  // duplicated or out of order: answered already
+      reject(s.seq(), "duplicated or out-of-order sequence number");
+      continue;
+    }
+    if (const char* problem = measurement_problem({s.y()[0], s.y()[1], s.y()[2], s.y()[3]}, InputLimits{})) {
+      samples_.pop_front();  // no command for it: the plant holds the previous one
+      reject(s.seq(), problem);
+      continue;
+    }
     if (timing_ == dds::Timing::Lockstep && s.seq() > 0 && !estimates_.count(s.seq())) return;  // wait for f_hat_k
     samples_.pop_front();
     process_sample(s);
+  }
+}
+
+void ControllerNode::reject(unsigned long long seq, const char* reason) {
+  ++rejected_inputs_;
+  if (rejected_inputs_ == 1 || rejected_inputs_ % 1000 == 0) {  // rate-limited: never flood the log
+    spdlog::warn("sample {} rejected: {} ({} rejected so far)", seq, reason, rejected_inputs_);
   }
 }
 
@@ -143,6 +162,7 @@ void ControllerNode::process_sample(const aftc_msgs::SensorSample& s) {
   command_writer_.write(command_);
   latency_us_.record((command_.stamp_ns() - s.stamp_ns()) * 1e-3);
   last_seq_ = k;
+  processed_in_run_ = true;
   last_sample_ns_ = dds::monotonic_ns();
   ++processed_;
   ++rate_window_count_;

@@ -1,6 +1,8 @@
 // aftc-controller: Controller I (discretized weighted H-infinity K) plus fault compensation
 // uC = -w M f_hat (Controller II) with the diagnosis, over DDS.
 //
+// Inputs are checked (aftc/input_checks.hpp): a sample that is not finite, physically impossible,
+// duplicated or out of order is rejected, counted in the health and gets no command.
 // Topics in : sensor (SensorSample, y per period), estimate (FaultEstimate, f_hat_k [fault
 //             units]), mode_command (ModeCommand), run_control (RunControl)
 // Topics out: command (ForceCommand, u = uN + uC [N], one per sample, seq = the sample's),
@@ -46,6 +48,7 @@ class ControllerNode {
   void reset_for_run(unsigned run_id, dds::Timing timing);
   void drain_locked();
   void process_sample(const aftc_msgs::SensorSample& s);
+  void reject(unsigned long long seq, const char* reason);
 
   ControllerNodeConfig config_;
   ControllerCore core_;
@@ -68,7 +71,8 @@ class ControllerNode {
   dds::Timing timing_ = dds::Timing::Realtime;
   bool have_run_ = false;
   long long prepared_ns_ = 0;  ///< when a run control last prepared a run
-  long long last_sample_ns_ = 0;         ///< wall time of the last sample processed
+  long long last_sample_ns_ = 0;
+  bool processed_in_run_ = false;  ///< a sample of the current run was answered (last_seq_ valid)         ///< wall time of the last sample processed
   bool observer_lost_ = false;           ///< realtime: estimates stale; compensation withheld
   unsigned long long fresh_streak_ = 0;  ///< fresh estimates since the observer came back
   unsigned long long last_seq_ = 0;

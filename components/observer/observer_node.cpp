@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include "../common/process.hpp"
+#include "aftc/input_checks.hpp"
 
 namespace aftc::observer {
 
@@ -30,6 +31,10 @@ ObserverNode::ObserverNode(const ObserverNodeConfig& config, const DesignResult&
         }
         if (samples_.size() > 256) samples_.erase(samples_.begin());
         if (next_k_ == kUnaligned) next_k_ = s.seq();  // joined a running run: start here
+        if (s.seq() < next_k_ || samples_.count(s.seq())) {
+          ++rejected_inputs_;  // duplicated or out of order: the first one counts
+          return;
+        }
         samples_[s.seq()] = s;
         drain_locked();
         cv_.notify_all();
@@ -101,6 +106,12 @@ void ObserverNode::drain_locked() {
     }
     std::array<double, 4> y{};
     for (int i = 0; i < 4; ++i) y[i] = sample.y()[i];
+    if (const char* problem = measurement_problem(y, InputLimits{})) {
+      // Rule: a rejected measurement is replaced by the observer's own prediction (no correction
+      // from it), so that the observer keeps its time base.
+      y = core_.predicted_measurement();
+      if (rejected_inputs_++ % 1000 == 0) spdlog::warn("sample {} rejected: {}", sample.seq(), problem);
+    }
     ObserverOutput out;
     if (!core_.step(y, u, out)) {
       ++rejected_inputs_;

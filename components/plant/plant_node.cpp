@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "../common/process.hpp"
+#include "aftc/input_checks.hpp"
 
 namespace aftc::plant {
 
@@ -267,8 +268,11 @@ void PlantNode::advance_locked(bool got, const aftc_msgs::ForceCommand& cmd) {
   bool late = false;
   std::array<double, 2> u = u_held_;
   if (got) {
-    const std::array<double, 2> received{cmd.u()[0], cmd.u()[1]};
+    std::array<double, 2> received{cmd.u()[0], cmd.u()[1]};
     if (finite2(received)) {
+      if (clamp_command(received, InputLimits{}) && clamped_commands_++ % 1000 == 0) {
+        spdlog::warn("command {} beyond the {} N command limit: clamped", k, InputLimits{}.command_limit_n);
+      }
       u = received;
       missing_streak_ = 0;
       round_trip_us_.record((dds::monotonic_ns() - sample_.stamp_ns()) * 1e-3);
@@ -368,7 +372,7 @@ void PlantNode::publish_health() {
   health_.deadline_missed_reader(command_reader_->deadline_missed());
   health_.deadline_missed_writer(sensor_writer_.deadline_missed());
   health_.late_commands(late_commands_);
-  health_.rejected_inputs(rejected_inputs_ + foreign_commands_);
+  health_.rejected_inputs(rejected_inputs_ + foreign_commands_ + clamped_commands_);
   health_.latency_p50_us(lat.p50);
   health_.latency_p99_us(lat.p99);
   health_.latency_max_us(lat.max);

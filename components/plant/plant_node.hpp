@@ -103,7 +103,8 @@ class PlantNode {
   eprosima::fastrtps::rtps::InstanceHandle_t controller_writer_;
   bool controller_writer_set_ = false;
   long long controller_writer_seen_ns_ = 0;
-  unsigned long long foreign_commands_ = 0;  ///< commands refused from a second controller
+  unsigned long long foreign_commands_ = 0;
+  unsigned long long clamped_commands_ = 0;  ///< commands beyond the command limit (clamped)  ///< commands refused from a second controller
   long long foreign_command_ns_ = 0;
   unsigned long fault_commands_received_ = 0;
   long long last_health_ns_ = 0;

@@ -36,6 +36,8 @@ class ObserverCore {
   /// replaced by the held one): corrects the state exactly, s_hat += Bd_u (u_applied - u_used).
   void correct_last_input(const std::array<double, kInputs>& u_used,
                           const std::array<double, kInputs>& u_applied) noexcept;
+  /// Ce s_hat_k: the measurement the observer expects now (replaces a rejected one).
+  std::array<double, kMeasurements> predicted_measurement() const noexcept;
   /// Current estimate f_hat_k (before step k).
   std::array<double, kFaults> f_hat() const noexcept;
   double sample_time_s() const noexcept { return T_; }

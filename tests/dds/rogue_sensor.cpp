@@ -1,0 +1,66 @@
+// Test tool: a misbehaving sensor writer. It learns the current run and sample index from the
+// plant's samples, then publishes bad samples for the same vehicle: NaN, a deflection beyond the
+// physical travel, and a duplicate of an old sequence number.
+//   aftc-test-rogue-sensor DOMAIN TOPIC_PREFIX QOS_FILE
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <mutex>
+#include <thread>
+
+#include "aftc/dds/endpoint.hpp"
+#include "aftc/dds/topics.hpp"
+
+namespace aftc {
+int rogue_main(int argc, char** argv) {
+  if (argc != 4) {
+    std::fprintf(stderr, "usage: %s DOMAIN TOPIC_PREFIX QOS_FILE\n", argv[0]);
+    return 2;
+  }
+  dds::ParticipantOptions o;
+  o.domain_id = std::atoi(argv[1]);
+  o.topic_prefix = argv[2];
+  o.qos_file = argv[3];
+  o.name = "rogue";
+  dds::Participant p(o);
+  std::mutex m;
+  aftc_msgs::SensorSample last;
+  std::atomic<int> seen{0};
+  dds::Reader<aftc_msgs::SensorSample, aftc_msgs::SensorSamplePubSubType> reader(
+      p, dds::topic::kSensor, "periodic_reader", [&](const aftc_msgs::SensorSample& s) {
+        std::lock_guard<std::mutex> lock(m);
+        last = s;
+        ++seen;
+      });
+  // Offer the same 3 ms deadline as the plant: a writer offering none would not match the readers.
+  dds::Writer<aftc_msgs::SensorSample, aftc_msgs::SensorSamplePubSubType> writer(p, dds::topic::kSensor, "periodic_writer", 1000.0);
+  for (int i = 0; i < 500 && (seen < 100 || writer.matched() < 2); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  if (seen < 100) {
+    std::fprintf(stderr, "rogue: no samples from the plant\n");
+    return 3;
+  }
+  aftc_msgs::SensorSample bad;
+  {
+    std::lock_guard<std::mutex> lock(m);
+    bad = last;
+  }
+  const unsigned long long k = bad.seq();
+  bad.seq(k + 3);
+  bad.y()[0] = std::nan("");
+  writer.write(bad);  // not finite
+  bad = last;
+  bad.seq(k + 6);
+  bad.y()[2] = 1.0;
+  writer.write(bad);  // a 1 m deflection
+  bad = last;
+  bad.seq(k > 20 ? k - 20 : 0);
+  writer.write(bad);  // an old sequence number
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  std::printf("rogue: 3 bad samples sent around sample %llu of run %u\n", k, bad.run_id());
+  return 0;
+}
+}  // namespace aftc
+
+int main(int argc, char** argv) { return aftc::rogue_main(argc, argv); }
