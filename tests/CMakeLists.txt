@@ -46,3 +46,9 @@ foreach(t lockstep_equals_sim realtime_inject stopped_writer supervisor_cli cont
   set_tests_properties(dds.${t} PROPERTIES LABELS multiprocess TIMEOUT 300)
   math(EXPR AFTC_DDS_TEST_DOMAIN "${AFTC_DDS_TEST_DOMAIN} + 1")
 endforeach()
+
+# libFuzzer over the config/scenario/gains parsers and the sample handling (clang + ASan, a
+# separate build), bounded in time; crashes found are fixed and kept in tests/fuzz/regressions/.
+add_test(NAME fuzz.parsers_and_samples
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR} 15)
+set_tests_properties(fuzz.parsers_and_samples PROPERTIES LABELS fuzz TIMEOUT 900)
