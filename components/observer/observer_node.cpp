@@ -147,7 +147,10 @@ int ObserverNode::run() {
     control.swap(run_inbox_);
     if (control) {
       const auto action = static_cast<dds::RunAction>(control->action());
-      if (action == dds::RunAction::Prepare || (action == dds::RunAction::Start && (!have_run_ || control->run_id() != run_id_))) {
+      // A prepare for the run already in progress (next_k_ > 0) must not reset it.
+      const bool running_it = have_run_ && control->run_id() == run_id_ && next_k_ != kUnaligned && next_k_ > 0;
+      if ((action == dds::RunAction::Prepare && !running_it) ||
+          (action == dds::RunAction::Start && (!have_run_ || control->run_id() != run_id_))) {
         reset_for_run(control->run_id(), true);
         spdlog::info("run {} '{}' prepared", control->run_id(), std::string(control->case_name()));
       }

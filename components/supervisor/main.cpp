@@ -194,9 +194,13 @@ int cmd_run(const Options& o) {
   nlohmann::ordered_json transport = nlohmann::ordered_json::array();
   const auto t_start = std::chrono::steady_clock::now();
   int rc = app::kExitOk;
+  int retries = 0;
   for (std::size_t i = 0; i < s.cases.size() && !app::stop_requested(); ++i) {
     const SimCase& c = s.cases[i];
-    const unsigned run_id = base + static_cast<unsigned>(i) + 1;
+    // A lockstep case that stalls (no progress for 10 s) is run once more from scratch with a new
+    // run id: lockstep is deterministic, so the result is the same; the retry is reported.
+    for (int attempt = 0; attempt < (lockstep ? 2 : 1); ++attempt) {
+    const unsigned run_id = base + static_cast<unsigned>(i) * 10 + static_cast<unsigned>(attempt) + 1;
     // 1. The case's fault schedule, acknowledged by the plant.
     if (c.fault) {
       for (std::size_t j = 0; j < s.faults.size(); ++j) {
@@ -267,10 +271,16 @@ int cmd_run(const Options& o) {
     result.records = supervisor::to_records(truth, design.config.design.fault_gain_n, expected, stats);
     result.metrics = compute_metrics(result.records, s.record_rate_hz);
     if (!complete) {
+      std::fprintf(stderr, "aftc-supervisor: case %s incomplete: %zu of %zu samples recorded (run %u)\n",
+                   c.name.c_str(), result.records.size(), expected, run_id);
+      if (lockstep && attempt == 0 && !app::stop_requested()) {
+        ++retries;
+        std::fprintf(stderr, "aftc-supervisor: lockstep stalled at sample %zu: running case %s again\n",
+                     result.records.size(), c.name.c_str());
+        continue;
+      }
       result.status = -300;
       rc = app::kExitFailure;
-      std::fprintf(stderr, "aftc-supervisor: case %s incomplete: %zu of %zu samples recorded\n", c.name.c_str(),
-                   result.records.size(), expected);
     }
     write_case_csv(csv_path, result.records);  // the final, complete file (atomic)
     const auto h = link.health();
@@ -298,7 +308,9 @@ int cmd_run(const Options& o) {
                                std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count());
     partial["transport"] = {{"timing", o.timing}, {"domain", o.common.domain}, {"cases", transport}};
     write_file_atomically(out_dir + "/report.json", partial.dump(2) + "\n");
-    if (!complete) break;
+    break;
+    }
+    if (!results.empty() && results.back().status != 0) break;
   }
   aftc_msgs::RunControl stop;
   stop.vehicle_id(o.common.vehicle_id);
@@ -306,7 +318,8 @@ int cmd_run(const Options& o) {
   link.send(stop);
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   auto report = make_report(s, design, results, elapsed);
-  report["transport"] = {{"timing", o.timing}, {"domain", o.common.domain}, {"cases", transport}};
+  report["transport"] = {{"timing", o.timing}, {"domain", o.common.domain}, {"lockstep_retries", retries},
+                         {"cases", transport}};
   write_file_atomically(out_dir + "/report.json", report.dump(2) + "\n");
   if (app::stop_requested()) {
     std::fprintf(stderr, "aftc-supervisor: interrupted; %zu case(s) written to %s\n", results.size(), out_dir.c_str());

@@ -7,7 +7,7 @@ WORK="$BUILD/tests/dds_work/$(basename "$0" .sh)"
 PREFIX="t$(basename "$0" .sh | tr -c 'a-z0-9\n' '_')_$$"
 rm -rf "$WORK"; mkdir -p "$WORK"
 PIDS=()
-COMMON=(--domain "$DOMAIN" --topic-prefix "$PREFIX" --log-level warn)
+COMMON=(--domain "$DOMAIN" --topic-prefix "$PREFIX" --log-level info)  # info: a failure shows its story
 
 cleanup() {
   local rc=$?
