@@ -50,6 +50,6 @@ endforeach()
 # libFuzzer over the config/scenario/gains parsers and the sample handling (clang + ASan, a
 # separate build), bounded in time; crashes found are fixed and kept in tests/fuzz/regressions/.
 add_test(NAME fuzz.parsers_and_samples
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR} 15)
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR} 30000)
 # RUN_SERIAL: its clang build must not steal the cores from the real-time tests.
 set_tests_properties(fuzz.parsers_and_samples PROPERTIES LABELS fuzz TIMEOUT 900 RUN_SERIAL TRUE)

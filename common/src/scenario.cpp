@@ -161,7 +161,8 @@ Scenario load_scenario(const std::string& path) {
     std::string vehicle;
     root.read("vehicle", vehicle);
     s.vehicle_path = resolve(path, vehicle);
-    if (!std::filesystem::is_regular_file(s.vehicle_path)) {
+    std::error_code ec;  // the non-throwing overload: a weird path (too long, ...) is just "not found"
+    if (!std::filesystem::is_regular_file(s.vehicle_path, ec)) {
       root.fail("vehicle", vehicle, "vehicle config not found (looked for " + s.vehicle_path + ")");
     }
     s.vehicle = load_vehicle_config(s.vehicle_path);  // its own errors name the vehicle file

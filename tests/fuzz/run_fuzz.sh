@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets with clang (ASan) and runs each for a bounded time over a seed
 # corpus made of the shipped files, plus the crashes found so far (kept in regressions/).
-# Usage: run_fuzz.sh SRC MAIN_BUILD [SECONDS per target]   (exit 1 if a target crashes)
+# Usage: run_fuzz.sh SRC MAIN_BUILD [RUNS per parser target]   (exit 1 if a target crashes)
+# Bounded by a fixed number of runs with a fixed seed (deterministic: what passes here passes in
+# CI) and by a time cap; the sample target gets 20x the runs (it is much faster).
 set -euo pipefail
-SRC="$1"; MAIN_BUILD="$2"; SECONDS_PER="${3:-15}"
+SRC="$1"; MAIN_BUILD="$2"; RUNS="${3:-30000}"
 BUILD="$MAIN_BUILD/fuzz"
 command -v clang++ > /dev/null || { echo "clang++ missing: apt-get install clang libclang-rt-14-dev"; exit 1; }
 cmake -S "$SRC/tests/fuzz" -B "$BUILD" -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang -DCMAKE_BUILD_TYPE=RelWithDebInfo > "$BUILD.configure.log" 2>&1 \
@@ -19,8 +21,9 @@ for t in config scenario gains sample; do
     sample) head -c 480 /dev/zero > "$work/$t/zeros";;
   esac
   [ -d "$SRC/tests/fuzz/regressions/$t" ] && cp "$SRC/tests/fuzz/regressions/$t"/* "$work/$t/" 2>/dev/null || true
-  echo "== fuzz_$t for ${SECONDS_PER} s"
-  ( cd "$BUILD" && ASAN_OPTIONS=detect_leaks=0 ./fuzz_$t -max_total_time="$SECONDS_PER" -max_len=4096 -timeout=10 \
+  runs=$RUNS; [ "$t" = sample ] && runs=$((RUNS * 20))
+  echo "== fuzz_$t: $runs runs"
+  ( cd "$BUILD" && ASAN_OPTIONS=detect_leaks=0 ./fuzz_$t -runs="$runs" -max_total_time=120 -max_len=4096 -timeout=10 \
       -rss_limit_mb=2048 -seed=1 -print_final_stats=1 "$work/$t" > "$BUILD/fuzz_$t.log" 2>&1 ) \
     || { tail -40 "$BUILD/fuzz_$t.log"; echo "fuzz_$t found a crash (input saved in $BUILD)"; exit 1; }
   grep -E "stat::number_of_executed_units|Done" "$BUILD/fuzz_$t.log" | tail -2

@@ -75,3 +75,20 @@ TEST(Scenario, BadFilesNameFileFieldAndValue) {
   expect_error("road: {type: csv, speed_kmh: 45, csv: missing.csv}\n", "road.csv_path", "missing.csv");
   expect_error("road: {type: random, speed_kmh: 45, white_noise: pink}\n", "road.white_noise", "pink");
 }
+
+TEST(Scenario, FuzzFoundInputsGiveConfigErrors) {
+  // Inputs the fuzzer found crashing (kept in tests/fuzz/regressions/scenario): each must now be
+  // a clean ConfigError, never another exception.
+  const std::string dir = std::string(AFTC_SOURCE_DIR) + "/tests/fuzz/regressions/scenario";
+  int n = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    ++n;
+    try {
+      load_scenario(entry.path().string());
+    } catch (const ConfigError&) {
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << entry.path() << ": " << e.what();
+    }
+  }
+  EXPECT_GE(n, 1);
+}

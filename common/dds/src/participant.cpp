@@ -14,7 +14,8 @@ using ReturnCode_t = eprosima::fastrtps::types::ReturnCode_t;
 
 Participant::Participant(const ParticipantOptions& o) : options_(o) {
   auto* factory = DomainParticipantFactory::get_instance();
-  if (o.qos_file.empty() || !std::filesystem::is_regular_file(o.qos_file)) {
+  std::error_code ec;
+  if (o.qos_file.empty() || !std::filesystem::is_regular_file(o.qos_file, ec)) {
     throw DdsError("QoS profiles file not found: '" + o.qos_file + "'");
   }
   if (factory->load_XML_profiles_file(o.qos_file) != ReturnCode_t::RETCODE_OK) {
