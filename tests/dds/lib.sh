@@ -40,3 +40,13 @@ json() { /usr/bin/python3 -c "import json,sys; j=json.load(open(sys.argv[1])); p
 supervisor() { "$BIN/supervisor/aftc-supervisor" "${COMMON[@]}" "$@"; }
 
 "$BIN/design/aftc-design" --out "$WORK/gains.yaml" > /dev/null
+
+# start_live_system: observer, controller and a plant running the paper bump road live
+# (realtime, --autostart), and waits until the supervisor sees all three. Sets SCEN.
+start_live_system() {
+  SCEN="$SRC/deploy/scenarios/paper-bump.yaml"
+  start observer --scenario "$SCEN" --gains "$WORK/gains.yaml"
+  start controller --scenario "$SCEN" --gains "$WORK/gains.yaml"
+  start plant --scenario "$SCEN" --autostart
+  supervisor --wait 30 status --json > "$WORK/up.json" || fail "components not up"
+}

@@ -3,10 +3,7 @@
 # are rejected by the controller and the observer by their documented rule, counted in their
 # health, and crash nothing: the live system keeps running.
 source "$(dirname "$0")/lib.sh"
-SCEN="$SRC/deploy/scenarios/paper-bump.yaml"
-for c in observer controller; do start "$c" --scenario "$SCEN" --gains "$WORK/gains.yaml"; done
-start plant --scenario "$SCEN" --autostart
-supervisor --wait 30 status --json > "$WORK/before.json" || fail "components not up"
+start_live_system
 "$BUILD/tests/aftc-test-rogue-sensor" "$DOMAIN" "$PREFIX" "$SRC/deploy/qos/aftc_qos.xml" > "$WORK/rogue.log" 2>&1 \
   || { cat "$WORK/rogue.log"; fail "rogue publisher failed"; }
 sleep 0.5

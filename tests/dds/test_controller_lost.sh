@@ -3,11 +3,7 @@
 # the actuators in the safe state (zero force) and says so in its health; when a controller comes
 # back the plant follows it again.
 source "$(dirname "$0")/lib.sh"
-SCEN="$SRC/deploy/scenarios/paper-bump.yaml"
-start observer --scenario "$SCEN" --gains "$WORK/gains.yaml"
-start controller --scenario "$SCEN" --gains "$WORK/gains.yaml"
-start plant --scenario "$SCEN" --autostart
-supervisor --wait 30 status --json > "$WORK/up.json" || fail "components not up"
+start_live_system
 sleep 1
 kill -KILL "$PID_controller"
 # Bound: 5 periods (5 ms) in the plant; the health that says so is published at 10 Hz, and the

@@ -3,11 +3,7 @@
 # notices, falls back to Controller I (compensation off) and reports degraded; a restarted
 # observer re-converges and compensation resumes only after its estimate has settled.
 source "$(dirname "$0")/lib.sh"
-SCEN="$SRC/deploy/scenarios/paper-bump.yaml"
-start observer --scenario "$SCEN" --gains "$WORK/gains.yaml"
-start controller --scenario "$SCEN" --gains "$WORK/gains.yaml"
-start plant --scenario "$SCEN" --autostart
-supervisor --wait 30 status --json > "$WORK/up.json" || fail "components not up"
+start_live_system
 supervisor inject --actuator both --kind offset --value 300 --id lost-offset > /dev/null || fail "inject failed"
 wait_controller() {  # state compensation_on timeout_s
   local deadline=$((SECONDS + $3)) st="" comp=""

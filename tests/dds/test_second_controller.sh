@@ -2,11 +2,7 @@
 # A second controller for the same vehicle (misconfiguration) is detected and refused: the plant
 # keeps following the first one, says so in its health, and never mixes the two command streams.
 source "$(dirname "$0")/lib.sh"
-SCEN="$SRC/deploy/scenarios/paper-bump.yaml"
-start observer --scenario "$SCEN" --gains "$WORK/gains.yaml"
-start controller --scenario "$SCEN" --gains "$WORK/gains.yaml"
-start plant --scenario "$SCEN" --autostart
-supervisor --wait 30 status --json > "$WORK/up.json" || fail "components not up"
+start_live_system
 "$BIN/controller/aftc-controller" "${COMMON[@]}" --scenario "$SCEN" --gains "$WORK/gains.yaml" --controller passive \
   > "$WORK/controller2.log" 2>&1 &
 SECOND=$!; PIDS+=($SECOND)
