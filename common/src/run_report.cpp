@@ -14,7 +14,8 @@ std::string csv_header() {
   return "t,road_f,road_r,y_zs_dot,y_phi_dot,y_defl_f,y_defl_r,"
          "zs,zs_dot,phi,phi_dot,zuf,zur,zuf_dot,zur_dot,"
          "zs_ddot,phi_ddot,defl_f,defl_r,tire_load_f,tire_load_r,"
-         "force_f,force_r,u_f,u_r,uN_f,uN_r,uC_f,uC_r,f_f,f_r,fhat_f,fhat_r,detected,compensation_on";
+         "force_f,force_r,u_f,u_r,uN_f,uN_r,uC_f,uC_r,f_f,f_r,fhat_f,fhat_r,detected,compensation_on,"
+         "estimate_valid,estimate_age,command_late,command_missing";
 }
 
 std::string csv_line(const SimRecord& r) {
@@ -27,6 +28,8 @@ std::string csv_line(const SimRecord& r) {
                      s.zs_ddot, s.phi_ddot, s.defl_f, s.defl_r, s.tire_load_f, s.tire_load_r, s.force[0],
                      s.force[1], r.u[0], r.u[1], r.uN[0], r.uN[1], r.uC[0], r.uC[1], r.f_true[0], r.f_true[1],
                      r.f_hat[0], r.f_hat[1], r.detected ? 1 : 0, r.compensation_on ? 1 : 0);
+  n += std::snprintf(buf + n, sizeof buf - n, ",%d,%lld,%d,%d", r.estimate_valid ? 1 : 0, r.estimate_age,
+                     r.command_late ? 1 : 0, r.command_missing ? 1 : 0);
   return std::string(buf, n);
 }
 

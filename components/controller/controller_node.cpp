@@ -12,6 +12,7 @@ namespace aftc::controller {
 ControllerNode::ControllerNode(const ControllerNodeConfig& config, const DesignResult& design, dds::Participant& p)
     : config_(config),
       core_(design, config.rate_hz, config.diagnosis, config.type, config.mode),
+      plant_silence_(config.rate_hz),
       command_writer_(p, dds::topic::kCommand, "periodic_writer", config.rate_hz),
       health_(p, config.vehicle_id, "controller") {
   const unsigned vid = config.vehicle_id;
@@ -58,6 +59,7 @@ ControllerNode::~ControllerNode() {
 void ControllerNode::reset_for_run(unsigned run_id, dds::Timing timing) {
   core_.reset();
   run_id_ = run_id;
+  last_sample_ns_ = 0;  // silence counts from the first sample of this run
   estimates_.clear();
   latest_estimate_.reset();
   while (!samples_.empty() && samples_.front().run_id() != run_id) samples_.pop_front();
@@ -110,6 +112,7 @@ void ControllerNode::process_sample(const aftc_msgs::SensorSample& s) {
   ControllerInput in;
   for (int i = 0; i < 4; ++i) in.y[i] = s.y()[i];
   in.estimate_valid = true;
+  unsigned long long estimate_seq = k;  // lockstep and k = 0: the estimate of this very sample
   if (k == 0) {
     in.f_hat = {0, 0};  // the observer starts from zero: f_hat_0 = 0 exactly
   } else if (timing_ == dds::Timing::Lockstep) {
@@ -120,6 +123,7 @@ void ControllerNode::process_sample(const aftc_msgs::SensorSample& s) {
   } else if (latest_estimate_ && latest_estimate_->seq() + config_.estimate_stale_samples >= k) {
     in.f_hat = {latest_estimate_->f_hat()[0], latest_estimate_->f_hat()[1]};
     in.residual_norm = latest_estimate_->residual_norm();
+    estimate_seq = latest_estimate_->seq();
     // After a loss, a returning observer starts from zero: trust it only once it has settled.
     if (observer_lost_ && ++fresh_streak_ >= static_cast<unsigned long long>(config_.settle_samples)) {
       observer_lost_ = false;
@@ -128,6 +132,7 @@ void ControllerNode::process_sample(const aftc_msgs::SensorSample& s) {
     in.estimate_valid = !observer_lost_;
   } else {
     in.estimate_valid = false;
+    estimate_seq = latest_estimate_ ? latest_estimate_->seq() : 0;
     ++stale_estimates_;
     fresh_streak_ = 0;
     if (!observer_lost_ && k > static_cast<unsigned long long>(config_.estimate_stale_samples)) {
@@ -156,6 +161,7 @@ void ControllerNode::process_sample(const aftc_msgs::SensorSample& s) {
   command_.compensation_on(out.compensation_on);
   command_.fault_detected(out.fault_detected);
   command_.estimate_valid(in.estimate_valid);
+  command_.estimate_seq(estimate_seq);
   command_.controller_type(dds::to_wire(core_.type()));
   command_.compensation_mode(dds::to_wire(core_.mode()));
   command_.stamp_ns(dds::monotonic_ns());
@@ -211,14 +217,12 @@ int ControllerNode::run() {
       auto& h = health_.message();
       const auto lat = latency_us_.summary();
       // Plant lost (or a run ended): no sample for 10 periods and at least 100 ms.
-      const double silent_s = (now - last_sample_ns_) * 1e-9;
-      const bool plant_silent = have_run_ && processed_ > 0 && silent_s > std::max(0.1, 10.0 / config_.rate_hz);
+      const bool plant_silent = have_run_ && plant_silence_.update(now, last_sample_ns_, last_seq_, "no commands");
       h.state(static_cast<unsigned char>(!have_run_ ? dds::HealthState::Ready
                                          : (observer_lost_ || plant_silent) ? dds::HealthState::Degraded
                                                                             : dds::HealthState::Running));
       h.detail(!have_run_      ? std::string("waiting for samples")
-               : plant_silent   ? "no samples from the plant for " + std::to_string(silent_s).substr(0, 5) +
-                                    " s (last sample " + std::to_string(last_seq_) + "): no commands"
+               : plant_silent   ? plant_silence_.detail()
                : observer_lost_ ? "observer lost: Controller I only (run " + std::to_string(run_id_) + ")"
                                 : "run " + std::to_string(run_id_));
       h.run_id(run_id_);

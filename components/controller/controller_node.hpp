@@ -24,6 +24,7 @@
 #include "aftc/controller_core.hpp"
 #include "aftc/dds/health.hpp"
 #include "aftc/latency_stats.hpp"
+#include "../common/plant_silence.hpp"
 
 namespace aftc::controller {
 
@@ -52,6 +53,7 @@ class ControllerNode {
 
   ControllerNodeConfig config_;
   ControllerCore core_;
+  app::PlantSilence plant_silence_;
   dds::Writer<aftc_msgs::ForceCommand, aftc_msgs::ForceCommandPubSubType> command_writer_;
   dds::HealthPublisher health_;
   std::unique_ptr<dds::Reader<aftc_msgs::SensorSample, aftc_msgs::SensorSamplePubSubType>> sensor_reader_;
@@ -71,8 +73,8 @@ class ControllerNode {
   dds::Timing timing_ = dds::Timing::Realtime;
   bool have_run_ = false;
   long long prepared_ns_ = 0;  ///< when a run control last prepared a run
-  long long last_sample_ns_ = 0;
-  bool processed_in_run_ = false;  ///< a sample of the current run was answered (last_seq_ valid)         ///< wall time of the last sample processed
+  long long last_sample_ns_ = 0;   ///< wall time of the last sample answered (0: none)
+  bool processed_in_run_ = false;  ///< a sample of the current run was answered (last_seq_ valid)
   bool observer_lost_ = false;           ///< realtime: estimates stale; compensation withheld
   unsigned long long fresh_streak_ = 0;  ///< fresh estimates since the observer came back
   unsigned long long last_seq_ = 0;

@@ -11,6 +11,7 @@ ObserverNode::ObserverNode(const ObserverNodeConfig& config, const DesignResult&
     : config_(config),
       core_(design, config.rate_hz),
       diagnosis_(config.diagnosis, config.rate_hz),
+      plant_silence_(config.rate_hz),
       estimate_writer_(p, dds::topic::kEstimate, "periodic_writer", config.rate_hz),
       health_(p, config.vehicle_id, "observer") {
   const unsigned vid = config.vehicle_id;
@@ -68,6 +69,7 @@ ObserverNode::~ObserverNode() {
 void ObserverNode::reset_for_run(unsigned run_id, bool from_start) {
   core_.reset();
   diagnosis_.reset();
+  last_sample_ns_ = 0;  // silence counts from the first sample of this run
   run_id_ = run_id;
   have_run_ = true;
   latest_sample_run_ = run_id;
@@ -83,7 +85,10 @@ void ObserverNode::reset_for_run(unsigned run_id, bool from_start) {
 void ObserverNode::drain_locked() {
   while (have_run_ && next_k_ != kUnaligned) {
     auto s = samples_.find(next_k_);
-    if (s == samples_.end()) return;
+    if (s == samples_.end()) {
+      if (!resolve_lost_samples_locked()) return;
+      continue;
+    }
     auto c = commands_.find(next_k_);
     std::array<double, 2> u = u_prev_;
     if (c != commands_.end()) {
@@ -106,7 +111,9 @@ void ObserverNode::drain_locked() {
     }
     std::array<double, 4> y{};
     for (int i = 0; i < 4; ++i) y[i] = sample.y()[i];
-    if (const char* problem = measurement_problem(y, InputLimits{})) {
+    if (sample.stamp_ns() == kBridgedStamp) {
+      y = core_.predicted_measurement();  // a lost sample: the observer's own prediction
+    } else if (const char* problem = measurement_problem(y, InputLimits{})) {
       // Rule: a rejected measurement is replaced by the observer's own prediction (no correction
       // from it), so that the observer keeps its time base.
       y = core_.predicted_measurement();
@@ -131,9 +138,44 @@ void ObserverNode::drain_locked() {
     estimate_.detected(detected);
     estimate_.stamp_ns(dds::monotonic_ns());
     estimate_writer_.write(estimate_);
+    last_sample_ns_ = dds::monotonic_ns();
     ++processed_;
     ++rate_window_count_;
   }
+}
+
+bool ObserverNode::resolve_lost_samples_locked() {
+  // The plant publishes in order on a reliable topic: when samples 3 or more ahead of the one
+  // awaited are here, the awaited ones are lost (the observer was frozen or starved for longer
+  // than the reader history holds). Without this the observer would wait for them forever.
+  const auto later = samples_.upper_bound(next_k_);
+  if (later == samples_.end() || samples_.rbegin()->first < next_k_ + 3) return false;
+  const unsigned long long first = later->first;
+  lost_samples_ += first - next_k_;
+  if (first - next_k_ > kMaxBridgedSamples) {
+    // Too many to bridge: the estimate restarts from zero at the first sample here (the
+    // controller has seen the estimates go stale and waits for them to settle again).
+    spdlog::warn("samples {}..{} lost (observer frozen or starved): estimates restart from zero at sample {}",
+                 next_k_, first - 1, first);
+    core_.reset();
+    diagnosis_.reset();
+    u_prev_ = {0, 0};
+    have_u_used_ = false;
+    commands_.erase(commands_.begin(), commands_.lower_bound(first));
+    next_k_ = first;
+    return true;
+  }
+  // A few lost: bridge each with the observer's own prediction (as for a rejected measurement)
+  // and the command of that step if it came (else the held one).
+  aftc_msgs::SensorSample placeholder = later->second;
+  for (unsigned long long k = next_k_; k < first; ++k) {
+    placeholder.seq(k);
+    placeholder.t_s(later->second.t_s() - static_cast<double>(first - k) * core_.sample_time_s());
+    placeholder.stamp_ns(kBridgedStamp);
+    placeholder.u_applied_prev() = u_used_;  // unknown: no correction
+    samples_[k] = placeholder;
+  }
+  return true;
 }
 
 int ObserverNode::run() {
@@ -162,8 +204,16 @@ int ObserverNode::run() {
     if (health_.due()) {
       const long long now = dds::monotonic_ns();
       auto& h = health_.message();
-      h.state(static_cast<unsigned char>(have_run_ ? dds::HealthState::Running : dds::HealthState::Ready));
-      h.detail(have_run_ ? "run " + std::to_string(run_id_) : std::string("waiting for samples"));
+      const bool plant_silent = have_run_ && plant_silence_.update(
+          now, last_sample_ns_, next_k_ == kUnaligned || next_k_ == 0 ? 0 : next_k_ - 1, "no estimates");
+      h.state(static_cast<unsigned char>(!have_run_     ? dds::HealthState::Ready
+                                         : plant_silent ? dds::HealthState::Degraded
+                                                        : dds::HealthState::Running));
+      h.detail(!have_run_     ? std::string("waiting for samples")
+               : plant_silent ? plant_silence_.detail()
+               : lost_samples_ > 0 ? "run " + std::to_string(run_id_) + " (" + std::to_string(lost_samples_) +
+                                         " samples lost and bridged or restarted)"
+                              : "run " + std::to_string(run_id_));
       h.run_id(run_id_);
       h.seq(next_k_);
       h.loop_rate_hz(rate_window_count_ / std::max(1e-9, (now - rate_window_ns_) * 1e-9));
@@ -179,8 +229,8 @@ int ObserverNode::run() {
     }
   }
   health_.publish_state(dds::HealthState::Stopping, "stopping");
-  spdlog::info("stopped cleanly ({} estimates, {} held commands, {} input corrections, {} rejected inputs)", processed_,
-               held_commands_, corrections_, rejected_inputs_);
+  spdlog::info("stopped cleanly ({} estimates, {} held commands, {} input corrections, {} rejected inputs, {} lost samples)",
+               processed_, held_commands_, corrections_, rejected_inputs_, lost_samples_);
   return app::kExitOk;
 }
 

@@ -16,6 +16,7 @@
 #include "aftc/controller_core.hpp"
 #include "aftc/dds/health.hpp"
 #include "aftc/observer_core.hpp"
+#include "../common/plant_silence.hpp"
 
 namespace aftc::observer {
 
@@ -35,11 +36,18 @@ class ObserverNode {
   /// from_start: the run begins at sample 0; else align to the next sample that arrives.
   void reset_for_run(unsigned run_id, bool from_start);  // needs mutex_
   void drain_locked();  // processes every sample whose command is there; needs mutex_
+  /// Samples that will never come (lost while frozen): bridged by prediction when at most
+  /// kMaxBridgedSamples, else the estimate restarts at the first sample here. Needs mutex_.
+  /// Returns false when nothing is lost (yet).
+  bool resolve_lost_samples_locked();
   static constexpr unsigned long long kUnaligned = ~0ULL;
+  static constexpr unsigned long long kMaxBridgedSamples = 10;
+  static constexpr long long kBridgedStamp = -1;  ///< marks a placeholder for a lost sample
 
   ObserverNodeConfig config_;
   ObserverCore core_;
   FaultDiagnosis diagnosis_;
+  app::PlantSilence plant_silence_;
   dds::Writer<aftc_msgs::FaultEstimate, aftc_msgs::FaultEstimatePubSubType> estimate_writer_;
   dds::HealthPublisher health_;
   std::unique_ptr<dds::Reader<aftc_msgs::SensorSample, aftc_msgs::SensorSamplePubSubType>> sensor_reader_;
@@ -54,6 +62,7 @@ class ObserverNode {
   unsigned latest_sample_run_ = 0;
   bool sample_run_seen_ = false;
   long long prepared_ns_ = 0;  ///< when a run control last prepared a run
+  long long last_sample_ns_ = 0;  ///< wall time of the last sample turned into an estimate (0: none)
 
   unsigned run_id_ = 0;
   bool have_run_ = false;
@@ -63,7 +72,7 @@ class ObserverNode {
   bool have_u_used_ = false;
   unsigned long long corrections_ = 0;  ///< steps corrected to the input the plant really applied
   aftc_msgs::FaultEstimate estimate_;
-  unsigned long long processed_ = 0, held_commands_ = 0, rejected_inputs_ = 0;
+  unsigned long long processed_ = 0, held_commands_ = 0, rejected_inputs_ = 0, lost_samples_ = 0;
   long long rate_window_ns_ = 0;
   unsigned long long rate_window_count_ = 0;
 };

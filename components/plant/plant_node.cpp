@@ -1,5 +1,6 @@
 #include "plant_node.hpp"
 
+#include <chrono>
 #include <spdlog/spdlog.h>
 #include <time.h>
 #include <unistd.h>
@@ -328,7 +329,14 @@ void PlantNode::advance_locked(bool got, const aftc_msgs::ForceCommand& cmd) {
     truth_.f_hat_used() = cmd.f_hat_used();
     truth_.fault_detected(cmd.fault_detected());
     truth_.compensation_on(cmd.compensation_on());
+    truth_.estimate_valid(cmd.estimate_valid());
+    truth_.estimate_seq(cmd.estimate_seq());
     truth_.command_latency_ns(cmd.stamp_ns() - cmd.sample_stamp_ns());
+  }
+  if (missing) {  // the safe state applies no controller part at all
+    truth_.uN() = {0.0, 0.0};
+    truth_.uC() = {0.0, 0.0};
+    truth_.compensation_on(false);
   }
   truth_writer_.write(truth_);
   run_.k = k + 1;
@@ -381,10 +389,21 @@ void PlantNode::publish_health() {
   health_writer_.write(health_);
 }
 
+namespace {
+// A live run's id is new at every plant start (tenths of a second of the wall clock, above the
+// supervisor's run ids), so that observer and controller see a restarted plant as a new run and
+// join it, instead of rejecting its first samples as duplicates of the dead plant's.
+unsigned live_run_id() {
+  const auto now = std::chrono::system_clock::now().time_since_epoch();
+  const long long tenths = std::chrono::duration_cast<std::chrono::milliseconds>(now).count() / 100;
+  return 4000000000u + static_cast<unsigned>(tenths % 290000000);
+}
+}  // namespace
+
 int PlantNode::run() {
   if (config_.autostart) {
     std::lock_guard<std::mutex> step_lock(step_mutex_);
-    prepare(1, config_.autostart_timing, config_.autostart_duration_s, "autostart");
+    prepare(live_run_id(), config_.autostart_timing, config_.autostart_duration_s, "autostart");
     run_.started = true;
     run_.t0_ns = dds::monotonic_ns();
     rate_window_start_ns_ = run_.t0_ns;

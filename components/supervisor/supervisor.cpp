@@ -161,6 +161,10 @@ SimRecord to_record(const aftc_msgs::PlantTruth& m, double fault_unit_n) {
   r.f_hat = {m.f_hat_used()[0], m.f_hat_used()[1]};
   r.detected = m.fault_detected();
   r.compensation_on = m.compensation_on();
+  r.estimate_valid = m.estimate_valid();
+  r.estimate_age = static_cast<long long>(m.seq()) - static_cast<long long>(m.estimate_seq());
+  r.command_late = m.command_late();
+  r.command_missing = m.command_missing();
   return r;
 }
 

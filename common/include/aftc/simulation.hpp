@@ -24,6 +24,11 @@ struct SimRecord {
   std::array<double, 2> f_hat{};   ///< estimate used at this sample [fault units]
   bool detected = false;
   bool compensation_on = false;
+  // How the command came about (a single-process run: always fresh, estimate of this sample).
+  bool estimate_valid = true;   ///< the controller had a usable fault estimate
+  long long estimate_age = 0;   ///< samples between this sample and the estimate used
+  bool command_late = false;    ///< the plant held the previous command (none in time)
+  bool command_missing = false; ///< no controller: the actuators were in the safe state
 };
 
 /// The indicators of report.json ("rms" keys), in this order.
