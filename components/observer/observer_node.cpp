@@ -30,8 +30,9 @@ ObserverNode::ObserverNode(const ObserverNodeConfig& config, const DesignResult&
           cv_.notify_all();
           return;
         }
-        if (samples_.size() > 256) samples_.erase(samples_.begin());
         if (next_k_ == kUnaligned) next_k_ = s.seq();  // joined a running run: start here
+        samples_.erase(samples_.begin(), samples_.lower_bound(next_k_));  // nothing older is needed
+        if (samples_.size() > 256) samples_.erase(samples_.begin());     // then lost_samples resolves it
         if (s.seq() < next_k_ || samples_.count(s.seq())) {
           ++rejected_inputs_;  // duplicated or out of order: the first one counts
           return;
@@ -93,8 +94,8 @@ void ObserverNode::drain_locked() {
     std::array<double, 2> u = u_prev_;
     if (c != commands_.end()) {
       u = {c->second.u()[0], c->second.u()[1]};
-    } else if (samples_.count(next_k_ + 2)) {
-      ++held_commands_;  // realtime: command k never came, the plant held u_{k-1}
+    } else if (samples_.upper_bound(next_k_ + 1) != samples_.end()) {
+      ++held_commands_;  // realtime: command k never came (a sample two or more ahead is here): the plant held u_{k-1}
     } else {
       return;  // wait for command k
     }

@@ -1,0 +1,186 @@
+#!/usr/bin/env python3
+"""Outages in a recorded real-time run (a run directory's case CSV, written by aftc-supervisor run):
+stretches where the controller had no fresh fault estimate (observer lost) and where the plant got
+no command (controller lost), with the degraded-mode rules checked on every sample.
+
+  outages.py check CSV [--samples N] [--min-estimate-outages K] [--min-command-outages K]
+      asserts the rules (exit 1 with the reason if one fails) and prints each outage
+  outages.py report CSV --events EVENTS.json
+      a Markdown table of each injected event (from the soak benchmark) and its outage
+
+Rules (README, degraded modes), in loop periods:
+  - a command the controller sent never uses an estimate older than STALE periods with compensation:
+    from the first such sample on it is Controller I only (estimate_valid 0, uC 0);
+  - after an estimate outage, compensation resumes only after SETTLE consecutive fresh estimates,
+    and with a settled estimate (|f_hat - f| < 10 % of |f|, when a fault is applied);
+  - after SAFE periods without a command the plant applies zero force.
+"""
+import argparse
+import csv
+import json
+import sys
+
+STALE, SETTLE, SAFE = 5, 500, 5
+
+
+def load(path):
+    rows = []
+    with open(path) as f:
+        reader = csv.reader(f)
+        header = next(reader)
+        for r in reader:
+            if len(r) == len(header):  # a torn last line (killed recorder) is dropped
+                rows.append(dict(zip(header, r)))
+    return rows
+
+
+def I(r, c):
+    return int(r[c])
+
+
+def F(r, c):
+    return float(r[c])
+
+
+def estimate_outages(rows):
+    """[(first, end)) index ranges where the commands sent used estimates older than STALE."""
+    out, i = [], 0
+    while i < len(rows):
+        if not I(rows[i], "command_late") and I(rows[i], "estimate_age") > STALE:
+            j = i
+            while j < len(rows) and (I(rows[j], "estimate_age") > STALE or I(rows[j], "command_late")):
+                j += 1
+            out.append((i, j))
+            i = j
+        else:
+            i += 1
+    return out
+
+
+def command_outages(rows):
+    """[(first, end)) index ranges of consecutive periods without a fresh command."""
+    out, i = [], 0
+    while i < len(rows):
+        if I(rows[i], "command_late"):
+            j = i
+            while j < len(rows) and I(rows[j], "command_late"):
+                j += 1
+            out.append((i, j))
+            i = j
+        else:
+            i += 1
+    return out
+
+
+def resumption(rows, end):
+    """Index where compensation came back after an estimate outage ending at `end`, or None."""
+    return next((k for k in range(end, len(rows)) if I(rows[k], "compensation_on")), None)
+
+
+def check(rows, min_estimate_outages, min_command_outages):
+    stale = [r for r in rows if not I(r, "command_late") and I(r, "estimate_age") > STALE]
+    bad = [r["t"] for r in stale if I(r, "estimate_valid") or I(r, "compensation_on") or F(r, "uC_f") or F(r, "uC_r")]
+    assert not bad, f"compensation from an estimate older than {STALE} periods at t = {bad[:5]}"
+    lasting = [(a, b) for a, b in estimate_outages(rows) if b - a > 100]
+    assert len(lasting) >= min_estimate_outages, f"expected {min_estimate_outages} observer outages, found {lasting}"
+    for a, b in lasting:
+        back = resumption(rows, b)
+        assert back is not None, f"compensation never resumed after the outage at t = {rows[a]['t']}"
+        assert back - b >= SETTLE, f"compensation resumed {back - b} samples after the estimates came back"
+        f = max(abs(F(rows[back], "f_f")), abs(F(rows[back], "f_r")))
+        err = max(abs(F(rows[back], "fhat_f") - F(rows[back], "f_f")), abs(F(rows[back], "fhat_r") - F(rows[back], "f_r")))
+        assert f == 0 or err < 0.1 * f, f"resumed with an unsettled estimate (error {err:.3f} units of {f:.3f})"
+        print(f"observer outage t = {rows[a]['t']}..{rows[b - 1]['t']} s: Controller I from the first sample with an "
+              f"estimate older than {STALE} periods; compensation back {back - b} samples after fresh estimates "
+              f"(estimate error {err:.3f} units)")
+    for a, b in command_outages(rows):
+        for k in range(a, b):
+            want = (k - a + 1) >= SAFE
+            assert I(rows[k], "command_missing") == want, \
+                f"t = {rows[k]['t']}: {k - a + 1} periods without a command, safe state {rows[k]['command_missing']}"
+            if want:
+                assert F(rows[k], "u_f") == 0 and F(rows[k], "u_r") == 0, f"t = {rows[k]['t']}: force in the safe state"
+    long_ones = [(a, b) for a, b in command_outages(rows) if b - a > 300]
+    assert len(long_ones) >= min_command_outages, f"expected {min_command_outages} controller outages, found {long_ones}"
+    for a, b in long_ones:
+        assert b < len(rows), f"the plant never followed a controller again after t = {rows[a]['t']}"
+        print(f"controller outage t = {rows[a]['t']}..{rows[b - 1]['t']} s: zero force from the {SAFE}th period without "
+              f"a command ({b - a} periods in all); followed the controller again at t = {rows[b]['t']}")
+    late = sum(1 for r in rows if I(r, "command_late"))
+    print(f"{late} late or missing commands in {len(rows)} periods")
+
+
+def report(rows, events, rate_hz=1000.0):
+    """One line per event: the outage it caused, how fast it was noticed, how long recovery took."""
+    ms = 1000.0 / rate_hz
+    est, cmd = estimate_outages(rows), command_outages(rows)
+    lines = ["| t [s] | event | noticed after | safe action | restarted at [s] | recovered after restart [s] |",
+             "|---|---|---|---|---|---|"]
+    detect, recover = {"observer": [], "controller": []}, {"observer": [], "controller": []}
+    for e in events:
+        t_kill = e["t_kill"]
+        k_kill = int(round(t_kill * rate_hz))
+        if e["component"] == "observer":
+            o = next(((a, b) for a, b in est if b > k_kill - 200 and b - a > 100), None)
+            if o is None:
+                lines.append(f"| {t_kill:.1f} | {e['signal']} observer | not seen | | | |")
+                continue
+            a, b = o
+            last_fresh = max(k for k in range(max(0, a - 50), a + 1) if I(rows[k], "estimate_age") <= STALE)
+            noticed = (a - last_fresh) * ms
+            back = resumption(rows, b)
+            rec = (back / rate_hz - e["t_restart"]) if back is not None else float("nan")
+            lines.append(f"| {t_kill:.1f} | {e['signal']} observer | {noticed:.0f} ms after its last estimate | "
+                         f"Controller I | {e['t_restart']:.1f} | {rec:.2f} (compensation back) |")
+        else:
+            o = next(((a, b) for a, b in cmd if b > k_kill - 200 and b - a > 100), None)
+            if o is None:
+                lines.append(f"| {t_kill:.1f} | {e['signal']} controller | not seen | | | |")
+                continue
+            a, b = o
+            first_missing = next(k for k in range(a, b) if I(rows[k], "command_missing"))
+            noticed = (first_missing - a + 1) * ms
+            rec = b / rate_hz - e["t_restart"]
+            lines.append(f"| {t_kill:.1f} | {e['signal']} controller | {noticed:.0f} ms after its last command | "
+                         f"zero force | {e['t_restart']:.1f} | {rec:.2f} (commands back) |")
+        detect[e["component"]].append(noticed)
+        recover[e["component"]].append(rec)
+    late = sum(1 for r in rows if I(r, "command_late"))
+    in_outages = sum(b - a for a, b in cmd if b - a > 100)
+    summary = {c: {"events": len(detect[c]), "noticed_max_ms": max(detect[c], default=float("nan")),
+                   "recovered_max_s": max(recover[c], default=float("nan"))} for c in detect}
+    return lines, {"samples": len(rows), "late_commands": late, "late_outside_outages": late - in_outages,
+                   "summary": summary}
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("action", choices=["check", "report"])
+    ap.add_argument("csv")
+    ap.add_argument("--samples", type=int, default=0, help="check: the number of samples the run must have")
+    ap.add_argument("--rate", type=float, default=1000.0)
+    ap.add_argument("--min-estimate-outages", type=int, default=0)
+    ap.add_argument("--min-command-outages", type=int, default=0)
+    ap.add_argument("--events", help="report: JSON list of {component, signal, t_kill, t_restart}")
+    a = ap.parse_args()
+    rows = load(a.csv)
+    if a.samples:
+        assert len(rows) == a.samples, f"{len(rows)} samples recorded, {a.samples} expected"
+    ts = [F(r, "t") for r in rows]
+    gaps = [(x, y) for x, y in zip(ts, ts[1:]) if abs(y - x - 1.0 / a.rate) > 1e-6]
+    assert not gaps, f"the recording has gaps: {gaps[:5]}"
+    if a.action == "check":
+        check(rows, a.min_estimate_outages, a.min_command_outages)
+    else:
+        lines, totals = report(rows, json.load(open(a.events)), a.rate)
+        print("\n".join(lines))
+        print()
+        print(json.dumps(totals))
+
+
+if __name__ == "__main__":
+    try:
+        main()
+    except AssertionError as e:
+        print(f"FAIL: {e}", file=sys.stderr)
+        sys.exit(1)
