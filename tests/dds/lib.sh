@@ -17,6 +17,8 @@ cleanup() {
     for _ in $(seq 50); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
     kill -KILL "$pid" 2>/dev/null || true
   done
+  # Safety net: any process of this test (its topic prefix is unique) that escaped the list.
+  pkill -KILL -f -- "--topic-prefix $PREFIX( |$)" 2>/dev/null || true
   if [ $rc -ne 0 ]; then
     echo "---- logs of $(basename "$0") (exit $rc)"; for f in "$WORK"/*.log; do [ -f "$f" ] && { echo "== $f"; tail -n 30 "$f"; }; done
   fi
@@ -38,6 +40,13 @@ fail() { echo "FAIL: $*" >&2; exit 1; }
 json() { /usr/bin/python3 -c "import json,sys; j=json.load(open(sys.argv[1])); print($2)" "$1"; }
 
 supervisor() { "$BIN/supervisor/aftc-supervisor" "${COMMON[@]}" "$@"; }
+# supervisor_bg LOG ARGS...: the supervisor binary itself in the background (a backgrounded shell
+# function would be a subshell, and $! not the process to kill); sets SUP_PID.
+supervisor_bg() {
+  local log="$1"; shift
+  "$BIN/supervisor/aftc-supervisor" "${COMMON[@]}" "$@" > "$log" 2>&1 &
+  SUP_PID=$!; PIDS+=($SUP_PID)
+}
 
 "$BIN/design/aftc-design" --out "$WORK/gains.yaml" > /dev/null
 

@@ -13,9 +13,8 @@ cases:
   - {name: II_live, controller: II, fault: false}
 YAML
 for c in observer controller plant; do start "$c" --scenario "$WORK/realtime.yaml" --gains "$WORK/gains.yaml"; done
-supervisor --gains "$WORK/gains.yaml" --wait 30 run "$WORK/realtime.yaml" --timing realtime --out "$WORK/run" \
-  > "$WORK/supervisor.log" 2>&1 &
-RUN_PID=$!; PIDS+=($RUN_PID)
+supervisor_bg "$WORK/supervisor.log" --gains "$WORK/gains.yaml" --wait 30 run "$WORK/realtime.yaml" --timing realtime --out "$WORK/run"
+RUN_PID=$SUP_PID
 # Wait until the plant is running the case, then inject a 300 N offset on both actuators.
 for _ in $(seq 300); do
   supervisor status --json --wait 1 > "$WORK/status.json" 2>/dev/null || true

@@ -5,12 +5,15 @@
 # shows the current fault, mode and the components' health at once (transient-local health).
 source "$(dirname "$0")/lib.sh"
 start_live_system
-supervisor watch > "$WORK/watch.log" 2>&1 &
-WATCH=$!; PIDS+=($WATCH)
+supervisor_bg "$WORK/watch.log" watch
+WATCH=$SUP_PID
+for _ in $(seq 100); do grep -q "controller" "$WORK/watch.log" 2>/dev/null && break; sleep 0.1; done
 supervisor --timeout 5 inject --actuator both --kind offset --value 300 --id keep-offset > /dev/null || fail "inject failed"
 supervisor --timeout 5 mode --compensation off > /dev/null || fail "mode failed"
 sleep 1
 kill -KILL "$WATCH"; wait "$WATCH" 2>/dev/null || true
+kill -0 "$WATCH" 2>/dev/null && fail "the watching supervisor survived SIGKILL?"
+pgrep -f -- "--topic-prefix $PREFIX .*watch" > /dev/null && fail "a watching supervisor is still running"
 supervisor --wait 5 status --json > "$WORK/a.json" || fail "no status after the supervisor died"
 sleep 2
 # A new supervisor: one status query, with a short wait (the health is transient-local).
