@@ -1,0 +1,98 @@
+#!/usr/bin/env bash
+# Soak benchmark (not a test): a real-time run at 1 kHz over loopback DDS, recorded by the
+# supervisor, with a component killed (or frozen) and restarted every PERIOD seconds, in turn:
+# observer SIGKILL, controller SIGKILL, observer SIGSTOP/SIGCONT. Writes bench/SOAK.md: for each
+# event how fast it was noticed and what was done, the time to recover after the restart, the
+# late commands, and whether the recording is complete (every sample, no gap).
+# The plant is not killed: it is the simulated vehicle and the recorder's source (its loss is
+# covered by tests/dds/test_plant_lost.sh).
+# Usage: bench/soak.sh [build-dir] [duration_s=600] [period_s=30]
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+build="${1:-$here/build}"; duration="${2:-600}"; period="${3:-30}"
+bin="$build/components"
+work="$build/bench/soak"; rm -rf "$work"; mkdir -p "$work"
+domain=89
+common=(--domain "$domain" --topic-prefix "soak$$" --log-level warn)
+pids=()
+cleanup() {
+  for p in "${pids[@]:-}"; do kill -CONT "$p" 2>/dev/null || true; kill -TERM "$p" 2>/dev/null || true; done
+  wait 2>/dev/null || true
+}
+trap cleanup EXIT INT TERM
+cat > "$work/soak.yaml" <<YAML
+name: soak
+description: class-C random road at 20 km/h, a 300 N offset fault on both actuators from t = 1 s
+vehicle: $here/deploy/config/vehicle.yaml
+duration_s: $duration
+rate_hz: 1000
+road: {type: random, speed_kmh: 20, iso_class: C}
+fault:
+  unit: newton
+  events: [{t: 1.0, actuator: both, kind: offset, value: 300}]
+cases: [{name: II_soak, controller: II, fault: true}]
+YAML
+"$bin/design/aftc-design" --out "$work/gains.yaml" > /dev/null
+declare -A pid
+start() { "$bin/$1/aftc-$1" "${common[@]}" --scenario "$work/soak.yaml" --gains "$work/gains.yaml" >> "$work/$1.log" 2>&1 &
+          pid[$1]=$!; pids+=($!); }
+for c in observer controller plant; do start "$c"; done
+"$bin/supervisor/aftc-supervisor" "${common[@]}" --gains "$work/gains.yaml" --wait 30 run "$work/soak.yaml" \
+  --timing realtime --out "$work/run" > "$work/supervisor.log" 2>&1 &
+run_pid=$!; pids+=($run_pid)
+csv="$work/run/II_soak.csv"
+sim_t() { local t; t=$(tail -n 2 "$csv" 2>/dev/null | head -n 1 | cut -d, -f1) || true; [[ "$t" =~ ^[0-9.]+$ ]] && echo "$t" || echo 0; }
+until_t() { while awk -v a="$(sim_t)" -v b="$1" 'BEGIN{exit !(a < b)}'; do kill -0 "$run_pid" 2>/dev/null || return 1; sleep 0.05; done; }
+events="["; n=0
+for ((t = period; t < duration - 5; t += period)); do
+  until_t "$t" || break
+  case $((n % 3)) in
+    0) comp=observer; sig=SIGKILL;;
+    1) comp=controller; sig=SIGKILL;;
+    2) comp=observer; sig=SIGSTOP;;
+  esac
+  t_kill=$(sim_t)
+  if [ "$sig" = SIGKILL ]; then kill -KILL "${pid[$comp]}"; wait "${pid[$comp]}" 2>/dev/null || true; else kill -STOP "${pid[$comp]}"; fi
+  until_t "$(awk -v a="$t_kill" 'BEGIN{print a + 1.0}')" || break
+  if [ "$sig" = SIGKILL ]; then start "$comp"; else kill -CONT "${pid[$comp]}"; fi
+  t_restart=$(sim_t)
+  [ $n -gt 0 ] && events+=","
+  events+="{\"component\": \"$comp\", \"signal\": \"$sig\", \"t_kill\": $t_kill, \"t_restart\": $t_restart}"
+  n=$((n + 1))
+  echo "$(date +%T) t = $t_kill s: $sig $comp, back at t = $t_restart s"
+done
+events+="]"; echo "$events" > "$work/events.json"
+wait "$run_pid" || echo "the supervisor's run failed (see $work/supervisor.log)"
+{
+  echo "# Soak: $duration s real time at 1 kHz, a component killed or frozen every $period s"
+  echo
+  echo "Measured $(date -u +%Y-%m-%d) by \`bench/soak.sh\` on $(nproc) cores ($(uname -sr)), loopback UDP."
+  echo "Class-C random road at 20 km/h, Controller II compensating a 300 N offset fault on both actuators."
+  echo "Events in turn: observer SIGKILL, controller SIGKILL, observer SIGSTOP; restarted (SIGCONT) 1 s later."
+  echo "\"noticed after\" counts loop periods from the component's last output to the first sample handled"
+  echo "in the degraded mode; restart times are read from the recording's progress (+- 0.1 s)."
+  echo
+  python3 "$here/tests/dds/outages.py" report "$csv" --events "$work/events.json" --samples $((duration * 1000)) \
+    > "$work/report.txt" 2>&1 && rc=0 || rc=$?
+  head -n -2 "$work/report.txt"
+  echo
+  if [ $rc -eq 0 ]; then
+    python3 - "$work/report.txt" "$work/run/report.json" <<'PY'
+import json, sys
+totals = json.loads(open(sys.argv[1]).read().strip().splitlines()[-1])
+rep = json.load(open(sys.argv[2]))
+tr = rep["transport"]["cases"][0]
+print(f"Recording complete: {totals['samples']} samples, no gap (checked sample by sample).")
+print(f"Late or missing commands: {totals['late_commands']} in all, {totals['late_outside_outages']} outside the "
+      f"controller outages ({100.0 * totals['late_outside_outages'] / totals['samples']:.2f} %).")
+print(f"Sensor-to-command latency: p50 {tr['sensor_to_command_us']['p50']:.0f} us, p99 {tr['sensor_to_command_us']['p99']:.0f} us, "
+      f"max {tr['sensor_to_command_us']['max']:.0f} us.")
+for c, s in totals["summary"].items():
+    print(f"{c}: {s['events']} events, noticed within {s['noticed_max_ms']:.0f} ms at worst, "
+          f"recovered within {s['recovered_max_s']:.2f} s of the restart at worst.")
+PY
+  else
+    echo "**The recording check failed:** $(tail -n 1 "$work/report.txt")"
+  fi
+} > "$here/bench/SOAK.md"
+cat "$here/bench/SOAK.md"
