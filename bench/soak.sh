@@ -81,8 +81,12 @@ wait "$run_pid" || echo "the supervisor's run failed (see $work/supervisor.log)"
 import json, sys
 totals = json.loads(open(sys.argv[1]).read().strip().splitlines()[-1])
 rep = json.load(open(sys.argv[2]))
-tr = rep["transport"]["cases"][0]
-print(f"Recording complete: {totals['samples']} samples, no gap (checked sample by sample).")
+tr = rep["transport"]["cases"][0] if rep.get("transport", {}).get("cases") else {"sensor_to_command_us": {"p50": float("nan"), "p99": float("nan"), "max": float("nan")}}
+if totals["lost"] == 0 and totals["samples"] == totals["expected"]:
+    print(f"Recording complete: {totals['samples']} samples, no gap (checked sample by sample).")
+else:
+    print(f"Recording NOT complete: {totals['samples']} of {totals['expected']} samples, {totals['lost']} lost in "
+          f"{totals['gaps']} gaps (truth samples the recorder never received; the CSV shows the gaps).")
 print(f"Late or missing commands: {totals['late_commands']} in all, {totals['late_outside_outages']} outside the "
       f"controller outages ({100.0 * totals['late_outside_outages'] / totals['samples']:.2f} %).")
 print(f"Sensor-to-command latency: p50 {tr['sensor_to_command_us']['p50']:.0f} us, p99 {tr['sensor_to_command_us']['p99']:.0f} us, "

@@ -6,7 +6,8 @@ no command (controller lost), with the degraded-mode rules checked on every samp
   outages.py check CSV [--samples N] [--min-estimate-outages K] [--min-command-outages K]
       asserts the rules (exit 1 with the reason if one fails) and prints each outage
   outages.py report CSV --events EVENTS.json
-      a Markdown table of each injected event (from the soak benchmark) and its outage
+      a Markdown table of each injected event (from the soak benchmark) and its outage, then a
+      JSON line of totals (samples, lost, late commands, worst detection and recovery)
 
 Rules (README, degraded modes), in loop periods:
   - a command the controller sent never uses an estimate older than STALE periods with compensation:
@@ -110,9 +111,11 @@ def check(rows, min_estimate_outages, min_command_outages):
     print(f"{late} late or missing commands in {len(rows)} periods")
 
 
-def report(rows, events, rate_hz=1000.0):
-    """One line per event: the outage it caused, how fast it was noticed, how long recovery took."""
+def report(rows, events, rate_hz=1000.0, expected=0):
+    """One line per event: the outage it caused, how fast it was noticed, how long recovery took.
+    Works on recordings with lost samples (sample indices from the times, not row numbers)."""
     ms = 1000.0 / rate_hz
+    ks = [int(round(F(r, "t") * rate_hz)) for r in rows]
     est, cmd = estimate_outages(rows), command_outages(rows)
     lines = ["| t [s] | event | noticed after | safe action | restarted at [s] | recovered after restart [s] |",
              "|---|---|---|---|---|---|"]
@@ -120,37 +123,34 @@ def report(rows, events, rate_hz=1000.0):
     for e in events:
         t_kill = e["t_kill"]
         k_kill = int(round(t_kill * rate_hz))
+        outs = est if e["component"] == "observer" else cmd
+        o = next(((a, b) for a, b in outs if ks[b - 1] > k_kill - 200 and ks[b - 1] - ks[a] > 100), None)
+        if o is None:
+            lines.append(f"| {t_kill:.1f} | {e['signal']} {e['component']} | not seen | | | |")
+            continue
+        a, b = o
         if e["component"] == "observer":
-            o = next(((a, b) for a, b in est if b > k_kill - 200 and b - a > 100), None)
-            if o is None:
-                lines.append(f"| {t_kill:.1f} | {e['signal']} observer | not seen | | | |")
-                continue
-            a, b = o
-            last_fresh = max(k for k in range(max(0, a - 50), a + 1) if I(rows[k], "estimate_age") <= STALE)
-            noticed = (a - last_fresh) * ms
+            noticed = I(rows[a], "estimate_age") * ms  # the newest estimate's age when the controller gave up on it
             back = resumption(rows, b)
-            rec = (back / rate_hz - e["t_restart"]) if back is not None else float("nan")
+            rec = (F(rows[back], "t") - e["t_restart"]) if back is not None else float("nan")
             lines.append(f"| {t_kill:.1f} | {e['signal']} observer | {noticed:.0f} ms after its last estimate | "
                          f"Controller I | {e['t_restart']:.1f} | {rec:.2f} (compensation back) |")
         else:
-            o = next(((a, b) for a, b in cmd if b > k_kill - 200 and b - a > 100), None)
-            if o is None:
-                lines.append(f"| {t_kill:.1f} | {e['signal']} controller | not seen | | | |")
-                continue
-            a, b = o
-            first_missing = next(k for k in range(a, b) if I(rows[k], "command_missing"))
-            noticed = (first_missing - a + 1) * ms
-            rec = b / rate_hz - e["t_restart"]
+            first_missing = next((k for k in range(a, b) if I(rows[k], "command_missing")), None)
+            noticed = (ks[first_missing] - ks[a] + 1) * ms if first_missing is not None else float("nan")
+            rec = (F(rows[b], "t") - e["t_restart"]) if b < len(rows) else float("nan")
             lines.append(f"| {t_kill:.1f} | {e['signal']} controller | {noticed:.0f} ms after its last command | "
                          f"zero force | {e['t_restart']:.1f} | {rec:.2f} (commands back) |")
         detect[e["component"]].append(noticed)
         recover[e["component"]].append(rec)
     late = sum(1 for r in rows if I(r, "command_late"))
     in_outages = sum(b - a for a, b in cmd if b - a > 100)
+    gaps = [(ks[i], ks[i + 1]) for i in range(len(ks) - 1) if ks[i + 1] - ks[i] != 1]
     summary = {c: {"events": len(detect[c]), "noticed_max_ms": max(detect[c], default=float("nan")),
                    "recovered_max_s": max(recover[c], default=float("nan"))} for c in detect}
-    return lines, {"samples": len(rows), "late_commands": late, "late_outside_outages": late - in_outages,
-                   "summary": summary}
+    return lines, {"samples": len(rows), "expected": expected or len(rows),
+                   "lost": sum(b - a - 1 for a, b in gaps), "gaps": len(gaps),
+                   "late_commands": late, "late_outside_outages": late - in_outages, "summary": summary}
 
 
 def main():
@@ -164,15 +164,15 @@ def main():
     ap.add_argument("--events", help="report: JSON list of {component, signal, t_kill, t_restart}")
     a = ap.parse_args()
     rows = load(a.csv)
-    if a.samples:
-        assert len(rows) == a.samples, f"{len(rows)} samples recorded, {a.samples} expected"
-    ts = [F(r, "t") for r in rows]
-    gaps = [(x, y) for x, y in zip(ts, ts[1:]) if abs(y - x - 1.0 / a.rate) > 1e-6]
-    assert not gaps, f"the recording has gaps: {gaps[:5]}"
     if a.action == "check":
+        if a.samples:
+            assert len(rows) == a.samples, f"{len(rows)} samples recorded, {a.samples} expected"
+        ts = [F(r, "t") for r in rows]
+        gaps = [(x, y) for x, y in zip(ts, ts[1:]) if abs(y - x - 1.0 / a.rate) > 1e-6]
+        assert not gaps, f"the recording has gaps: {gaps[:5]}"
         check(rows, a.min_estimate_outages, a.min_command_outages)
     else:
-        lines, totals = report(rows, json.load(open(a.events)), a.rate)
+        lines, totals = report(rows, json.load(open(a.events)), a.rate, a.samples)
         print("\n".join(lines))
         print()
         print(json.dumps(totals))

@@ -2,7 +2,7 @@
 # The degraded modes' detection bounds, measured in a recorded real-time run at 1 kHz (the
 # supervisor records every sample, with the estimate's age and the plant's command state), while
 # this test freezes (SIGSTOP/SIGCONT) and kills (SIGKILL, restart) the observer and kills and
-# restarts the controller. Bounds are in loop periods: the plant steps on absolute 1 ms deadlines,
+# restarts, then freezes the controller. Bounds are in loop periods: the plant steps on absolute 1 ms deadlines,
 # so they are wall-time bounds too, and they do not depend on how loaded the machine is.
 #   observer lost  : no command ever uses an estimate older than 5 periods (Controller I only,
 #                    estimate_valid = 0, uC = 0 from the first such sample on); frozen for 2.5 s
@@ -16,7 +16,7 @@ source "$(dirname "$0")/lib.sh"
 cat > "$WORK/bounds.yaml" <<YAML
 name: detection-bounds
 vehicle: $SRC/deploy/config/vehicle.yaml
-duration_s: 17
+duration_s: 19
 rate_hz: 1000
 road: {type: random, speed_kmh: 20, iso_class: C}
 fault:
@@ -48,6 +48,8 @@ until_t 7.0; kill -KILL "$PID_controller"
 until_t 7.6; start controller --scenario "$WORK/bounds.yaml" --gains "$WORK/gains.yaml"
 until_t 11.0; kill -KILL "$PID_observer"
 until_t 11.5; start observer --scenario "$WORK/bounds.yaml" --gains "$WORK/gains.yaml"
+until_t 15.0; kill -STOP "$PID_controller"
+sleep 1; kill -CONT "$PID_controller"
 wait "$RUN_PID" || fail "the real-time run failed: $(tail -n 5 "$WORK/supervisor.log")"
-/usr/bin/python3 "$SRC/tests/dds/outages.py" check "$CSV" --samples 17000 --min-estimate-outages 2 \
-  --min-command-outages 1 || fail "a detection bound was not met"
+/usr/bin/python3 "$SRC/tests/dds/outages.py" check "$CSV" --samples 19000 --min-estimate-outages 2 \
+  --min-command-outages 2 || fail "a detection bound was not met"
