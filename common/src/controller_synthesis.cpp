@@ -4,6 +4,7 @@
 #include <cmath>
 #include <vector>
 
+#include "aftc/comfort_synthesis.hpp"
 #include "aftc/config_error.hpp"
 #include "slicot.hpp"
 
@@ -11,18 +12,9 @@ namespace aftc {
 
 namespace {
 
-/// W(s) = (s^2 + n1 s + n0)/(s^2 + d1 s + d0) = 1 + ((n1-d1) s + (n0-d0))/(s^2 + d1 s + d0),
-/// in controllable canonical form.
+/// W(s) = (s^2 + n1 s + n0)/(s^2 + d1 s + d0).
 StateSpace second_order_weight(double n1, double n0, double d1, double d0) {
-  StateSpace w;
-  w.A = Matrix(2, 2);
-  w.A << 0.0, 1.0, -d0, -d1;
-  w.B = Matrix(2, 1);
-  w.B << 0.0, 1.0;
-  w.C = Matrix(1, 2);
-  w.C << n0 - d0, n1 - d1;
-  w.D = Matrix::Constant(1, 1, 1.0);
-  return w;
+  return second_order_section(1.0, n1, n0, 1.0, d1, d0);
 }
 
 }  // namespace
@@ -119,10 +111,7 @@ int sb10fd_central_controller(const GeneralizedPlant& gp, double gamma, Controll
   const int np = static_cast<int>(P.outputs());
   const int ncon = gp.control_inputs, nmeas = gp.measurements;
   Matrix A = P.A, B = P.B, C = P.C, D = P.D;
-  K.Ac = Matrix::Zero(n, n);
-  K.Bc = Matrix::Zero(n, nmeas);
-  K.Cc = Matrix::Zero(ncon, n);
-  K.Dc = Matrix::Zero(ncon, nmeas);
+  K = Controller::zeros(n, nmeas, ncon);
   const int lda = n, ldb = n, ldc = np, ldd = np, ldak = n, ldbk = n, ldck = ncon, lddk = ncon;
   const double tol = 0.0;  // default rank tolerance
   const int liwork = std::max(2 * std::max({n, m - ncon, np - nmeas, ncon}), n * n);
@@ -139,7 +128,10 @@ int sb10fd_central_controller(const GeneralizedPlant& gp, double gamma, Controll
 
 HinfResult synthesize_hinf_controller(const HalfCarModel& model, const Matrix& M,
                                       const ControllerDesignConfig& cfg) {
-  const GeneralizedPlant gp = build_paper_generalized_plant(model, M, cfg);
+  return synthesize_hinf_controller(build_paper_generalized_plant(model, M, cfg), cfg);
+}
+
+HinfResult synthesize_hinf_controller(const GeneralizedPlant& gp, const ControllerDesignConfig& cfg) {
   HinfResult r;
   r.passive_norm = hinf_norm_ab13dd(passive_loop(gp)).norm;
 

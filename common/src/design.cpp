@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "aftc/comfort_synthesis.hpp"
 #include "aftc/config_error.hpp"
 #include "aftc/discretize.hpp"
 
@@ -41,17 +42,30 @@ DesignResult design(const VehicleConfig& config) {
   const HalfCarModel model = build_halfcar_model(config.vehicle);
   const AugmentedFaultModel aug = build_augmented_fault_model(model, r.M);
 
-  const HinfResult k = synthesize_hinf_controller(model, r.M, config.design.controller);
+  ControllerDesignConfig& kc = r.config.design.controller;
+  if (kc.method != ControllerMethod::PaperHinf && kc.iso.variance_constraints) {
+    kc.iso = constrain_iso_references(model, kc.iso);
+  }
+  double synthesized_norm = 0;
+  if (kc.method == ControllerMethod::IsoH2) {
+    r.K = synthesize_h2_controller(build_iso_generalized_plant(model, kc.iso)).K;
+  } else {
+    const HinfResult k = kc.method == ControllerMethod::PaperHinf
+                             ? synthesize_hinf_controller(model, r.M, kc)
+                             : synthesize_hinf_controller(build_iso_generalized_plant(model, kc.iso), kc);
+    r.K = k.K;
+    r.gamma_opt = k.gamma_opt;
+    r.gamma = k.gamma;
+    r.sb10fd_calls = k.sb10fd_calls;
+    synthesized_norm = k.closed_loop.norm;
+  }
   const ObserverResult o = synthesize_observer(aug, config.design.observer);
-  r.K = k.K;
   r.L = o.L;
-  r.gamma_opt = k.gamma_opt;
-  r.gamma = k.gamma;
-  r.sb10fd_calls = k.sb10fd_calls;
   r.observer_method = o.method;
   // Independent re-verification of everything stored.
   verify_design(r);
-  if (std::abs(r.hinf_norm_verified - k.closed_loop.norm) > 1e-6 * k.closed_loop.norm) {
+  if (kc.method != ControllerMethod::IsoH2 &&
+      std::abs(r.hinf_norm_verified - synthesized_norm) > 1e-6 * synthesized_norm) {
     throw DesignError("Controller I verification inconsistent between synthesis and re-check");
   }
   r.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -80,18 +94,62 @@ SampledFigures sampled_figures(const DesignResult& d, double rate_hz) {
   return f;
 }
 
-void verify_design(DesignResult& r) {
-  const HalfCarModel model = build_halfcar_model(r.config.vehicle);
-  const AugmentedFaultModel aug = build_augmented_fault_model(model, r.M);
-  const GeneralizedPlant gp = build_paper_generalized_plant(model, r.M, r.config.design.controller);
+namespace {
 
-  const StateSpace cl = close_loop(gp, r.K);
+void verify_hinf_controller(DesignResult& r, const HalfCarModel& model, const GeneralizedPlant& gp);
+void verify_observer(DesignResult& r, const AugmentedFaultModel& aug);
+
+/// F_l(gp, K) of the stored gains; sets closed_loop_stable and throws DesignError if unstable.
+StateSpace stable_design_loop(DesignResult& r, const GeneralizedPlant& gp) {
+  StateSpace cl = close_loop(gp, r.K);
   const double abscissa = spectral_abscissa(cl.A);
   r.closed_loop_stable = abscissa < 0;
   if (!r.closed_loop_stable) {
-    throw DesignError("verification: Controller I closed loop is unstable (max Re(eig) = " +
-                      std::to_string(abscissa) + ")");
+    throw DesignError("verification: Controller I (" + std::string(to_string(r.config.design.controller.method)) +
+                      ") closed loop is unstable (max Re(eig) = " + std::to_string(abscissa) + ")");
   }
+  return cl;
+}
+
+/// iso_h2: stable loop, H2 cost by Lyapunov, not above the recomputed optimum, variance bounds.
+void verify_h2_controller(DesignResult& r, const HalfCarModel& model) {
+  const IsoDesignConfig& iso = r.config.design.controller.iso;
+  const GeneralizedPlant gp = build_iso_generalized_plant(model, iso);
+  const StateSpace cl = stable_design_loop(r, gp);
+  r.h2_cost = h2_norm(cl);
+  r.h2_cost_road = h2_norm(StateSpace{cl.A, cl.B.leftCols(gp.disturbance_inputs), cl.C,
+                                      cl.D.leftCols(gp.disturbance_inputs)});
+  r.passive_h2_cost = h2_norm(passive_loop(gp));
+  r.h2_cost_optimal = synthesize_h2_controller(gp).cost;
+  if (!(r.h2_cost <= r.h2_cost_optimal * (1 + 1e-6))) {
+    throw DesignError("verification: Controller I H2 cost " + std::to_string(r.h2_cost) +
+                      " exceeds the optimum " + std::to_string(r.h2_cost_optimal) + " for its configuration");
+  }
+  if (iso.variance_constraints && !iso_variance_bounds_met(model, r.K, iso)) {
+    throw DesignError("verification: Controller I (iso_h2) exceeds its deflection/tyre-load bounds against passive");
+  }
+  r.controller_loop_poles = summarize_poles(plant_controller_loop(model, r.K));
+}
+
+}  // namespace
+
+void verify_design(DesignResult& r) {
+  const HalfCarModel model = build_halfcar_model(r.config.vehicle);
+  const AugmentedFaultModel aug = build_augmented_fault_model(model, r.M);
+  const ControllerDesignConfig& kc = r.config.design.controller;
+  if (kc.method == ControllerMethod::IsoH2) {
+    verify_h2_controller(r, model);
+  } else {
+    verify_hinf_controller(r, model, kc.method == ControllerMethod::PaperHinf
+                                         ? build_paper_generalized_plant(model, r.M, kc)
+                                         : build_iso_generalized_plant(model, kc.iso));
+  }
+  verify_observer(r, aug);
+}
+
+namespace {
+void verify_hinf_controller(DesignResult& r, const HalfCarModel& model, const GeneralizedPlant& gp) {
+  const StateSpace cl = stable_design_loop(r, gp);
   const HinfNorm n = hinf_norm_ab13dd(cl);
   r.hinf_norm_verified = n.norm;
   r.hinf_peak_frequency_rad_s = n.peak_frequency_rad_s;
@@ -108,7 +166,9 @@ void verify_design(DesignResult& r) {
                       ") disagree on the Controller I norm");
   }
   r.controller_loop_poles = summarize_poles(plant_controller_loop(model, r.K));
+}
 
+void verify_observer(DesignResult& r, const AugmentedFaultModel& aug) {
   r.beta = r.config.design.observer.beta;
   const double eps_obs = r.config.design.observer.eps_obs;
   const StateSpace e = observer_error_system(aug, r.L, eps_obs);
@@ -131,5 +191,7 @@ void verify_design(DesignResult& r) {
   // The complete fault-tolerant loop (plant + K + observer error, eq. 14) is block triangular:
   // its poles are those of the two loops above, both verified stable.
 }
+
+}  // namespace
 
 }  // namespace aftc

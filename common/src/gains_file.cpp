@@ -33,6 +33,22 @@ nlohmann::ordered_json poles_json(const PoleSummary& p) {
           {"min_modulus", p.min_modulus}};
 }
 
+nlohmann::ordered_json iso_json(const IsoDesignConfig& i) {
+  return {{"comfort_ref_m_s2", i.comfort_ref_m_s2},
+          {"pitch_arm_m", i.pitch_arm_m},
+          {"force_ref_n", i.force_ref_n},
+          {"deflection_ref_m", i.deflection_ref_m},
+          {"tyre_load_ref_n", i.tyre_load_ref_n},
+          {"variance_constraints", i.variance_constraints},
+          {"constraint_speeds_m_s", i.constraint_speeds_m_s},
+          {"max_deflection_vs_passive", i.max_deflection_vs_passive},
+          {"max_tyre_load_vs_passive", i.max_tyre_load_vs_passive},
+          {"rattle_space_m", i.rattle_space_m},
+          {"road_gq_m3", i.road_gq_m3},
+          {"road_speed_m_s", i.road_speed_m_s},
+          {"sensor_noise_density", i.sensor_noise_density}};
+}
+
 nlohmann::ordered_json to_json(const DesignResult& d) {
   const VehicleParams& v = d.config.vehicle;
   const DesignConfig& c = d.config.design;
@@ -45,9 +61,11 @@ nlohmann::ordered_json to_json(const DesignResult& d) {
   j["design"] = {
       {"fault_gain_n", c.fault_gain_n},
       {"controller",
-       {{"Sz", c.controller.Sz}, {"Sw", c.controller.Sw}, {"eps_reg", c.controller.eps_reg},
+       {{"method", to_string(c.controller.method)},
+        {"Sz", c.controller.Sz}, {"Sw", c.controller.Sw}, {"eps_reg", c.controller.eps_reg},
         {"gamma_backoff", c.controller.gamma_backoff},
-        {"bisection_rel_tol", c.controller.bisection_rel_tol}}},
+        {"bisection_rel_tol", c.controller.bisection_rel_tol},
+        {"iso", iso_json(c.controller.iso)}}},
       {"observer",
        {{"method", to_string(c.observer.method)}, {"beta", c.observer.beta},
         {"eps_obs", c.observer.eps_obs}, {"lmi_gain_weight", c.observer.lmi_gain_weight}}}};
@@ -60,6 +78,10 @@ nlohmann::ordered_json to_json(const DesignResult& d) {
                    {"hinf_norm_sweep", d.hinf_norm_sweep},
                    {"hinf_peak_frequency_rad_s", d.hinf_peak_frequency_rad_s},
                    {"passive_norm", d.passive_norm},
+                   {"h2_cost", d.h2_cost},
+                   {"h2_cost_optimal", d.h2_cost_optimal},
+                   {"h2_cost_road", d.h2_cost_road},
+                   {"passive_h2_cost", d.passive_h2_cost},
                    {"beta", d.beta},
                    {"observer_norm_verified", d.observer_norm_verified},
                    {"observer_norm_sweep", d.observer_norm_sweep},
@@ -143,12 +165,7 @@ VehicleConfig read_design_config(const YamlMap& root) {
   }
   const YamlMap d = root.map("design");
   d.read("fault_gain_n", c.design.fault_gain_n);
-  const YamlMap k = d.map("controller");
-  k.read_array("Sz", c.design.controller.Sz.data(), 6);
-  k.read_array("Sw", c.design.controller.Sw.data(), 4);
-  k.read("eps_reg", c.design.controller.eps_reg);
-  k.read("gamma_backoff", c.design.controller.gamma_backoff);
-  k.read("bisection_rel_tol", c.design.controller.bisection_rel_tol);
+  read_controller_design(d.map("controller"), c.design.controller, false);
   const YamlMap o = d.map("observer");
   std::string method = "riccati";
   o.read("method", method, {"riccati", "lmi"});
@@ -216,7 +233,7 @@ DesignResult read_gains_file(const std::string& path) {
   d.M = read_matrix(o, "M", kInputs, kFaults);
   const YamlMap v = root.map("verified");
   v.read("gamma_opt", d.gamma_opt);
-  v.read("gamma", d.gamma, [](double g) { return g > 0; }, "must be > 0");
+  v.read("gamma", d.gamma, [](double g) { return g >= 0; }, "must be >= 0 (0: an H2 design)");
   v.read("hinf_norm_verified", d.hinf_norm_verified);
   v.read("passive_norm", d.passive_norm);
   v.read("observer_norm_verified", d.observer_norm_verified);

@@ -25,10 +25,7 @@ constexpr double kQ5 = 0.91;
 constexpr double kF6 = 3.35;   // upward step pole pair
 constexpr double kQ6 = 0.91;
 
-/// (b2 s^2 + b1 s + b0) / (a2 s^2 + a1 s + a0) in s [rad/s].
-struct AnalogSection {
-  double b2, b1, b0, a2, a1, a0;
-};
+using AnalogSection = Iso2631Section;
 
 /// The four Wk sections with angular frequencies w(f) [rad/s]; `warp` maps 2 pi f to the
 /// frequency used (identity for the continuous response, prewarping for the digital filter).
@@ -100,10 +97,14 @@ double peak_abs(const std::vector<double>& x) {
 std::complex<double> iso2631_wk_response(double frequency_hz) {
   const std::complex<double> s(0.0, 2 * kPi * frequency_hz);
   std::complex<double> h(1.0, 0.0);
-  for (const AnalogSection& q : wk_sections([](double w) { return w; })) {
+  for (const AnalogSection& q : iso2631_wk_sections()) {
     h *= (q.b2 * s * s + q.b1 * s + q.b0) / (q.a2 * s * s + q.a1 * s + q.a0);
   }
   return h;
+}
+
+std::array<Iso2631Section, 4> iso2631_wk_sections() {
+  return wk_sections([](double w) { return w; });
 }
 
 std::vector<double> iso2631_wk_filter(const std::vector<double>& accel, double sample_rate_hz) {

@@ -28,4 +28,15 @@ void sb02md_(const char* dico, const char* hinv, const char* uplo, const char* s
              const int* lds, double* u, const int* ldu, int* iwork, double* dwork,
              const int* ldwork, int* bwork, int* info, int dico_len, int hinv_len, int uplo_len,
              int scal_len, int sort_len);
+
+void sb10hd_(const int* n, const int* m, const int* np, const int* ncon, const int* nmeas, const double* a,
+             const int* lda, const double* b, const int* ldb, const double* c, const int* ldc, const double* d,
+             const int* ldd, double* ak, const int* ldak, double* bk, const int* ldbk, double* ck,
+             const int* ldck, double* dk, const int* lddk, double* rcond, const double* tol, int* iwork,
+             double* dwork, const int* ldwork, int* bwork, int* info);
+
+void sb03md_(const char* dico, const char* job, const char* fact, const char* trana, const int* n, double* a,
+             const int* lda, double* u, const int* ldu, double* c, const int* ldc, double* scale, double* sep,
+             double* ferr, double* wr, double* wi, int* iwork, double* dwork, const int* ldwork, int* info,
+             int dico_len, int job_len, int fact_len, int trana_len);
 }

@@ -17,6 +17,25 @@ const char* to_string(ObserverMethod m) {
   return m == ObserverMethod::Riccati ? "riccati" : "lmi";
 }
 
+const char* to_string(ControllerMethod m) {
+  switch (m) {
+    case ControllerMethod::IsoH2: return "iso_h2";
+    case ControllerMethod::IsoHinf: return "iso_hinf";
+    case ControllerMethod::PaperHinf: break;
+  }
+  return "paper_hinf";
+}
+
+bool parse_controller_method(const std::string& s, ControllerMethod& out) {
+  for (ControllerMethod m : {ControllerMethod::PaperHinf, ControllerMethod::IsoH2, ControllerMethod::IsoHinf}) {
+    if (s == to_string(m)) {
+      out = m;
+      return true;
+    }
+  }
+  return false;
+}
+
 namespace {
 
 const auto positive = [](double v) { return v > 0.0; };
@@ -66,12 +85,66 @@ void validate(const VehicleConfig& c, const std::string& source) {
           "design.controller.gamma_backoff", k.gamma_backoff, "must be in (1, 10]");
   require(std::isfinite(k.bisection_rel_tol) && k.bisection_rel_tol >= 1e-12 && k.bisection_rel_tol <= 1e-2,
           source, "design.controller.bisection_rel_tol", k.bisection_rel_tol, "must be in [1e-12, 1e-2]");
+  const IsoDesignConfig& iso = k.iso;
+  const std::pair<std::string, double> iso_positives[] = {
+      {"comfort_ref_m_s2", iso.comfort_ref_m_s2}, {"force_ref_n", iso.force_ref_n},
+      {"deflection_ref_m[0]", iso.deflection_ref_m[0]}, {"deflection_ref_m[1]", iso.deflection_ref_m[1]},
+      {"tyre_load_ref_n[0]", iso.tyre_load_ref_n[0]}, {"tyre_load_ref_n[1]", iso.tyre_load_ref_n[1]},
+      {"constraint_speeds_m_s[0]", iso.constraint_speeds_m_s[0]},
+      {"constraint_speeds_m_s[1]", iso.constraint_speeds_m_s[1]},
+      {"max_deflection_vs_passive", iso.max_deflection_vs_passive},
+      {"max_tyre_load_vs_passive", iso.max_tyre_load_vs_passive}, {"rattle_space_m", iso.rattle_space_m},
+      {"road_gq_m3", iso.road_gq_m3}, {"road_speed_m_s", iso.road_speed_m_s},
+      {"sensor_noise_density[0]", iso.sensor_noise_density[0]},
+      {"sensor_noise_density[1]", iso.sensor_noise_density[1]},
+      {"sensor_noise_density[2]", iso.sensor_noise_density[2]},
+      {"sensor_noise_density[3]", iso.sensor_noise_density[3]}};
+  for (const auto& [field, value] : iso_positives) {
+    require(std::isfinite(value) && value > 0.0, source, "design.controller.iso." + field, value,
+            "must be a finite number > 0");
+  }
+  require(std::isfinite(iso.pitch_arm_m) && iso.pitch_arm_m >= 0.0, source, "design.controller.iso.pitch_arm_m",
+          iso.pitch_arm_m, "must be >= 0");
   const ObserverDesignConfig& o = d.observer;
   require(std::isfinite(o.beta) && o.beta > 0, source, "design.observer.beta", o.beta, "must be > 0");
   require(std::isfinite(o.eps_obs) && o.eps_obs > 0, source, "design.observer.eps_obs", o.eps_obs,
           "must be > 0 (the noise-free problem is ill-posed, see MODEL.md)");
   require(std::isfinite(o.lmi_gain_weight) && o.lmi_gain_weight > 0, source,
           "design.observer.lmi_gain_weight", o.lmi_gain_weight, "must be > 0");
+}
+
+void read_controller_design(const YamlMap& k, ControllerDesignConfig& kc, bool reject_unknown) {
+  const std::string gt0 = "must be > 0";
+  if (reject_unknown) k.reject_unknown({"method", "Sz", "Sw", "eps_reg", "gamma_backoff", "bisection_rel_tol", "iso"});
+  std::string method = to_string(kc.method);
+  k.read("method", method, {"paper_hinf", "iso_h2", "iso_hinf"});
+  parse_controller_method(method, kc.method);
+  k.read_array("Sz", kc.Sz.data(), kc.Sz.size(), positive, gt0);
+  k.read_array("Sw", kc.Sw.data(), kc.Sw.size(), positive, gt0);
+  k.read("eps_reg", kc.eps_reg);
+  k.read("gamma_backoff", kc.gamma_backoff);
+  k.read("bisection_rel_tol", kc.bisection_rel_tol);
+  const YamlMap iso = k.map("iso");
+  if (reject_unknown) {
+    iso.reject_unknown({"comfort_ref_m_s2", "pitch_arm_m", "force_ref_n", "deflection_ref_m", "tyre_load_ref_n",
+                        "variance_constraints", "constraint_speeds_m_s", "max_deflection_vs_passive", "max_tyre_load_vs_passive",
+                        "rattle_space_m", "road_gq_m3", "road_speed_m_s", "sensor_noise_density"});
+  }
+  IsoDesignConfig& i = kc.iso;
+  iso.read("comfort_ref_m_s2", i.comfort_ref_m_s2, positive, gt0);
+  iso.read("pitch_arm_m", i.pitch_arm_m, non_negative, "must be >= 0");
+  iso.read("force_ref_n", i.force_ref_n, positive, gt0);
+  iso.read_array("deflection_ref_m", i.deflection_ref_m.data(), 2, positive, gt0);
+  iso.read_array("tyre_load_ref_n", i.tyre_load_ref_n.data(), 2, positive, gt0);
+  iso.read("variance_constraints", i.variance_constraints);
+  iso.read_array("constraint_speeds_m_s", i.constraint_speeds_m_s.data(), 2, positive, gt0);
+  iso.read("max_deflection_vs_passive", i.max_deflection_vs_passive, positive, gt0);
+  iso.read("max_tyre_load_vs_passive", i.max_tyre_load_vs_passive, positive, gt0);
+  iso.read("rattle_space_m", i.rattle_space_m, positive, gt0);
+  iso.read("road_gq_m3", i.road_gq_m3, positive, gt0);
+  iso.read("road_speed_m_s", i.road_speed_m_s, positive, gt0);
+  iso.read_array("sensor_noise_density", i.sensor_noise_density.data(), i.sensor_noise_density.size(), positive,
+                 gt0);
 }
 
 VehicleConfig load_vehicle_config(const std::string& path) {
@@ -100,14 +173,7 @@ VehicleConfig load_vehicle_config(const std::string& path) {
   d.reject_unknown({"fault_gain_n", "controller", "observer"});
   d.read("fault_gain_n", c.design.fault_gain_n, positive, gt0);
 
-  const YamlMap k = d.map("controller");
-  k.reject_unknown({"Sz", "Sw", "eps_reg", "gamma_backoff", "bisection_rel_tol"});
-  ControllerDesignConfig& kc = c.design.controller;
-  k.read_array("Sz", kc.Sz.data(), kc.Sz.size(), positive, gt0);
-  k.read_array("Sw", kc.Sw.data(), kc.Sw.size(), positive, gt0);
-  k.read("eps_reg", kc.eps_reg);
-  k.read("gamma_backoff", kc.gamma_backoff);
-  k.read("bisection_rel_tol", kc.bisection_rel_tol);
+  read_controller_design(d.map("controller"), c.design.controller, true);
 
   const YamlMap o = d.map("observer");
   o.reject_unknown({"method", "beta", "eps_obs", "lmi_gain_weight"});

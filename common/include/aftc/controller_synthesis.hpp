@@ -32,6 +32,10 @@ GeneralizedPlant build_paper_generalized_plant(const HalfCarModel& model, const 
 /// feedback convention, as in the paper's eq. 22).
 struct Controller {
   Matrix Ac, Bc, Cc, Dc;
+  /// All-zero controller of order n with ny inputs and nu outputs (output arrays for SLICOT).
+  static Controller zeros(Eigen::Index n, Eigen::Index ny, Eigen::Index nu) {
+    return Controller{Matrix::Zero(n, n), Matrix::Zero(n, ny), Matrix::Zero(nu, n), Matrix::Zero(nu, ny)};
+  }
   StateSpace as_state_space() const { return StateSpace{Ac, Bc, Cc, Dc}; }
 };
 
@@ -64,6 +68,11 @@ struct HinfResult {
 /// Throws DesignError when no gamma is accepted or the final controller fails verification.
 HinfResult synthesize_hinf_controller(const HalfCarModel& model, const Matrix& M,
                                       const ControllerDesignConfig& cfg);
+
+/// The same verified bisection for any regular generalised plant `gp` (D21 full row rank, D12
+/// full column rank), e.g. build_iso_generalized_plant; the paper's version calls it. Uses
+/// cfg.gamma_backoff and cfg.bisection_rel_tol. Throws DesignError as above.
+HinfResult synthesize_hinf_controller(const GeneralizedPlant& gp, const ControllerDesignConfig& cfg);
 
 /// Central controller from SB10FD at a given gamma (no verification). Returns INFO (0 = success)
 /// and fills K and rcond. Exposed for tests and for the bisection.

@@ -41,11 +41,20 @@ struct DesignResult {
   PoleSummary controller_loop_poles;  ///< plant + Controller I
   PoleSummary observer_poles;         ///< Aef - L Ce
   int sb10fd_calls = 0;
+  // H2 method (iso_h2), from Lyapunov equations; zero for the H-infinity methods (whose gamma,
+  // hinf_norm_* and passive_norm are in turn zero for iso_h2).
+  double h2_cost = 0;          ///< ||F_l(P,K)||_2 over all inputs (what the design minimises)
+  double h2_cost_optimal = 0;  ///< the optimum for the stored configuration, recomputed (SB10HD)
+  double h2_cost_road = 0;     ///< ||F_l(P,K)||_2 over the road inputs only
+  double passive_h2_cost = 0;  ///< K = 0, road inputs
   double elapsed_s = 0;               ///< wall time of synthesis and verification
 };
 
-/// Synthesizes Controller I and the observer for `config` and verifies both (stability, AB13DD
-/// norms cross-checked by frequency sweeps). Throws DesignError if any check fails.
+/// Synthesizes Controller I (by config.design.controller.method) and the observer for `config`
+/// and verifies both (stability; H-infinity methods: AB13DD norms cross-checked by frequency
+/// sweeps; iso_h2: H2 cost by Lyapunov, optimality and variance bounds). For iso_h2/iso_hinf
+/// with variance_constraints the result's config holds the final deflection/tyre references.
+/// Throws DesignError if any check fails.
 DesignResult design(const VehicleConfig& config);
 
 /// Figures of the digital implementation at a sample rate: Controller I and the observer
@@ -60,7 +69,8 @@ SampledFigures sampled_figures(const DesignResult& design, double rate_hz);
 
 /// Re-verifies stored gains against the model of `result.config` (used on gains files): checks
 /// closed-loop stability, recomputes the norms, and throws DesignError if a norm exceeds its
-/// bound (gamma, beta) or differs from the stored figure by more than 1e-6 relative.
+/// bound (gamma, beta), or, for iso_h2, if the H2 cost exceeds the recomputed optimum for the
+/// stored configuration by more than 1e-6 relative or the variance bounds are not met.
 void verify_design(DesignResult& result);
 
 }  // namespace aftc

@@ -2,6 +2,7 @@
 // weighted RMS and vibration dose value, fault-estimation error and detection delay.
 #pragma once
 
+#include <array>
 #include <complex>
 #include <vector>
 
@@ -17,6 +18,14 @@ double peak_abs(const std::vector<double>& x);
 /// acceleration-velocity transition (f3 = f4 = 12.5 Hz, Q4 = 0.63) times the upward step
 /// (f5 = 2.37 Hz, Q5 = 0.91, f6 = 3.35 Hz, Q6 = 0.91).
 std::complex<double> iso2631_wk_response(double frequency_hz);
+
+/// One analog section (b2 s^2 + b1 s + b0) / (a2 s^2 + a1 s + a0) of Wk, s in rad/s.
+struct Iso2631Section {
+  double b2, b1, b0, a2, a1, a0;
+};
+/// The four sections of Wk, in this order: band-limiting high pass, band-limiting low pass,
+/// acceleration-velocity transition, upward step (their product is iso2631_wk_response).
+std::array<Iso2631Section, 4> iso2631_wk_sections();
 
 /// Filters a uniformly sampled acceleration [m/s^2] with Wk (exact/bilinear discretization
 /// with prewarping, state kept in the filter; sample_rate_hz >= 400 for accuracy).

@@ -29,15 +29,60 @@ struct VehicleParams {
 enum class ObserverMethod { Riccati, Lmi };
 const char* to_string(ObserverMethod m);
 
+/// How Controller I is designed (design.controller.method):
+///  - paper_hinf: the paper's weighted H-infinity problem (eq. 21-24), Sz/Sw/eps_reg below;
+///  - iso_h2:     H2 (LQG) output feedback on the ISO-weighted plant (comfort_synthesis.hpp);
+///  - iso_hinf:   H-infinity output feedback on the same ISO-weighted plant.
+enum class ControllerMethod { PaperHinf, IsoH2, IsoHinf };
+const char* to_string(ControllerMethod m);
+/// Parses "paper_hinf" | "iso_h2" | "iso_hinf"; false for anything else.
+bool parse_controller_method(const std::string& s, ControllerMethod& out);
+
+/// The ISO-weighted comfort design (methods iso_h2 and iso_hinf). Each performance output is
+/// divided by a reference level (Bryson's rule: the cost counts every output in units of what
+/// is acceptable for it), see README "A comfort controller (beyond the paper)".
+struct IsoDesignConfig {
+  /// ISO 2631-1 Wk-weighted zs'' reference [m/s^2] (Annex C: below 0.315 "not uncomfortable").
+  double comfort_ref_m_s2 = 0.315;
+  /// Pitch acceleration enters as pitch_arm_m * phi'' [m/s^2] against the same reference
+  /// (ISO 2631-1 multiplying factor 0.4 m/rad for pitch on a seat).
+  double pitch_arm_m = 0.4;
+  /// Actuator force reference [N].
+  double force_ref_n = 1000.0;
+  /// Suspension deflection and dynamic tyre load references [m, N] of the H2/H-infinity cost
+  /// (front, rear). With variance_constraints they are only the starting point: design()
+  /// adjusts them (output-variance-constrained LQG, Skelton's iteration) until, on the design
+  /// road model, every deflection RMS <= max_deflection_vs_passive x passive and every tyre
+  /// load RMS <= max_tyre_load_vs_passive x passive, and stores the final ones.
+  std::array<double, 2> deflection_ref_m{0.08 / 3, 0.08 / 3};
+  std::array<double, 2> tyre_load_ref_n{1200.0, 1000.0};
+  bool variance_constraints = true;
+  /// The bounds hold for the same road on both wheels and, at these speeds [m/s], for the rear
+  /// wheel delayed by (a + b)/v (a 24-section Pade delay in the covariance).
+  std::array<double, 2> constraint_speeds_m_s{20.0 / 3.6, 72.0 / 3.6};
+  double max_deflection_vs_passive = 1.0;
+  double max_tyre_load_vs_passive = 1.08;  // the limit 1.10 less 2% margin (README)
+  /// Rattle space (+- stroke to the bump stops) [m]: the limit deflection peaks are compared with.
+  double rattle_space_m = 0.08;
+  /// Road model of the design: ISO 8608 slope (zr' white, independent front and rear),
+  /// Gq(n0) [m^3] at a speed [m/s].
+  double road_gq_m3 = 256e-6;
+  double road_speed_m_s = 20.0;
+  /// One-sided sensor noise densities on y [m/s, rad/s, m, m per sqrt(Hz)].
+  std::array<double, 4> sensor_noise_density{1e-3, 2e-4, 5e-5, 5e-5};
+};
+
 /// Controller I: the paper's weighted H-infinity problem (eq. 21-24).
 struct ControllerDesignConfig {
+  ControllerMethod method = ControllerMethod::PaperHinf;
+  IsoDesignConfig iso;  ///< used by iso_h2 and iso_hinf
   /// Output scaling Sz = diag(zs'', phi'', defl_f, defl_r, uf, ur).
   std::array<double, 6> Sz{6.0, 3.0, 20.0, 20.0, 0.15, 0.15};
   /// Disturbance scaling Sw = diag(zrf, zrr, f~_f, f~_r).
   std::array<double, 4> Sw{0.0014, 0.0014, 1.0, 1.0};
   /// Fictitious sensor noise making the singular problem regular (D21 = [0, eps_reg I]), units of y.
   double eps_reg = 1e-3;
-  /// The central controller is computed at gamma = gamma_backoff * gamma_opt (> 1).
+  /// H-infinity methods: the central controller is computed at gamma = gamma_backoff * gamma_opt (> 1).
   double gamma_backoff = 1.05;
   /// Relative width at which the gamma bisection stops.
   double bisection_rel_tol = 1e-6;
@@ -63,6 +108,11 @@ struct VehicleConfig {
   VehicleParams vehicle;
   DesignConfig design;
 };
+
+class YamlMap;
+/// Reads design.controller (method, the paper's fields, and the `iso` map) from `k`; used by the
+/// vehicle config and the gains file loaders. `reject_unknown`: typos are errors.
+void read_controller_design(const YamlMap& k, ControllerDesignConfig& c, bool reject_unknown);
 
 /// Loads and validates a vehicle/design YAML file. Missing fields keep their defaults; unknown
 /// fields, non-numeric values and out-of-range values throw ConfigError naming file, field, value.

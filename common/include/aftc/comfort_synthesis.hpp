@@ -1,0 +1,137 @@
+// Beyond the paper: Controller I designed for ride comfort on an ISO-weighted generalised plant
+// (ISO 2631-1 Wk on zs'', pitch, deflection, tyre load and force penalties, the ISO 8608 road as
+// integrated white noise, realistic sensor noise), by H2 (LQG, SLICOT SB10HD) or H-infinity
+// (SB10FD in the verified bisection of controller_synthesis.hpp). The controller has the same
+// 12 states, inputs y and outputs u as the paper's Controller I: run-time components take it
+// from a gains file unchanged. Also the exact stationary random-road figures of a loop
+// (covariance from a Lyapunov equation, SLICOT SB03MD).
+#pragma once
+
+#include <array>
+
+#include "aftc/controller_synthesis.hpp"
+#include "aftc/road.hpp"
+
+namespace aftc {
+
+/// SISO system of one section (b2 s^2 + b1 s + b0) / (a2 s^2 + a1 s + a0), a2 != 0.
+StateSpace second_order_section(double b2, double b1, double b0, double a2, double a1, double a0);
+
+/// Series connection: u -> first -> second -> y (dimensions must chain).
+StateSpace series(const StateSpace& first, const StateSpace& second);
+
+/// ISO 2631-1 Wk as a SISO state-space system: all four sections (8 states, what the metrics
+/// filter implements) or, with band_limits = false, only the a-v transition and the upward step
+/// (4 states: the design weight; the 0.4 Hz and 100 Hz band limits lie outside the band the
+/// suspension can shape).
+StateSpace iso2631_wk_state_space(bool band_limits);
+
+/// The half-car in deflection coordinates, driven by road velocities (ISO 8608 slope input):
+///   xr = [defl_f, defl_r, zuf - zrf, zur - zrr, zs', phi', zuf', zur'],
+///   xr' = A xr + B u + G d',  y = C1 xr,  z = C2 xr + D2 u,  tyre loads = Ct xr,
+/// with the same u -> y map as halfcar_model's (x, d) form. T maps x to xr at d = 0.
+struct RelativeModel {
+  Matrix A, B, G, C1, C2, D2, Ct, T;
+};
+/// Throws DesignError if the road does not enter only through the tyre deflections (a model
+/// inconsistency: it is an identity of the half-car equations).
+RelativeModel build_relative_model(const HalfCarModel& model);
+
+/// Static wheel loads [N] (front, rear) of the half-car at rest under gravity g.
+std::array<double, 2> static_wheel_loads(const VehicleParams& p, double g = 9.81);
+
+/// Road-velocity intensity q [m^2/s^3] of the ISO 8608 road of roughness Gq(n0) at speed v:
+/// zr' = sqrt(q) w with E[w(t) w(t')] = delta(t - t'), q = 2 pi^2 n0^2 Gq v, n0 = 0.1 1/m
+/// (the road of road.hpp with white_noise = iso8608, for n above the cutoff).
+double iso8608_velocity_intensity(double gq_m3, double speed_m_s);
+
+/// Generalised plant of the ISO design (weights from IsoDesignConfig; see README):
+///   inputs  [w_r (3): unit white noises, road velocities sqrt(q) w_r: the first on both wheels
+///            (the paper's studies), the other two on one wheel each (a rear wheel delayed by
+///            (a+b)/v is nearly uncorrelated with the front above ~1 Hz); v (4): sensor noise
+///            n_i/sqrt(2) v_i (one-sided density n_i);  u (2)]
+///   outputs [z (8) = (Wk zs'', pitch_arm phi'') / comfort_ref, defl / deflection_ref,
+///            tyre load / tyre_load_ref, u / force_ref;  y (4) = C1 xr + noise]
+/// States [xr (8), Wk transition (2), Wk upward step (2)]: 12, so the controller has 12 states.
+/// D11 = 0, D12 and D21 of full rank (the H2 and H-infinity problems are regular).
+GeneralizedPlant build_iso_generalized_plant(const HalfCarModel& model, const IsoDesignConfig& cfg);
+
+/// Indices of the performance outputs of build_iso_generalized_plant.
+enum IsoOutput { kIsoComfort = 0, kIsoPitch = 1, kIsoDeflF = 2, kIsoDeflR = 3, kIsoTyreF = 4,
+                 kIsoTyreR = 5, kIsoForceF = 6, kIsoForceR = 7 };
+
+/// H2 norm of a stable strictly proper system: sqrt(trace(C P C')) with A P + P A' + B B' = 0
+/// (SB03MD). Throws DesignError if A is not Hurwitz, D != 0, or the solution's residual fails.
+double h2_norm(const StateSpace& sys);
+
+/// Stationary covariance P of x' = A x + B w, E[w w'] = W delta: A P + P A' + B W B' = 0 (SB03MD,
+/// residual checked). Throws DesignError if A is not Hurwitz or SB03MD fails.
+Matrix lyapunov_covariance(const Matrix& A, const Matrix& BWBt);
+
+/// Road models on the ISO plant: the same input on both wheels, independent inputs (the two of
+/// the H2 cost), or the rear wheel seeing the front input rear_delay_s later (24-section Pade).
+enum class IsoRoad { Identical, Independent, Delayed };
+
+/// RMS of every performance output of F_l(gp, K) driven by one road model (no sensor noise),
+/// from the covariance; K = nullptr is the passive suspension (u = 0).
+Vector iso_output_rms(const GeneralizedPlant& gp, const Controller* K, IsoRoad road, double rear_delay_s = 0.0);
+
+/// e^(-s tau) approximated by `sections` first-order all-pass sections (1 - s a)/(1 + s a),
+/// a = tau / (2 sections): phase accurate for w << 2 sections / tau. Throws std::invalid_argument
+/// for tau <= 0 or sections < 1.
+StateSpace pade_delay(double tau_s, int sections);
+
+struct H2Result {
+  Controller K;
+  double cost = 0;        ///< ||F_l(P,K)||_2 over all inputs (what is minimized), Lyapunov-verified
+  double cost_road = 0;   ///< the same over the road inputs only
+  double passive_cost = 0;  ///< ||P_zw_road||_2 with K = 0
+  double spectral_abscissa = 0;
+  double rcond[4] = {0, 0, 0, 0};
+};
+
+/// H2-optimal output feedback for gp: minimises ||F_l(P, K)||_2 over internally stabilising K by
+/// SLICOT SB10HD (X and Y Riccati equations by SB02RD). The result is re-verified: closed loop
+/// stable (max Re eig < 0) and the cost recomputed by a Lyapunov equation.
+/// Preconditions: D11 = 0, D12 full column rank, D21 full row rank (build_iso_generalized_plant).
+/// Throws DesignError if SB10HD fails (INFO != 0) or verification fails.
+H2Result synthesize_h2_controller(const GeneralizedPlant& gp);
+
+/// Output-variance-constrained H2 design (Skelton's iteration): the deflection and tyre-load
+/// references of cfg are adjusted, weight_i <- weight_i (rms_i / bound_i)^1.4, until on the
+/// bound's road models (same road on both wheels; rear delayed at cfg.constraint_speeds_m_s)
+/// every deflection RMS <= max_deflection_vs_passive x passive and every
+/// tyre-load RMS <= max_tyre_load_vs_passive x passive (a KKT point of min comfort subject to
+/// them; a bound that stays inactive ends with a vanishing weight).
+/// Returns the config with the final references (bounds met within 0.1%).
+/// Throws DesignError if it does not converge in 300 iterations.
+IsoDesignConfig constrain_iso_references(const HalfCarModel& model, const IsoDesignConfig& cfg);
+
+/// Whether K meets cfg's variance bounds against passive on the bound's road models (0.1% slack).
+bool iso_variance_bounds_met(const HalfCarModel& model, const Controller& K, const IsoDesignConfig& cfg);
+
+/// Exact stationary figures of the half-car on a random road with a controller (nullptr: passive), optionally with a first-order
+/// actuator lag F' = (u - F)/tau: covariance of [road filter, plant, (actuator), controller,
+/// Wk filter (8 states)] from a Lyapunov equation. The road is road.hpp's random road
+/// (q' = -2 pi f0 q + 2 pi n0 sqrt(Gq v) w, the white_noise convention of `road`).
+struct StationaryFigures {
+  bool stable = false;
+  double spectral_abscissa = 0;
+  double wk_rms = 0;            ///< ISO 2631-1 Wk-weighted zs'' [m/s^2]
+  double zs_ddot_rms = 0;       ///< [m/s^2]
+  double phi_ddot_rms = 0;      ///< [rad/s^2]
+  double defl_rms[2] = {0, 0};  ///< [m]
+  double tyre_load_rms[2] = {0, 0};  ///< [N]
+  double force_rms[2] = {0, 0};      ///< applied actuator force [N]
+};
+/// A delayed rear wheel (road.rear_delayed, delay road.wheelbase_m / v) is represented by a
+/// 24-section Pade delay (pade_delay). Preconditions: road.type == "random", tau_s >= 0; throws
+/// std::invalid_argument otherwise. An unstable loop returns stable = false with the figures zero.
+StationaryFigures stationary_figures(const HalfCarModel& model, const Controller* K, const RoadConfig& road,
+                                     double actuator_tau_s = 0.0);
+
+/// |zs''/zr| [1/s^2] at frequency f [Hz] with the same road height on both wheels (no delay),
+/// controller K (nullptr: passive).
+double body_acceleration_gain(const HalfCarModel& model, const Controller* K, double frequency_hz);
+
+}  // namespace aftc

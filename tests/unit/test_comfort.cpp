@@ -1,0 +1,249 @@
+// The ISO comfort design (beyond the paper): Wk as a state-space weight, the deflection-coordinate
+// model, the H2 synthesis and its verification, the variance bounds, exact covariance against
+// simulation, robustness, gains-file round trip and the configuration switch.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <random>
+#include <unistd.h>
+
+#include "aftc/comfort_compare.hpp"
+#include "aftc/comfort_synthesis.hpp"
+#include "aftc/config_error.hpp"
+#include "aftc/gains_file.hpp"
+#include "aftc/metrics.hpp"
+#include "aftc/simulation.hpp"
+
+using namespace aftc;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+const DesignResult& comfort_design() {
+  static const DesignResult d = [] {
+    VehicleConfig c;
+    c.design.controller.method = ControllerMethod::IsoH2;
+    return design(c);
+  }();
+  return d;
+}
+
+RoadConfig class_c(double kmh, bool delayed) {
+  RoadConfig r;
+  r.type = "random";
+  r.iso_class = "C";
+  r.speed_m_s = kmh / 3.6;
+  r.rear_delayed = delayed;
+  return r;
+}
+
+std::string temp(const std::string& name) { return testing::TempDir() + "/" + std::to_string(getpid()) + "_" + name; }
+
+}  // namespace
+
+TEST(ComfortDesign, WkStateSpaceIsTheStandardsWeighting) {
+  const StateSpace full = iso2631_wk_state_space(true), design_weight = iso2631_wk_state_space(false);
+  EXPECT_EQ(full.states(), 8);
+  EXPECT_EQ(design_weight.states(), 4);
+  const auto sec = iso2631_wk_sections();
+  for (double f : {0.1, 0.5, 1.0, 2.0, 5.0, 8.0, 12.5, 20.0, 80.0}) {
+    const std::complex<double> s(0, 2 * kPi * f);
+    const std::complex<double> g = full.frequency_response(2 * kPi * f)(0, 0);
+    EXPECT_NEAR(std::abs(g - iso2631_wk_response(f)), 0.0, 1e-9 * std::abs(g)) << f;
+    std::complex<double> core(1.0, 0.0);  // transition x upward step
+    for (int k : {2, 3}) {
+      const Iso2631Section& q = sec[k];
+      core *= (q.b2 * s * s + q.b1 * s + q.b0) / (q.a2 * s * s + q.a1 * s + q.a0);
+    }
+    EXPECT_NEAR(std::abs(design_weight.frequency_response(2 * kPi * f)(0, 0) - core), 0.0, 1e-9 * std::abs(core));
+  }
+  // ISO 2631-1 Table 3: Wk = 0.482 at 1 Hz (the full table is in test_metrics.cpp).
+  EXPECT_NEAR(std::abs(full.frequency_response(2 * kPi * 1.0)(0, 0)), 0.482, 0.005);
+}
+
+TEST(ComfortDesign, LyapunovAndPadeAgainstClosedForms) {
+  // x' = -a x + b w: P = b^2 / (2 a).
+  const Matrix P = lyapunov_covariance(Matrix::Constant(1, 1, -3.0), Matrix::Constant(1, 1, 4.0));
+  EXPECT_NEAR(P(0, 0), 4.0 / 6.0, 1e-12);
+  EXPECT_THROW(lyapunov_covariance(Matrix::Constant(1, 1, 0.5), Matrix::Constant(1, 1, 1.0)), DesignError);
+  const double tau = 0.135;
+  const StateSpace d = pade_delay(tau, 24);
+  for (double w : {0.5, 5.0, 50.0}) {  // w tau up to 6.75 rad, well below 2 * 24
+    const std::complex<double> g = d.frequency_response(w)(0, 0);
+    EXPECT_NEAR(std::abs(g), 1.0, 1e-12);
+    // Phase error of n sections 2 n atan(w tau / 2n) - w tau ~ (w tau)^3 / (12 n^2).
+    const double wt = w * tau;
+    EXPECT_NEAR(std::abs(g - std::polar(1.0, -wt)), 0.0, 1.1 * wt * wt * wt / (12 * 24 * 24) + 1e-12) << w;
+  }
+  EXPECT_THROW(pade_delay(0.0, 4), std::invalid_argument);
+}
+
+TEST(ComfortDesign, DeflectionCoordinatesKeepTheInputOutputMap) {
+  const HalfCarModel m = build_halfcar_model(VehicleParams{});
+  const RelativeModel r = build_relative_model(m);
+  const StateSpace u_to_y{m.A, m.B, m.C1, Matrix::Zero(4, 2)}, u_to_y_rel{r.A, r.B, r.C1, Matrix::Zero(4, 2)};
+  // Road: heights d into (A, Bd) against velocities s d into (Ar, G).
+  const StateSpace d_to_z{m.A, m.Bd, m.C2, Matrix::Zero(6, 2)}, v_to_z{r.A, r.G, r.C2, Matrix::Zero(6, 2)};
+  for (double w : {0.3, 7.0, 66.7, 400.0}) {
+    const Eigen::MatrixXcd a = u_to_y.frequency_response(w), b = u_to_y_rel.frequency_response(w);
+    EXPECT_LT((a - b).norm(), 1e-9 * a.norm()) << w;
+    const Eigen::MatrixXcd c = d_to_z.frequency_response(w);
+    const Eigen::MatrixXcd e = v_to_z.frequency_response(w) * std::complex<double>(0, w);
+    EXPECT_LT((c - e).norm(), 1e-9 * c.norm()) << w;
+  }
+  const auto loads = static_wheel_loads(VehicleParams{});
+  EXPECT_NEAR(loads[0] + loads[1], 9.81 * (600 + 72), 1e-9);
+}
+
+TEST(ComfortDesign, H2ControllerIsStableVerifiedAndOptimal) {
+  const DesignResult& d = comfort_design();
+  EXPECT_EQ(d.K.Ac.rows(), 12);  // the run-time cores and gains files fix 12 states
+  EXPECT_EQ(d.K.Dc.cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_TRUE(d.closed_loop_stable);
+  EXPECT_LT(d.controller_loop_poles.max_real, 0.0);
+  EXPECT_NEAR(d.h2_cost, d.h2_cost_optimal, 1e-9 * d.h2_cost);
+  EXPECT_LT(d.h2_cost_road, d.passive_h2_cost);
+  EXPECT_LT(sampled_figures(d, 1000.0).controller_loop_spectral_radius, 1.0);
+
+  // Local optimality, independent of SB10HD's formulas: no seeded perturbation lowers the cost.
+  const HalfCarModel m = build_halfcar_model(d.config.vehicle);
+  const GeneralizedPlant gp = build_iso_generalized_plant(m, d.config.design.controller.iso);
+  std::mt19937_64 rng(42);
+  std::normal_distribution<double> n01;
+  int evaluated = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    Controller K = d.K;
+    for (Matrix* M : {&K.Ac, &K.Bc, &K.Cc}) {
+      for (Eigen::Index i = 0; i < M->size(); ++i) M->data()[i] *= 1.0 + 1e-3 * n01(rng);
+    }
+    const StateSpace cl = close_loop(gp, K);
+    if (!(spectral_abscissa(cl.A) < 0)) continue;
+    ++evaluated;
+    EXPECT_GE(h2_norm(cl), d.h2_cost * (1 - 1e-9)) << trial;
+  }
+  EXPECT_GE(evaluated, 10);
+}
+
+TEST(ComfortDesign, VarianceBoundsHoldAndTheCheckCanFail) {
+  const DesignResult& d = comfort_design();
+  const HalfCarModel m = build_halfcar_model(d.config.vehicle);
+  const IsoDesignConfig& iso = d.config.design.controller.iso;
+  EXPECT_TRUE(iso_variance_bounds_met(m, d.K, iso));
+  IsoDesignConfig stricter = iso;
+  stricter.max_tyre_load_vs_passive = 1.0;  // equal road holding: this design trades 8% for comfort
+  EXPECT_FALSE(iso_variance_bounds_met(m, d.K, stricter));
+  // The final references differ from the starting ones (the bounds were active).
+  EXPECT_NE(iso.tyre_load_ref_n[0], IsoDesignConfig{}.tyre_load_ref_n[0]);
+}
+
+TEST(ComfortDesign, ComfortBeatsPassiveOnTheExactCovariance) {
+  const DesignResult& d = comfort_design();
+  const HalfCarModel m = build_halfcar_model(d.config.vehicle);
+  for (double kmh : {20.0, 72.0}) {
+    for (bool delayed : {false, true}) {
+      const StationaryFigures p = stationary_figures(m, nullptr, class_c(kmh, delayed));
+      const StationaryFigures a = stationary_figures(m, &d.K, class_c(kmh, delayed));
+      ASSERT_TRUE(a.stable);
+      EXPECT_LT(a.wk_rms, 0.9 * p.wk_rms) << kmh << " " << delayed;
+      for (int k = 0; k < 2; ++k) {
+        EXPECT_LE(a.defl_rms[k], p.defl_rms[k] * 1.001) << kmh << " " << delayed << " wheel " << k;
+        EXPECT_LE(a.tyre_load_rms[k], 1.1 * p.tyre_load_rms[k]) << kmh << " " << delayed << " wheel " << k;
+      }
+    }
+  }
+  // The paper's Controller I is barely better than passive and deflects much more.
+  const DesignResult paper = design(VehicleConfig{});
+  const StationaryFigures p = stationary_figures(m, nullptr, class_c(72, false));
+  const StationaryFigures q = stationary_figures(m, &paper.K, class_c(72, false));
+  EXPECT_GT(q.wk_rms, 0.98 * p.wk_rms);
+  EXPECT_GT(q.defl_rms[0], 1.2 * p.defl_rms[0]);
+}
+
+TEST(ComfortDesign, CovarianceAgreesWithSimulation) {
+  const DesignResult& d = comfort_design();
+  for (bool delayed : {false, true}) {
+    CompareCase c;
+    c.name = delayed ? "C_72kmh_delayed" : "C_72kmh";
+    c.road = class_c(72, delayed);
+    c.road.seed = 3;
+    c.duration_s = 120;
+    for (const DesignResult* des : {static_cast<const DesignResult*>(nullptr), &d}) {
+      const CompareRow r = evaluate_design(CompareDesign{des ? "iso_h2" : "passive", des}, c, d, 0.08);
+      ASSERT_GT(r.exact_wk_rms, 0);
+      EXPECT_NEAR(r.wk_rms / r.exact_wk_rms, 1.0, 0.04) << c.name << " " << r.design;
+      EXPECT_NEAR(r.zs_ddot_rms / r.exact_zs_ddot_rms, 1.0, 0.04) << c.name << " " << r.design;
+      for (int k = 0; k < 2; ++k) {
+        EXPECT_NEAR(r.tyre_load_rel_rms[k] / r.exact_tyre_load_rel_rms[k], 1.0, 0.05) << c.name << " " << k;
+        EXPECT_NEAR(r.defl_rms[k] / r.exact_defl_rms[k], 1.0, 0.08) << c.name << " " << k;
+      }
+    }
+  }
+}
+
+TEST(ComfortDesign, RobustToActuatorLagAndHeavierBody) {
+  const DesignResult& d = comfort_design();
+  for (double kmh : {20.0, 72.0}) {
+    const auto rows = robustness(CompareDesign{"iso_h2", &d}, d.config.vehicle, kmh / 3.6);
+    ASSERT_EQ(rows.size(), 3u);
+    for (const RobustnessRow& r : rows) {
+      EXPECT_TRUE(r.stable) << r.condition;
+      EXPECT_LT(r.spectral_abscissa, 0) << r.condition;
+      EXPECT_LT(r.sampled_spectral_radius, 1.0) << r.condition;
+      EXPECT_LT(r.wk_change, -0.08) << r.condition;  // the comfort gain survives (measured: >= 11%)
+    }
+    EXPECT_EQ(rows[1].condition, "actuator_lag_10ms");
+    EXPECT_GT(rows[1].wk_change, rows[0].wk_change);  // the lag costs some of the gain
+  }
+}
+
+TEST(ComfortDesign, GainsFileRoundTripAndReverification) {
+  const DesignResult& d = comfort_design();
+  for (const std::string name : {"comfort.yaml", "comfort.json"}) {
+    const std::string path = temp(name);
+    write_gains_file(d, path);
+    const DesignResult r = load_gains_for(path, VehicleConfig{});  // any config with this vehicle
+    EXPECT_EQ(r.config.design.controller.method, ControllerMethod::IsoH2);
+    EXPECT_EQ(r.K.Ac, d.K.Ac);
+    EXPECT_EQ(r.K.Bc, d.K.Bc);
+    EXPECT_EQ(r.K.Cc, d.K.Cc);
+    EXPECT_EQ(r.L, d.L);
+    EXPECT_EQ(r.config.design.controller.iso.tyre_load_ref_n, d.config.design.controller.iso.tyre_load_ref_n);
+    EXPECT_NEAR(r.h2_cost, d.h2_cost, 1e-9 * d.h2_cost);
+  }
+  // Gains that are not H2-optimal for their stored configuration are refused.
+  DesignResult tampered = d;
+  tampered.K.Cc *= 1.01;
+  const std::string path = temp("comfort_tampered.yaml");
+  write_gains_file(tampered, path);
+  EXPECT_THROW(load_gains_for(path, VehicleConfig{}), ConfigError);
+  DesignResult other_weights = d;
+  other_weights.config.design.controller.iso.force_ref_n = 300.0;
+  const std::string path2 = temp("comfort_other_weights.yaml");
+  write_gains_file(other_weights, path2);
+  EXPECT_THROW(load_gains_for(path2, VehicleConfig{}), ConfigError);
+}
+
+TEST(ComfortDesign, ConfigSelectsTheMethod) {
+  const VehicleConfig shipped = load_vehicle_config(std::string(AFTC_SOURCE_DIR) + "/deploy/config/vehicle-comfort.yaml");
+  EXPECT_EQ(shipped.design.controller.method, ControllerMethod::IsoH2);
+  EXPECT_EQ(shipped.vehicle, VehicleParams{});
+  const VehicleConfig paper = load_vehicle_config(std::string(AFTC_SOURCE_DIR) + "/deploy/config/vehicle.yaml");
+  EXPECT_EQ(paper.design.controller.method, ControllerMethod::PaperHinf);  // the paper's studies stay the paper's
+  const std::string bad = temp("bad_method.yaml");
+  std::ofstream(bad) << "design:\n  controller:\n    method: lqr\n";
+  try {
+    load_vehicle_config(bad);
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.field(), "design.controller.method");
+    EXPECT_NE(std::string(e.what()).find("lqr"), std::string::npos);
+  }
+  const std::string typo = temp("bad_iso.yaml");
+  std::ofstream(typo) << "design:\n  controller:\n    iso:\n      comfort_ref: 1\n";
+  EXPECT_THROW(load_vehicle_config(typo), ConfigError);
+  const std::string negative = temp("bad_iso_value.yaml");
+  std::ofstream(negative) << "design:\n  controller:\n    iso:\n      max_tyre_load_vs_passive: -1\n";
+  EXPECT_THROW(load_vehicle_config(negative), ConfigError);
+}
