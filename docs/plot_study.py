@@ -59,8 +59,9 @@ def import_matplotlib():
             os.environ["AFTC_PLOT_REEXEC"] = "1"
             sys.stdout.flush()
             sys.stderr.flush()
-            os.execv(system, [system, os.path.abspath(__file__)] + sys.argv[1:])
-        print("plot_study: error: cannot import matplotlib/numpy with %s (%s); install Debian's "
+            # sys.argv[0]: the script that was run (plot_compare.py imports this function too).
+            os.execv(system, [system, os.path.abspath(sys.argv[0])] + sys.argv[1:])
+        print("plot: error: cannot import matplotlib/numpy with %s (%s); install Debian's "
               "python3-matplotlib and run with /usr/bin/python3" % (sys.executable, e), file=sys.stderr)
         sys.exit(1)
 

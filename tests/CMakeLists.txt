@@ -13,6 +13,10 @@ add_test(NAME cli.aftc_design
   COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:aftc-design> -DSRC=${PROJECT_SOURCE_DIR}
           -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_design -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_aftc_design.cmake)
 set_tests_properties(cli.aftc_design PROPERTIES LABELS cli)
+add_test(NAME cli.aftc_design_compare
+  COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:aftc-design> -DSRC=${PROJECT_SOURCE_DIR}
+          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_design_compare -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_aftc_design_compare.cmake)
+set_tests_properties(cli.aftc_design_compare PROPERTIES LABELS cli TIMEOUT 300)
 
 # The paper's studies end to end (single process, no DDS): the acceptance claims.
 add_executable(aftc_study_tests study/test_paper_study.cpp)

@@ -52,12 +52,20 @@ StateSpace series(const StateSpace& g1, const StateSpace& g2) {
   return s;
 }
 
-StateSpace iso2631_wk_state_space(bool band_limits) {
+StateSpace iso2631_wk_state_space() {
   const auto sec = iso2631_wk_sections();
   auto ss = [](const Iso2631Section& q) { return second_order_section(q.b2, q.b1, q.b0, q.a2, q.a1, q.a0); };
-  StateSpace w = series(ss(sec[2]), ss(sec[3]));  // a-v transition, upward step
-  if (band_limits) w = series(series(ss(sec[0]), ss(sec[1])), w);
-  return w;
+  return series(series(ss(sec[0]), ss(sec[1])), series(ss(sec[2]), ss(sec[3])));
+}
+
+StateSpace wk_design_weight() {
+  const double wz = 2 * kPi * 1.9, wp = 2 * kPi * 6.65, wt = 2 * kPi * 10.0, k = 0.451;
+  // k (1 + s/wz)/(1 + s/wp) = k wp/wz (s + wz)/(s + wp) = k wp/wz (1 + (wz - wp)/(s + wp)).
+  StateSpace lead{Matrix::Constant(1, 1, -wp), Matrix::Constant(1, 1, 1.0),
+                  Matrix::Constant(1, 1, k * wp / wz * (wz - wp)), Matrix::Constant(1, 1, k * wp / wz)};
+  StateSpace lag{Matrix::Constant(1, 1, -wt), Matrix::Constant(1, 1, wt), Matrix::Constant(1, 1, 1.0),
+                 Matrix::Zero(1, 1)};
+  return series(lead, lag);
 }
 
 StateSpace pade_delay(double tau_s, int sections) {
@@ -116,43 +124,52 @@ double iso8608_velocity_intensity(double gq_m3, double speed_m_s) {
 
 GeneralizedPlant build_iso_generalized_plant(const HalfCarModel& model, const IsoDesignConfig& cfg) {
   const RelativeModel r = build_relative_model(model);
-  const StateSpace W = iso2631_wk_state_space(false);
-  constexpr int nx = kStates, nwk = 4, n = nx + nwk, nr = 3, nv = kMeasurements, nu = kInputs;
-  constexpr int nz = 8, ny = kMeasurements;
+  const StateSpace W = wk_design_weight();
+  constexpr int nx = kStates, nwk = 2, nl = kInputs, n = nx + nwk + nl;
+  constexpr int nr = 3, nd = nr + nl, nv = kMeasurements, nu = kInputs, nz = 8, ny = kMeasurements;
+  constexpr int iw = nx, il = nx + nwk, iu = nd + nv;  // state and input offsets
   GeneralizedPlant gp;
-  gp.disturbance_inputs = nr;
+  gp.disturbance_inputs = nd;
   gp.noise_inputs = nv;
   gp.control_inputs = nu;
   gp.performance_outputs = nz;
   gp.measurements = ny;
   StateSpace& P = gp.P;
   P.A = Matrix::Zero(n, n);
-  P.B = Matrix::Zero(n, nr + nv + nu);
+  P.B = Matrix::Zero(n, nd + nv + nu);
   P.C = Matrix::Zero(nz + ny, n);
-  P.D = Matrix::Zero(nz + ny, nr + nv + nu);
+  P.D = Matrix::Zero(nz + ny, nd + nv + nu);
   const double road = std::sqrt(iso8608_velocity_intensity(cfg.road_gq_m3, cfg.road_speed_m_s));
   const Matrix acc_x = r.C2.row(0), acc_u = r.D2.row(0);
   P.A.topLeftCorner(nx, nx) = r.A;
-  P.A.block(nx, 0, nwk, nx) = W.B * acc_x;
-  P.A.block(nx, nx, nwk, nwk) = W.A;
-  P.B.block(0, 0, nx, 1) = road * r.G * Vector::Ones(kRoadInputs);
+  P.A.block(iw, 0, nwk, nx) = W.B * acc_x;
+  P.A.block(iw, iw, nwk, nwk) = W.A;
+  P.B.block(0, 0, nx, 1) = road * r.G * Vector::Ones(kRoadInputs);  // the same road on both wheels
   P.B.block(0, 1, nx, kRoadInputs) = road * r.G;                     // independent wheel inputs
-  P.B.block(0, nr + nv, nx, nu) = r.B;
-  P.B.block(nx, nr + nv, nwk, nu) = W.B * acc_u;
+  // Slow loads x_l' = wl (sigma sqrt(2/wl) w_l - x_l): RMS sigma, added to the actuator forces.
+  const double wl = 2 * kPi * cfg.load_corner_hz;
+  P.A.block(il, il, nl, nl) = -wl * Matrix::Identity(nl, nl);
+  P.B.block(il, nr, nl, nl) = cfg.load_rms_n * std::sqrt(2.0 * wl) * Matrix::Identity(nl, nl);
+  P.B.block(0, iu, nx, nu) = r.B;
+  P.A.block(0, il, nx, nl) = r.B;
+  P.B.block(iw, iu, nwk, nu) = W.B * acc_u;
+  P.A.block(iw, il, nwk, nl) = W.B * acc_u;
 
   const double cref = cfg.comfort_ref_m_s2;
   P.C.block(kIsoComfort, 0, 1, nx) = W.D(0, 0) * acc_x / cref;
-  P.C.block(kIsoComfort, nx, 1, nwk) = W.C / cref;
-  P.D.block(kIsoComfort, nr + nv, 1, nu) = W.D(0, 0) * acc_u / cref;
+  P.C.block(kIsoComfort, iw, 1, nwk) = W.C / cref;
+  P.D.block(kIsoComfort, iu, 1, nu) = W.D(0, 0) * acc_u / cref;
+  P.C.block(kIsoComfort, il, 1, nl) = W.D(0, 0) * acc_u / cref;
   P.C.block(kIsoPitch, 0, 1, nx) = cfg.pitch_arm_m * r.C2.row(1) / cref;
-  P.D.block(kIsoPitch, nr + nv, 1, nu) = cfg.pitch_arm_m * r.D2.row(1) / cref;
+  P.D.block(kIsoPitch, iu, 1, nu) = cfg.pitch_arm_m * r.D2.row(1) / cref;
+  P.C.block(kIsoPitch, il, 1, nl) = cfg.pitch_arm_m * r.D2.row(1) / cref;
   for (int k = 0; k < 2; ++k) {
     P.C.block(kIsoDeflF + k, 0, 1, nx) = r.C2.row(2 + k) / cfg.deflection_ref_m[k];
     P.C.block(kIsoTyreF + k, 0, 1, nx) = r.Ct.row(k) / cfg.tyre_load_ref_n[k];
-    P.D(kIsoForceF + k, nr + nv + k) = 1.0 / cfg.force_ref_n;
+    P.D(kIsoForceF + k, iu + k) = 1.0 / cfg.force_ref_n;
   }
   P.C.block(nz, 0, ny, nx) = r.C1;
-  for (int i = 0; i < ny; ++i) P.D(nz + i, nr + i) = cfg.sensor_noise_density[i] / std::sqrt(2.0);
+  for (int i = 0; i < ny; ++i) P.D(nz + i, nd + i) = cfg.sensor_noise_density[i] / std::sqrt(2.0);
   P.check_dimensions("ISO generalized plant");
   return gp;
 }
@@ -205,7 +222,7 @@ Vector output_rms(const StateSpace& sys) {
 }  // namespace
 
 Vector iso_output_rms(const GeneralizedPlant& gp, const Controller* K, IsoRoad road, double rear_delay_s) {
-  StateSpace sys = K ? road_only(gp, close_loop(gp, *K)) : passive_loop(gp);  // inputs [both, front, rear]
+  StateSpace sys = K ? road_only(gp, close_loop(gp, *K)) : passive_loop(gp);  // [both, front, rear, loads]
   if (road == IsoRoad::Delayed) {
     // front road velocity = w, rear = Pade-delayed w.
     const StateSpace d = pade_delay(rear_delay_s, kPadeSections);
@@ -222,7 +239,8 @@ Vector iso_output_rms(const GeneralizedPlant& gp, const Controller* K, IsoRoad r
     c.D = Matrix::Zero(sys.outputs(), 1);
     return output_rms(c);
   }
-  const int first = road == IsoRoad::Identical ? 0 : 1, count = road == IsoRoad::Identical ? 1 : kRoadInputs;
+  const int first = road == IsoRoad::Identical ? 0 : road == IsoRoad::Independent ? 1 : 3;
+  const int count = road == IsoRoad::Identical ? 1 : 2;
   sys.B = sys.B.middleCols(first, count).eval();
   sys.D = sys.D.middleCols(first, count).eval();
   return output_rms(sys);
@@ -276,12 +294,15 @@ std::array<double, 4> constrained_ratios(const HalfCarModel& model, const Genera
   std::array<double, 4> ratio{0, 0, 0, 0};
   const double wheelbase = model.params.a + model.params.b;
   const double delays[3] = {0.0, wheelbase / cfg.constraint_speeds_m_s[0], wheelbase / cfg.constraint_speeds_m_s[1]};
+  const int out[4] = {kIsoDeflF, kIsoDeflR, kIsoTyreF, kIsoTyreR};
   for (double delay : delays) {
     const IsoRoad road = delay > 0 ? IsoRoad::Delayed : IsoRoad::Identical;
     const Vector cl = iso_output_rms(gp, &K, road, delay), pa = iso_output_rms(gp, nullptr, road, delay);
-    const int out[4] = {kIsoDeflF, kIsoDeflR, kIsoTyreF, kIsoTyreR};
     for (int i = 0; i < 4; ++i) ratio[i] = std::max(ratio[i], cl(out[i]) / pa(out[i]));
   }
+  // Deflection under slow loads: the controller must not soften the suspension's static stiffness.
+  const Vector cl = iso_output_rms(gp, &K, IsoRoad::Load), pa = iso_output_rms(gp, nullptr, IsoRoad::Load);
+  for (int i = 0; i < 2; ++i) ratio[i] = std::max(ratio[i], cl(out[i]) / pa(out[i]));
   return ratio;
 }
 std::array<double, 4> bounds(const IsoDesignConfig& c) {
@@ -334,7 +355,7 @@ StationaryFigures stationary_figures(const HalfCarModel& model, const Controller
   const double v = road.speed_m_s;
   const double gq = road.roughness_gq_m3 > 0 ? road.roughness_gq_m3 : iso8608_roughness(road.iso_class);
   const double w_intensity = road.white_noise == "unit_intensity" ? 1.0 : 0.5;
-  const StateSpace W = iso2631_wk_state_space(true);
+  const StateSpace W = iso2631_wk_state_space();
   const int nk = K ? static_cast<int>(K->Ac.rows()) : 0, na = tau > 0 ? kInputs : 0;
   const StateSpace delay = road.rear_delayed ? pade_delay(road.wheelbase_m / v, kPadeSections)
                                              : StateSpace{Matrix::Zero(0, 0), Matrix::Zero(0, 1), Matrix::Zero(1, 0),

@@ -43,6 +43,8 @@ nlohmann::ordered_json iso_json(const IsoDesignConfig& i) {
           {"constraint_speeds_m_s", i.constraint_speeds_m_s},
           {"max_deflection_vs_passive", i.max_deflection_vs_passive},
           {"max_tyre_load_vs_passive", i.max_tyre_load_vs_passive},
+          {"load_corner_hz", i.load_corner_hz},
+          {"load_rms_n", i.load_rms_n},
           {"rattle_space_m", i.rattle_space_m},
           {"road_gq_m3", i.road_gq_m3},
           {"road_speed_m_s", i.road_speed_m_s},

@@ -94,6 +94,7 @@ void validate(const VehicleConfig& c, const std::string& source) {
       {"constraint_speeds_m_s[1]", iso.constraint_speeds_m_s[1]},
       {"max_deflection_vs_passive", iso.max_deflection_vs_passive},
       {"max_tyre_load_vs_passive", iso.max_tyre_load_vs_passive}, {"rattle_space_m", iso.rattle_space_m},
+      {"load_corner_hz", iso.load_corner_hz}, {"load_rms_n", iso.load_rms_n},
       {"road_gq_m3", iso.road_gq_m3}, {"road_speed_m_s", iso.road_speed_m_s},
       {"sensor_noise_density[0]", iso.sensor_noise_density[0]},
       {"sensor_noise_density[1]", iso.sensor_noise_density[1]},
@@ -128,7 +129,7 @@ void read_controller_design(const YamlMap& k, ControllerDesignConfig& kc, bool r
   if (reject_unknown) {
     iso.reject_unknown({"comfort_ref_m_s2", "pitch_arm_m", "force_ref_n", "deflection_ref_m", "tyre_load_ref_n",
                         "variance_constraints", "constraint_speeds_m_s", "max_deflection_vs_passive", "max_tyre_load_vs_passive",
-                        "rattle_space_m", "road_gq_m3", "road_speed_m_s", "sensor_noise_density"});
+                        "load_corner_hz", "load_rms_n", "rattle_space_m", "road_gq_m3", "road_speed_m_s", "sensor_noise_density"});
   }
   IsoDesignConfig& i = kc.iso;
   iso.read("comfort_ref_m_s2", i.comfort_ref_m_s2, positive, gt0);
@@ -140,6 +141,8 @@ void read_controller_design(const YamlMap& k, ControllerDesignConfig& kc, bool r
   iso.read_array("constraint_speeds_m_s", i.constraint_speeds_m_s.data(), 2, positive, gt0);
   iso.read("max_deflection_vs_passive", i.max_deflection_vs_passive, positive, gt0);
   iso.read("max_tyre_load_vs_passive", i.max_tyre_load_vs_passive, positive, gt0);
+  iso.read("load_corner_hz", i.load_corner_hz, positive, gt0);
+  iso.read("load_rms_n", i.load_rms_n, positive, gt0);
   iso.read("rattle_space_m", i.rattle_space_m, positive, gt0);
   iso.read("road_gq_m3", i.road_gq_m3, positive, gt0);
   iso.read("road_speed_m_s", i.road_speed_m_s, positive, gt0);

@@ -1,8 +1,14 @@
-// aftc-design: synthesizes Controller I (weighted H-infinity, SLICOT SB10FD + verified gamma
-// bisection) and the fault observer (Theorem 1: Riccati H-infinity filter or DSDP LMI) for a
-// vehicle, verifies both, prints a design report and writes a gains file.
+// aftc-design: synthesizes Controller I (the paper's weighted H-infinity problem by SLICOT SB10FD
+// + verified gamma bisection, or the ISO comfort design by H2/SB10HD or H-infinity, chosen by
+// design.controller.method) and the fault observer (Theorem 1: Riccati H-infinity filter or DSDP
+// LMI) for a vehicle, verifies both, prints a design report and writes a gains file.
 //
 //   aftc-design [--config vehicle.yaml] [--rate HZ] [--out gains.yaml|gains.json] [--json]
+//   aftc-design --compare --out DIR [--config vehicle.yaml] [--duration S] [--seed N] [--json]
+//
+// --compare designs passive, the paper's Controller I and the ISO designs (iso_h2, iso_hinf) for
+// the vehicle of --config, and writes DIR/compare.json (table, exact covariance figures,
+// robustness) and DIR/frequency_response.csv (|zs''/zr|); docs/plot_compare.py plots it.
 //
 // Exit codes: 0 design verified, 2 bad usage or input file, 1 design failed verification.
 #include <CLI/CLI.hpp>
@@ -13,6 +19,7 @@
 #include "aftc/config_error.hpp"
 #include "aftc/design.hpp"
 #include "aftc/gains_file.hpp"
+#include "compare.hpp"
 
 namespace {
 
@@ -21,7 +28,12 @@ nlohmann::ordered_json report_json(const aftc::DesignResult& d, const aftc::Samp
     return nlohmann::ordered_json{{"max_real", p.max_real}, {"min_real", p.min_real},
                           {"max_modulus", p.max_modulus}, {"min_modulus", p.min_modulus}};
   };
-  return {{"gamma_opt", d.gamma_opt},
+  return {{"method", aftc::to_string(d.config.design.controller.method)},
+          {"h2_cost", d.h2_cost},
+          {"h2_cost_optimal", d.h2_cost_optimal},
+          {"h2_cost_road", d.h2_cost_road},
+          {"passive_h2_cost", d.passive_h2_cost},
+          {"gamma_opt", d.gamma_opt},
           {"gamma", d.gamma},
           {"gamma_backoff", d.config.design.controller.gamma_backoff},
           {"hinf_norm_verified", d.hinf_norm_verified},
@@ -45,18 +57,40 @@ nlohmann::ordered_json report_json(const aftc::DesignResult& d, const aftc::Samp
           {"elapsed_s", d.elapsed_s}};
 }
 
-void print_report(const aftc::DesignResult& d, const aftc::SampledFigures& s, const std::string& source) {
-  std::printf("aftc-design: %s\n\n", source.c_str());
-  std::printf("Controller I (weighted H-infinity, SB10FD + verified bisection, eps_reg = %g)\n",
-              d.config.design.controller.eps_reg);
+void print_hinf_report(const aftc::DesignResult& d) {
+  const aftc::ControllerDesignConfig& kc = d.config.design.controller;
+  if (kc.method == aftc::ControllerMethod::PaperHinf) {
+    std::printf("Controller I (weighted H-infinity, SB10FD + verified bisection, eps_reg = %g)\n", kc.eps_reg);
+  } else {
+    std::printf("Controller I (ISO-weighted H-infinity, SB10FD + verified bisection)\n");
+  }
   std::printf("  gamma_opt                 %.6f   (%d SB10FD calls)\n", d.gamma_opt, d.sb10fd_calls);
-  std::printf("  gamma used                %.6f   (%.3f x gamma_opt)\n", d.gamma,
-              d.config.design.controller.gamma_backoff);
+  std::printf("  gamma used                %.6f   (%.3f x gamma_opt)\n", d.gamma, kc.gamma_backoff);
   std::printf("  verified ||Tzw||  AB13DD  %.6f   at %.3f rad/s\n", d.hinf_norm_verified,
               d.hinf_peak_frequency_rad_s);
   std::printf("                    sweep   %.6f\n", d.hinf_norm_sweep);
   std::printf("  passive (K = 0) norm      %.6f   (gamma_opt / passive = %.5f)\n", d.passive_norm,
               d.gamma_opt / d.passive_norm);
+}
+
+void print_h2_report(const aftc::DesignResult& d) {
+  const aftc::IsoDesignConfig& iso = d.config.design.controller.iso;
+  std::printf("Controller I (ISO-weighted H2 / LQG, SLICOT SB10HD, variance bounds %s)\n",
+              iso.variance_constraints ? "on" : "off");
+  std::printf("  H2 cost (Lyapunov)        %.6f   (optimum recomputed %.6f)\n", d.h2_cost, d.h2_cost_optimal);
+  std::printf("  road part / passive       %.6f / %.6f\n", d.h2_cost_road, d.passive_h2_cost);
+  std::printf("  references: deflection %.4g %.4g m, tyre load %.4g %.4g N\n", iso.deflection_ref_m[0],
+              iso.deflection_ref_m[1], iso.tyre_load_ref_n[0], iso.tyre_load_ref_n[1]);
+}
+
+void print_report(const aftc::DesignResult& d, const aftc::SampledFigures& s, const std::string& source) {
+  std::printf("aftc-design: %s\n\n", source.c_str());
+  const aftc::ControllerDesignConfig& kc = d.config.design.controller;
+  if (kc.method == aftc::ControllerMethod::IsoH2) {
+    print_h2_report(d);
+  } else {
+    print_hinf_report(d);
+  }
   std::printf("  order %ld, max|Dc| = %.3g\n", static_cast<long>(d.K.Ac.rows()), d.K.Dc.cwiseAbs().maxCoeff());
   std::printf("  loop poles: Re in [%.4g, %.4g], |p| in [%.4g, %.4g] rad/s\n",
               d.controller_loop_poles.min_real, d.controller_loop_poles.max_real,
@@ -89,6 +123,13 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   app.add_option("--out", out_path, "write the gains file (YAML, or JSON if it ends in .json)");
   app.add_flag("--json", json, "print the report as JSON");
+  bool compare = false;
+  CompareOptions compare_options;
+  app.add_flag("--compare", compare,
+               "compare passive, the paper's Controller I and the ISO designs; --out is then a directory");
+  app.add_option("--duration", compare_options.duration_s, "--compare: random-road simulation length [s] (>= 10)")
+      ->check(CLI::Range(10.0, 3600.0));
+  app.add_option("--seed", compare_options.seed, "--compare: random-road seed");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -102,6 +143,15 @@ int main(int argc, char** argv) {
     if (!config_path.empty()) {
       config = aftc::load_vehicle_config(config_path);
       source = config_path;
+    }
+    if (compare) {
+      if (out_path.empty()) {
+        std::fprintf(stderr, "aftc-design: error: --compare needs --out DIR\n");
+        return 2;
+      }
+      compare_options.out_dir = out_path;
+      compare_options.json = json;
+      return run_compare(config, compare_options);
     }
     const aftc::DesignResult d = aftc::design(config);
     const aftc::SampledFigures s = aftc::sampled_figures(d, rate_hz);

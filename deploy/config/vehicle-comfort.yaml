@@ -30,6 +30,8 @@ design:
       max_deflection_vs_passive: 1.0 # deflection RMS <= passive
       max_tyre_load_vs_passive: 1.08 # tyre load RMS <= 1.08 passive (the limit 1.10 less 2% margin)
       constraint_speeds_m_s: [5.5556, 20.0]  # bounds also hold with the rear delayed at 20 and 72 km/h
+      load_corner_hz: 0.1            # slow actuator-force loads (payload, offset faults) in the design:
+      load_rms_n: 100                #   0.1 Hz low pass, 100 N RMS; they keep the static stiffness
       rattle_space_m: 0.08           # +- stroke; peaks are reported against it
       road_gq_m3: 256.0e-6           # design road: ISO 8608 class C slope (zr' white)
       road_speed_m_s: 20.0

@@ -8,3 +8,24 @@ function(expect_exit code)
   set(last_out "${out}" PARENT_SCOPE)
   set(last_err "${err}" PARENT_SCOPE)
 endfunction()
+
+# Fails unless every string after `text` occurs in it; `what` names the text in the message.
+function(expect_contains what text)
+  foreach(needle ${ARGN})
+    string(FIND "${text}" "${needle}" pos)
+    if(pos EQUAL -1)
+      message(FATAL_ERROR "${what} lacks '${needle}':\n${text}")
+    endif()
+  endforeach()
+endfunction()
+
+# Fails unless the JSON document has every key after `json` (at the path given by JSON_PATH, a
+# list of keys/indices, if set).
+function(expect_json_keys what json)
+  foreach(key ${ARGN})
+    string(JSON value ERROR_VARIABLE jerr GET "${json}" ${JSON_PATH} ${key})
+    if(jerr)
+      message(FATAL_ERROR "${what} lacks '${key}'")
+    endif()
+  endforeach()
+endfunction()

@@ -1,5 +1,6 @@
 // The paper's two studies run by the reference simulation, checked against the claims that
-// hold up (MODEL.md, issue acceptance): Controller II under fault within 1% of fault-free,
+// hold up (MODEL.md, issue acceptance): Controller II under fault within 1% of fault-free (also
+// with the comfort controller of vehicle-comfort.yaml as Controller I),
 // Controller I degrades suspension deflection, fault RMS estimated within 2%, sampled and
 // continuous time agree within 1%, and runs are reproducible bit for bit.
 #include <gtest/gtest.h>
@@ -23,11 +24,20 @@ const DesignResult& design_for(const Scenario& s) {
   return d;
 }
 
-Study run(const std::string& name, TimeMode mode) {
+/// The comfort controller (beyond the paper): Controller I from deploy/config/vehicle-comfort.yaml
+/// (iso_h2), the paper's observer and compensation on top.
+const DesignResult& comfort_design() {
+  static const DesignResult d =
+      design(load_vehicle_config(std::string(AFTC_SOURCE_DIR) + "/deploy/config/vehicle-comfort.yaml"));
+  return d;
+}
+
+Study run(const std::string& name, TimeMode mode, const DesignResult* with = nullptr) {
   Study st;
   st.scenario = load_scenario(std::string(AFTC_SOURCE_DIR) + "/deploy/scenarios/" + name + ".yaml");
   st.scenario.time_mode = mode;
-  for (const SimCase& c : st.scenario.cases) st.cases[c.name] = run_case(st.scenario, design_for(st.scenario), c);
+  const DesignResult& d = with ? *with : design_for(st.scenario);
+  for (const SimCase& c : st.scenario.cases) st.cases[c.name] = run_case(st.scenario, d, c);
   return st;
 }
 
@@ -45,19 +55,18 @@ const std::vector<std::string> kSix = {"zs_ddot", "phi_ddot", "defl_f", "defl_r"
 /// wander and gives +1.2% on deflection; 11 of seeds 2-12 stay within 1%, see README).
 /// min_defl_increase: Controller I with fault against fault-free (bump: the paper's Table 2 shows
 /// +41%/+45%; random: no table in the paper, we measure +5% to +26% over seeds, +18% on seed 1).
-void check_paper_claims(const std::string& name, double tolerance, double min_defl_increase) {
-  const Study& st = sampled(name);
+/// The fault-tolerance claims, for whichever Controller I the study ran with: Controller II under
+/// the fault within `tolerance` of its own fault-free response, the fault estimated within 2%,
+/// detected within 0.5 s, and no compensation without a fault.
+void check_fault_tolerance(const Study& st, const std::string& name, double tolerance) {
   for (const auto& [n, c] : st.cases) ASSERT_EQ(c.status, 0) << n;
   const CaseMetrics& ref = st.cases.at("II_nofault").metrics;
   const CaseMetrics& two = st.cases.at("II_fault").metrics;
-  const CaseMetrics& one = st.cases.at("I_fault").metrics;
   for (const auto& k : kSix) {
     EXPECT_NEAR(two.rms.at(k) / ref.rms.at(k), 1.0, tolerance) << name << " Controller II with fault, " << k;
     // Without a fault the diagnosis stays silent: Controller II is Controller I exactly.
     EXPECT_EQ(ref.rms.at(k), st.cases.at("I_nofault").metrics.rms.at(k)) << k;
   }
-  EXPECT_GE(one.rms.at("defl_f"), (1 + min_defl_increase) * ref.rms.at("defl_f")) << name;
-  EXPECT_GE(one.rms.at("defl_r"), (1 + min_defl_increase) * ref.rms.at("defl_r")) << name;
   for (const FaultEstimationMetrics* f : {&two.fault_front, &two.fault_rear}) {
     EXPECT_GT(f->rms_true, 0.5);
     EXPECT_NEAR(f->rms_estimate / f->rms_true, 1.0, 0.02) << name;
@@ -65,6 +74,15 @@ void check_paper_claims(const std::string& name, double tolerance, double min_de
   EXPECT_GT(two.detection_delay_s, 0.0);
   EXPECT_LT(two.detection_delay_s, 0.5);
   EXPECT_DOUBLE_EQ(st.cases.at("II_nofault").metrics.compensation_on_fraction, 0.0);
+}
+
+void check_paper_claims(const std::string& name, double tolerance, double min_defl_increase) {
+  const Study& st = sampled(name);
+  check_fault_tolerance(st, name, tolerance);
+  const CaseMetrics& ref = st.cases.at("II_nofault").metrics;
+  const CaseMetrics& one = st.cases.at("I_fault").metrics;
+  EXPECT_GE(one.rms.at("defl_f"), (1 + min_defl_increase) * ref.rms.at("defl_f")) << name;
+  EXPECT_GE(one.rms.at("defl_r"), (1 + min_defl_increase) * ref.rms.at("defl_r")) << name;
 }
 
 void check_sampled_vs_continuous(const std::string& name) {
@@ -87,6 +105,23 @@ void check_sampled_vs_continuous(const std::string& name) {
 
 TEST(PaperStudy, BumpClaims) { check_paper_claims("paper-bump", 0.01, 0.30); }
 TEST(PaperStudy, RandomClaims) { check_paper_claims("paper-random", 0.015, 0.10); }
+
+// The fault-tolerant layer (observer + compensation, unchanged) on top of the comfort controller.
+TEST(ComfortStudy, BumpControllerIIWithinOnePercentOfFaultFree) {
+  check_fault_tolerance(run("paper-bump", TimeMode::Sampled, &comfort_design()), "paper-bump (iso_h2)", 0.01);
+}
+TEST(ComfortStudy, RandomControllerIIWithinOnePercentOfFaultFree) {
+  check_fault_tolerance(run("paper-random", TimeMode::Sampled, &comfort_design()), "paper-random (iso_h2)", 0.01);
+}
+TEST(ComfortStudy, ComfortControllerBeatsThePapersOnTheBump) {
+  const Study paper = run("paper-bump", TimeMode::Sampled);
+  const Study comfort = run("paper-bump", TimeMode::Sampled, &comfort_design());
+  const CaseMetrics& p = paper.cases.at("II_nofault").metrics;
+  const CaseMetrics& c = comfort.cases.at("II_nofault").metrics;
+  EXPECT_LT(c.comfort.wk_rms, 0.8 * p.comfort.wk_rms);
+  EXPECT_LT(c.rms.at("defl_f"), p.rms.at("defl_f"));
+  EXPECT_LT(c.rms.at("defl_r"), p.rms.at("defl_r"));
+}
 
 TEST(PaperStudy, BumpFaultIsThePapersTriangle) {
   // MODEL.md: 0 -> 13.5 -> 0 units ending at 5.7 s, RMS over 10 s 5.7276.

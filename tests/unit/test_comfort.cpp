@@ -44,20 +44,17 @@ std::string temp(const std::string& name) { return testing::TempDir() + "/" + st
 }  // namespace
 
 TEST(ComfortDesign, WkStateSpaceIsTheStandardsWeighting) {
-  const StateSpace full = iso2631_wk_state_space(true), design_weight = iso2631_wk_state_space(false);
+  const StateSpace full = iso2631_wk_state_space(), design_weight = wk_design_weight();
   EXPECT_EQ(full.states(), 8);
-  EXPECT_EQ(design_weight.states(), 4);
-  const auto sec = iso2631_wk_sections();
+  EXPECT_EQ(design_weight.states(), 2);
+  EXPECT_EQ(design_weight.D(0, 0), 0.0);  // strictly proper: D11 = 0 in the design plant
   for (double f : {0.1, 0.5, 1.0, 2.0, 5.0, 8.0, 12.5, 20.0, 80.0}) {
-    const std::complex<double> s(0, 2 * kPi * f);
     const std::complex<double> g = full.frequency_response(2 * kPi * f)(0, 0);
     EXPECT_NEAR(std::abs(g - iso2631_wk_response(f)), 0.0, 1e-9 * std::abs(g)) << f;
-    std::complex<double> core(1.0, 0.0);  // transition x upward step
-    for (int k : {2, 3}) {
-      const Iso2631Section& q = sec[k];
-      core *= (q.b2 * s * s + q.b1 * s + q.b0) / (q.a2 * s * s + q.a1 * s + q.a0);
+    if (f >= 0.5 && f <= 30.0) {  // the design weight follows Wk within 16% where it matters
+      const double w = std::abs(design_weight.frequency_response(2 * kPi * f)(0, 0));
+      EXPECT_NEAR(std::log(w / std::abs(g)), 0.0, 0.16) << f;
     }
-    EXPECT_NEAR(std::abs(design_weight.frequency_response(2 * kPi * f)(0, 0) - core), 0.0, 1e-9 * std::abs(core));
   }
   // ISO 2631-1 Table 3: Wk = 0.482 at 1 Hz (the full table is in test_metrics.cpp).
   EXPECT_NEAR(std::abs(full.frequency_response(2 * kPi * 1.0)(0, 0)), 0.482, 0.005);
@@ -124,6 +121,27 @@ TEST(ComfortDesign, H2ControllerIsStableVerifiedAndOptimal) {
     EXPECT_GE(h2_norm(cl), d.h2_cost * (1 - 1e-9)) << trial;
   }
   EXPECT_GE(evaluated, 10);
+}
+
+TEST(ComfortDesign, KeepsTheStaticStiffness) {
+  // A slow actuator force (payload, an offset fault) must not deflect the suspension more than
+  // on the passive car: the DC gain from actuator force to deflection is at most passive's.
+  const DesignResult& d = comfort_design();
+  const HalfCarModel m = build_halfcar_model(d.config.vehicle);
+  const Eigen::Index n = m.A.rows(), nk = d.K.Ac.rows();
+  StateSpace loop;
+  loop.A = Matrix(n + nk, n + nk);
+  loop.A << m.A + m.B * d.K.Dc * m.C1, m.B * d.K.Cc, d.K.Bc * m.C1, d.K.Ac;
+  loop.B = Matrix::Zero(n + nk, 2);
+  loop.B.topRows(n) = m.B;
+  loop.C = Matrix::Zero(2, n + nk);
+  loop.C.leftCols(n) = m.C1.bottomRows(2);
+  loop.D = Matrix::Zero(2, 2);
+  const StateSpace passive{m.A, m.B, m.C1.bottomRows(2), Matrix::Zero(2, 2)};
+  const Eigen::MatrixXcd active_dc = loop.frequency_response(1e-6), passive_dc = passive.frequency_response(1e-6);
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_LE(std::abs(active_dc(k, k)), 1.05 * std::abs(passive_dc(k, k))) << k;
+  }
 }
 
 TEST(ComfortDesign, VarianceBoundsHoldAndTheCheckCanFail) {

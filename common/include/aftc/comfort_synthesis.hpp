@@ -20,11 +20,15 @@ StateSpace second_order_section(double b2, double b1, double b0, double a2, doub
 /// Series connection: u -> first -> second -> y (dimensions must chain).
 StateSpace series(const StateSpace& first, const StateSpace& second);
 
-/// ISO 2631-1 Wk as a SISO state-space system: all four sections (8 states, what the metrics
-/// filter implements) or, with band_limits = false, only the a-v transition and the upward step
-/// (4 states: the design weight; the 0.4 Hz and 100 Hz band limits lie outside the band the
-/// suspension can shape).
-StateSpace iso2631_wk_state_space(bool band_limits);
+/// ISO 2631-1 Wk as a SISO state-space system: all four sections (8 states), what the metrics
+/// filter implements.
+StateSpace iso2631_wk_state_space();
+
+/// The design weight standing in for Wk in the 12-state ISO plant: 0.451 (1 + s/wz)/(1 + s/wp) /
+/// (1 + s/wt), fz = 1.9 Hz, fp = 6.65 Hz, ft = 10 Hz (2 states): the least-squares-in-log fit of
+/// Wk's a-v transition x upward step, within 16% of Wk over 0.5-30 Hz (the band limits at 0.4 and
+/// 100 Hz lie outside what the suspension shapes). Evaluation always uses the exact Wk.
+StateSpace wk_design_weight();
 
 /// The half-car in deflection coordinates, driven by road velocities (ISO 8608 slope input):
 ///   xr = [defl_f, defl_r, zuf - zrf, zur - zrr, zs', phi', zuf', zur'],
@@ -48,11 +52,13 @@ double iso8608_velocity_intensity(double gq_m3, double speed_m_s);
 /// Generalised plant of the ISO design (weights from IsoDesignConfig; see README):
 ///   inputs  [w_r (3): unit white noises, road velocities sqrt(q) w_r: the first on both wheels
 ///            (the paper's studies), the other two on one wheel each (a rear wheel delayed by
-///            (a+b)/v is nearly uncorrelated with the front above ~1 Hz); v (4): sensor noise
-///            n_i/sqrt(2) v_i (one-sided density n_i);  u (2)]
-///   outputs [z (8) = (Wk zs'', pitch_arm phi'') / comfort_ref, defl / deflection_ref,
+///            (a+b)/v is nearly uncorrelated with the front above ~1 Hz); w_l (2): slow loads,
+///            first-order low pass at load_corner_hz with RMS load_rms_n, added to each actuator
+///            force (payload, the paper's actuator offset faults: they fix the static stiffness);
+///            v (4): sensor noise n_i/sqrt(2) v_i (one-sided density n_i);  u (2)]
+///   outputs [z (8) = (W zs'', pitch_arm phi'') / comfort_ref, defl / deflection_ref,
 ///            tyre load / tyre_load_ref, u / force_ref;  y (4) = C1 xr + noise]
-/// States [xr (8), Wk transition (2), Wk upward step (2)]: 12, so the controller has 12 states.
+/// States [xr (8), W = wk_design_weight (2), loads (2)]: 12, so the controller has 12 states.
 /// D11 = 0, D12 and D21 of full rank (the H2 and H-infinity problems are regular).
 GeneralizedPlant build_iso_generalized_plant(const HalfCarModel& model, const IsoDesignConfig& cfg);
 
@@ -68,9 +74,10 @@ double h2_norm(const StateSpace& sys);
 /// residual checked). Throws DesignError if A is not Hurwitz or SB03MD fails.
 Matrix lyapunov_covariance(const Matrix& A, const Matrix& BWBt);
 
-/// Road models on the ISO plant: the same input on both wheels, independent inputs (the two of
-/// the H2 cost), or the rear wheel seeing the front input rear_delay_s later (24-section Pade).
-enum class IsoRoad { Identical, Independent, Delayed };
+/// Disturbance models on the ISO plant: the same road input on both wheels, independent inputs
+/// (the two of the H2 cost), the rear wheel seeing the front input rear_delay_s later
+/// (24-section Pade), or the slow loads on the actuators.
+enum class IsoRoad { Identical, Independent, Delayed, Load };
 
 /// RMS of every performance output of F_l(gp, K) driven by one road model (no sensor noise),
 /// from the covariance; K = nullptr is the passive suspension (u = 0).
@@ -99,8 +106,8 @@ H2Result synthesize_h2_controller(const GeneralizedPlant& gp);
 
 /// Output-variance-constrained H2 design (Skelton's iteration): the deflection and tyre-load
 /// references of cfg are adjusted, weight_i <- weight_i (rms_i / bound_i)^1.4, until on the
-/// bound's road models (same road on both wheels; rear delayed at cfg.constraint_speeds_m_s)
-/// every deflection RMS <= max_deflection_vs_passive x passive and every
+/// bound's road models (same road on both wheels; rear delayed at cfg.constraint_speeds_m_s;
+/// for the deflection also the slow loads of IsoRoad::Load) every deflection RMS <= max_deflection_vs_passive x passive and every
 /// tyre-load RMS <= max_tyre_load_vs_passive x passive (a KKT point of min comfort subject to
 /// them; a bound that stays inactive ends with a vanishing weight).
 /// Returns the config with the final references (bounds met within 0.1%).

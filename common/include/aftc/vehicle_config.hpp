@@ -62,6 +62,11 @@ struct IsoDesignConfig {
   std::array<double, 2> constraint_speeds_m_s{20.0 / 3.6, 72.0 / 3.6};
   double max_deflection_vs_passive = 1.0;
   double max_tyre_load_vs_passive = 1.08;  // the limit 1.10 less 2% margin (README)
+  /// Slow force disturbances on each actuator in the design (payload changes, actuator offset
+  /// faults like the paper's): first-order low pass [Hz] with this RMS [N]. They keep the
+  /// controller from softening the suspension's static stiffness.
+  double load_corner_hz = 0.1;
+  double load_rms_n = 100.0;
   /// Rattle space (+- stroke to the bump stops) [m]: the limit deflection peaks are compared with.
   double rattle_space_m = 0.08;
   /// Road model of the design: ISO 8608 slope (zr' white, independent front and rear),

@@ -1,0 +1,19 @@
+// aftc-design --compare (compare.cpp).
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "aftc/vehicle_config.hpp"
+
+struct CompareOptions {
+  std::string out_dir;
+  double duration_s = 120.0;  ///< random-road simulation length [s]
+  std::uint64_t seed = 1;
+  bool json = false;
+};
+
+/// Runs the comparison for the vehicle of `base` and writes OUT/compare.json and
+/// OUT/frequency_response.csv. Returns the exit code (0, or 2 if OUT cannot be created); throws
+/// what design() and the simulation throw.
+int run_compare(const aftc::VehicleConfig& base, const CompareOptions& options);
