@@ -50,6 +50,13 @@ foreach(t lockstep_equals_sim realtime_inject stopped_writer supervisor_cli cont
   set_tests_properties(dds.${t} PROPERTIES LABELS multiprocess TIMEOUT 300)
   math(EXPR AFTC_DDS_TEST_DOMAIN "${AFTC_DDS_TEST_DOMAIN} + 1")
 endforeach()
+# The same lockstep run with the comfort controller's gains (deploy/config/vehicle-comfort.yaml):
+# the components run it unchanged, only the gains file differs.
+add_test(NAME dds.lockstep_equals_sim_comfort
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dds/test_lockstep_equals_sim.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+          ${AFTC_DDS_TEST_DOMAIN} ${PROJECT_SOURCE_DIR}/deploy/config/vehicle-comfort.yaml)
+set_tests_properties(dds.lockstep_equals_sim_comfort PROPERTIES LABELS multiprocess TIMEOUT 300)
+math(EXPR AFTC_DDS_TEST_DOMAIN "${AFTC_DDS_TEST_DOMAIN} + 1")
 
 # libFuzzer over the config/scenario/gains parsers and the sample handling (clang + ASan, a
 # separate build), bounded in time; crashes found are fixed and kept in tests/fuzz/regressions/.

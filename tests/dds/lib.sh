@@ -2,8 +2,9 @@
 # topic prefix, starts components in the background, and kills them on exit (also on failure).
 set -euo pipefail
 BUILD="$1"; SRC="$2"; DOMAIN="$3"
+VEHICLE="${4:-}"  # optional vehicle/design config for the gains (default: the paper's design)
 BIN="$BUILD/components"
-WORK="$BUILD/tests/dds_work/$(basename "$0" .sh)"
+WORK="$BUILD/tests/dds_work/$(basename "$0" .sh)${VEHICLE:+_$(basename "$VEHICLE" .yaml)}"
 PREFIX="t$(basename "$0" .sh | tr -c 'a-z0-9\n' '_')_$$"
 rm -rf "$WORK"; mkdir -p "$WORK"
 PIDS=()
@@ -39,7 +40,7 @@ json() { /usr/bin/python3 -c "import json,sys; j=json.load(open(sys.argv[1])); p
 
 supervisor() { "$BIN/supervisor/aftc-supervisor" "${COMMON[@]}" "$@"; }
 
-"$BIN/design/aftc-design" --out "$WORK/gains.yaml" > /dev/null
+"$BIN/design/aftc-design" ${VEHICLE:+--config "$VEHICLE"} --out "$WORK/gains.yaml" > /dev/null
 
 # start_live_system: observer, controller and a plant running the paper bump road live
 # (realtime, --autostart), and waits until the supervisor sees all three. Sets SCEN.
