@@ -78,7 +78,7 @@ void print_h2_report(const aftc::DesignResult& d) {
   std::printf("Controller I (ISO-weighted H2 / LQG, SLICOT SB10HD, variance bounds %s)\n",
               iso.variance_constraints ? "on" : "off");
   std::printf("  H2 cost (Lyapunov)        %.6f   (optimum recomputed %.6f)\n", d.h2_cost, d.h2_cost_optimal);
-  std::printf("  road part / passive       %.6f / %.6f\n", d.h2_cost_road, d.passive_h2_cost);
+  std::printf("  road+load part / passive  %.6f / %.6f\n", d.h2_cost_road, d.passive_h2_cost);
   std::printf("  references: deflection %.4g %.4g m, tyre load %.4g %.4g N\n", iso.deflection_ref_m[0],
               iso.deflection_ref_m[1], iso.tyre_load_ref_n[0], iso.tyre_load_ref_n[1]);
 }

@@ -59,7 +59,8 @@ double iso8608_velocity_intensity(double gq_m3, double speed_m_s);
 ///   outputs [z (8) = (W zs'', pitch_arm phi'') / comfort_ref, defl / deflection_ref,
 ///            tyre load / tyre_load_ref, u / force_ref;  y (4) = C1 xr + noise]
 /// States [xr (8), W = wk_design_weight (2), loads (2)]: 12, so the controller has 12 states.
-/// D11 = 0, D12 and D21 of full rank (the H2 and H-infinity problems are regular).
+/// D11 = 0, D12 and D21 of full rank (the H2 and H-infinity problems are regular). Throws
+/// DesignError if the model is inconsistent (build_relative_model).
 GeneralizedPlant build_iso_generalized_plant(const HalfCarModel& model, const IsoDesignConfig& cfg);
 
 /// Indices of the performance outputs of build_iso_generalized_plant.
@@ -91,8 +92,8 @@ StateSpace pade_delay(double tau_s, int sections);
 struct H2Result {
   Controller K;
   double cost = 0;        ///< ||F_l(P,K)||_2 over all inputs (what is minimized), Lyapunov-verified
-  double cost_road = 0;   ///< the same over the road inputs only
-  double passive_cost = 0;  ///< ||P_zw_road||_2 with K = 0
+  double cost_road = 0;   ///< the same over the disturbances only (road and loads, no sensor noise)
+  double passive_cost = 0;  ///< ||P_zw||_2 over the same disturbances with K = 0
   double spectral_abscissa = 0;
   double rcond[4] = {0, 0, 0, 0};
 };

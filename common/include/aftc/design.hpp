@@ -45,8 +45,8 @@ struct DesignResult {
   // hinf_norm_* and passive_norm are in turn zero for iso_h2).
   double h2_cost = 0;          ///< ||F_l(P,K)||_2 over all inputs (what the design minimises)
   double h2_cost_optimal = 0;  ///< the optimum for the stored configuration, recomputed (SB10HD)
-  double h2_cost_road = 0;     ///< ||F_l(P,K)||_2 over the road inputs only
-  double passive_h2_cost = 0;  ///< K = 0, road inputs
+  double h2_cost_road = 0;     ///< ||F_l(P,K)||_2 over the disturbances (road and loads), no sensor noise
+  double passive_h2_cost = 0;  ///< K = 0, the same disturbances
   double elapsed_s = 0;               ///< wall time of synthesis and verification
 };
 
