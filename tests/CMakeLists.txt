@@ -13,6 +13,10 @@ add_test(NAME cli.aftc_design
   COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:aftc-design> -DSRC=${PROJECT_SOURCE_DIR}
           -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_design -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_aftc_design.cmake)
 set_tests_properties(cli.aftc_design PROPERTIES LABELS cli)
+add_test(NAME cli.aftc_design_compare
+  COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:aftc-design> -DSRC=${PROJECT_SOURCE_DIR}
+          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_design_compare -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_aftc_design_compare.cmake)
+set_tests_properties(cli.aftc_design_compare PROPERTIES LABELS cli TIMEOUT 300)
 
 # The paper's studies end to end (single process, no DDS): the acceptance claims.
 add_executable(aftc_study_tests study/test_paper_study.cpp)
@@ -47,6 +51,13 @@ foreach(t lockstep_equals_sim realtime_inject stopped_writer supervisor_cli cont
   set_tests_properties(dds.${t} PROPERTIES LABELS multiprocess TIMEOUT 300)
   math(EXPR AFTC_DDS_TEST_DOMAIN "${AFTC_DDS_TEST_DOMAIN} + 1")
 endforeach()
+# The same lockstep run with the comfort controller's gains (deploy/config/vehicle-comfort.yaml):
+# the components run it unchanged, only the gains file differs.
+add_test(NAME dds.lockstep_equals_sim_comfort
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dds/test_lockstep_equals_sim.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+          ${AFTC_DDS_TEST_DOMAIN} ${PROJECT_SOURCE_DIR}/deploy/config/vehicle-comfort.yaml)
+set_tests_properties(dds.lockstep_equals_sim_comfort PROPERTIES LABELS multiprocess TIMEOUT 300)
+math(EXPR AFTC_DDS_TEST_DOMAIN "${AFTC_DDS_TEST_DOMAIN} + 1")
 
 # libFuzzer over the config/scenario/gains parsers and the sample handling (clang + ASan, a
 # separate build), bounded in time; crashes found are fixed and kept in tests/fuzz/regressions/.
