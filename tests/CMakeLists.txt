@@ -40,12 +40,18 @@ gtest_discover_tests(aftc_dds_tests PROPERTIES LABELS dds DISCOVERY_TIMEOUT 60)
 # Tier 3: multi-process tests over loopback DDS, each with its own domain id and topic prefix.
 add_executable(aftc-test-rogue-sensor dds/rogue_sensor.cpp)
 target_link_libraries(aftc-test-rogue-sensor PRIVATE aftc_dds)
+add_executable(aftc-test-rogue dds/rogue_participant.cpp)
+target_link_libraries(aftc-test-rogue PRIVATE aftc_dds)
 set(AFTC_DDS_TEST_DOMAIN 60)
 foreach(t lockstep_equals_sim realtime_inject stopped_writer supervisor_cli controller_lost observer_lost recording_survives_kill second_controller bad_samples)
   add_test(NAME dds.${t} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dds/test_${t}.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${AFTC_DDS_TEST_DOMAIN})
   set_tests_properties(dds.${t} PROPERTIES LABELS multiprocess TIMEOUT 300)
   math(EXPR AFTC_DDS_TEST_DOMAIN "${AFTC_DDS_TEST_DOMAIN} + 1")
 endforeach()
+
+# Several hosts and DDS Security (issue 6): domains 100-129.
+add_test(NAME dds.security COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dds/test_security.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 100)
+set_tests_properties(dds.security PROPERTIES LABELS "multiprocess;security" TIMEOUT 300)
 
 # libFuzzer over the config/scenario/gains parsers and the sample handling (clang + ASan, a
 # separate build), bounded in time; crashes found are fixed and kept in tests/fuzz/regressions/.

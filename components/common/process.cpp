@@ -56,6 +56,11 @@ void add_common_options(CLI::App& app, CommonOptions& o) {
   app.add_option("--rate", o.rate_hz, "loop rate [Hz]")->check(CLI::Range(10.0, 100000.0));
   app.add_option("--rt-priority", o.rt_priority, "SCHED_FIFO priority 1-99 for this process (0: normal scheduling)")
       ->check(CLI::Range(0, 99));
+  app.add_option("--security", o.security_dir,
+                 "run secured (DDS Security) with the files in DIR (deploy/security/make_security.sh)")
+      ->check(CLI::ExistingDirectory);
+  app.add_option("--security-identity", o.security_identity,
+                 "with --security: the identity (subdirectory of DIR) to use (default: the component's name)");
   app.add_option("--log-level", o.log_level, "trace|debug|info|warn|error")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
 }
@@ -71,6 +76,13 @@ dds::ParticipantOptions participant_options(const CommonOptions& o, const std::s
   p.qos_file = o.qos_file.empty() ? default_qos_file() : o.qos_file;
   p.name = "aftc-" + component;
   p.topic_prefix = o.topic_prefix;
+  p.security_dir = o.security_dir;
+  p.security_identity = o.security_identity.empty() ? component : o.security_identity;
+  if (!p.security_dir.empty()) {
+    // Not at info for the supervisor: its subcommands print their results (e.g. JSON) on stdout.
+    spdlog::log(component == "supervisor" ? spdlog::level::debug : spdlog::level::info, "DDS Security on: identity '{}' from {} (files checked before the participant is created)",
+                 p.security_identity, p.security_dir);
+  }
   return p;
 }
 

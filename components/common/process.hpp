@@ -35,13 +35,16 @@ struct CommonOptions {
   double rate_hz = 1000.0;
   std::string log_level = "info";
   int rt_priority = 0;        ///< > 0: SCHED_FIFO priority for the whole process (needs root/CAP_SYS_NICE)
+  std::string security_dir;   ///< DDS Security files (deploy/security/make_security.sh); empty: unsecured
+  std::string security_identity;  ///< whose certificate/permissions in security_dir (default: the component)
 };
 
 /// Applies --rt-priority before any thread is created (DDS threads inherit it) and locks memory.
 /// Logs a warning and carries on without it if the system refuses.
 void apply_realtime_priority(int priority);
 
-/// Adds --domain --vehicle-id --qos --topic-prefix --config --gains --scenario --rate --log-level.
+/// Adds --domain --vehicle-id --qos --topic-prefix --config --gains --scenario --rate --log-level
+/// --rt-priority --security --security-identity.
 void add_common_options(CLI::App& app, CommonOptions& o);
 
 /// Sets up spdlog (level, pattern naming the component).

@@ -49,6 +49,7 @@ PlantNode::PlantNode(const PlantNodeConfig& config, dds::Participant& p)
   health_.component_name("plant");
   health_.host(dds::host_name());
   health_.pid(static_cast<int32_t>(getpid()));
+  health_.security_subject(p.security_subject().substr(0, 128));
   sample_.vehicle_id(config.vehicle_id);
   truth_.vehicle_id(config.vehicle_id);
 }
@@ -368,6 +369,8 @@ void PlantNode::publish_health() {
   health_.detail(detail.substr(0, 95));
   health_.run_id(run_.id);
   health_.seq(run_.k);
+  health_.unmatched_readers(static_cast<uint32_t>((command_reader_->matched() == 0) + (fault_reader_->matched() == 0) +
+                                                 (run_reader_->matched() == 0)));
   health_.loop_rate_hz(run_.started ? measured_rate_hz_ : 0.0);
   health_.deadline_missed_reader(command_reader_->deadline_missed());
   health_.deadline_missed_writer(sensor_writer_.deadline_missed());

@@ -22,6 +22,7 @@
 
 #include "../common/process.hpp"
 #include "aftc/config_error.hpp"
+#include "aftc/dds/security.hpp"
 #include "aftc/gains_file.hpp"
 #include "aftc/run_report.hpp"
 #include "supervisor.hpp"
@@ -186,6 +187,16 @@ int cmd_run(const Options& o) {
     if (!app::sleep_unless_stopped(0.02)) return app::kExitFailure;
   }
   if (link.run_control_matched() < 3) return not_found({"run_control readers"}, o.wait_s);
+  // Every data path matched before the first case (secure matching takes up to seconds, and a
+  // lockstep sample written before its reader matched is never delivered). A component whose
+  // readers still lack writers after --wait is reported, and the run goes on.
+  for (const auto& comp : kComponents) {
+    const double left = std::max(0.1, (match_end - dds::monotonic_ns()) * 1e-9);
+    if (!link.wait_health(comp, [](const aftc_msgs::ComponentHealth& h) { return h.unmatched_readers() == 0; }, left)) {
+      spdlog::warn("{}: {} data reader(s) still without a writer after {:.1f} s; running anyway", comp,
+                   link.health().at(comp).msg.unmatched_readers(), o.wait_s);
+    }
+  }
 
   const bool lockstep = o.timing == "lockstep";
   const unsigned base = static_cast<unsigned>((std::time(nullptr) % 400000) * 10000);
@@ -369,6 +380,9 @@ int cmd_launch(const Options& o) {
   const Scenario scenario = load_scenario(c.scenario);
   const VehicleConfig vehicle = c.config.empty() ? scenario.vehicle : load_vehicle_config(c.config);
   if (!c.gains.empty()) load_gains_for(c.gains, vehicle);
+  if (!c.security_dir.empty()) {
+    for (const auto& name : kComponents) dds::validate_security_files(dds::security_files(c.security_dir, name));
+  }
   dds::Participant p(app::participant_options(o.common, "supervisor"));  // the QoS file loads
   std::vector<std::string> shared = {"--domain", std::to_string(c.domain), "--vehicle-id", std::to_string(c.vehicle_id),
                                      "--rt-priority", std::to_string(c.rt_priority),
@@ -376,6 +390,7 @@ int cmd_launch(const Options& o) {
                                      "--scenario", c.scenario, "--log-level", c.log_level};
   if (!c.qos_file.empty()) shared.insert(shared.end(), {"--qos", c.qos_file});
   if (!c.gains.empty()) shared.insert(shared.end(), {"--gains", c.gains});
+  if (!c.security_dir.empty()) shared.insert(shared.end(), {"--security", c.security_dir});  // each its own identity
   if (!c.config.empty()) shared.insert(shared.end(), {"--config", c.config});
   std::vector<Child> children;
   for (const auto& name : {"observer", "controller", "plant"}) {

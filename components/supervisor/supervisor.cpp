@@ -190,8 +190,8 @@ std::string status_table(const SupervisorLink& link, double alive_s) {
   const auto health = link.health();
   std::ostringstream out;
   char line[512];
-  std::snprintf(line, sizeof line, "%-11s %-5s %-16s %7s %-9s %8s %11s %7s %6s %17s  %s\n", "component", "alive",
-                "host", "pid", "state", "rate Hz", "dl miss r/w", "late", "bad in", "latency p50/p99us", "detail");
+  std::snprintf(line, sizeof line, "%-11s %-5s %-16s %7s %-7s %-9s %8s %11s %7s %6s %17s  %s\n", "component", "alive",
+                "host", "pid", "secured", "state", "rate Hz", "dl miss r/w", "late", "bad in", "latency p50/p99us", "detail");
   out << line;
   const long long now = dds::monotonic_ns();
   for (const std::string name : {"plant", "observer", "controller"}) {
@@ -208,8 +208,8 @@ std::string status_table(const SupervisorLink& link, double alive_s) {
     std::snprintf(dl, sizeof dl, "%llu/%llu", static_cast<unsigned long long>(h.deadline_missed_reader()),
                   static_cast<unsigned long long>(h.deadline_missed_writer()));
     std::snprintf(lat, sizeof lat, "%.0f/%.0f", h.latency_p50_us(), h.latency_p99_us());
-    std::snprintf(line, sizeof line, "%-11s %-5s %-16.16s %7d %-9s %8.1f %11s %7llu %6llu %17s  %s%s\n", name.c_str(),
-                  alive ? "yes" : "NO", std::string(h.host()).c_str(), h.pid(),
+    std::snprintf(line, sizeof line, "%-11s %-5s %-16.16s %7d %-7s %-9s %8.1f %11s %7llu %6llu %17s  %s%s\n", name.c_str(),
+                  alive ? "yes" : "NO", std::string(h.host()).c_str(), h.pid(), h.security_subject().size() == 0 ? "no" : "yes",
                   dds::to_string(static_cast<dds::HealthState>(h.state())), h.loop_rate_hz(), dl,
                   static_cast<unsigned long long>(h.late_commands()), static_cast<unsigned long long>(h.rejected_inputs()),
                   lat, std::string(h.detail()).c_str(),
@@ -258,6 +258,8 @@ nlohmann::ordered_json status_json(const SupervisorLink& link, double alive_s) {
         {"age_s", (now - e.received_ns) * 1e-9},
         {"host", std::string(h.host())},
         {"pid", h.pid()},
+        {"security_subject", std::string(h.security_subject())},
+        {"unmatched_readers", h.unmatched_readers()},
         {"state", dds::to_string(static_cast<dds::HealthState>(h.state()))},
         {"detail", std::string(h.detail())},
         {"run_id", h.run_id()},

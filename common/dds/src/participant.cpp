@@ -1,5 +1,7 @@
 #include "aftc/dds/participant.hpp"
 
+#include "aftc/dds/security.hpp"
+
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastrtps/xmlparser/XMLProfileManager.h>
 #include <time.h>
@@ -26,10 +28,19 @@ Participant::Participant(const ParticipantOptions& o) : options_(o) {
     throw DdsError(o.qos_file + ": no participant profile '" + o.participant_profile + "'");
   }
   qos.name(o.name);
+  if (!o.security_dir.empty()) {
+    // The deliberate exception to "QoS from XML only": the builtin security plugins, from the
+    // files of --security DIR (checked first, since Fast DDS does not say why it refuses them).
+    const SecurityFiles files = security_files(o.security_dir, o.security_identity);
+    security_subject_ = validate_security_files(files);
+    const auto policy = security_properties(files);
+    for (const auto& property : policy.properties()) qos.properties().properties().push_back(property);
+  }
   participant_ = factory->create_participant(o.domain_id, qos);
   if (!participant_) {
     throw DdsError("cannot create a DDS participant in domain " + std::to_string(o.domain_id) +
-                   " with profile '" + o.participant_profile + "'");
+                   " with profile '" + o.participant_profile + "'" +
+                   (o.security_dir.empty() ? "" : " and the security files of '" + o.security_identity + "' in " + o.security_dir));
   }
   publisher_ = participant_->create_publisher(PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(SUBSCRIBER_QOS_DEFAULT);

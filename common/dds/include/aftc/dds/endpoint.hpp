@@ -22,6 +22,12 @@
 
 namespace aftc::dds {
 
+/// With DDS Security on, a refused endpoint is almost always one the permissions do not grant.
+inline std::string refusal_hint(const Participant& p) {
+  return p.security_subject().empty() ? std::string()
+                                      : " (DDS Security: not granted by the permissions of " + p.security_subject() + ")";
+}
+
 struct EndpointInfo {
   std::string topic;
   std::string profile;
@@ -40,7 +46,7 @@ class Writer final : public eprosima::fastdds::dds::DataWriterListener {
     info_ = apply_deadline(qos.deadline(), rate_hz, topic, profile);
     writer_ = p.publisher()->create_datawriter(
         t, qos, this, StatusMask::offered_deadline_missed() << StatusMask::publication_matched());
-    if (!writer_) throw DdsError("cannot create a writer on '" + topic + "' with profile '" + profile + "'");
+    if (!writer_) throw DdsError("cannot create a writer on '" + topic + "' with profile '" + profile + "'" + refusal_hint(p));
     publisher_ = p.publisher();
   }
   ~Writer() override {
@@ -95,7 +101,7 @@ class Reader final : public eprosima::fastdds::dds::DataReaderListener {
   /// `callback` takes (const T&) or (const T&, const SampleInfo&).
   template <class F>
   Reader(Participant& p, const std::string& topic, const std::string& profile, F&& callback, double rate_hz = 0)
-      : callback_(adapt(std::forward<F>(callback))) {
+      : callback_(adapt(std::forward<F>(callback))), participant_(&p) {
     using namespace eprosima::fastdds::dds;
     auto* t = p.topic(topic, TypeSupport(new PubSubType()));
     DataReaderQos qos = p.reader_qos(profile);
@@ -104,13 +110,15 @@ class Reader final : public eprosima::fastdds::dds::DataReaderListener {
         t, qos, this,
         StatusMask::data_available() << StatusMask::requested_deadline_missed() << StatusMask::subscription_matched()
                                      << StatusMask::liveliness_changed());
-    if (!reader_) throw DdsError("cannot create a reader on '" + topic + "' with profile '" + profile + "'");
+    if (!reader_) throw DdsError("cannot create a reader on '" + topic + "' with profile '" + profile + "'" + refusal_hint(p));
     subscriber_ = p.subscriber();
+    p.count_unmatched_reader(+1);
   }
   ~Reader() override {
     if (reader_) {
       reader_->set_listener(nullptr);
       subscriber_->delete_datareader(reader_);
+      if (matched_.load() == 0) participant_->count_unmatched_reader(-1);
     }
   }
   Reader(const Reader&) = delete;
@@ -136,7 +144,9 @@ class Reader final : public eprosima::fastdds::dds::DataReaderListener {
   }
   void on_subscription_matched(eprosima::fastdds::dds::DataReader*,
                                const eprosima::fastdds::dds::SubscriptionMatchedStatus& s) noexcept override {
-    matched_ = s.current_count;
+    const int before = matched_.exchange(s.current_count);
+    if (before == 0 && s.current_count > 0) participant_->count_unmatched_reader(-1);
+    if (before > 0 && s.current_count == 0) participant_->count_unmatched_reader(+1);
   }
   void on_requested_deadline_missed(eprosima::fastdds::dds::DataReader*,
                                     const eprosima::fastdds::dds::RequestedDeadlineMissedStatus&) noexcept override {
@@ -155,6 +165,7 @@ class Reader final : public eprosima::fastdds::dds::DataReaderListener {
   }
   using ReturnCode_t = eprosima::fastrtps::types::ReturnCode_t;
   Callback callback_;
+  Participant* participant_;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
   eprosima::fastdds::dds::DataReader* reader_ = nullptr;
   std::atomic<int> matched_{0};

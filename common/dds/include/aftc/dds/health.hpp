@@ -1,5 +1,5 @@
 // Publishes a component's ComponentHealth at a fixed wall-clock rate (10 Hz by default). The
-// caller fills the message's fields; host, pid and component name are set here.
+// caller fills the message's fields; host, pid, security subject and component name are set here.
 #pragma once
 
 #include <unistd.h>
@@ -12,17 +12,19 @@ namespace aftc::dds {
 class HealthPublisher {
  public:
   HealthPublisher(Participant& p, unsigned vehicle_id, const std::string& component, double rate_hz = 10.0)
-      : writer_(p, topic::kHealth, "health_writer", 0), period_ns_(static_cast<long long>(1e9 / rate_hz)) {
+      : participant_(&p), writer_(p, topic::kHealth, "health_writer", 0), period_ns_(static_cast<long long>(1e9 / rate_hz)) {
     msg_.vehicle_id(vehicle_id);
     msg_.component_name(component);
     msg_.host(host_name());
     msg_.pid(static_cast<int32_t>(getpid()));
+    msg_.security_subject(p.security_subject().substr(0, 128));
   }
   aftc_msgs::ComponentHealth& message() noexcept { return msg_; }
   /// True when a health message is due (the caller then fills it and calls publish()).
   bool due() const noexcept { return monotonic_ns() - last_ns_ >= period_ns_; }
   void publish() noexcept {
     last_ns_ = monotonic_ns();
+    msg_.unmatched_readers(static_cast<uint32_t>(participant_->unmatched_readers()));
     writer_.write(msg_);
   }
   void publish_state(HealthState s, const std::string& detail) noexcept {
@@ -32,6 +34,7 @@ class HealthPublisher {
   }
 
  private:
+  Participant* participant_;
   Writer<aftc_msgs::ComponentHealth, aftc_msgs::ComponentHealthPubSubType> writer_;
   aftc_msgs::ComponentHealth msg_;
   long long period_ns_;

@@ -11,6 +11,7 @@
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+#include <atomic>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -24,6 +25,10 @@ struct ParticipantOptions {
   std::string participant_profile = "aftc_participant";
   std::string name = "aftc";            ///< participant name (component)
   std::string topic_prefix = "aftc";    ///< topics are "<prefix>/<name>"
+  /// Non-empty: DDS Security from this directory (security.hpp), with the identity (certificate,
+  /// key, permissions) of `security_identity`. The plugin properties are added to the profile's.
+  std::string security_dir;
+  std::string security_identity;
 };
 
 /// Raised when DDS entities cannot be created (bad profile, bad domain, ...).
@@ -45,6 +50,13 @@ class Participant {
   eprosima::fastdds::dds::Publisher* publisher() const noexcept { return publisher_; }
   eprosima::fastdds::dds::Subscriber* subscriber() const noexcept { return subscriber_; }
   const ParticipantOptions& options() const noexcept { return options_; }
+  /// How many of its DataReaders (made by dds::Reader) have no matched writer.
+  int unmatched_readers() const noexcept { return unmatched_readers_.load(); }
+  /// Bookkeeping of dds::Reader: +1 when a reader is made or loses its last writer, -1 when it
+  /// gets its first writer or is deleted without one (the order of the calls does not matter).
+  void count_unmatched_reader(int delta) noexcept { unmatched_readers_ += delta; }
+  /// The certificate subject when secured, else empty.
+  const std::string& security_subject() const noexcept { return security_subject_; }
 
   /// The topic "<prefix>/<name>" of the given type, created once and shared.
   eprosima::fastdds::dds::Topic* topic(const std::string& name, eprosima::fastdds::dds::TypeSupport type);
@@ -55,6 +67,8 @@ class Participant {
 
  private:
   ParticipantOptions options_;
+  std::string security_subject_;
+  std::atomic<int> unmatched_readers_{0};
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
