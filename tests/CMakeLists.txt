@@ -52,6 +52,12 @@ endforeach()
 # Several hosts and DDS Security (issue 6): domains 100-129.
 add_test(NAME dds.security COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dds/test_security.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 100)
 set_tests_properties(dds.security PROPERTIES LABELS "multiprocess;security" TIMEOUT 300)
+# Needs root (network namespaces): skipped (exit 77) otherwise.
+add_test(NAME dds.multihost COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dds/test_multihost.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 101)
+set_tests_properties(dds.multihost PROPERTIES LABELS "multiprocess;multihost" TIMEOUT 400 SKIP_RETURN_CODE 77)
+
+add_test(NAME deploy.tools COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy/test_deploy_tools.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(deploy.tools PROPERTIES LABELS deploy TIMEOUT 120 SKIP_RETURN_CODE 77)
 
 # libFuzzer over the config/scenario/gains parsers and the sample handling (clang + ASan, a
 # separate build), bounded in time; crashes found are fixed and kept in tests/fuzz/regressions/.

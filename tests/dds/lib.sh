@@ -17,6 +17,8 @@ cleanup() {
     for _ in $(seq 50); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
     kill -KILL "$pid" 2>/dev/null || true
   done
+  # A test's own teardown (e.g. its network namespaces), after its processes are gone.
+  [ "$(type -t extra_cleanup)" != function ] || extra_cleanup || true
   if [ $rc -ne 0 ]; then
     echo "---- logs of $(basename "$0") (exit $rc)"; for f in "$WORK"/*.log; do [ -f "$f" ] && { echo "== $f"; tail -n 30 "$f"; }; done
   fi
@@ -25,9 +27,12 @@ cleanup() {
 trap cleanup EXIT INT TERM
 
 # start NAME ARGS...: runs $BIN/NAME/aftc-NAME in the background, log in $WORK/NAME.log
+# (prefixed by the command in RUN_PREFIX, if any: e.g. one that enters a network namespace and
+# execs, so that $! stays the component's pid)
+RUN_PREFIX=()
 start() {
   local name="$1"; shift
-  "$BIN/$name/aftc-$name" "${COMMON[@]}" "$@" > "$WORK/$name.log" 2>&1 &
+  "${RUN_PREFIX[@]}" "$BIN/$name/aftc-$name" "${COMMON[@]}" "$@" > "$WORK/$name.log" 2>&1 &
   PIDS+=($!)
   eval "PID_${name}=$!"
 }
@@ -40,6 +45,14 @@ json() { /usr/bin/python3 -c "import json,sys; j=json.load(open(sys.argv[1])); p
 supervisor() { "$BIN/supervisor/aftc-supervisor" "${COMMON[@]}" "$@"; }
 
 "$BIN/design/aftc-design" --out "$WORK/gains.yaml" > /dev/null
+
+# short_bump FILE SECONDS: the paper bump study shortened to SECONDS per case (all fault events
+# of the study happen before 6 s), for the slower secured runs.
+short_bump() {
+  sed -e "s/^duration_s: 10\$/duration_s: $2/" -e "s|^vehicle: \.\./config/|vehicle: $SRC/deploy/config/|" \
+    "$SRC/deploy/scenarios/paper-bump.yaml" > "$1"
+  grep -q "^duration_s: $2\$" "$1" || fail "could not shorten the bump scenario"
+}
 
 # start_live_system: observer, controller and a plant running the paper bump road live
 # (realtime, --autostart), and waits until the supervisor sees all three. Sets SCEN.

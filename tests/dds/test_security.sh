@@ -47,9 +47,7 @@ expect_refused missing_key "observer/key.pem: missing" "${OBS[@]}" --security "$
 expect_refused rogue_missing "key.pem: missing" "$ROGUE" read-sensor "$DOMAIN" "$PREFIX" "$QOS" 1 "$WORK/missing" observer
 
 # 2. Secured lockstep run = aftc-sim's report.
-sed -e 's/^duration_s: 10$/duration_s: 6/' -e "s|^vehicle: \.\./config/|vehicle: $SRC/deploy/config/|" \
-  "$SRC/deploy/scenarios/paper-bump.yaml" > "$WORK/bump6.yaml"
-grep -q '^duration_s: 6$' "$WORK/bump6.yaml" || fail "could not shorten the scenario"
+short_bump "$WORK/bump6.yaml" 6
 for c in observer controller plant; do start "$c" "${SECURE[@]}" --scenario "$WORK/bump6.yaml" --gains "$WORK/gains.yaml"; done
 supervisor "${SECURE[@]}" --gains "$WORK/gains.yaml" --wait 60 run "$WORK/bump6.yaml" --out "$WORK/secured" > "$WORK/supervisor.log" 2>&1 \
   || { cat "$WORK/supervisor.log"; fail "secured supervisor run failed"; }
