@@ -121,5 +121,9 @@ cat >> "$out.tmp" <<'TXT'
   counted misses while data flows, seen in the live demo); aftc's liveness decisions use the age
   of the last health message instead.
 TXT
+# keep the section of bench/run_multihost_benchmarks.sh (it needs root and runs separately)
+if [ -f "$out" ] && grep -q '<!-- multihost:begin' "$out"; then
+  { echo; sed -n '/<!-- multihost:begin/,/<!-- multihost:end -->/p' "$out"; } >> "$out.tmp"
+fi
 mv "$out.tmp" "$out"
 cat "$out"

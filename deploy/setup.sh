@@ -12,6 +12,7 @@ packages=(
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
   python3 python3-matplotlib
   clang libclang-rt-14-dev
+  openssl libssl-dev iproute2 util-linux
 )
 missing=()
 for p in "${packages[@]}"; do
