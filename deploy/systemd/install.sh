@@ -7,7 +7,8 @@
 # - a system user 'aftc';
 # - /etc/aftc/INSTANCE/: aftc.env (from aftc.env.example, kept if present), qos.xml (the
 #   one-host profile unless present), scenario.yaml (paper bump unless present), gains.yaml
-#   (aftc-design unless present). Edit them, then: systemctl enable --now aftc-plant@INSTANCE ...
+#   (aftc-design unless present); /etc/aftc/INSTANCE/security (if there) is given to user aftc.
+#   Edit them, then: systemctl enable --now aftc-plant@INSTANCE ...
 # Nothing is started. Exit codes: 0 ok, 2 bad usage, 1 failure.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
@@ -47,5 +48,7 @@ if [ ! -f "$etc/scenario.yaml" ]; then
   install -m 644 "$here/deploy/config/vehicle.yaml" "$etc/vehicle.yaml"
 fi
 [ -f "$etc/gains.yaml" ] || "$prefix/bin/aftc-design" --config "$etc/vehicle.yaml" --out "$etc/gains.yaml" > /dev/null
+# the services run as 'aftc': it must read the private keys (make_security.sh makes them 0600)
+[ ! -d "$etc/security" ] || chown -R aftc:aftc "$etc/security"
 systemctl daemon-reload 2> /dev/null || echo "install.sh: systemctl daemon-reload failed (no systemd running?)" >&2
 echo "aftc installed for instance '$instance': configuration in $etc, units aftc-{plant,observer,controller,supervisor,discovery-server}@$instance"

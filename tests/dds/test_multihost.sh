@@ -36,7 +36,14 @@ deployment() {
   on_host 3; "${RUN_PREFIX[@]}" "$BIN/supervisor/aftc-supervisor" "${COMMON[@]}" --gains "$WORK/gains.yaml" --wait 60 \
     run "$SCEN" --out "$WORK/$name" > "$WORK/supervisor-$name.log" 2>&1 &
   PIDS+=($!); RUN_PREFIX=()
-  wait $! || { tail -n 30 "$WORK/supervisor-$name.log"; fail "$name: the run across hosts failed"; }
+  local rc=0; wait $! || rc=$?
+  if [ "$rc" -ne 0 ] && [ "$secured" = yes ] && [ "${RETRIED:-no}" = no ]; then
+    # Fast DDS 2.9.1 secure matching can fail under heavy load (test_security.sh): once more.
+    echo "RETRY: $name failed (exit $rc, load $(cut -d' ' -f1 /proc/loadavg)): $(grep -m1 'aftc-supervisor:' "$WORK/supervisor-$name.log")"
+    kill -TERM "$PID_observer" "$PID_controller" "$PID_plant"; wait "$PID_observer" "$PID_controller" "$PID_plant" || true
+    RETRIED=yes; deployment "$name" "$SCEN" "$offset" "$secured" "$@"; return
+  fi
+  [ "$rc" -eq 0 ] || { tail -n 30 "$WORK/supervisor-$name.log"; fail "$name: the run across hosts failed"; }
   /usr/bin/python3 "$SRC/tests/dds/compare_reports.py" "$WORK/sim-$(basename "$SCEN" .yaml)/report.json" "$WORK/$name/report.json" 0 \
     || fail "$name: the report across hosts differs from the single-host one"
   run_on 3 "$BIN/supervisor/aftc-supervisor" "${COMMON[@]}" --wait 10 status --json \

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # DDS Security (deploy/security/make_security.sh, --security DIR):
-#  - tampered, expired or missing security files are refused before any DDS traffic (exit 2,
+#  - tampered, expired (permissions or certificate), foreign-CA or missing security files are refused before any DDS traffic (exit 2,
 #    the message names the file and says what is wrong);
 #  - a secured lockstep run (the paper bump study, shortened to 6 s) equals aftc-sim's report bit
 #    for bit, i.e. the unsecured run's (dds.lockstep_equals_sim);
@@ -41,6 +41,13 @@ expect_refused expired "permissions grant expired at 2020-01-01T00:00:00" "${OBS
 variant mixed
 cp "$WORK/foreign/observer/permissions.p7s" "$WORK/mixed/observer/permissions.p7s"
 expect_refused foreign_permissions "signature does not verify against the permissions CA" "${OBS[@]}" --security "$WORK/mixed"
+# An expired certificate (validity ended yesterday), signed by the right identity CA.
+variant expired_cert
+openssl req -new -key "$SEC/observer/key.pem" -subj "/O=aftc/OU=$PREFIX/CN=observer" -out "$WORK/obs.csr"
+openssl x509 -req -in "$WORK/obs.csr" -CA "$SEC/identity_ca.pem" -CAkey "$SEC/ca/identity_ca.key" \
+  -CAserial "$SEC/ca/identity_ca.srl" -days -1 -out "$WORK/expired_cert/observer/cert.pem" 2> /dev/null
+expect_refused expired_cert "observer/cert.pem: does not verify against the identity CA .*certificate has expired" \
+  "${OBS[@]}" --security "$WORK/expired_cert"
 variant missing
 rm "$WORK/missing/observer/key.pem"
 expect_refused missing_key "observer/key.pem: missing" "${OBS[@]}" --security "$WORK/missing"
@@ -48,9 +55,18 @@ expect_refused rogue_missing "key.pem: missing" "$ROGUE" read-sensor "$DOMAIN" "
 
 # 2. Secured lockstep run = aftc-sim's report.
 short_bump "$WORK/bump6.yaml" 6
-for c in observer controller plant; do start "$c" "${SECURE[@]}" --scenario "$WORK/bump6.yaml" --gains "$WORK/gains.yaml"; done
-supervisor "${SECURE[@]}" --gains "$WORK/gains.yaml" --wait 60 run "$WORK/bump6.yaml" --out "$WORK/secured" > "$WORK/supervisor.log" 2>&1 \
-  || { cat "$WORK/supervisor.log"; fail "secured supervisor run failed"; }
+# Fast DDS 2.9.1: under heavy CPU load a secure match sometimes never completes (seen with load
+# average ~11 on 2 cores: a component never heard, or one data path dead). A failed secured run
+# is therefore run once more from fresh processes, and says so; a second failure fails the test.
+for attempt in 1 2; do
+  for c in observer controller plant; do start "$c" "${SECURE[@]}" --scenario "$WORK/bump6.yaml" --gains "$WORK/gains.yaml"; done
+  rc=0
+  supervisor "${SECURE[@]}" --gains "$WORK/gains.yaml" --wait 60 run "$WORK/bump6.yaml" --out "$WORK/secured" > "$WORK/supervisor.log" 2>&1 || rc=$?
+  [ "$rc" -eq 0 ] && break
+  [ "$attempt" -eq 2 ] && { cat "$WORK/supervisor.log"; fail "secured supervisor run failed twice"; }
+  echo "RETRY: secured run failed (exit $rc, load $(cut -d' ' -f1 /proc/loadavg)): $(grep -m1 'aftc-supervisor:' "$WORK/supervisor.log")"
+  kill -TERM "$PID_observer" "$PID_controller" "$PID_plant"; wait "$PID_observer" "$PID_controller" "$PID_plant" || true
+done
 "$BIN/sim/aftc-sim" --scenario "$WORK/bump6.yaml" --gains "$WORK/gains.yaml" --out "$WORK/sim" > /dev/null
 /usr/bin/python3 "$SRC/tests/dds/compare_reports.py" "$WORK/sim/report.json" "$WORK/secured/report.json" 0 \
   || fail "the secured lockstep report differs from the unsecured one"

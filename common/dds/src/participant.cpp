@@ -4,17 +4,34 @@
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastrtps/xmlparser/XMLProfileManager.h>
+#include <fastdds/dds/log/Log.hpp>
+#include <fastdds/dds/log/StdoutErrConsumer.hpp>
 #include <time.h>
 #include <unistd.h>
 
 #include <filesystem>
+#include <memory>
+#include <mutex>
 
 namespace aftc::dds {
 
 using namespace eprosima::fastdds::dds;
 using ReturnCode_t = eprosima::fastrtps::types::ReturnCode_t;
 
+namespace {
+// Fast DDS logs to stdout by default; its warnings and errors (DDS Security prints some at
+// shutdown) would then corrupt what a process prints there, e.g. `aftc-supervisor status --json`.
+void fastdds_log_to_stderr() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    Log::ClearConsumers();
+    Log::RegisterConsumer(std::make_unique<StdoutErrConsumer>());
+  });
+}
+}  // namespace
+
 Participant::Participant(const ParticipantOptions& o) : options_(o) {
+  fastdds_log_to_stderr();
   auto* factory = DomainParticipantFactory::get_instance();
   std::error_code ec;
   if (o.qos_file.empty() || !std::filesystem::is_regular_file(o.qos_file, ec)) {
