@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The deployment tools: the systemd unit templates are valid (systemd-analyze verify, with the
+# The deployment tools: install.sh stages a complete installation; the systemd unit templates are valid (systemd-analyze verify, with the
 # built executables in place of the installed ones; any complaint fails), and make_profile.py,
 # make_security.sh and install.sh refuse bad input with exit 2 and a message naming it.
 #   test_deploy_tools.sh BUILD SRC
@@ -31,6 +31,16 @@ done
 "$P" unicast-peers --peers 127.0.0.1 --interface 127.0.0.1 -o "$WORK/peers.xml"
 timeout 20 "$BUILD/components/supervisor/aftc-supervisor" --qos "$WORK/peers.xml" --domain 104 --wait 0.5 status > "$WORK/status.out" 2>&1 \
   && fail "status found components on an empty domain" || [ $? -eq 3 ] || { cat "$WORK/status.out"; fail "the unicast-peers profile does not load"; }
+
+# install.sh staged below a directory: executables, units, and a complete /etc/aftc/<instance>.
+"$SRC/deploy/systemd/install.sh" --build "$BUILD" --root "$WORK/root" car1 > /dev/null
+for f in usr/local/bin/aftc-plant usr/local/bin/aftc-supervisor etc/systemd/system/aftc-plant@.service \
+         etc/aftc/car1/aftc.env etc/aftc/car1/qos.xml etc/aftc/car1/scenario.yaml etc/aftc/car1/gains.yaml; do
+  [ -s "$WORK/root/$f" ] || fail "install.sh --root did not write $f"
+done
+grep -q '^AFTC_SCENARIO=/etc/aftc/car1/scenario.yaml$' "$WORK/root/etc/aftc/car1/aftc.env" || fail "aftc.env not made for car1"
+grep -q '^vehicle: /etc/aftc/car1/vehicle.yaml$' "$WORK/root/etc/aftc/car1/scenario.yaml" || fail "scenario.yaml does not name the installed vehicle"
+grep -q gamma "$WORK/root/etc/aftc/car1/gains.yaml" || fail "no gains made"
 
 if ! command -v systemd-analyze > /dev/null; then echo "systemd-analyze missing: unit files not verified (SKIP)"; exit 77; fi
 for c in plant observer controller supervisor; do ln -s "$BUILD/components/$c/aftc-$c" "$WORK/bin/"; done
