@@ -20,6 +20,8 @@ cleanup() {
   done
   # Safety net: any process of this test (its topic prefix is unique) that escaped the list.
   pkill -KILL -f -- "--topic-prefix $PREFIX( |$)" 2>/dev/null || true
+  # A test's own teardown (e.g. its network namespaces), after its processes are gone.
+  [ "$(type -t extra_cleanup)" != function ] || extra_cleanup || true
   if [ $rc -ne 0 ]; then
     echo "---- logs of $(basename "$0") (exit $rc)"; for f in "$WORK"/*.log; do [ -f "$f" ] && { echo "== $f"; tail -n 30 "$f"; }; done
   fi
@@ -28,9 +30,12 @@ cleanup() {
 trap cleanup EXIT INT TERM
 
 # start NAME ARGS...: runs $BIN/NAME/aftc-NAME in the background, log in $WORK/NAME.log
+# (prefixed by the command in RUN_PREFIX, if any: e.g. one that enters a network namespace and
+# execs, so that $! stays the component's pid)
+RUN_PREFIX=()
 start() {
   local name="$1"; shift
-  "$BIN/$name/aftc-$name" "${COMMON[@]}" "$@" > "$WORK/$name.log" 2>&1 &
+  "${RUN_PREFIX[@]}" "$BIN/$name/aftc-$name" "${COMMON[@]}" "$@" > "$WORK/$name.log" 2>&1 &
   PIDS+=($!)
   eval "PID_${name}=$!"
 }
@@ -50,6 +55,14 @@ supervisor_bg() {
 }
 
 "$BIN/design/aftc-design" ${VEHICLE:+--config "$VEHICLE"} --out "$WORK/gains.yaml" > /dev/null
+
+# short_bump FILE SECONDS: the paper bump study shortened to SECONDS per case (all fault events
+# of the study happen before 6 s), for the slower secured runs.
+short_bump() {
+  sed -e "s/^duration_s: 10\$/duration_s: $2/" -e "s|^vehicle: \.\./config/|vehicle: $SRC/deploy/config/|" \
+    "$SRC/deploy/scenarios/paper-bump.yaml" > "$1"
+  grep -q "^duration_s: $2\$" "$1" || fail "could not shorten the bump scenario"
+}
 
 # start_live_system: observer, controller and a plant running the paper bump road live
 # (realtime, --autostart), and waits until the supervisor sees all three. Sets SCEN.
