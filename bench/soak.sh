@@ -42,20 +42,26 @@ for c in observer controller plant; do start "$c"; done
 run_pid=$!; pids+=($run_pid)
 csv="$work/run/II_soak.csv"
 sim_t() { local t; t=$(tail -n 2 "$csv" 2>/dev/null | head -n 1 | cut -d, -f1) || true; [[ "$t" =~ ^[0-9.]+$ ]] && echo "$t" || echo 0; }
-until_t() { while awk -v a="$(sim_t)" -v b="$1" 'BEGIN{exit !(a < b)}'; do kill -0 "$run_pid" 2>/dev/null || return 1; sleep 0.05; done; }
+# The plant runs on absolute deadlines, so simulated time follows the wall clock: once the
+# recording has started, events are scheduled by the clock (sleep), not by polling the CSV, which
+# would fork processes at a high rate and disturb the loop being measured.
+for _ in $(seq 600); do awk -v a="$(sim_t)" 'BEGIN{exit !(a > 0.5)}' && break; sleep 0.1; done
+t0=$(awk -v w="${EPOCHREALTIME}" -v s="$(sim_t)" 'BEGIN{printf "%.3f", w - s - 0.1}')  # CSV lags ~0.1 s
+at() { local d; d=$(awk -v t0="$t0" -v t="$1" -v w="${EPOCHREALTIME}" 'BEGIN{d = t0 + t - w; if (d < 0) d = 0; printf "%.3f", d}'); sleep "$d"; }
+sim_now() { awk -v t0="$t0" -v w="${EPOCHREALTIME}" 'BEGIN{printf "%.3f", w - t0}'; }
 events="["; n=0
 for ((t = period; t < duration - 5; t += period)); do
-  until_t "$t" || break
+  at "$t"; kill -0 "$run_pid" 2>/dev/null || break
   case $((n % 3)) in
     0) comp=observer; sig=SIGKILL;;
     1) comp=controller; sig=SIGKILL;;
     2) comp=observer; sig=SIGSTOP;;
   esac
-  t_kill=$(sim_t)
+  t_kill=$(sim_now)
   if [ "$sig" = SIGKILL ]; then kill -KILL "${pid[$comp]}"; wait "${pid[$comp]}" 2>/dev/null || true; else kill -STOP "${pid[$comp]}"; fi
-  until_t "$(awk -v a="$t_kill" 'BEGIN{print a + 1.0}')" || break
+  at "$((t + 1))"
   if [ "$sig" = SIGKILL ]; then start "$comp"; else kill -CONT "${pid[$comp]}"; fi
-  t_restart=$(sim_t)
+  t_restart=$(sim_now)
   [ $n -gt 0 ] && events+=","
   events+="{\"component\": \"$comp\", \"signal\": \"$sig\", \"t_kill\": $t_kill, \"t_restart\": $t_restart}"
   n=$((n + 1))
@@ -70,7 +76,8 @@ wait "$run_pid" || echo "the supervisor's run failed (see $work/supervisor.log)"
   echo "Class-C random road at 20 km/h, Controller II compensating a 300 N offset fault on both actuators."
   echo "Events in turn: observer SIGKILL, controller SIGKILL, observer SIGSTOP; restarted (SIGCONT) 1 s later."
   echo "\"noticed after\" counts loop periods from the component's last output to the first sample handled"
-  echo "in the degraded mode; restart times are read from the recording's progress (+- 0.1 s)."
+  echo "in the degraded mode; event times are the wall clock since the run's start (the plant runs on absolute"
+  echo "deadlines; +- 0.05 s)."
   echo
   python3 "$here/tests/dds/outages.py" report "$csv" --events "$work/events.json" --samples $((duration * 1000)) \
     > "$work/report.txt" 2>&1 && rc=0 || rc=$?
