@@ -40,6 +40,11 @@ add_executable(aftc_dds_tests dds/test_dds_inprocess.cpp)
 target_link_libraries(aftc_dds_tests PRIVATE aftc_dds GTest::gtest_main)
 target_compile_definitions(aftc_dds_tests PRIVATE AFTC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(aftc_dds_tests PROPERTIES LABELS dds DISCOVERY_TIMEOUT 60)
+# The observer node itself, fed over DDS in process (lost-sample rules against the pure core).
+add_executable(aftc_node_tests dds/test_observer_node.cpp)
+target_link_libraries(aftc_node_tests PRIVATE aftc_observer_node GTest::gtest_main)
+target_compile_definitions(aftc_node_tests PRIVATE AFTC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(aftc_node_tests PROPERTIES LABELS dds DISCOVERY_TIMEOUT 60)
 
 # Tier 3: multi-process tests over loopback DDS, each with its own domain id and topic prefix.
 add_executable(aftc-test-rogue-sensor dds/rogue_sensor.cpp)

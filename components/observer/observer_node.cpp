@@ -106,7 +106,7 @@ void ObserverNode::drain_locked() {
     // The plant tells what it really applied over the previous step: if a late command was
     // replaced by the held one, correct the state (exact, the observer is linear in u).
     const std::array<double, 2> applied{sample.u_applied_prev()[0], sample.u_applied_prev()[1]};
-    if (have_u_used_ && applied != u_used_) {
+    if (have_u_used_ && sample.stamp_ns() != kBridgedStamp && applied != u_used_) {
       core_.correct_last_input(u_used_, applied);
       ++corrections_;
     }
@@ -173,7 +173,7 @@ bool ObserverNode::resolve_lost_samples_locked() {
     placeholder.seq(k);
     placeholder.t_s(later->second.t_s() - static_cast<double>(first - k) * core_.sample_time_s());
     placeholder.stamp_ns(kBridgedStamp);
-    placeholder.u_applied_prev() = u_used_;  // unknown: no correction
+    placeholder.u_applied_prev() = u_used_;  // unknown: a placeholder is never corrected
     samples_[k] = placeholder;
   }
   return true;
