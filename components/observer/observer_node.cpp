@@ -168,13 +168,12 @@ bool ObserverNode::resolve_lost_samples_locked() {
   }
   // A few lost: bridge each with the observer's own prediction (as for a rejected measurement)
   // and the command of that step if it came (else the held one).
-  aftc_msgs::SensorSample placeholder = later->second;
+  aftc_msgs::SensorSample bridged = later->second;
   for (unsigned long long k = next_k_; k < first; ++k) {
-    placeholder.seq(k);
-    placeholder.t_s(later->second.t_s() - static_cast<double>(first - k) * core_.sample_time_s());
-    placeholder.stamp_ns(kBridgedStamp);
-    placeholder.u_applied_prev() = u_used_;  // unknown: a placeholder is never corrected
-    samples_[k] = placeholder;
+    bridged.seq(k);
+    bridged.t_s(later->second.t_s() - static_cast<double>(first - k) * core_.sample_time_s());
+    bridged.stamp_ns(kBridgedStamp);  // its measurement is replaced by the prediction, its input never corrected
+    samples_[k] = bridged;
   }
   return true;
 }

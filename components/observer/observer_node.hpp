@@ -42,7 +42,7 @@ class ObserverNode {
   bool resolve_lost_samples_locked();
   static constexpr unsigned long long kUnaligned = ~0ULL;
   static constexpr unsigned long long kMaxBridgedSamples = 10;
-  static constexpr long long kBridgedStamp = -1;  ///< marks a placeholder for a lost sample
+  static constexpr long long kBridgedStamp = -1;  ///< marks a bridged (lost) sample
 
   ObserverNodeConfig config_;
   ObserverCore core_;

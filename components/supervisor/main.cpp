@@ -259,11 +259,11 @@ int cmd_run(const Options& o) {
       std::ofstream csv(csv_path, std::ios::trunc);
       if (!csv) throw std::runtime_error("cannot write " + csv_path);
       csv << csv_header() << '\n';
-      unsigned long long next = 0, skipped = 0;
+      unsigned long long next = 0;
       std::vector<aftc_msgs::PlantTruth> chunk;
       while (true) {
         chunk.clear();
-        const bool alive = link.poll_contiguous(next, 0.1, lockstep ? 10.0 : 2.0, chunk, skipped);
+        const bool alive = link.poll_contiguous(next, 0.1, lockstep ? 10.0 : 2.0, chunk);
         for (const auto& m : chunk) csv << csv_line(supervisor::to_record(m, design.config.design.fault_gain_n)) << '\n';
         csv.flush();
         if (link.recorded() >= expected) {

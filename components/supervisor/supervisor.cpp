@@ -114,14 +114,13 @@ std::size_t SupervisorLink::recorded() const {
 }
 
 bool SupervisorLink::poll_contiguous(unsigned long long& next, double wait_s, double stall_timeout_s,
-                                     std::vector<aftc_msgs::PlantTruth>& out, unsigned long long& skipped) const {
+                                     std::vector<aftc_msgs::PlantTruth>& out) const {
   std::unique_lock<std::mutex> lock(mutex_);
   cv_.wait_for(lock, std::chrono::duration<double>(wait_s), [&] { return truth_.count(next) > 0; });
   constexpr unsigned long long kLostAfter = 2000;  // samples: 2 s at 1 kHz, half the writer's history
   for (auto it = truth_.lower_bound(next); it != truth_.end(); ++it) {
     if (it->first != next) {
       if (truth_.rbegin()->first - next < kLostAfter) break;  // may still come
-      skipped += it->first - next;
       next = it->first;
     }
     out.push_back(it->second);

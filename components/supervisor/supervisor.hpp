@@ -54,11 +54,11 @@ class SupervisorLink {
   std::size_t recorded() const;
   /// Waits up to `wait_s` for new truth, then copies the contiguous run from `next` on into `out`
   /// and advances `next` past it. A sample still missing when 2 s of later ones are here is lost
-  /// for good (beyond the writer's history): it is skipped (counted in `skipped`) so that the
-  /// streamed recording goes on; the CSV shows the gap in its times.
+  /// for good (beyond the writer's history): it is skipped so that the streamed recording goes
+  /// on; the CSV shows the gap in its times, and the transport stats count it as missing.
   /// Returns false if the recording stalled for `stall_timeout_s` (or a stop was requested).
   bool poll_contiguous(unsigned long long& next, double wait_s, double stall_timeout_s,
-                       std::vector<aftc_msgs::PlantTruth>& out, unsigned long long& skipped) const;
+                       std::vector<aftc_msgs::PlantTruth>& out) const;
   std::map<unsigned long long, aftc_msgs::PlantTruth> take_truth();
   unsigned long long truth_deadline_missed() const;
 

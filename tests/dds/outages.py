@@ -43,34 +43,32 @@ def F(r, c):
     return float(r[c])
 
 
-def estimate_outages(rows):
-    """[(first, end)) index ranges where the commands sent used estimates older than STALE."""
+def stretches(rows, starts, goes_on):
+    """[(first, end)) index ranges that begin at a row where starts(row) and last while goes_on(row)."""
     out, i = [], 0
     while i < len(rows):
-        if not I(rows[i], "command_late") and I(rows[i], "estimate_age") > STALE:
-            j = i
-            while j < len(rows) and (I(rows[j], "estimate_age") > STALE or I(rows[j], "command_late")):
+        if starts(rows[i]):
+            j = i + 1
+            while j < len(rows) and goes_on(rows[j]):
                 j += 1
             out.append((i, j))
             i = j
         else:
             i += 1
     return out
+
+
+def estimate_outages(rows):
+    """Ranges where the commands sent used estimates older than STALE (held commands in between)."""
+    stale = lambda r: I(r, "estimate_age") > STALE
+    return stretches(rows, lambda r: stale(r) and not I(r, "command_late"),
+                     lambda r: stale(r) or I(r, "command_late"))
 
 
 def command_outages(rows):
-    """[(first, end)) index ranges of consecutive periods without a fresh command."""
-    out, i = [], 0
-    while i < len(rows):
-        if I(rows[i], "command_late"):
-            j = i
-            while j < len(rows) and I(rows[j], "command_late"):
-                j += 1
-            out.append((i, j))
-            i = j
-        else:
-            i += 1
-    return out
+    """Ranges of consecutive periods without a fresh command."""
+    late = lambda r: I(r, "command_late")
+    return stretches(rows, late, late)
 
 
 def resumption(rows, end):
