@@ -35,6 +35,12 @@ add_test(NAME cli.plots
           -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_plots -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_plots.cmake)
 set_tests_properties(cli.plots PROPERTIES LABELS cli)
 
+# The random-road analysis of README (docs/random_road_analysis.py) on one seed.
+add_test(NAME cli.random_road_analysis
+  COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSRC=${PROJECT_SOURCE_DIR}
+          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_random_road_analysis -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_random_road_analysis.cmake)
+set_tests_properties(cli.random_road_analysis PROPERTIES LABELS cli TIMEOUT 120)
+
 # Tier 2: in-process DDS tests.
 add_executable(aftc_dds_tests dds/test_dds_inprocess.cpp)
 target_link_libraries(aftc_dds_tests PRIVATE aftc_dds GTest::gtest_main)

@@ -1,18 +1,8 @@
 # Figures from a run directory (cmake -P): a short bump run through docs/plot_study.py.
 # Inputs: SIM (aftc-sim), SRC (source dir), WORK (scratch dir, recreated).
-foreach(var SIM SRC WORK)
-  if(NOT DEFINED ${var})
-    message(FATAL_ERROR "usage: cmake -DSIM=<aftc-sim> -DSRC=<source dir> -DWORK=<scratch dir> -P test_plots.cmake (${var} missing)")
-  endif()
-endforeach()
-file(REMOVE_RECURSE ${WORK})
-file(MAKE_DIRECTORY ${WORK})
-# plot_study.py falls back to /usr/bin/python3 by itself when this python3 lacks matplotlib.
-find_program(PYTHON3 NAMES python3)
-if(NOT PYTHON3)
-  message(FATAL_ERROR "python3 not found on PATH")
-endif()
 include(${CMAKE_CURRENT_LIST_DIR}/common.cmake)
+# plot_study.py falls back to /usr/bin/python3 by itself when this python3 lacks matplotlib.
+python_test_setup("cmake -DSIM=<aftc-sim> -DSRC=<source dir> -DWORK=<scratch dir> -P test_plots.cmake" SIM SRC WORK)
 
 # The paper's bump study (deploy/scenarios/paper-bump.yaml) squeezed into 2 s: the same bump and
 # ramp slopes (+5 then -5 units/s), the triangle peaking at 3.5 units at 1.0 s and ending at 1.7 s.

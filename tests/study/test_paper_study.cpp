@@ -5,6 +5,8 @@
 // continuous time agree within 1%, and runs are reproducible bit for bit.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <map>
 
 #include "aftc/design.hpp"
@@ -144,4 +146,38 @@ TEST(PaperStudy, RunsAreReproducibleBitForBit) {
     EXPECT_EQ(ref.records[i].f_hat, b.records[i].f_hat);
   }
   EXPECT_EQ(ref.metrics.rms, b.metrics.rms);
+}
+
+// Controller I and the half-car are linear: on the random road the response to road + fault is
+// the response to the road plus the response to the fault alone (flat road), sample by sample.
+// This is why the random study's Controller I deflection increase is fixed by the fault-to-road
+// deflection ratio (docs/random_road_analysis.py, README), not by anything the loop does.
+TEST(PaperStudy, RandomRoadControllerIResponseIsRoadPlusFault) {
+  const Study& st = sampled("paper-random");
+  Scenario flat = st.scenario;
+  flat.road = RoadConfig{};  // flat
+  ASSERT_EQ(flat.road.type, "flat");
+  const SimCase fault_case{"I_fault", ControllerType::I, true, CompensationMode::Auto};
+  const CaseResult fault_only = run_case(flat, design_for(flat), fault_case);
+  const std::vector<SimRecord>& both = st.cases.at("I_fault").records;
+  const std::vector<SimRecord>& road_only = st.cases.at("I_nofault").records;
+  ASSERT_EQ(both.size(), fault_only.records.size());
+  ASSERT_EQ(both.size(), road_only.size());
+  auto worst = [&](auto field) {
+    double err = 0, peak = 0;
+    for (std::size_t i = 0; i < both.size(); ++i) {
+      err = std::max(err, std::abs(field(both[i]) - field(road_only[i]) - field(fault_only.records[i])));
+      peak = std::max(peak, std::abs(field(both[i])));
+    }
+    return err / peak;
+  };
+  EXPECT_LT(worst([](const SimRecord& r) { return r.truth.defl_f; }), 1e-4);
+  EXPECT_LT(worst([](const SimRecord& r) { return r.truth.defl_r; }), 1e-4);
+  EXPECT_LT(worst([](const SimRecord& r) { return r.truth.zs_ddot; }), 1e-4);
+  EXPECT_LT(worst([](const SimRecord& r) { return r.truth.tire_load_f; }), 1e-4);
+  EXPECT_LT(worst([](const SimRecord& r) { return r.u[0]; }), 1e-4);
+  // The fault matters at all: alone it deflects the suspension by a sizeable fraction of the road.
+  const double ratio = fault_only.metrics.rms.at("defl_f") / st.cases.at("I_nofault").metrics.rms.at("defl_f");
+  EXPECT_GT(ratio, 0.3);
+  EXPECT_LT(ratio, 0.8);
 }
