@@ -2,6 +2,8 @@
 file(GLOB AFTC_UNIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
 add_executable(aftc_unit_tests ${AFTC_UNIT_TEST_SOURCES})
 target_link_libraries(aftc_unit_tests PRIVATE aftc_design GTest::gtest_main)
+# Pure parts of the components (no DDS), e.g. components/plant/realtime_schedule.hpp.
+target_include_directories(aftc_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/components)
 target_compile_definitions(aftc_unit_tests PRIVATE
   AFTC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   AFTC_DESIGN_EXE="$<TARGET_FILE:aftc-design>")
@@ -59,7 +61,7 @@ add_executable(aftc-test-rogue dds/rogue_participant.cpp)
 target_link_libraries(aftc-test-rogue PRIVATE aftc_dds)
 set(AFTC_DDS_TEST_DOMAIN 60)
 foreach(t lockstep_equals_sim realtime_inject stopped_writer supervisor_cli controller_lost observer_lost recording_survives_kill second_controller bad_samples
-          detection_bounds plant_lost supervisor_lost)
+          detection_bounds plant_lost supervisor_lost run_control)
   add_test(NAME dds.${t} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dds/test_${t}.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${AFTC_DDS_TEST_DOMAIN})
   set_tests_properties(dds.${t} PROPERTIES LABELS multiprocess TIMEOUT 300)
   math(EXPR AFTC_DDS_TEST_DOMAIN "${AFTC_DDS_TEST_DOMAIN} + 1")

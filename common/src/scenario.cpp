@@ -169,6 +169,7 @@ Scenario load_scenario(const std::string& path) {
   }
   root.read("duration_s", s.duration_s, [](double v) { return v > 0 && v <= 3600; }, "must be in (0, 3600] s");
   root.read("rate_hz", s.rate_hz, [](double v) { return v >= 10 && v <= 100000; }, "must be in [10, 100000] Hz");
+  s.record_rate_hz = s.rate_hz;  // default: one record per loop period
   root.read("record_rate_hz", s.record_rate_hz, [](double v) { return v >= 1 && v <= 100000; }, "must be in [1, 100000] Hz");
   const std::string rates = check_rates(s.rate_hz, s.record_rate_hz);
   if (!rates.empty()) root.fail("rate_hz", std::to_string(s.rate_hz), rates);

@@ -53,7 +53,8 @@ void add_common_options(CLI::App& app, CommonOptions& o) {
   app.add_option("--config", o.config, "vehicle/design YAML")->check(CLI::ExistingFile);
   app.add_option("--gains", o.gains, "gains file from aftc-design (default: synthesize at start)")->check(CLI::ExistingFile);
   app.add_option("--scenario", o.scenario, "scenario YAML (road, faults, plant options, rate)")->check(CLI::ExistingFile);
-  app.add_option("--rate", o.rate_hz, "loop rate [Hz]")->check(CLI::Range(10.0, 100000.0));
+  app.add_option("--rate", o.rate_hz, "loop rate [Hz] (default: the scenario's rate_hz, else 1000)")
+      ->check(CLI::Range(10.0, 100000.0));
   app.add_option("--rt-priority", o.rt_priority, "SCHED_FIFO priority 1-99 for this process (0: normal scheduling)")
       ->check(CLI::Range(0, 99));
   app.add_option("--security", o.security_dir,
@@ -90,6 +91,11 @@ VehicleConfig vehicle_config(const CommonOptions& o) {
   if (!o.config.empty()) return load_vehicle_config(o.config);
   if (!o.scenario.empty()) return load_scenario(o.scenario).vehicle;
   return VehicleConfig{};
+}
+
+double loop_rate_hz(const CommonOptions& o, const Scenario* scenario) {
+  if (o.rate_hz > 0) return o.rate_hz;
+  return scenario ? scenario->rate_hz : 1000.0;
 }
 
 DesignResult load_design(const CommonOptions& o, const VehicleConfig& vehicle) {

@@ -32,7 +32,7 @@ struct CommonOptions {
   std::string config;         ///< vehicle YAML (default: paper Table 1)
   std::string gains;          ///< gains file (default: synthesize at start)
   std::string scenario;       ///< scenario YAML (plant: road, faults, plant options)
-  double rate_hz = 1000.0;
+  double rate_hz = 0;         ///< --rate [Hz]; 0 (not given): the scenario's rate_hz, else 1000 (loop_rate_hz)
   std::string log_level = "info";
   int rt_priority = 0;        ///< > 0: SCHED_FIFO priority for the whole process (needs root/CAP_SYS_NICE)
   std::string security_dir;   ///< DDS Security files (deploy/security/make_security.sh); empty: unsecured
@@ -53,8 +53,13 @@ void setup_logging(const std::string& component, const std::string& level);
 /// Participant options from the common options.
 dds::ParticipantOptions participant_options(const CommonOptions& o, const std::string& component);
 
-/// The vehicle configuration: from --scenario's vehicle, else --config, else Table 1.
+/// The vehicle configuration: from --config, else --scenario's vehicle, else Table 1.
 VehicleConfig vehicle_config(const CommonOptions& o);
+
+/// The loop rate [Hz]: --rate if given, else the scenario's rate_hz (`scenario` may be null),
+/// else 1000. Supervisor and components resolve it the same way, and every run control carries
+/// it: a component at another rate refuses the run.
+double loop_rate_hz(const CommonOptions& o, const Scenario* scenario);
 
 /// The design: loaded from --gains (refused unless it matches the vehicle) or synthesized.
 DesignResult load_design(const CommonOptions& o, const VehicleConfig& vehicle);

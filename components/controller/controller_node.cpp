@@ -196,6 +196,13 @@ int ControllerNode::run() {
       }
     }
     if (control && static_cast<dds::RunAction>(control->action()) != dds::RunAction::Stop) {
+      if (std::string reason = dds::run_control_problem(*control, config_.rate_hz); !reason.empty()) {
+        dds::report_refused_run(health_.message(), control->run_id(), reason);
+        spdlog::error("run {} refused: {}", control->run_id(), reason);
+        control.reset();  // carries on as it was
+      }
+    }
+    if (control && static_cast<dds::RunAction>(control->action()) != dds::RunAction::Stop) {
       ControllerType t;
       CompensationMode m;
       const bool fresh = !(have_run_ && control->run_id() == run_id_ && last_seq_ > 0);

@@ -3,6 +3,8 @@
 //                   [--rate HZ] [--controller passive|I|II] [--compensation auto|on|off]
 #include <spdlog/spdlog.h>
 
+#include <optional>
+
 #include "../common/process.hpp"
 #include "aftc/config_error.hpp"
 #include "controller_node.hpp"
@@ -28,15 +30,17 @@ int component_main(int argc, char** argv) {
   return app::run_guarded("controller", [&] {
     controller::ControllerNodeConfig config;
     config.vehicle_id = common.vehicle_id;
-    config.rate_hz = common.rate_hz;
-    if (!common.scenario.empty()) config.diagnosis = load_scenario(common.scenario).diagnosis;
+    std::optional<Scenario> scenario;
+    if (!common.scenario.empty()) scenario = load_scenario(common.scenario);
+    if (scenario) config.diagnosis = scenario->diagnosis;
+    config.rate_hz = app::loop_rate_hz(common, scenario ? &*scenario : nullptr);
     parse_controller_type(type, config.type);
     parse_compensation_mode(mode, config.mode);
     const DesignResult design = app::load_design(common, app::vehicle_config(common));
     dds::Participant participant(app::participant_options(common, "controller"));
     controller::ControllerNode node(config, design, participant);
     spdlog::info("controller up: domain {}, vehicle {}, {} Hz, controller {}, compensation {}", common.domain,
-                 common.vehicle_id, common.rate_hz, type, mode);
+                 common.vehicle_id, config.rate_hz, type, mode);
     return node.run();
   });
 }

@@ -2,6 +2,8 @@
 //   aftc-observer [--scenario S | --config V] [--gains G] [--domain N] [--vehicle-id V] [--qos FILE] [--rate HZ]
 #include <spdlog/spdlog.h>
 
+#include <optional>
+
 #include "../common/process.hpp"
 #include "aftc/config_error.hpp"
 #include "observer_node.hpp"
@@ -24,12 +26,14 @@ int component_main(int argc, char** argv) {
   return app::run_guarded("observer", [&] {
     observer::ObserverNodeConfig config;
     config.vehicle_id = common.vehicle_id;
-    config.rate_hz = common.rate_hz;
-    if (!common.scenario.empty()) config.diagnosis = load_scenario(common.scenario).diagnosis;
+    std::optional<Scenario> scenario;
+    if (!common.scenario.empty()) scenario = load_scenario(common.scenario);
+    if (scenario) config.diagnosis = scenario->diagnosis;
+    config.rate_hz = app::loop_rate_hz(common, scenario ? &*scenario : nullptr);
     const DesignResult design = app::load_design(common, app::vehicle_config(common));
     dds::Participant participant(app::participant_options(common, "observer"));
     observer::ObserverNode node(config, design, participant);
-    spdlog::info("observer up: domain {}, vehicle {}, {} Hz", common.domain, common.vehicle_id, common.rate_hz);
+    spdlog::info("observer up: domain {}, vehicle {}, {} Hz", common.domain, common.vehicle_id, config.rate_hz);
     return node.run();
   });
 }

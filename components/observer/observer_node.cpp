@@ -187,6 +187,13 @@ int ObserverNode::run() {
     });
     std::optional<aftc_msgs::RunControl> control;
     control.swap(run_inbox_);
+    if (control && static_cast<dds::RunAction>(control->action()) != dds::RunAction::Stop) {
+      if (std::string reason = dds::run_control_problem(*control, config_.rate_hz); !reason.empty()) {
+        dds::report_refused_run(health_.message(), control->run_id(), reason);
+        spdlog::error("run {} refused: {}", control->run_id(), reason);
+        control.reset();  // carries on as it was
+      }
+    }
     if (control) {
       const auto action = static_cast<dds::RunAction>(control->action());
       // A prepare for the run already in progress (next_k_ > 0) must not reset it.

@@ -24,7 +24,7 @@ int component_main(int argc, char** argv) {
   cli.add_flag("--autostart", autostart, "start a run at once, without a supervisor (live system)");
   cli.add_option("--timing", timing, "autostart timing")->check(CLI::IsMember({"realtime", "lockstep"}));
   cli.add_option("--duration", duration, "autostart run length [s] (0: until stopped, the road repeats)")
-      ->check(CLI::Range(0.0, 1e7));
+      ->check(CLI::Range(0.0, dds::kMaxRunDurationS));
   cli.add_option("--budget", budget, "realtime: fraction of a period to wait for the command")
       ->check(CLI::Range(0.05, 0.95));
   if (const int rc = app::parse(cli, argc, argv); rc >= 0) return rc;
@@ -39,7 +39,7 @@ int component_main(int argc, char** argv) {
     config.scenario = load_scenario(common.scenario);
     if (!common.config.empty()) config.scenario.vehicle = load_vehicle_config(common.config);
     config.vehicle_id = common.vehicle_id;
-    config.rate_hz = common.rate_hz;
+    config.rate_hz = app::loop_rate_hz(common, &config.scenario);
     config.autostart = autostart;
     config.autostart_timing = timing == "lockstep" ? dds::Timing::Lockstep : dds::Timing::Realtime;
     config.autostart_duration_s = duration;
@@ -47,7 +47,7 @@ int component_main(int argc, char** argv) {
     dds::Participant participant(app::participant_options(common, "plant"));
     plant::PlantNode node(config, participant);
     spdlog::info("plant up: domain {}, vehicle {}, {} Hz, scenario {}", common.domain, common.vehicle_id,
-                 common.rate_hz, config.scenario.name);
+                 config.rate_hz, config.scenario.name);
     return node.run();
   });
 }

@@ -27,6 +27,7 @@ PlantNode::PlantNode(const PlantNodeConfig& config, dds::Participant& p)
     : config_(config),
       model_(build_halfcar_model(config.scenario.vehicle.vehicle)),
       period_s_(1.0 / config.rate_hz),
+      schedule_(period_s_, config.command_budget_fraction, config.max_lag_periods),
       sensor_writer_(p, dds::topic::kSensor, "periodic_writer", config.rate_hz),
       truth_writer_(p, dds::topic::kTruth, "truth_writer", 0),
       health_writer_(p, dds::topic::kHealth, "health_writer", 0) {
@@ -134,6 +135,19 @@ void PlantNode::prepare(unsigned run_id, dds::Timing timing, double duration_s, 
                timing == dds::Timing::Lockstep ? "lockstep" : "realtime", duration_s, faults.size());
 }
 
+bool PlantNode::try_prepare(unsigned run_id, dds::Timing timing, double duration_s, const std::string& name) {
+  try {
+    prepare(run_id, timing, duration_s, name);
+    return true;
+  } catch (const std::exception& e) {  // e.g. a road file gone since start, or no memory for the road
+    run_.started = false;
+    run_.core.reset();
+    dds::report_refused_run(health_, run_id, std::string("cannot prepare the run: ") + e.what());
+    spdlog::error("run {} refused: cannot prepare it: {}", run_id, e.what());
+    return false;
+  }
+}
+
 void PlantNode::apply_fault(const aftc_msgs::FaultCommand& c) {
   // The same command can arrive twice (from the sender and from the supervisor that keeps the
   // fault state for late joiners): apply each id once per run.
@@ -188,18 +202,27 @@ void PlantNode::handle_controls() {
     if (run_.core) spdlog::info("run {} stopped at sample {}", run_.id, run_.k);
     run_.started = false;
     run_.core.reset();
-  } else if (action == dds::RunAction::Prepare) {
-    if (!(run_.core && run_.id == control->run_id() && !run_.started)) {
-      prepare(control->run_id(), timing, control->duration_s(), std::string(control->case_name()));
-    }
-  } else if (action == dds::RunAction::Start) {
-    if (!run_.core || run_.id != control->run_id()) {
-      prepare(control->run_id(), timing, control->duration_s(), std::string(control->case_name()));
-    }
+    return;
+  }
+  // Prepare or start: a run this plant cannot do is refused (health refused_run_id and
+  // refusal_reason), and the plant carries on as it was.
+  if (std::string reason = dds::run_control_problem(*control, config_.rate_hz); !reason.empty()) {
+    dds::report_refused_run(health_, control->run_id(), reason);
+    spdlog::error("run {} refused: {}", control->run_id(), reason);
+    return;
+  }
+  const bool needs_prepare = action == dds::RunAction::Prepare
+                                 ? !(run_.core && run_.id == control->run_id() && !run_.started)
+                                 : (!run_.core || run_.id != control->run_id());
+  if (needs_prepare && !try_prepare(control->run_id(), timing, control->duration_s(), std::string(control->case_name()))) {
+    return;
+  }
+  if (action == dds::RunAction::Start) {
     if (!run_.started) {
       run_.started = true;
-      run_.t0_ns = dds::monotonic_ns();
-      rate_window_start_ns_ = run_.t0_ns;
+      const long long now = dds::monotonic_ns();
+      schedule_.start(run_.k, now);
+      rate_window_start_ns_ = now;
       rate_window_k_ = 0;
       spdlog::info("run {} started", run_.id);
       publish_sample();
@@ -237,14 +260,13 @@ bool PlantNode::wait_command(unsigned long long k, long long deadline_ns, aftc_m
 
 void PlantNode::step_once_realtime() {
   unsigned long long k;
-  long long tick_ns;
+  long long budget_ns;
   {
     std::lock_guard<std::mutex> step_lock(step_mutex_);
     if (!run_.started || !run_.core) return;
     k = run_.k;
-    tick_ns = run_.t0_ns + static_cast<long long>(std::llround(k * period_s_ * 1e9));
+    budget_ns = schedule_.command_deadline_ns(k, sample_.stamp_ns());  // sample k: the last published
   }
-  const long long budget_ns = tick_ns + static_cast<long long>(config_.command_budget_fraction * period_s_ * 1e9);
   aftc_msgs::ForceCommand cmd;
   bool got = false;
   while (!(got = wait_command(k, budget_ns, cmd)) && dds::monotonic_ns() < budget_ns && !app::stop_requested()) {
@@ -258,7 +280,12 @@ void PlantNode::step_once_realtime() {
     if (!run_.started || run_.k != k) return;
     advance_locked(got, cmd);
     if (!run_.started) return;
-    next_tick_ns = run_.t0_ns + static_cast<long long>(std::llround(run_.k * period_s_ * 1e9));
+    const unsigned long long overruns = schedule_.overruns();
+    next_tick_ns = schedule_.publish_at_ns(run_.k, dds::monotonic_ns());
+    if (schedule_.overruns() != overruns && (overruns < 10 || overruns % 100 == 0)) {
+      spdlog::warn("plant more than {} periods behind its schedule at sample {}: schedule re-anchored ({} so far)",
+                   config_.max_lag_periods, run_.k, schedule_.overruns());
+    }
   }
   sleep_until_ns(next_tick_ns);
   std::lock_guard<std::mutex> step_lock(step_mutex_);
@@ -368,6 +395,9 @@ void PlantNode::publish_health() {
                                     std::to_string(run_.k * period_s_).substr(0, 8) + " s")
                                  : std::string("idle");
   if (run_.started && safe_state_) detail = "no controller: actuators at zero force; " + detail;
+  if (schedule_.overruns() > 0 && now - schedule_.last_overrun_ns() < 1000000000LL) {
+    detail = "plant behind its schedule (" + std::to_string(schedule_.overruns()) + " re-anchors); " + detail;
+  }
   {
     std::lock_guard<std::mutex> lock(writer_mutex_);
     if (foreign_commands_ > 0 && now - foreign_command_ns_ < 1000000000LL) {
@@ -408,8 +438,9 @@ int PlantNode::run() {
     std::lock_guard<std::mutex> step_lock(step_mutex_);
     prepare(live_run_id(), config_.autostart_timing, config_.autostart_duration_s, "autostart");
     run_.started = true;
-    run_.t0_ns = dds::monotonic_ns();
-    rate_window_start_ns_ = run_.t0_ns;
+    const long long now = dds::monotonic_ns();
+    schedule_.start(run_.k, now);
+    rate_window_start_ns_ = now;
     publish_sample();
   }
   while (!app::stop_requested()) {

@@ -5,9 +5,11 @@
 // Topics out: sensor (SensorSample, y = [zs' m/s, phi' rad/s, defl_f m, defl_r m], one per loop
 //             period), truth (PlantTruth, one per period), health (ComponentHealth, 10 Hz)
 // Rates     : the loop rate (default 1 kHz). realtime: paced by CLOCK_MONOTONIC with absolute
-//             deadlines; a command that has not arrived within the budget is counted late and the
-//             previous one is held; after 5 periods without any, the actuators go to the safe state
-//             (zero force, the passive suspension) until commands return. lockstep: step k waits
+//             deadlines; a command that has not arrived within the budget (0.8 T from the sample's
+//             publication) is counted late and the previous one is held; after 5 periods without
+//             any, the actuators go to the safe state (zero force, the passive suspension) until
+//             commands return. A plant that falls behind catches up (up to 20 periods) or
+//             re-anchors its schedule (realtime_schedule.hpp), without blaming the controller. lockstep: step k waits
 //             for command k (deterministic). One controller per vehicle: commands from a second
 //             writer are refused while the first is alive.
 #pragma once
@@ -25,6 +27,7 @@
 #include "aftc/latency_stats.hpp"
 #include "aftc/plant_core.hpp"
 #include "aftc/scenario.hpp"
+#include "realtime_schedule.hpp"
 
 namespace aftc::plant {
 
@@ -37,6 +40,7 @@ struct PlantNodeConfig {
   double autostart_duration_s = 0; ///< <= 0: until stopped
   double command_budget_fraction = 0.8;  ///< realtime: wait this fraction of a period for u_k
   int safe_state_periods = 5;            ///< realtime: periods without a command before zero force
+  int max_lag_periods = 20;              ///< realtime: a plant further behind re-anchors its schedule
 };
 
 class PlantNode {
@@ -56,7 +60,6 @@ class PlantNode {
     std::unique_ptr<PlantCore> core;
     unsigned long long k = 0;
     bool started = false;
-    long long t0_ns = 0;           ///< realtime: wall time of tick 0
   };
 
   void on_command(const aftc_msgs::ForceCommand& c);
@@ -64,6 +67,8 @@ class PlantNode {
   void on_fault_command(const aftc_msgs::FaultCommand& c);
   void handle_controls();
   void prepare(unsigned run_id, dds::Timing timing, double duration_s, const std::string& name);
+  /// prepare(), or on failure a refusal in the health (the plant stays idle). Needs step_mutex_.
+  bool try_prepare(unsigned run_id, dds::Timing timing, double duration_s, const std::string& name);
   void step_once_realtime();
   /// One plant step with command k (or, if !got, the held one); publishes truth k. Needs step_mutex_.
   void advance_locked(bool got, const aftc_msgs::ForceCommand& cmd);
@@ -75,6 +80,7 @@ class PlantNode {
   PlantNodeConfig config_;
   HalfCarModel model_;
   double period_s_;
+  RealtimeSchedule schedule_;  ///< realtime: when samples are due; guarded by step_mutex_
   dds::Writer<aftc_msgs::SensorSample, aftc_msgs::SensorSamplePubSubType> sensor_writer_;
   dds::Writer<aftc_msgs::PlantTruth, aftc_msgs::PlantTruthPubSubType> truth_writer_;
   dds::Writer<aftc_msgs::ComponentHealth, aftc_msgs::ComponentHealthPubSubType> health_writer_;

@@ -166,7 +166,7 @@ int cmd_status(const Options& o, bool watch) {
 // ---------------------------------------------------------------- run
 int cmd_run(const Options& o) {
   Scenario s = load_scenario(o.run_scenario);
-  if (std::abs(s.rate_hz - o.common.rate_hz) > 1e-9 && o.common.rate_hz != 1000.0) s.rate_hz = o.common.rate_hz;
+  if (o.common.rate_hz > 0) s.rate_hz = o.common.rate_hz;  // --rate given: it overrides the scenario's rate_hz
   if (std::abs(s.record_rate_hz - s.rate_hz) > 1e-9) {
     throw ConfigError(o.run_scenario, "record_rate_hz", std::to_string(s.record_rate_hz),
                       "a run over DDS records one sample per loop period: record_rate_hz must equal rate_hz");
@@ -175,7 +175,8 @@ int cmd_run(const Options& o) {
     throw ConfigError(o.run_scenario, "time_mode", to_string(s.time_mode), "a run over DDS is sampled");
   }
   app::CommonOptions common = o.common;
-  const DesignResult design = app::load_design(common, s.vehicle);
+  // --config wins over the scenario's vehicle, as for the components that `launch` starts.
+  const DesignResult design = app::load_design(common, common.config.empty() ? s.vehicle : load_vehicle_config(common.config));
   const std::string out_dir = o.out_dir.empty() ? "out/" + s.name + "-dds" : o.out_dir;
   std::filesystem::create_directories(out_dir);
 
@@ -238,9 +239,18 @@ int cmd_run(const Options& o) {
     rcmsg.case_name(c.name);
     rcmsg.controller_type(dds::to_wire(c.controller));
     rcmsg.compensation_mode(dds::to_wire(c.compensation));
+    rcmsg.rate_hz(s.rate_hz);
     link.send(rcmsg);
     for (const auto& comp : kComponents) {
-      if (!link.wait_health(comp, [&](const aftc_msgs::ComponentHealth& h) { return h.run_id() == run_id; }, o.timeout_s)) {
+      const bool answered = link.wait_health(comp, [&](const aftc_msgs::ComponentHealth& h) {
+        return h.run_id() == run_id || h.refused_run_id() == run_id;
+      }, o.timeout_s);
+      if (answered && link.health().at(comp).msg.refused_run_id() == run_id) {
+        std::fprintf(stderr, "aftc-supervisor: %s refused case %s: %s\n", comp.c_str(), c.name.c_str(),
+                     std::string(link.health().at(comp).msg.refusal_reason()).c_str());
+        return app::kExitUsage;
+      }
+      if (!answered) {
         std::fprintf(stderr, "aftc-supervisor: %s did not get ready for case %s within %.1f s\n", comp.c_str(),
                      c.name.c_str(), o.timeout_s);
         return app::kExitNotFound;
@@ -385,7 +395,7 @@ int cmd_launch(const Options& o) {
   dds::Participant p(app::participant_options(o.common, "supervisor"));  // the QoS file loads
   std::vector<std::string> shared = {"--domain", std::to_string(c.domain), "--vehicle-id", std::to_string(c.vehicle_id),
                                      "--rt-priority", std::to_string(c.rt_priority),
-                                     "--topic-prefix", c.topic_prefix, "--rate", std::to_string(c.rate_hz),
+                                     "--topic-prefix", c.topic_prefix, "--rate", std::to_string(app::loop_rate_hz(c, &scenario)),
                                      "--scenario", c.scenario, "--log-level", c.log_level};
   if (!c.qos_file.empty()) shared.insert(shared.end(), {"--qos", c.qos_file});
   if (!c.gains.empty()) shared.insert(shared.end(), {"--gains", c.gains});

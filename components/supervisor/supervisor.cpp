@@ -290,7 +290,8 @@ nlohmann::ordered_json status_json(const SupervisorLink& link, double alive_s) {
         {"f_hat", {h.f_hat()[0], h.f_hat()[1]}},
         {"compensation_on", h.compensation_on()},
         {"controller_type", h.controller_type()},
-        {"compensation_mode", h.compensation_mode()}};
+        {"compensation_mode", h.compensation_mode()},
+        {"refused_run", {{"run_id", h.refused_run_id()}, {"reason", std::string(h.refusal_reason())}}}};
   }
   return j;
 }

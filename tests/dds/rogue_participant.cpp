@@ -5,6 +5,9 @@
 //   inject-fault=ID              DOMAIN PREFIX QOS SECONDS [SECURITY_DIR IDENTITY]
 //       0: a fault command ID was written to matched plant reader(s) (prints how many),
 //       10: written but no reader matched within SECONDS, 11: access control refused the writer
+//   run-control=DURATION_S,RATE_HZ DOMAIN PREFIX QOS SECONDS
+//       0: a Prepare for run 99 with that duration and rate was written to matched reader(s)
+//       (e.g. an impossible one: the components must refuse it, not crash), 10: none matched
 //   2: bad usage, or its participant was refused (the message says why)
 #include <atomic>
 #include <chrono>
@@ -63,11 +66,34 @@ int inject_fault(dds::Participant& p, const std::string& id, double seconds) {
   return matched ? 0 : 10;
 }
 
+int send_run_control(dds::Participant& p, const std::string& spec, double seconds) {
+  const auto comma = spec.find(',');
+  if (comma == std::string::npos) {
+    std::fprintf(stderr, "rogue: run-control=DURATION_S,RATE_HZ expected, got '%s'\n", spec.c_str());
+    return 2;
+  }
+  dds::Writer<aftc_msgs::RunControl, aftc_msgs::RunControlPubSubType> writer(p, dds::topic::kRunControl,
+                                                                            "state_command_writer");
+  const bool matched = wait_for(seconds, [&] { return writer.matched() >= 3; });
+  aftc_msgs::RunControl c;
+  c.vehicle_id(1);
+  c.run_id(99);
+  c.action(static_cast<unsigned char>(dds::RunAction::Prepare));
+  c.duration_s(std::strtod(spec.substr(0, comma).c_str(), nullptr));  // "inf" and "nan" parse
+  c.rate_hz(std::strtod(spec.substr(comma + 1).c_str(), nullptr));
+  c.case_name("rogue");
+  writer.write(c);
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // let reliable delivery finish
+  std::printf("rogue: run control (duration %g s, rate %g Hz) written, %d reader(s) matched\n", c.duration_s(),
+              c.rate_hz(), writer.matched());
+  return matched ? 0 : 10;
+}
+
 }  // namespace
 
 int rogue_main(int argc, char** argv) {
   if (argc != 6 && argc != 8) {
-    std::fprintf(stderr, "usage: %s read-sensor|inject-fault[=ID] DOMAIN PREFIX QOS SECONDS [SECURITY_DIR IDENTITY]\n", argv[0]);
+    std::fprintf(stderr, "usage: %s read-sensor|inject-fault[=ID]|run-control=DURATION_S,RATE_HZ DOMAIN PREFIX QOS SECONDS [SECURITY_DIR IDENTITY]\n", argv[0]);
     return 2;
   }
   const std::string mode = argv[1];
@@ -85,6 +111,7 @@ int rogue_main(int argc, char** argv) {
     dds::Participant p(o);
     if (mode == "read-sensor") return read_sensor(p, seconds);
     if (mode.rfind("inject-fault=", 0) == 0) return inject_fault(p, mode.substr(13), seconds);
+    if (mode.rfind("run-control=", 0) == 0) return send_run_control(p, mode.substr(12), seconds);
     std::fprintf(stderr, "rogue: unknown mode '%s'\n", mode.c_str());
     return 2;
   } catch (const dds::DdsError& e) {

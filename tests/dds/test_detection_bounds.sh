@@ -12,6 +12,10 @@
 #                    estimate that has settled (|f_hat - f| < 10 % of the fault)
 #   controller lost: after 5 periods without a command the actuators are at zero force
 #   controller back: the plant follows it again
+#   plant frozen   : (0.5 s, at t = 17.5 s) is not mistaken for a controller loss: no sample from
+#                    there on has the actuators in the safe state for 100 samples in a row (the
+#                    plant re-anchors its schedule and gives each command its budget from the
+#                    sample's publication)
 source "$(dirname "$0")/lib.sh"
 cat > "$WORK/bounds.yaml" <<YAML
 name: detection-bounds
@@ -50,6 +54,15 @@ until_t 11.0; kill -KILL "$PID_observer"
 until_t 11.5; start observer --scenario "$WORK/bounds.yaml" --gains "$WORK/gains.yaml"
 until_t 15.0; kill -STOP "$PID_controller"
 sleep 1; kill -CONT "$PID_controller"
+until_t 17.5; kill -STOP "$PID_plant"
+sleep 0.5; kill -CONT "$PID_plant"
 wait "$RUN_PID" || fail "the real-time run failed: $(tail -n 5 "$WORK/supervisor.log")"
 /usr/bin/python3 "$SRC/tests/dds/outages.py" check "$CSV" --samples 19000 --min-estimate-outages 2 \
   --min-command-outages 2 || fail "a detection bound was not met"
+# After the plant's freeze (recorded up to 17.5 s when it was stopped, so it froze after that):
+# counted against the controller, a 0.5 s freeze would put >= 480 consecutive samples in the
+# safe state; a loaded machine may starve the controller for a few periods, not for 100.
+longest=$(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "command_missing") c = i; next }
+                   $1 >= 17.5 { run = ($c == 1) ? run + 1 : 0; if (run > m) m = run } END { print m + 0 }' "$CSV")
+[ "$longest" -lt 100 ] || fail "the frozen plant put the actuators in the safe state for $longest samples in a row"
+grep -q "behind its schedule" "$WORK/plant.log" || fail "the plant did not report falling behind its schedule"

@@ -49,15 +49,36 @@ TEST(ObserverNodeInProcess, LostSamplesAreBridgedOrRestartedAndTheObserverGoesOn
   // Prepare run 7 (realtime) so that the observer starts at sample 0, and wait until its health
   // says it is prepared and every path is matched.
   dds::Writer<aftc_msgs::RunControl, aftc_msgs::RunControlPubSubType> control(feeder, dds::topic::kRunControl, "state_command_writer");
-  std::atomic<unsigned> prepared_run{0};
+  std::atomic<unsigned> prepared_run{0}, refused_run{0};
+  std::mutex reason_mutex;
+  std::string refusal_reason;
   dds::Reader<aftc_msgs::ComponentHealth, aftc_msgs::ComponentHealthPubSubType> health(
-      feeder, dds::topic::kHealth, "health_reader",
-      [&](const aftc_msgs::ComponentHealth& h) { prepared_run = h.run_id(); });
+      feeder, dds::topic::kHealth, "health_reader", [&](const aftc_msgs::ComponentHealth& h) {
+        prepared_run = h.run_id();
+        std::lock_guard<std::mutex> lock(reason_mutex);
+        refusal_reason = h.refusal_reason();
+        refused_run = h.refused_run_id();
+      });
   aftc_msgs::RunControl rc;
   rc.vehicle_id(1);
-  rc.run_id(7);
   rc.action(static_cast<unsigned char>(dds::RunAction::Prepare));
   rc.timing(static_cast<unsigned char>(dds::Timing::Realtime));
+  // A run at another rate than the observer's (1 kHz) is refused, and said so in the health.
+  rc.run_id(6);
+  rc.rate_hz(500.0);
+  const auto refused_by = std::chrono::steady_clock::now() + 10s;
+  while (refused_run != 6 && std::chrono::steady_clock::now() < refused_by) {
+    control.write(rc);  // until the reader has matched and the observer has answered
+    std::this_thread::sleep_for(50ms);
+  }
+  ASSERT_EQ(refused_run.load(), 6u) << "a run control at 500 Hz was not refused";
+  {
+    std::lock_guard<std::mutex> lock(reason_mutex);
+    EXPECT_NE(refusal_reason.find("500"), std::string::npos) << refusal_reason;
+  }
+  EXPECT_NE(prepared_run.load(), 6u);
+  rc.run_id(7);
+  rc.rate_hz(1000.0);
   control.write(rc);
   const auto matched_by = std::chrono::steady_clock::now() + 10s;
   while ((samples.matched() < 1 || commands.matched() < 1 || reader.matched() < 1 || prepared_run != 7) &&

@@ -53,6 +53,12 @@ TEST(Scenario, PaperUnitsAreConvertedToNewtons) {
   EXPECT_EQ(s.faults[0].actuator, Actuator::Both);
 }
 
+TEST(Scenario, RecordRateDefaultsToTheLoopRate) {
+  EXPECT_DOUBLE_EQ(load_scenario(write("rate300.yaml", kRoad + "rate_hz: 300\n")).record_rate_hz, 300.0);
+  EXPECT_DOUBLE_EQ(load_scenario(write("rate500.yaml", kRoad + "rate_hz: 500\nrecord_rate_hz: 1000\n")).record_rate_hz, 1000.0);
+  EXPECT_DOUBLE_EQ(load_scenario(write("rate_default.yaml", kRoad)).record_rate_hz, 1000.0);
+}
+
 TEST(Scenario, BadFilesNameFileFieldAndValue) {
   expect_error("road: {type: cobblestone, speed_kmh: 45}\n", "road.type", "cobblestone");
   expect_error(kRoad + "duration_s: -10\n", "duration_s", "-10");
@@ -61,7 +67,7 @@ TEST(Scenario, BadFilesNameFileFieldAndValue) {
   expect_error(kRoad + "fault:\n  events:\n    - {t: 1, kind: melt}\n", "fault.events[0].kind", "melt");
   expect_error(kRoad + "fault:\n  events:\n    - {t: 1, kind: loss, value: 1.5}\n", "fault.events[0].value", "1.5");
   expect_error(kRoad + "fault:\n  events:\n    - {t: 20, kind: clear}\n", "fault.events[0].t", "20");
-  expect_error(kRoad + "rate_hz: 300\n", "rate_hz", "300");
+  expect_error(kRoad + "rate_hz: 300\nrecord_rate_hz: 1000\n", "rate_hz", "300");
   expect_error(kRoad + "time_mode: warp\n", "time_mode", "warp");
   expect_error(kRoad + "cases:\n  - {controller: III}\n", "cases[0].controller", "III");
   expect_error(kRoad + "cases:\n  - {controller: I}\n  - {controller: I}\n", "cases[1].name", "I_nofault");

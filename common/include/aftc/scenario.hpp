@@ -32,7 +32,7 @@ struct Scenario {
   VehicleConfig vehicle;
   double duration_s = 10.0;
   double rate_hz = 1000.0;     ///< controller/observer loop rate
-  double record_rate_hz = 1000.0;
+  double record_rate_hz = 1000.0;  ///< default in a file: its rate_hz
   TimeMode time_mode = TimeMode::Sampled;
   std::uint64_t seed = 1;
   RoadConfig road;

@@ -47,4 +47,15 @@ bool from_wire(unsigned char v, CompensationMode& out);
 std::string to_fault_event(const aftc_msgs::FaultCommand& c, FaultEvent& out);
 aftc_msgs::FaultCommand to_fault_command(const FaultEvent& e, unsigned vehicle_id, unsigned run_id);
 
+/// Longest run a RunControl may ask for [s] (the scenario files' limit); <= 0 means until stopped.
+constexpr double kMaxRunDurationS = 3600.0;
+
+/// Checks a Prepare/Start RunControl against the component that received it: action and timing
+/// known, duration finite and at most kMaxRunDurationS, rate_hz equal to `loop_rate_hz` (the
+/// component's gains and schedule are for that rate). Empty if acceptable, else the reason.
+std::string run_control_problem(const aftc_msgs::RunControl& c, double loop_rate_hz);
+
+/// Records a refused run control in the health message (refused_run_id, refusal_reason).
+void report_refused_run(aftc_msgs::ComponentHealth& health, unsigned run_id, const std::string& reason);
+
 }  // namespace aftc::dds

@@ -1,0 +1,68 @@
+#!/usr/bin/env bash
+# Run control that the components cannot follow is refused, said so, and survived; the loop rate
+# comes from the scenario and travels with every run:
+#   - a foreign participant asks for a run of infinite duration, then for a run at 1 kHz of
+#     components that run at 500 Hz: plant, observer and controller stay up, and each reports
+#     the refusal (health refused_run, with the reason) instead of crashing or running it;
+#   - a scenario at 500 Hz: components started with it and no --rate run at 500 Hz, and the
+#     supervisor (no --rate either) records 6 s x 500 samples in lockstep;
+#   - a controller started with --rate 1000 for that scenario: `supervisor run` exits 2 at once,
+#     naming the component and the reason.
+source "$(dirname "$0")/lib.sh"
+ROGUE="$BUILD/tests/aftc-test-rogue"
+QOS="$SRC/deploy/qos/aftc_qos.xml"
+SCEN="$WORK/bump500.yaml"
+sed -e 's/^duration_s: 10$/duration_s: 6/' -e 's/^rate_hz: 1000$/rate_hz: 500/' \
+    -e "s|^vehicle: \.\./config/|vehicle: $SRC/deploy/config/|" "$SRC/deploy/scenarios/paper-bump.yaml" > "$SCEN"
+printf 'cases: [{controller: II, fault: true}]\n' >> "$SCEN"
+grep -q '^rate_hz: 500$' "$SCEN" && grep -q '^duration_s: 6$' "$SCEN" || fail "could not write the 500 Hz scenario"
+for c in observer controller plant; do start "$c" --scenario "$SCEN" --gains "$WORK/gains.yaml"; done
+supervisor --wait 30 status --json > "$WORK/up.json" || fail "components not up"
+for c in plant observer controller; do
+  [ "$(json "$WORK/up.json" "j['components']['$c']['state']")" = ready ] || fail "$c not ready: $(cat "$WORK/up.json")"
+done
+
+# refused_by COMPONENT TEXT: waits (bounded) until the component's health reports run 99 refused
+# with TEXT in the reason.
+refused_by() {
+  for _ in $(seq 50); do
+    supervisor --wait 5 status --json > "$WORK/refused.json" 2>/dev/null || true
+    /usr/bin/python3 - "$WORK/refused.json" "$1" "$2" <<'PY' && return 0
+import json, sys
+try:
+    r = json.load(open(sys.argv[1]))["components"][sys.argv[2]]["refused_run"]
+except Exception:
+    sys.exit(1)
+sys.exit(0 if r["run_id"] == 99 and sys.argv[3] in r["reason"] else 1)
+PY
+    sleep 0.1
+  done
+  fail "$1 did not report run 99 refused with '$2': $(cat "$WORK/refused.json")"
+}
+
+"$ROGUE" run-control=inf,500 "$DOMAIN" "$PREFIX" "$QOS" 10 > "$WORK/rogue_inf.out" 2>&1 || fail "rogue: $(cat "$WORK/rogue_inf.out")"
+for c in plant observer controller; do refused_by "$c" "duration_s"; done
+"$ROGUE" run-control=2,1000 "$DOMAIN" "$PREFIX" "$QOS" 10 > "$WORK/rogue_rate.out" 2>&1 || fail "rogue: $(cat "$WORK/rogue_rate.out")"
+for c in plant observer controller; do refused_by "$c" "needs 1000"; done
+for c in plant observer controller; do
+  eval "pid=\$PID_$c"; kill -0 "$pid" 2>/dev/null || fail "$c died on a refused run control"
+done
+
+# The scenario's rate everywhere: 6 s at 500 Hz = 3000 samples.
+supervisor --gains "$WORK/gains.yaml" --wait 30 run "$SCEN" --timing lockstep --out "$WORK/run" > "$WORK/run.out" 2>&1 \
+  || fail "the 500 Hz run failed: $(tail -n 5 "$WORK/run.out")"
+[ "$(json "$WORK/run/report.json" "j['transport']['cases'][0]['samples']")" = 3000 ] \
+  || fail "expected 3000 samples at 500 Hz: $(json "$WORK/run/report.json" "j['transport']['cases'][0]")"
+grep -q "500 Hz" "$WORK/controller.log" || fail "the controller did not start at the scenario's 500 Hz"
+
+# A controller at another rate than the scenario's: refused at prepare, supervisor exits 2.
+kill -TERM "$PID_controller"; wait "$PID_controller" 2>/dev/null || true
+start controller --scenario "$SCEN" --gains "$WORK/gains.yaml" --rate 1000
+set +e
+supervisor --gains "$WORK/gains.yaml" --wait 30 run "$SCEN" --timing lockstep --out "$WORK/run_mismatch" > "$WORK/mismatch.out" 2>&1
+rc=$?
+set -e
+[ $rc -eq 2 ] || fail "a controller at 1000 Hz for a 500 Hz scenario: expected exit 2, got $rc: $(tail -n 5 "$WORK/mismatch.out")"
+grep -q "controller refused case II_fault: the run needs 500" "$WORK/mismatch.out" \
+  || fail "the refusal does not name the controller and the rate: $(cat "$WORK/mismatch.out")"
+echo "run control checks passed"
