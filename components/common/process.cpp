@@ -7,6 +7,7 @@
 #include <cstring>
 #include <sched.h>
 #include <sys/mman.h>
+#include <memory>
 #include <thread>
 
 #include "aftc/config_error.hpp"
@@ -79,6 +80,13 @@ dds::ParticipantOptions participant_options(const CommonOptions& o, const std::s
   p.topic_prefix = o.topic_prefix;
   p.security_dir = o.security_dir;
   p.security_identity = o.security_identity.empty() ? component : o.security_identity;
+  // A listener callback that threw: its sample is dropped and counted (health callback_errors);
+  // logged here, the first 10 and then every 1000th.
+  auto errors = std::make_shared<std::atomic<unsigned long long>>(0);
+  p.on_callback_error = [errors](const char* what) {
+    const unsigned long long n = ++*errors;
+    if (n <= 10 || n % 1000 == 0) spdlog::error("a received sample could not be handled and was dropped ({} so far): {}", n, what);
+  };
   if (!p.security_dir.empty()) {
     // Not at info for the supervisor: its subcommands print their results (e.g. JSON) on stdout.
     spdlog::log(component == "supervisor" ? spdlog::level::debug : spdlog::level::info, "DDS Security on: identity '{}' from {} (files checked before the participant is created)",

@@ -25,6 +25,7 @@ bool finite2(const std::array<double, 2>& v) { return std::isfinite(v[0]) && std
 
 PlantNode::PlantNode(const PlantNodeConfig& config, dds::Participant& p)
     : config_(config),
+      participant_(&p),
       model_(build_halfcar_model(config.scenario.vehicle.vehicle)),
       period_s_(1.0 / config.rate_hz),
       schedule_(period_s_, config.command_budget_fraction, config.max_lag_periods),
@@ -414,6 +415,7 @@ void PlantNode::publish_health() {
   health_.deadline_missed_writer(sensor_writer_.deadline_missed());
   health_.late_commands(late_commands_);
   health_.rejected_inputs(rejected_inputs_ + foreign_commands_ + clamped_commands_);
+  health_.callback_errors(participant_->callback_errors());
   health_.latency_p50_us(lat.p50);
   health_.latency_p99_us(lat.p99);
   health_.latency_max_us(lat.max);

@@ -78,6 +78,7 @@ class PlantNode {
   void apply_fault(const aftc_msgs::FaultCommand& c);
 
   PlantNodeConfig config_;
+  dds::Participant* participant_;
   HalfCarModel model_;
   double period_s_;
   RealtimeSchedule schedule_;  ///< realtime: when samples are due; guarded by step_mutex_

@@ -281,6 +281,7 @@ nlohmann::ordered_json status_json(const SupervisorLink& link, double alive_s) {
         {"deadline_missed_writer", h.deadline_missed_writer()},
         {"late_commands", h.late_commands()},
         {"rejected_inputs", h.rejected_inputs()},
+        {"callback_errors", h.callback_errors()},
         {"latency_us", {{"p50", h.latency_p50_us()}, {"p99", h.latency_p99_us()}, {"max", h.latency_max_us()}}},
         {"fault_commands_received", h.fault_commands_received()},
         {"last_fault_command", {{"id", std::string(h.last_fault_command_id())},

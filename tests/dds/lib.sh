@@ -18,8 +18,9 @@ cleanup() {
     for _ in $(seq 50); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
     kill -KILL "$pid" 2>/dev/null || true
   done
-  # Safety net: any process of this test (its topic prefix is unique) that escaped the list.
-  pkill -KILL -f -- "--topic-prefix $PREFIX( |$)" 2>/dev/null || true
+  # Safety net: any process of this test that escaped the list: its topic prefix is unique, and
+  # every process gets it as an argument (components as --topic-prefix, the probes positionally).
+  pkill -KILL -f -- " $PREFIX( |$)" 2>/dev/null || true
   # A test's own teardown (e.g. its network namespaces), after its processes are gone.
   [ "$(type -t extra_cleanup)" != function ] || extra_cleanup || true
   if [ $rc -ne 0 ]; then

@@ -7,6 +7,10 @@
 #include <atomic>
 #include <chrono>
 #include <fstream>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+#include <vector>
 #include <thread>
 
 #include "aftc/dds/endpoint.hpp"
@@ -162,4 +166,41 @@ TEST(DdsInProcess, StoppedWriterProducesCountedDeadlineMisses) {
   EXPECT_GE(writer.deadline_missed(), 5u);
 }
 
+}  // namespace aftc
+
+namespace aftc {
+// A reader callback that throws (e.g. no memory for a sample) drops that sample only: counted on
+// the participant (health callback_errors), reported through the hook with the reason, and the
+// reader goes on delivering the next samples.
+TEST(DdsInProcess, ACallbackThatThrowsDropsOnlyThatSampleAndIsReported) {
+  std::mutex m;
+  std::vector<std::string> reported;
+  dds::ParticipantOptions ro = options(9, "reader");
+  ro.on_callback_error = [&](const char* what) {
+    std::lock_guard<std::mutex> lock(m);
+    reported.emplace_back(what);
+  };
+  dds::Participant a(options(9, "writer")), b(ro);
+  std::atomic<int> handled{0};
+  dds::Reader<aftc_msgs::SensorSample, aftc_msgs::SensorSamplePubSubType> reader(
+      b, dds::topic::kSensor, "periodic_reader", [&](const aftc_msgs::SensorSample& s) {
+        if (s.seq() == 1) throw std::runtime_error("sample 1 cannot be handled");
+        ++handled;
+      });
+  dds::Writer<aftc_msgs::SensorSample, aftc_msgs::SensorSamplePubSubType> writer(a, dds::topic::kSensor, "periodic_writer", 1000.0);
+  ASSERT_TRUE(wait_for([&] { return writer.matched() > 0 && reader.matched() > 0; }, 5000ms));
+  aftc_msgs::SensorSample s;
+  s.vehicle_id(1);
+  for (unsigned long long k = 0; k < 3; ++k) {
+    s.seq(k);
+    ASSERT_TRUE(writer.write(s));
+    std::this_thread::sleep_for(5ms);
+  }
+  ASSERT_TRUE(wait_for([&] { return handled.load() == 2 && b.callback_errors() == 1; }, 2000ms))
+      << "handled " << handled.load() << ", errors " << b.callback_errors();
+  EXPECT_EQ(reader.callback_errors(), 1u);
+  std::lock_guard<std::mutex> lock(m);
+  ASSERT_EQ(reported.size(), 1u);
+  EXPECT_EQ(reported[0], "sample 1 cannot be handled");
+}
 }  // namespace aftc

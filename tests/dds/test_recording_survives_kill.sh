@@ -14,10 +14,12 @@ for c in observer controller plant; do start "$c" --scenario "$WORK/two.yaml" --
 "$BIN/supervisor/aftc-supervisor" "${COMMON[@]}" --gains "$WORK/gains.yaml" --wait 30 run "$WORK/two.yaml" \
   --timing realtime --out "$WORK/run" > "$WORK/supervisor.log" 2>&1 &
 SUP=$!; PIDS+=($SUP)
-# Kill it 1.5 s into the second case (the first one has finished by then).
+# Kill it while it records the second case (the first one has finished by then)...
 for _ in $(seq 200); do [ -f "$WORK/run/II_nofault.csv" ] && break; sleep 0.05; done
 [ -f "$WORK/run/II_nofault.csv" ] || fail "the second case never started"
-sleep 1.5
+# ...once 500 samples of it are on disk (polled, bounded): those must survive the kill.
+for _ in $(seq 600); do [ "$(wc -l < "$WORK/run/II_nofault.csv")" -gt 501 ] && break; sleep 0.05; done
+[ "$(wc -l < "$WORK/run/II_nofault.csv")" -gt 501 ] || fail "the second case recorded fewer than 500 samples in 30 s"
 kill -KILL "$SUP"; wait "$SUP" 2>/dev/null || true
 [ "$(json "$WORK/run/report.json" "len(j['cases'])")" = 1 ] || fail "report.json does not hold the finished case"
 [ "$(json "$WORK/run/report.json" "j['cases'][0]['samples']")" = 3000 ] || fail "finished case incomplete"
@@ -28,7 +30,7 @@ header = lines[0].split(",")
 body = [l for l in lines[1:] if l]
 complete = [l for l in body if len(l.split(",")) == len(header)]
 assert len(body) - len(complete) <= 1, "more than one torn line"
-assert len(complete) >= 500, f"only {len(complete)} samples survived 1.5 s of recording"
+assert len(complete) >= 500, f"only {len(complete)} of the 500 samples on disk before the kill survived"
 ts = [float(l.split(",")[0]) for l in complete]
 assert all(b > a for a, b in zip(ts, ts[1:])), "times not increasing"
 assert abs(ts[1] - ts[0] - 0.001) < 1e-9 and ts[0] == 0.0, "not the prefix of the run"

@@ -45,6 +45,7 @@ Participant::Participant(const ParticipantOptions& o) : options_(o) {
     throw DdsError(o.qos_file + ": no participant profile '" + o.participant_profile + "'");
   }
   qos.name(o.name);
+  on_callback_error_ = o.on_callback_error;
   if (!o.security_dir.empty()) {
     // The deliberate exception to "QoS from XML only": the builtin security plugins, from the
     // files of --security DIR (checked first, since Fast DDS does not say why it refuses them).

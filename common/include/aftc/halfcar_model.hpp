@@ -1,4 +1,4 @@
-// The 4-DOF half-car active suspension (paper eq. 1-3, Appendix A; signs from shared MODEL.md)
+// The 4-DOF half-car active suspension (paper eq. 1-3, Appendix A; signs from docs/MODEL.md)
 // and the augmented fault model (eq. 9).
 //
 //   x = [zs, zs', phi, phi', zuf, zur, zuf', zur']  (m, m/s, rad, rad/s, m, m, m/s, m/s)

@@ -137,8 +137,12 @@ class Reader final : public eprosima::fastdds::dds::DataReaderListener {
       ++received_;
       try {
         callback_(sample, info);
+      } catch (const std::exception& e) {
+        ++callback_errors_;
+        participant_->report_callback_error(e.what());
       } catch (...) {
         ++callback_errors_;
+        participant_->report_callback_error("unknown exception");
       }
     }
   }

@@ -25,6 +25,7 @@ class HealthPublisher {
   void publish() noexcept {
     last_ns_ = monotonic_ns();
     msg_.unmatched_readers(static_cast<uint32_t>(participant_->unmatched_readers()));
+    msg_.callback_errors(participant_->callback_errors());
     writer_.write(msg_);
   }
   void publish_state(HealthState s, const std::string& detail) noexcept {

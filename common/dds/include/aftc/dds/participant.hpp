@@ -12,6 +12,7 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <atomic>
+#include <functional>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -29,6 +30,10 @@ struct ParticipantOptions {
   /// key, permissions) of `security_identity`. The plugin properties are added to the profile's.
   std::string security_dir;
   std::string security_identity;
+  /// Called (from the listener thread) when a reader's callback threw: the sample is dropped,
+  /// counted (Participant::callback_errors) and reported through this, e.g. to a log. Must not
+  /// throw (it is called inside noexcept listeners; an exception from it is swallowed).
+  std::function<void(const char* what)> on_callback_error;
 };
 
 /// Raised when DDS entities cannot be created (bad profile, bad domain, ...).
@@ -55,6 +60,17 @@ class Participant {
   /// Bookkeeping of dds::Reader: +1 when a reader is made or loses its last writer, -1 when it
   /// gets its first writer or is deleted without one (the order of the calls does not matter).
   void count_unmatched_reader(int delta) noexcept { unmatched_readers_ += delta; }
+  /// Bookkeeping of dds::Reader: a callback threw `what` and its sample was dropped.
+  void report_callback_error(const char* what) noexcept {
+    ++callback_errors_;
+    if (!on_callback_error_) return;
+    try {
+      on_callback_error_(what);
+    } catch (...) {
+    }
+  }
+  /// Samples dropped because a reader's callback threw (all readers of this participant).
+  unsigned long long callback_errors() const noexcept { return callback_errors_.load(); }
   /// The certificate subject when secured, else empty.
   const std::string& security_subject() const noexcept { return security_subject_; }
 
@@ -69,6 +85,8 @@ class Participant {
   ParticipantOptions options_;
   std::string security_subject_;
   std::atomic<int> unmatched_readers_{0};
+  std::atomic<unsigned long long> callback_errors_{0};
+  std::function<void(const char*)> on_callback_error_;
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
