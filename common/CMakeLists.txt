@@ -3,6 +3,7 @@ add_library(aftc_design
   src/state_space.cpp
   src/yaml_fields.cpp
   src/vehicle_config.cpp
+  src/component_settings.cpp
   src/halfcar_model.cpp
   src/hinf_norm.cpp
   src/controller_synthesis.cpp

@@ -54,6 +54,8 @@ void add_common_options(CLI::App& app, CommonOptions& o) {
   app.add_option("--config", o.config, "vehicle/design YAML")->check(CLI::ExistingFile);
   app.add_option("--gains", o.gains, "gains file from aftc-design (default: synthesize at start)")->check(CLI::ExistingFile);
   app.add_option("--scenario", o.scenario, "scenario YAML (road, faults, plant options, rate)")->check(CLI::ExistingFile);
+  app.add_option("--settings", o.settings, "component settings YAML (deploy/config/components.yaml; default: built-in)")
+      ->check(CLI::ExistingFile);
   app.add_option("--rate", o.rate_hz, "loop rate [Hz] (default: the scenario's rate_hz, else 1000)")
       ->check(CLI::Range(10.0, 100000.0));
   app.add_option("--rt-priority", o.rt_priority, "SCHED_FIFO priority 1-99 for this process (0: normal scheduling)")
@@ -99,6 +101,10 @@ VehicleConfig vehicle_config(const CommonOptions& o) {
   if (!o.config.empty()) return load_vehicle_config(o.config);
   if (!o.scenario.empty()) return load_scenario(o.scenario).vehicle;
   return VehicleConfig{};
+}
+
+ComponentSettings component_settings(const CommonOptions& o) {
+  return o.settings.empty() ? ComponentSettings{} : load_component_settings(o.settings);
 }
 
 double loop_rate_hz(const CommonOptions& o, const Scenario* scenario) {

@@ -6,6 +6,7 @@
 #include <atomic>
 #include <string>
 
+#include "aftc/component_settings.hpp"
 #include "aftc/design.hpp"
 #include "aftc/dds/participant.hpp"
 #include "aftc/scenario.hpp"
@@ -32,6 +33,7 @@ struct CommonOptions {
   std::string config;         ///< vehicle YAML (default: paper Table 1)
   std::string gains;          ///< gains file (default: synthesize at start)
   std::string scenario;       ///< scenario YAML (plant: road, faults, plant options)
+  std::string settings;       ///< component settings YAML (default: built-in, = deploy/config/components.yaml)
   double rate_hz = 0;         ///< --rate [Hz]; 0 (not given): the scenario's rate_hz, else 1000 (loop_rate_hz)
   std::string log_level = "info";
   int rt_priority = 0;        ///< > 0: SCHED_FIFO priority for the whole process (needs root/CAP_SYS_NICE)
@@ -43,7 +45,7 @@ struct CommonOptions {
 /// Logs a warning and carries on without it if the system refuses.
 void apply_realtime_priority(int priority);
 
-/// Adds --domain --vehicle-id --qos --topic-prefix --config --gains --scenario --rate --log-level
+/// Adds --domain --vehicle-id --qos --topic-prefix --config --gains --scenario --settings --rate --log-level
 /// --rt-priority --security --security-identity.
 void add_common_options(CLI::App& app, CommonOptions& o);
 
@@ -52,6 +54,9 @@ void setup_logging(const std::string& component, const std::string& level);
 
 /// Participant options from the common options.
 dds::ParticipantOptions participant_options(const CommonOptions& o, const std::string& component);
+
+/// The component settings: from --settings, else the built-in defaults.
+ComponentSettings component_settings(const CommonOptions& o);
 
 /// The vehicle configuration: from --config, else --scenario's vehicle, else Table 1.
 VehicleConfig vehicle_config(const CommonOptions& o);

@@ -120,12 +120,12 @@ void ControllerNode::process_sample(const aftc_msgs::SensorSample& s) {
     in.f_hat = {it->second.f_hat()[0], it->second.f_hat()[1]};
     in.residual_norm = it->second.residual_norm();
     estimates_.erase(estimates_.begin(), it);
-  } else if (latest_estimate_ && latest_estimate_->seq() + config_.estimate_stale_samples >= k) {
+  } else if (latest_estimate_ && latest_estimate_->seq() + config_.settings.estimate_stale_samples >= k) {
     in.f_hat = {latest_estimate_->f_hat()[0], latest_estimate_->f_hat()[1]};
     in.residual_norm = latest_estimate_->residual_norm();
     estimate_seq = latest_estimate_->seq();
     // After a loss, a returning observer starts from zero: trust it only once it has settled.
-    if (observer_lost_ && ++fresh_streak_ >= static_cast<unsigned long long>(config_.settle_samples)) {
+    if (observer_lost_ && ++fresh_streak_ >= static_cast<unsigned long long>(config_.settings.settle_samples)) {
       observer_lost_ = false;
       spdlog::info("observer estimates settled ({} fresh samples): compensation allowed again", fresh_streak_);
     }
@@ -135,7 +135,7 @@ void ControllerNode::process_sample(const aftc_msgs::SensorSample& s) {
     estimate_seq = latest_estimate_ ? latest_estimate_->seq() : 0;
     ++stale_estimates_;
     fresh_streak_ = 0;
-    if (!observer_lost_ && k > static_cast<unsigned long long>(config_.estimate_stale_samples)) {
+    if (!observer_lost_ && k > static_cast<unsigned long long>(config_.settings.estimate_stale_samples)) {
       observer_lost_ = true;
       spdlog::warn("no fresh fault estimate at sample {}: observer lost, Controller I only", k);
     }

@@ -8,7 +8,7 @@
 // Topics out: command (ForceCommand, u = uN + uC [N], one per sample, seq = the sample's),
 //             health (ComponentHealth, 10 Hz: sample -> command latency)
 // Rates     : driven by the samples (the loop rate). lockstep: command k waits for estimate k;
-//             realtime: the latest estimate is used if it is at most `estimate_stale_samples` old,
+//             realtime: the latest estimate is used if it is at most `settings.estimate_stale_samples` old,
 //             else the observer counts as lost: compensation is withheld (Controller I only), the
 //             commands and the health say so, and it resumes only after `settle_samples` fresh
 //             estimates of a returning observer.
@@ -21,6 +21,7 @@
 #include <mutex>
 #include <optional>
 
+#include "aftc/component_settings.hpp"
 #include "aftc/controller_core.hpp"
 #include "aftc/dds/health.hpp"
 #include "aftc/latency_stats.hpp"
@@ -34,8 +35,7 @@ struct ControllerNodeConfig {
   DiagnosisConfig diagnosis;
   ControllerType type = ControllerType::II;
   CompensationMode mode = CompensationMode::Auto;
-  int estimate_stale_samples = 5;  ///< realtime: older estimates count as lost (5 periods)
-  int settle_samples = 500;        ///< after a loss: fresh estimates needed before compensating again
+  ControllerSettings settings;     ///< estimate staleness and settling (deploy/config/components.yaml)
 };
 
 class ControllerNode {

@@ -34,6 +34,7 @@ int component_main(int argc, char** argv) {
     if (!common.scenario.empty()) scenario = load_scenario(common.scenario);
     if (scenario) config.diagnosis = scenario->diagnosis;
     config.rate_hz = app::loop_rate_hz(common, scenario ? &*scenario : nullptr);
+    config.settings = app::component_settings(common).controller;
     parse_controller_type(type, config.type);
     parse_compensation_mode(mode, config.mode);
     const DesignResult design = app::load_design(common, app::vehicle_config(common));

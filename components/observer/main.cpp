@@ -30,6 +30,7 @@ int component_main(int argc, char** argv) {
     if (!common.scenario.empty()) scenario = load_scenario(common.scenario);
     if (scenario) config.diagnosis = scenario->diagnosis;
     config.rate_hz = app::loop_rate_hz(common, scenario ? &*scenario : nullptr);
+    config.settings = app::component_settings(common).observer;
     const DesignResult design = app::load_design(common, app::vehicle_config(common));
     dds::Participant participant(app::participant_options(common, "observer"));
     observer::ObserverNode node(config, design, participant);

@@ -153,7 +153,7 @@ bool ObserverNode::resolve_lost_samples_locked() {
   if (later == samples_.end() || samples_.rbegin()->first < next_k_ + 3) return false;
   const unsigned long long first = later->first;
   lost_samples_ += first - next_k_;
-  if (first - next_k_ > kMaxBridgedSamples) {
+  if (first - next_k_ > static_cast<unsigned long long>(config_.settings.max_bridged_samples)) {
     // Too many to bridge: the estimate restarts from zero at the first sample here (the
     // controller has seen the estimates go stale and waits for them to settle again).
     spdlog::warn("samples {}..{} lost (observer frozen or starved): estimates restart from zero at sample {}",

@@ -13,6 +13,7 @@
 #include <mutex>
 #include <optional>
 
+#include "aftc/component_settings.hpp"
 #include "aftc/controller_core.hpp"
 #include "aftc/dds/health.hpp"
 #include "aftc/observer_core.hpp"
@@ -24,6 +25,7 @@ struct ObserverNodeConfig {
   unsigned vehicle_id = 1;
   double rate_hz = 1000.0;
   DiagnosisConfig diagnosis;  ///< for the `detected` flag of the estimates
+  ObserverSettings settings;  ///< lost-sample bridging (deploy/config/components.yaml)
 };
 
 class ObserverNode {
@@ -37,11 +39,10 @@ class ObserverNode {
   void reset_for_run(unsigned run_id, bool from_start);  // needs mutex_
   void drain_locked();  // processes every sample whose command is there; needs mutex_
   /// Samples that will never come (lost while frozen): bridged by prediction when at most
-  /// kMaxBridgedSamples, else the estimate restarts at the first sample here. Needs mutex_.
+  /// settings.max_bridged_samples, else the estimate restarts at the first sample here. Needs mutex_.
   /// Returns false when nothing is lost (yet).
   bool resolve_lost_samples_locked();
   static constexpr unsigned long long kUnaligned = ~0ULL;
-  static constexpr unsigned long long kMaxBridgedSamples = 10;
   static constexpr long long kBridgedStamp = -1;  ///< marks a bridged (lost) sample
 
   ObserverNodeConfig config_;

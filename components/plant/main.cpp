@@ -20,13 +20,11 @@ int component_main(int argc, char** argv) {
   app::add_common_options(cli, common);
   bool autostart = false;
   std::string timing = "realtime";
-  double duration = 0, budget = 0.8;
+  double duration = 0;
   cli.add_flag("--autostart", autostart, "start a run at once, without a supervisor (live system)");
   cli.add_option("--timing", timing, "autostart timing")->check(CLI::IsMember({"realtime", "lockstep"}));
   cli.add_option("--duration", duration, "autostart run length [s] (0: until stopped, the road repeats)")
       ->check(CLI::Range(0.0, dds::kMaxRunDurationS));
-  cli.add_option("--budget", budget, "realtime: fraction of a period to wait for the command")
-      ->check(CLI::Range(0.05, 0.95));
   if (const int rc = app::parse(cli, argc, argv); rc >= 0) return rc;
   app::setup_logging("plant", common.log_level);
   app::install_signal_handlers();
@@ -43,7 +41,7 @@ int component_main(int argc, char** argv) {
     config.autostart = autostart;
     config.autostart_timing = timing == "lockstep" ? dds::Timing::Lockstep : dds::Timing::Realtime;
     config.autostart_duration_s = duration;
-    config.command_budget_fraction = budget;
+    config.settings = app::component_settings(common).plant;
     dds::Participant participant(app::participant_options(common, "plant"));
     plant::PlantNode node(config, participant);
     spdlog::info("plant up: domain {}, vehicle {}, {} Hz, scenario {}", common.domain, common.vehicle_id,

@@ -28,7 +28,7 @@ PlantNode::PlantNode(const PlantNodeConfig& config, dds::Participant& p)
       participant_(&p),
       model_(build_halfcar_model(config.scenario.vehicle.vehicle)),
       period_s_(1.0 / config.rate_hz),
-      schedule_(period_s_, config.command_budget_fraction, config.max_lag_periods),
+      schedule_(period_s_, config.settings.command_budget_fraction, config.settings.max_lag_periods),
       sensor_writer_(p, dds::topic::kSensor, "periodic_writer", config.rate_hz),
       truth_writer_(p, dds::topic::kTruth, "truth_writer", 0),
       health_writer_(p, dds::topic::kHealth, "health_writer", 0) {
@@ -285,7 +285,7 @@ void PlantNode::step_once_realtime() {
     next_tick_ns = schedule_.publish_at_ns(run_.k, dds::monotonic_ns());
     if (schedule_.overruns() != overruns && (overruns < 10 || overruns % 100 == 0)) {
       spdlog::warn("plant more than {} periods behind its schedule at sample {}: schedule re-anchored ({} so far)",
-                   config_.max_lag_periods, run_.k, schedule_.overruns());
+                   config_.settings.max_lag_periods, run_.k, schedule_.overruns());
     }
   }
   sleep_until_ns(next_tick_ns);
@@ -318,9 +318,9 @@ void PlantNode::advance_locked(bool got, const aftc_msgs::ForceCommand& cmd) {
   }
   // Controller lost: after `safe_state_periods` periods without a command the actuators go to
   // the safe state, zero force (the passive suspension), until commands come back.
-  const bool missing = missing_streak_ >= static_cast<unsigned long long>(config_.safe_state_periods);
+  const bool missing = missing_streak_ >= static_cast<unsigned long long>(config_.settings.safe_state_periods);
   if (missing) {
-    if (missing_streak_ == static_cast<unsigned long long>(config_.safe_state_periods)) {
+    if (missing_streak_ == static_cast<unsigned long long>(config_.settings.safe_state_periods)) {
       spdlog::warn("no command for {} periods: actuators to the safe state (zero force)", missing_streak_);
     }
     u = {0.0, 0.0};

@@ -26,6 +26,7 @@
 #include "aftc/dds/topics.hpp"
 #include "aftc/latency_stats.hpp"
 #include "aftc/plant_core.hpp"
+#include "aftc/component_settings.hpp"
 #include "aftc/scenario.hpp"
 #include "realtime_schedule.hpp"
 
@@ -38,9 +39,7 @@ struct PlantNodeConfig {
   dds::Timing autostart_timing = dds::Timing::Realtime;
   bool autostart = false;          ///< start run 1 at once (no supervisor needed), road repeating
   double autostart_duration_s = 0; ///< <= 0: until stopped
-  double command_budget_fraction = 0.8;  ///< realtime: wait this fraction of a period for u_k
-  int safe_state_periods = 5;            ///< realtime: periods without a command before zero force
-  int max_lag_periods = 20;              ///< realtime: a plant further behind re-anchors its schedule
+  PlantSettings settings;          ///< budget, safe state, lag (deploy/config/components.yaml)
 };
 
 class PlantNode {

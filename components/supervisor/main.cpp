@@ -389,6 +389,7 @@ int cmd_launch(const Options& o) {
   const Scenario scenario = load_scenario(c.scenario);
   const VehicleConfig vehicle = c.config.empty() ? scenario.vehicle : load_vehicle_config(c.config);
   if (!c.gains.empty()) load_gains_for(c.gains, vehicle);
+  app::component_settings(c);  // its errors name the file, the field and the value
   if (!c.security_dir.empty()) {
     for (const auto& name : kComponents) dds::validate_security_files(dds::security_files(c.security_dir, name));
   }
@@ -401,6 +402,7 @@ int cmd_launch(const Options& o) {
   if (!c.gains.empty()) shared.insert(shared.end(), {"--gains", c.gains});
   if (!c.security_dir.empty()) shared.insert(shared.end(), {"--security", c.security_dir});  // each its own identity
   if (!c.config.empty()) shared.insert(shared.end(), {"--config", c.config});
+  if (!c.settings.empty()) shared.insert(shared.end(), {"--settings", c.settings});
   std::vector<Child> children;
   for (const auto& name : {"observer", "controller", "plant"}) {
     Child ch;

@@ -21,6 +21,7 @@ import csv
 import json
 import sys
 
+# The components' settings (deploy/config/components.yaml); --stale/--settle/--safe for others.
 STALE, SETTLE, SAFE = 5, 500, 5
 
 
@@ -152,6 +153,7 @@ def report(rows, events, rate_hz=1000.0, expected=0):
 
 
 def main():
+    global STALE, SETTLE, SAFE
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("action", choices=["check", "report"])
     ap.add_argument("csv")
@@ -160,7 +162,11 @@ def main():
     ap.add_argument("--min-estimate-outages", type=int, default=0)
     ap.add_argument("--min-command-outages", type=int, default=0)
     ap.add_argument("--events", help="report: JSON list of {component, signal, t_kill, t_restart}")
+    ap.add_argument("--stale", type=int, default=STALE, help="controller.estimate_stale_samples of the run")
+    ap.add_argument("--settle", type=int, default=SETTLE, help="controller.settle_samples of the run")
+    ap.add_argument("--safe", type=int, default=SAFE, help="plant.safe_state_periods of the run")
     a = ap.parse_args()
+    STALE, SETTLE, SAFE = a.stale, a.settle, a.safe
     rows = load(a.csv)
     if a.action == "check":
         if a.samples:

@@ -17,6 +17,13 @@ supervisor --scenario "$WORK/bad_launch.yaml" launch > "$WORK/launch_bad.txt" 2>
 grep -q "road.speed_kmh" "$WORK/launch_bad.txt" || fail "launch error does not name the field: $(cat "$WORK/launch_bad.txt")"
 printf 'vehicle: {ms: 750}\nroad: {type: bump, speed_kmh: 45}\n' > "$WORK/heavy.yaml"
 supervisor --scenario "$WORK/heavy.yaml" --gains "$WORK/gains.yaml" launch > "$WORK/launch_heavy.txt" 2>&1; [ $? -eq 2 ] || fail "launch with mismatched gains should exit 2"
+printf 'plant: {safe_state_periods: 0}\n' > "$WORK/bad_settings.yaml"
+supervisor --scenario "$SRC/deploy/scenarios/paper-bump.yaml" --settings "$WORK/bad_settings.yaml" launch > "$WORK/launch_settings.txt" 2>&1
+[ $? -eq 2 ] || fail "launch with bad component settings should exit 2"
+grep -q "plant.safe_state_periods" "$WORK/launch_settings.txt" || fail "launch error does not name the setting: $(cat "$WORK/launch_settings.txt")"
+"$BIN/plant/aftc-plant" "${COMMON[@]}" --scenario "$SRC/deploy/scenarios/paper-bump.yaml" --settings "$WORK/bad_settings.yaml" > "$WORK/plant_settings.txt" 2>&1
+[ $? -eq 2 ] || fail "a plant with bad settings should exit 2"
+grep -q "bad_settings.yaml: field 'plant.safe_state_periods' = 0" "$WORK/plant_settings.txt" || fail "the plant's error does not name file, field and value: $(cat "$WORK/plant_settings.txt")"
 pgrep -f -- "--topic-prefix $PREFIX" > /dev/null && fail "a component was started by a launch that failed validation"
 set -e
 SCEN="$SRC/deploy/scenarios/paper-bump.yaml"
