@@ -18,6 +18,7 @@
 #include <deque>
 #include <map>
 #include <memory>
+#include <memory_resource>
 #include <mutex>
 #include <optional>
 
@@ -63,8 +64,11 @@ class ControllerNode {
 
   std::mutex mutex_;
   std::condition_variable cv_;
-  std::deque<aftc_msgs::SensorSample> samples_;
-  std::map<unsigned long long, aftc_msgs::FaultEstimate> estimates_;  // current run, by seq
+  // Sample/command buffers draw their nodes from this pool (guarded by mutex_, like them): after
+  // the first periods every insert reuses a freed node, so the listeners do not allocate.
+  std::pmr::unsynchronized_pool_resource pool_;
+  std::pmr::deque<aftc_msgs::SensorSample> samples_{&pool_};
+  std::pmr::map<unsigned long long, aftc_msgs::FaultEstimate> estimates_{&pool_};  // current run, by seq
   std::optional<aftc_msgs::FaultEstimate> latest_estimate_;
   std::optional<aftc_msgs::ModeCommand> mode_inbox_;
   std::optional<aftc_msgs::RunControl> run_inbox_;

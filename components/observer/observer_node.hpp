@@ -10,6 +10,7 @@
 #include <condition_variable>
 #include <map>
 #include <memory>
+#include <memory_resource>
 #include <mutex>
 #include <optional>
 
@@ -57,8 +58,11 @@ class ObserverNode {
 
   std::mutex mutex_;
   std::condition_variable cv_;
-  std::map<unsigned long long, aftc_msgs::SensorSample> samples_;   // by seq
-  std::map<unsigned long long, aftc_msgs::ForceCommand> commands_;  // by seq
+  // Sample/command buffers draw their nodes from this pool (guarded by mutex_, like them): after
+  // the first periods every insert reuses a freed node, so the listeners do not allocate.
+  std::pmr::unsynchronized_pool_resource pool_;
+  std::pmr::map<unsigned long long, aftc_msgs::SensorSample> samples_{&pool_};   // by seq
+  std::pmr::map<unsigned long long, aftc_msgs::ForceCommand> commands_{&pool_};  // by seq
   std::optional<aftc_msgs::RunControl> run_inbox_;
   unsigned latest_sample_run_ = 0;
   bool sample_run_seen_ = false;

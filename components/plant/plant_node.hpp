@@ -18,6 +18,7 @@
 #include <deque>
 #include <map>
 #include <memory>
+#include <memory_resource>
 #include <mutex>
 #include <optional>
 #include <set>
@@ -91,7 +92,10 @@ class PlantNode {
   std::mutex step_mutex_;  ///< guards run_ and the plant core (loop thread and command listener)
   std::mutex mutex_;       ///< guards the inboxes below
   std::condition_variable cv_;
-  std::map<unsigned long long, aftc_msgs::ForceCommand> commands_;  // by seq, current run only
+  // Sample/command buffers draw their nodes from this pool (guarded by mutex_, like them): after
+  // the first periods every insert reuses a freed node, so the listeners do not allocate.
+  std::pmr::unsynchronized_pool_resource pool_;
+  std::pmr::map<unsigned long long, aftc_msgs::ForceCommand> commands_{&pool_};  // by seq, current run only
   std::deque<aftc_msgs::FaultCommand> fault_inbox_;
   std::optional<aftc_msgs::RunControl> run_inbox_;
 
