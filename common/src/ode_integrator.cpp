@@ -31,12 +31,13 @@ struct OdeIntegrator::Impl {
     if (ctx) SUNContext_Free(&ctx);
   }
 
-  static int f(realtype t, N_Vector y, N_Vector ydot, void* self) {
+  // C callbacks registered with CVODE: noexcept (the user functions are noexcept too).
+  static int f(realtype t, N_Vector y, N_Vector ydot, void* self) noexcept {
     auto* impl = static_cast<Impl*>(self);
     return impl->rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot), impl->user);
   }
   static int jacobian(realtype t, N_Vector y, N_Vector, SUNMatrix Jm, void* self, N_Vector, N_Vector,
-                      N_Vector) {
+                      N_Vector) noexcept {
     auto* impl = static_cast<Impl*>(self);
     // SUNDenseMatrix data is column-major n x n.
     return impl->jac(t, N_VGetArrayPointer(y), SUNDenseMatrix_Data(Jm), impl->user);
