@@ -36,9 +36,11 @@ PlantCore::PlantCore(const HalfCarModel& model, const PlantConfig& config, const
   static_load_[1] = config.gravity_m_s2 * (p.ms * p.a / (p.a + p.b) + p.mur);
   if (n_total_ > kMaxStates) throw std::invalid_argument("plant: too many feedback states");
   z_.assign(n_total_, 0.0);
-  // The analytic Jacobian covers the plant; with feedback states CVODE uses difference quotients.
-  ode_ = std::make_unique<OdeIntegrator>(n_total_, &PlantCore::rhs, feedback ? nullptr : &PlantCore::jacobian,
-                                         this, config.tolerances);
+  // The analytic Jacobian covers the plant; with feedback states difference quotients into
+  // stack scratch (CVODE's own difference quotients allocate vectors at every Jacobian update).
+  ode_ = std::make_unique<OdeIntegrator>(n_total_, &PlantCore::rhs,
+                                         feedback ? &PlantCore::jacobian_dq : &PlantCore::jacobian, this,
+                                         config.tolerances);
   reset(0.0);
 }
 
@@ -162,6 +164,26 @@ int PlantCore::jacobian(double t, const double* z, double* J, void* self) noexce
       for (int i = 0; i < kStates; ++i) J[i + (kStates + a) * n] = m.B(i, a) * gain;
       J[(kStates + a) + (kStates + a) * n] = -1.0 / tau;
     }
+  }
+  return 0;
+}
+
+int PlantCore::jacobian_dq(double t, const double* z, double* J, void* self) noexcept {
+  // Column-major n x n by forward differences. The loop is linear but for saturation, lift-off
+  // and faults, so the increment only has to stay well above round-off.
+  const auto* plant = static_cast<const PlantCore*>(self);
+  const int n = plant->n_total_;
+  std::array<double, kMaxStates> zp{}, f0{}, f1{};
+  std::copy(z, z + n, zp.begin());
+  rhs(t, z, f0.data(), self);
+  const double scale = std::sqrt(std::numeric_limits<double>::epsilon());
+  for (int j = 0; j < n; ++j) {
+    const double h = scale * std::max(std::abs(z[j]), 1e-3);
+    zp[j] = z[j] + h;
+    rhs(t, zp.data(), f1.data(), self);
+    zp[j] = z[j];
+    const double step = (z[j] + h) - z[j];  // the increment really applied
+    for (int i = 0; i < n; ++i) J[i + j * n] = (f1[i] - f0[i]) / step;
   }
   return 0;
 }

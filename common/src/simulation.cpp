@@ -19,56 +19,65 @@ std::string check_rates(double rate_hz, double record_rate_hz) {
   return "";
 }
 
+ContinuousLoop::ContinuousLoop(const DesignResult& d, ControllerType type) : type_(type) {
+  const Controller& K = d.K;
+  if (K.Ac.rows() != kOrder || K.Ac.cols() != kOrder || K.Bc.cols() != kMeasurements || K.Cc.rows() != kInputs ||
+      K.Dc.rows() != kInputs || K.Dc.cols() != kMeasurements || d.M.rows() != kInputs || d.M.cols() != kFaults || d.L.rows() != kAugmentedStates ||
+      d.L.cols() != kMeasurements) {
+    throw std::invalid_argument(
+        "continuous loop: Controller I must have 12 states, 4 inputs and 2 outputs, M 2 x 2 and L 10 x 4");
+  }
+  Ac_ = K.Ac;
+  Bc_ = K.Bc;
+  Cc_ = K.Cc;
+  Dc_ = K.Dc;
+  M_ = d.M;
+  const AugmentedFaultModel aug = build_augmented_fault_model(build_halfcar_model(d.config.vehicle), d.M);
+  const StateSpace obs = observer_state_space(aug, d.L);
+  obs_A_ = obs.A;
+  obs_B_ = obs.B;
+}
+
+void ContinuousLoop::parts(const double* xf, const double* y, Eigen::Vector2d& uN,
+                           Eigen::Vector2d& uC) const noexcept {
+  const Eigen::Map<const Eigen::Matrix<double, kOrder, 1>> xc(xf);
+  const Eigen::Map<const Eigen::Matrix<double, kMeasurements, 1>> yv(y);
+  if (type_ == ControllerType::Passive) {
+    uN.setZero();
+  } else {
+    uN.noalias() = Cc_ * xc;
+    uN.noalias() += Dc_ * yv;
+  }
+  const Eigen::Vector2d f_hat(xf[kOrder + kStates], xf[kOrder + kStates + 1]);
+  if (weight_ > 0) {
+    uC.noalias() = -weight_ * (M_ * f_hat);
+  } else {
+    uC.setZero();
+  }
+}
+
+void ContinuousLoop::output(const double* xf, const double* y, double* u) const noexcept {
+  Eigen::Vector2d uN, uC;
+  parts(xf, y, uN, uC);
+  u[0] = uN(0) + uC(0);
+  u[1] = uN(1) + uC(1);
+}
+
+void ContinuousLoop::derivative(const double* xf, const double* y, const double* u, double* dxf) const noexcept {
+  const Eigen::Map<const Eigen::Matrix<double, kOrder, 1>> xc(xf);
+  const Eigen::Map<const Eigen::Matrix<double, kAugmentedStates, 1>> s_hat(xf + kOrder);
+  const Eigen::Map<const Eigen::Matrix<double, kMeasurements, 1>> yv(y);
+  Eigen::Map<Eigen::Matrix<double, kOrder, 1>> dxc(dxf);
+  Eigen::Map<Eigen::Matrix<double, kAugmentedStates, 1>> ds(dxf + kOrder);
+  dxc.noalias() = Ac_ * xc;
+  dxc.noalias() += Bc_ * yv;
+  Eigen::Matrix<double, kInputs + kMeasurements, 1> in;
+  in << u[0], u[1], yv;
+  ds.noalias() = obs_A_ * s_hat;
+  ds.noalias() += obs_B_ * in;
+}
+
 namespace {
-
-/// Controller I and the observer as continuous systems integrated with the plant (the paper's
-/// setting). States: [xc (12), s_hat (10)]. Compensation is switched at record instants.
-class ContinuousLoop final : public ContinuousFeedback {
- public:
-  ContinuousLoop(const DesignResult& d, ControllerType type)
-      : K_(d.K), M_(d.M), type_(type) {
-    const AugmentedFaultModel aug = build_augmented_fault_model(build_halfcar_model(d.config.vehicle), d.M);
-    obs_ = observer_state_space(aug, d.L);
-    nc_ = static_cast<int>(K_.Ac.rows());
-  }
-  int states() const noexcept override { return nc_ + kAugmentedStates; }
-  void set_compensation_weight(double w) noexcept { weight_ = w; }
-
-  void parts(const double* xf, const double* y, Eigen::Vector2d& uN, Eigen::Vector2d& uC) const noexcept {
-    const Eigen::Map<const Eigen::VectorXd> xc(xf, nc_);
-    const Eigen::Map<const Eigen::Matrix<double, kMeasurements, 1>> yv(y);
-    uN = type_ == ControllerType::Passive ? Eigen::Vector2d::Zero() : Eigen::Vector2d(K_.Cc * xc + K_.Dc * yv);
-    const Eigen::Vector2d f_hat(xf[nc_ + kStates], xf[nc_ + kStates + 1]);
-    uC = weight_ > 0 ? Eigen::Vector2d(-weight_ * (M_ * f_hat)) : Eigen::Vector2d::Zero();
-  }
-  void output(const double* xf, const double* y, double* u) const noexcept override {
-    Eigen::Vector2d uN, uC;
-    parts(xf, y, uN, uC);
-    u[0] = uN(0) + uC(0);
-    u[1] = uN(1) + uC(1);
-  }
-  void derivative(const double* xf, const double* y, const double* u, double* dxf) const noexcept override {
-    const Eigen::Map<const Eigen::VectorXd> xc(xf, nc_);
-    const Eigen::Map<const Eigen::Matrix<double, kAugmentedStates, 1>> s_hat(xf + nc_);
-    const Eigen::Map<const Eigen::Matrix<double, kMeasurements, 1>> yv(y);
-    Eigen::Map<Eigen::VectorXd> dxc(dxf, nc_);
-    Eigen::Map<Eigen::Matrix<double, kAugmentedStates, 1>> ds(dxf + nc_);
-    dxc.noalias() = K_.Ac * xc;
-    dxc.noalias() += K_.Bc * yv;
-    Eigen::Matrix<double, kInputs + kMeasurements, 1> in;
-    in << u[0], u[1], yv;
-    ds.noalias() = obs_.A * s_hat;
-    ds.noalias() += obs_.B * in;
-  }
-
- private:
-  Controller K_;
-  Matrix M_;
-  StateSpace obs_;
-  ControllerType type_;
-  int nc_ = 0;
-  double weight_ = 0.0;
-};
 
 std::vector<double> column(const std::vector<SimRecord>& r, double (*get)(const SimRecord&)) {
   std::vector<double> v;

@@ -1,5 +1,7 @@
-// Counts heap allocations made by the test binary (a replacement of the global operator new,
-// defined once in alloc_counter.cpp), to check that real-time paths do not allocate.
+// Counts heap allocations made by the test binary, to check that real-time paths do not
+// allocate. On glibc malloc, calloc, realloc and the aligned allocators are replaced (forwarding
+// to glibc's __libc_* functions) so that C allocations (Eigen dynamic storage, SUNDIALS) count
+// too; elsewhere only the global operator new is replaced. Defined once in alloc_counter.cpp.
 #pragma once
 
 namespace aftc::test {
@@ -10,6 +12,8 @@ class AllocationCounter {
   AllocationCounter();
   ~AllocationCounter();
   long count() const;
+  /// True if C allocations (malloc and friends) are counted, not only operator new.
+  static bool sees_malloc();
 
  private:
   long start_;

@@ -105,6 +105,8 @@ class PlantCore {
  private:
   static int rhs(double t, const double* z, double* dz, void* self) noexcept;
   static int jacobian(double t, const double* z, double* J, void* self) noexcept;
+  /// Continuous mode: difference quotients of rhs() (no allocation).
+  static int jacobian_dq(double t, const double* z, double* J, void* self) noexcept;
   void derivatives(double t, const double* z, const std::array<double, 2>& u_cmd, double* dz,
                    PlantTruth* truth) const noexcept;
   std::array<double, 2> command_at(const double* z) const noexcept;

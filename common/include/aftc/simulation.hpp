@@ -51,6 +51,37 @@ struct CaseResult {
   int status = 0;  ///< 0 ok, else the plant's failure flag (records hold the valid prefix)
 };
 
+/// Controller I and the observer as continuous systems integrated with the plant (the paper's
+/// setting, continuous time mode). States xf = [xc (12), s_hat (10)]:
+///   xc' = Ac xc + Bc y,  s_hat' = (Aef - L Ce) s_hat + [Bef L] [u; y]
+///   u = uN + uC,  uN = Cc xc + Dc y (0 passive),  uC = -w M f_hat (w: compensation weight)
+/// Fixed-size matrices: output() and derivative(), called from the CVODE right-hand side, do
+/// not allocate.
+class ContinuousLoop final : public ContinuousFeedback {
+ public:
+  static constexpr int kOrder = kStates + 4;  ///< Controller I order (as ControllerCore)
+  /// Throws std::invalid_argument unless Controller I has kOrder states, kMeasurements inputs
+  /// and kInputs outputs, M is kInputs x kFaults and L kAugmentedStates x kMeasurements.
+  ContinuousLoop(const DesignResult& design, ControllerType type);
+  int states() const noexcept override { return kOrder + kAugmentedStates; }
+  void set_compensation_weight(double w) noexcept { weight_ = w; }
+  /// The two parts of the command for feedback state xf and measurement y.
+  void parts(const double* xf, const double* y, Eigen::Vector2d& uN, Eigen::Vector2d& uC) const noexcept;
+  void output(const double* xf, const double* y, double* u) const noexcept override;
+  void derivative(const double* xf, const double* y, const double* u, double* dxf) const noexcept override;
+
+ private:
+  Eigen::Matrix<double, kOrder, kOrder> Ac_;
+  Eigen::Matrix<double, kOrder, kMeasurements> Bc_;
+  Eigen::Matrix<double, kInputs, kOrder> Cc_;
+  Eigen::Matrix<double, kInputs, kMeasurements> Dc_;
+  Eigen::Matrix<double, kInputs, kFaults> M_;
+  Eigen::Matrix<double, kAugmentedStates, kAugmentedStates> obs_A_;
+  Eigen::Matrix<double, kAugmentedStates, kInputs + kMeasurements> obs_B_;
+  ControllerType type_;
+  double weight_ = 0.0;
+};
+
 /// Runs one case. Throws std::invalid_argument on inconsistent settings (rates).
 CaseResult run_case(const Scenario& scenario, const DesignResult& design, const SimCase& sim_case);
 
