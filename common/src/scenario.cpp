@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <set>
+#include <sstream>
 
 #include "aftc/config_error.hpp"
 #include "aftc/simulation.hpp"
@@ -113,8 +114,22 @@ void read_diagnosis(const YamlMap& d, DiagnosisConfig& c) {
   d.read("confirm_samples", c.confirm_samples, [](int v) { return v >= 1; }, "must be >= 1");
   d.read("release_s", c.release_s, [](double v) { return v >= 0; }, "must be >= 0");
   d.read("fade_s", c.fade_s, [](double v) { return v >= 0 && v <= 10; }, "must be in [0, 10] s");
+  // Cross-field checks: the error carries the value in effect (as written, or the default).
   const std::string problem = validate_diagnosis_config(c);
-  if (!problem.empty()) d.fail(problem.substr(0, problem.find(':')), "", problem);
+  if (problem.empty()) return;
+  const std::string key = problem.substr(0, problem.find(':'));
+  const std::string reason = problem.substr(problem.find(':') + 2);
+  auto text = [&](const std::string& k, double v) {
+    if (d.has(k)) return yaml_text(d.node()[k]);
+    std::ostringstream o;
+    o << v << " (default)";
+    return o.str();
+  };
+  if (key == "off_threshold") {
+    d.fail(key, text(key, c.off_threshold), reason + " (on_threshold = " + text("on_threshold", c.on_threshold) + ")");
+  }
+  if (key == "confirm_samples") d.fail(key, text(key, c.confirm_samples), reason);
+  d.fail(key, d.has(key) ? yaml_text(d.node()[key]) : "", reason);
 }
 
 void read_cases(const YamlMap& root, Scenario& s) {

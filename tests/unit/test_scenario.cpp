@@ -65,7 +65,13 @@ TEST(Scenario, BadFilesNameFileFieldAndValue) {
   expect_error(kRoad + "time_mode: warp\n", "time_mode", "warp");
   expect_error(kRoad + "cases:\n  - {controller: III}\n", "cases[0].controller", "III");
   expect_error(kRoad + "cases:\n  - {controller: I}\n  - {controller: I}\n", "cases[1].name", "I_nofault");
-  expect_error(kRoad + "diagnosis: {on_threshold: 0.1, off_threshold: 0.2}\n", "diagnosis.off_threshold", "");
+  expect_error(kRoad + "diagnosis: {on_threshold: 0.1, off_threshold: 0.2}\n", "diagnosis.off_threshold",
+               "'diagnosis.off_threshold' = 0.2: must be >= 0 and below on_threshold (on_threshold = 0.1)");
+  // The default off_threshold (0.1) against a lower on_threshold: the value in effect is named.
+  expect_error(kRoad + "diagnosis: {on_threshold: 0.05}\n", "diagnosis.off_threshold",
+               "'diagnosis.off_threshold' = 0.1 (default): must be >= 0 and below on_threshold (on_threshold = 0.05)");
+  expect_error(kRoad + "diagnosis: {confirm_samples: 200000}\n", "diagnosis.confirm_samples",
+               "'diagnosis.confirm_samples' = 200000: must be in 1..100000");
   expect_error(kRoad + "plant: {rtol: 2}\n", "plant.rtol", "2");
   expect_error(kRoad + "speed: 3\n", "speed", "");
   expect_error("road: {type: random}\n", "road.speed_kmh", "");
