@@ -1,6 +1,5 @@
 #include "aftc/design.hpp"
 
-#include <chrono>
 #include <cmath>
 
 #include "aftc/comfort_synthesis.hpp"
@@ -34,7 +33,6 @@ Matrix plant_controller_loop(const HalfCarModel& m, const Controller& K) {
 }  // namespace
 
 DesignResult design(const VehicleConfig& config) {
-  const auto t0 = std::chrono::steady_clock::now();
   validate(config, "<design config>");
   DesignResult r;
   r.config = config;
@@ -68,7 +66,6 @@ DesignResult design(const VehicleConfig& config) {
       std::abs(r.hinf_norm_verified - synthesized_norm) > 1e-6 * synthesized_norm) {
     throw DesignError("Controller I verification inconsistent between synthesis and re-check");
   }
-  r.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;
 }
 

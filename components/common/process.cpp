@@ -98,8 +98,10 @@ DesignResult load_design(const CommonOptions& o, const VehicleConfig& vehicle) {
     spdlog::info("gains loaded from {} (gamma {:.4f}, observer norm {:.4f})", o.gains, d.gamma, d.observer_norm_verified);
     return d;
   }
+  const auto t0 = std::chrono::steady_clock::now();  // design() is pure: timed here
   DesignResult d = design(vehicle);
-  spdlog::info("design synthesized in {:.3f} s (gamma {:.4f}, observer norm {:.4f})", d.elapsed_s, d.gamma,
+  const double elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  spdlog::info("design synthesized in {:.3f} s (gamma {:.4f}, observer norm {:.4f})", elapsed_s, d.gamma,
                d.observer_norm_verified);
   return d;
 }

@@ -12,6 +12,7 @@
 //
 // Exit codes: 0 design verified, 2 bad usage or input file, 1 design failed verification.
 #include <CLI/CLI.hpp>
+#include <chrono>
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -23,7 +24,7 @@
 
 namespace {
 
-nlohmann::ordered_json report_json(const aftc::DesignResult& d, const aftc::SampledFigures& s) {
+nlohmann::ordered_json report_json(const aftc::DesignResult& d, const aftc::SampledFigures& s, double elapsed_s) {
   auto poles = [](const aftc::PoleSummary& p) {
     return nlohmann::ordered_json{{"max_real", p.max_real}, {"min_real", p.min_real},
                           {"max_modulus", p.max_modulus}, {"min_modulus", p.min_modulus}};
@@ -54,7 +55,7 @@ nlohmann::ordered_json report_json(const aftc::DesignResult& d, const aftc::Samp
           {"sampled_controller_loop_spectral_radius", s.controller_loop_spectral_radius},
           {"sampled_observer_spectral_radius", s.observer_spectral_radius},
           {"sb10fd_calls", d.sb10fd_calls},
-          {"elapsed_s", d.elapsed_s}};
+          {"elapsed_s", elapsed_s}};
 }
 
 void print_hinf_report(const aftc::DesignResult& d) {
@@ -83,7 +84,8 @@ void print_h2_report(const aftc::DesignResult& d) {
               iso.deflection_ref_m[1], iso.tyre_load_ref_n[0], iso.tyre_load_ref_n[1]);
 }
 
-void print_report(const aftc::DesignResult& d, const aftc::SampledFigures& s, const std::string& source) {
+void print_report(const aftc::DesignResult& d, const aftc::SampledFigures& s, const std::string& source,
+                  double elapsed_s) {
   std::printf("aftc-design: %s\n\n", source.c_str());
   const aftc::ControllerDesignConfig& kc = d.config.design.controller;
   if (kc.method == aftc::ControllerMethod::IsoH2) {
@@ -106,7 +108,7 @@ void print_report(const aftc::DesignResult& d, const aftc::SampledFigures& s, co
   std::printf("\nSampled at %.1f Hz (exact ZOH): controller loop spectral radius %.9f, observer %.9f\n",
               s.rate_hz, s.controller_loop_spectral_radius, s.observer_spectral_radius);
   std::printf("Closed loop stable: %s\n", d.closed_loop_stable ? "yes" : "NO");
-  std::printf("Design time: %.3f s\n", d.elapsed_s);
+  std::printf("Design time: %.3f s\n", elapsed_s);
 }
 
 }  // namespace
@@ -153,13 +155,15 @@ int main(int argc, char** argv) {
       compare_options.json = json;
       return run_compare(config, compare_options);
     }
+    const auto t0 = std::chrono::steady_clock::now();  // design() is pure: timed here
     const aftc::DesignResult d = aftc::design(config);
+    const double elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const aftc::SampledFigures s = aftc::sampled_figures(d, rate_hz);
     if (!out_path.empty()) aftc::write_gains_file(d, out_path);
     if (json) {
-      std::cout << report_json(d, s).dump(2) << std::endl;
+      std::cout << report_json(d, s, elapsed_s).dump(2) << std::endl;
     } else {
-      print_report(d, s, source);
+      print_report(d, s, source, elapsed_s);
       if (!out_path.empty()) std::printf("Gains written to %s\n", out_path.c_str());
     }
     return 0;

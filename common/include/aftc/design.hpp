@@ -47,14 +47,13 @@ struct DesignResult {
   double h2_cost_optimal = 0;  ///< the optimum for the stored configuration, recomputed (SB10HD)
   double h2_cost_road = 0;     ///< ||F_l(P,K)||_2 over the disturbances (road and loads), no sensor noise
   double passive_h2_cost = 0;  ///< K = 0, the same disturbances
-  double elapsed_s = 0;               ///< wall time of synthesis and verification
 };
 
 /// Synthesizes Controller I (by config.design.controller.method) and the observer for `config`
 /// and verifies both (stability; H-infinity methods: AB13DD norms cross-checked by frequency
 /// sweeps; iso_h2: H2 cost by Lyapunov, optimality and variance bounds). For iso_h2/iso_hinf
 /// with variance_constraints the result's config holds the final deflection/tyre references.
-/// Throws DesignError if any check fails.
+/// Throws DesignError if any check fails. Pure: reads no clock (callers time it).
 DesignResult design(const VehicleConfig& config);
 
 /// Figures of the digital implementation at a sample rate: Controller I and the observer
