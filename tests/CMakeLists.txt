@@ -28,6 +28,11 @@ add_test(NAME cli.aftc_sim
   COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:aftc-sim> -DDESIGN=$<TARGET_FILE:aftc-design> -DSRC=${PROJECT_SOURCE_DIR}
           -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_sim -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_aftc_sim.cmake)
 set_tests_properties(cli.aftc_sim PROPERTIES LABELS cli)
+# SIGINT during a long case: exit 130 within 10 s, report.json and the CSVs of what ran.
+add_test(NAME cli.aftc_sim_sigint
+  COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:aftc-sim> -DSRC=${PROJECT_SOURCE_DIR}
+          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_sim_sigint -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_aftc_sim_sigint.cmake)
+set_tests_properties(cli.aftc_sim_sigint PROPERTIES LABELS cli TIMEOUT 180)
 
 # Figures like the paper's 4-9 from a run directory (python3-matplotlib).
 add_test(NAME cli.plots

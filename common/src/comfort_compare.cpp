@@ -37,7 +37,7 @@ std::vector<CompareCase> standard_compare_cases(double random_duration_s, std::u
 }
 
 CompareRow evaluate_design(const CompareDesign& d, const CompareCase& c, const DesignResult& carrier,
-                           double rattle_space_m) {
+                           double rattle_space_m, const std::atomic<bool>* stop) {
   const DesignResult& design = d.design ? *d.design : carrier;
   Scenario s;
   s.name = "compare";
@@ -50,16 +50,20 @@ CompareRow evaluate_design(const CompareDesign& d, const CompareCase& c, const D
   sc.controller = d.design ? ControllerType::I : ControllerType::Passive;
   sc.compensation = CompensationMode::Off;
   s.cases = {sc};
-  const CaseResult r = run_case(s, design, sc);
+  const CaseResult r = run_case(s, design, sc, stop);
+  CompareRow row;
+  row.design = d.name;
+  row.road_case = c.name;
+  if (r.interrupted) {
+    row.interrupted = true;
+    return row;
+  }
   if (r.status != 0) {
     throw std::runtime_error("compare: simulation of " + d.name + " on " + c.name + " failed (status " +
                              std::to_string(r.status) + ")");
   }
   const auto loads = static_wheel_loads(design.config.vehicle);
   const CaseMetrics& m = r.metrics;
-  CompareRow row;
-  row.design = d.name;
-  row.road_case = c.name;
   row.wk_rms = m.comfort.wk_rms;
   row.vdv = m.comfort.vdv;
   row.zs_ddot_rms = m.rms.at("zs_ddot");

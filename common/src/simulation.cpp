@@ -123,7 +123,8 @@ CaseMetrics compute_metrics(const std::vector<SimRecord>& r, double record_rate_
   return m;
 }
 
-CaseResult run_case(const Scenario& s, const DesignResult& design, const SimCase& sim_case) {
+CaseResult run_case(const Scenario& s, const DesignResult& design, const SimCase& sim_case,
+                    const std::atomic<bool>* stop) {
   const std::string rates = check_rates(s.rate_hz, s.record_rate_hz);
   if (!rates.empty()) throw std::invalid_argument(rates);
   CaseResult result;
@@ -135,12 +136,16 @@ CaseResult run_case(const Scenario& s, const DesignResult& design, const SimCase
   const double Tr = 1.0 / s.record_rate_hz;
   const long n_records = std::lround(s.duration_s * s.record_rate_hz);
   result.records.reserve(n_records);
+  auto stop_requested = [stop, &result]() {
+    if (stop && stop->load(std::memory_order_relaxed)) result.interrupted = true;
+    return result.interrupted;
+  };
 
   if (s.time_mode == TimeMode::Continuous) {
     ContinuousLoop loop(design, sim_case.controller);
     PlantCore plant(model, s.plant, road, faults, &loop);
     CompensationSwitch compensation(s.diagnosis, s.record_rate_hz, sim_case.controller, sim_case.compensation);
-    for (long k = 0; k < n_records; ++k) {
+    for (long k = 0; k < n_records && !stop_requested(); ++k) {
       const double t = k * Tr;
       const double* xf = plant.feedback_state();
       const double f_hat[2] = {xf[loop.states() - 2], xf[loop.states() - 1]};
@@ -181,7 +186,7 @@ CaseResult run_case(const Scenario& s, const DesignResult& design, const SimCase
     std::array<double, kMeasurements> y = plant.measurement();
     ObserverOutput obs_out;
     double residual_norm = 0;
-    for (long k = 0; k < n_steps && result.status == 0; ++k) {
+    for (long k = 0; k < n_steps && result.status == 0 && !stop_requested(); ++k) {
       const double t = k * T;
       ControllerInput in;
       in.y = y;

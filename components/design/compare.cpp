@@ -79,9 +79,18 @@ int run_compare(const aftc::VehicleConfig& base, const CompareOptions& opt) {
       {"passive", nullptr}, {"paper_hinf", &paper}, {"iso_h2", &h2}, {"iso_hinf", &hinf}};
   const double rattle = base.design.controller.iso.rattle_space_m;
 
+  const std::vector<aftc::CompareCase> cases = aftc::standard_compare_cases(opt.duration_s, opt.seed);
+  std::fprintf(stderr, "aftc-design: simulating %zu designs on %zu road cases\n", designs.size(), cases.size());
   std::vector<aftc::CompareRow> rows;
-  for (const aftc::CompareCase& c : aftc::standard_compare_cases(opt.duration_s, opt.seed)) {
-    for (const aftc::CompareDesign& d : designs) rows.push_back(aftc::evaluate_design(d, c, paper, rattle));
+  for (const aftc::CompareCase& c : cases) {
+    for (const aftc::CompareDesign& d : designs) {
+      rows.push_back(aftc::evaluate_design(d, c, paper, rattle, opt.stop));
+      if (rows.back().interrupted || (opt.stop && opt.stop->load())) {
+        std::fprintf(stderr, "aftc-design: interrupted during %s on %s; nothing written\n", d.name.c_str(),
+                     c.name.c_str());
+        return 130;
+      }
+    }
   }
 
   ordered_json j;

@@ -1,6 +1,7 @@
 // aftc-design --compare (compare.cpp).
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <string>
 
@@ -11,9 +12,11 @@ struct CompareOptions {
   double duration_s = 120.0;  ///< random-road simulation length [s]
   std::uint64_t seed = 1;
   bool json = false;
+  const std::atomic<bool>* stop = nullptr;  ///< set (by a signal): stop, write nothing, return 130
 };
 
 /// Runs the comparison for the vehicle of `base` and writes OUT/compare.json and
-/// OUT/frequency_response.csv. Returns the exit code (0, or 2 if OUT cannot be created); throws
-/// what design() and the simulation throw.
+/// OUT/frequency_response.csv. Returns the exit code (0, 2 if OUT cannot be created, 130 if
+/// options.stop was set before the table was complete: nothing is written); throws what design()
+/// and the simulation throw.
 int run_compare(const aftc::VehicleConfig& base, const CompareOptions& options);

@@ -10,9 +10,13 @@
 // the vehicle of --config, and writes DIR/compare.json (table, exact covariance figures,
 // robustness) and DIR/frequency_response.csv (|zs''/zr|); docs/plot_compare.py plots it.
 //
-// Exit codes: 0 design verified, 2 bad usage or input file, 1 design failed verification.
+// Exit codes: 0 design verified, 2 bad usage or input file, 1 design failed verification,
+// 130 --compare interrupted by SIGINT/SIGTERM (the running simulation stops at its next step;
+// nothing is written).
 #include <CLI/CLI.hpp>
+#include <atomic>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -23,6 +27,10 @@
 #include "compare.hpp"
 
 namespace {
+
+std::atomic<bool> g_stop{false};  // lock-free: safe to set from the handler
+static_assert(std::atomic<bool>::is_always_lock_free);
+extern "C" void on_signal(int) { g_stop.store(true, std::memory_order_relaxed); }
 
 nlohmann::ordered_json report_json(const aftc::DesignResult& d, const aftc::SampledFigures& s, double elapsed_s) {
   auto poles = [](const aftc::PoleSummary& p) {
@@ -153,6 +161,13 @@ int main(int argc, char** argv) {
       }
       compare_options.out_dir = out_path;
       compare_options.json = json;
+      // A minute of simulations: SIGINT/SIGTERM stop them cleanly (exit 130).
+      struct sigaction sa {};
+      sa.sa_handler = on_signal;
+      sigemptyset(&sa.sa_mask);
+      sigaction(SIGINT, &sa, nullptr);
+      sigaction(SIGTERM, &sa, nullptr);
+      compare_options.stop = &g_stop;
       return run_compare(config, compare_options);
     }
     const auto t0 = std::chrono::steady_clock::now();  // design() is pure: timed here

@@ -4,8 +4,11 @@
 //   aftc-sim --scenario deploy/scenarios/<name>.yaml [--out DIR] [--json] [--gains FILE]
 //            [--time-mode sampled|continuous]
 //
-// Exit codes: 0 ok, 2 bad usage or input file, 1 design or simulation failure.
+// Exit codes: 0 ok, 2 bad usage or input file, 1 design or simulation failure, 130 interrupted
+// (SIGINT/SIGTERM): the running cases stop at the next step, and what was simulated is written
+// (CSVs, report.json with those cases' status "interrupted").
 #include <CLI/CLI.hpp>
+#include <atomic>
 #include <chrono>
 #include <csignal>
 #include <filesystem>
@@ -20,8 +23,9 @@
 #include "aftc/scenario.hpp"
 
 namespace {
-volatile std::sig_atomic_t g_stop = 0;
-void on_signal(int) { g_stop = 1; }
+std::atomic<bool> g_stop{false};  // lock-free: safe to set from the handler
+static_assert(std::atomic<bool>::is_always_lock_free);
+extern "C" void on_signal(int) { g_stop.store(true, std::memory_order_relaxed); }
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -38,8 +42,11 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
 
   aftc::Scenario scenario;
   aftc::DesignResult design;
@@ -69,23 +76,30 @@ int main(int argc, char** argv) {
     // Cases are independent: run them on the available cores, in waves, results in case order.
     const std::size_t workers = std::max(1u, std::min(2u, std::thread::hardware_concurrency()));
     for (std::size_t first = 0; first < scenario.cases.size(); first += workers) {
-      if (g_stop) {
-        std::cerr << "aftc-sim: interrupted; writing the " << results.size() << " finished case(s)\n";
-        rc = 130;
-        break;
-      }
+      if (g_stop) break;
       std::vector<std::future<aftc::CaseResult>> wave;
       for (std::size_t i = first; i < std::min(first + workers, scenario.cases.size()); ++i) {
         wave.push_back(std::async(std::launch::async, [&, i] {
-          aftc::CaseResult r = aftc::run_case(scenario, design, scenario.cases[i]);
+          aftc::CaseResult r = aftc::run_case(scenario, design, scenario.cases[i], &g_stop);
           aftc::write_case_csv(out_dir + "/" + r.sim_case.name + ".csv", r.records);
           return r;
         }));
+      }
+      // Printed once the first cases run: from here on a signal cuts them short.
+      if (first == 0) {
+        std::cerr << "aftc-sim: running " << scenario.cases.size() << " case(s), " << workers << " at a time\n";
       }
       for (auto& f : wave) {
         results.push_back(f.get());
         if (results.back().status != 0) rc = 1;
       }
+    }
+    std::size_t partial = 0;
+    for (const auto& r : results) partial += r.interrupted ? 1 : 0;
+    if (partial > 0 || results.size() < scenario.cases.size()) {
+      std::cerr << "aftc-sim: interrupted; writing " << results.size() << " case(s) (" << partial
+                << " cut short) of " << scenario.cases.size() << "\n";
+      rc = 130;
     }
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const auto report = aftc::make_report(scenario, design, results, elapsed);

@@ -70,3 +70,13 @@ endif()
 file(WRITE ${WORK}/blocker "not a directory")
 expect_exit(2 ${EXE} --compare --out ${WORK}/blocker)
 message(STATUS "aftc-design --compare checks passed")
+
+# SIGTERM during the simulations (an hour of random road): exit 130 within 10 s, nothing written.
+find_program(PYTHON3 NAMES python3 REQUIRED)
+expect_exit(130 ${PYTHON3} ${CMAKE_CURRENT_LIST_DIR}/signal_after.py --text "aftc-design: simulating" --signal TERM
+            --after 1 --start-timeout 120 --bound 10 --log ${WORK}/term -- ${EXE} --compare --duration 3600 --out ${WORK}/term_cmp)
+file(READ ${WORK}/term.err err)
+expect_contains("aftc-design stderr" "${err}" "interrupted")
+if(EXISTS ${WORK}/term_cmp/compare.json OR EXISTS ${WORK}/term_cmp/frequency_response.csv)
+  message(FATAL_ERROR "an interrupted comparison wrote its results")
+endif()

@@ -223,6 +223,24 @@ TEST(ContinuousLoop, ContinuousPlantStepsDoNotAllocate) {
   EXPECT_NE(plant.truth().u_cmd[0], 0.0);  // the loop really commanded the actuators
 }
 
+TEST(RunCase, StopsAtTheNextStepWhenAskedInBothTimeModes) {
+  Scenario s;
+  s.duration_s = 1.0;
+  s.road.type = "bump";
+  const SimCase c{"II_fault", ControllerType::II, true, CompensationMode::Auto};
+  const std::atomic<bool> stop{true}, go{false};
+  for (TimeMode mode : {TimeMode::Sampled, TimeMode::Continuous}) {
+    s.time_mode = mode;
+    const CaseResult stopped = run_case(s, paper_design(), c, &stop);
+    EXPECT_TRUE(stopped.interrupted);
+    EXPECT_EQ(stopped.status, 0);
+    EXPECT_TRUE(stopped.records.empty());
+    const CaseResult full = run_case(s, paper_design(), c, &go);
+    EXPECT_FALSE(full.interrupted);
+    EXPECT_EQ(full.records.size(), 1000u);
+  }
+}
+
 TEST(ObserverCore, InputCorrectionIsExact) {
   // A late command the plant replaced by the held one: correcting the last step to the input
   // really applied gives the state of an observer that knew it from the start.

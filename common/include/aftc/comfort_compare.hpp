@@ -6,6 +6,7 @@
 // the body-acceleration frequency response. Used by `aftc-design --compare`.
 #pragma once
 
+#include <atomic>
 #include <string>
 #include <vector>
 
@@ -44,12 +45,14 @@ struct CompareRow {
   double tyre_load_rel_rms[2] = {0, 0};  ///< dynamic tyre load RMS / static wheel load
   double force_rms[2] = {0, 0};        ///< [N]
   double exact_wk_rms = -1, exact_zs_ddot_rms = -1, exact_defl_rms[2] = {-1, -1}, exact_tyre_load_rel_rms[2] = {-1, -1};
+  bool interrupted = false;  ///< the simulation was stopped on request: no figures
 };
 
 /// Evaluates `d` on `c` (vehicle and fault gain from `carrier`, whose observer/controller cores
-/// also run the passive case). Throws std::runtime_error if the simulation fails.
+/// also run the passive case). Throws std::runtime_error if the simulation fails. `stop` (if
+/// given) is passed to run_case: once set, the row comes back with interrupted = true only.
 CompareRow evaluate_design(const CompareDesign& d, const CompareCase& c, const DesignResult& carrier,
-                           double rattle_space_m);
+                           double rattle_space_m, const std::atomic<bool>* stop = nullptr);
 
 /// Robustness of a design: stability and the comfort gain against the passive car under the
 /// same condition (exact covariance, class C at `speed_m_s`, no rear delay).

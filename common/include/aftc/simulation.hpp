@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <atomic>
 #include <string>
 #include <vector>
 
@@ -49,6 +50,7 @@ struct CaseResult {
   CaseMetrics metrics;
   long integrator_steps = 0;
   int status = 0;  ///< 0 ok, else the plant's failure flag (records hold the valid prefix)
+  bool interrupted = false;  ///< stopped early on request (records and metrics cover what ran)
 };
 
 /// Controller I and the observer as continuous systems integrated with the plant (the paper's
@@ -82,8 +84,11 @@ class ContinuousLoop final : public ContinuousFeedback {
   double weight_ = 0.0;
 };
 
-/// Runs one case. Throws std::invalid_argument on inconsistent settings (rates).
-CaseResult run_case(const Scenario& scenario, const DesignResult& design, const SimCase& sim_case);
+/// Runs one case. Throws std::invalid_argument on inconsistent settings (rates). If `stop` is
+/// given it is read (relaxed) at every loop step: once true, the case ends there with
+/// interrupted = true, its records and metrics covering the time simulated.
+CaseResult run_case(const Scenario& scenario, const DesignResult& design, const SimCase& sim_case,
+                    const std::atomic<bool>* stop = nullptr);
 
 CaseMetrics compute_metrics(const std::vector<SimRecord>& records, double record_rate_hz);
 
