@@ -287,7 +287,7 @@ Matrix lmi_observer_gain(const AugmentedFaultModel& aug, double beta, double eps
   check_finite(eps_obs, "eps_obs");
   check_finite(gain_weight, "gain_weight");
   if (beta <= 0) throw std::invalid_argument("lmi_observer_gain: beta must be > 0");
-  if (eps_obs < 0) throw std::invalid_argument("lmi_observer_gain: eps_obs must be >= 0");
+  if (eps_obs <= 0) throw std::invalid_argument("lmi_observer_gain: eps_obs must be > 0 (the noise-free problem is ill-posed)");
   if (gain_weight <= 0) throw std::invalid_argument("lmi_observer_gain: gain_weight must be > 0");
   if (aug.Aef.rows() != n || aug.Aef.cols() != n || aug.Ce.rows() != p || aug.Ce.cols() != n ||
       aug.Fe.rows() != n || aug.Fe.cols() != kRoadInputs + kFaults || aug.Cef.rows() != kFaults ||

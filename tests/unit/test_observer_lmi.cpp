@@ -115,6 +115,7 @@ TEST(ObserverLmi, RejectsInvalidArguments) {
   EXPECT_THROW(lmi_observer_gain(aug, -0.8, kEpsObs, 1.0), std::invalid_argument);
   EXPECT_THROW(lmi_observer_gain(aug, nan, kEpsObs, 1.0), std::invalid_argument);
   EXPECT_THROW(lmi_observer_gain(aug, kBeta, -1e-4, 1.0), std::invalid_argument);
+  EXPECT_THROW(lmi_observer_gain(aug, kBeta, 0.0, 1.0), std::invalid_argument);  // as the config: > 0
   EXPECT_THROW(lmi_observer_gain(aug, kBeta, kEpsObs, 0.0), std::invalid_argument);
   EXPECT_THROW(lmi_observer_gain(aug, kBeta, kEpsObs, -1.0), std::invalid_argument);
   EXPECT_THROW(lmi_observer_gain(aug, kBeta, kEpsObs, std::numeric_limits<double>::infinity()),

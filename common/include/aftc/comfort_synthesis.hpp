@@ -72,7 +72,9 @@ enum IsoOutput { kIsoComfort = 0, kIsoPitch = 1, kIsoDeflF = 2, kIsoDeflR = 3, k
 double h2_norm(const StateSpace& sys);
 
 /// Stationary covariance P of x' = A x + B w, E[w w'] = W delta: A P + P A' + B W B' = 0 (SB03MD,
-/// residual checked). Throws DesignError if A is not Hurwitz or SB03MD fails.
+/// residual checked). Preconditions: A square, BWBt of A's size (else std::invalid_argument).
+/// Throws DesignError if A is not Hurwitz, SB03MD fails, or the residual exceeds
+/// 1e-8 (2 ||A|| ||P|| + ||BWBt||).
 Matrix lyapunov_covariance(const Matrix& A, const Matrix& BWBt);
 
 /// Disturbance models on the ISO plant: the same road input on both wheels, independent inputs
@@ -81,7 +83,13 @@ Matrix lyapunov_covariance(const Matrix& A, const Matrix& BWBt);
 enum class IsoRoad { Identical, Independent, Delayed, Load };
 
 /// RMS of every performance output of F_l(gp, K) driven by one road model (no sensor noise),
-/// from the covariance; K = nullptr is the passive suspension (u = 0).
+/// from the covariance; K = nullptr is the passive suspension (u = 0): sqrt(diag(C P C')) with
+///   A P + P A' + B B' = 0  (lyapunov_covariance; B the road model's input columns).
+/// Preconditions: gp from build_iso_generalized_plant, K (if given) with gp's measurements as
+/// inputs and control inputs as outputs; rear_delay_s > 0 for IsoRoad::Delayed (ignored else).
+/// Throws DesignError from lyapunov_covariance if the loop is not stable (A not Hurwitz), SB03MD
+/// fails or the residual check fails; std::invalid_argument (pade_delay) for Delayed with
+/// rear_delay_s <= 0.
 Vector iso_output_rms(const GeneralizedPlant& gp, const Controller* K, IsoRoad road, double rear_delay_s = 0.0);
 
 /// e^(-s tau) approximated by `sections` first-order all-pass sections (1 - s a)/(1 + s a),
@@ -111,11 +119,21 @@ H2Result synthesize_h2_controller(const GeneralizedPlant& gp);
 /// for the deflection also the slow loads of IsoRoad::Load) every deflection RMS <= max_deflection_vs_passive x passive and every
 /// tyre-load RMS <= max_tyre_load_vs_passive x passive (a KKT point of min comfort subject to
 /// them; a bound that stays inactive ends with a vanishing weight).
-/// Returns the config with the final references (bounds met within 0.1%).
-/// Throws DesignError if it does not converge in 300 iterations.
+/// Returns the config with the final references (bounds met within 0.1%, comfort cost changing
+/// by <= 1e-5 relative between iterations).
+/// Preconditions: model from build_halfcar_model; cfg as validate() requires (references,
+/// constraint_speeds_m_s and max_*_vs_passive finite and > 0); not re-checked here.
+/// Throws DesignError if it does not converge in 300 iterations, and what it calls throws:
+/// synthesize_h2_controller (SB10HD failure, unstable loop), iso_output_rms (lyapunov_covariance),
+/// build_iso_generalized_plant.
 IsoDesignConfig constrain_iso_references(const HalfCarModel& model, const IsoDesignConfig& cfg);
 
-/// Whether K meets cfg's variance bounds against passive on the bound's road models (0.1% slack).
+/// Whether K meets cfg's variance bounds against passive on the bound's road models (0.1% slack):
+/// the RMS ratios of iso_output_rms (closed loop / passive) against max_*_vs_passive.
+/// Preconditions: K with 4 inputs and 2 outputs that stabilises the ISO plant; cfg as validate()
+/// requires (constraint_speeds_m_s > 0). Throws DesignError (from lyapunov_covariance) if K does
+/// not stabilise the loop (it does not return false then) or SB03MD fails, and what
+/// build_iso_generalized_plant throws.
 bool iso_variance_bounds_met(const HalfCarModel& model, const Controller& K, const IsoDesignConfig& cfg);
 
 /// Exact stationary figures of the half-car on a random road with a controller (nullptr: passive), optionally with a first-order
@@ -139,7 +157,11 @@ StationaryFigures stationary_figures(const HalfCarModel& model, const Controller
                                      double actuator_tau_s = 0.0);
 
 /// |zs''/zr| [1/s^2] at frequency f [Hz] with the same road height on both wheels (no delay),
-/// controller K (nullptr: passive).
+/// controller K (nullptr: passive): |G(j 2 pi f)| of the plant-controller loop, G(s) = C (sI - A)^-1 B
+/// + D, by an LU solve (no Lyapunov equation, no covariance).
+/// Preconditions: K (if given) with 4 inputs and 2 outputs (not checked); frequency_hz finite and
+/// >= 0. Stability is not checked: an unstable loop gives its transfer function's value, which
+/// is no steady-state gain. Throws nothing.
 double body_acceleration_gain(const HalfCarModel& model, const Controller* K, double frequency_hz);
 
 }  // namespace aftc

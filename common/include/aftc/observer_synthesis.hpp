@@ -21,29 +21,44 @@ struct ObserverResult {
   ObserverMethod method = ObserverMethod::Riccati;
 };
 
-/// Observer error system (Aef - L Ce, Fe~ - L De, Cef, 0) for a given L.
+/// Observer error system (Aef - L Ce, Fe~ - L De, Cef, 0) for a given L:
+///   e' = (Aef - L Ce) e + [Fe, -eps_obs L] w~,  f~ = Cef e.
+/// Preconditions: L is n x p (10 x 4) for aug's n states and p measurements (not checked).
+/// Throws nothing.
 StateSpace observer_error_system(const AugmentedFaultModel& aug, const Matrix& L, double eps_obs);
 
 /// The observer itself as a system with inputs [u (2); y (4)] and output s_hat (10):
 ///   s_hat' = (Aef - L Ce) s_hat + [Bef, L] [u; y].
+/// Preconditions: L is n x p (10 x 4) (not checked). Throws nothing.
 StateSpace observer_state_space(const AugmentedFaultModel& aug, const Matrix& L);
 
 /// (a) Central H-infinity filter. Solves the filter Riccati equation
 ///   Aef Y + Y Aef' + Fe Fe' - Y (Ce'Ce/eps_obs^2 - Cef'Cef/beta^2) Y = 0,  Y >= 0 stabilising,
 /// with SLICOT SB02MD (dual problem, SCAL='G' scaling), and sets L = Y Ce' / eps_obs^2.
-/// Preconditions: beta > 0, eps_obs > 0. Throws DesignError if SB02MD fails or Y is not PSD.
+/// Preconditions: beta and eps_obs finite and > 0 (else throws std::invalid_argument).
+/// Throws DesignError if SB02MD fails (INFO != 0: typically beta too small for eps_obs), if Y is
+/// not positive semidefinite (min eigenvalue < -1e-8 max(1, max eigenvalue): no filter for this
+/// beta), or if the Riccati residual exceeds 1e-6 relative to ||Y G Y|| + ||Fe Fe'||.
 Matrix riccati_observer_gain(const AugmentedFaultModel& aug, double beta, double eps_obs);
 
 /// (b) Theorem 1's LMI with a gain-bounding objective, solved with DSDP:
 ///   min trace(P1) + w trace(Z)  s.t.  P1 > 0,
 ///   [[Aef'P1 + P1 Aef - Ce'Y1' - Y1 Ce,  P1 Fe~ - Y1 De,  Cef'], [*, -beta^2 I, 0], [*, *, -I]] < 0,
-///   [[Z, Y1'], [Y1, P1]] >= 0,   L = P1^-1 Y1.
-/// Throws DesignError if DSDP fails or the returned point violates the LMI.
+///   [[Z, Y1'], [Y1, P1]] >= 0,   L = P1^-1 Y1
+/// (strict inequalities with margins 1e-6; Fe~ = [Fe, 0], De = [0, eps_obs I], w = gain_weight).
+/// Preconditions: beta, eps_obs and gain_weight finite and > 0 (eps_obs > 0 as the config
+/// requires: without the noise channel the problem is ill-posed); aug of the half-car (10
+/// states, 4 measurements, Fe 10 x 4, Cef 2 x 10). Throws std::invalid_argument otherwise.
+/// Throws DesignError if a DSDP call fails, DSDP does not converge or ends infeasible (solution
+/// type not primal-dual feasible, infeasibility r != 0), or the returned point is not finite,
+/// has P1 not positive definite, violates the LMI (checked with Eigen) or gives a non-finite L.
 Matrix lmi_observer_gain(const AugmentedFaultModel& aug, double beta, double eps_obs,
                          double gain_weight);
 
 /// Designs L by the configured method and verifies it: error system stable and its AB13DD norm
-/// (cross-checked by a sweep) < beta. Throws DesignError if verification fails.
+/// (cross-checked by a sweep, within 0.1 %) < beta. Preconditions: cfg as validate() requires
+/// (beta, eps_obs, lmi_gain_weight > 0). Throws what the gain function throws, and DesignError if
+/// L is not finite or verification fails.
 ObserverResult synthesize_observer(const AugmentedFaultModel& aug, const ObserverDesignConfig& cfg);
 
 }  // namespace aftc

@@ -85,11 +85,13 @@ struct ControllerDesignConfig {
   std::array<double, 6> Sz{6.0, 3.0, 20.0, 20.0, 0.15, 0.15};
   /// Disturbance scaling Sw = diag(zrf, zrr, f~_f, f~_r).
   std::array<double, 4> Sw{0.0014, 0.0014, 1.0, 1.0};
-  /// Fictitious sensor noise making the singular problem regular (D21 = [0, eps_reg I]), units of y.
+  /// Fictitious sensor noise making the singular problem regular (D21 = [0, eps_reg I]), units of
+  /// y; in (0, 1).
   double eps_reg = 1e-3;
-  /// H-infinity methods: the central controller is computed at gamma = gamma_backoff * gamma_opt (> 1).
+  /// H-infinity methods: the central controller is computed at gamma = gamma_backoff * gamma_opt;
+  /// in (1, 10].
   double gamma_backoff = 1.05;
-  /// Relative width at which the gamma bisection stops.
+  /// Relative width at which the gamma bisection stops; in [1e-12, 1e-2].
   double bisection_rel_tol = 1e-6;
 };
 
@@ -97,7 +99,7 @@ struct ControllerDesignConfig {
 struct ObserverDesignConfig {
   ObserverMethod method = ObserverMethod::Riccati;
   double beta = 0.8;  ///< required bound on ||T_f~w||_inf
-  /// Sensor-noise channel De = [0, eps_obs I] making the problem well posed (units of y).
+  /// Sensor-noise channel De = [0, eps_obs I] making the problem well posed (units of y); > 0.
   double eps_obs = 2e-4;
   /// LMI method only: weight w of trace(Z) in  min trace(P1) + w trace(Z),  [Z Y1'; Y1 P1] >= 0.
   double lmi_gain_weight = 1.0;
