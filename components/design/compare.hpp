@@ -1,4 +1,9 @@
-// aftc-design --compare (compare.cpp).
+// aftc-design --compare (compare.cpp): passive, the paper's Controller I and the ISO comfort
+// designs side by side, without DDS (no topics).
+//   Inputs : the vehicle config; random-road simulations of --duration s (>= 10) at 1 kHz, seeded.
+//   Outputs: a table (stdout), compare.json (RMS: zs'' m/s^2, Wk-weighted zs'' m/s^2, deflections m,
+//            tyre loads N; exact covariance RMS beside the simulated), frequency_response.csv
+//            (|zs''/zr| in 1/s^2 against frequency in Hz) in the --out directory.
 #pragma once
 
 #include <atomic>

@@ -3,7 +3,10 @@
 // Topics in : health (ComponentHealth of every component), truth (PlantTruth, with the command
 //             it applied) while recording a run, fault_command (to keep the fault state)
 // Topics out: fault_command (FaultCommand), mode_command (ModeCommand), run_control (RunControl)
-// Rates     : health 10 Hz per component; status/watch tables at 1 Hz.
+// Units     : as in the messages: forces N, fault estimates in fault units (x M = N), times s,
+//             latencies us; recorded CSVs in SI units (README, "CSV columns").
+// Rates     : health 10 Hz per component; status/watch tables at 1 Hz; a run records one truth
+//             sample per loop period.
 #pragma once
 
 #include <chrono>
