@@ -33,6 +33,7 @@ void install_signal_handlers() {
   std::signal(SIGPIPE, SIG_IGN);
 }
 bool stop_requested() noexcept { return g_stop.load(); }
+const std::atomic<bool>& stop_flag() noexcept { return g_stop; }
 void request_stop() noexcept { g_stop.store(true); }
 
 bool sleep_unless_stopped(double seconds) {

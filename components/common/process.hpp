@@ -21,6 +21,9 @@ constexpr int kExitNotFound = 3;  ///< components not found in time
 /// Installs SIGINT/SIGTERM handlers that set the stop flag.
 void install_signal_handlers();
 bool stop_requested() noexcept;
+/// The flag the handlers set, for the nodes' run(stop): nodes read the flag they are given (a
+/// test gives its own), not this process-wide one.
+const std::atomic<bool>& stop_flag() noexcept;
 void request_stop() noexcept;
 /// Sleeps up to `seconds`, returning early (false) when a stop is requested.
 bool sleep_unless_stopped(double seconds);

@@ -174,9 +174,10 @@ void ControllerNode::process_sample(const aftc_msgs::SensorSample& s) {
   ++rate_window_count_;
 }
 
-int ControllerNode::run() {
+int ControllerNode::run(const std::atomic<bool>& stop) {
+  stop_ = &stop;
   rate_window_ns_ = dds::monotonic_ns();
-  while (!app::stop_requested()) {
+  while (!stop_->load()) {
     std::unique_lock<std::mutex> lock(mutex_);
     cv_.wait_for(lock, std::chrono::milliseconds(20), [&] { return run_inbox_ || mode_inbox_; });
     std::optional<aftc_msgs::RunControl> control;

@@ -14,6 +14,7 @@
 //             estimates of a returning observer.
 #pragma once
 
+#include <atomic>
 #include <condition_variable>
 #include <deque>
 #include <map>
@@ -43,7 +44,8 @@ class ControllerNode {
  public:
   ControllerNode(const ControllerNodeConfig& config, const DesignResult& design, dds::Participant& p);
   ~ControllerNode();
-  int run();
+  /// Runs until `stop` is set (the process passes app::stop_flag()). Returns the exit code.
+  int run(const std::atomic<bool>& stop);
 
  private:
   // All three need mutex_ held. The listeners call drain_locked() themselves.
@@ -62,6 +64,7 @@ class ControllerNode {
   std::unique_ptr<dds::Reader<aftc_msgs::ModeCommand, aftc_msgs::ModeCommandPubSubType>> mode_reader_;
   std::unique_ptr<dds::Reader<aftc_msgs::RunControl, aftc_msgs::RunControlPubSubType>> run_reader_;
 
+  const std::atomic<bool>* stop_ = nullptr;  ///< set by run()
   std::mutex mutex_;
   std::condition_variable cv_;
   // Sample/command buffers draw their nodes from this pool (guarded by mutex_, like them): after

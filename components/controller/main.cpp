@@ -42,7 +42,7 @@ int component_main(int argc, char** argv) {
     controller::ControllerNode node(config, design, participant);
     spdlog::info("controller up: domain {}, vehicle {}, {} Hz, controller {}, compensation {}", common.domain,
                  common.vehicle_id, config.rate_hz, type, mode);
-    return node.run();
+    return node.run(app::stop_flag());
   });
 }
 }  // namespace aftc

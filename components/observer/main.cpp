@@ -35,7 +35,7 @@ int component_main(int argc, char** argv) {
     dds::Participant participant(app::participant_options(common, "observer"));
     observer::ObserverNode node(config, design, participant);
     spdlog::info("observer up: domain {}, vehicle {}, {} Hz", common.domain, common.vehicle_id, config.rate_hz);
-    return node.run();
+    return node.run(app::stop_flag());
   });
 }
 }  // namespace aftc

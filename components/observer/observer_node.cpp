@@ -178,9 +178,10 @@ bool ObserverNode::resolve_lost_samples_locked() {
   return true;
 }
 
-int ObserverNode::run() {
+int ObserverNode::run(const std::atomic<bool>& stop) {
+  stop_ = &stop;
   rate_window_ns_ = dds::monotonic_ns();
-  while (!app::stop_requested()) {
+  while (!stop_->load()) {
     std::unique_lock<std::mutex> lock(mutex_);
     cv_.wait_for(lock, std::chrono::milliseconds(20), [&] {
       return run_inbox_ || (sample_run_seen_ && (!have_run_ || latest_sample_run_ != run_id_));

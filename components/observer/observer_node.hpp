@@ -7,6 +7,7 @@
 //             while the plant integrates step k: the observer is off the critical path.
 #pragma once
 
+#include <atomic>
 #include <condition_variable>
 #include <map>
 #include <memory>
@@ -33,7 +34,8 @@ class ObserverNode {
  public:
   ObserverNode(const ObserverNodeConfig& config, const DesignResult& design, dds::Participant& p);
   ~ObserverNode();
-  int run();
+  /// Runs until `stop` is set (the process passes app::stop_flag()). Returns the exit code.
+  int run(const std::atomic<bool>& stop);
 
  private:
   /// from_start: the run begins at sample 0; else align to the next sample that arrives.
@@ -56,6 +58,7 @@ class ObserverNode {
   std::unique_ptr<dds::Reader<aftc_msgs::ForceCommand, aftc_msgs::ForceCommandPubSubType>> command_reader_;
   std::unique_ptr<dds::Reader<aftc_msgs::RunControl, aftc_msgs::RunControlPubSubType>> run_reader_;
 
+  const std::atomic<bool>* stop_ = nullptr;  ///< set by run()
   std::mutex mutex_;
   std::condition_variable cv_;
   // Sample/command buffers draw their nodes from this pool (guarded by mutex_, like them): after

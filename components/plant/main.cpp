@@ -46,7 +46,7 @@ int component_main(int argc, char** argv) {
     plant::PlantNode node(config, participant);
     spdlog::info("plant up: domain {}, vehicle {}, {} Hz, scenario {}", common.domain, common.vehicle_id,
                  config.rate_hz, config.scenario.name);
-    return node.run();
+    return node.run(app::stop_flag());
   });
 }
 }  // namespace aftc

@@ -251,7 +251,7 @@ bool PlantNode::wait_command(unsigned long long k, long long deadline_ns, aftc_m
       commands_.erase(commands_.begin(), std::next(it));
       return true;
     }
-    if (app::stop_requested() || run_inbox_ || !fault_inbox_.empty()) return false;
+    if (stop_->load() || run_inbox_ || !fault_inbox_.empty()) return false;
     const long long now = dds::monotonic_ns();
     if (deadline_ns > 0 && now >= deadline_ns) return false;
     const long long wait_ns = deadline_ns > 0 ? deadline_ns - now : 20000000LL;
@@ -270,7 +270,7 @@ void PlantNode::step_once_realtime() {
   }
   aftc_msgs::ForceCommand cmd;
   bool got = false;
-  while (!(got = wait_command(k, budget_ns, cmd)) && dds::monotonic_ns() < budget_ns && !app::stop_requested()) {
+  while (!(got = wait_command(k, budget_ns, cmd)) && dds::monotonic_ns() < budget_ns && !stop_->load()) {
     handle_controls();  // a control message woke us up
     std::lock_guard<std::mutex> step_lock(step_mutex_);
     if (!run_.started || run_.k != k) return;
@@ -435,7 +435,8 @@ unsigned live_run_id() {
 }
 }  // namespace
 
-int PlantNode::run() {
+int PlantNode::run(const std::atomic<bool>& stop) {
+  stop_ = &stop;
   if (config_.autostart) {
     std::lock_guard<std::mutex> step_lock(step_mutex_);
     prepare(live_run_id(), config_.autostart_timing, config_.autostart_duration_s, "autostart");
@@ -445,7 +446,7 @@ int PlantNode::run() {
     rate_window_start_ns_ = now;
     publish_sample();
   }
-  while (!app::stop_requested()) {
+  while (!stop_->load()) {
     handle_controls();
     bool realtime_running;
     {

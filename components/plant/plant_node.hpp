@@ -14,6 +14,7 @@
 //             writer are refused while the first is alive.
 #pragma once
 
+#include <atomic>
 #include <condition_variable>
 #include <deque>
 #include <map>
@@ -47,8 +48,8 @@ class PlantNode {
  public:
   PlantNode(const PlantNodeConfig& config, dds::Participant& participant);
   ~PlantNode();
-  /// Runs until a stop is requested. Returns the process exit code.
-  int run();
+  /// Runs until `stop` is set (the process passes app::stop_flag()). Returns the exit code.
+  int run(const std::atomic<bool>& stop);
 
  private:
   struct Run {
@@ -90,6 +91,7 @@ class PlantNode {
   std::unique_ptr<dds::Reader<aftc_msgs::RunControl, aftc_msgs::RunControlPubSubType>> run_reader_;
 
   std::mutex step_mutex_;  ///< guards run_ and the plant core (loop thread and command listener)
+  const std::atomic<bool>* stop_ = nullptr;  ///< set by run()
   std::mutex mutex_;       ///< guards the inboxes below
   std::condition_variable cv_;
   // Sample/command buffers draw their nodes from this pool (guarded by mutex_, like them): after

@@ -43,6 +43,19 @@ start() {
 
 fail() { echo "FAIL: $*" >&2; exit 1; }
 
+# stop_cleanly NAME SIGNAL: sends SIGNAL (INT or TERM) to the component started as NAME, which must
+# exit 0 within 10 s and log "stopped cleanly".
+stop_cleanly() {
+  local name="$1" sig="$2" pid rc=0
+  eval "pid=\$PID_$1"
+  kill -"$sig" "$pid"
+  for _ in $(seq 100); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
+  kill -0 "$pid" 2>/dev/null && fail "$name still running 10 s after SIG$sig"
+  wait "$pid" || rc=$?
+  [ "$rc" -eq 0 ] || fail "$name exited $rc on SIG$sig: $(tail -n 3 "$WORK/$name.log")"
+  grep -q "stopped cleanly" "$WORK/$name.log" || fail "$name did not log a clean stop on SIG$sig"
+}
+
 # json FILE EXPR: evaluates a python expression on the parsed JSON (as j)
 json() { /usr/bin/python3 -c "import json,sys; j=json.load(open(sys.argv[1])); print($2)" "$1"; }
 

@@ -33,7 +33,8 @@ TEST(ObserverNodeInProcess, LostSamplesAreBridgedOrRestartedAndTheObserverGoesOn
   dds::Participant node_participant(o);
   observer::ObserverNodeConfig config;
   observer::ObserverNode node(config, d, node_participant);
-  std::thread runner([&] { node.run(); });
+  std::atomic<bool> stop{false};
+  std::thread runner([&] { node.run(stop); });
 
   o.name = "feeder";
   dds::Participant feeder(o);
@@ -129,7 +130,7 @@ TEST(ObserverNodeInProcess, LostSamplesAreBridgedOrRestartedAndTheObserverGoesOn
     }
     std::this_thread::sleep_for(10ms);
   }
-  app::request_stop();
+  stop = true;
   runner.join();
 
   // The same data through the pure core, with the documented rule.

@@ -3,6 +3,7 @@
 # mode it set: the loop keeps running (plant, observer and controller advance by 1000 samples
 # after its death, polled within a bound), the fault and the mode stay as they were, and a
 # restarted supervisor shows the current fault, mode and health at once (transient-local health).
+# Then each component, in the middle of the live run, stops cleanly on SIGINT or SIGTERM.
 source "$(dirname "$0")/lib.sh"
 start_live_system
 supervisor_bg "$WORK/watch.log" watch
@@ -48,3 +49,8 @@ until progressed > "$WORK/progress.txt"; do
   sleep 0.5
 done
 cat "$WORK/progress.txt"
+# And the components themselves stop cleanly on SIGINT/SIGTERM in the middle of a live run.
+stop_cleanly plant INT
+stop_cleanly observer TERM
+stop_cleanly controller TERM
+echo "components stopped cleanly on SIGINT/SIGTERM while running"
