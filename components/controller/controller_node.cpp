@@ -14,7 +14,8 @@ ControllerNode::ControllerNode(const ControllerNodeConfig& config, const DesignR
       core_(design, config.rate_hz, config.diagnosis, config.type, config.mode),
       plant_silence_(config.rate_hz),
       command_writer_(p, dds::topic::kCommand, "periodic_writer", config.rate_hz),
-      health_(p, config.vehicle_id, "controller") {
+      health_(p, config.vehicle_id, "controller"),
+      gate_(config.settings.estimate_stale_samples, config.settings.settle_samples) {
   const unsigned vid = config.vehicle_id;
   sensor_reader_ = std::make_unique<dds::Reader<aftc_msgs::SensorSample, aftc_msgs::SensorSamplePubSubType>>(
       p, dds::topic::kSensor, "periodic_reader",
@@ -65,8 +66,7 @@ void ControllerNode::reset_for_run(unsigned run_id, dds::Timing timing) {
   while (!samples_.empty() && samples_.front().run_id() != run_id) samples_.pop_front();
   timing_ = timing;
   have_run_ = true;
-  observer_lost_ = false;
-  fresh_streak_ = 0;
+  gate_.reset();
   processed_in_run_ = false;
   last_seq_ = 0;
   latency_us_.reset();
@@ -120,23 +120,20 @@ void ControllerNode::process_sample(const aftc_msgs::SensorSample& s) {
     in.f_hat = {it->second.f_hat()[0], it->second.f_hat()[1]};
     in.residual_norm = it->second.residual_norm();
     estimates_.erase(estimates_.begin(), it);
-  } else if (latest_estimate_ && latest_estimate_->seq() + config_.settings.estimate_stale_samples >= k) {
-    in.f_hat = {latest_estimate_->f_hat()[0], latest_estimate_->f_hat()[1]};
-    in.residual_norm = latest_estimate_->residual_norm();
-    estimate_seq = latest_estimate_->seq();
-    // After a loss, a returning observer starts from zero: trust it only once it has settled.
-    if (observer_lost_ && ++fresh_streak_ >= static_cast<unsigned long long>(config_.settings.settle_samples)) {
-      observer_lost_ = false;
-      spdlog::info("observer estimates settled ({} fresh samples): compensation allowed again", fresh_streak_);
-    }
-    in.estimate_valid = !observer_lost_;
   } else {
-    in.estimate_valid = false;
+    // Realtime: the newest estimate, if fresh (EstimateGate: staleness and settling).
     estimate_seq = latest_estimate_ ? latest_estimate_->seq() : 0;
-    ++stale_estimates_;
-    fresh_streak_ = 0;
-    if (!observer_lost_ && k > static_cast<unsigned long long>(config_.settings.estimate_stale_samples)) {
-      observer_lost_ = true;
+    const auto v = gate_.update(k, latest_estimate_.has_value(), estimate_seq);
+    if (v.fresh) {
+      in.f_hat = {latest_estimate_->f_hat()[0], latest_estimate_->f_hat()[1]};
+      in.residual_norm = latest_estimate_->residual_norm();
+    } else {
+      ++stale_estimates_;
+    }
+    in.estimate_valid = v.valid;
+    if (v.change == EstimateGate::Change::Settled) {
+      spdlog::info("observer estimates settled ({} fresh samples): compensation allowed again", gate_.fresh_streak());
+    } else if (v.change == EstimateGate::Change::Lost) {
       spdlog::warn("no fresh fault estimate at sample {}: observer lost, Controller I only", k);
     }
   }
@@ -227,11 +224,11 @@ int ControllerNode::run(const std::atomic<bool>& stop) {
       // Plant lost (or a run ended): no sample for 10 periods and at least 100 ms.
       const bool plant_silent = have_run_ && plant_silence_.update(now, last_sample_ns_, last_seq_, "no commands");
       h.state(static_cast<unsigned char>(!have_run_ ? dds::HealthState::Ready
-                                         : (observer_lost_ || plant_silent) ? dds::HealthState::Degraded
+                                         : (gate_.lost() || plant_silent) ? dds::HealthState::Degraded
                                                                             : dds::HealthState::Running));
       h.detail(!have_run_      ? std::string("waiting for samples")
                : plant_silent   ? plant_silence_.detail()
-               : observer_lost_ ? "observer lost: Controller I only (run " + std::to_string(run_id_) + ")"
+               : gate_.lost() ? "observer lost: Controller I only (run " + std::to_string(run_id_) + ")"
                                 : "run " + std::to_string(run_id_));
       h.run_id(run_id_);
       h.seq(last_seq_);

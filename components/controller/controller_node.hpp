@@ -28,6 +28,7 @@
 #include "aftc/dds/health.hpp"
 #include "aftc/latency_stats.hpp"
 #include "../common/plant_silence.hpp"
+#include "estimate_gate.hpp"
 
 namespace aftc::controller {
 
@@ -82,8 +83,7 @@ class ControllerNode {
   long long prepared_ns_ = 0;  ///< when a run control last prepared a run
   long long last_sample_ns_ = 0;   ///< wall time of the last sample answered (0: none)
   bool processed_in_run_ = false;  ///< a sample of the current run was answered (last_seq_ valid)
-  bool observer_lost_ = false;           ///< realtime: estimates stale; compensation withheld
-  unsigned long long fresh_streak_ = 0;  ///< fresh estimates since the observer came back
+  EstimateGate gate_;  ///< realtime: observer lost / settled (estimate_gate.hpp)
   unsigned long long last_seq_ = 0;
   aftc_msgs::ForceCommand command_;
   ControllerOutput last_output_;

@@ -31,7 +31,8 @@ PlantNode::PlantNode(const PlantNodeConfig& config, dds::Participant& p)
       schedule_(period_s_, config.settings.command_budget_fraction, config.settings.max_lag_periods),
       sensor_writer_(p, dds::topic::kSensor, "periodic_writer", config.rate_hz),
       truth_writer_(p, dds::topic::kTruth, "truth_writer", 0),
-      health_writer_(p, dds::topic::kHealth, "health_writer", 0) {
+      health_writer_(p, dds::topic::kHealth, "health_writer", 0),
+      safe_state_(config.settings.safe_state_periods) {
   command_reader_ = std::make_unique<dds::Reader<aftc_msgs::ForceCommand, aftc_msgs::ForceCommandPubSubType>>(
       p, dds::topic::kCommand, "periodic_reader",
       [this](const aftc_msgs::ForceCommand& c, const eprosima::fastdds::dds::SampleInfo& info) {
@@ -129,8 +130,7 @@ void PlantNode::prepare(unsigned run_id, dds::Timing timing, double duration_s, 
   run_.k = 0;
   run_.started = false;
   u_held_ = {0, 0};
-  missing_streak_ = 0;
-  safe_state_ = false;
+  safe_state_.reset();
   round_trip_us_.reset();
   spdlog::info("run {} '{}' prepared ({}, {} s, {} scheduled fault events)", run_id, name,
                timing == dds::Timing::Lockstep ? "lockstep" : "realtime", duration_s, faults.size());
@@ -297,6 +297,7 @@ void PlantNode::advance_locked(bool got, const aftc_msgs::ForceCommand& cmd) {
   const unsigned long long k = run_.k;
   bool late = false;
   std::array<double, 2> u = u_held_;
+  SafeStateRule::Command status = SafeStateRule::Command::Missing;
   if (got) {
     std::array<double, 2> received{cmd.u()[0], cmd.u()[1]};
     if (finite2(received)) {
@@ -304,30 +305,28 @@ void PlantNode::advance_locked(bool got, const aftc_msgs::ForceCommand& cmd) {
         spdlog::warn("command {} beyond the {} N command limit: clamped", k, InputLimits{}.command_limit_n);
       }
       u = received;
-      missing_streak_ = 0;
+      status = SafeStateRule::Command::Valid;
       round_trip_us_.record((dds::monotonic_ns() - sample_.stamp_ns()) * 1e-3);
     } else {
       ++rejected_inputs_;
       late = true;
+      status = SafeStateRule::Command::Rejected;
     }
   } else {
     ++late_commands_;
     late = true;
-    ++missing_streak_;
     spdlog::debug("command {} late: holding the previous one", k);
   }
   // Controller lost: after `safe_state_periods` periods without a command the actuators go to
   // the safe state, zero force (the passive suspension), until commands come back.
-  const bool missing = missing_streak_ >= static_cast<unsigned long long>(config_.settings.safe_state_periods);
-  if (missing) {
-    if (missing_streak_ == static_cast<unsigned long long>(config_.settings.safe_state_periods)) {
-      spdlog::warn("no command for {} periods: actuators to the safe state (zero force)", missing_streak_);
-    }
-    u = {0.0, 0.0};
-  } else if (got && safe_state_) {
+  const SafeStateRule::Verdict safe = safe_state_.update(status);
+  const bool missing = safe.safe_state;
+  if (missing) u = {0.0, 0.0};
+  if (safe.change == SafeStateRule::Change::Entered) {
+    spdlog::warn("no command for {} periods: actuators to the safe state (zero force)", safe_state_.missing_streak());
+  } else if (safe.change == SafeStateRule::Change::Left) {
     spdlog::info("commands are back: actuators follow the controller again");
   }
-  safe_state_ = missing;
   u_held_ = u;
   const double t0 = k * period_s_, t1 = (k + 1) * period_s_;
   const int flag = run_.core->step(u, t0, t1);
@@ -389,13 +388,13 @@ void PlantNode::publish_health() {
   const auto lat = round_trip_us_.summary();
   using dds::HealthState;
   const HealthState state = !run_.started ? HealthState::Ready
-                            : safe_state_  ? HealthState::Degraded
+                            : safe_state_.safe_state() ? HealthState::Degraded
                                            : HealthState::Running;
   health_.state(static_cast<unsigned char>(state));
   std::string detail = run_.core ? ("run " + std::to_string(run_.id) + " '" + run_.case_name + "' t = " +
                                     std::to_string(run_.k * period_s_).substr(0, 8) + " s")
                                  : std::string("idle");
-  if (run_.started && safe_state_) detail = "no controller: actuators at zero force; " + detail;
+  if (run_.started && safe_state_.safe_state()) detail = "no controller: actuators at zero force; " + detail;
   if (schedule_.overruns() > 0 && now - schedule_.last_overrun_ns() < 1000000000LL) {
     detail = "plant behind its schedule (" + std::to_string(schedule_.overruns()) + " re-anchors); " + detail;
   }

@@ -31,6 +31,7 @@
 #include "aftc/component_settings.hpp"
 #include "aftc/scenario.hpp"
 #include "realtime_schedule.hpp"
+#include "safe_state.hpp"
 
 namespace aftc::plant {
 
@@ -109,8 +110,8 @@ class PlantNode {
   aftc_msgs::PlantTruth truth_;
   aftc_msgs::ComponentHealth health_;
   LatencyStats round_trip_us_;
-  unsigned long long late_commands_ = 0, rejected_inputs_ = 0, missing_streak_ = 0;
-  bool safe_state_ = false;  ///< actuators at zero force because the controller is silent
+  unsigned long long late_commands_ = 0, rejected_inputs_ = 0;
+  SafeStateRule safe_state_;  ///< actuators at zero force while the controller is silent (safe_state.hpp)
   std::mutex writer_mutex_;  ///< guards the controller-writer lock below
   eprosima::fastrtps::rtps::InstanceHandle_t controller_writer_;
   bool controller_writer_set_ = false;
