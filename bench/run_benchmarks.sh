@@ -50,10 +50,11 @@ stop_components() { for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null || tru
   echo
   echo "Sensor-to-command: from the plant publishing sample k to the controller publishing command k"
   echo "(CLOCK_MONOTONIC, same host). Late: the command missed its budget (80 % of a period) and the"
-  echo "plant held the previous one."
+  echo "plant held the previous one. Real-time factor: simulated over wall time of the run (1.00: the"
+  echo "plant kept its schedule; below 1: it fell behind and re-anchored, see README timing modes)."
   echo
-  echo "| rate | scheduling | samples | late commands | sensor-to-command p50 | p99 | p99.9 | max | deadline misses (plant reader) |"
-  echo "|---|---|---|---|---|---|---|---|---|"
+  echo "| rate | scheduling | samples | real-time factor | late commands | sensor-to-command p50 | p99 | p99.9 | max | deadline misses (plant reader) |"
+  echo "|---|---|---|---|---|---|---|---|---|---|"
 } > "$out.tmp"
 
 for sched in normal fifo; do
@@ -77,7 +78,7 @@ import json, sys
 r = json.load(open(sys.argv[1])); t = r["transport"]["cases"][0]; l = t["sensor_to_command_us"]
 n = max(1, t["samples"])
 sched = "normal" if sys.argv[3] == "normal" else "SCHED_FIFO 50"
-print(f"| {int(sys.argv[2])/1000:g} kHz | {sched} | {t['samples']} | {t['late_commands']} ({100*t['late_commands']/n:.2f}%) | "
+print(f"| {int(sys.argv[2])/1000:g} kHz | {sched} | {t['samples']} | {t['steps_per_s'] / int(sys.argv[2]):.2f} | {t['late_commands']} ({100*t['late_commands']/n:.2f}%) | "
       f"{l['p50']:.0f} us | {l['p99']:.0f} us | {l['p999']:.0f} us | {l['max']:.0f} us | {t['deadline_missed']['plant_reader']} |")
 PY
   rm -rf "$work/rt$rate"
@@ -106,13 +107,16 @@ cat >> "$out.tmp" <<'TXT'
 
 ## Reading the figures
 
-- Targets of issue 4: at 1 kHz p99 below 500 us with at most 0.1 % late commands — met with
-  `--rt-priority 50` (SCHED_FIFO for plant, observer and controller); with normal scheduling p99
-  is still below 500 us but 0.3-0.4 % of the commands miss the 800 us budget (preemption on 2
-  shared cores). 2 kHz works with SCHED_FIFO (0.2 % late). 5 kHz does not: one
-  plant -> controller -> plant round trip (two DDS hops plus the CVODE step) takes longer than
-  the 200 us period on this machine, so nearly every command is late and the plant holds the
-  previous one (and under SCHED_FIFO the normal-priority recorder falls behind: the run is cut).
+- Targets of issue 4: at 1 kHz p99 below 500 us with at most 0.1 % late commands — p99 is
+  below 500 us in every run; late commands vary from run to run on this shared VM: with
+  `--rt-priority 50` (SCHED_FIFO for plant, observer and controller) 0-0.3 % (two runs on
+  2026-12-12: 0.28 % and 0.00 %), with normal scheduling 0.3-0.6 % (preemption on 2 shared
+  cores). 2 kHz keeps real time with 0.03-0.3 % late. 5 kHz does not: one plant -> controller ->
+  plant round trip (two DDS hops plus the CVODE step) takes about as long as the 200 us period,
+  so the plant, which gives every command its budget from the sample's publication, falls
+  behind its schedule and re-anchors it: it runs at about half of real time (real-time factor
+  0.5) with 10-12 % of the commands late (and under SCHED_FIFO the normal-priority recorder falls
+  behind: the run is cut).
 - Lockstep runs at about 3.5x real time, below the 10x target: each step needs two DDS hops on
   the critical path (command k -> plant, sample k+1 -> controller; the observer's estimate travels
   in parallel), about 140 us each way on this VM with four processes on two cores. The single
