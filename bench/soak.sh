@@ -48,6 +48,9 @@ sim_t() { local t; t=$(tail -n 2 "$csv" 2>/dev/null | head -n 1 | cut -d, -f1) |
 for _ in $(seq 600); do awk -v a="$(sim_t)" 'BEGIN{exit !(a > 0.5)}' && break; sleep 0.1; done
 t0=$(awk -v w="${EPOCHREALTIME}" -v s="$(sim_t)" 'BEGIN{printf "%.3f", w - s - 0.1}')  # CSV lags ~0.1 s
 at() { local d; d=$(awk -v t0="$t0" -v t="$1" -v w="${EPOCHREALTIME}" 'BEGIN{d = t0 + t - w; if (d < 0) d = 0; printf "%.3f", d}'); sleep "$d"; }
+# CLOCK_MONOTONIC [ns], the clock of the recording's stamp_ns: events are placed in simulated
+# time by it (the plant's simulated time lags the wall clock after it re-anchored its schedule).
+mono_ns() { /usr/bin/python3 -c 'import time; print(time.monotonic_ns())'; }
 sim_now() { awk -v t0="$t0" -v w="${EPOCHREALTIME}" 'BEGIN{printf "%.3f", w - t0}'; }
 events="["; n=0
 for ((t = period; t < duration - 5; t += period)); do
@@ -57,15 +60,15 @@ for ((t = period; t < duration - 5; t += period)); do
     1) comp=controller; sig=SIGKILL;;
     2) comp=observer; sig=SIGSTOP;;
   esac
-  t_kill=$(sim_now)
+  t_kill=$(sim_now); s_kill=$(mono_ns)
   if [ "$sig" = SIGKILL ]; then kill -KILL "${pid[$comp]}"; wait "${pid[$comp]}" 2>/dev/null || true; else kill -STOP "${pid[$comp]}"; fi
   at "$((t + 1))"
+  t_restart=$(sim_now); s_restart=$(mono_ns)  # just before: python's own start-up is not counted
   if [ "$sig" = SIGKILL ]; then start "$comp"; else kill -CONT "${pid[$comp]}"; fi
-  t_restart=$(sim_now)
   [ $n -gt 0 ] && events+=","
-  events+="{\"component\": \"$comp\", \"signal\": \"$sig\", \"t_kill\": $t_kill, \"t_restart\": $t_restart}"
+  events+="{\"component\": \"$comp\", \"signal\": \"$sig\", \"stamp_kill_ns\": $s_kill, \"stamp_restart_ns\": $s_restart}"
   n=$((n + 1))
-  echo "$(date +%T) t = $t_kill s: $sig $comp, back at t = $t_restart s"
+  echo "$(date +%T) t ~ $t_kill s (wall clock since start): $sig $comp, back at ~ $t_restart s"
 done
 events+="]"; echo "$events" > "$work/events.json"
 wait "$run_pid" || echo "the supervisor's run failed (see $work/supervisor.log)"

@@ -351,6 +351,7 @@ void PlantNode::advance_locked(bool got, const aftc_msgs::ForceCommand& cmd) {
   truth_.fault_n() = {s.fault_n[0], s.fault_n[1]};
   truth_.command_late(late);
   truth_.command_missing(missing);
+  truth_.sample_stamp_ns(sample_.stamp_ns());  // sample k: the last one published
   if (got) {  // else the previous command's fields stay: it is the one held
     truth_.uN() = cmd.uN();
     truth_.uC() = cmd.uC();

@@ -173,6 +173,7 @@ SimRecord to_record(const aftc_msgs::PlantTruth& m, double fault_unit_n) {
   r.estimate_age = static_cast<long long>(m.seq()) - static_cast<long long>(m.estimate_seq());
   r.command_late = m.command_late();
   r.command_missing = m.command_missing();
+  r.stamp_ns = m.sample_stamp_ns();
   return r;
 }
 

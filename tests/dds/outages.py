@@ -17,6 +17,7 @@ Rules (README, degraded modes), in loop periods:
   - after SAFE periods without a command the plant applies zero force.
 """
 import argparse
+import bisect
 import csv
 import json
 import sys
@@ -110,6 +111,15 @@ def check(rows, min_estimate_outages, min_command_outages):
     print(f"{late} late or missing commands in {len(rows)} periods")
 
 
+def sim_time_at(rows, stamp_ns):
+    """Simulated time of the first sample the plant published at or after the wall time stamp_ns
+    (CLOCK_MONOTONIC; the recording's stamp_ns column). After the plant fell behind its schedule
+    and re-anchored it, simulated time lags the wall clock: events are placed by their stamps."""
+    stamps = [int(r["stamp_ns"]) for r in rows]
+    i = bisect.bisect_left(stamps, stamp_ns)
+    return F(rows[min(i, len(rows) - 1)], "t")
+
+
 def report(rows, events, rate_hz=1000.0, expected=0):
     """One line per event: the outage it caused, how fast it was noticed, how long recovery took.
     Works on recordings with lost samples (sample indices from the times, not row numbers)."""
@@ -120,6 +130,8 @@ def report(rows, events, rate_hz=1000.0, expected=0):
              "|---|---|---|---|---|---|"]
     detect, recover = {"observer": [], "controller": []}, {"observer": [], "controller": []}
     for e in events:
+        if "stamp_kill_ns" in e:  # wall-clock stamps -> simulated times of the recording
+            e = dict(e, t_kill=sim_time_at(rows, e["stamp_kill_ns"]), t_restart=sim_time_at(rows, e["stamp_restart_ns"]))
         t_kill = e["t_kill"]
         k_kill = int(round(t_kill * rate_hz))
         outs = est if e["component"] == "observer" else cmd
@@ -161,7 +173,8 @@ def main():
     ap.add_argument("--rate", type=float, default=1000.0)
     ap.add_argument("--min-estimate-outages", type=int, default=0)
     ap.add_argument("--min-command-outages", type=int, default=0)
-    ap.add_argument("--events", help="report: JSON list of {component, signal, t_kill, t_restart}")
+    ap.add_argument("--events", help="report: JSON list of {component, signal, t_kill, t_restart} or "
+                                     "{component, signal, stamp_kill_ns, stamp_restart_ns} (CLOCK_MONOTONIC)")
     ap.add_argument("--stale", type=int, default=STALE, help="controller.estimate_stale_samples of the run")
     ap.add_argument("--settle", type=int, default=SETTLE, help="controller.settle_samples of the run")
     ap.add_argument("--safe", type=int, default=SAFE, help="plant.safe_state_periods of the run")

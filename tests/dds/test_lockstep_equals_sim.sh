@@ -12,7 +12,10 @@ supervisor --gains "$WORK/gains.yaml" --wait 30 run "$SCEN" --out "$WORK/dds" > 
 # The run directory has what aftc-sim writes, plus transport statistics.
 for c in passive_nofault passive_fault I_nofault I_fault II_nofault II_fault; do
   [ "$(wc -l < "$WORK/dds/$c.csv")" -eq 10001 ] || fail "$c.csv incomplete"
-  cmp -s "$WORK/dds/$c.csv" "$WORK/sim/$c.csv" || fail "$c.csv differs from aftc-sim's"
+  # Every column but the last (stamp_ns: the wall time of the DDS run's samples, 0 in aftc-sim).
+  [ "$(head -n 1 "$WORK/dds/$c.csv" | rev | cut -d, -f1 | rev)" = stamp_ns ] || fail "$c.csv: stamp_ns is not the last column"
+  cmp -s <(sed 's/,[^,]*$//' "$WORK/dds/$c.csv") <(sed 's/,[^,]*$//' "$WORK/sim/$c.csv") || fail "$c.csv differs from aftc-sim's"
+  awk -F, 'NR > 1 && $NF <= 0 { exit 1 }' "$WORK/dds/$c.csv" || fail "$c.csv: a sample without its wall stamp"
 done
 [ "$(json "$WORK/dds/report.json" "j['transport']['cases'][0]['samples']")" = 10000 ] || fail "transport statistics missing"
 echo "lockstep over DDS equals aftc-sim bit for bit"

@@ -30,6 +30,7 @@ struct SimRecord {
   long long estimate_age = 0;   ///< samples between this sample and the estimate used
   bool command_late = false;    ///< the plant held the previous command (none in time)
   bool command_missing = false; ///< no controller: the actuators were in the safe state
+  long long stamp_ns = 0;       ///< DDS runs: CLOCK_MONOTONIC when the plant published it (0 here)
 };
 
 /// The indicators of report.json ("rms" keys), in this order.
