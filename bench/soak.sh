@@ -79,8 +79,9 @@ wait "$run_pid" || echo "the supervisor's run failed (see $work/supervisor.log)"
   echo "Class-C random road at 20 km/h, Controller II compensating a 300 N offset fault on both actuators."
   echo "Events in turn: observer SIGKILL, controller SIGKILL, observer SIGSTOP; restarted (SIGCONT) 1 s later."
   echo "\"noticed after\" counts loop periods from the component's last output to the first sample handled"
-  echo "in the degraded mode; event times are the wall clock since the run's start (the plant runs on absolute"
-  echo "deadlines; +- 0.05 s)."
+  echo "in the degraded mode. Event times are simulated times: of the first sample the plant published after"
+  echo "the event (CLOCK_MONOTONIC stamps of the recording); they fall behind the wall clock whenever the plant"
+  echo "fell behind its schedule and re-anchored it."
   echo
   python3 "$here/tests/dds/outages.py" report "$csv" --events "$work/events.json" --samples $((duration * 1000)) \
     > "$work/report.txt" 2>&1 && rc=0 || rc=$?
