@@ -50,11 +50,14 @@ stop_components() { for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null || tru
   echo
   echo "Sensor-to-command: from the plant publishing sample k to the controller publishing command k"
   echo "(CLOCK_MONOTONIC, same host). Late: the command missed its budget (80 % of a period) and the"
-  echo "plant held the previous one. Real-time factor: simulated over wall time of the run (1.00: the"
-  echo "plant kept its schedule; below 1: it fell behind and re-anchored, see README timing modes)."
+  echo "plant held the previous one. Plant late samples: the plant itself published a sample more than the"
+  echo "budget after its due time (its own real-time miss, not counted against the controller; % of the run's"
+  echo "10 s of samples, also when the recording was cut); re-anchors:"
+  echo "it was more than 20 periods behind and moved its schedule. Real-time factor: simulated over wall"
+  echo "time of the run (1.00: the plant kept its schedule)."
   echo
-  echo "| rate | scheduling | samples | real-time factor | late commands | sensor-to-command p50 | p99 | p99.9 | max | deadline misses (plant reader) |"
-  echo "|---|---|---|---|---|---|---|---|---|---|"
+  echo "| rate | scheduling | samples | real-time factor | late commands | plant late samples / re-anchors | sensor-to-command p50 | p99 | p99.9 | max | deadline misses (plant reader) |"
+  echo "|---|---|---|---|---|---|---|---|---|---|---|"
 } > "$out.tmp"
 
 for sched in normal fifo; do
@@ -79,6 +82,7 @@ r = json.load(open(sys.argv[1])); t = r["transport"]["cases"][0]; l = t["sensor_
 n = max(1, t["samples"])
 sched = "normal" if sys.argv[3] == "normal" else "SCHED_FIFO 50"
 print(f"| {int(sys.argv[2])/1000:g} kHz | {sched} | {t['samples']} | {t['steps_per_s'] / int(sys.argv[2]):.2f} | {t['late_commands']} ({100*t['late_commands']/n:.2f}%) | "
+      f"{t['plant_late_samples']} ({100*t['plant_late_samples']/(10*int(sys.argv[2])):.2f}%) / {t['plant_schedule_overruns']} | "
       f"{l['p50']:.0f} us | {l['p99']:.0f} us | {l['p999']:.0f} us | {l['max']:.0f} us | {t['deadline_missed']['plant_reader']} |")
 PY
   rm -rf "$work/rt$rate"
@@ -109,14 +113,16 @@ cat >> "$out.tmp" <<'TXT'
 
 - Targets of issue 4: at 1 kHz p99 below 500 us with at most 0.1 % late commands — p99 is
   below 500 us in every run; late commands vary from run to run on this shared VM: with
-  `--rt-priority 50` (SCHED_FIFO for plant, observer and controller) 0-0.3 % (two runs on
-  2026-12-12: 0.28 % and 0.00 %), with normal scheduling 0.3-0.6 % (preemption on 2 shared
-  cores). 2 kHz keeps real time with 0.03-0.3 % late. 5 kHz does not: one plant -> controller ->
-  plant round trip (two DDS hops plus the CVODE step) takes about as long as the 200 us period,
-  so the plant, which gives every command its budget from the sample's publication, falls
-  behind its schedule and re-anchors it: it runs at about half of real time (real-time factor
-  0.5) with 10-12 % of the commands late (and under SCHED_FIFO the normal-priority recorder falls
-  behind: the run is cut).
+  `--rt-priority 50` (SCHED_FIFO for plant, observer and controller) 0-0.3 % (four runs on
+  2026-12-12: 0.28 %, 0.00 %, 0.02 %, 0.01 %), with normal scheduling 0.1-0.6 % (preemption on 2
+  shared cores). Late commands count only the controller's misses; the plant's own (a sample published
+  more than the budget after its due time) are the next column: at 1 kHz 0-0.2 %. 2 kHz keeps
+  real time (late commands 0.03-0.4 %, plant late samples up to 2 % with normal scheduling).
+  5 kHz does not: one plant -> controller -> plant round trip (two DDS hops plus the CVODE step)
+  takes about as long as the 200 us period, so the plant, which gives every command its budget
+  from the sample's publication, is late on nearly every sample, re-anchors its schedule
+  thousands of times and runs at about half of real time (and under SCHED_FIFO the
+  normal-priority recorder falls behind: the run is cut).
 - Lockstep runs at about 3.5x real time, below the 10x target: each step needs two DDS hops on
   the critical path (command k -> plant, sample k+1 -> controller; the observer's estimate travels
   in parallel), about 140 us each way on this VM with four processes on two cores. The single

@@ -81,7 +81,7 @@ wait "$run_pid" || echo "the supervisor's run failed (see $work/supervisor.log)"
   echo "\"noticed after\" counts loop periods from the component's last output to the first sample handled"
   echo "in the degraded mode. Event times are simulated times: of the first sample the plant published after"
   echo "the event (CLOCK_MONOTONIC stamps of the recording); they fall behind the wall clock whenever the plant"
-  echo "fell behind its schedule and re-anchored it."
+  echo "fell behind its schedule and re-anchored it. Recovery times are wall-clock seconds from the restart."
   echo
   python3 "$here/tests/dds/outages.py" report "$csv" --events "$work/events.json" --samples $((duration * 1000)) \
     > "$work/report.txt" 2>&1 && rc=0 || rc=$?

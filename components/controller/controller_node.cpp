@@ -198,6 +198,8 @@ int ControllerNode::run(const std::atomic<bool>& stop) {
         dds::report_refused_run(health_.message(), control->run_id(), reason);
         spdlog::error("run {} refused: {}", control->run_id(), reason);
         control.reset();  // carries on as it was
+      } else {
+        dds::clear_refusal(health_.message());
       }
     }
     if (control && static_cast<dds::RunAction>(control->action()) != dds::RunAction::Stop) {

@@ -193,6 +193,8 @@ int ObserverNode::run(const std::atomic<bool>& stop) {
         dds::report_refused_run(health_.message(), control->run_id(), reason);
         spdlog::error("run {} refused: {}", control->run_id(), reason);
         control.reset();  // carries on as it was
+      } else {
+        dds::clear_refusal(health_.message());
       }
     }
     if (control) {

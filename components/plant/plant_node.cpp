@@ -141,8 +141,7 @@ bool PlantNode::try_prepare(unsigned run_id, dds::Timing timing, double duration
     prepare(run_id, timing, duration_s, name);
     return true;
   } catch (const std::exception& e) {  // e.g. a road file gone since start, or no memory for the road
-    run_.started = false;
-    run_.core.reset();
+    // prepare() builds everything before it changes any state: the plant carries on as it was.
     dds::report_refused_run(health_, run_id, std::string("cannot prepare the run: ") + e.what());
     spdlog::error("run {} refused: cannot prepare it: {}", run_id, e.what());
     return false;
@@ -218,6 +217,7 @@ void PlantNode::handle_controls() {
   if (needs_prepare && !try_prepare(control->run_id(), timing, control->duration_s(), std::string(control->case_name()))) {
     return;
   }
+  dds::clear_refusal(health_);
   if (action == dds::RunAction::Start) {
     if (!run_.started) {
       run_.started = true;
@@ -416,6 +416,8 @@ void PlantNode::publish_health() {
   health_.late_commands(late_commands_);
   health_.rejected_inputs(rejected_inputs_ + foreign_commands_ + clamped_commands_);
   health_.callback_errors(participant_->callback_errors());
+  health_.late_samples(schedule_.late_publications());
+  health_.schedule_overruns(schedule_.overruns());
   health_.latency_p50_us(lat.p50);
   health_.latency_p99_us(lat.p99);
   health_.latency_max_us(lat.max);

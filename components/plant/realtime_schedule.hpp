@@ -25,6 +25,7 @@ class RealtimeSchedule {
   void start(unsigned long long first_k, long long now_ns) noexcept {
     t0_ns_ = now_ns - offset_ns(first_k);
     overruns_ = 0;
+    late_publications_ = 0;
     last_overrun_ns_ = 0;
   }
 
@@ -40,6 +41,7 @@ class RealtimeSchedule {
   /// sample k is due now, and the overrun counted.
   long long publish_at_ns(unsigned long long k, long long now_ns) noexcept {
     const long long due = due_ns(k);
+    if (now_ns - due > budget_ns_) ++late_publications_;  // a real-time miss of the plant itself
     if (now_ns - due > max_lag_ns_) {
       t0_ns_ += now_ns - due;
       ++overruns_;
@@ -50,6 +52,9 @@ class RealtimeSchedule {
   }
 
   unsigned long long overruns() const noexcept { return overruns_; }
+  /// Samples published more than the budget after their due time (caught up or re-anchored):
+  /// the plant's own real-time misses, which do not count against the controller.
+  unsigned long long late_publications() const noexcept { return late_publications_; }
   long long last_overrun_ns() const noexcept { return last_overrun_ns_; }
 
  private:
@@ -62,6 +67,7 @@ class RealtimeSchedule {
   long long max_lag_ns_;
   long long t0_ns_ = 0;
   unsigned long long overruns_ = 0;
+  unsigned long long late_publications_ = 0;
   long long last_overrun_ns_ = 0;
 };
 

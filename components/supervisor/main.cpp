@@ -166,7 +166,10 @@ int cmd_status(const Options& o, bool watch) {
 // ---------------------------------------------------------------- run
 int cmd_run(const Options& o) {
   Scenario s = load_scenario(o.run_scenario);
-  if (o.common.rate_hz > 0) s.rate_hz = o.common.rate_hz;  // --rate given: it overrides the scenario's rate_hz
+  if (o.common.rate_hz > 0) {  // --rate given: it overrides the scenario's rate_hz (and a record rate equal to it)
+    if (s.record_rate_hz == s.rate_hz) s.record_rate_hz = o.common.rate_hz;
+    s.rate_hz = o.common.rate_hz;
+  }
   if (std::abs(s.record_rate_hz - s.rate_hz) > 1e-9) {
     throw ConfigError(o.run_scenario, "record_rate_hz", std::to_string(s.record_rate_hz),
                       "a run over DDS records one sample per loop period: record_rate_hz must equal rate_hz");
@@ -248,6 +251,8 @@ int cmd_run(const Options& o) {
       if (answered && link.health().at(comp).msg.refused_run_id() == run_id) {
         std::fprintf(stderr, "aftc-supervisor: %s refused case %s: %s\n", comp.c_str(), c.name.c_str(),
                      std::string(link.health().at(comp).msg.refusal_reason()).c_str());
+        rcmsg.action(static_cast<unsigned char>(dds::RunAction::Stop));  // the others prepared it: undo
+        link.send(rcmsg);
         return app::kExitUsage;
       }
       if (!answered) {
@@ -308,6 +313,10 @@ int cmd_run(const Options& o) {
                          {"samples", stats.samples},
                          {"missing_samples", stats.missing_truth},
                          {"late_commands", stats.late_commands},
+                         // The plant's own real-time misses (its health at the end of the case):
+                         // samples it published late, times it re-anchored its schedule.
+                         {"plant_late_samples", h.count("plant") ? h.at("plant").msg.late_samples() : 0},
+                         {"plant_schedule_overruns", h.count("plant") ? h.at("plant").msg.schedule_overruns() : 0},
                          {"wall_s", wall},
                          {"steps_per_s", stats.samples / std::max(1e-9, wall)},
                          {"sensor_to_command_us", {{"p50", stats.sensor_to_command_us.p50},

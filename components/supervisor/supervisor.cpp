@@ -283,6 +283,8 @@ nlohmann::ordered_json status_json(const SupervisorLink& link, double alive_s) {
         {"late_commands", h.late_commands()},
         {"rejected_inputs", h.rejected_inputs()},
         {"callback_errors", h.callback_errors()},
+        {"late_samples", h.late_samples()},
+        {"schedule_overruns", h.schedule_overruns()},
         {"latency_us", {{"p50", h.latency_p50_us()}, {"p99", h.latency_p99_us()}, {"max", h.latency_max_us()}}},
         {"fault_commands_received", h.fault_commands_received()},
         {"last_fault_command", {{"id", std::string(h.last_fault_command_id())},

@@ -129,6 +129,13 @@ def report(rows, events, rate_hz=1000.0, expected=0):
     lines = ["| t [s] | event | noticed after | safe action | restarted at [s] | recovered after restart [s] |",
              "|---|---|---|---|---|---|"]
     detect, recover = {"observer": [], "controller": []}, {"observer": [], "controller": []}
+    def after_restart(row, e):
+        """Recovery time [s] from the restart to `row`: in wall time when the events carry stamps
+        (the plant may have lost simulated time around the restart), else in simulated time."""
+        if "stamp_restart_ns" in e:
+            return (int(rows[row]["stamp_ns"]) - e["stamp_restart_ns"]) * 1e-9
+        return F(rows[row], "t") - e["t_restart"]
+
     for e in events:
         if "stamp_kill_ns" in e:  # wall-clock stamps -> simulated times of the recording
             e = dict(e, t_kill=sim_time_at(rows, e["stamp_kill_ns"]), t_restart=sim_time_at(rows, e["stamp_restart_ns"]))
@@ -143,13 +150,13 @@ def report(rows, events, rate_hz=1000.0, expected=0):
         if e["component"] == "observer":
             noticed = I(rows[a], "estimate_age") * ms  # the newest estimate's age when the controller gave up on it
             back = resumption(rows, b)
-            rec = (F(rows[back], "t") - e["t_restart"]) if back is not None else float("nan")
+            rec = after_restart(back, e) if back is not None else float("nan")
             lines.append(f"| {t_kill:.1f} | {e['signal']} observer | {noticed:.0f} ms after its last estimate | "
                          f"Controller I | {e['t_restart']:.1f} | {rec:.2f} (compensation back) |")
         else:
             first_missing = next((k for k in range(a, b) if I(rows[k], "command_missing")), None)
             noticed = (ks[first_missing] - ks[a] + 1) * ms if first_missing is not None else float("nan")
-            rec = (F(rows[b], "t") - e["t_restart"]) if b < len(rows) else float("nan")
+            rec = after_restart(b, e) if b < len(rows) else float("nan")
             lines.append(f"| {t_kill:.1f} | {e['signal']} controller | {noticed:.0f} ms after its last command | "
                          f"zero force | {e['t_restart']:.1f} | {rec:.2f} (commands back) |")
         detect[e["component"]].append(noticed)

@@ -2,8 +2,8 @@
 # The degraded modes' detection bounds, measured in a recorded real-time run at 1 kHz (the
 # supervisor records every sample, with the estimate's age and the plant's command state), while
 # this test freezes (SIGSTOP/SIGCONT) and kills (SIGKILL, restart) the observer and kills and
-# restarts, then freezes the controller. Bounds are in loop periods: the plant steps on absolute 1 ms deadlines,
-# so they are wall-time bounds too, and they do not depend on how loaded the machine is.
+# restarts, then freezes the controller. Bounds are in loop periods (samples): they do not depend on
+# how loaded the machine is (in wall time they stretch only when the plant itself falls behind).
 #   observer lost  : no command ever uses an estimate older than `estimate_stale_samples` periods (Controller I only,
 #                    estimate_valid = 0, uC = 0 from the first such sample on); frozen for 2.5 s
 #                    (longer than the lease), it re-aligns on the samples there and re-converges

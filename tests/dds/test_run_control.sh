@@ -54,6 +54,16 @@ supervisor --gains "$WORK/gains.yaml" --wait 30 run "$SCEN" --timing lockstep --
 [ "$(json "$WORK/run/report.json" "j['transport']['cases'][0]['samples']")" = 3000 ] \
   || fail "expected 3000 samples at 500 Hz: $(json "$WORK/run/report.json" "j['transport']['cases'][0]")"
 grep -q "500 Hz" "$WORK/controller.log" || fail "the controller did not start at the scenario's 500 Hz"
+# An accepted run clears the refusal in the health.
+supervisor --wait 5 status --json > "$WORK/after.json"
+[ "$(json "$WORK/after.json" "j['components']['plant']['refused_run']['run_id']")" = 0 ] || fail "the refusal outlived an accepted run"
+# --rate overrides a scenario's rate_hz (here the shipped 1 kHz, no record_rate_hz written).
+sed -e 's/^duration_s: 10$/duration_s: 6/' -e "s|^vehicle: \.\./config/|vehicle: $SRC/deploy/config/|" \
+    "$SRC/deploy/scenarios/paper-bump.yaml" > "$WORK/bump1k.yaml"
+printf 'cases: [{controller: II, fault: true}]\n' >> "$WORK/bump1k.yaml"
+supervisor --gains "$WORK/gains.yaml" --rate 500 --wait 30 run "$WORK/bump1k.yaml" --timing lockstep --out "$WORK/run_rate" \
+  > "$WORK/run_rate.out" 2>&1 || fail "supervisor run --rate 500 failed: $(tail -n 5 "$WORK/run_rate.out")"
+[ "$(json "$WORK/run_rate/report.json" "j['transport']['cases'][0]['samples']")" = 3000 ] || fail "--rate 500: expected 3000 samples"
 
 # A controller at another rate than the scenario's: refused at prepare, supervisor exits 2.
 kill -TERM "$PID_controller"; wait "$PID_controller" 2>/dev/null || true
@@ -63,6 +73,7 @@ supervisor --gains "$WORK/gains.yaml" --wait 30 run "$SCEN" --timing lockstep --
 rc=$?
 set -e
 [ $rc -eq 2 ] || fail "a controller at 1000 Hz for a 500 Hz scenario: expected exit 2, got $rc: $(tail -n 5 "$WORK/mismatch.out")"
-grep -q "controller refused case II_fault: the run needs 500" "$WORK/mismatch.out" \
+grep -q "controller refused case II_fault: the run needs 500 Hz, this component runs at 1000 Hz (--rate, rate_hz)" "$WORK/mismatch.out" \
   || fail "the refusal does not name the controller and the rate: $(cat "$WORK/mismatch.out")"
+grep -q "run .* stopped at sample 0" "$WORK/plant.log" || fail "the supervisor did not undo the prepared case after the refusal"
 echo "run control checks passed"

@@ -24,6 +24,10 @@ TEST(RealtimeSchedule, OnTimeSamplesAreDueEveryPeriodWithTheBudgetAfterIt) {
   // Published early (cannot happen, but the due time bounds it from below).
   EXPECT_EQ(s.command_deadline_ns(3, kStart), kStart + 3 * kMs + 800000);
   EXPECT_EQ(s.overruns(), 0u);
+  EXPECT_EQ(s.late_publications(), 0u);
+  // Step 3 done 0.9 ms after sample 4 was due: published late (beyond the 0.8 ms budget).
+  EXPECT_EQ(s.publish_at_ns(4, kStart + 4 * kMs + 900000), kStart + 4 * kMs + 900000);
+  EXPECT_EQ(s.late_publications(), 1u);
 }
 
 TEST(RealtimeSchedule, AShortStallIsCaughtUpWithoutCountingTheControllerLate) {
@@ -39,6 +43,8 @@ TEST(RealtimeSchedule, AShortStallIsCaughtUpWithoutCountingTheControllerLate) {
   // The schedule is kept: later samples are due on the old ticks until the plant has caught up.
   EXPECT_EQ(s.due_ns(12), kStart + 12 * kMs);
   EXPECT_EQ(s.overruns(), 0u);
+  // The plant's own miss is counted (not the controller's): sample 11 went out 6 ms late.
+  EXPECT_EQ(s.late_publications(), 1u);
 }
 
 TEST(RealtimeSchedule, ALongStallReAnchorsTheScheduleAndIsCounted) {

@@ -37,7 +37,7 @@ std::string run_control_problem(const aftc_msgs::RunControl& c, double loop_rate
   }
   if (!std::isfinite(c.rate_hz()) || std::abs(c.rate_hz() - loop_rate_hz) > 1e-6 * loop_rate_hz) {
     char text[160];
-    std::snprintf(text, sizeof text, "the run needs %g Hz, this component runs at %g Hz (start it with that --rate or the scenario's rate_hz)",
+    std::snprintf(text, sizeof text, "the run needs %g Hz, this component runs at %g Hz (--rate, rate_hz)",
                   c.rate_hz(), loop_rate_hz);
     return text;
   }
@@ -46,7 +46,12 @@ std::string run_control_problem(const aftc_msgs::RunControl& c, double loop_rate
 
 void report_refused_run(aftc_msgs::ComponentHealth& health, unsigned run_id, const std::string& reason) {
   health.refused_run_id(run_id);
-  health.refusal_reason(reason.substr(0, 95));
+  health.refusal_reason(reason.substr(0, 255));
+}
+
+void clear_refusal(aftc_msgs::ComponentHealth& health) {
+  health.refused_run_id(0);
+  health.refusal_reason("");
 }
 
 std::string to_fault_event(const aftc_msgs::FaultCommand& c, FaultEvent& out) {
