@@ -87,7 +87,16 @@ done
 # Positive control: the controller's identity may read sensor samples.
 "$ROGUE" read-sensor "$DOMAIN" "$PREFIX" "$QOS" 20 "$SEC" controller > "$WORK/control.out" 2>&1 \
   || { cat "$WORK/control.out"; fail "a certified reader could not read sensor samples (the probe is broken)"; }
-received() { supervisor "${SECURE[@]}" status --json > "$WORK/st.json"; json "$WORK/st.json" "j['components']['plant']['fault_commands_received']"; }
+# The plant's count of fault commands, from a fresh secured status query: its secure matching
+# takes up to seconds (longer than one query waits under load), so the query is repeated (bounded).
+received() {
+  local v
+  for _ in $(seq 10); do
+    supervisor "${SECURE[@]}" status --json > "$WORK/st.json" 2>/dev/null || true
+    v=$(json "$WORK/st.json" "j['components']['plant']['fault_commands_received']" 2>/dev/null) && { echo "$v"; return 0; }
+  done
+  fail "10 secured status queries did not hear the plant: $(cat "$WORK/st.json")"
+}
 before="$(received)"
 # The intruders, in parallel, each given 8 s (longer than the control needed to match).
 probe() {  # NAME EXPECTED_RC ARGS...
