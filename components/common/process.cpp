@@ -104,6 +104,17 @@ VehicleConfig vehicle_config(const CommonOptions& o) {
   return VehicleConfig{};
 }
 
+bool refuse_run_control(const aftc_msgs::RunControl& control, aftc_msgs::ComponentHealth& health, double loop_rate_hz) {
+  const std::string reason = dds::run_control_problem(control, loop_rate_hz);
+  if (reason.empty()) {
+    dds::clear_refusal(health);
+    return false;
+  }
+  dds::report_refused_run(health, control.run_id(), reason);
+  spdlog::error("run {} refused: {}", control.run_id(), reason);
+  return true;
+}
+
 ComponentSettings component_settings(const CommonOptions& o) {
   return o.settings.empty() ? ComponentSettings{} : load_component_settings(o.settings);
 }

@@ -9,6 +9,7 @@
 #include "aftc/component_settings.hpp"
 #include "aftc/design.hpp"
 #include "aftc/dds/participant.hpp"
+#include "aftc/dds/topics.hpp"
 #include "aftc/scenario.hpp"
 
 namespace aftc::app {
@@ -71,6 +72,11 @@ double loop_rate_hz(const CommonOptions& o, const Scenario* scenario);
 
 /// The design: loaded from --gains (refused unless it matches the vehicle) or synthesized.
 DesignResult load_design(const CommonOptions& o, const VehicleConfig& vehicle);
+
+/// A Prepare/Start this component cannot do (dds::run_control_problem at `loop_rate_hz`) is
+/// refused: recorded in `health` (refused_run_id, refusal_reason), logged, and true returned;
+/// an acceptable one clears the last refusal and returns false.
+bool refuse_run_control(const aftc_msgs::RunControl& control, aftc_msgs::ComponentHealth& health, double loop_rate_hz);
 
 /// The default QoS file shipped with the sources.
 std::string default_qos_file();

@@ -194,13 +194,7 @@ int ControllerNode::run(const std::atomic<bool>& stop) {
       }
     }
     if (control && static_cast<dds::RunAction>(control->action()) != dds::RunAction::Stop) {
-      if (std::string reason = dds::run_control_problem(*control, config_.rate_hz); !reason.empty()) {
-        dds::report_refused_run(health_.message(), control->run_id(), reason);
-        spdlog::error("run {} refused: {}", control->run_id(), reason);
-        control.reset();  // carries on as it was
-      } else {
-        dds::clear_refusal(health_.message());
-      }
+      if (app::refuse_run_control(*control, health_.message(), config_.rate_hz)) control.reset();  // carries on as it was
     }
     if (control && static_cast<dds::RunAction>(control->action()) != dds::RunAction::Stop) {
       ControllerType t;

@@ -206,18 +206,13 @@ void PlantNode::handle_controls() {
   }
   // Prepare or start: a run this plant cannot do is refused (health refused_run_id and
   // refusal_reason), and the plant carries on as it was.
-  if (std::string reason = dds::run_control_problem(*control, config_.rate_hz); !reason.empty()) {
-    dds::report_refused_run(health_, control->run_id(), reason);
-    spdlog::error("run {} refused: {}", control->run_id(), reason);
-    return;
-  }
+  if (app::refuse_run_control(*control, health_, config_.rate_hz)) return;
   const bool needs_prepare = action == dds::RunAction::Prepare
                                  ? !(run_.core && run_.id == control->run_id() && !run_.started)
                                  : (!run_.core || run_.id != control->run_id());
   if (needs_prepare && !try_prepare(control->run_id(), timing, control->duration_s(), std::string(control->case_name()))) {
     return;
   }
-  dds::clear_refusal(health_);
   if (action == dds::RunAction::Start) {
     if (!run_.started) {
       run_.started = true;
