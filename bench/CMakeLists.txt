@@ -2,5 +2,5 @@
 add_executable(aftc-bench-design bench_design.cpp)
 target_link_libraries(aftc-bench-design PRIVATE aftc_design)
 add_executable(aftc-bench-sim bench_sim.cpp)
-target_link_libraries(aftc-bench-sim PRIVATE aftc_design)
+target_link_libraries(aftc-bench-sim PRIVATE aftc_sim)
 target_compile_definitions(aftc-bench-sim PRIVATE AFTC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

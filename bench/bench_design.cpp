@@ -6,7 +6,7 @@
 #include <cstdlib>
 #include <vector>
 
-#include "aftc/design.hpp"
+#include "aftc/design/design.hpp"
 
 int main(int argc, char** argv) {
   const int reps = argc > 1 ? std::max(1, std::atoi(argv[1])) : 10;

@@ -4,8 +4,8 @@
 #include <cstdio>
 #include <string>
 
-#include "aftc/design.hpp"
-#include "aftc/simulation.hpp"
+#include "aftc/design/design.hpp"
+#include "aftc/sim/simulation.hpp"
 
 #ifndef AFTC_SOURCE_DIR
 #define AFTC_SOURCE_DIR "."

@@ -1,25 +1,45 @@
-# Pure libraries (no DDS): model, design, verification, configuration.
-add_library(aftc_design
-  src/state_space.cpp
-  src/yaml_fields.cpp
-  src/vehicle_config.cpp
-  src/component_settings.cpp
-  src/halfcar_model.cpp
-  src/hinf_norm.cpp
-  src/controller_synthesis.cpp
-  src/comfort_synthesis.cpp
-  src/observer_synthesis.cpp
-  src/observer_lmi.cpp
-  src/discretize.cpp
-  src/design.cpp
-  src/gains_file.cpp
-)
-target_include_directories(aftc_design PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
-                                       PRIVATE ${DSDP_INCLUDE_DIR})
-target_link_libraries(aftc_design
-  PUBLIC Eigen3::Eigen yaml-cpp
-  PUBLIC nlohmann_json::nlohmann_json PRIVATE ${SLICOT_LIBRARY} ${DSDP_LIBRARY} ${LAPACK_LIBRARIES} gfortran m)
-target_sources(aftc_design PRIVATE src/ode_integrator.cpp src/plant_core.cpp src/observer_core.cpp src/controller_core.cpp src/scenario.cpp src/simulation.cpp src/run_report.cpp src/comfort_compare.cpp)
-target_link_libraries(aftc_design PUBLIC SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunlinsoldense_shared SUNDIALS::sunmatrixdense_shared)
-target_sources(aftc_design PRIVATE src/road.cpp src/fault_schedule.cpp src/metrics.cpp)
+# The pure libraries of aftc (no DDS), one target per area, dependencies in one direction:
+#
+#   config   errors, YAML fields, vehicle parameters, component settings
+#   model    half-car, state space, discretization, gains types, ISO 2631 weighting  (-> config)
+#   design   syntheses (SLICOT, DSDP), norms, verification, gains files             (-> model)
+#   runtime  plant/observer/controller cores, CVODE integrator, roads, faults       (-> model)
+#   sim      scenarios, the single-process run, metrics, reports          (-> runtime, design)
+#   study    the comfort design comparison                                          (-> sim)
+#   dds      the thin DDS layer: generated types, participant, endpoints         (-> runtime)
+#
+# design and runtime never include each other: the cores take their gains as model types.
+# Each area keeps its headers under <area>/include/aftc/<area>/.
+function(aftc_area name)
+  cmake_parse_arguments(A "" "" "SOURCES;PUBLIC;PRIVATE" ${ARGN})
+  add_library(aftc_${name} ${A_SOURCES})
+  target_include_directories(aftc_${name} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/${name}/include>)
+  target_link_libraries(aftc_${name} PUBLIC ${A_PUBLIC} PRIVATE ${A_PRIVATE})
+endfunction()
+
+aftc_area(config
+  SOURCES config/src/yaml_fields.cpp config/src/vehicle_config.cpp config/src/component_settings.cpp
+  PUBLIC yaml-cpp)
+aftc_area(model
+  SOURCES model/src/state_space.cpp model/src/halfcar_model.cpp model/src/discretize.cpp model/src/iso2631.cpp
+  PUBLIC aftc_config Eigen3::Eigen)
+aftc_area(design
+  SOURCES design/src/hinf_norm.cpp design/src/controller_synthesis.cpp design/src/comfort_synthesis.cpp
+          design/src/observer_synthesis.cpp design/src/observer_lmi.cpp design/src/design.cpp design/src/gains_file.cpp
+  PUBLIC aftc_model
+  PRIVATE nlohmann_json::nlohmann_json ${SLICOT_LIBRARY} ${DSDP_LIBRARY} ${LAPACK_LIBRARIES} gfortran m)
+target_include_directories(aftc_design PRIVATE ${DSDP_INCLUDE_DIR})
+aftc_area(runtime
+  SOURCES runtime/src/ode_integrator.cpp runtime/src/plant_core.cpp runtime/src/observer_core.cpp
+          runtime/src/controller_core.cpp runtime/src/road.cpp runtime/src/fault_schedule.cpp
+  PUBLIC aftc_model
+  PRIVATE SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunlinsoldense_shared SUNDIALS::sunmatrixdense_shared)
+aftc_area(sim
+  SOURCES sim/src/scenario.cpp sim/src/simulation.cpp sim/src/metrics.cpp sim/src/run_report.cpp
+  PUBLIC aftc_runtime aftc_design nlohmann_json::nlohmann_json)
+aftc_area(study
+  SOURCES study/src/comfort_compare.cpp
+  PUBLIC aftc_sim)
+
 add_subdirectory(dds)

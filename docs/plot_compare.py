@@ -21,7 +21,7 @@ from plot_study import import_matplotlib  # noqa: E402  (re-runs this script wit
 
 
 def wk_gain(f):
-    """|Wk(j 2 pi f)| of ISO 2631-1 (the four sections of common/src/metrics.cpp)."""
+    """|Wk(j 2 pi f)| of ISO 2631-1 (the four sections of common/model/include/aftc/model/iso2631_impl.hpp)."""
     s = complex(0.0, 2 * math.pi * f)
     w = [2 * math.pi * x for x in (0.4, 100.0, 12.5, 12.5, 2.37, 3.35)]
     h = s * s / (s * s + math.sqrt(2) * w[0] * s + w[0] ** 2)

@@ -1,7 +1,7 @@
 # Tier 1: pure unit tests (no DDS).
 file(GLOB AFTC_UNIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
 add_executable(aftc_unit_tests ${AFTC_UNIT_TEST_SOURCES})
-target_link_libraries(aftc_unit_tests PRIVATE aftc_design GTest::gtest_main)
+target_link_libraries(aftc_unit_tests PRIVATE aftc_study GTest::gtest_main)
 # Pure parts of the components (no DDS), e.g. components/plant/realtime_schedule.hpp.
 target_include_directories(aftc_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/components)
 target_compile_definitions(aftc_unit_tests PRIVATE
@@ -22,7 +22,7 @@ set_tests_properties(cli.aftc_design_compare PROPERTIES LABELS cli TIMEOUT 300)
 
 # The paper's studies end to end (single process, no DDS): the acceptance claims.
 add_executable(aftc_study_tests study/test_paper_study.cpp)
-target_link_libraries(aftc_study_tests PRIVATE aftc_design GTest::gtest_main)
+target_link_libraries(aftc_study_tests PRIVATE aftc_sim GTest::gtest_main)
 target_compile_definitions(aftc_study_tests PRIVATE AFTC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(aftc_study_tests PROPERTIES LABELS study DISCOVERY_TIMEOUT 60)
 

@@ -1,5 +1,5 @@
 # The thin DDS layer: types generated from idl/ by fastddsgen at build time, the participant and
-# typed endpoints. Everything DDS lives here and in the component nodes, nothing in aftc_design.
+# typed endpoints. Everything DDS lives here and in the component nodes, nothing in the pure areas.
 find_package(fastcdr QUIET)
 aftc_require(fastcdr_FOUND "Fast CDR" libfastcdr-dev)
 find_package(fastrtps 2.9 QUIET)
@@ -23,6 +23,6 @@ aftc_require(OpenSSL_FOUND "OpenSSL" libssl-dev)
 
 add_library(aftc_dds src/participant.cpp src/security.cpp src/topics.cpp ${AFTC_GEN_SOURCES})
 target_include_directories(aftc_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include ${AFTC_GEN_DIR})
-target_link_libraries(aftc_dds PUBLIC aftc_design fastrtps fastcdr PRIVATE OpenSSL::Crypto)
+target_link_libraries(aftc_dds PUBLIC aftc_runtime fastrtps fastcdr PRIVATE OpenSSL::Crypto)
 # Generated code: keep our warnings for our files only.
 set_source_files_properties(${AFTC_GEN_SOURCES} PROPERTIES COMPILE_OPTIONS "-w")

@@ -10,8 +10,8 @@
 #include <memory>
 #include <thread>
 
-#include "aftc/config_error.hpp"
-#include "aftc/gains_file.hpp"
+#include "aftc/config/config_error.hpp"
+#include "aftc/design/gains_file.hpp"
 
 #ifndef AFTC_SOURCE_DIR
 #define AFTC_SOURCE_DIR "."

@@ -6,11 +6,11 @@
 #include <atomic>
 #include <string>
 
-#include "aftc/component_settings.hpp"
-#include "aftc/design.hpp"
+#include "aftc/config/component_settings.hpp"
+#include "aftc/design/design.hpp"
 #include "aftc/dds/participant.hpp"
 #include "aftc/dds/topics.hpp"
-#include "aftc/scenario.hpp"
+#include "aftc/sim/scenario.hpp"
 
 namespace aftc::app {
 

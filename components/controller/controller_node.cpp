@@ -5,11 +5,11 @@
 #include <cmath>
 
 #include "../common/process.hpp"
-#include "aftc/input_checks.hpp"
+#include "aftc/runtime/input_checks.hpp"
 
 namespace aftc::controller {
 
-ControllerNode::ControllerNode(const ControllerNodeConfig& config, const DesignResult& design, dds::Participant& p)
+ControllerNode::ControllerNode(const ControllerNodeConfig& config, const LoopGains& design, dds::Participant& p)
     : config_(config),
       core_(design, config.rate_hz, config.diagnosis, config.type, config.mode),
       plant_silence_(config.rate_hz),

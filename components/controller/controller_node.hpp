@@ -23,10 +23,10 @@
 #include <mutex>
 #include <optional>
 
-#include "aftc/component_settings.hpp"
-#include "aftc/controller_core.hpp"
+#include "aftc/config/component_settings.hpp"
+#include "aftc/runtime/controller_core.hpp"
 #include "aftc/dds/health.hpp"
-#include "aftc/latency_stats.hpp"
+#include "aftc/runtime/latency_stats.hpp"
 #include "../common/plant_silence.hpp"
 #include "estimate_gate.hpp"
 
@@ -43,7 +43,7 @@ struct ControllerNodeConfig {
 
 class ControllerNode {
  public:
-  ControllerNode(const ControllerNodeConfig& config, const DesignResult& design, dds::Participant& p);
+  ControllerNode(const ControllerNodeConfig& config, const LoopGains& design, dds::Participant& p);
   ~ControllerNode();
   /// Runs until `stop` is set (the process passes app::stop_flag()). Returns the exit code.
   int run(const std::atomic<bool>& stop);

@@ -6,7 +6,7 @@
 #include <optional>
 
 #include "../common/process.hpp"
-#include "aftc/config_error.hpp"
+#include "aftc/config/config_error.hpp"
 #include "controller_node.hpp"
 
 namespace aftc {

@@ -1,2 +1,2 @@
 add_executable(aftc-design main.cpp compare.cpp)
-target_link_libraries(aftc-design PRIVATE aftc_design CLI11::CLI11 nlohmann_json::nlohmann_json spdlog::spdlog)
+target_link_libraries(aftc-design PRIVATE aftc_study CLI11::CLI11 nlohmann_json::nlohmann_json spdlog::spdlog)

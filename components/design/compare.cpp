@@ -8,8 +8,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "aftc/comfort_compare.hpp"
-#include "aftc/run_report.hpp"
+#include "aftc/study/comfort_compare.hpp"
+#include "aftc/sim/run_report.hpp"
 
 namespace {
 

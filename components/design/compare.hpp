@@ -10,7 +10,7 @@
 #include <cstdint>
 #include <string>
 
-#include "aftc/vehicle_config.hpp"
+#include "aftc/config/vehicle_config.hpp"
 
 struct CompareOptions {
   std::string out_dir;

@@ -21,9 +21,9 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include "aftc/config_error.hpp"
-#include "aftc/design.hpp"
-#include "aftc/gains_file.hpp"
+#include "aftc/config/config_error.hpp"
+#include "aftc/design/design.hpp"
+#include "aftc/design/gains_file.hpp"
 #include "compare.hpp"
 
 namespace {

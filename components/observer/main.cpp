@@ -5,7 +5,7 @@
 #include <optional>
 
 #include "../common/process.hpp"
-#include "aftc/config_error.hpp"
+#include "aftc/config/config_error.hpp"
 #include "observer_node.hpp"
 
 namespace aftc {

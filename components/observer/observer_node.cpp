@@ -3,11 +3,11 @@
 #include <spdlog/spdlog.h>
 
 #include "../common/process.hpp"
-#include "aftc/input_checks.hpp"
+#include "aftc/runtime/input_checks.hpp"
 
 namespace aftc::observer {
 
-ObserverNode::ObserverNode(const ObserverNodeConfig& config, const DesignResult& design, dds::Participant& p)
+ObserverNode::ObserverNode(const ObserverNodeConfig& config, const LoopGains& design, dds::Participant& p)
     : config_(config),
       core_(design, config.rate_hz),
       diagnosis_(config.diagnosis, config.rate_hz),

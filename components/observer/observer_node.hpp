@@ -15,10 +15,10 @@
 #include <mutex>
 #include <optional>
 
-#include "aftc/component_settings.hpp"
-#include "aftc/controller_core.hpp"
+#include "aftc/config/component_settings.hpp"
+#include "aftc/runtime/controller_core.hpp"
 #include "aftc/dds/health.hpp"
-#include "aftc/observer_core.hpp"
+#include "aftc/runtime/observer_core.hpp"
 #include "../common/plant_silence.hpp"
 
 namespace aftc::observer {
@@ -32,7 +32,7 @@ struct ObserverNodeConfig {
 
 class ObserverNode {
  public:
-  ObserverNode(const ObserverNodeConfig& config, const DesignResult& design, dds::Participant& p);
+  ObserverNode(const ObserverNodeConfig& config, const LoopGains& design, dds::Participant& p);
   ~ObserverNode();
   /// Runs until `stop` is set (the process passes app::stop_flag()). Returns the exit code.
   int run(const std::atomic<bool>& stop);

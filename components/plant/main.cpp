@@ -4,7 +4,7 @@
 #include <spdlog/spdlog.h>
 
 #include "../common/process.hpp"
-#include "aftc/config_error.hpp"
+#include "aftc/config/config_error.hpp"
 #include "plant_node.hpp"
 
 namespace aftc {

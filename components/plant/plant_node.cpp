@@ -8,7 +8,7 @@
 #include <cmath>
 
 #include "../common/process.hpp"
-#include "aftc/input_checks.hpp"
+#include "aftc/runtime/input_checks.hpp"
 
 namespace aftc::plant {
 

@@ -26,10 +26,10 @@
 
 #include "aftc/dds/endpoint.hpp"
 #include "aftc/dds/topics.hpp"
-#include "aftc/latency_stats.hpp"
-#include "aftc/plant_core.hpp"
-#include "aftc/component_settings.hpp"
-#include "aftc/scenario.hpp"
+#include "aftc/runtime/latency_stats.hpp"
+#include "aftc/runtime/plant_core.hpp"
+#include "aftc/config/component_settings.hpp"
+#include "aftc/sim/scenario.hpp"
 #include "realtime_schedule.hpp"
 #include "safe_state.hpp"
 

@@ -16,11 +16,11 @@
 #include <thread>
 #include <iostream>
 
-#include "aftc/config_error.hpp"
-#include "aftc/design.hpp"
-#include "aftc/gains_file.hpp"
-#include "aftc/run_report.hpp"
-#include "aftc/scenario.hpp"
+#include "aftc/config/config_error.hpp"
+#include "aftc/design/design.hpp"
+#include "aftc/design/gains_file.hpp"
+#include "aftc/sim/run_report.hpp"
+#include "aftc/sim/scenario.hpp"
 
 namespace {
 std::atomic<bool> g_stop{false};  // lock-free: safe to set from the handler

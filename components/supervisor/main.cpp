@@ -21,10 +21,10 @@
 #include <thread>
 
 #include "../common/process.hpp"
-#include "aftc/config_error.hpp"
+#include "aftc/config/config_error.hpp"
 #include "aftc/dds/security.hpp"
-#include "aftc/gains_file.hpp"
-#include "aftc/run_report.hpp"
+#include "aftc/design/gains_file.hpp"
+#include "aftc/sim/run_report.hpp"
 #include "supervisor.hpp"
 
 namespace aftc {

@@ -21,8 +21,8 @@
 
 #include "aftc/dds/endpoint.hpp"
 #include "aftc/dds/topics.hpp"
-#include "aftc/latency_stats.hpp"
-#include "aftc/simulation.hpp"
+#include "aftc/runtime/latency_stats.hpp"
+#include "aftc/sim/simulation.hpp"
 
 namespace aftc::supervisor {
 

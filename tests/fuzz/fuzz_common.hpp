@@ -7,7 +7,7 @@
 #include <cstdio>
 #include <string>
 
-#include "aftc/config_error.hpp"
+#include "aftc/config/config_error.hpp"
 
 template <class Load>
 int fuzz_file(const uint8_t* data, size_t size, const char* ext, Load load) {

@@ -1,4 +1,4 @@
-#include "aftc/vehicle_config.hpp"
+#include "aftc/config/vehicle_config.hpp"
 #include "fuzz_common.hpp"
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   return fuzz_file(data, size, ".yaml", [](const std::string& p) { aftc::load_vehicle_config(p); });

@@ -2,9 +2,9 @@
 // and, when accepted, the controller and observer cores (which must never misbehave).
 #include <cstring>
 
-#include "aftc/controller_core.hpp"
-#include "aftc/input_checks.hpp"
-#include "aftc/observer_core.hpp"
+#include "aftc/runtime/controller_core.hpp"
+#include "aftc/runtime/input_checks.hpp"
+#include "aftc/runtime/observer_core.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   static const aftc::DesignResult design = aftc::design(aftc::VehicleConfig{});

@@ -9,8 +9,8 @@
 #include <cmath>
 #include <map>
 
-#include "aftc/design.hpp"
-#include "aftc/simulation.hpp"
+#include "aftc/design/design.hpp"
+#include "aftc/sim/simulation.hpp"
 
 using namespace aftc;
 

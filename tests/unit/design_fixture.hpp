@@ -1,7 +1,7 @@
 // One design of the paper's vehicle shared by the unit tests of a binary (computed once).
 #pragma once
 
-#include "aftc/design.hpp"
+#include "aftc/design/design.hpp"
 
 namespace aftc::test {
 

@@ -8,12 +8,12 @@
 #include <random>
 #include <unistd.h>
 
-#include "aftc/comfort_compare.hpp"
-#include "aftc/comfort_synthesis.hpp"
-#include "aftc/config_error.hpp"
-#include "aftc/gains_file.hpp"
-#include "aftc/metrics.hpp"
-#include "aftc/simulation.hpp"
+#include "aftc/study/comfort_compare.hpp"
+#include "aftc/design/comfort_synthesis.hpp"
+#include "aftc/config/config_error.hpp"
+#include "aftc/design/gains_file.hpp"
+#include "aftc/sim/metrics.hpp"
+#include "aftc/sim/simulation.hpp"
 
 using namespace aftc;
 
@@ -161,8 +161,8 @@ TEST(ComfortDesign, ComfortBeatsPassiveOnTheExactCovariance) {
   const HalfCarModel m = build_halfcar_model(d.config.vehicle);
   for (double kmh : {20.0, 72.0}) {
     for (bool delayed : {false, true}) {
-      const StationaryFigures p = stationary_figures(m, nullptr, class_c(kmh, delayed));
-      const StationaryFigures a = stationary_figures(m, &d.K, class_c(kmh, delayed));
+      const StationaryFigures p = stationary_figures(m, nullptr, random_road_spectrum(class_c(kmh, delayed)));
+      const StationaryFigures a = stationary_figures(m, &d.K, random_road_spectrum(class_c(kmh, delayed)));
       ASSERT_TRUE(a.stable);
       EXPECT_LT(a.wk_rms, 0.9 * p.wk_rms) << kmh << " " << delayed;
       for (int k = 0; k < 2; ++k) {
@@ -173,8 +173,8 @@ TEST(ComfortDesign, ComfortBeatsPassiveOnTheExactCovariance) {
   }
   // The paper's Controller I is barely better than passive and deflects much more.
   const DesignResult paper = design(VehicleConfig{});
-  const StationaryFigures p = stationary_figures(m, nullptr, class_c(72, false));
-  const StationaryFigures q = stationary_figures(m, &paper.K, class_c(72, false));
+  const StationaryFigures p = stationary_figures(m, nullptr, random_road_spectrum(class_c(72, false)));
+  const StationaryFigures q = stationary_figures(m, &paper.K, random_road_spectrum(class_c(72, false)));
   EXPECT_GT(q.wk_rms, 0.98 * p.wk_rms);
   EXPECT_GT(q.defl_rms[0], 1.2 * p.defl_rms[0]);
 }

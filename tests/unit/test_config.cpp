@@ -5,9 +5,9 @@
 #include <string>
 #include <unistd.h>
 
-#include "aftc/component_settings.hpp"
-#include "aftc/config_error.hpp"
-#include "aftc/vehicle_config.hpp"
+#include "aftc/config/component_settings.hpp"
+#include "aftc/config/config_error.hpp"
+#include "aftc/config/vehicle_config.hpp"
 
 using namespace aftc;
 

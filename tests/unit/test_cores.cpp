@@ -4,10 +4,10 @@
 
 #include <cmath>
 
-#include "aftc/controller_core.hpp"
-#include "aftc/observer_core.hpp"
-#include "aftc/observer_synthesis.hpp"
-#include "aftc/simulation.hpp"
+#include "aftc/runtime/controller_core.hpp"
+#include "aftc/runtime/observer_core.hpp"
+#include "aftc/design/observer_synthesis.hpp"
+#include "aftc/sim/simulation.hpp"
 #include "alloc_counter.hpp"
 #include "design_fixture.hpp"
 

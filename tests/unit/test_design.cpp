@@ -2,10 +2,10 @@
 // convergence on a constant actuator offset.
 #include <gtest/gtest.h>
 
-#include "aftc/config_error.hpp"
-#include "aftc/controller_synthesis.hpp"
-#include "aftc/discretize.hpp"
-#include "aftc/observer_synthesis.hpp"
+#include "aftc/config/config_error.hpp"
+#include "aftc/design/controller_synthesis.hpp"
+#include "aftc/model/discretize.hpp"
+#include "aftc/design/observer_synthesis.hpp"
 #include "design_fixture.hpp"
 
 using namespace aftc;

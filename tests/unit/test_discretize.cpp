@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "aftc/discretize.hpp"
-#include "aftc/observer_synthesis.hpp"
+#include "aftc/model/discretize.hpp"
+#include "aftc/design/observer_synthesis.hpp"
 #include "design_fixture.hpp"
 
 using namespace aftc;

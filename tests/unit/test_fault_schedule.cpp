@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "aftc/fault_schedule.hpp"
+#include "aftc/runtime/fault_schedule.hpp"
 #include "alloc_counter.hpp"
 
 using namespace aftc;

@@ -6,8 +6,8 @@
 #include <regex>
 #include <sstream>
 
-#include "aftc/config_error.hpp"
-#include "aftc/gains_file.hpp"
+#include "aftc/config/config_error.hpp"
+#include "aftc/design/gains_file.hpp"
 #include "design_fixture.hpp"
 
 using namespace aftc;

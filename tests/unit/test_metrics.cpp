@@ -5,7 +5,7 @@
 #include <cmath>
 #include <vector>
 
-#include "aftc/metrics.hpp"
+#include "aftc/sim/metrics.hpp"
 
 using namespace aftc;
 

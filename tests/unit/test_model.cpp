@@ -1,7 +1,7 @@
 // Half-car model matrices against hand-derived entries (MODEL.md) and static equilibrium.
 #include <gtest/gtest.h>
 
-#include "aftc/halfcar_model.hpp"
+#include "aftc/model/halfcar_model.hpp"
 
 using namespace aftc;
 

@@ -13,8 +13,8 @@
 #include <limits>
 #include <stdexcept>
 
-#include "aftc/halfcar_model.hpp"
-#include "aftc/observer_synthesis.hpp"
+#include "aftc/model/halfcar_model.hpp"
+#include "aftc/design/observer_synthesis.hpp"
 
 using namespace aftc;
 

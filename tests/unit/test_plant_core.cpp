@@ -4,9 +4,9 @@
 
 #include <cmath>
 
-#include "aftc/discretize.hpp"
-#include "aftc/ode_integrator.hpp"
-#include "aftc/plant_core.hpp"
+#include "aftc/model/discretize.hpp"
+#include "aftc/runtime/ode_integrator.hpp"
+#include "aftc/runtime/plant_core.hpp"
 #include "alloc_counter.hpp"
 
 using namespace aftc;

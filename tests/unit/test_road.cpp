@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "aftc/config_error.hpp"
-#include "aftc/road.hpp"
+#include "aftc/config/config_error.hpp"
+#include "aftc/runtime/road.hpp"
 
 using namespace aftc;
 

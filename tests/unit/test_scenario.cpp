@@ -5,8 +5,8 @@
 #include <fstream>
 #include <unistd.h>
 
-#include "aftc/config_error.hpp"
-#include "aftc/scenario.hpp"
+#include "aftc/config/config_error.hpp"
+#include "aftc/sim/scenario.hpp"
 
 using namespace aftc;
 

@@ -13,8 +13,8 @@
 
 #include <string>
 
-#include "aftc/controller_core.hpp"
-#include "aftc/fault_schedule.hpp"
+#include "aftc/runtime/controller_core.hpp"
+#include "aftc/runtime/fault_schedule.hpp"
 #include "aftcPubSubTypes.h"
 
 namespace aftc::dds {

@@ -1,0 +1,194 @@
+#include "aftc/design/design.hpp"
+
+#include <cmath>
+
+#include "aftc/design/comfort_synthesis.hpp"
+#include "aftc/config/config_error.hpp"
+#include "aftc/model/discretize.hpp"
+
+namespace aftc {
+
+PoleSummary summarize_poles(const Matrix& A) {
+  const Eigen::VectorXcd p = eigenvalues(A);
+  PoleSummary s;
+  s.max_real = p.real().maxCoeff();
+  s.min_real = p.real().minCoeff();
+  s.max_modulus = p.cwiseAbs().maxCoeff();
+  s.min_modulus = p.cwiseAbs().minCoeff();
+  return s;
+}
+
+namespace {
+Matrix fault_gain(const DesignConfig& d) {
+  return d.fault_gain_n * Matrix::Identity(kInputs, kFaults);
+}
+
+/// Closed loop of the physical plant (8 states) with Controller I (u = K y, positive feedback).
+Matrix plant_controller_loop(const HalfCarModel& m, const Controller& K) {
+  const Eigen::Index n = m.A.rows(), nk = K.Ac.rows();
+  Matrix A(n + nk, n + nk);
+  A << m.A + m.B * K.Dc * m.C1, m.B * K.Cc, K.Bc * m.C1, K.Ac;
+  return A;
+}
+}  // namespace
+
+DesignResult design(const VehicleConfig& config) {
+  validate(config, "<design config>");
+  DesignResult r;
+  r.config = config;
+  r.M = fault_gain(config.design);
+  const HalfCarModel model = build_halfcar_model(config.vehicle);
+  const AugmentedFaultModel aug = build_augmented_fault_model(model, r.M);
+
+  ControllerDesignConfig& kc = r.config.design.controller;
+  if (kc.method != ControllerMethod::PaperHinf && kc.iso.variance_constraints) {
+    kc.iso = constrain_iso_references(model, kc.iso);
+  }
+  double synthesized_norm = 0;
+  if (kc.method == ControllerMethod::IsoH2) {
+    r.K = synthesize_h2_controller(build_iso_generalized_plant(model, kc.iso)).K;
+  } else {
+    const HinfResult k = kc.method == ControllerMethod::PaperHinf
+                             ? synthesize_hinf_controller(model, r.M, kc)
+                             : synthesize_hinf_controller(build_iso_generalized_plant(model, kc.iso), kc);
+    r.K = k.K;
+    r.gamma_opt = k.gamma_opt;
+    r.gamma = k.gamma;
+    r.sb10fd_calls = k.sb10fd_calls;
+    synthesized_norm = k.closed_loop.norm;
+  }
+  const ObserverResult o = synthesize_observer(aug, config.design.observer);
+  r.L = o.L;
+  r.observer_method = o.method;
+  // Independent re-verification of everything stored.
+  verify_design(r);
+  if (kc.method != ControllerMethod::IsoH2 &&
+      std::abs(r.hinf_norm_verified - synthesized_norm) > 1e-6 * synthesized_norm) {
+    throw DesignError("Controller I verification inconsistent between synthesis and re-check");
+  }
+  return r;
+}
+
+SampledFigures sampled_figures(const DesignResult& d, double rate_hz) {
+  if (!(rate_hz > 0) || !std::isfinite(rate_hz)) {
+    throw std::invalid_argument("sampled_figures: rate must be finite and > 0 Hz");
+  }
+  const double T = 1.0 / rate_hz;
+  const HalfCarModel model = build_halfcar_model(d.config.vehicle);
+  const AugmentedFaultModel aug = build_augmented_fault_model(model, d.M);
+  const DiscreteStateSpace plant = discretize_zoh(StateSpace{model.A, model.B, model.C1,
+                                                             Matrix::Zero(kMeasurements, kInputs)}, T);
+  const DiscreteStateSpace k = discretize_zoh(d.K.as_state_space(), T);
+  const Eigen::Index n = model.A.rows(), nk = d.K.Ac.rows();
+  // x[k+1] = Ap x + Bp (Cc xc + Dc C1 x),  xc[k+1] = Ak xc + Bk C1 x
+  Matrix loop(n + nk, n + nk);
+  loop << plant.Ad + plant.Bd * k.D * model.C1, plant.Bd * k.C, k.Bd * model.C1, k.Ad;
+  const DiscreteStateSpace obs = discretize_zoh(observer_state_space(aug, d.L), T);
+  SampledFigures f;
+  f.rate_hz = rate_hz;
+  f.controller_loop_spectral_radius = eigenvalues(loop).cwiseAbs().maxCoeff();
+  f.observer_spectral_radius = eigenvalues(obs.Ad).cwiseAbs().maxCoeff();
+  return f;
+}
+
+namespace {
+
+void verify_hinf_controller(DesignResult& r, const HalfCarModel& model, const GeneralizedPlant& gp);
+void verify_observer(DesignResult& r, const AugmentedFaultModel& aug);
+
+/// F_l(gp, K) of the stored gains; sets closed_loop_stable and throws DesignError if unstable.
+StateSpace stable_design_loop(DesignResult& r, const GeneralizedPlant& gp) {
+  StateSpace cl = close_loop(gp, r.K);
+  const double abscissa = spectral_abscissa(cl.A);
+  r.closed_loop_stable = abscissa < 0;
+  if (!r.closed_loop_stable) {
+    throw DesignError("verification: Controller I (" + std::string(to_string(r.config.design.controller.method)) +
+                      ") closed loop is unstable (max Re(eig) = " + std::to_string(abscissa) + ")");
+  }
+  return cl;
+}
+
+/// iso_h2: stable loop, H2 cost by Lyapunov, not above the recomputed optimum, variance bounds.
+void verify_h2_controller(DesignResult& r, const HalfCarModel& model) {
+  const IsoDesignConfig& iso = r.config.design.controller.iso;
+  const GeneralizedPlant gp = build_iso_generalized_plant(model, iso);
+  const StateSpace cl = stable_design_loop(r, gp);
+  r.h2_cost = h2_norm(cl);
+  r.h2_cost_road = h2_norm(StateSpace{cl.A, cl.B.leftCols(gp.disturbance_inputs), cl.C,
+                                      cl.D.leftCols(gp.disturbance_inputs)});
+  r.passive_h2_cost = h2_norm(passive_loop(gp));
+  r.h2_cost_optimal = synthesize_h2_controller(gp).cost;
+  if (!(r.h2_cost <= r.h2_cost_optimal * (1 + 1e-6))) {
+    throw DesignError("verification: Controller I H2 cost " + std::to_string(r.h2_cost) +
+                      " exceeds the optimum " + std::to_string(r.h2_cost_optimal) + " for its configuration");
+  }
+  if (iso.variance_constraints && !iso_variance_bounds_met(model, r.K, iso)) {
+    throw DesignError("verification: Controller I (iso_h2) exceeds its deflection/tyre-load bounds against passive");
+  }
+  r.controller_loop_poles = summarize_poles(plant_controller_loop(model, r.K));
+}
+
+}  // namespace
+
+void verify_design(DesignResult& r) {
+  const HalfCarModel model = build_halfcar_model(r.config.vehicle);
+  const AugmentedFaultModel aug = build_augmented_fault_model(model, r.M);
+  const ControllerDesignConfig& kc = r.config.design.controller;
+  if (kc.method == ControllerMethod::IsoH2) {
+    verify_h2_controller(r, model);
+  } else {
+    verify_hinf_controller(r, model, kc.method == ControllerMethod::PaperHinf
+                                         ? build_paper_generalized_plant(model, r.M, kc)
+                                         : build_iso_generalized_plant(model, kc.iso));
+  }
+  verify_observer(r, aug);
+}
+
+namespace {
+void verify_hinf_controller(DesignResult& r, const HalfCarModel& model, const GeneralizedPlant& gp) {
+  const StateSpace cl = stable_design_loop(r, gp);
+  const HinfNorm n = hinf_norm_ab13dd(cl);
+  r.hinf_norm_verified = n.norm;
+  r.hinf_peak_frequency_rad_s = n.peak_frequency_rad_s;
+  r.hinf_norm_sweep = hinf_norm_sweep(cl, 1e-3, 1e5).norm;
+  r.passive_norm = hinf_norm_ab13dd(passive_loop(gp)).norm;
+  if (!(r.hinf_norm_verified <= r.gamma)) {
+    throw DesignError("verification: Controller I closed-loop norm " +
+                      std::to_string(r.hinf_norm_verified) + " exceeds its bound gamma = " +
+                      std::to_string(r.gamma));
+  }
+  if (std::abs(r.hinf_norm_sweep - r.hinf_norm_verified) > 1e-4 * r.hinf_norm_verified) {
+    throw DesignError("verification: AB13DD (" + std::to_string(r.hinf_norm_verified) +
+                      ") and frequency sweep (" + std::to_string(r.hinf_norm_sweep) +
+                      ") disagree on the Controller I norm");
+  }
+  r.controller_loop_poles = summarize_poles(plant_controller_loop(model, r.K));
+}
+
+void verify_observer(DesignResult& r, const AugmentedFaultModel& aug) {
+  r.beta = r.config.design.observer.beta;
+  const double eps_obs = r.config.design.observer.eps_obs;
+  const StateSpace e = observer_error_system(aug, r.L, eps_obs);
+  r.observer_poles = summarize_poles(e.A);
+  if (!(r.observer_poles.max_real < 0)) {
+    r.closed_loop_stable = false;
+    throw DesignError("verification: observer error system is unstable (max Re(eig) = " +
+                      std::to_string(r.observer_poles.max_real) + ")");
+  }
+  r.observer_norm_verified = hinf_norm_ab13dd(e).norm;
+  r.observer_norm_sweep =
+      hinf_norm_sweep(e, 1e-7, std::max(1e5, 10.0 * r.observer_poles.max_modulus), 60).norm;
+  if (!(r.observer_norm_verified < r.beta)) {
+    throw DesignError("verification: observer norm " + std::to_string(r.observer_norm_verified) +
+                      " exceeds its bound beta = " + std::to_string(r.beta));
+  }
+  if (std::abs(r.observer_norm_sweep - r.observer_norm_verified) > 1e-3 * r.observer_norm_verified) {
+    throw DesignError("verification: AB13DD and frequency sweep disagree on the observer norm");
+  }
+  // The complete fault-tolerant loop (plant + K + observer error, eq. 14) is block triangular:
+  // its poles are those of the two loops above, both verified stable.
+}
+
+}  // namespace
+
+}  // namespace aftc

@@ -1,0 +1,283 @@
+#include "aftc/design/gains_file.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "aftc/config/config_error.hpp"
+#include "aftc/config/yaml_fields.hpp"
+
+namespace aftc {
+
+namespace {
+
+constexpr const char* kFormat = "aftc-gains";
+constexpr int kVersion = 1;
+
+nlohmann::ordered_json matrix_json(const Matrix& m) {
+  nlohmann::ordered_json rows = nlohmann::ordered_json::array();
+  for (Eigen::Index i = 0; i < m.rows(); ++i) {
+    nlohmann::ordered_json row = nlohmann::ordered_json::array();
+    for (Eigen::Index j = 0; j < m.cols(); ++j) row.push_back(m(i, j));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+nlohmann::ordered_json poles_json(const PoleSummary& p) {
+  return {{"max_real", p.max_real}, {"min_real", p.min_real}, {"max_modulus", p.max_modulus},
+          {"min_modulus", p.min_modulus}};
+}
+
+nlohmann::ordered_json iso_json(const IsoDesignConfig& i) {
+  return {{"comfort_ref_m_s2", i.comfort_ref_m_s2},
+          {"pitch_arm_m", i.pitch_arm_m},
+          {"force_ref_n", i.force_ref_n},
+          {"deflection_ref_m", i.deflection_ref_m},
+          {"tyre_load_ref_n", i.tyre_load_ref_n},
+          {"variance_constraints", i.variance_constraints},
+          {"constraint_speeds_m_s", i.constraint_speeds_m_s},
+          {"max_deflection_vs_passive", i.max_deflection_vs_passive},
+          {"max_tyre_load_vs_passive", i.max_tyre_load_vs_passive},
+          {"load_corner_hz", i.load_corner_hz},
+          {"load_rms_n", i.load_rms_n},
+          {"rattle_space_m", i.rattle_space_m},
+          {"road_gq_m3", i.road_gq_m3},
+          {"road_speed_m_s", i.road_speed_m_s},
+          {"sensor_noise_density", i.sensor_noise_density}};
+}
+
+nlohmann::ordered_json to_json(const DesignResult& d) {
+  const VehicleParams& v = d.config.vehicle;
+  const DesignConfig& c = d.config.design;
+  nlohmann::ordered_json j;
+  j["format"] = kFormat;
+  j["version"] = kVersion;
+  j["vehicle"] = {{"ms", v.ms},   {"muf", v.muf}, {"mur", v.mur}, {"Iy", v.Iy},
+                  {"kf", v.kf},   {"kr", v.kr},   {"ktf", v.ktf}, {"ktr", v.ktr},
+                  {"cf", v.cf},   {"cr", v.cr},   {"a", v.a},     {"b", v.b}};
+  j["design"] = {
+      {"fault_gain_n", c.fault_gain_n},
+      {"controller",
+       {{"method", to_string(c.controller.method)},
+        {"Sz", c.controller.Sz}, {"Sw", c.controller.Sw}, {"eps_reg", c.controller.eps_reg},
+        {"gamma_backoff", c.controller.gamma_backoff},
+        {"bisection_rel_tol", c.controller.bisection_rel_tol},
+        {"iso", iso_json(c.controller.iso)}}},
+      {"observer",
+       {{"method", to_string(c.observer.method)}, {"beta", c.observer.beta},
+        {"eps_obs", c.observer.eps_obs}, {"lmi_gain_weight", c.observer.lmi_gain_weight}}}};
+  j["controller"] = {{"order", d.K.Ac.rows()}, {"Ac", matrix_json(d.K.Ac)}, {"Bc", matrix_json(d.K.Bc)},
+                     {"Cc", matrix_json(d.K.Cc)}, {"Dc", matrix_json(d.K.Dc)}};
+  j["observer"] = {{"L", matrix_json(d.L)}, {"M", matrix_json(d.M)}};
+  j["verified"] = {{"gamma_opt", d.gamma_opt},
+                   {"gamma", d.gamma},
+                   {"hinf_norm_verified", d.hinf_norm_verified},
+                   {"hinf_norm_sweep", d.hinf_norm_sweep},
+                   {"hinf_peak_frequency_rad_s", d.hinf_peak_frequency_rad_s},
+                   {"passive_norm", d.passive_norm},
+                   {"h2_cost", d.h2_cost},
+                   {"h2_cost_optimal", d.h2_cost_optimal},
+                   {"h2_cost_road", d.h2_cost_road},
+                   {"passive_h2_cost", d.passive_h2_cost},
+                   {"beta", d.beta},
+                   {"observer_norm_verified", d.observer_norm_verified},
+                   {"observer_norm_sweep", d.observer_norm_sweep},
+                   {"closed_loop_stable", d.closed_loop_stable},
+                   {"controller_loop_poles", poles_json(d.controller_loop_poles)},
+                   {"observer_poles", poles_json(d.observer_poles)}};
+  return j;
+}
+
+void emit_yaml(YAML::Emitter& out, const nlohmann::ordered_json& j, bool flow) {
+  if (j.is_object()) {
+    out << YAML::BeginMap;
+    for (auto it = j.begin(); it != j.end(); ++it) {
+      out << YAML::Key << it.key() << YAML::Value;
+      // Matrix rows and short lists in flow style.
+      const bool row_list = it.value().is_array();
+      emit_yaml(out, it.value(), row_list);
+    }
+    out << YAML::EndMap;
+  } else if (j.is_array()) {
+    const bool nested = !j.empty() && j.front().is_array();
+    if (flow && !nested) out << YAML::Flow;
+    out << YAML::BeginSeq;
+    for (const auto& e : j) emit_yaml(out, e, true);
+    out << YAML::EndSeq;
+  } else if (j.is_boolean()) {
+    out << j.get<bool>();
+  } else if (j.is_number_integer()) {
+    out << j.get<long long>();
+  } else if (j.is_number()) {
+    out << j.get<double>();
+  } else {
+    out << j.get<std::string>();
+  }
+}
+
+bool is_json_path(const std::string& path) {
+  return path.size() >= 5 && path.compare(path.size() - 5, 5, ".json") == 0;
+}
+
+Matrix read_matrix(const YamlMap& parent, const std::string& key, Eigen::Index rows, Eigen::Index cols) {
+  if (!parent.has(key)) parent.fail(key, "", "missing matrix");
+  const YAML::Node n = parent.node()[key];
+  auto dims = std::to_string(rows) + "x" + std::to_string(cols);
+  if (!n.IsSequence() || static_cast<Eigen::Index>(n.size()) != rows) {
+    parent.fail(key, std::to_string(n.IsSequence() ? n.size() : 0) + " rows", "must be a " + dims + " matrix (list of rows)");
+  }
+  Matrix m(rows, cols);
+  for (Eigen::Index i = 0; i < rows; ++i) {
+    const YAML::Node row = n[i];
+    if (!row.IsSequence() || static_cast<Eigen::Index>(row.size()) != cols) {
+      parent.fail(key + "[" + std::to_string(i) + "]", yaml_text(row).substr(0, 60),
+                  "must be a row of " + std::to_string(cols) + " numbers (" + dims + " matrix)");
+    }
+    for (Eigen::Index k = 0; k < cols; ++k) {
+      const std::string f = key + "[" + std::to_string(i) + "][" + std::to_string(k) + "]";
+      double v = 0;
+      try {
+        v = row[k].as<double>();
+      } catch (const YAML::Exception&) {
+        parent.fail(f, yaml_text(row[k]), "must be a number");
+      }
+      if (!std::isfinite(v)) parent.fail(f, yaml_text(row[k]), "must be finite");
+      m(i, k) = v;
+    }
+  }
+  return m;
+}
+
+VehicleConfig read_design_config(const YamlMap& root) {
+  // The vehicle/design sections use exactly the layout of vehicle.yaml.
+  VehicleConfig c;
+  const YamlMap v = root.map("vehicle");
+  VehicleParams& p = c.vehicle;
+  for (auto [key, ref] : std::initializer_list<std::pair<const char*, double*>>{
+           {"ms", &p.ms}, {"muf", &p.muf}, {"mur", &p.mur}, {"Iy", &p.Iy}, {"kf", &p.kf},
+           {"kr", &p.kr}, {"ktf", &p.ktf}, {"ktr", &p.ktr}, {"cf", &p.cf}, {"cr", &p.cr},
+           {"a", &p.a}, {"b", &p.b}}) {
+    if (!v.has(key)) v.fail(key, "", "missing");
+    v.read(key, *ref);
+  }
+  const YamlMap d = root.map("design");
+  d.read("fault_gain_n", c.design.fault_gain_n);
+  read_controller_design(d.map("controller"), c.design.controller, false);
+  const YamlMap o = d.map("observer");
+  std::string method = "riccati";
+  o.read("method", method, {"riccati", "lmi"});
+  c.design.observer.method = method == "lmi" ? ObserverMethod::Lmi : ObserverMethod::Riccati;
+  o.read("beta", c.design.observer.beta);
+  o.read("eps_obs", c.design.observer.eps_obs);
+  o.read("lmi_gain_weight", c.design.observer.lmi_gain_weight);
+  validate(c, root.file());
+  return c;
+}
+
+}  // namespace
+
+std::string gains_to_string(const DesignResult& design, const std::string& format) {
+  const nlohmann::ordered_json j = to_json(design);
+  if (format == "json") return j.dump(2) + "\n";
+  if (format != "yaml") throw std::invalid_argument("gains_to_string: format must be yaml or json");
+  YAML::Emitter out;
+  out.SetDoublePrecision(17);
+  out << YAML::Comment("aftc gains file: Controller I (Ac, Bc, Cc, Dc), observer gain L, fault gain M");
+  emit_yaml(out, j, false);
+  return std::string(out.c_str()) + "\n";
+}
+
+void write_gains_file(const DesignResult& design, const std::string& path) {
+  const std::string text = gains_to_string(design, is_json_path(path) ? "json" : "yaml");
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::trunc);
+    if (!out) throw ConfigError(path, "<file>", "", "cannot write file");
+    out << text;
+    out.flush();
+    if (!out) throw ConfigError(path, "<file>", "", "write failed");
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    throw ConfigError(path, "<file>", "", "cannot rename temporary file into place");
+  }
+}
+
+DesignResult read_gains_file(const std::string& path) {
+  // yaml-cpp parses both YAML and JSON.
+  const YamlMap root(load_yaml_file(path), path, "");
+  std::string format;
+  root.read("format", format);
+  if (format != kFormat) root.fail("format", format, std::string("must be '") + kFormat + "'");
+  int version = 0;
+  root.read("version", version);
+  if (version != kVersion) root.fail("version", std::to_string(version), "unsupported gains file version");
+
+  DesignResult d;
+  d.config = read_design_config(root);
+  const YamlMap k = root.map("controller");
+  int order = 0;
+  k.read("order", order, [](int v) { return v > 0 && v <= 1000; }, "must be in 1..1000");
+  if (order != kStates + 4) {
+    k.fail("order", std::to_string(order), "Controller I must have 12 states (8 plant + 4 weight states)");
+  }
+  d.K.Ac = read_matrix(k, "Ac", order, order);
+  d.K.Bc = read_matrix(k, "Bc", order, kMeasurements);
+  d.K.Cc = read_matrix(k, "Cc", kInputs, order);
+  d.K.Dc = read_matrix(k, "Dc", kInputs, kMeasurements);
+  const YamlMap o = root.map("observer");
+  d.L = read_matrix(o, "L", kAugmentedStates, kMeasurements);
+  d.M = read_matrix(o, "M", kInputs, kFaults);
+  const YamlMap v = root.map("verified");
+  v.read("gamma_opt", d.gamma_opt);
+  v.read("gamma", d.gamma, [](double g) { return g >= 0; }, "must be >= 0 (0: an H2 design)");
+  v.read("hinf_norm_verified", d.hinf_norm_verified);
+  v.read("passive_norm", d.passive_norm);
+  v.read("observer_norm_verified", d.observer_norm_verified);
+  v.read("closed_loop_stable", d.closed_loop_stable);
+  d.observer_method = d.config.design.observer.method;
+  if ((d.M - d.config.design.fault_gain_n * Matrix::Identity(2, 2)).norm() != 0.0) {
+    o.fail("M", yaml_text(o.node()["M"]), "does not equal design.fault_gain_n * I");
+  }
+  return d;
+}
+
+DesignResult load_gains_for(const std::string& path, const VehicleConfig& expected) {
+  DesignResult d = read_gains_file(path);
+  const VehicleParams& g = d.config.vehicle;
+  const VehicleParams& e = expected.vehicle;
+  const std::pair<const char*, std::pair<double, double>> fields[] = {
+      {"ms", {g.ms, e.ms}},    {"muf", {g.muf, e.muf}}, {"mur", {g.mur, e.mur}}, {"Iy", {g.Iy, e.Iy}},
+      {"kf", {g.kf, e.kf}},    {"kr", {g.kr, e.kr}},    {"ktf", {g.ktf, e.ktf}}, {"ktr", {g.ktr, e.ktr}},
+      {"cf", {g.cf, e.cf}},    {"cr", {g.cr, e.cr}},    {"a", {g.a, e.a}},       {"b", {g.b, e.b}}};
+  for (const auto& [name, values] : fields) {
+    if (values.first != values.second) {
+      std::ostringstream s;
+      s.precision(17);
+      s << values.first;
+      std::ostringstream w;
+      w.precision(17);
+      w << values.second;
+      throw ConfigError(path, std::string("vehicle.") + name, s.str(),
+                        "gains were designed for a different vehicle (configuration has " + w.str() + ")");
+    }
+  }
+  if (d.config.design.fault_gain_n != expected.design.fault_gain_n) {
+    throw ConfigError(path, "design.fault_gain_n", std::to_string(d.config.design.fault_gain_n),
+                      "gains were designed for a different fault gain (configuration has " +
+                          std::to_string(expected.design.fault_gain_n) + ")");
+  }
+  try {
+    verify_design(d);
+  } catch (const DesignError& ex) {
+    throw ConfigError(path, "controller/observer", "", std::string("gains fail verification: ") + ex.what());
+  }
+  return d;
+}
+
+}  // namespace aftc

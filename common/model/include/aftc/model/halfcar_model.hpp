@@ -1,0 +1,64 @@
+// The 4-DOF half-car active suspension (paper eq. 1-3, Appendix A; signs from docs/MODEL.md)
+// and the augmented fault model (eq. 9).
+//
+//   x = [zs, zs', phi, phi', zuf, zur, zuf', zur']  (m, m/s, rad, rad/s, m, m, m/s, m/s)
+//   d = [zrf, zrr] road heights [m],  u = [uf, ur] actuator forces [N]
+//   x' = A x + B u + Bd d
+//   y  = C1 x      = [zs', phi', zsf - zuf, zsr - zur]
+//   z  = C2 x + D2 u = [zs'', phi'', zsf - zuf, zsr - zur, uf, ur]
+// with zsf = zs - a phi, zsr = zs + b phi (phi > 0 lowers the front).
+#pragma once
+
+#include "aftc/model/state_space.hpp"
+#include "aftc/config/vehicle_config.hpp"
+
+namespace aftc {
+
+constexpr int kStates = 8;
+constexpr int kInputs = 2;
+constexpr int kRoadInputs = 2;
+constexpr int kMeasurements = 4;
+constexpr int kPerformanceOutputs = 6;
+constexpr int kFaults = 2;
+constexpr int kAugmentedStates = kStates + kFaults;
+
+struct HalfCarModel {
+  VehicleParams params;
+  Matrix A;   // 8x8
+  Matrix B;   // 8x2
+  Matrix Bd;  // 8x2
+  Matrix C1;  // 4x8
+  Matrix C2;  // 6x8
+  Matrix D2;  // 6x2
+  /// Tyre dynamic loads F_t = Ct x + Dt d = [ktf (zuf - zrf), ktr (zur - zrr)]  [N].
+  Matrix Ct;  // 2x8
+  Matrix Dt;  // 2x2
+};
+
+/// Builds the half-car matrices from validated parameters.
+HalfCarModel build_halfcar_model(const VehicleParams& p);
+
+/// Augmented fault model (eq. 9) for a two-component actuator offset f = xf with xf' = delta and
+/// fault gain M (Bf = B M, D2f = D2 M):
+///   s = [x; xf],  s' = Aef s + Bef u + Fe w,  w = [d; delta],  y = Ce s,  f = Cef s.
+struct AugmentedFaultModel {
+  Matrix M;    // 2x2
+  Matrix Aef;  // 10x10 = [[A, B M], [0, 0]]
+  Matrix Bef;  // 10x2  = [B; 0]
+  Matrix Ce;   // 4x10  = [C1, 0]
+  Matrix Fe;   // 10x4  = [[Bd, 0], [0, I]]
+  Matrix Cef;  // 2x10  = [0, I]
+};
+
+AugmentedFaultModel build_augmented_fault_model(const HalfCarModel& model, const Matrix& M);
+
+/// The observer itself as a system with inputs [u (2); y (4)] and output s_hat (10):
+///   s_hat' = (Aef - L Ce) s_hat + [Bef, L] [u; y].
+/// Preconditions: L is n x p (10 x 4) (not checked). Throws nothing.
+StateSpace observer_state_space(const AugmentedFaultModel& aug, const Matrix& L);
+
+/// Static deflections [zsf - zuf, zsr - zur] and tyre compressions for a constant road offset
+/// and constant actuator forces: the equilibrium x* solving A x* + B u + Bd d = 0.
+Vector static_equilibrium(const HalfCarModel& model, const Vector& u, const Vector& d);
+
+}  // namespace aftc

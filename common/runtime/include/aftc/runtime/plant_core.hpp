@@ -1,0 +1,135 @@
+// Plant core: the half-car integrated by SUNDIALS CVODE (BDF, dense direct solver), driven by a
+// road profile and actuator faults. Pure (no DDS, no clock): time is passed in.
+//
+//   step(u_cmd, t0, t1): the command [N] is held over [t0, t1]; the integrator restarts at t0
+//   and at every road breakpoint or fault event inside the step (discontinuities of the input).
+//   After step(), measurement() is y(t1) = [zs' m/s, phi' rad/s, defl_f m, defl_r m] (+ optional
+//   seeded Gaussian sensor noise) and truth() describes t0 with the force applied from t0 on.
+//
+// Optional realism (all off by default, so that the plant is exactly the paper's linear model):
+//   saturation   |applied force| <= force_limit_n (the actuator's physical limit)
+//   actuator lag F' = (sat(u_cmd) - F)/tau: the actuator force follows the command
+//   tyre lift-off the tyre cannot pull: dynamic tyre force ktf (zuf - zrf) <= static wheel load
+// Force path: u_cmd -> saturate -> [lag] -> fault (effectiveness, offset, stuck) -> saturate.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <random>
+#include <vector>
+
+#include "aftc/runtime/fault_schedule.hpp"
+#include "aftc/model/halfcar_model.hpp"
+#include "aftc/runtime/ode_integrator.hpp"
+#include "aftc/runtime/road.hpp"
+
+namespace aftc {
+
+struct PlantConfig {
+  OdeTolerances tolerances;
+  bool saturation = false;
+  double force_limit_n = 3000.0;
+  bool actuator_lag = false;
+  double actuator_time_constant_s = 0.01;
+  bool tyre_liftoff = false;
+  double gravity_m_s2 = 9.81;
+  bool sensor_noise = false;
+  /// Standard deviations of the noise on y [m/s, rad/s, m, m].
+  std::array<double, 4> sensor_noise_std{1e-3, 1e-3, 1e-4, 1e-4};
+  std::uint64_t sensor_noise_seed = 1;
+};
+
+/// Returns an empty string if valid, else the first problem ("field: reason").
+std::string validate_plant_config(const PlantConfig& c);
+
+/// What really happens at time t (for monitoring, recording and metrics).
+struct PlantTruth {
+  double t = 0;
+  std::array<double, kStates> x{};   ///< state (see halfcar_model.hpp)
+  double zs_ddot = 0;                ///< body heave acceleration [m/s^2]
+  double phi_ddot = 0;               ///< body pitch acceleration [rad/s^2]
+  double defl_f = 0, defl_r = 0;     ///< suspension deflections zsf - zuf, zsr - zur [m]
+  double tire_load_f = 0, tire_load_r = 0;  ///< dynamic tyre loads ktf (zuf - zrf) [N]
+  double road_f = 0, road_r = 0;     ///< road heights [m]
+  std::array<double, 2> u_cmd{};     ///< commanded forces [N]
+  std::array<double, 2> force{};     ///< applied actuator forces [N]
+  std::array<double, 2> fault_n{};   ///< equivalent additive fault: force - u_cmd [N]
+  bool wheel_lifted_f = false, wheel_lifted_r = false;
+};
+
+/// Continuous-time feedback integrated together with the plant (aftc-sim "continuous" mode):
+/// extra states xf with  xf' = derivative(xf, y, u)  and command  u = output(xf, y).
+class ContinuousFeedback {
+ public:
+  virtual ~ContinuousFeedback() = default;
+  virtual int states() const noexcept = 0;
+  virtual void output(const double* xf, const double* y, double* u_cmd) const noexcept = 0;
+  virtual void derivative(const double* xf, const double* y, const double* u_cmd,
+                          double* dxf) const noexcept = 0;
+};
+
+class PlantCore {
+ public:
+  /// `feedback` (optional, not owned, must outlive the core) selects the continuous mode.
+  /// Throws std::invalid_argument on an invalid config or fault schedule.
+  PlantCore(const HalfCarModel& model, const PlantConfig& config, const RoadProfile& road,
+            std::vector<FaultEvent> faults, ContinuousFeedback* feedback = nullptr);
+  ~PlantCore();
+  PlantCore(const PlantCore&) = delete;
+  PlantCore& operator=(const PlantCore&) = delete;
+
+  /// Zero state (static equilibrium) at time t0; resets the feedback states to zero too.
+  void reset(double t0);
+
+  /// Sampled mode: applies u_cmd over [t0, t1]. Returns 0, or a negative CVODE flag (the state
+  /// is then left at the last good time). noexcept: the real-time path returns status.
+  int step(const std::array<double, 2>& u_cmd, double t0, double t1) noexcept;
+
+  /// Continuous mode (feedback given): integrates plant and feedback together over [t0, t1].
+  int step_continuous(double t0, double t1) noexcept;
+
+  /// y at the current time (after the last step), with sensor noise if configured.
+  const std::array<double, kMeasurements>& measurement() const noexcept { return y_; }
+  /// Truth at the start of the last step (t0) with the force applied from t0.
+  const PlantTruth& truth() const noexcept { return truth_; }
+  /// Truth evaluated now for a given command (without stepping): for the first sample.
+  PlantTruth truth_now(const std::array<double, 2>& u_cmd) const noexcept;
+
+  double time() const noexcept { return t_; }
+  ActuatorFaults& faults() noexcept { return faults_; }
+  const ActuatorFaults& faults() const noexcept { return faults_; }
+  const double* feedback_state() const noexcept;
+  long integrator_steps() const noexcept;
+
+ private:
+  static int rhs(double t, const double* z, double* dz, void* self) noexcept;
+  static int jacobian(double t, const double* z, double* J, void* self) noexcept;
+  /// Continuous mode: difference quotients of rhs() (no allocation).
+  static int jacobian_dq(double t, const double* z, double* J, void* self) noexcept;
+  void derivatives(double t, const double* z, const std::array<double, 2>& u_cmd, double* dz,
+                   PlantTruth* truth) const noexcept;
+  std::array<double, 2> command_at(const double* z) const noexcept;
+  int integrate(double t0, double t1, bool continuous) noexcept;
+  void measure() noexcept;
+
+  static constexpr int kMaxStates = 64;  // plant + lag + feedback, for scratch arrays
+  HalfCarModel model_;
+  PlantConfig config_;
+  const RoadProfile& road_;
+  ActuatorFaults faults_;
+  ContinuousFeedback* feedback_ = nullptr;
+  int n_plant_ = kStates;  // + 2 with actuator lag
+  int n_total_ = kStates;
+  std::array<double, 2> static_load_{0, 0};
+  std::unique_ptr<OdeIntegrator> ode_;
+  std::vector<double> z_;
+  std::array<double, 2> u_held_{0, 0};
+  double t_ = 0;
+  std::array<double, kMeasurements> y_{};
+  PlantTruth truth_;
+  std::mt19937_64 noise_rng_;
+  std::normal_distribution<double> noise_{0.0, 1.0};
+};
+
+}  // namespace aftc

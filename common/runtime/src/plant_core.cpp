@@ -1,0 +1,269 @@
+#include "aftc/runtime/plant_core.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace aftc {
+
+std::string validate_plant_config(const PlantConfig& c) {
+  if (!(c.tolerances.relative > 0 && c.tolerances.relative < 1)) return "tolerances.relative: must be in (0, 1)";
+  if (!(c.tolerances.absolute > 0 && std::isfinite(c.tolerances.absolute))) return "tolerances.absolute: must be > 0";
+  if (c.tolerances.max_steps_per_call < 10) return "tolerances.max_steps_per_call: must be >= 10";
+  if (!(c.force_limit_n > 0 && std::isfinite(c.force_limit_n))) return "force_limit_n: must be > 0";
+  if (!(c.actuator_time_constant_s > 0 && std::isfinite(c.actuator_time_constant_s))) {
+    return "actuator_time_constant_s: must be > 0";
+  }
+  if (!(c.gravity_m_s2 > 0 && std::isfinite(c.gravity_m_s2))) return "gravity_m_s2: must be > 0";
+  for (double s : c.sensor_noise_std) {
+    if (!(s >= 0 && std::isfinite(s))) return "sensor_noise_std: must be >= 0";
+  }
+  return "";
+}
+
+PlantCore::PlantCore(const HalfCarModel& model, const PlantConfig& config, const RoadProfile& road,
+                     std::vector<FaultEvent> faults, ContinuousFeedback* feedback)
+    : model_(model), config_(config), road_(road), faults_(std::move(faults)), feedback_(feedback),
+      noise_rng_(config.sensor_noise_seed) {
+  const std::string problem = validate_plant_config(config);
+  if (!problem.empty()) throw std::invalid_argument("plant config: " + problem);
+  faults_.reserve(256);
+  n_plant_ = kStates + (config.actuator_lag ? 2 : 0);
+  n_total_ = n_plant_ + (feedback ? feedback->states() : 0);
+  const VehicleParams& p = model.params;
+  static_load_[0] = config.gravity_m_s2 * (p.ms * p.b / (p.a + p.b) + p.muf);
+  static_load_[1] = config.gravity_m_s2 * (p.ms * p.a / (p.a + p.b) + p.mur);
+  if (n_total_ > kMaxStates) throw std::invalid_argument("plant: too many feedback states");
+  z_.assign(n_total_, 0.0);
+  // The analytic Jacobian covers the plant; with feedback states difference quotients into
+  // stack scratch (CVODE's own difference quotients allocate vectors at every Jacobian update).
+  ode_ = std::make_unique<OdeIntegrator>(n_total_, &PlantCore::rhs,
+                                         feedback ? &PlantCore::jacobian_dq : &PlantCore::jacobian, this,
+                                         config.tolerances);
+  reset(0.0);
+}
+
+PlantCore::~PlantCore() = default;
+
+void PlantCore::reset(double t0) {
+  std::fill(z_.begin(), z_.end(), 0.0);
+  t_ = t0;
+  u_held_ = {0, 0};
+  ode_->reset(t0, z_.data());
+  measure();
+  truth_ = truth_now({0, 0});
+}
+
+const double* PlantCore::feedback_state() const noexcept {
+  return feedback_ ? z_.data() + n_plant_ : nullptr;
+}
+
+long PlantCore::integrator_steps() const noexcept { return ode_->total_steps(); }
+
+std::array<double, 2> PlantCore::command_at(const double* z) const noexcept {
+  if (!feedback_) return u_held_;
+  std::array<double, kMeasurements> y{};
+  for (int i = 0; i < kMeasurements; ++i) {
+    double s = 0;
+    for (int j = 0; j < kStates; ++j) s += model_.C1(i, j) * z[j];
+    y[i] = s;
+  }
+  std::array<double, 2> u{};
+  feedback_->output(z + n_plant_, y.data(), u.data());
+  return u;
+}
+
+void PlantCore::derivatives(double t, const double* z, const std::array<double, 2>& u_cmd, double* dz,
+                            PlantTruth* truth) const noexcept {
+  const double limit = config_.force_limit_n;
+  auto sat = [&](double f) { return config_.saturation ? std::clamp(f, -limit, limit) : f; };
+  std::array<double, 2> actuator{sat(u_cmd[0]), sat(u_cmd[1])};
+  if (config_.actuator_lag) {
+    const double tau = config_.actuator_time_constant_s;
+    dz[kStates] = (actuator[0] - z[kStates]) / tau;
+    dz[kStates + 1] = (actuator[1] - z[kStates + 1]) / tau;
+    actuator = {z[kStates], z[kStates + 1]};
+  }
+  std::array<double, 2> force = faults_.applied(actuator, t);
+  force = {sat(force[0]), sat(force[1])};
+  const RoadSample road = road_.at(t);
+  const double d[2] = {road.front_m, road.rear_m};
+  for (int i = 0; i < kStates; ++i) {
+    double s = model_.B(i, 0) * force[0] + model_.B(i, 1) * force[1] + model_.Bd(i, 0) * d[0] +
+               model_.Bd(i, 1) * d[1];
+    for (int j = 0; j < kStates; ++j) s += model_.A(i, j) * z[j];
+    dz[i] = s;
+  }
+  // Dynamic tyre forces T = kt (zu - zr); with lift-off the tyre cannot pull: T <= static load.
+  const double tyre[2] = {model_.params.ktf * (z[4] - d[0]), model_.params.ktr * (z[5] - d[1])};
+  const double unsprung[2] = {model_.params.muf, model_.params.mur};
+  bool lifted[2] = {false, false};
+  if (config_.tyre_liftoff) {
+    for (int w = 0; w < 2; ++w) {
+      if (tyre[w] > static_load_[w]) {
+        lifted[w] = true;
+        dz[6 + w] += (tyre[w] - static_load_[w]) / unsprung[w];  // A holds -T/mu; make it -Fs/mu
+      }
+    }
+  }
+  if (feedback_) {
+    std::array<double, kMeasurements> y{};
+    for (int i = 0; i < kMeasurements; ++i) {
+      double s = 0;
+      for (int j = 0; j < kStates; ++j) s += model_.C1(i, j) * z[j];
+      y[i] = s;
+    }
+    feedback_->derivative(z + n_plant_, y.data(), u_cmd.data(), dz + n_plant_);
+  }
+  if (truth) {
+    truth->t = t;
+    std::copy(z, z + kStates, truth->x.begin());
+    truth->zs_ddot = dz[1];
+    truth->phi_ddot = dz[3];
+    truth->defl_f = z[0] - model_.params.a * z[2] - z[4];
+    truth->defl_r = z[0] + model_.params.b * z[2] - z[5];
+    truth->tire_load_f = lifted[0] ? static_load_[0] : tyre[0];
+    truth->tire_load_r = lifted[1] ? static_load_[1] : tyre[1];
+    truth->road_f = d[0];
+    truth->road_r = d[1];
+    truth->u_cmd = u_cmd;
+    truth->force = force;
+    truth->fault_n = {force[0] - u_cmd[0], force[1] - u_cmd[1]};
+    truth->wheel_lifted_f = lifted[0];
+    truth->wheel_lifted_r = lifted[1];
+  }
+}
+
+int PlantCore::rhs(double t, const double* z, double* dz, void* self) noexcept {
+  const auto* plant = static_cast<const PlantCore*>(self);
+  plant->derivatives(t, z, plant->command_at(z), dz, nullptr);
+  return 0;
+}
+
+int PlantCore::jacobian(double t, const double* z, double* J, void* self) noexcept {
+  // Column-major n x n. Linear part: d(dx)/dx = A, d(dx)/dF = B * effectiveness, lag -1/tau.
+  const auto* plant = static_cast<const PlantCore*>(self);
+  const int n = plant->n_total_;
+  std::fill(J, J + n * n, 0.0);
+  const HalfCarModel& m = plant->model_;
+  for (int j = 0; j < kStates; ++j)
+    for (int i = 0; i < kStates; ++i) J[i + j * n] = m.A(i, j);
+  if (plant->config_.tyre_liftoff) {
+    const double d[2] = {plant->road_.at(t).front_m, plant->road_.at(t).rear_m};
+    const double kt[2] = {m.params.ktf, m.params.ktr};
+    const double mu[2] = {m.params.muf, m.params.mur};
+    for (int w = 0; w < 2; ++w) {
+      if (kt[w] * (z[4 + w] - d[w]) > plant->static_load_[w]) J[(6 + w) + (4 + w) * n] += kt[w] / mu[w];
+    }
+  }
+  if (plant->config_.actuator_lag) {
+    const double tau = plant->config_.actuator_time_constant_s;
+    for (int a = 0; a < 2; ++a) {
+      const double gain = plant->faults_.stuck(a) ? 0.0 : plant->faults_.effectiveness(a);
+      for (int i = 0; i < kStates; ++i) J[i + (kStates + a) * n] = m.B(i, a) * gain;
+      J[(kStates + a) + (kStates + a) * n] = -1.0 / tau;
+    }
+  }
+  return 0;
+}
+
+int PlantCore::jacobian_dq(double t, const double* z, double* J, void* self) noexcept {
+  // Column-major n x n by forward differences. The loop is linear but for saturation, lift-off
+  // and faults, so the increment only has to stay well above round-off.
+  const auto* plant = static_cast<const PlantCore*>(self);
+  const int n = plant->n_total_;
+  std::array<double, kMaxStates> zp{}, f0{}, f1{};
+  std::copy(z, z + n, zp.begin());
+  rhs(t, z, f0.data(), self);
+  const double scale = std::sqrt(std::numeric_limits<double>::epsilon());
+  for (int j = 0; j < n; ++j) {
+    const double h = scale * std::max(std::abs(z[j]), 1e-3);
+    zp[j] = z[j] + h;
+    rhs(t, zp.data(), f1.data(), self);
+    zp[j] = z[j];
+    const double step = (z[j] + h) - z[j];  // the increment really applied
+    for (int i = 0; i < n; ++i) J[i + j * n] = (f1[i] - f0[i]) / step;
+  }
+  return 0;
+}
+
+void PlantCore::measure() noexcept {
+  for (int i = 0; i < kMeasurements; ++i) {
+    double s = 0;
+    for (int j = 0; j < kStates; ++j) s += model_.C1(i, j) * z_[j];
+    if (config_.sensor_noise) s += config_.sensor_noise_std[i] * noise_(noise_rng_);
+    y_[i] = s;
+  }
+}
+
+PlantTruth PlantCore::truth_now(const std::array<double, 2>& u_cmd) const noexcept {
+  PlantTruth truth;
+  std::array<double, kMaxStates> dz{};
+  derivatives(t_, z_.data(), feedback_ ? command_at(z_.data()) : u_cmd, dz.data(), &truth);
+  return truth;
+}
+
+int PlantCore::integrate(double t0, double t1, bool continuous) noexcept {
+  // Restart at t0 (the held command jumps here) and at every discontinuity inside the step.
+  auto actuator_now = [&]() -> std::array<double, 2> {
+    if (config_.actuator_lag) return {z_[kStates], z_[kStates + 1]};
+    const auto u = continuous ? command_at(z_.data()) : u_held_;
+    const double limit = config_.force_limit_n;
+    return config_.saturation ? std::array<double, 2>{std::clamp(u[0], -limit, limit), std::clamp(u[1], -limit, limit)} : u;
+  };
+  faults_.advance_to(t0, actuator_now());
+  int flag = ode_->reset(t0, z_.data());
+  if (flag < 0) return flag;
+  double t = t0;
+  while (t < t1) {
+    double t_next = t1;
+    const double fault_t = faults_.next_event_time();
+    if (fault_t > t && fault_t < t_next) t_next = fault_t;
+    for (double b : road_.breakpoints()) {
+      if (b > t && b < t_next) t_next = b;
+    }
+    flag = ode_->advance(t_next, z_.data());
+    if (flag < 0) return flag;
+    t = t_next;
+    if (t < t1) {
+      faults_.advance_to(t, actuator_now());
+      flag = ode_->reset(t, z_.data());
+      if (flag < 0) return flag;
+    }
+  }
+  return 0;
+}
+
+int PlantCore::step(const std::array<double, 2>& u_cmd, double t0, double t1) noexcept {
+  if (feedback_ || !(t1 > t0) || !std::isfinite(u_cmd[0]) || !std::isfinite(u_cmd[1])) return -100;
+  u_held_ = u_cmd;
+  t_ = t0;
+  {
+    // Truth at t0 after processing events due at t0.
+    std::array<double, 2> act = u_cmd;
+    if (config_.actuator_lag) act = {z_[kStates], z_[kStates + 1]};
+    faults_.advance_to(t0, act);
+    std::array<double, kMaxStates> dz{};
+    derivatives(t0, z_.data(), u_cmd, dz.data(), &truth_);
+  }
+  const int flag = integrate(t0, t1, false);
+  if (flag < 0) return flag;
+  t_ = t1;
+  measure();
+  return 0;
+}
+
+int PlantCore::step_continuous(double t0, double t1) noexcept {
+  if (!feedback_ || !(t1 > t0)) return -100;
+  t_ = t0;
+  faults_.advance_to(t0, command_at(z_.data()));
+  truth_ = truth_now({0, 0});
+  const int flag = integrate(t0, t1, true);
+  if (flag < 0) return flag;
+  t_ = t1;
+  measure();
+  return 0;
+}
+
+}  // namespace aftc

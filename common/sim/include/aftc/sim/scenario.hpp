@@ -1,0 +1,55 @@
+// Scenario files (deploy/scenarios/*.yaml): everything a run needs — vehicle, road, fault
+// schedule, duration, loop rate, time mode, seed, diagnosis, plant options and the list of cases.
+// Loaded and validated at once; every error names the file, the field and the value.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "aftc/runtime/controller_core.hpp"
+#include "aftc/runtime/fault_schedule.hpp"
+#include "aftc/runtime/plant_core.hpp"
+#include "aftc/runtime/road.hpp"
+#include "aftc/config/vehicle_config.hpp"
+
+namespace aftc {
+
+struct SimCase {
+  std::string name;  ///< e.g. "II_fault"
+  ControllerType controller = ControllerType::II;
+  bool fault = false;
+  CompensationMode compensation = CompensationMode::Auto;
+};
+
+enum class TimeMode { Sampled, Continuous };
+
+struct Scenario {
+  std::string name;
+  std::string description;
+  std::string source_path;     ///< the scenario file
+  std::string vehicle_path;    ///< vehicle config used ("" = built-in defaults)
+  VehicleConfig vehicle;
+  double duration_s = 10.0;
+  double rate_hz = 1000.0;     ///< controller/observer loop rate
+  double record_rate_hz = 1000.0;  ///< default in a file: its rate_hz
+  TimeMode time_mode = TimeMode::Sampled;
+  std::uint64_t seed = 1;
+  RoadConfig road;
+  std::string fault_unit = "newton";  ///< newton | paper (x design.fault_gain_n)
+  std::vector<FaultEvent> faults;     ///< amplitudes converted to newtons
+  DiagnosisConfig diagnosis;
+  PlantConfig plant;
+  std::vector<SimCase> cases;
+  /// Optional numbers reported by the paper, keyed "<case name>.<indicator>" (e.g.
+  /// "I_fault.zs_ddot") or "fault_rms_true"/"fault_rms_estimate", shown beside ours.
+  std::map<std::string, double> paper_reference;
+};
+
+/// Loads and validates a scenario. Relative paths inside (vehicle config, road csv) are relative
+/// to the scenario file. Throws ConfigError.
+Scenario load_scenario(const std::string& path);
+
+const char* to_string(TimeMode m);
+
+}  // namespace aftc

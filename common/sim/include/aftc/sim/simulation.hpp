@@ -1,0 +1,100 @@
+// The single-process reference run: plant, observer and controller cores stepped together
+// exactly as the distributed components step them (sampled mode), or integrated together with
+// the plant by CVODE (continuous mode, the paper's setting).
+#pragma once
+
+#include <array>
+#include <atomic>
+#include <string>
+#include <vector>
+
+#include "aftc/design/design.hpp"
+#include "aftc/sim/metrics.hpp"
+#include "aftc/sim/scenario.hpp"
+
+namespace aftc {
+
+/// One recorded sample (at the record rate, 1 kHz by default).
+struct SimRecord {
+  double t = 0;
+  double road_f = 0, road_r = 0;
+  std::array<double, kMeasurements> y{};
+  PlantTruth truth;
+  std::array<double, 2> u{}, uN{}, uC{};
+  std::array<double, 2> f_true{};  ///< true fault in fault units (force - u_cmd)/M
+  std::array<double, 2> f_hat{};   ///< estimate used at this sample [fault units]
+  bool detected = false;
+  bool compensation_on = false;
+  // How the command came about (a single-process run: always fresh, estimate of this sample).
+  bool estimate_valid = true;   ///< the controller had a usable fault estimate
+  long long estimate_age = 0;   ///< samples between this sample and the estimate used
+  bool command_late = false;    ///< the plant held the previous command (none in time)
+  bool command_missing = false; ///< no controller: the actuators were in the safe state
+  long long stamp_ns = 0;       ///< DDS runs: CLOCK_MONOTONIC when the plant published it (0 here)
+};
+
+/// The indicators of report.json ("rms" keys), in this order.
+extern const std::vector<std::string> kIndicatorNames;  // zs_ddot phi_ddot defl_f defl_r tire_load_f tire_load_r u_f u_r
+
+struct CaseMetrics {
+  std::map<std::string, double> rms;
+  std::map<std::string, double> peak;
+  ComfortMetrics comfort;             ///< ISO 2631-1 Wk on zs''
+  FaultEstimationMetrics fault_front, fault_rear;
+  double detection_delay_s = -1;      ///< < 0: not detected (or no fault)
+  double compensation_on_fraction = 0;
+};
+
+struct CaseResult {
+  SimCase sim_case;
+  std::vector<SimRecord> records;
+  CaseMetrics metrics;
+  long integrator_steps = 0;
+  int status = 0;  ///< 0 ok, else the plant's failure flag (records hold the valid prefix)
+  bool interrupted = false;  ///< stopped early on request (records and metrics cover what ran)
+};
+
+/// Controller I and the observer as continuous systems integrated with the plant (the paper's
+/// setting, continuous time mode). States xf = [xc (12), s_hat (10)]:
+///   xc' = Ac xc + Bc y,  s_hat' = (Aef - L Ce) s_hat + [Bef L] [u; y]
+///   u = uN + uC,  uN = Cc xc + Dc y (0 passive),  uC = -w M f_hat (w: compensation weight)
+/// Fixed-size matrices: output() and derivative(), called from the CVODE right-hand side, do
+/// not allocate.
+class ContinuousLoop final : public ContinuousFeedback {
+ public:
+  static constexpr int kOrder = kStates + 4;  ///< Controller I order (as ControllerCore)
+  /// Throws std::invalid_argument unless Controller I has kOrder states, kMeasurements inputs
+  /// and kInputs outputs, M is kInputs x kFaults and L kAugmentedStates x kMeasurements.
+  ContinuousLoop(const DesignResult& design, ControllerType type);
+  int states() const noexcept override { return kOrder + kAugmentedStates; }
+  void set_compensation_weight(double w) noexcept { weight_ = w; }
+  /// The two parts of the command for feedback state xf and measurement y.
+  void parts(const double* xf, const double* y, Eigen::Vector2d& uN, Eigen::Vector2d& uC) const noexcept;
+  void output(const double* xf, const double* y, double* u) const noexcept override;
+  void derivative(const double* xf, const double* y, const double* u, double* dxf) const noexcept override;
+
+ private:
+  Eigen::Matrix<double, kOrder, kOrder> Ac_;
+  Eigen::Matrix<double, kOrder, kMeasurements> Bc_;
+  Eigen::Matrix<double, kInputs, kOrder> Cc_;
+  Eigen::Matrix<double, kInputs, kMeasurements> Dc_;
+  Eigen::Matrix<double, kInputs, kFaults> M_;
+  Eigen::Matrix<double, kAugmentedStates, kAugmentedStates> obs_A_;
+  Eigen::Matrix<double, kAugmentedStates, kInputs + kMeasurements> obs_B_;
+  ControllerType type_;
+  double weight_ = 0.0;
+};
+
+/// Runs one case. Throws std::invalid_argument on inconsistent settings (rates). If `stop` is
+/// given it is read (relaxed) at every loop step: once true, the case ends there with
+/// interrupted = true, its records and metrics covering the time simulated.
+CaseResult run_case(const Scenario& scenario, const DesignResult& design, const SimCase& sim_case,
+                    const std::atomic<bool>* stop = nullptr);
+
+CaseMetrics compute_metrics(const std::vector<SimRecord>& records, double record_rate_hz);
+
+/// Steps of the loop and record intervals: rate and record rate must be integer multiples of
+/// one another. Returns an empty string if consistent, else the reason.
+std::string check_rates(double rate_hz, double record_rate_hz);
+
+}  // namespace aftc

@@ -1,0 +1,182 @@
+#include "aftc/sim/run_report.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+#include <stdexcept>
+
+namespace aftc {
+
+std::string csv_header() {
+  return "t,road_f,road_r,y_zs_dot,y_phi_dot,y_defl_f,y_defl_r,"
+         "zs,zs_dot,phi,phi_dot,zuf,zur,zuf_dot,zur_dot,"
+         "zs_ddot,phi_ddot,defl_f,defl_r,tire_load_f,tire_load_r,"
+         "force_f,force_r,u_f,u_r,uN_f,uN_r,uC_f,uC_r,f_f,f_r,fhat_f,fhat_r,detected,compensation_on,"
+         "estimate_valid,estimate_age,command_late,command_missing,stamp_ns";
+}
+
+std::string csv_line(const SimRecord& r) {
+  char buf[1024];
+  const PlantTruth& s = r.truth;
+  int n = std::snprintf(buf, sizeof buf, "%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g", r.t, r.road_f, r.road_r, r.y[0],
+                        r.y[1], r.y[2], r.y[3]);
+  for (double v : s.x) n += std::snprintf(buf + n, sizeof buf - n, ",%.9g", v);
+  n += std::snprintf(buf + n, sizeof buf - n, ",%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%d,%d",
+                     s.zs_ddot, s.phi_ddot, s.defl_f, s.defl_r, s.tire_load_f, s.tire_load_r, s.force[0],
+                     s.force[1], r.u[0], r.u[1], r.uN[0], r.uN[1], r.uC[0], r.uC[1], r.f_true[0], r.f_true[1],
+                     r.f_hat[0], r.f_hat[1], r.detected ? 1 : 0, r.compensation_on ? 1 : 0);
+  n += std::snprintf(buf + n, sizeof buf - n, ",%d,%lld,%d,%d,%lld", r.estimate_valid ? 1 : 0, r.estimate_age,
+                     r.command_late ? 1 : 0, r.command_missing ? 1 : 0, r.stamp_ns);
+  return std::string(buf, n);
+}
+
+void write_file_atomically(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::trunc);
+    if (!out) throw std::runtime_error("cannot write " + tmp);
+    out << text;
+    out.flush();
+    if (!out) throw std::runtime_error("write failed: " + tmp);
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) throw std::runtime_error("cannot rename " + tmp + " to " + path);
+}
+
+void write_case_csv(const std::string& path, const std::vector<SimRecord>& records) {
+  std::string text = csv_header() + "\n";
+  text.reserve(records.size() * 400);
+  for (const auto& r : records) {
+    text += csv_line(r);
+    text += '\n';
+  }
+  write_file_atomically(path, text);
+}
+
+namespace {
+nlohmann::ordered_json fault_json(const FaultEstimationMetrics& m) {
+  return {{"rms_true", m.rms_true},
+          {"rms_estimate", m.rms_estimate},
+          {"rms_error", m.rms_error},
+          {"error_percent_of_rms", m.error_percent_of_rms},
+          {"max_abs_error", m.max_abs_error}};
+}
+}  // namespace
+
+nlohmann::ordered_json make_report(const Scenario& s, const DesignResult& d, const std::vector<CaseResult>& cases,
+                                   double elapsed_s) {
+  nlohmann::ordered_json j;
+  j["scenario"] = s.name;
+  j["description"] = s.description;
+  j["time_mode"] = to_string(s.time_mode);
+  j["rate_hz"] = s.rate_hz;
+  j["record_rate_hz"] = s.record_rate_hz;
+  j["duration_s"] = s.duration_s;
+  j["seed"] = s.seed;
+  j["road"] = {{"type", s.road.type}, {"speed_m_s", s.road.speed_m_s}, {"rear", s.road.rear_delayed ? "delayed" : "identical"}};
+  j["fault_unit_n"] = d.config.design.fault_gain_n;
+  j["design"] = {{"gamma_opt", d.gamma_opt}, {"gamma", d.gamma}, {"hinf_norm_verified", d.hinf_norm_verified},
+                 {"passive_norm", d.passive_norm}, {"beta", d.beta},
+                 {"observer_norm_verified", d.observer_norm_verified},
+                 {"observer_method", to_string(d.observer_method)}};
+  nlohmann::ordered_json arr = nlohmann::ordered_json::array();
+  for (const CaseResult& c : cases) {
+    nlohmann::ordered_json e;
+    e["name"] = c.sim_case.name;
+    e["controller"] = to_string(c.sim_case.controller);
+    e["fault"] = c.sim_case.fault;
+    e["compensation"] = to_string(c.sim_case.compensation);
+    e["status"] = c.status != 0 ? "failed (" + std::to_string(c.status) + ")" : c.interrupted ? "interrupted" : "ok";
+    e["samples"] = c.records.size();
+    nlohmann::ordered_json rms, peak;
+    for (const auto& name : kIndicatorNames) {
+      rms[name] = c.metrics.rms.at(name);
+      peak[name] = c.metrics.peak.at(name);
+    }
+    e["rms"] = rms;
+    e["peak"] = peak;
+    e["comfort"] = {{"zs_ddot_wk_rms", c.metrics.comfort.wk_rms}, {"zs_ddot_vdv", c.metrics.comfort.vdv}};
+    e["fault_estimation"] = {{"front", fault_json(c.metrics.fault_front)}, {"rear", fault_json(c.metrics.fault_rear)}};
+    e["detection_delay_s"] = c.metrics.detection_delay_s;
+    e["compensation_on_fraction"] = c.metrics.compensation_on_fraction;
+    e["integrator_steps"] = c.integrator_steps;
+    e["csv"] = c.sim_case.name + ".csv";
+    arr.push_back(e);
+  }
+  j["cases"] = arr;
+  if (!s.paper_reference.empty()) {
+    nlohmann::ordered_json ref;
+    for (const auto& [k, v] : s.paper_reference) ref[k] = v;
+    j["paper_reference"] = ref;
+  }
+  j["elapsed_s"] = elapsed_s;
+  return j;
+}
+
+void print_tables(std::ostream& out, const Scenario& s, const std::vector<CaseResult>& cases) {
+  out << "Scenario " << s.name << " (" << to_string(s.time_mode) << ", " << s.rate_hz << " Hz, " << s.duration_s
+      << " s, road " << s.road.type << ")\n\nRMS values\n";
+  out << std::left << std::setw(14) << "case";
+  for (const auto& n : kIndicatorNames) out << std::right << std::setw(12) << n;
+  out << std::setw(11) << "Wk zs''" << std::setw(10) << "VDV" << "\n";
+  for (const CaseResult& c : cases) {
+    out << std::left << std::setw(14) << c.sim_case.name << std::right;
+    for (const auto& n : kIndicatorNames) out << std::setw(12) << std::setprecision(5) << c.metrics.rms.at(n);
+    out << std::setw(11) << std::setprecision(4) << c.metrics.comfort.wk_rms << std::setw(10) << c.metrics.comfort.vdv;
+    if (c.status != 0) out << "  (FAILED " << c.status << ")";
+    if (c.interrupted) out << "  (INTERRUPTED after " << c.records.size() << " samples)";
+    out << "\n";
+  }
+  out << "\nFault estimation [fault units of " << "M]  rms true / rms estimate / error % / max |error| / detection delay\n";
+  for (const CaseResult& c : cases) {
+    if (!c.sim_case.fault) continue;
+    const auto& f = c.metrics.fault_front;
+    const auto& r = c.metrics.fault_rear;
+    out << std::left << std::setw(14) << c.sim_case.name << std::right << std::setprecision(5) << " front "
+        << f.rms_true << " / " << f.rms_estimate << " / " << std::setprecision(3) << f.error_percent_of_rms
+        << "% / " << f.max_abs_error << "   rear " << std::setprecision(5) << r.rms_true << " / " << r.rms_estimate
+        << " / " << std::setprecision(3) << r.error_percent_of_rms << "% / " << r.max_abs_error << "   delay "
+        << c.metrics.detection_delay_s << " s\n";
+  }
+  if (s.paper_reference.empty()) return;
+  // Paper Table 2 layout: indicators as rows, cases as columns, ours | paper | difference.
+  static const std::vector<std::pair<std::string, std::string>> rows = {
+      {"zs_ddot", "zs'' [m/s2]"}, {"phi_ddot", "phi'' [rad/s2]"}, {"defl_f", "defl_f [m]"},
+      {"defl_r", "defl_r [m]"},   {"tire_load_f", "Ftf [N]"},     {"tire_load_r", "Ftr [N]"}};
+  static const std::vector<std::pair<std::string, std::string>> columns = {
+      {"I_nofault", "I/II without fault"}, {"I_fault", "I with fault"}, {"II_fault", "II with fault"}};
+  out << "\nComparison with the paper (Table 2 layout): ours | paper | relative difference\n";
+  out << std::left << std::setw(16) << "index";
+  for (const auto& [key, title] : columns) out << std::setw(36) << title;
+  out << "\n";
+  for (const auto& [ind, label] : rows) {
+    out << std::left << std::setw(16) << label;
+    for (const auto& [key, title] : columns) {
+      const CaseResult* found = nullptr;
+      for (const auto& c : cases) if (c.sim_case.name == key) found = &c;
+      const auto ref = s.paper_reference.find(key + "." + ind);
+      std::ostringstream cell;
+      cell << std::setprecision(4);
+      if (found) cell << found->metrics.rms.at(ind); else cell << "-";
+      if (ref != s.paper_reference.end()) {
+        cell << " | " << ref->second;
+        if (found) cell << " | " << std::showpos << std::setprecision(3)
+                        << 100.0 * (found->metrics.rms.at(ind) - ref->second) / ref->second << "%" << std::noshowpos;
+      }
+      out << std::setw(36) << cell.str();
+    }
+    out << "\n";
+  }
+  const auto t = s.paper_reference.find("fault_rms_true");
+  const auto e = s.paper_reference.find("fault_rms_estimate");
+  for (const auto& c : cases) {
+    if (c.sim_case.name != "II_fault" || t == s.paper_reference.end()) continue;
+    out << "fault RMS true / estimate: ours " << c.metrics.fault_front.rms_true << " / "
+        << c.metrics.fault_front.rms_estimate << "   paper " << t->second << " / "
+        << (e != s.paper_reference.end() ? e->second : 0.0) << "\n";
+  }
+}
+
+}  // namespace aftc

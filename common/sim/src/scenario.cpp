@@ -1,0 +1,225 @@
+#include "aftc/sim/scenario.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <set>
+#include <sstream>
+
+#include "aftc/config/config_error.hpp"
+#include "aftc/sim/simulation.hpp"
+#include "aftc/config/yaml_fields.hpp"
+
+namespace aftc {
+
+const char* to_string(TimeMode m) { return m == TimeMode::Sampled ? "sampled" : "continuous"; }
+
+namespace {
+
+std::string resolve(const std::string& scenario_path, const std::string& relative) {
+  namespace fs = std::filesystem;
+  const fs::path p(relative);
+  if (p.is_absolute()) return relative;
+  return (fs::path(scenario_path).parent_path() / p).lexically_normal().string();
+}
+
+const auto positive = [](double v) { return v > 0; };
+
+void read_road(const YamlMap& r, Scenario& s) {
+  r.reject_unknown({"type", "speed_kmh", "speed_m_s", "height_m", "length_m", "start_s", "iso_class",
+                    "roughness_gq_m3", "cutoff_per_m", "grid_step_s", "csv", "rear", "seed", "white_noise"});
+  RoadConfig& c = s.road;
+  r.read("type", c.type, {"flat", "bump", "random", "csv"});
+  if (r.has("speed_kmh") && r.has("speed_m_s")) r.fail("speed_kmh", "", "give speed_kmh or speed_m_s, not both");
+  double kmh = -1;
+  r.read("speed_kmh", kmh, positive, "must be > 0");
+  if (kmh > 0) c.speed_m_s = kmh / 3.6;
+  r.read("speed_m_s", c.speed_m_s, positive, "must be > 0");
+  r.read("height_m", c.bump_height_m, [](double v) { return v >= 0 && v < 1.0; }, "must be in [0, 1) m");
+  r.read("length_m", c.bump_length_m, positive, "must be > 0");
+  r.read("start_s", c.bump_start_s, [](double v) { return v >= 0; }, "must be >= 0");
+  r.read("iso_class", c.iso_class, {"A", "B", "C", "D", "E", "F", "G", "H"});
+  r.read("roughness_gq_m3", c.roughness_gq_m3, [](double v) { return v >= 0 && v < 1; }, "must be in [0, 1) m^3");
+  r.read("cutoff_per_m", c.cutoff_per_m, [](double v) { return v >= 0; }, "must be >= 0");
+  r.read("white_noise", c.white_noise, {"iso8608", "unit_intensity"});
+  r.read("grid_step_s", c.grid_step_s, [](double v) { return v > 0 && v <= 0.01; }, "must be in (0, 0.01] s");
+  int seed = -1;
+  r.read("seed", seed, [](int v) { return v >= 0; }, "must be >= 0");
+  c.seed = seed >= 0 ? static_cast<std::uint64_t>(seed) : s.seed;
+  std::string rear = "identical";
+  r.read("rear", rear, {"identical", "delayed"});
+  c.rear_delayed = rear == "delayed";
+  c.wheelbase_m = s.vehicle.vehicle.a + s.vehicle.vehicle.b;
+  if (c.type == "csv") {
+    std::string csv;
+    r.read("csv", csv);
+    if (csv.empty()) r.fail("csv", "", "a csv road needs the path of its profile");
+    c.csv_path = resolve(s.source_path, csv);
+  }
+  if (c.type == "random" || c.type == "bump") {
+    if (!r.has("speed_kmh") && !r.has("speed_m_s")) r.fail("speed_kmh", "", "missing: the road needs the vehicle speed");
+  }
+}
+
+void read_faults(const YamlMap& f, Scenario& s) {
+  f.reject_unknown({"unit", "events"});
+  f.read("unit", s.fault_unit, {"newton", "paper"});
+  const double scale = s.fault_unit == "paper" ? s.vehicle.design.fault_gain_n : 1.0;
+  if (!f.has("events")) return;
+  const YAML::Node events = f.node()["events"];
+  if (!events.IsSequence()) f.fail("events", yaml_text(events), "must be a list of events");
+  for (std::size_t i = 0; i < events.size(); ++i) {
+    const YamlMap e(events[i], f.file(), f.field("events[" + std::to_string(i) + "]"));
+    e.reject_unknown({"t", "actuator", "kind", "value", "id"});
+    FaultEvent ev;
+    if (!e.has("t")) e.fail("t", "", "missing event time");
+    e.read("t", ev.time_s, [](double v) { return v >= 0; }, "must be >= 0 s");
+    std::string actuator = "both", kind;
+    e.read("actuator", actuator);
+    if (!parse_actuator(actuator, ev.actuator)) e.fail("actuator", actuator, "must be front, rear or both");
+    if (!e.has("kind")) e.fail("kind", "", "missing (ramp, offset, loss, stuck, clear)");
+    e.read("kind", kind);
+    if (!parse_fault_kind(kind, ev.kind)) e.fail("kind", kind, "must be ramp, offset, loss, stuck or clear");
+    e.read("value", ev.value);
+    e.read("id", ev.id);
+    if (ev.kind == FaultKind::Ramp || ev.kind == FaultKind::Offset) ev.value *= scale;
+    if (ev.time_s > s.duration_s) e.fail("t", std::to_string(ev.time_s), "after the end of the run (duration_s)");
+    const std::string problem = validate_fault_event(ev);
+    if (!problem.empty()) e.fail("value", std::to_string(ev.value), problem);
+    s.faults.push_back(ev);
+  }
+}
+
+void read_plant(const YamlMap& p, PlantConfig& c) {
+  p.reject_unknown({"rtol", "atol", "saturation", "force_limit_n", "actuator_lag", "actuator_time_constant_s",
+                    "tyre_liftoff", "sensor_noise", "sensor_noise_std", "sensor_noise_seed"});
+  p.read("rtol", c.tolerances.relative, [](double v) { return v > 0 && v < 1; }, "must be in (0, 1)");
+  p.read("atol", c.tolerances.absolute, positive, "must be > 0");
+  p.read("saturation", c.saturation);
+  p.read("force_limit_n", c.force_limit_n, positive, "must be > 0");
+  p.read("actuator_lag", c.actuator_lag);
+  p.read("actuator_time_constant_s", c.actuator_time_constant_s, positive, "must be > 0");
+  p.read("tyre_liftoff", c.tyre_liftoff);
+  p.read("sensor_noise", c.sensor_noise);
+  p.read_array("sensor_noise_std", c.sensor_noise_std.data(), 4, [](double v) { return v >= 0; }, "must be >= 0");
+  int seed = 1;
+  p.read("sensor_noise_seed", seed, [](int v) { return v >= 0; }, "must be >= 0");
+  c.sensor_noise_seed = static_cast<std::uint64_t>(seed);
+}
+
+void read_diagnosis(const YamlMap& d, DiagnosisConfig& c) {
+  d.reject_unknown({"signal", "on_threshold", "off_threshold", "confirm_samples", "release_s", "fade_s"});
+  d.read("signal", c.signal, {"f_hat", "residual"});
+  d.read("on_threshold", c.on_threshold, positive, "must be > 0");
+  d.read("off_threshold", c.off_threshold, [](double v) { return v >= 0; }, "must be >= 0");
+  d.read("confirm_samples", c.confirm_samples, [](int v) { return v >= 1; }, "must be >= 1");
+  d.read("release_s", c.release_s, [](double v) { return v >= 0; }, "must be >= 0");
+  d.read("fade_s", c.fade_s, [](double v) { return v >= 0 && v <= 10; }, "must be in [0, 10] s");
+  // Cross-field checks: the error carries the value in effect (as written, or the default).
+  const std::string problem = validate_diagnosis_config(c);
+  if (problem.empty()) return;
+  const std::string key = problem.substr(0, problem.find(':'));
+  const std::string reason = problem.substr(problem.find(':') + 2);
+  auto text = [&](const std::string& k, double v) {
+    if (d.has(k)) return yaml_text(d.node()[k]);
+    std::ostringstream o;
+    o << v << " (default)";
+    return o.str();
+  };
+  if (key == "off_threshold") {
+    d.fail(key, text(key, c.off_threshold), reason + " (on_threshold = " + text("on_threshold", c.on_threshold) + ")");
+  }
+  if (key == "confirm_samples") d.fail(key, text(key, c.confirm_samples), reason);
+  d.fail(key, d.has(key) ? yaml_text(d.node()[key]) : "", reason);
+}
+
+void read_cases(const YamlMap& root, Scenario& s) {
+  if (!root.has("cases")) {  // default: the paper's six cases
+    for (ControllerType c : {ControllerType::Passive, ControllerType::I, ControllerType::II}) {
+      for (bool fault : {false, true}) {
+        s.cases.push_back({std::string(to_string(c)) + (fault ? "_fault" : "_nofault"), c, fault, CompensationMode::Auto});
+      }
+    }
+    return;
+  }
+  const YAML::Node cases = root.node()["cases"];
+  if (!cases.IsSequence() || cases.size() == 0) root.fail("cases", yaml_text(cases), "must be a non-empty list");
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const YamlMap c(cases[i], root.file(), "cases[" + std::to_string(i) + "]");
+    c.reject_unknown({"name", "controller", "fault", "compensation"});
+    SimCase sc;
+    std::string controller = "II", compensation = "auto";
+    c.read("controller", controller);
+    if (!parse_controller_type(controller, sc.controller)) c.fail("controller", controller, "must be passive, I or II");
+    c.read("fault", sc.fault);
+    c.read("compensation", compensation);
+    if (!parse_compensation_mode(compensation, sc.compensation)) c.fail("compensation", compensation, "must be auto, on or off");
+    sc.name = std::string(to_string(sc.controller)) + (sc.fault ? "_fault" : "_nofault");
+    c.read("name", sc.name);
+    if (!names.insert(sc.name).second) c.fail("name", sc.name, "duplicate case name");
+    s.cases.push_back(sc);
+  }
+}
+
+}  // namespace
+
+Scenario load_scenario(const std::string& path) {
+  const YamlMap root(load_yaml_file(path), path, "");
+  root.reject_unknown({"name", "description", "vehicle", "duration_s", "rate_hz", "record_rate_hz", "time_mode",
+                       "seed", "road", "fault", "diagnosis", "plant", "cases", "paper_reference"});
+  Scenario s;
+  s.source_path = path;
+  s.name = std::filesystem::path(path).stem().string();
+  root.read("name", s.name);
+  root.read("description", s.description);
+  if (root.has("vehicle")) {
+    std::string vehicle;
+    root.read("vehicle", vehicle);
+    s.vehicle_path = resolve(path, vehicle);
+    std::error_code ec;  // the non-throwing overload: a weird path (too long, ...) is just "not found"
+    if (!std::filesystem::is_regular_file(s.vehicle_path, ec)) {
+      root.fail("vehicle", vehicle, "vehicle config not found (looked for " + s.vehicle_path + ")");
+    }
+    s.vehicle = load_vehicle_config(s.vehicle_path);  // its own errors name the vehicle file
+  }
+  root.read("duration_s", s.duration_s, [](double v) { return v > 0 && v <= 3600; }, "must be in (0, 3600] s");
+  root.read("rate_hz", s.rate_hz, [](double v) { return v >= 10 && v <= 100000; }, "must be in [10, 100000] Hz");
+  s.record_rate_hz = s.rate_hz;  // default: one record per loop period
+  root.read("record_rate_hz", s.record_rate_hz, [](double v) { return v >= 1 && v <= 100000; }, "must be in [1, 100000] Hz");
+  const std::string rates = check_rates(s.rate_hz, s.record_rate_hz);
+  if (!rates.empty()) root.fail("rate_hz", std::to_string(s.rate_hz), rates);
+  std::string mode = "sampled";
+  root.read("time_mode", mode, {"sampled", "continuous"});
+  s.time_mode = mode == "continuous" ? TimeMode::Continuous : TimeMode::Sampled;
+  int seed = 1;
+  root.read("seed", seed, [](int v) { return v >= 0; }, "must be >= 0");
+  s.seed = static_cast<std::uint64_t>(seed);
+  s.road.seed = s.seed;
+  if (!root.has("road")) root.fail("road", "", "missing road section");
+  read_road(root.map("road"), s);
+  read_faults(root.map("fault"), s);
+  read_diagnosis(root.map("diagnosis"), s.diagnosis);
+  read_plant(root.map("plant"), s.plant);
+  read_cases(root, s);
+  if (root.has("paper_reference")) {
+    const YAML::Node ref = root.node()["paper_reference"];
+    if (!ref.IsMap()) root.fail("paper_reference", yaml_text(ref), "must be a mapping of name: number");
+    const YamlMap r(ref, path, "paper_reference");
+    for (const auto& kv : ref) {
+      double v = 0;
+      r.read(kv.first.Scalar(), v);
+      s.paper_reference[kv.first.Scalar()] = v;
+    }
+  }
+  // The road must be constructible (csv readable, parameters consistent): fail now, not mid-run.
+  try {
+    RoadProfile probe(s.road, s.duration_s);
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(path, "road", "", e.what());
+  } catch (const ConfigError& e) {
+    throw ConfigError(path, e.field(), e.value(), std::string("road profile: ") + e.what());
+  }
+  return s;
+}
+
+}  // namespace aftc
