@@ -18,11 +18,16 @@ add_custom_command(
   COMMENT "fastddsgen: generating aftc DDS types from idl/aftc.idl"
   VERBATIM)
 
+# The run control's wire values and checks (aftc/dds/run_control.hpp): no generated types and no
+# DDS, for pure code (the nodes' run lifecycle).
+add_library(aftc_dds_wire INTERFACE)
+target_include_directories(aftc_dds_wire INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+
 find_package(OpenSSL QUIET)
 aftc_require(OpenSSL_FOUND "OpenSSL" libssl-dev)
 
 add_library(aftc_dds src/participant.cpp src/security.cpp src/topics.cpp ${AFTC_GEN_SOURCES})
 target_include_directories(aftc_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include ${AFTC_GEN_DIR})
-target_link_libraries(aftc_dds PUBLIC aftc_runtime fastrtps fastcdr PRIVATE OpenSSL::Crypto)
+target_link_libraries(aftc_dds PUBLIC aftc_dds_wire aftc_runtime fastrtps fastcdr PRIVATE OpenSSL::Crypto)
 # Generated code: keep our warnings for our files only.
 set_source_files_properties(${AFTC_GEN_SOURCES} PROPERTIES COMPILE_OPTIONS "-w")

@@ -28,20 +28,7 @@ bool from_wire(unsigned char v, CompensationMode& out) {
 }
 
 std::string run_control_problem(const aftc_msgs::RunControl& c, double loop_rate_hz) {
-  if (c.action() > static_cast<unsigned char>(RunAction::Start)) return "unknown action " + std::to_string(c.action());
-  if (c.timing() > static_cast<unsigned char>(Timing::Lockstep)) return "unknown timing " + std::to_string(c.timing());
-  if (!std::isfinite(c.duration_s()) || c.duration_s() > kMaxRunDurationS) {
-    char text[96];
-    std::snprintf(text, sizeof text, "duration_s %g is not finite or above 3600 s", c.duration_s());
-    return text;
-  }
-  if (!std::isfinite(c.rate_hz()) || std::abs(c.rate_hz() - loop_rate_hz) > 1e-6 * loop_rate_hz) {
-    char text[160];
-    std::snprintf(text, sizeof text, "the run needs %g Hz, this component runs at %g Hz (--rate, rate_hz)",
-                  c.rate_hz(), loop_rate_hz);
-    return text;
-  }
-  return {};
+  return run_control_problem(c.action(), c.timing(), c.duration_s(), c.rate_hz(), loop_rate_hz);
 }
 
 void report_refused_run(aftc_msgs::ComponentHealth& health, unsigned run_id, const std::string& reason) {

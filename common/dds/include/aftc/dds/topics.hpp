@@ -15,6 +15,7 @@
 
 #include "aftc/runtime/controller_core.hpp"
 #include "aftc/runtime/fault_schedule.hpp"
+#include "aftc/dds/run_control.hpp"
 #include "aftcPubSubTypes.h"
 
 namespace aftc::dds {
@@ -33,8 +34,6 @@ inline const std::string kHealth = "health";
 enum class HealthState : unsigned char { Starting = 0, Ready = 1, Running = 2, Degraded = 3, Stopping = 4 };
 const char* to_string(HealthState s);
 
-enum class RunAction : unsigned char { Stop = 0, Prepare = 1, Start = 2 };
-enum class Timing : unsigned char { Realtime = 0, Lockstep = 1 };
 
 inline unsigned char to_wire(ControllerType c) { return static_cast<unsigned char>(c); }
 inline unsigned char to_wire(CompensationMode m) { return static_cast<unsigned char>(m); }
@@ -47,12 +46,7 @@ bool from_wire(unsigned char v, CompensationMode& out);
 std::string to_fault_event(const aftc_msgs::FaultCommand& c, FaultEvent& out);
 aftc_msgs::FaultCommand to_fault_command(const FaultEvent& e, unsigned vehicle_id, unsigned run_id);
 
-/// Longest run a RunControl may ask for [s] (the scenario files' limit); <= 0 means until stopped.
-constexpr double kMaxRunDurationS = 3600.0;
-
-/// Checks a Prepare/Start RunControl against the component that received it: action and timing
-/// known, duration finite and at most kMaxRunDurationS, rate_hz equal to `loop_rate_hz` (the
-/// component's gains and schedule are for that rate). Empty if acceptable, else the reason.
+/// run_control_problem (run_control.hpp) of a received RunControl.
 std::string run_control_problem(const aftc_msgs::RunControl& c, double loop_rate_hz);
 
 /// Records a refused run control in the health message (refused_run_id, refusal_reason).
