@@ -53,7 +53,7 @@ PlantNode::PlantNode(const PlantNodeConfig& config, dds::Participant& p)
   health_.component_name("plant");
   health_.host(dds::host_name());
   health_.pid(static_cast<int32_t>(getpid()));
-  health_.security_subject(p.security_subject().substr(0, 128));
+  health_.security_subject(dds::clip(p.security_subject(), dds::text::kSecuritySubject));
   sample_.vehicle_id(config.vehicle_id);
   truth_.vehicle_id(config.vehicle_id);
 }
@@ -173,7 +173,7 @@ void PlantNode::apply_fault(const aftc_msgs::FaultCommand& c) {
   }
   health_.last_fault_command_id(std::string(c.id()));
   health_.last_fault_command_accepted(reason.empty());
-  health_.last_fault_command_reason(reason.substr(0, 95));
+  health_.last_fault_command_reason(dds::clip(reason, dds::text::kFaultReason));
   if (reason.empty()) {
     spdlog::info("fault command '{}' accepted: {} {} value {} at {} s (run {})", std::string(c.id()),
                  to_string(e.actuator), to_string(e.kind), e.value, e.time_s, c.run_id());
@@ -400,7 +400,7 @@ void PlantNode::publish_health() {
       detail = "second controller refused (" + std::to_string(foreign_commands_) + " commands); " + detail;
     }
   }
-  health_.detail(detail.substr(0, 95));
+  health_.detail(dds::clip(detail, dds::text::kHealthDetail));
   health_.run_id(run_.id);
   health_.seq(run_.k);
   health_.unmatched_readers(static_cast<uint32_t>((command_reader_->matched() == 0) + (fault_reader_->matched() == 0) +

@@ -2,8 +2,26 @@
 
 #include <cmath>
 #include <cstdio>
+#include <type_traits>
+#include <utility>
 
 namespace aftc::dds {
+
+namespace {
+// The text limits (topics.hpp) come from the IDL constants; these keep the constants equal to
+// the bounds of the generated fields.
+template <class Field>
+constexpr std::size_t bound_of() {
+  return std::decay_t<Field>::max_size;
+}
+using Health = aftc_msgs::ComponentHealth;
+static_assert(bound_of<decltype(std::declval<Health&>().detail())>() == aftc_msgs::DETAIL_MAX_LEN);
+static_assert(bound_of<decltype(std::declval<Health&>().last_fault_command_reason())>() == aftc_msgs::FAULT_REASON_MAX_LEN);
+static_assert(bound_of<decltype(std::declval<Health&>().refusal_reason())>() == aftc_msgs::REFUSAL_REASON_MAX_LEN);
+static_assert(bound_of<decltype(std::declval<Health&>().security_subject())>() == aftc_msgs::SECURITY_SUBJECT_MAX_LEN);
+static_assert(bound_of<decltype(std::declval<Health&>().last_fault_command_id())>() == aftc_msgs::ID_MAX_LEN);
+static_assert(bound_of<decltype(std::declval<aftc_msgs::FaultCommand&>().id())>() == aftc_msgs::ID_MAX_LEN);
+}  // namespace
 
 const char* to_string(HealthState s) {
   switch (s) {
@@ -33,7 +51,7 @@ std::string run_control_problem(const aftc_msgs::RunControl& c, double loop_rate
 
 void report_refused_run(aftc_msgs::ComponentHealth& health, unsigned run_id, const std::string& reason) {
   health.refused_run_id(run_id);
-  health.refusal_reason(reason.substr(0, 255));
+  health.refusal_reason(clip(reason, text::kRefusalReason));
 }
 
 void clear_refusal(aftc_msgs::ComponentHealth& health) {
@@ -58,7 +76,7 @@ std::string to_fault_event(const aftc_msgs::FaultCommand& c, FaultEvent& out) {
 aftc_msgs::FaultCommand to_fault_command(const FaultEvent& e, unsigned vehicle_id, unsigned run_id) {
   aftc_msgs::FaultCommand c;
   c.vehicle_id(vehicle_id);
-  c.id(e.id.substr(0, 32));
+  c.id(clip(e.id, text::kId));
   c.run_id(run_id);
   c.actuator(static_cast<unsigned char>(e.actuator));
   c.kind(static_cast<unsigned char>(e.kind));

@@ -17,7 +17,7 @@ class HealthPublisher {
     msg_.component_name(component);
     msg_.host(host_name());
     msg_.pid(static_cast<int32_t>(getpid()));
-    msg_.security_subject(p.security_subject().substr(0, 128));
+    msg_.security_subject(clip(p.security_subject(), text::kSecuritySubject));
   }
   aftc_msgs::ComponentHealth& message() noexcept { return msg_; }
   /// True when a health message is due (the caller then fills it and calls publish()).
@@ -28,9 +28,13 @@ class HealthPublisher {
     msg_.callback_errors(participant_->callback_errors());
     writer_.write(msg_);
   }
-  void publish_state(HealthState s, const std::string& detail) noexcept {
+  /// State and detail (cut to text::kHealthDetail characters) of the next message.
+  void set_state(HealthState s, const std::string& detail) {
     msg_.state(static_cast<unsigned char>(s));
-    msg_.detail(detail.substr(0, 95));
+    msg_.detail(clip(detail, text::kHealthDetail));
+  }
+  void publish_state(HealthState s, const std::string& detail) {
+    set_state(s, detail);
     publish();
   }
 

@@ -11,6 +11,7 @@
 //   health           ComponentHealth  everyone     supervisor (and peers)        health
 #pragma once
 
+#include <cstddef>
 #include <string>
 
 #include "aftc/runtime/controller_core.hpp"
@@ -34,6 +35,20 @@ inline const std::string kHealth = "health";
 enum class HealthState : unsigned char { Starting = 0, Ready = 1, Running = 2, Degraded = 3, Stopping = 4 };
 const char* to_string(HealthState s);
 
+/// How many characters the code puts into the bounded string fields, from the bounds in
+/// idl/aftc.idl (aftc_msgs::ID_MAX_LEN, ...; topics.cpp checks them against the generated
+/// types). The health's detail and reason texts are cut one character below their bound.
+namespace text {
+constexpr std::size_t kId = aftc_msgs::ID_MAX_LEN;
+constexpr std::size_t kSecuritySubject = aftc_msgs::SECURITY_SUBJECT_MAX_LEN;
+constexpr std::size_t kHealthDetail = aftc_msgs::DETAIL_MAX_LEN - 1;
+constexpr std::size_t kFaultReason = aftc_msgs::FAULT_REASON_MAX_LEN - 1;
+constexpr std::size_t kRefusalReason = aftc_msgs::REFUSAL_REASON_MAX_LEN - 1;
+}  // namespace text
+
+/// The first `max_chars` characters of `s`.
+inline std::string clip(const std::string& s, std::size_t max_chars) { return s.substr(0, max_chars); }
+
 
 inline unsigned char to_wire(ControllerType c) { return static_cast<unsigned char>(c); }
 inline unsigned char to_wire(CompensationMode m) { return static_cast<unsigned char>(m); }
@@ -44,6 +59,7 @@ bool from_wire(unsigned char v, CompensationMode& out);
 /// FaultCommand <-> FaultEvent (time = at_time_s; the caller maps "now").
 /// Returns an empty string if the command is valid, else the reason it is refused.
 std::string to_fault_event(const aftc_msgs::FaultCommand& c, FaultEvent& out);
+/// The event's id is cut to the IDL bound (text::kId).
 aftc_msgs::FaultCommand to_fault_command(const FaultEvent& e, unsigned vehicle_id, unsigned run_id);
 
 /// run_control_problem (run_control.hpp) of a received RunControl.
