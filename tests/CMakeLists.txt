@@ -49,7 +49,7 @@ add_test(NAME cli.random_road_analysis
 set_tests_properties(cli.random_road_analysis PROPERTIES LABELS cli TIMEOUT 120)
 
 # Tier 2: in-process DDS tests.
-add_executable(aftc_dds_tests dds/test_dds_inprocess.cpp)
+add_executable(aftc_dds_tests dds/test_dds_inprocess.cpp dds/test_convert.cpp)
 target_link_libraries(aftc_dds_tests PRIVATE aftc_dds GTest::gtest_main)
 target_compile_definitions(aftc_dds_tests PRIVATE AFTC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(aftc_dds_tests PROPERTIES LABELS dds DISCOVERY_TIMEOUT 60)

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "../common/process.hpp"
+#include "aftc/dds/convert.hpp"
 #include "aftc/runtime/input_checks.hpp"
 
 namespace aftc::controller {
@@ -110,23 +111,21 @@ void ControllerNode::reject(unsigned long long seq, const char* reason) {
 void ControllerNode::process_sample(const aftc_msgs::SensorSample& s) {
   const unsigned long long k = s.seq();
   ControllerInput in;
-  for (int i = 0; i < 4; ++i) in.y[i] = s.y()[i];
+  dds::set_measurement(s, in);
   in.estimate_valid = true;
   unsigned long long estimate_seq = k;  // lockstep and k = 0: the estimate of this very sample
   if (k == 0) {
     in.f_hat = {0, 0};  // the observer starts from zero: f_hat_0 = 0 exactly
   } else if (timing_ == dds::Timing::Lockstep) {
     auto it = estimates_.find(k);
-    in.f_hat = {it->second.f_hat()[0], it->second.f_hat()[1]};
-    in.residual_norm = it->second.residual_norm();
+    dds::set_estimate(it->second, in);
     estimates_.erase(estimates_.begin(), it);
   } else {
     // Realtime: the newest estimate, if fresh (EstimateGate: staleness and settling).
     estimate_seq = latest_estimate_ ? latest_estimate_->seq() : 0;
     const auto v = gate_.update(k, latest_estimate_.has_value(), estimate_seq);
     if (v.fresh) {
-      in.f_hat = {latest_estimate_->f_hat()[0], latest_estimate_->f_hat()[1]};
-      in.residual_norm = latest_estimate_->residual_norm();
+      dds::set_estimate(*latest_estimate_, in);
     } else {
       ++stale_estimates_;
     }
@@ -148,16 +147,7 @@ void ControllerNode::process_sample(const aftc_msgs::SensorSample& s) {
   command_.seq(k);
   command_.t_s(s.t_s());
   command_.sample_stamp_ns(s.stamp_ns());
-  for (int i = 0; i < 2; ++i) {
-    command_.u()[i] = out.u[i];
-    command_.uN()[i] = out.uN[i];
-    command_.uC()[i] = out.uC[i];
-    command_.f_hat_used()[i] = in.f_hat[i];
-  }
-  command_.compensation_weight(out.compensation_weight);
-  command_.compensation_on(out.compensation_on);
-  command_.fault_detected(out.fault_detected);
-  command_.estimate_valid(in.estimate_valid);
+  dds::to_message(in, out, command_);
   command_.estimate_seq(estimate_seq);
   command_.controller_type(dds::to_wire(core_.type()));
   command_.compensation_mode(dds::to_wire(core_.mode()));

@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include "../common/process.hpp"
+#include "aftc/dds/convert.hpp"
 #include "aftc/runtime/input_checks.hpp"
 
 namespace aftc::observer {
@@ -133,9 +134,7 @@ void ObserverNode::drain_locked() {
     estimate_.run_id(sample.run_id());
     estimate_.seq(sample.seq() + 1);
     estimate_.t_s(sample.t_s() + core_.sample_time_s());
-    estimate_.f_hat() = {out.f_hat[0], out.f_hat[1]};
-    estimate_.residual() = {out.residual[0], out.residual[1], out.residual[2], out.residual[3]};
-    estimate_.residual_norm(out.residual_norm);
+    dds::to_message(out, estimate_);
     estimate_.detected(detected);
     estimate_.stamp_ns(dds::monotonic_ns());
     estimate_writer_.write(estimate_);

@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "../common/process.hpp"
+#include "aftc/dds/convert.hpp"
 #include "aftc/runtime/input_checks.hpp"
 
 namespace aftc::plant {
@@ -330,38 +331,16 @@ void PlantNode::advance_locked(bool got, const aftc_msgs::ForceCommand& cmd) {
     run_.started = false;
     return;
   }
-  const PlantTruth& s = run_.core->truth();
+  dds::to_message(run_.core->truth(), truth_);
   truth_.run_id(run_.id);
   truth_.seq(k);
   truth_.t_s(t0);
-  for (int i = 0; i < 8; ++i) truth_.x()[i] = s.x[i];
   truth_.y() = sample_.y();
-  truth_.zs_ddot(s.zs_ddot);
-  truth_.phi_ddot(s.phi_ddot);
-  truth_.defl() = {s.defl_f, s.defl_r};
-  truth_.tire_load() = {s.tire_load_f, s.tire_load_r};
-  truth_.road() = {s.road_f, s.road_r};
-  truth_.u_cmd() = {s.u_cmd[0], s.u_cmd[1]};
-  truth_.force() = {s.force[0], s.force[1]};
-  truth_.fault_n() = {s.fault_n[0], s.fault_n[1]};
   truth_.command_late(late);
   truth_.command_missing(missing);
   truth_.sample_stamp_ns(sample_.stamp_ns());  // sample k: the last one published
-  if (got) {  // else the previous command's fields stay: it is the one held
-    truth_.uN() = cmd.uN();
-    truth_.uC() = cmd.uC();
-    truth_.f_hat_used() = cmd.f_hat_used();
-    truth_.fault_detected(cmd.fault_detected());
-    truth_.compensation_on(cmd.compensation_on());
-    truth_.estimate_valid(cmd.estimate_valid());
-    truth_.estimate_seq(cmd.estimate_seq());
-    truth_.command_latency_ns(cmd.stamp_ns() - cmd.sample_stamp_ns());
-  }
-  if (missing) {  // the safe state applies no controller part at all
-    truth_.uN() = {0.0, 0.0};
-    truth_.uC() = {0.0, 0.0};
-    truth_.compensation_on(false);
-  }
+  if (got) dds::copy_command(cmd, truth_);      // else the previous command's fields stay: it is the one held
+  if (missing) dds::clear_controller_part(truth_);  // the safe state applies no controller part at all
   truth_writer_.write(truth_);
   run_.k = k + 1;
   ++rate_window_k_;

@@ -22,6 +22,7 @@
 
 #include "../common/process.hpp"
 #include "aftc/config/config_error.hpp"
+#include "aftc/dds/convert.hpp"
 #include "aftc/dds/security.hpp"
 #include "aftc/design/gains_file.hpp"
 #include "aftc/sim/run_report.hpp"

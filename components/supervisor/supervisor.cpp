@@ -5,6 +5,7 @@
 #include <thread>
 
 #include "../common/process.hpp"
+#include "aftc/dds/convert.hpp"
 
 namespace aftc::supervisor {
 
@@ -146,20 +147,8 @@ SimRecord to_record(const aftc_msgs::PlantTruth& m, double fault_unit_n) {
   r.road_f = m.road()[0];
   r.road_r = m.road()[1];
   for (int i = 0; i < 4; ++i) r.y[i] = m.y()[i];
-  PlantTruth& s = r.truth;
-  s.t = m.t_s();
-  for (int i = 0; i < 8; ++i) s.x[i] = m.x()[i];
-  s.zs_ddot = m.zs_ddot();
-  s.phi_ddot = m.phi_ddot();
-  s.defl_f = m.defl()[0];
-  s.defl_r = m.defl()[1];
-  s.tire_load_f = m.tire_load()[0];
-  s.tire_load_r = m.tire_load()[1];
-  s.road_f = r.road_f;
-  s.road_r = r.road_r;
-  s.u_cmd = {m.u_cmd()[0], m.u_cmd()[1]};
-  s.force = {m.force()[0], m.force()[1]};
-  s.fault_n = {m.fault_n()[0], m.fault_n()[1]};
+  r.truth = dds::to_core(m);
+  const PlantTruth& s = r.truth;
   // The force really applied decides the record: if the plant held the previous command, the
   // record shows the held command.
   r.u = s.u_cmd;

@@ -13,6 +13,7 @@
 #include <vector>
 #include <thread>
 
+#include "aftc/dds/convert.hpp"
 #include "aftc/dds/endpoint.hpp"
 #include "aftc/dds/topics.hpp"
 

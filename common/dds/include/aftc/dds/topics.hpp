@@ -1,4 +1,4 @@
-// Topic names and the conversions between the IDL types and the pure cores' types.
+// Topic names, health states and the text limits of the string fields (conversions: convert.hpp).
 //
 //   topic            type             writer       readers                       QoS profile
 //   sensor           SensorSample     plant        controller, observer          periodic
@@ -14,8 +14,6 @@
 #include <cstddef>
 #include <string>
 
-#include "aftc/runtime/controller_core.hpp"
-#include "aftc/runtime/fault_schedule.hpp"
 #include "aftc/dds/run_control.hpp"
 #include "aftcPubSubTypes.h"
 
@@ -48,19 +46,6 @@ constexpr std::size_t kRefusalReason = aftc_msgs::REFUSAL_REASON_MAX_LEN - 1;
 
 /// The first `max_chars` characters of `s`.
 inline std::string clip(const std::string& s, std::size_t max_chars) { return s.substr(0, max_chars); }
-
-
-inline unsigned char to_wire(ControllerType c) { return static_cast<unsigned char>(c); }
-inline unsigned char to_wire(CompensationMode m) { return static_cast<unsigned char>(m); }
-/// Returns false for a value outside the enum.
-bool from_wire(unsigned char v, ControllerType& out);
-bool from_wire(unsigned char v, CompensationMode& out);
-
-/// FaultCommand <-> FaultEvent (time = at_time_s; the caller maps "now").
-/// Returns an empty string if the command is valid, else the reason it is refused.
-std::string to_fault_event(const aftc_msgs::FaultCommand& c, FaultEvent& out);
-/// The event's id is cut to the IDL bound (text::kId).
-aftc_msgs::FaultCommand to_fault_command(const FaultEvent& e, unsigned vehicle_id, unsigned run_id);
 
 /// run_control_problem (run_control.hpp) of a received RunControl.
 std::string run_control_problem(const aftc_msgs::RunControl& c, double loop_rate_hz);
