@@ -104,15 +104,26 @@ VehicleConfig vehicle_config(const CommonOptions& o) {
   return VehicleConfig{};
 }
 
-bool refuse_run_control(const aftc_msgs::RunControl& control, aftc_msgs::ComponentHealth& health, double loop_rate_hz) {
-  const std::string reason = dds::run_control_problem(control, loop_rate_hz);
-  if (reason.empty()) {
-    dds::clear_refusal(health);
-    return false;
-  }
-  dds::report_refused_run(health, control.run_id(), reason);
-  spdlog::error("run {} refused: {}", control.run_id(), reason);
-  return true;
+RunRequest to_run_request(const aftc_msgs::RunControl& control) {
+  RunRequest r;
+  r.run_id = control.run_id();
+  r.action = control.action();
+  r.timing = control.timing();
+  r.duration_s = control.duration_s();
+  r.rate_hz = control.rate_hz();
+  return r;
+}
+
+RunDecision decide_run_control(RunLifecycle& lifecycle, const aftc_msgs::RunControl& control) {
+  RunDecision d = lifecycle.on_control(to_run_request(control));
+  if (d.refused) spdlog::error("run {} refused: {}", control.run_id(), d.reason);
+  return d;
+}
+
+void report_run(const RunLifecycle& lifecycle, aftc_msgs::ComponentHealth& health) {
+  health.run_id(lifecycle.run_id());
+  health.refused_run_id(lifecycle.refused_run_id());
+  health.refusal_reason(dds::clip(lifecycle.refusal_reason(), dds::text::kRefusalReason));
 }
 
 ComponentSettings component_settings(const CommonOptions& o) {

@@ -11,6 +11,7 @@
 #include "aftc/dds/participant.hpp"
 #include "aftc/dds/topics.hpp"
 #include "aftc/sim/scenario.hpp"
+#include "run_lifecycle.hpp"
 
 namespace aftc::app {
 
@@ -73,10 +74,12 @@ double loop_rate_hz(const CommonOptions& o, const Scenario* scenario);
 /// The design: loaded from --gains (refused unless it matches the vehicle) or synthesized.
 DesignResult load_design(const CommonOptions& o, const VehicleConfig& vehicle);
 
-/// A Prepare/Start this component cannot do (dds::run_control_problem at `loop_rate_hz`) is
-/// refused: recorded in `health` (refused_run_id, refusal_reason), logged, and true returned;
-/// an acceptable one clears the last refusal and returns false.
-bool refuse_run_control(const aftc_msgs::RunControl& control, aftc_msgs::ComponentHealth& health, double loop_rate_hz);
+/// The fields of a received RunControl the run lifecycle needs.
+RunRequest to_run_request(const aftc_msgs::RunControl& control);
+/// The lifecycle's decision on a received run control (run_lifecycle.hpp); a refusal is logged.
+RunDecision decide_run_control(RunLifecycle& lifecycle, const aftc_msgs::RunControl& control);
+/// The run fields of a node's health from its lifecycle: run_id, refused_run_id, refusal_reason.
+void report_run(const RunLifecycle& lifecycle, aftc_msgs::ComponentHealth& health);
 
 /// The default QoS file shipped with the sources.
 std::string default_qos_file();

@@ -16,6 +16,7 @@ ControllerNode::ControllerNode(const ControllerNodeConfig& config, const LoopGai
       plant_silence_(config.rate_hz),
       command_writer_(p, dds::topic::kCommand, "periodic_writer", config.rate_hz),
       health_(p, config.vehicle_id, "controller"),
+      lifecycle_(app::RunLifecycle::Options{config.rate_hz}),
       gate_(config.settings.estimate_stale_samples, config.settings.settle_samples) {
   const unsigned vid = config.vehicle_id;
   sensor_reader_ = std::make_unique<dds::Reader<aftc_msgs::SensorSample, aftc_msgs::SensorSamplePubSubType>>(
@@ -34,7 +35,7 @@ ControllerNode::ControllerNode(const ControllerNodeConfig& config, const LoopGai
       [this, vid](const aftc_msgs::FaultEstimate& e) {
         if (e.vehicle_id() != vid) return;
         std::lock_guard<std::mutex> lock(mutex_);
-        if (e.run_id() != run_id_) return;
+        if (e.run_id() != lifecycle_.run_id()) return;
         if (estimates_.size() > 256) estimates_.erase(estimates_.begin());
         estimates_[e.seq()] = e;
         if (!latest_estimate_ || e.seq() >= latest_estimate_->seq()) latest_estimate_ = e;
@@ -58,15 +59,12 @@ ControllerNode::~ControllerNode() {
   run_reader_.reset();
 }
 
-void ControllerNode::reset_for_run(unsigned run_id, dds::Timing timing) {
+void ControllerNode::reset_for_run(unsigned run_id) {
   core_.reset();
-  run_id_ = run_id;
   last_sample_ns_ = 0;  // silence counts from the first sample of this run
   estimates_.clear();
   latest_estimate_.reset();
   while (!samples_.empty() && samples_.front().run_id() != run_id) samples_.pop_front();
-  timing_ = timing;
-  have_run_ = true;
   gate_.reset();
   processed_in_run_ = false;
   last_seq_ = 0;
@@ -76,13 +74,15 @@ void ControllerNode::reset_for_run(unsigned run_id, dds::Timing timing) {
 void ControllerNode::drain_locked() {
   while (!samples_.empty()) {
     const aftc_msgs::SensorSample s = samples_.front();
-    if (have_run_ && s.run_id() != run_id_ && dds::monotonic_ns() - prepared_ns_ < 1000000000LL) {
+    const app::SampleRun run = lifecycle_.sample_run(s.run_id(), dds::monotonic_ns());
+    if (run == app::SampleRun::Straggler) {
       samples_.pop_front();  // a straggler of the previous run, just after a prepare
       continue;
     }
-    if (!have_run_ || s.run_id() != run_id_) {
+    if (run == app::SampleRun::Other) {
       // A run we were not prepared for (live system, or we restarted): join it.
-      reset_for_run(s.run_id(), dds::Timing::Realtime);
+      lifecycle_.joined(s.run_id());
+      reset_for_run(s.run_id());
       spdlog::info("joined run {} at sample {} (realtime)", s.run_id(), s.seq());
     }
     if (processed_in_run_ && s.seq() <= last_seq_) {
@@ -95,7 +95,7 @@ void ControllerNode::drain_locked() {
       reject(s.seq(), problem);
       continue;
     }
-    if (timing_ == dds::Timing::Lockstep && s.seq() > 0 && !estimates_.count(s.seq())) return;  // wait for f_hat_k
+    if (lifecycle_.timing() == dds::Timing::Lockstep && s.seq() > 0 && !estimates_.count(s.seq())) return;  // wait for f_hat_k
     samples_.pop_front();
     process_sample(s);
   }
@@ -108,34 +108,40 @@ void ControllerNode::reject(unsigned long long seq, const char* reason) {
   }
 }
 
+unsigned long long ControllerNode::choose_estimate(unsigned long long k, ControllerInput& in) {
+  in.estimate_valid = true;
+  if (k == 0) {
+    in.f_hat = {0, 0};  // the observer starts from zero: f_hat_0 = 0 exactly
+    return k;           // lockstep and k = 0: the estimate of this very sample
+  }
+  if (lifecycle_.timing() == dds::Timing::Lockstep) {
+    auto it = estimates_.find(k);
+    dds::set_estimate(it->second, in);
+    estimates_.erase(estimates_.begin(), it);
+    return k;
+  }
+  // Realtime: the newest estimate, if fresh (EstimateGate: staleness and settling).
+  const unsigned long long estimate_seq = latest_estimate_ ? latest_estimate_->seq() : 0;
+  const auto v = gate_.update(k, latest_estimate_.has_value(), estimate_seq);
+  if (v.fresh) {
+    dds::set_estimate(*latest_estimate_, in);
+  } else {
+    ++stale_estimates_;
+  }
+  in.estimate_valid = v.valid;
+  if (v.change == EstimateGate::Change::Settled) {
+    spdlog::info("observer estimates settled ({} fresh samples): compensation allowed again", gate_.fresh_streak());
+  } else if (v.change == EstimateGate::Change::Lost) {
+    spdlog::warn("no fresh fault estimate at sample {}: observer lost, Controller I only", k);
+  }
+  return estimate_seq;
+}
+
 void ControllerNode::process_sample(const aftc_msgs::SensorSample& s) {
   const unsigned long long k = s.seq();
   ControllerInput in;
   dds::set_measurement(s, in);
-  in.estimate_valid = true;
-  unsigned long long estimate_seq = k;  // lockstep and k = 0: the estimate of this very sample
-  if (k == 0) {
-    in.f_hat = {0, 0};  // the observer starts from zero: f_hat_0 = 0 exactly
-  } else if (timing_ == dds::Timing::Lockstep) {
-    auto it = estimates_.find(k);
-    dds::set_estimate(it->second, in);
-    estimates_.erase(estimates_.begin(), it);
-  } else {
-    // Realtime: the newest estimate, if fresh (EstimateGate: staleness and settling).
-    estimate_seq = latest_estimate_ ? latest_estimate_->seq() : 0;
-    const auto v = gate_.update(k, latest_estimate_.has_value(), estimate_seq);
-    if (v.fresh) {
-      dds::set_estimate(*latest_estimate_, in);
-    } else {
-      ++stale_estimates_;
-    }
-    in.estimate_valid = v.valid;
-    if (v.change == EstimateGate::Change::Settled) {
-      spdlog::info("observer estimates settled ({} fresh samples): compensation allowed again", gate_.fresh_streak());
-    } else if (v.change == EstimateGate::Change::Lost) {
-      spdlog::warn("no fresh fault estimate at sample {}: observer lost, Controller I only", k);
-    }
-  }
+  const unsigned long long estimate_seq = choose_estimate(k, in);
   ControllerOutput out;
   if (!core_.step(in, s.t_s(), out)) {
     ++rejected_inputs_;
@@ -158,12 +164,69 @@ void ControllerNode::process_sample(const aftc_msgs::SensorSample& s) {
   processed_in_run_ = true;
   last_sample_ns_ = dds::monotonic_ns();
   ++processed_;
-  ++rate_window_count_;
+  rate_.count();
+}
+
+void ControllerNode::on_mode_locked(const aftc_msgs::ModeCommand& mode) {
+  ControllerType t;
+  CompensationMode m;
+  if (dds::from_wire(mode.controller_type(), t) && dds::from_wire(mode.compensation_mode(), m)) {
+    core_.set_type(t);
+    core_.set_mode(m);
+    spdlog::info("mode '{}': controller {}, compensation {}", std::string(mode.id()), to_string(t), to_string(m));
+  } else {
+    ++rejected_inputs_;
+    spdlog::warn("mode command '{}' rejected: unknown controller/compensation value", std::string(mode.id()));
+  }
+}
+
+void ControllerNode::on_run_control_locked(const aftc_msgs::RunControl& c) {
+  const app::RunDecision d = app::decide_run_control(lifecycle_, c);
+  if (!d.prepare) return;  // refused (it carries on as it was), a Stop, or the run it holds
+  ControllerType t;
+  CompensationMode m;
+  if (dds::from_wire(c.controller_type(), t)) core_.set_type(t);
+  if (dds::from_wire(c.compensation_mode(), m)) core_.set_mode(m);
+  lifecycle_.prepared(c.run_id(), dds::timing_of(c.timing()), dds::monotonic_ns());
+  reset_for_run(c.run_id());
+  spdlog::info("run {} '{}' prepared: controller {}, compensation {}", c.run_id(), std::string(c.case_name()),
+               to_string(core_.type()), to_string(core_.mode()));
+}
+
+void ControllerNode::publish_health_locked() {
+  const long long now = dds::monotonic_ns();
+  const bool holds = lifecycle_.holds_run();
+  // Plant lost (or a run ended): no sample for 10 periods and at least 100 ms.
+  const bool plant_silent = holds && plant_silence_.update(now, last_sample_ns_, last_seq_, "no commands");
+  const std::string run = std::to_string(lifecycle_.run_id());
+  health_.set_state(!holds                           ? dds::HealthState::Ready
+                    : (gate_.lost() || plant_silent) ? dds::HealthState::Degraded
+                                                     : dds::HealthState::Running,
+                    !holds         ? std::string("waiting for samples")
+                    : plant_silent ? plant_silence_.detail()
+                    : gate_.lost() ? "observer lost: Controller I only (run " + run + ")"
+                                   : "run " + run);
+  auto& h = health_.message();
+  app::report_run(lifecycle_, h);
+  h.seq(last_seq_);
+  h.loop_rate_hz(rate_.close(now).value_or(0.0));
+  h.deadline_missed_reader(sensor_reader_->deadline_missed());
+  h.deadline_missed_writer(command_writer_.deadline_missed());
+  h.rejected_inputs(rejected_inputs_);
+  const auto lat = latency_us_.summary();
+  h.latency_p50_us(lat.p50);
+  h.latency_p99_us(lat.p99);
+  h.latency_max_us(lat.max);
+  h.f_hat() = {command_.f_hat_used()[0], command_.f_hat_used()[1]};
+  h.compensation_on(last_output_.compensation_on);
+  h.controller_type(dds::to_wire(core_.type()));
+  h.compensation_mode(dds::to_wire(core_.mode()));
+  health_.publish();
 }
 
 int ControllerNode::run(const std::atomic<bool>& stop) {
   stop_ = &stop;
-  rate_window_ns_ = dds::monotonic_ns();
+  rate_.restart(dds::monotonic_ns());
   while (!stop_->load()) {
     std::unique_lock<std::mutex> lock(mutex_);
     cv_.wait_for(lock, std::chrono::milliseconds(20), [&] { return run_inbox_ || mode_inbox_; });
@@ -171,66 +234,10 @@ int ControllerNode::run(const std::atomic<bool>& stop) {
     std::optional<aftc_msgs::ModeCommand> mode;
     control.swap(run_inbox_);
     mode.swap(mode_inbox_);
-    if (mode) {
-      ControllerType t;
-      CompensationMode m;
-      if (dds::from_wire(mode->controller_type(), t) && dds::from_wire(mode->compensation_mode(), m)) {
-        core_.set_type(t);
-        core_.set_mode(m);
-        spdlog::info("mode '{}': controller {}, compensation {}", std::string(mode->id()), to_string(t), to_string(m));
-      } else {
-        ++rejected_inputs_;
-        spdlog::warn("mode command '{}' rejected: unknown controller/compensation value", std::string(mode->id()));
-      }
-    }
-    if (control && static_cast<dds::RunAction>(control->action()) != dds::RunAction::Stop) {
-      if (app::refuse_run_control(*control, health_.message(), config_.rate_hz)) control.reset();  // carries on as it was
-    }
-    if (control && static_cast<dds::RunAction>(control->action()) != dds::RunAction::Stop) {
-      ControllerType t;
-      CompensationMode m;
-      const bool fresh = !(have_run_ && control->run_id() == run_id_ && last_seq_ > 0);
-      if (fresh) {
-        if (dds::from_wire(control->controller_type(), t)) core_.set_type(t);
-        if (dds::from_wire(control->compensation_mode(), m)) core_.set_mode(m);
-        reset_for_run(control->run_id(), control->timing() == 1 ? dds::Timing::Lockstep : dds::Timing::Realtime);
-        prepared_ns_ = dds::monotonic_ns();
-        spdlog::info("run {} '{}' prepared: controller {}, compensation {}", control->run_id(),
-                     std::string(control->case_name()), to_string(core_.type()), to_string(core_.mode()));
-      }
-    }
+    if (mode) on_mode_locked(*mode);
+    if (control) on_run_control_locked(*control);
     drain_locked();
-    if (health_.due()) {
-      const long long now = dds::monotonic_ns();
-      measured_rate_hz_ = rate_window_count_ / std::max(1e-9, (now - rate_window_ns_) * 1e-9);
-      rate_window_ns_ = now;
-      rate_window_count_ = 0;
-      auto& h = health_.message();
-      const auto lat = latency_us_.summary();
-      // Plant lost (or a run ended): no sample for 10 periods and at least 100 ms.
-      const bool plant_silent = have_run_ && plant_silence_.update(now, last_sample_ns_, last_seq_, "no commands");
-      h.state(static_cast<unsigned char>(!have_run_ ? dds::HealthState::Ready
-                                         : (gate_.lost() || plant_silent) ? dds::HealthState::Degraded
-                                                                            : dds::HealthState::Running));
-      h.detail(!have_run_      ? std::string("waiting for samples")
-               : plant_silent   ? plant_silence_.detail()
-               : gate_.lost() ? "observer lost: Controller I only (run " + std::to_string(run_id_) + ")"
-                                : "run " + std::to_string(run_id_));
-      h.run_id(run_id_);
-      h.seq(last_seq_);
-      h.loop_rate_hz(measured_rate_hz_);
-      h.deadline_missed_reader(sensor_reader_->deadline_missed());
-      h.deadline_missed_writer(command_writer_.deadline_missed());
-      h.rejected_inputs(rejected_inputs_);
-      h.latency_p50_us(lat.p50);
-      h.latency_p99_us(lat.p99);
-      h.latency_max_us(lat.max);
-      h.f_hat() = {command_.f_hat_used()[0], command_.f_hat_used()[1]};
-      h.compensation_on(last_output_.compensation_on);
-      h.controller_type(dds::to_wire(core_.type()));
-      h.compensation_mode(dds::to_wire(core_.mode()));
-      health_.publish();
-    }
+    if (health_.due()) publish_health_locked();
   }
   health_.publish_state(dds::HealthState::Stopping, "stopping");
   spdlog::info("stopped cleanly ({} commands, {} rejected inputs, {} stale estimates)", processed_, rejected_inputs_,

@@ -12,6 +12,8 @@
 //             else the observer counts as lost: compensation is withheld (Controller I only), the
 //             commands and the health say so, and it resumes only after `settle_samples` fresh
 //             estimates of a returning observer.
+// Runs      : run control as for every node (../common/run_lifecycle.hpp); a run seen on the
+//             samples without a prepare is joined (realtime) at its first sample here.
 #pragma once
 
 #include <atomic>
@@ -23,11 +25,13 @@
 #include <mutex>
 #include <optional>
 
-#include "aftc/config/component_settings.hpp"
-#include "aftc/runtime/controller_core.hpp"
-#include "aftc/dds/health.hpp"
-#include "aftc/runtime/latency_stats.hpp"
 #include "../common/plant_silence.hpp"
+#include "../common/rate_meter.hpp"
+#include "../common/run_lifecycle.hpp"
+#include "aftc/config/component_settings.hpp"
+#include "aftc/dds/health.hpp"
+#include "aftc/runtime/controller_core.hpp"
+#include "aftc/runtime/latency_stats.hpp"
 #include "estimate_gate.hpp"
 
 namespace aftc::controller {
@@ -49,11 +53,17 @@ class ControllerNode {
   int run(const std::atomic<bool>& stop);
 
  private:
-  // All three need mutex_ held. The listeners call drain_locked() themselves.
-  void reset_for_run(unsigned run_id, dds::Timing timing);
+  // All of these need mutex_ held. The listeners call drain_locked() themselves.
+  /// The node's state for a run the lifecycle now holds (prepared or joined).
+  void reset_for_run(unsigned run_id);
   void drain_locked();
   void process_sample(const aftc_msgs::SensorSample& s);
+  /// The estimate for sample k into `in`; returns the sample index of the estimate used.
+  unsigned long long choose_estimate(unsigned long long k, ControllerInput& in);
   void reject(unsigned long long seq, const char* reason);
+  void on_mode_locked(const aftc_msgs::ModeCommand& mode);
+  void on_run_control_locked(const aftc_msgs::RunControl& c);
+  void publish_health_locked();
 
   ControllerNodeConfig config_;
   ControllerCore core_;
@@ -77,10 +87,7 @@ class ControllerNode {
   std::optional<aftc_msgs::ModeCommand> mode_inbox_;
   std::optional<aftc_msgs::RunControl> run_inbox_;
 
-  unsigned run_id_ = 0;
-  dds::Timing timing_ = dds::Timing::Realtime;
-  bool have_run_ = false;
-  long long prepared_ns_ = 0;  ///< when a run control last prepared a run
+  app::RunLifecycle lifecycle_;
   long long last_sample_ns_ = 0;   ///< wall time of the last sample answered (0: none)
   bool processed_in_run_ = false;  ///< a sample of the current run was answered (last_seq_ valid)
   EstimateGate gate_;  ///< realtime: observer lost / settled (estimate_gate.hpp)
@@ -89,9 +96,7 @@ class ControllerNode {
   ControllerOutput last_output_;
   LatencyStats latency_us_;
   unsigned long long rejected_inputs_ = 0, stale_estimates_ = 0, processed_ = 0;
-  long long rate_window_ns_ = 0;
-  unsigned long long rate_window_count_ = 0;
-  double measured_rate_hz_ = 0;
+  app::RateMeter rate_;  ///< commands per second (health loop_rate_hz)
 };
 
 }  // namespace aftc::controller

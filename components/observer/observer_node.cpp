@@ -14,32 +14,15 @@ ObserverNode::ObserverNode(const ObserverNodeConfig& config, const LoopGains& de
       diagnosis_(config.diagnosis, config.rate_hz),
       plant_silence_(config.rate_hz),
       estimate_writer_(p, dds::topic::kEstimate, "periodic_writer", config.rate_hz),
-      health_(p, config.vehicle_id, "observer") {
+      health_(p, config.vehicle_id, "observer"),
+      lifecycle_(app::RunLifecycle::Options{config.rate_hz}) {
   const unsigned vid = config.vehicle_id;
   sensor_reader_ = std::make_unique<dds::Reader<aftc_msgs::SensorSample, aftc_msgs::SensorSamplePubSubType>>(
       p, dds::topic::kSensor, "periodic_reader",
       [this, vid](const aftc_msgs::SensorSample& s) {
         if (s.vehicle_id() != vid) return;
         std::lock_guard<std::mutex> lock(mutex_);
-        if (s.run_id() != run_id_) {
-          // Another run: join it only if it is not a straggler of the run we were just told to
-          // leave (a grace period after each prepare).
-          if (dds::monotonic_ns() - prepared_ns_ > 1000000000LL) {
-            latest_sample_run_ = s.run_id();
-            sample_run_seen_ = true;
-          }
-          cv_.notify_all();
-          return;
-        }
-        if (next_k_ == kUnaligned) next_k_ = s.seq();  // joined a running run: start here
-        samples_.erase(samples_.begin(), samples_.lower_bound(next_k_));  // nothing older is needed
-        if (samples_.size() > 256) samples_.erase(samples_.begin());     // then lost_samples resolves it
-        if (s.seq() < next_k_ || samples_.count(s.seq())) {
-          ++rejected_inputs_;  // duplicated or out of order: the first one counts
-          return;
-        }
-        samples_[s.seq()] = s;
-        drain_locked();
+        on_sample_locked(s);
         cv_.notify_all();
       },
       config.rate_hz);
@@ -48,7 +31,7 @@ ObserverNode::ObserverNode(const ObserverNodeConfig& config, const LoopGains& de
       [this, vid](const aftc_msgs::ForceCommand& c) {
         if (c.vehicle_id() != vid) return;
         std::lock_guard<std::mutex> lock(mutex_);
-        if (c.run_id() != run_id_) return;
+        if (c.run_id() != lifecycle_.run_id()) return;
         if (commands_.size() > 256) commands_.erase(commands_.begin());
         commands_[c.seq()] = c;
         drain_locked();
@@ -68,16 +51,39 @@ ObserverNode::~ObserverNode() {
   run_reader_.reset();
 }
 
-void ObserverNode::reset_for_run(unsigned run_id, bool from_start) {
+void ObserverNode::on_sample_locked(const aftc_msgs::SensorSample& s) {
+  const app::SampleRun run = lifecycle_.sample_run(s.run_id(), dds::monotonic_ns());
+  if (run != app::SampleRun::Current) {
+    // Another run: joined by the loop, unless it is a straggler of the run just left.
+    if (run == app::SampleRun::Other) {
+      latest_sample_run_ = s.run_id();
+      sample_run_seen_ = true;
+    }
+    return;
+  }
+  if (next_k_ == kUnaligned) next_k_ = s.seq();  // joined a running run: start here
+  samples_.erase(samples_.begin(), samples_.lower_bound(next_k_));  // nothing older is needed
+  if (samples_.size() > 256) samples_.erase(samples_.begin());     // then lost_samples resolves it
+  if (s.seq() < next_k_ || samples_.count(s.seq())) {
+    ++rejected_inputs_;  // duplicated or out of order: the first one counts
+    return;
+  }
+  samples_[s.seq()] = s;
+  drain_locked();
+}
+
+void ObserverNode::reset_for_run(unsigned run_id, RunEntry entry, dds::Timing timing) {
   core_.reset();
   diagnosis_.reset();
   last_sample_ns_ = 0;  // silence counts from the first sample of this run
-  run_id_ = run_id;
-  have_run_ = true;
+  if (entry == RunEntry::Prepared) {
+    lifecycle_.prepared(run_id, timing, dds::monotonic_ns());
+  } else {
+    lifecycle_.joined(run_id);
+  }
   latest_sample_run_ = run_id;
   sample_run_seen_ = false;
-  if (from_start) prepared_ns_ = dds::monotonic_ns();
-  next_k_ = from_start ? 0 : kUnaligned;
+  next_k_ = entry == RunEntry::Prepared ? 0 : kUnaligned;
   u_prev_ = {0, 0};
   have_u_used_ = false;
   for (auto it = samples_.begin(); it != samples_.end();) it = it->second.run_id() != run_id ? samples_.erase(it) : std::next(it);
@@ -85,7 +91,7 @@ void ObserverNode::reset_for_run(unsigned run_id, bool from_start) {
 }
 
 void ObserverNode::drain_locked() {
-  while (have_run_ && next_k_ != kUnaligned) {
+  while (lifecycle_.holds_run() && next_k_ != kUnaligned) {
     auto s = samples_.find(next_k_);
     if (s == samples_.end()) {
       if (!resolve_lost_samples_locked()) return;
@@ -131,17 +137,21 @@ void ObserverNode::drain_locked() {
     u_used_ = u;
     have_u_used_ = true;
     const bool detected = diagnosis_.update(std::max(std::abs(out.f_hat[0]), std::abs(out.f_hat[1])));
-    estimate_.run_id(sample.run_id());
-    estimate_.seq(sample.seq() + 1);
-    estimate_.t_s(sample.t_s() + core_.sample_time_s());
-    dds::to_message(out, estimate_);
-    estimate_.detected(detected);
-    estimate_.stamp_ns(dds::monotonic_ns());
-    estimate_writer_.write(estimate_);
-    last_sample_ns_ = dds::monotonic_ns();
-    ++processed_;
-    ++rate_window_count_;
+    publish_estimate_locked(sample, out, detected);
   }
+}
+
+void ObserverNode::publish_estimate_locked(const aftc_msgs::SensorSample& sample, const ObserverOutput& out, bool detected) {
+  estimate_.run_id(sample.run_id());
+  estimate_.seq(sample.seq() + 1);
+  estimate_.t_s(sample.t_s() + core_.sample_time_s());
+  dds::to_message(out, estimate_);
+  estimate_.detected(detected);
+  estimate_.stamp_ns(dds::monotonic_ns());
+  estimate_writer_.write(estimate_);
+  last_sample_ns_ = dds::monotonic_ns();
+  ++processed_;
+  rate_.count();
 }
 
 bool ObserverNode::resolve_lost_samples_locked() {
@@ -177,59 +187,60 @@ bool ObserverNode::resolve_lost_samples_locked() {
   return true;
 }
 
+bool ObserverNode::on_run_control_locked(const aftc_msgs::RunControl& c) {
+  const app::RunDecision d = app::decide_run_control(lifecycle_, c);
+  if (d.refused) return false;  // it carries on as it was
+  if (d.prepare) {
+    reset_for_run(c.run_id(), RunEntry::Prepared, dds::timing_of(c.timing()));
+    spdlog::info("run {} '{}' prepared", c.run_id(), std::string(c.case_name()));
+  }
+  return true;  // a Stop changes nothing here: the observer acts only on samples
+}
+
+bool ObserverNode::other_run_seen_locked() const {
+  return sample_run_seen_ && (!lifecycle_.holds_run() || latest_sample_run_ != lifecycle_.run_id());
+}
+
+void ObserverNode::publish_health_locked() {
+  const long long now = dds::monotonic_ns();
+  const bool holds = lifecycle_.holds_run();
+  const bool plant_silent = holds && plant_silence_.update(now, last_sample_ns_,
+                                                           next_k_ == kUnaligned || next_k_ == 0 ? 0 : next_k_ - 1,
+                                                           "no estimates");
+  const std::string run = "run " + std::to_string(lifecycle_.run_id());
+  health_.set_state(!holds ? dds::HealthState::Ready : plant_silent ? dds::HealthState::Degraded : dds::HealthState::Running,
+                    !holds              ? std::string("waiting for samples")
+                    : plant_silent      ? plant_silence_.detail()
+                    : lost_samples_ > 0 ? run + " (" + std::to_string(lost_samples_) + " samples lost and bridged or restarted)"
+                                        : run);
+  auto& h = health_.message();
+  app::report_run(lifecycle_, h);
+  h.seq(next_k_);
+  h.loop_rate_hz(rate_.close(now).value_or(0.0));
+  h.deadline_missed_reader(sensor_reader_->deadline_missed() + command_reader_->deadline_missed());
+  h.deadline_missed_writer(estimate_writer_.deadline_missed());
+  h.rejected_inputs(rejected_inputs_);
+  h.late_commands(held_commands_);
+  h.f_hat() = {estimate_.f_hat()[0], estimate_.f_hat()[1]};
+  h.compensation_on(estimate_.detected());
+  health_.publish();
+}
+
 int ObserverNode::run(const std::atomic<bool>& stop) {
   stop_ = &stop;
-  rate_window_ns_ = dds::monotonic_ns();
+  rate_.restart(dds::monotonic_ns());
   while (!stop_->load()) {
     std::unique_lock<std::mutex> lock(mutex_);
-    cv_.wait_for(lock, std::chrono::milliseconds(20), [&] {
-      return run_inbox_ || (sample_run_seen_ && (!have_run_ || latest_sample_run_ != run_id_));
-    });
+    cv_.wait_for(lock, std::chrono::milliseconds(20), [&] { return run_inbox_ || other_run_seen_locked(); });
     std::optional<aftc_msgs::RunControl> control;
     control.swap(run_inbox_);
-    if (control && static_cast<dds::RunAction>(control->action()) != dds::RunAction::Stop) {
-      if (app::refuse_run_control(*control, health_.message(), config_.rate_hz)) control.reset();  // carries on as it was
-    }
-    if (control) {
-      const auto action = static_cast<dds::RunAction>(control->action());
-      // A prepare for the run already in progress (next_k_ > 0) must not reset it.
-      const bool running_it = have_run_ && control->run_id() == run_id_ && next_k_ != kUnaligned && next_k_ > 0;
-      if ((action == dds::RunAction::Prepare && !running_it) ||
-          (action == dds::RunAction::Start && (!have_run_ || control->run_id() != run_id_))) {
-        reset_for_run(control->run_id(), true);
-        spdlog::info("run {} '{}' prepared", control->run_id(), std::string(control->case_name()));
-      }
-    } else if (sample_run_seen_ && (!have_run_ || latest_sample_run_ != run_id_)) {
-      reset_for_run(latest_sample_run_, false);  // start from the next sample that arrives (state zero there)
-      spdlog::info("joined run {} (realtime)", run_id_);
+    const bool controlled = control && on_run_control_locked(*control);
+    if (!controlled && other_run_seen_locked()) {
+      reset_for_run(latest_sample_run_, RunEntry::Joined);  // start from the next sample that arrives (state zero there)
+      spdlog::info("joined run {} (realtime)", lifecycle_.run_id());
     }
     drain_locked();
-    if (health_.due()) {
-      const long long now = dds::monotonic_ns();
-      auto& h = health_.message();
-      const bool plant_silent = have_run_ && plant_silence_.update(
-          now, last_sample_ns_, next_k_ == kUnaligned || next_k_ == 0 ? 0 : next_k_ - 1, "no estimates");
-      h.state(static_cast<unsigned char>(!have_run_     ? dds::HealthState::Ready
-                                         : plant_silent ? dds::HealthState::Degraded
-                                                        : dds::HealthState::Running));
-      h.detail(!have_run_     ? std::string("waiting for samples")
-               : plant_silent ? plant_silence_.detail()
-               : lost_samples_ > 0 ? "run " + std::to_string(run_id_) + " (" + std::to_string(lost_samples_) +
-                                         " samples lost and bridged or restarted)"
-                              : "run " + std::to_string(run_id_));
-      h.run_id(run_id_);
-      h.seq(next_k_);
-      h.loop_rate_hz(rate_window_count_ / std::max(1e-9, (now - rate_window_ns_) * 1e-9));
-      rate_window_ns_ = now;
-      rate_window_count_ = 0;
-      h.deadline_missed_reader(sensor_reader_->deadline_missed() + command_reader_->deadline_missed());
-      h.deadline_missed_writer(estimate_writer_.deadline_missed());
-      h.rejected_inputs(rejected_inputs_);
-      h.late_commands(held_commands_);
-      h.f_hat() = {estimate_.f_hat()[0], estimate_.f_hat()[1]};
-      h.compensation_on(estimate_.detected());
-      health_.publish();
-    }
+    if (health_.due()) publish_health_locked();
   }
   health_.publish_state(dds::HealthState::Stopping, "stopping");
   spdlog::info("stopped cleanly ({} estimates, {} held commands, {} input corrections, {} rejected inputs, {} lost samples)",

@@ -5,6 +5,8 @@
 //             detected flag), health (ComponentHealth, 10 Hz)
 // Rates     : one estimate per sample. f_hat_{k+1} depends on data up to k only, so it is computed
 //             while the plant integrates step k: the observer is off the critical path.
+// Runs      : run control as for every node (../common/run_lifecycle.hpp); a run seen on the
+//             samples without a prepare is joined at the next sample (state zero there).
 #pragma once
 
 #include <atomic>
@@ -15,11 +17,13 @@
 #include <mutex>
 #include <optional>
 
-#include "aftc/config/component_settings.hpp"
-#include "aftc/runtime/controller_core.hpp"
-#include "aftc/dds/health.hpp"
-#include "aftc/runtime/observer_core.hpp"
 #include "../common/plant_silence.hpp"
+#include "../common/rate_meter.hpp"
+#include "../common/run_lifecycle.hpp"
+#include "aftc/config/component_settings.hpp"
+#include "aftc/dds/health.hpp"
+#include "aftc/runtime/controller_core.hpp"
+#include "aftc/runtime/observer_core.hpp"
 
 namespace aftc::observer {
 
@@ -38,9 +42,19 @@ class ObserverNode {
   int run(const std::atomic<bool>& stop);
 
  private:
-  /// from_start: the run begins at sample 0; else align to the next sample that arrives.
-  void reset_for_run(unsigned run_id, bool from_start);  // needs mutex_
-  void drain_locked();  // processes every sample whose command is there; needs mutex_
+  /// How the observer comes to a run: prepared by a run control (the run begins at sample 0),
+  /// or joined on its samples (aligned to the next sample that arrives).
+  enum class RunEntry { Prepared, Joined };
+  // All of these need mutex_ held.
+  void reset_for_run(unsigned run_id, RunEntry entry, dds::Timing timing = dds::Timing::Realtime);
+  /// The lifecycle's decision on a run control, acted on. False if it was refused.
+  bool on_run_control_locked(const aftc_msgs::RunControl& c);
+  /// Samples of a run other than the one held (or of one while none is held) arrived.
+  bool other_run_seen_locked() const;
+  void on_sample_locked(const aftc_msgs::SensorSample& s);
+  void drain_locked();  // processes every sample whose command is there
+  void publish_estimate_locked(const aftc_msgs::SensorSample& sample, const ObserverOutput& out, bool detected);
+  void publish_health_locked();
   /// Samples that will never come (lost while frozen): bridged by prediction when at most
   /// settings.max_bridged_samples, else the estimate restarts at the first sample here. Needs mutex_.
   /// Returns false when nothing is lost (yet).
@@ -67,13 +81,11 @@ class ObserverNode {
   std::pmr::map<unsigned long long, aftc_msgs::SensorSample> samples_{&pool_};   // by seq
   std::pmr::map<unsigned long long, aftc_msgs::ForceCommand> commands_{&pool_};  // by seq
   std::optional<aftc_msgs::RunControl> run_inbox_;
-  unsigned latest_sample_run_ = 0;
+  app::RunLifecycle lifecycle_;
+  unsigned latest_sample_run_ = 0;  ///< the run of the latest sample of another run (to join)
   bool sample_run_seen_ = false;
-  long long prepared_ns_ = 0;  ///< when a run control last prepared a run
   long long last_sample_ns_ = 0;  ///< wall time of the last sample turned into an estimate (0: none)
 
-  unsigned run_id_ = 0;
-  bool have_run_ = false;
   unsigned long long next_k_ = 0;
   std::array<double, 2> u_prev_{0, 0};
   std::array<double, 2> u_used_{0, 0};  ///< input of the last observer step
@@ -81,8 +93,7 @@ class ObserverNode {
   unsigned long long corrections_ = 0;  ///< steps corrected to the input the plant really applied
   aftc_msgs::FaultEstimate estimate_;
   unsigned long long processed_ = 0, held_commands_ = 0, rejected_inputs_ = 0, lost_samples_ = 0;
-  long long rate_window_ns_ = 0;
-  unsigned long long rate_window_count_ = 0;
+  app::RateMeter rate_;  ///< estimates per second (health loop_rate_hz)
 };
 
 }  // namespace aftc::observer

@@ -3,7 +3,6 @@
 #include <chrono>
 #include <spdlog/spdlog.h>
 #include <time.h>
-#include <unistd.h>
 
 #include <cmath>
 
@@ -26,13 +25,13 @@ bool finite2(const std::array<double, 2>& v) { return std::isfinite(v[0]) && std
 
 PlantNode::PlantNode(const PlantNodeConfig& config, dds::Participant& p)
     : config_(config),
-      participant_(&p),
       model_(build_halfcar_model(config.scenario.vehicle.vehicle)),
       period_s_(1.0 / config.rate_hz),
       schedule_(period_s_, config.settings.command_budget_fraction, config.settings.max_lag_periods),
       sensor_writer_(p, dds::topic::kSensor, "periodic_writer", config.rate_hz),
       truth_writer_(p, dds::topic::kTruth, "truth_writer", 0),
-      health_writer_(p, dds::topic::kHealth, "health_writer", 0),
+      health_(p, config.vehicle_id, "plant"),
+      lifecycle_(app::RunLifecycle::Options{config.rate_hz}),
       safe_state_(config.settings.safe_state_periods) {
   command_reader_ = std::make_unique<dds::Reader<aftc_msgs::ForceCommand, aftc_msgs::ForceCommandPubSubType>>(
       p, dds::topic::kCommand, "periodic_reader",
@@ -50,11 +49,6 @@ PlantNode::PlantNode(const PlantNodeConfig& config, dds::Participant& p)
   spdlog::info("sensor deadline {:.1f} ms ({}), command deadline {:.1f} ms", sensor_writer_.info().deadline_ms,
                sensor_writer_.info().deadline_derived ? "derived from the rate" : "from the profile",
                command_reader_->info().deadline_ms);
-  health_.vehicle_id(config.vehicle_id);
-  health_.component_name("plant");
-  health_.host(dds::host_name());
-  health_.pid(static_cast<int32_t>(getpid()));
-  health_.security_subject(dds::clip(p.security_subject(), dds::text::kSecuritySubject));
   sample_.vehicle_id(config.vehicle_id);
   truth_.vehicle_id(config.vehicle_id);
 }
@@ -90,15 +84,15 @@ void PlantNode::on_command(const aftc_msgs::ForceCommand& c) {
   {
     // Lockstep: step right here in the listener, the shortest path from command k to sample k+1.
     std::lock_guard<std::mutex> step_lock(step_mutex_);
-    if (run_.started && run_.core && run_.timing == dds::Timing::Lockstep && c.run_id() == run_.id &&
-        c.seq() == run_.k) {
-      advance_locked(true, c);
-      if (run_.started) publish_sample();
+    if (lifecycle_.running() && run_.core && lifecycle_.timing() == dds::Timing::Lockstep &&
+        c.run_id() == lifecycle_.run_id() && c.seq() == run_.k) {
+      advance_locked(&c);
+      if (lifecycle_.running()) publish_sample();
       return;
     }
   }
   std::lock_guard<std::mutex> lock(mutex_);
-  if (c.run_id() != run_.id) return;
+  if (c.run_id() != commands_run_) return;
   if (commands_.size() > 64) commands_.erase(commands_.begin());
   commands_[c.seq()] = c;
   cv_.notify_all();
@@ -120,16 +114,15 @@ void PlantNode::prepare(unsigned run_id, dds::Timing timing, double duration_s, 
   auto core = std::make_unique<PlantCore>(model_, config_.scenario.plant, *new_road, faults);
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    run_.id = run_id;
+    commands_run_ = run_id;
     commands_.clear();
   }
   run_.core = std::move(core);
   run_.road = std::move(new_road);
-  run_.timing = timing;
   run_.duration_s = duration_s;
   run_.case_name = name;
   run_.k = 0;
-  run_.started = false;
+  lifecycle_.prepared(run_id, timing, dds::monotonic_ns());
   u_held_ = {0, 0};
   safe_state_.reset();
   round_trip_us_.reset();
@@ -143,10 +136,36 @@ bool PlantNode::try_prepare(unsigned run_id, dds::Timing timing, double duration
     return true;
   } catch (const std::exception& e) {  // e.g. a road file gone since start, or no memory for the road
     // prepare() builds everything before it changes any state: the plant carries on as it was.
-    dds::report_refused_run(health_, run_id, std::string("cannot prepare the run: ") + e.what());
+    lifecycle_.refuse(run_id, std::string("cannot prepare the run: ") + e.what());
     spdlog::error("run {} refused: cannot prepare it: {}", run_id, e.what());
     return false;
   }
+}
+
+void PlantNode::start_run(long long now_ns) {
+  lifecycle_.started();
+  schedule_.start(run_.k, now_ns);
+  rate_.restart(now_ns);
+  publish_sample();
+}
+
+std::string PlantNode::schedule_fault(const aftc_msgs::FaultCommand& c, FaultEvent& e) {
+  std::string reason = dds::to_fault_event(c, e);
+  if (!reason.empty()) return reason;
+  const bool for_current = c.run_id() == 0 || (run_.core && c.run_id() == lifecycle_.run_id());
+  if (for_current && run_.core) {
+    const double now = run_.core->time();
+    if (e.time_s < 0) e.time_s = now;
+    if (e.time_s + 1e-12 < now) {
+      return "event time " + std::to_string(e.time_s) + " s is in the past (now " + std::to_string(now) + " s)";
+    }
+    return run_.core->faults().add(e) ? std::string() : std::string("refused by the fault schedule");
+  }
+  if (e.time_s < 0) e.time_s = 0;
+  auto& list = pending_faults_[c.run_id()];
+  if (list.size() >= 1024) return "too many pending events for run " + std::to_string(c.run_id());
+  list.push_back(e);
+  return {};
 }
 
 void PlantNode::apply_fault(const aftc_msgs::FaultCommand& c) {
@@ -156,31 +175,17 @@ void PlantNode::apply_fault(const aftc_msgs::FaultCommand& c) {
   if (!id.empty() && !applied_fault_ids_.insert(std::to_string(c.run_id()) + "/" + id).second) return;
   ++fault_commands_received_;
   FaultEvent e;
-  std::string reason = dds::to_fault_event(c, e);
-  const bool for_current = c.run_id() == 0 || (run_.core && c.run_id() == run_.id);
-  if (reason.empty() && for_current && run_.core) {
-    const double now = run_.core->time();
-    if (e.time_s < 0) e.time_s = now;
-    if (e.time_s + 1e-12 < now) {
-      reason = "event time " + std::to_string(e.time_s) + " s is in the past (now " + std::to_string(now) + " s)";
-    } else if (!run_.core->faults().add(e)) {
-      reason = "refused by the fault schedule";
-    }
-  } else if (reason.empty()) {
-    if (e.time_s < 0) e.time_s = 0;
-    auto& list = pending_faults_[c.run_id()];
-    if (list.size() >= 1024) reason = "too many pending events for run " + std::to_string(c.run_id());
-    else list.push_back(e);
-  }
-  health_.last_fault_command_id(std::string(c.id()));
-  health_.last_fault_command_accepted(reason.empty());
-  health_.last_fault_command_reason(dds::clip(reason, dds::text::kFaultReason));
+  const std::string reason = schedule_fault(c, e);
+  auto& h = health_.message();
+  h.last_fault_command_id(id);
+  h.last_fault_command_accepted(reason.empty());
+  h.last_fault_command_reason(dds::clip(reason, dds::text::kFaultReason));
   if (reason.empty()) {
-    spdlog::info("fault command '{}' accepted: {} {} value {} at {} s (run {})", std::string(c.id()),
-                 to_string(e.actuator), to_string(e.kind), e.value, e.time_s, c.run_id());
+    spdlog::info("fault command '{}' accepted: {} {} value {} at {} s (run {})", id, to_string(e.actuator),
+                 to_string(e.kind), e.value, e.time_s, c.run_id());
   } else {
     ++rejected_inputs_;
-    spdlog::warn("fault command '{}' rejected: {}", std::string(c.id()), reason);
+    spdlog::warn("fault command '{}' rejected: {}", id, reason);
   }
 }
 
@@ -192,44 +197,36 @@ void PlantNode::handle_controls() {
     faults.swap(fault_inbox_);
     control.swap(run_inbox_);
   }
-  // Run control before faults scheduled for the run it prepares? Faults for run R are stored
-  // as pending and picked up by prepare(R); faults for the running run are added directly.
+  // Faults before the run control: faults for run R are stored as pending and picked up by
+  // prepare(R); faults for the running run are added directly.
   std::lock_guard<std::mutex> step_lock(step_mutex_);
   for (const auto& f : faults) apply_fault(f);
-  if (!control) return;
-  const auto action = static_cast<dds::RunAction>(control->action());
-  const auto timing = control->timing() == 1 ? dds::Timing::Lockstep : dds::Timing::Realtime;
-  if (action == dds::RunAction::Stop) {
-    if (run_.core) spdlog::info("run {} stopped at sample {}", run_.id, run_.k);
-    run_.started = false;
+  if (control) on_run_control(*control);
+}
+
+void PlantNode::on_run_control(const aftc_msgs::RunControl& c) {
+  const app::RunDecision d = app::decide_run_control(lifecycle_, c);
+  if (d.stop) {
+    if (run_.core) spdlog::info("run {} stopped at sample {}", lifecycle_.run_id(), run_.k);
     run_.core.reset();
+    lifecycle_.stopped();
     return;
   }
-  // Prepare or start: a run this plant cannot do is refused (health refused_run_id and
-  // refusal_reason), and the plant carries on as it was.
-  if (app::refuse_run_control(*control, health_, config_.rate_hz)) return;
-  const bool needs_prepare = action == dds::RunAction::Prepare
-                                 ? !(run_.core && run_.id == control->run_id() && !run_.started)
-                                 : (!run_.core || run_.id != control->run_id());
-  if (needs_prepare && !try_prepare(control->run_id(), timing, control->duration_s(), std::string(control->case_name()))) {
+  // A run this plant cannot do is refused (health refused_run_id and refusal_reason), and the
+  // plant carries on as it was.
+  if (d.refused) return;
+  if (d.prepare && !try_prepare(c.run_id(), dds::timing_of(c.timing()), c.duration_s(), std::string(c.case_name()))) {
     return;
   }
-  if (action == dds::RunAction::Start) {
-    if (!run_.started) {
-      run_.started = true;
-      const long long now = dds::monotonic_ns();
-      schedule_.start(run_.k, now);
-      rate_window_start_ns_ = now;
-      rate_window_k_ = 0;
-      spdlog::info("run {} started", run_.id);
-      publish_sample();
-    }
+  if (d.start) {
+    spdlog::info("run {} started", lifecycle_.run_id());
+    start_run(dds::monotonic_ns());
   }
 }
 
 void PlantNode::publish_sample() {
   const auto& y = run_.core->measurement();
-  sample_.run_id(run_.id);
+  sample_.run_id(lifecycle_.run_id());
   sample_.seq(run_.k);
   sample_.t_s(run_.k * period_s_);
   for (int i = 0; i < 4; ++i) sample_.y()[i] = y[i];
@@ -260,7 +257,7 @@ void PlantNode::step_once_realtime() {
   long long budget_ns;
   {
     std::lock_guard<std::mutex> step_lock(step_mutex_);
-    if (!run_.started || !run_.core) return;
+    if (!lifecycle_.running() || !run_.core) return;
     k = run_.k;
     budget_ns = schedule_.command_deadline_ns(k, sample_.stamp_ns());  // sample k: the last published
   }
@@ -269,14 +266,14 @@ void PlantNode::step_once_realtime() {
   while (!(got = wait_command(k, budget_ns, cmd)) && dds::monotonic_ns() < budget_ns && !stop_->load()) {
     handle_controls();  // a control message woke us up
     std::lock_guard<std::mutex> step_lock(step_mutex_);
-    if (!run_.started || run_.k != k) return;
+    if (!lifecycle_.running() || run_.k != k) return;
   }
   long long next_tick_ns;
   {
     std::lock_guard<std::mutex> step_lock(step_mutex_);
-    if (!run_.started || run_.k != k) return;
-    advance_locked(got, cmd);
-    if (!run_.started) return;
+    if (!lifecycle_.running() || run_.k != k) return;
+    advance_locked(got ? &cmd : nullptr);
+    if (!lifecycle_.running()) return;
     const unsigned long long overruns = schedule_.overruns();
     next_tick_ns = schedule_.publish_at_ns(run_.k, dds::monotonic_ns());
     if (schedule_.overruns() != overruns && (overruns < 10 || overruns % 100 == 0)) {
@@ -286,160 +283,164 @@ void PlantNode::step_once_realtime() {
   }
   sleep_until_ns(next_tick_ns);
   std::lock_guard<std::mutex> step_lock(step_mutex_);
-  if (run_.started) publish_sample();
+  if (lifecycle_.running()) publish_sample();
 }
 
-void PlantNode::advance_locked(bool got, const aftc_msgs::ForceCommand& cmd) {
-  const unsigned long long k = run_.k;
-  bool late = false;
-  std::array<double, 2> u = u_held_;
+PlantNode::AppliedCommand PlantNode::applied_command(const aftc_msgs::ForceCommand* cmd) {
+  AppliedCommand a;
+  a.u = u_held_;
   SafeStateRule::Command status = SafeStateRule::Command::Missing;
-  if (got) {
-    std::array<double, 2> received{cmd.u()[0], cmd.u()[1]};
+  if (cmd) {
+    std::array<double, 2> received{cmd->u()[0], cmd->u()[1]};
     if (finite2(received)) {
       if (clamp_command(received, InputLimits{}) && clamped_commands_++ % 1000 == 0) {
-        spdlog::warn("command {} beyond the {} N command limit: clamped", k, InputLimits{}.command_limit_n);
+        spdlog::warn("command {} beyond the {} N command limit: clamped", run_.k, InputLimits{}.command_limit_n);
       }
-      u = received;
+      a.u = received;
       status = SafeStateRule::Command::Valid;
       round_trip_us_.record((dds::monotonic_ns() - sample_.stamp_ns()) * 1e-3);
     } else {
       ++rejected_inputs_;
-      late = true;
+      a.late = true;
       status = SafeStateRule::Command::Rejected;
     }
   } else {
     ++late_commands_;
-    late = true;
-    spdlog::debug("command {} late: holding the previous one", k);
+    a.late = true;
+    spdlog::debug("command {} late: holding the previous one", run_.k);
   }
   // Controller lost: after `safe_state_periods` periods without a command the actuators go to
   // the safe state, zero force (the passive suspension), until commands come back.
   const SafeStateRule::Verdict safe = safe_state_.update(status);
-  const bool missing = safe.safe_state;
-  if (missing) u = {0.0, 0.0};
+  a.missing = safe.safe_state;
+  if (a.missing) a.u = {0.0, 0.0};
   if (safe.change == SafeStateRule::Change::Entered) {
     spdlog::warn("no command for {} periods: actuators to the safe state (zero force)", safe_state_.missing_streak());
   } else if (safe.change == SafeStateRule::Change::Left) {
     spdlog::info("commands are back: actuators follow the controller again");
   }
-  u_held_ = u;
+  return a;
+}
+
+void PlantNode::advance_locked(const aftc_msgs::ForceCommand* cmd) {
+  const unsigned long long k = run_.k;
+  const AppliedCommand a = applied_command(cmd);
+  u_held_ = a.u;
   const double t0 = k * period_s_, t1 = (k + 1) * period_s_;
-  const int flag = run_.core->step(u, t0, t1);
+  const int flag = run_.core->step(a.u, t0, t1);
   if (flag < 0) {
-    spdlog::error("plant integration failed at t = {} s (CVODE flag {}); run {} stopped", t0, flag, run_.id);
-    run_.started = false;
+    spdlog::error("plant integration failed at t = {} s (CVODE flag {}); run {} stopped", t0, flag, lifecycle_.run_id());
+    lifecycle_.finished();
     return;
   }
-  dds::to_message(run_.core->truth(), truth_);
-  truth_.run_id(run_.id);
-  truth_.seq(k);
-  truth_.t_s(t0);
-  truth_.y() = sample_.y();
-  truth_.command_late(late);
-  truth_.command_missing(missing);
-  truth_.sample_stamp_ns(sample_.stamp_ns());  // sample k: the last one published
-  if (got) dds::copy_command(cmd, truth_);      // else the previous command's fields stay: it is the one held
-  if (missing) dds::clear_controller_part(truth_);  // the safe state applies no controller part at all
-  truth_writer_.write(truth_);
+  publish_truth(k, a, cmd);
   run_.k = k + 1;
-  ++rate_window_k_;
+  rate_.count();
   if (run_.duration_s > 0 && run_.k * period_s_ >= run_.duration_s - 1e-12) {
-    spdlog::info("run {} '{}' finished: {} samples, {} late commands", run_.id, run_.case_name, run_.k, late_commands_);
-    run_.started = false;
+    spdlog::info("run {} '{}' finished: {} samples, {} late commands", lifecycle_.run_id(), run_.case_name, run_.k,
+                 late_commands_);
+    lifecycle_.finished();
   }
 }
 
-void PlantNode::publish_health() {
-  const long long now = dds::monotonic_ns();
-  if (now - last_health_ns_ < 100000000LL) return;
-  std::lock_guard<std::mutex> step_lock(step_mutex_);
-  last_health_ns_ = now;
-  if (now - rate_window_start_ns_ > 0 && rate_window_k_ > 0) {
-    measured_rate_hz_ = rate_window_k_ / ((now - rate_window_start_ns_) * 1e-9);
-  }
-  rate_window_start_ns_ = now;
-  rate_window_k_ = 0;
-  const auto lat = round_trip_us_.summary();
-  using dds::HealthState;
-  const HealthState state = !run_.started ? HealthState::Ready
-                            : safe_state_.safe_state() ? HealthState::Degraded
-                                           : HealthState::Running;
-  health_.state(static_cast<unsigned char>(state));
-  std::string detail = run_.core ? ("run " + std::to_string(run_.id) + " '" + run_.case_name + "' t = " +
+void PlantNode::publish_truth(unsigned long long k, const AppliedCommand& a, const aftc_msgs::ForceCommand* cmd) {
+  dds::to_message(run_.core->truth(), truth_);
+  truth_.run_id(lifecycle_.run_id());
+  truth_.seq(k);
+  truth_.t_s(k * period_s_);
+  truth_.y() = sample_.y();
+  truth_.command_late(a.late);
+  truth_.command_missing(a.missing);
+  truth_.sample_stamp_ns(sample_.stamp_ns());  // sample k: the last one published
+  if (cmd) dds::copy_command(*cmd, truth_);     // else the previous command's fields stay: it is the one held
+  if (a.missing) dds::clear_controller_part(truth_);  // the safe state applies no controller part at all
+  truth_writer_.write(truth_);
+}
+
+std::string PlantNode::health_detail(long long now, unsigned long long foreign_commands, long long foreign_command_ns) const {
+  std::string detail = run_.core ? ("run " + std::to_string(lifecycle_.run_id()) + " '" + run_.case_name + "' t = " +
                                     std::to_string(run_.k * period_s_).substr(0, 8) + " s")
                                  : std::string("idle");
-  if (run_.started && safe_state_.safe_state()) detail = "no controller: actuators at zero force; " + detail;
+  if (lifecycle_.running() && safe_state_.safe_state()) detail = "no controller: actuators at zero force; " + detail;
   if (schedule_.overruns() > 0 && now - schedule_.last_overrun_ns() < 1000000000LL) {
     detail = "plant behind its schedule (" + std::to_string(schedule_.overruns()) + " re-anchors); " + detail;
   }
-  {
-    std::lock_guard<std::mutex> lock(writer_mutex_);
-    if (foreign_commands_ > 0 && now - foreign_command_ns_ < 1000000000LL) {
-      detail = "second controller refused (" + std::to_string(foreign_commands_) + " commands); " + detail;
-    }
+  if (foreign_commands > 0 && now - foreign_command_ns < 1000000000LL) {
+    detail = "second controller refused (" + std::to_string(foreign_commands) + " commands); " + detail;
   }
-  health_.detail(dds::clip(detail, dds::text::kHealthDetail));
-  health_.run_id(run_.id);
-  health_.seq(run_.k);
-  health_.unmatched_readers(static_cast<uint32_t>((command_reader_->matched() == 0) + (fault_reader_->matched() == 0) +
-                                                 (run_reader_->matched() == 0)));
-  health_.loop_rate_hz(run_.started ? measured_rate_hz_ : 0.0);
-  health_.deadline_missed_reader(command_reader_->deadline_missed());
-  health_.deadline_missed_writer(sensor_writer_.deadline_missed());
-  health_.late_commands(late_commands_);
-  health_.rejected_inputs(rejected_inputs_ + foreign_commands_ + clamped_commands_);
-  health_.callback_errors(participant_->callback_errors());
-  health_.late_samples(schedule_.late_publications());
-  health_.schedule_overruns(schedule_.overruns());
-  health_.latency_p50_us(lat.p50);
-  health_.latency_p99_us(lat.p99);
-  health_.latency_max_us(lat.max);
-  health_.fault_commands_received(fault_commands_received_);
-  if (run_.core) health_.fault_n() = {run_.core->truth().fault_n[0], run_.core->truth().fault_n[1]};
-  health_writer_.write(health_);
+  return detail;
 }
 
-namespace {
-// A live run's id is new at every plant start (tenths of a second of the wall clock, above the
-// supervisor's run ids), so that observer and controller see a restarted plant as a new run and
-// join it, instead of rejecting its first samples as duplicates of the dead plant's.
-unsigned live_run_id() {
-  const auto now = std::chrono::system_clock::now().time_since_epoch();
-  const long long tenths = std::chrono::duration_cast<std::chrono::milliseconds>(now).count() / 100;
-  return 4000000000u + static_cast<unsigned>(tenths % 290000000);
+void PlantNode::publish_health() {
+  if (!health_.due()) return;
+  std::lock_guard<std::mutex> step_lock(step_mutex_);
+  const long long now = dds::monotonic_ns();
+  if (const auto rate = rate_.close(now)) measured_rate_hz_ = *rate;
+  unsigned long long foreign_commands;
+  long long foreign_command_ns;
+  {
+    std::lock_guard<std::mutex> lock(writer_mutex_);
+    foreign_commands = foreign_commands_;
+    foreign_command_ns = foreign_command_ns_;
+  }
+  using dds::HealthState;
+  const HealthState state = !lifecycle_.running()       ? HealthState::Ready
+                            : safe_state_.safe_state() ? HealthState::Degraded
+                                                       : HealthState::Running;
+  health_.set_state(state, health_detail(now, foreign_commands, foreign_command_ns));
+  auto& h = health_.message();
+  app::report_run(lifecycle_, h);
+  h.seq(run_.k);
+  h.loop_rate_hz(lifecycle_.running() ? measured_rate_hz_ : 0.0);
+  h.deadline_missed_reader(command_reader_->deadline_missed());
+  h.deadline_missed_writer(sensor_writer_.deadline_missed());
+  h.late_commands(late_commands_);
+  h.rejected_inputs(rejected_inputs_ + foreign_commands + clamped_commands_);
+  h.late_samples(schedule_.late_publications());
+  h.schedule_overruns(schedule_.overruns());
+  const auto lat = round_trip_us_.summary();
+  h.latency_p50_us(lat.p50);
+  h.latency_p99_us(lat.p99);
+  h.latency_max_us(lat.max);
+  h.fault_commands_received(fault_commands_received_);
+  if (run_.core) h.fault_n() = {run_.core->truth().fault_n[0], run_.core->truth().fault_n[1]};
+  health_.publish();
 }
-}  // namespace
+
+void PlantNode::autostart() {
+  const auto since_epoch = std::chrono::system_clock::now().time_since_epoch();
+  const long long epoch_ms = std::chrono::duration_cast<std::chrono::milliseconds>(since_epoch).count();
+  std::lock_guard<std::mutex> step_lock(step_mutex_);
+  prepare(app::RunLifecycle::live_run_id(epoch_ms), config_.autostart_timing, config_.autostart_duration_s, "autostart");
+  start_run(dds::monotonic_ns());
+}
+
+bool PlantNode::realtime_running() {
+  std::lock_guard<std::mutex> step_lock(step_mutex_);
+  return lifecycle_.running() && run_.core && lifecycle_.timing() == dds::Timing::Realtime;
+}
+
+void PlantNode::wait_for_controls() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  cv_.wait_for(lock, std::chrono::milliseconds(20), [&] { return run_inbox_ || !fault_inbox_.empty(); });
+}
 
 int PlantNode::run(const std::atomic<bool>& stop) {
   stop_ = &stop;
-  if (config_.autostart) {
-    std::lock_guard<std::mutex> step_lock(step_mutex_);
-    prepare(live_run_id(), config_.autostart_timing, config_.autostart_duration_s, "autostart");
-    run_.started = true;
-    const long long now = dds::monotonic_ns();
-    schedule_.start(run_.k, now);
-    rate_window_start_ns_ = now;
-    publish_sample();
-  }
+  if (config_.autostart) autostart();
   while (!stop_->load()) {
     handle_controls();
-    bool realtime_running;
-    {
-      std::lock_guard<std::mutex> step_lock(step_mutex_);
-      realtime_running = run_.started && run_.core && run_.timing == dds::Timing::Realtime;
-    }
-    if (realtime_running) {
+    if (realtime_running()) {
       step_once_realtime();
     } else {
-      std::unique_lock<std::mutex> lock(mutex_);
-      cv_.wait_for(lock, std::chrono::milliseconds(20), [&] { return run_inbox_ || !fault_inbox_.empty(); });
+      wait_for_controls();
     }
     publish_health();
   }
-  health_.state(static_cast<unsigned char>(dds::HealthState::Stopping));
-  health_.detail("stopping");
-  health_writer_.write(health_);
+  {
+    std::lock_guard<std::mutex> step_lock(step_mutex_);
+    health_.publish_state(dds::HealthState::Stopping, "stopping");
+  }
   spdlog::info("stopped cleanly ({} late commands, {} rejected inputs)", late_commands_, rejected_inputs_);
   return app::kExitOk;
 }

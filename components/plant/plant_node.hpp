@@ -9,9 +9,11 @@
 //             publication) is counted late and the previous one is held; after 5 periods without
 //             any, the actuators go to the safe state (zero force, the passive suspension) until
 //             commands return. A plant that falls behind catches up (up to 20 periods) or
-//             re-anchors its schedule (realtime_schedule.hpp), without blaming the controller. lockstep: step k waits
-//             for command k (deterministic). One controller per vehicle: commands from a second
-//             writer are refused while the first is alive.
+//             re-anchors its schedule (realtime_schedule.hpp), without blaming the controller.
+//             lockstep: step k waits for command k (deterministic). One controller per vehicle:
+//             commands from a second writer are refused while the first is alive.
+// Runs      : run control as for every node (../common/run_lifecycle.hpp); a Stop ends the run,
+//             --autostart starts a live run at once (road repeating unless a duration is given).
 #pragma once
 
 #include <atomic>
@@ -24,11 +26,14 @@
 #include <optional>
 #include <set>
 
+#include "../common/rate_meter.hpp"
+#include "../common/run_lifecycle.hpp"
+#include "aftc/config/component_settings.hpp"
 #include "aftc/dds/endpoint.hpp"
+#include "aftc/dds/health.hpp"
 #include "aftc/dds/topics.hpp"
 #include "aftc/runtime/latency_stats.hpp"
 #include "aftc/runtime/plant_core.hpp"
-#include "aftc/config/component_settings.hpp"
 #include "aftc/sim/scenario.hpp"
 #include "realtime_schedule.hpp"
 #include "safe_state.hpp"
@@ -40,7 +45,7 @@ struct PlantNodeConfig {
   unsigned vehicle_id = 1;
   double rate_hz = 1000.0;
   dds::Timing autostart_timing = dds::Timing::Realtime;
-  bool autostart = false;          ///< start run 1 at once (no supervisor needed), road repeating
+  bool autostart = false;          ///< start a live run at once (no supervisor needed), road repeating
   double autostart_duration_s = 0; ///< <= 0: until stopped
   PlantSettings settings;          ///< budget, safe state, lag (deploy/config/components.yaml)
 };
@@ -53,76 +58,89 @@ class PlantNode {
   int run(const std::atomic<bool>& stop);
 
  private:
+  /// The run held (its id, timing and whether it steps are the lifecycle's).
   struct Run {
-    unsigned id = 0;
-    dds::Timing timing = dds::Timing::Lockstep;
     double duration_s = 0;
     std::string case_name;
     std::unique_ptr<RoadProfile> road;
     std::unique_ptr<PlantCore> core;
     unsigned long long k = 0;
-    bool started = false;
+  };
+  /// The force applied over one step, and why.
+  struct AppliedCommand {
+    std::array<double, 2> u{};
+    bool late = false;     ///< the command missed its budget or was rejected: the held one applies
+    bool missing = false;  ///< safe state: zero force
   };
 
   void on_command(const aftc_msgs::ForceCommand& c);
   bool accept_writer(const eprosima::fastrtps::rtps::InstanceHandle_t& writer);
   void on_fault_command(const aftc_msgs::FaultCommand& c);
   void handle_controls();
+  void on_run_control(const aftc_msgs::RunControl& c);  // needs step_mutex_
   void prepare(unsigned run_id, dds::Timing timing, double duration_s, const std::string& name);
-  /// prepare(), or on failure a refusal in the health (the plant stays idle). Needs step_mutex_.
+  /// prepare(), or on failure a refusal in the health (the plant stays as it was). Needs step_mutex_.
   bool try_prepare(unsigned run_id, dds::Timing timing, double duration_s, const std::string& name);
+  /// Begins stepping the run held at `now_ns` and publishes its first sample. Needs step_mutex_.
+  void start_run(long long now_ns);
+  void autostart();
+  bool realtime_running();
   void step_once_realtime();
-  /// One plant step with command k (or, if !got, the held one); publishes truth k. Needs step_mutex_.
-  void advance_locked(bool got, const aftc_msgs::ForceCommand& cmd);
+  /// One plant step with command k (nullptr: none came, the held one applies); publishes
+  /// truth k. Needs step_mutex_.
+  void advance_locked(const aftc_msgs::ForceCommand* cmd);
+  AppliedCommand applied_command(const aftc_msgs::ForceCommand* cmd);
+  void publish_truth(unsigned long long k, const AppliedCommand& a, const aftc_msgs::ForceCommand* cmd);
   bool wait_command(unsigned long long k, long long deadline_ns, aftc_msgs::ForceCommand& out);
+  void wait_for_controls();
   void publish_sample();
   void publish_health();
+  std::string health_detail(long long now_ns, unsigned long long foreign_commands, long long foreign_command_ns) const;
   void apply_fault(const aftc_msgs::FaultCommand& c);
+  std::string schedule_fault(const aftc_msgs::FaultCommand& c, FaultEvent& e);
 
   PlantNodeConfig config_;
-  dds::Participant* participant_;
   HalfCarModel model_;
   double period_s_;
   RealtimeSchedule schedule_;  ///< realtime: when samples are due; guarded by step_mutex_
   dds::Writer<aftc_msgs::SensorSample, aftc_msgs::SensorSamplePubSubType> sensor_writer_;
   dds::Writer<aftc_msgs::PlantTruth, aftc_msgs::PlantTruthPubSubType> truth_writer_;
-  dds::Writer<aftc_msgs::ComponentHealth, aftc_msgs::ComponentHealthPubSubType> health_writer_;
+  dds::HealthPublisher health_;  ///< its message is guarded by step_mutex_
   std::unique_ptr<dds::Reader<aftc_msgs::ForceCommand, aftc_msgs::ForceCommandPubSubType>> command_reader_;
   std::unique_ptr<dds::Reader<aftc_msgs::FaultCommand, aftc_msgs::FaultCommandPubSubType>> fault_reader_;
   std::unique_ptr<dds::Reader<aftc_msgs::RunControl, aftc_msgs::RunControlPubSubType>> run_reader_;
 
-  std::mutex step_mutex_;  ///< guards run_ and the plant core (loop thread and command listener)
+  std::mutex step_mutex_;  ///< guards the lifecycle, run_ and the plant core (loop thread and command listener)
   const std::atomic<bool>* stop_ = nullptr;  ///< set by run()
   std::mutex mutex_;       ///< guards the inboxes below
   std::condition_variable cv_;
   // Sample/command buffers draw their nodes from this pool (guarded by mutex_, like them): after
   // the first periods every insert reuses a freed node, so the listeners do not allocate.
   std::pmr::unsynchronized_pool_resource pool_;
-  std::pmr::map<unsigned long long, aftc_msgs::ForceCommand> commands_{&pool_};  // by seq, current run only
+  std::pmr::map<unsigned long long, aftc_msgs::ForceCommand> commands_{&pool_};  // by seq, run commands_run_ only
+  unsigned commands_run_ = 0;
   std::deque<aftc_msgs::FaultCommand> fault_inbox_;
   std::optional<aftc_msgs::RunControl> run_inbox_;
 
+  app::RunLifecycle lifecycle_;
   Run run_;
-  std::map<unsigned, std::vector<FaultEvent>> pending_faults_;
-  std::set<std::string> applied_fault_ids_;  // "<run>/<id>"  // by run id (0: the live system)
+  std::map<unsigned, std::vector<FaultEvent>> pending_faults_;  // by run id (0: the live system)
+  std::set<std::string> applied_fault_ids_;  // "<run>/<id>"
   std::array<double, 2> u_held_{0, 0};
   aftc_msgs::SensorSample sample_;
   aftc_msgs::PlantTruth truth_;
-  aftc_msgs::ComponentHealth health_;
   LatencyStats round_trip_us_;
   unsigned long long late_commands_ = 0, rejected_inputs_ = 0;
+  unsigned long long clamped_commands_ = 0;  ///< commands beyond the command limit (clamped)
   SafeStateRule safe_state_;  ///< actuators at zero force while the controller is silent (safe_state.hpp)
   std::mutex writer_mutex_;  ///< guards the controller-writer lock below
   eprosima::fastrtps::rtps::InstanceHandle_t controller_writer_;
   bool controller_writer_set_ = false;
   long long controller_writer_seen_ns_ = 0;
-  unsigned long long foreign_commands_ = 0;
-  unsigned long long clamped_commands_ = 0;  ///< commands beyond the command limit (clamped)  ///< commands refused from a second controller
+  unsigned long long foreign_commands_ = 0;  ///< commands refused from a second controller
   long long foreign_command_ns_ = 0;
   unsigned long fault_commands_received_ = 0;
-  long long last_health_ns_ = 0;
-  long long rate_window_start_ns_ = 0;
-  unsigned long long rate_window_k_ = 0;
+  app::RateMeter rate_;  ///< steps per second (health loop_rate_hz)
   double measured_rate_hz_ = 0;
 };
 

@@ -36,14 +36,4 @@ std::string run_control_problem(const aftc_msgs::RunControl& c, double loop_rate
   return run_control_problem(c.action(), c.timing(), c.duration_s(), c.rate_hz(), loop_rate_hz);
 }
 
-void report_refused_run(aftc_msgs::ComponentHealth& health, unsigned run_id, const std::string& reason) {
-  health.refused_run_id(run_id);
-  health.refusal_reason(clip(reason, text::kRefusalReason));
-}
-
-void clear_refusal(aftc_msgs::ComponentHealth& health) {
-  health.refused_run_id(0);
-  health.refusal_reason("");
-}
-
 }  // namespace aftc::dds

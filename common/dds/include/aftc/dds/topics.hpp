@@ -50,9 +50,4 @@ inline std::string clip(const std::string& s, std::size_t max_chars) { return s.
 /// run_control_problem (run_control.hpp) of a received RunControl.
 std::string run_control_problem(const aftc_msgs::RunControl& c, double loop_rate_hz);
 
-/// Records a refused run control in the health message (refused_run_id, refusal_reason).
-void report_refused_run(aftc_msgs::ComponentHealth& health, unsigned run_id, const std::string& reason);
-/// An accepted run control clears the last refusal.
-void clear_refusal(aftc_msgs::ComponentHealth& health);
-
 }  // namespace aftc::dds
