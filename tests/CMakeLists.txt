@@ -53,9 +53,10 @@ add_executable(aftc_dds_tests dds/test_dds_inprocess.cpp dds/test_convert.cpp)
 target_link_libraries(aftc_dds_tests PRIVATE aftc_dds GTest::gtest_main)
 target_compile_definitions(aftc_dds_tests PRIVATE AFTC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(aftc_dds_tests PROPERTIES LABELS dds DISCOVERY_TIMEOUT 60)
-# The observer node itself, fed over DDS in process (lost-sample rules against the pure core).
-add_executable(aftc_node_tests dds/test_observer_node.cpp)
-target_link_libraries(aftc_node_tests PRIVATE aftc_observer_node GTest::gtest_main)
+# The nodes themselves, fed over DDS in process (the observer's lost-sample rules against the
+# pure core; run control, lockstep stepping, commands against the pure core, joining a run).
+add_executable(aftc_node_tests dds/test_observer_node.cpp dds/test_nodes.cpp)
+target_link_libraries(aftc_node_tests PRIVATE aftc_observer_node aftc_plant_node aftc_controller_node GTest::gtest_main)
 target_compile_definitions(aftc_node_tests PRIVATE AFTC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(aftc_node_tests PROPERTIES LABELS dds DISCOVERY_TIMEOUT 60)
 

@@ -1,0 +1,340 @@
+// Tier 2: each of the three nodes in process on its own participant, driven over DDS by the
+// test (own domain and topic prefix): the plant answers run control in its health and steps in
+// lockstep with the commands it gets; the controller answers samples with the commands of the
+// pure core, bit for bit; the observer joins a run it sees on the samples without a prepare.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <thread>
+
+#include "aftc/design/design.hpp"
+#include "aftc/dds/convert.hpp"
+#include "aftc/dds/endpoint.hpp"
+#include "aftc/dds/topics.hpp"
+#include "controller_node.hpp"
+#include "observer_node.hpp"
+#include "plant_node.hpp"
+
+using namespace std::chrono_literals;
+
+namespace aftc {
+namespace {
+
+dds::ParticipantOptions options(const std::string& test, const std::string& name) {
+  dds::ParticipantOptions o;
+  o.domain_id = 199 + getpid() % 4;
+  o.qos_file = std::string(AFTC_SOURCE_DIR) + "/deploy/qos/aftc_qos.xml";
+  o.topic_prefix = test + std::to_string(getpid());
+  o.name = name;
+  return o;
+}
+
+template <class Pred>
+bool wait_for(Pred pred, std::chrono::milliseconds timeout = 10000ms) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while (!pred()) {
+    if (std::chrono::steady_clock::now() > end) return false;
+    std::this_thread::sleep_for(2ms);
+  }
+  return true;
+}
+
+/// Keeps the latest message of a topic (and every one by seq), thread-safe.
+template <class T>
+class Inbox {
+ public:
+  void put(const T& m) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    latest_ = m;
+    by_seq_[seq_of(m)] = m;
+  }
+  std::optional<T> latest() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return latest_;
+  }
+  std::optional<T> at(unsigned long long seq) const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto it = by_seq_.find(seq);
+    return it == by_seq_.end() ? std::nullopt : std::optional<T>(it->second);
+  }
+
+ private:
+  template <class M>
+  static unsigned long long seq_of(const M& m) {
+    return m.seq();
+  }
+  mutable std::mutex mutex_;
+  std::optional<T> latest_;
+  std::map<unsigned long long, T> by_seq_;
+};
+
+aftc_msgs::RunControl run_control(unsigned run_id, dds::RunAction action, dds::Timing timing, double rate_hz,
+                                  double duration_s = 0) {
+  aftc_msgs::RunControl rc;
+  rc.vehicle_id(1);
+  rc.run_id(run_id);
+  rc.action(static_cast<unsigned char>(action));
+  rc.timing(static_cast<unsigned char>(timing));
+  rc.duration_s(duration_s);
+  rc.rate_hz(rate_hz);
+  rc.case_name("node_test");
+  rc.controller_type(dds::to_wire(ControllerType::II));
+  rc.compensation_mode(dds::to_wire(CompensationMode::Auto));
+  return rc;
+}
+
+/// Writes `rc` (again, until the node's health says `answered`, or 10 s).
+template <class Writer, class Pred>
+bool send_until(Writer& w, aftc_msgs::RunControl rc, Pred answered) {
+  const auto end = std::chrono::steady_clock::now() + 10s;
+  while (!answered()) {
+    if (std::chrono::steady_clock::now() > end) return false;
+    w.write(rc);
+    std::this_thread::sleep_for(50ms);
+  }
+  return true;
+}
+
+using HealthReader = dds::Reader<aftc_msgs::ComponentHealth, aftc_msgs::ComponentHealthPubSubType>;
+using ControlWriter = dds::Writer<aftc_msgs::RunControl, aftc_msgs::RunControlPubSubType>;
+
+TEST(NodesInProcess, PlantAnswersRunControlAndStepsInLockstepWithTheCommands) {
+  dds::Participant node_participant(options("plantnode", "plant"));
+  plant::PlantNodeConfig config;
+  config.scenario.road.type = "bump";
+  plant::PlantNode node(config, node_participant);
+  std::atomic<bool> stop{false};
+  std::thread runner([&] { node.run(stop); });
+
+  dds::Participant feeder(options("plantnode", "feeder"));
+  Inbox<aftc_msgs::SensorSample> samples;
+  Inbox<aftc_msgs::PlantTruth> truth;
+  Inbox<aftc_msgs::ComponentHealth> health;
+  dds::Reader<aftc_msgs::SensorSample, aftc_msgs::SensorSamplePubSubType> sample_reader(
+      feeder, dds::topic::kSensor, "periodic_reader", [&](const aftc_msgs::SensorSample& s) { samples.put(s); });
+  dds::Reader<aftc_msgs::PlantTruth, aftc_msgs::PlantTruthPubSubType> truth_reader(
+      feeder, dds::topic::kTruth, "truth_reader", [&](const aftc_msgs::PlantTruth& t) { truth.put(t); });
+  HealthReader health_reader(feeder, dds::topic::kHealth, "health_reader",
+                             [&](const aftc_msgs::ComponentHealth& h) { health.put(h); });
+  ControlWriter control(feeder, dds::topic::kRunControl, "state_command_writer");
+  dds::Writer<aftc_msgs::ForceCommand, aftc_msgs::ForceCommandPubSubType> commands(feeder, dds::topic::kCommand,
+                                                                                  "periodic_writer", 1000);
+  ASSERT_TRUE(wait_for([&] { return commands.matched() > 0 && sample_reader.matched() > 0 && truth_reader.matched() > 0; }));
+
+  // A run at another rate is refused, with the reason in the health.
+  ASSERT_TRUE(send_until(control, run_control(20, dds::RunAction::Prepare, dds::Timing::Lockstep, 500.0), [&] {
+    const auto h = health.latest();
+    return h && h->refused_run_id() == 20;
+  })) << "the plant did not refuse a run at 500 Hz";
+  const auto refused = *health.latest();
+  EXPECT_NE(std::string(refused.refusal_reason()).find("needs 500 Hz"), std::string::npos) << refused.refusal_reason();
+  EXPECT_EQ(std::string(refused.component_name()), "plant");
+  EXPECT_EQ(refused.pid(), static_cast<int32_t>(getpid()));
+  EXPECT_EQ(std::string(refused.host()), dds::host_name());
+  EXPECT_EQ(refused.state(), static_cast<unsigned char>(dds::HealthState::Ready));
+
+  // Prepare 5 samples in lockstep: ready for run 21, the refusal cleared.
+  constexpr unsigned long long kSamples = 5;
+  ASSERT_TRUE(send_until(control, run_control(21, dds::RunAction::Prepare, dds::Timing::Lockstep, 1000.0, kSamples * 1e-3), [&] {
+    const auto h = health.latest();
+    return h && h->run_id() == 21;
+  })) << "the plant did not prepare run 21";
+  EXPECT_EQ(health.latest()->refused_run_id(), 0u);
+  EXPECT_EQ(health.latest()->state(), static_cast<unsigned char>(dds::HealthState::Ready));
+  EXPECT_FALSE(samples.latest().has_value()) << "a prepared run does not step before its start";
+
+  aftc_msgs::RunControl start = run_control(21, dds::RunAction::Start, dds::Timing::Lockstep, 1000.0, kSamples * 1e-3);
+  control.write(start);
+  for (unsigned long long k = 0; k < kSamples; ++k) {
+    ASSERT_TRUE(wait_for([&] { return samples.at(k).has_value(); })) << "no sample " << k;
+    const aftc_msgs::SensorSample s = *samples.at(k);
+    EXPECT_EQ(s.run_id(), 21u);
+    EXPECT_DOUBLE_EQ(s.t_s(), k * 1e-3);
+    aftc_msgs::ForceCommand c;
+    c.vehicle_id(1);
+    c.run_id(21);
+    c.seq(k);
+    c.u() = {10.0 * k, -5.0 * k};
+    c.uN() = {10.0 * k, -5.0 * k};
+    c.estimate_seq(k);
+    c.estimate_valid(true);
+    c.sample_stamp_ns(s.stamp_ns());
+    c.stamp_ns(s.stamp_ns() + 1000);
+    commands.write(c);
+    ASSERT_TRUE(wait_for([&] { return truth.at(k).has_value(); })) << "no truth " << k;
+    const aftc_msgs::PlantTruth t = *truth.at(k);
+    EXPECT_EQ(t.run_id(), 21u);
+    EXPECT_EQ(t.y(), s.y()) << "truth " << k << " carries the measurement published";
+    EXPECT_EQ(t.u_cmd(), c.u()) << "truth " << k << " applies the command";
+    EXPECT_EQ(t.force(), c.u()) << "no fault: the actuators apply the command";
+    EXPECT_EQ(t.uN(), c.uN());
+    EXPECT_EQ(t.estimate_seq(), k);
+    EXPECT_EQ(t.command_latency_ns(), 1000);
+    EXPECT_FALSE(t.command_late());
+    EXPECT_FALSE(t.command_missing());
+  }
+  // The run ends after its duration: no sample 5, ready again.
+  ASSERT_TRUE(wait_for([&] {
+    const auto h = health.latest();
+    return h && h->seq() == kSamples && h->state() == static_cast<unsigned char>(dds::HealthState::Ready);
+  })) << "the plant did not finish run 21";
+  EXPECT_FALSE(samples.at(kSamples).has_value());
+  EXPECT_NE(truth.at(kSamples - 1)->x(), (std::array<double, 8>{})) << "the bump moved the car";
+  stop = true;
+  runner.join();
+  EXPECT_TRUE(wait_for([&] { return health.latest()->state() == static_cast<unsigned char>(dds::HealthState::Stopping); }))
+      << "no health 'stopping' at the end";
+}
+
+TEST(NodesInProcess, ControllerAnswersEachSampleWithThePureCoresCommand) {
+  const DesignResult d = design(VehicleConfig{});
+  dds::Participant node_participant(options("ctlnode", "controller"));
+  controller::ControllerNodeConfig config;
+  controller::ControllerNode node(config, d, node_participant);
+  std::atomic<bool> stop{false};
+  std::thread runner([&] { node.run(stop); });
+
+  dds::Participant feeder(options("ctlnode", "feeder"));
+  Inbox<aftc_msgs::ForceCommand> commands;
+  Inbox<aftc_msgs::ComponentHealth> health;
+  dds::Reader<aftc_msgs::ForceCommand, aftc_msgs::ForceCommandPubSubType> command_reader(
+      feeder, dds::topic::kCommand, "periodic_reader", [&](const aftc_msgs::ForceCommand& c) { commands.put(c); });
+  HealthReader health_reader(feeder, dds::topic::kHealth, "health_reader",
+                             [&](const aftc_msgs::ComponentHealth& h) { health.put(h); });
+  ControlWriter control(feeder, dds::topic::kRunControl, "state_command_writer");
+  dds::Writer<aftc_msgs::SensorSample, aftc_msgs::SensorSamplePubSubType> samples(feeder, dds::topic::kSensor,
+                                                                                 "periodic_writer", 1000);
+  dds::Writer<aftc_msgs::FaultEstimate, aftc_msgs::FaultEstimatePubSubType> estimates(feeder, dds::topic::kEstimate,
+                                                                                     "periodic_writer", 1000);
+  ASSERT_TRUE(wait_for([&] { return samples.matched() > 0 && estimates.matched() > 0 && command_reader.matched() > 0; }));
+  ASSERT_TRUE(send_until(control, run_control(31, dds::RunAction::Prepare, dds::Timing::Lockstep, 1000.0, 1.0), [&] {
+    const auto h = health.latest();
+    return h && h->run_id() == 31;
+  })) << "the controller did not prepare run 31";
+
+  // Lockstep: command k answers sample k with estimate k (f_hat_0 = 0). A constant estimate
+  // above the diagnosis threshold switches the compensation on after a few samples.
+  constexpr unsigned long long kSamples = 20;
+  auto y_of = [](unsigned long long k) {
+    const double t = k * 1e-3;
+    return std::array<double, 4>{0.02 * std::sin(9 * t), -0.003 * std::cos(4 * t), 0.002 * t, -0.001 * t};
+  };
+  const std::array<double, 2> f_hat{0.6, -0.4};
+  ControllerCore core(d, 1000.0, config.diagnosis, config.type, config.mode);
+  for (unsigned long long k = 0; k < kSamples; ++k) {
+    if (k > 0) {
+      aftc_msgs::FaultEstimate e;
+      e.vehicle_id(1);
+      e.run_id(31);
+      e.seq(k);
+      e.f_hat() = f_hat;
+      e.residual_norm(0.5);
+      estimates.write(e);
+    }
+    aftc_msgs::SensorSample s;
+    s.vehicle_id(1);
+    s.run_id(31);
+    s.seq(k);
+    s.t_s(k * 1e-3);
+    s.stamp_ns(dds::monotonic_ns());
+    s.y() = y_of(k);
+    samples.write(s);
+    ASSERT_TRUE(wait_for([&] { return commands.at(k).has_value(); })) << "no command for sample " << k;
+
+    ControllerInput in;
+    in.y = y_of(k);
+    if (k > 0) {
+      in.f_hat = f_hat;
+      in.residual_norm = 0.5;
+    }
+    ControllerOutput out;
+    ASSERT_TRUE(core.step(in, k * 1e-3, out));
+    const aftc_msgs::ForceCommand c = *commands.at(k);
+    EXPECT_EQ(c.run_id(), 31u);
+    EXPECT_EQ(c.u()[0], out.u[0]) << "command " << k;
+    EXPECT_EQ(c.u()[1], out.u[1]) << "command " << k;
+    EXPECT_EQ(c.uC()[0], out.uC[0]) << "command " << k;
+    EXPECT_EQ(c.compensation_on(), out.compensation_on) << "command " << k;
+    EXPECT_EQ(c.f_hat_used()[0], in.f_hat[0]);
+    EXPECT_EQ(c.estimate_seq(), k);
+    EXPECT_TRUE(c.estimate_valid());
+  }
+  EXPECT_TRUE(commands.at(kSamples - 1)->compensation_on()) << "the estimate should have switched compensation on";
+  ASSERT_TRUE(wait_for([&] {
+    const auto h = health.latest();
+    return h && h->seq() == kSamples - 1 && h->state() == static_cast<unsigned char>(dds::HealthState::Running);
+  })) << "the controller's health does not show the run";
+  stop = true;
+  runner.join();
+}
+
+TEST(NodesInProcess, ObserverJoinsARunSeenOnItsSamplesWithoutAPrepare) {
+  const DesignResult d = design(VehicleConfig{});
+  dds::Participant node_participant(options("obsjoin", "observer"));
+  observer::ObserverNodeConfig config;
+  observer::ObserverNode node(config, d, node_participant);
+  std::atomic<bool> stop{false};
+  std::thread runner([&] { node.run(stop); });
+
+  dds::Participant feeder(options("obsjoin", "feeder"));
+  Inbox<aftc_msgs::FaultEstimate> estimates;
+  Inbox<aftc_msgs::ComponentHealth> health;
+  dds::Reader<aftc_msgs::FaultEstimate, aftc_msgs::FaultEstimatePubSubType> estimate_reader(
+      feeder, dds::topic::kEstimate, "periodic_reader", [&](const aftc_msgs::FaultEstimate& e) { estimates.put(e); });
+  HealthReader health_reader(feeder, dds::topic::kHealth, "health_reader",
+                             [&](const aftc_msgs::ComponentHealth& h) { health.put(h); });
+  dds::Writer<aftc_msgs::SensorSample, aftc_msgs::SensorSamplePubSubType> samples(feeder, dds::topic::kSensor,
+                                                                                 "periodic_writer", 1000);
+  dds::Writer<aftc_msgs::ForceCommand, aftc_msgs::ForceCommandPubSubType> commands(feeder, dds::topic::kCommand,
+                                                                                  "periodic_writer", 1000);
+  ASSERT_TRUE(wait_for([&] { return samples.matched() > 0 && commands.matched() > 0 && estimate_reader.matched() > 0; }));
+  ASSERT_TRUE(wait_for([&] { return health.latest().has_value(); }));
+  EXPECT_EQ(std::string(health.latest()->detail()), "waiting for samples");
+
+  // A live run (no run control): the observer joins at the next sample after it noticed the
+  // run, from state zero there, and estimates every later sample.
+  constexpr unsigned live_run = 4000000123u;
+  unsigned long long k = 0;
+  auto send = [&] {
+    aftc_msgs::SensorSample s;
+    s.vehicle_id(1);
+    s.run_id(live_run);
+    s.seq(k);
+    s.t_s(k * 1e-3);
+    s.stamp_ns(dds::monotonic_ns());
+    s.y() = {0.001 * k, 0, 0, 0};
+    samples.write(s);
+    aftc_msgs::ForceCommand c;
+    c.vehicle_id(1);
+    c.run_id(live_run);
+    c.seq(k);
+    commands.write(c);
+    ++k;
+  };
+  const bool estimated = wait_for([&] {
+    send();
+    std::this_thread::sleep_for(1ms);
+    const auto e = estimates.latest();
+    return e && e->run_id() == live_run;
+  });
+  ASSERT_TRUE(estimated) << "the observer did not join the live run";
+  const unsigned long long first = estimates.latest()->seq();
+  for (int i = 0; i < 10; ++i) send();
+  ASSERT_TRUE(wait_for([&] { return estimates.at(k).has_value(); })) << "no estimate " << k;
+  for (unsigned long long seq = first; seq <= k; ++seq) EXPECT_TRUE(estimates.at(seq).has_value()) << "estimate " << seq;
+  ASSERT_TRUE(wait_for([&] {
+    const auto h = health.latest();
+    return h && h->run_id() == live_run && h->state() == static_cast<unsigned char>(dds::HealthState::Running);
+  })) << "the observer's health does not show the joined run";
+  stop = true;
+  runner.join();
+}
+
+}  // namespace
+}  // namespace aftc
