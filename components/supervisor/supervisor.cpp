@@ -9,7 +9,7 @@
 
 namespace aftc::supervisor {
 
-SupervisorLink::SupervisorLink(dds::Participant& p, unsigned vehicle_id, bool record, bool keep_fault_state)
+SupervisorLink::SupervisorLink(dds::Participant& p, unsigned vehicle_id, const LinkOptions& options)
     : vehicle_id_(vehicle_id) {
   fault_writer_ = std::make_unique<dds::Writer<aftc_msgs::FaultCommand, aftc_msgs::FaultCommandPubSubType>>(
       p, dds::topic::kFaultCommand, "fault_command_writer");
@@ -24,7 +24,7 @@ SupervisorLink::SupervisorLink(dds::Participant& p, unsigned vehicle_id, bool re
         health_[std::string(h.component_name())] = HealthEntry{h, dds::monotonic_ns()};
         cv_.notify_all();
       });
-  if (record) {
+  if (options.record_truth) {
     truth_reader_ = std::make_unique<dds::Reader<aftc_msgs::PlantTruth, aftc_msgs::PlantTruthPubSubType>>(
         p, dds::topic::kTruth, "truth_reader", [this](const aftc_msgs::PlantTruth& t) {
           if (t.vehicle_id() != vehicle_id_) return;
@@ -35,9 +35,7 @@ SupervisorLink::SupervisorLink(dds::Participant& p, unsigned vehicle_id, bool re
           cv_.notify_all();
         });
   }
-  if (keep_fault_state) {
-    // Keeps the live system's fault commands (from short-lived `inject` processes) in this
-    // process's transient-local history, so that a restarted plant still receives them.
+  if (options.keep_fault_state) {
     fault_reader_ = std::make_unique<dds::Reader<aftc_msgs::FaultCommand, aftc_msgs::FaultCommandPubSubType>>(
         p, dds::topic::kFaultCommand, "fault_command_reader", [this](const aftc_msgs::FaultCommand& c) {
           if (c.vehicle_id() != vehicle_id_ || c.run_id() != 0) return;

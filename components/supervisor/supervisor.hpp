@@ -31,10 +31,18 @@ struct HealthEntry {
   long long received_ns = 0;
 };
 
+/// What a SupervisorLink reads besides the health.
+struct LinkOptions {
+  bool record_truth = false;      ///< read the truth topic (run: recording)
+  /// Keep the live system's fault commands (from short-lived `inject` processes) in this
+  /// process's transient-local history, so that a restarted plant still receives them (launch).
+  bool keep_fault_state = false;
+};
+
 /// The DDS side of the supervisor: writers for commands and a live table of component health.
 class SupervisorLink {
  public:
-  SupervisorLink(dds::Participant& p, unsigned vehicle_id, bool record, bool keep_fault_state);
+  SupervisorLink(dds::Participant& p, unsigned vehicle_id, const LinkOptions& options = LinkOptions{});
   ~SupervisorLink();
 
   /// Components known (by name) with their last health; alive if heard within `alive_s`.
@@ -67,7 +75,7 @@ class SupervisorLink {
 
   unsigned vehicle_id() const { return vehicle_id_; }
 
-  /// keep_fault_state: writes the live fault commands seen since the last call into this
+  /// LinkOptions::keep_fault_state: writes the live fault commands seen since the last call into this
   /// process's transient-local history (so that a restarted plant still gets them). Call from the
   /// supervisor's own thread.
   void republish_fault_state();
