@@ -1,10 +1,12 @@
 #include "process.hpp"
 
+#include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
 #include <chrono>
 #include <csignal>
 #include <cstring>
+#include <functional>
 #include <sched.h>
 #include <sys/mman.h>
 #include <memory>
@@ -71,6 +73,7 @@ void add_common_options(CLI::App& app, CommonOptions& o) {
 }
 
 void setup_logging(const std::string& component, const std::string& level) {
+  spdlog::set_default_logger(spdlog::stderr_color_mt(component));
   spdlog::set_pattern("[%H:%M:%S.%e] [" + component + "] [%^%l%$] %v");
   spdlog::set_level(spdlog::level::from_str(level));
 }
@@ -91,7 +94,7 @@ dds::ParticipantOptions participant_options(const CommonOptions& o, const std::s
     if (n <= 10 || n % 1000 == 0) spdlog::error("a received sample could not be handled and was dropped ({} so far): {}", n, what);
   };
   if (!p.security_dir.empty()) {
-    // Not at info for the supervisor: its subcommands print their results (e.g. JSON) on stdout.
+    // At debug for the supervisor: its subcommands' output is their result (a table, JSON), their log stays quiet.
     spdlog::log(component == "supervisor" ? spdlog::level::debug : spdlog::level::info, "DDS Security on: identity '{}' from {} (files checked before the participant is created)",
                  p.security_identity, p.security_dir);
   }
@@ -170,20 +173,17 @@ int parse(CLI::App& app, int argc, char** argv) {
   return -1;
 }
 
-int run_guarded(const std::string& component, const std::function<int()>& body) {
+int run_guarded(const std::function<int()>& body) {
   try {
     return body();
   } catch (const ConfigError& e) {
     spdlog::error("{}", e.what());
-    std::fprintf(stderr, "aftc-%s: error: %s\n", component.c_str(), e.what());
     return kExitUsage;
   } catch (const dds::DdsError& e) {
-    spdlog::error("{}", e.what());
-    std::fprintf(stderr, "aftc-%s: DDS error: %s\n", component.c_str(), e.what());
+    spdlog::error("DDS error: {}", e.what());
     return kExitUsage;
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
-    std::fprintf(stderr, "aftc-%s: error: %s\n", component.c_str(), e.what());
     return kExitFailure;
   }
 }

@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 #include <atomic>
+#include <functional>
 #include <string>
 
 #include "aftc/config/component_settings.hpp"
@@ -54,7 +55,8 @@ void apply_realtime_priority(int priority);
 /// --rt-priority --security --security-identity.
 void add_common_options(CLI::App& app, CommonOptions& o);
 
-/// Sets up spdlog (level, pattern naming the component).
+/// Sets up spdlog: the log goes to stderr (stdout carries only results, e.g. the supervisor's
+/// tables and JSON), level, pattern naming the component.
 void setup_logging(const std::string& component, const std::string& level);
 
 /// Participant options from the common options.
@@ -87,8 +89,8 @@ std::string default_qos_file();
 /// Parses argv with CLI11; returns -1 to continue, else the exit code (help: 0, errors: 2).
 int parse(CLI::App& app, int argc, char** argv);
 
-/// Runs `body` and maps exceptions to exit codes with a clear message: ConfigError and
-/// CLI/DDS profile errors -> 2, others -> 1.
-int run_guarded(const std::string& component, const std::function<int()>& body);
+/// Runs `body` and maps exceptions to exit codes, logging the error once (stderr): ConfigError
+/// and DDS errors (profiles, security files) -> 2, others -> 1.
+int run_guarded(const std::function<int()>& body);
 
 }  // namespace aftc::app

@@ -27,7 +27,7 @@ int component_main(int argc, char** argv) {
   app::setup_logging("controller", common.log_level);
   app::install_signal_handlers();
   app::apply_realtime_priority(common.rt_priority);
-  return app::run_guarded("controller", [&] {
+  return app::run_guarded([&] {
     controller::ControllerNodeConfig config;
     config.vehicle_id = common.vehicle_id;
     std::optional<Scenario> scenario;

@@ -23,7 +23,7 @@ int component_main(int argc, char** argv) {
   app::setup_logging("observer", common.log_level);
   app::install_signal_handlers();
   app::apply_realtime_priority(common.rt_priority);
-  return app::run_guarded("observer", [&] {
+  return app::run_guarded([&] {
     observer::ObserverNodeConfig config;
     config.vehicle_id = common.vehicle_id;
     std::optional<Scenario> scenario;

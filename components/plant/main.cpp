@@ -29,7 +29,7 @@ int component_main(int argc, char** argv) {
   app::setup_logging("plant", common.log_level);
   app::install_signal_handlers();
   app::apply_realtime_priority(common.rt_priority);
-  return app::run_guarded("plant", [&] {
+  return app::run_guarded([&] {
     plant::PlantNodeConfig config;
     if (common.scenario.empty()) {
       throw ConfigError("--scenario", "--scenario", "", "the plant needs a scenario (road, plant options)");

@@ -218,7 +218,7 @@ int supervisor_main(int argc, char** argv) {
   if (const int rc = app::parse(cli, argc, argv); rc >= 0) return rc;
   app::setup_logging("supervisor", o.common.log_level);
   app::install_signal_handlers();
-  return app::run_guarded("supervisor", [&] { return dispatch(sc, o); });
+  return app::run_guarded([&] { return dispatch(sc, o); });
 }
 
 }  // namespace aftc::supervisor
