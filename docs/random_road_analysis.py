@@ -1,22 +1,24 @@
 #!/usr/bin/env python3
-"""Why the random-road study cannot show Controller I's +30 % deflection increase with the
-paper's fault size (issue 3), measured with aftc-sim.
+"""The paper's random-road study over seeds, measured with aftc-sim.
 
 Usage: python3 docs/random_road_analysis.py [--build BUILD_DIR] [--seeds N] [--out FILE.md]
 
-Controller I and the half-car are linear (no saturation, no lift-off in the paper scenarios), so
-the response to road + fault is the response to the road plus the response to the fault alone
-(checked here sample by sample). The deflection increase under the fault is therefore fixed by
-two measured signals: the deflection the road causes and the deflection the fault alone causes
-(on a flat road). The script runs, with the shipped scenarios and one set of gains:
+The paper gives no table for its random-road study; this script measures Controller I's
+deflection increase and Controller II's deviation under the fault over seeds, and why the
+increase is what it is (docs/results.md, "The random-road study"). Controller I and the
+half-car are linear (no saturation, no lift-off in the paper scenarios), so the response to
+road + fault is the response to the road plus the response to the fault alone (checked here
+sample by sample). Controller I's deflection increase under the fault is therefore fixed by two
+measured signals: the deflection the road causes and the deflection the fault alone causes (on
+a flat road). The script runs, with the shipped scenarios and one set of gains:
   - paper-random for seeds 1..N (cases I and II, with and without the fault),
   - the random study's fault and the bump study's fault on a flat road (Controller I),
   - paper-bump without the fault (Controller I),
 and reports per seed: road-only and fault-only deflection RMS, the superposition error, the
-measured increases, Controller II's largest deviation from fault-free, by how much the fault
-force (equivalently M) would have to grow for +30 % on the random road, Controller II's deviation
-with a fault that large (a rerun), and what that fault force does on the bump (where the paper's
-Table 2 gives +41 % / +45 %).
+measured increases, Controller II's largest deviation from fault-free, and how the figures scale
+with the fault size: the fault scale x (equivalently M) at which Controller I's increase on the
+random road would reach +30 %, Controller II's deviation with a fault that large (a rerun), and
+what that fault force does on the bump (where the paper's Table 2 gives +41 % / +45 %).
 Standard library only. Exit codes: 0 ok, 2 bad input or a failed run.
 """
 
@@ -99,7 +101,7 @@ def increase(road, fault, scale, key):
 
 
 def scale_for(road, fault, target):
-    """Smallest fault scale (step 0.01) at which both deflections rise by `target`."""
+    """Smallest fault scale (step 0.01) at which both deflections rise by the given fraction."""
     s = 0.0
     while min(increase(road, fault, s, k) for k in DEFL) < target:
         s += 0.01
