@@ -89,9 +89,9 @@ void ControllerNode::drain_locked() {
       reject(s.seq(), "duplicated or out-of-order sequence number");
       continue;
     }
-    if (const char* problem = measurement_problem({s.y()[0], s.y()[1], s.y()[2], s.y()[3]}, InputLimits{})) {
+    if (const Status checked = check_measurement({s.y()[0], s.y()[1], s.y()[2], s.y()[3]}, InputLimits{}); !checked) {
       samples_.pop_front();  // no command for it: the plant holds the previous one
-      reject(s.seq(), problem);
+      reject(s.seq(), checked.reason);
       continue;
     }
     if (timing_ == dds::Timing::Lockstep && s.seq() > 0 && !estimates_.count(s.seq())) return;  // wait for f_hat_k

@@ -35,8 +35,9 @@ int component_main(int argc, char** argv) {
     if (scenario) config.diagnosis = scenario->diagnosis;
     config.rate_hz = app::loop_rate_hz(common, scenario ? &*scenario : nullptr);
     config.settings = app::component_settings(common).controller;
-    parse_controller_type(type, config.type);
-    parse_compensation_mode(mode, config.mode);
+    // Both options are checked by CLI11 (IsMember): the parses cannot fail here.
+    if (const auto t = parse_controller_type(type)) config.type = *t;
+    if (const auto m = parse_compensation_mode(mode)) config.mode = *m;
     const DesignResult design = app::load_design(common, app::vehicle_config(common));
     dds::Participant participant(app::participant_options(common, "controller"));
     controller::ControllerNode node(config, design, participant);

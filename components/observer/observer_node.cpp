@@ -114,11 +114,11 @@ void ObserverNode::drain_locked() {
     for (int i = 0; i < 4; ++i) y[i] = sample.y()[i];
     if (sample.stamp_ns() == kBridgedStamp) {
       y = core_.predicted_measurement();  // a lost sample: the observer's own prediction
-    } else if (const char* problem = measurement_problem(y, InputLimits{})) {
+    } else if (const Status checked = check_measurement(y, InputLimits{}); !checked) {
       // Rule: a rejected measurement is replaced by the observer's own prediction (no correction
       // from it), so that the observer keeps its time base.
       y = core_.predicted_measurement();
-      if (rejected_inputs_++ % 1000 == 0) spdlog::warn("sample {} rejected: {}", sample.seq(), problem);
+      if (rejected_inputs_++ % 1000 == 0) spdlog::warn("sample {} rejected: {}", sample.seq(), checked.reason);
     }
     ObserverOutput out;
     if (!core_.step(y, u, out)) {

@@ -324,9 +324,10 @@ void PlantNode::advance_locked(bool got, const aftc_msgs::ForceCommand& cmd) {
   }
   u_held_ = u;
   const double t0 = k * period_s_, t1 = (k + 1) * period_s_;
-  const int flag = run_.core->step(u, t0, t1);
-  if (flag < 0) {
-    spdlog::error("plant integration failed at t = {} s (CVODE flag {}); run {} stopped", t0, flag, run_.id);
+  const Status stepped = run_.core->step(u, t0, t1);
+  if (!stepped) {
+    spdlog::error("plant step failed at t = {} s ({}, code {}); run {} stopped", t0, stepped.reason,
+                  report_code(stepped), run_.id);
     run_.started = false;
     return;
   }

@@ -64,16 +64,18 @@ int not_found(const std::vector<std::string>& missing, double wait_s) {
 // ---------------------------------------------------------------- inject / clear / mode
 int cmd_inject(const Options& o, bool clear) {
   FaultEvent e;
-  if (!parse_actuator(o.actuator, e.actuator)) {
+  const std::optional<Actuator> actuator = parse_actuator(o.actuator);
+  if (!actuator) {
     std::fprintf(stderr, "aftc-supervisor: --actuator '%s' must be front, rear or both\n", o.actuator.c_str());
     return app::kExitUsage;
   }
-  if (clear) {
-    e.kind = FaultKind::Clear;
-  } else if (!parse_fault_kind(o.kind, e.kind)) {
+  e.actuator = *actuator;
+  const std::optional<FaultKind> kind = clear ? FaultKind::Clear : parse_fault_kind(o.kind);
+  if (!kind) {
     std::fprintf(stderr, "aftc-supervisor: --kind '%s' must be ramp, offset, loss, stuck or clear\n", o.kind.c_str());
     return app::kExitUsage;
   }
+  e.kind = *kind;
   e.value = o.value;
   if (o.unit == "paper" && (e.kind == FaultKind::Ramp || e.kind == FaultKind::Offset)) {
     e.value *= app::vehicle_config(o.common).design.fault_gain_n;
@@ -81,9 +83,8 @@ int cmd_inject(const Options& o, bool clear) {
   e.time_s = o.at;
   FaultEvent check = e;
   check.time_s = std::max(0.0, e.time_s);
-  const std::string problem = validate_fault_event(check);
-  if (!problem.empty()) {
-    std::fprintf(stderr, "aftc-supervisor: invalid fault: %s\n", problem.c_str());
+  if (const Status checked = check_fault_event(check); !checked) {
+    std::fprintf(stderr, "aftc-supervisor: invalid fault: %s (value = %g, at = %g s)\n", checked.reason, e.value, e.time_s);
     return app::kExitUsage;
   }
   e.id = o.id.empty() ? make_id(clear ? "clear" : "fault") : o.id;
@@ -121,8 +122,9 @@ int cmd_mode(const Options& o) {
   const auto current = link.health().at("controller").msg;
   dds::from_wire(current.controller_type(), t);
   dds::from_wire(current.compensation_mode(), m);
-  if (!o.controller.empty()) parse_controller_type(o.controller, t);
-  if (!o.compensation.empty()) parse_compensation_mode(o.compensation, m);
+  // --controller and --compensation are checked by CLI11 (IsMember): the parses cannot fail.
+  if (const auto parsed = parse_controller_type(o.controller)) t = *parsed;
+  if (const auto parsed = parse_compensation_mode(o.compensation)) m = *parsed;
   aftc_msgs::ModeCommand cmd;
   cmd.vehicle_id(o.common.vehicle_id);
   cmd.id(make_id("mode"));

@@ -17,16 +17,17 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     const std::array<double, 4> y{v[0], v[1], v[2], v[3]};
     std::array<double, 2> u{v[4], v[5]};
     aftc::InputLimits limits;
-    if (aftc::measurement_problem(y, limits) == nullptr) {
+    if (aftc::check_measurement(y, limits)) {
       aftc::ControllerInput in;
       in.y = y;
       in.f_hat = observer.f_hat();
       aftc::ControllerOutput out;
-      controller.step(in, 0.0, out);
+      // An accepted measurement is finite: the cores must take it.
+      if (!controller.step(in, 0.0, out)) __builtin_trap();
       aftc::ObserverOutput o;
       if (std::isfinite(u[0]) && std::isfinite(u[1])) {
-        aftc::clamp_command(u, limits);
-        observer.step(y, u, o);
+        (void)aftc::clamp_command(u, limits);
+        if (!observer.step(y, u, o)) __builtin_trap();
       }
     }
   }

@@ -30,7 +30,7 @@ TEST(FaultDiagnosis, ThresholdWithHysteresis) {
   EXPECT_FALSE(d.update(1.5));  // needs 3 again
   DiagnosisConfig bad = c;
   bad.off_threshold = 2.0;
-  EXPECT_THROW(FaultDiagnosis(bad, 1000.0), std::invalid_argument);
+  EXPECT_THROW(FaultDiagnosis(bad, 1000.0), InvalidSetting);
 }
 
 TEST(ControllerCore, ModesAndCompensation) {
@@ -41,30 +41,30 @@ TEST(ControllerCore, ModesAndCompensation) {
   ControllerOutput out;
   ControllerCore passive(paper_design(), 1000.0, c, ControllerType::Passive);
   in.y = {0.1, 0.0, 0.01, 0.0};
-  passive.step(in, 0.0, out);
-  passive.step(in, 0.001, out);
+  ASSERT_TRUE(passive.step(in, 0.0, out));
+  ASSERT_TRUE(passive.step(in, 0.001, out));
   EXPECT_EQ(out.u, (std::array<double, 2>{0, 0}));
   ControllerCore one(paper_design(), 1000.0, c, ControllerType::I);
-  one.step(in, 0.0, out);
-  one.step(in, 0.001, out);
+  ASSERT_TRUE(one.step(in, 0.0, out));
+  ASSERT_TRUE(one.step(in, 0.001, out));
   EXPECT_EQ(out.uC, (std::array<double, 2>{0, 0}));
   EXPECT_NE(out.uN[0], 0.0);
   ControllerCore two(paper_design(), 1000.0, c, ControllerType::II);
-  two.step(in, 0.0, out);
+  ASSERT_TRUE(two.step(in, 0.0, out));
   EXPECT_TRUE(out.compensation_on);
   EXPECT_DOUBLE_EQ(out.uC[0], -100.0);  // -M f_hat, M = 50 I
   EXPECT_DOUBLE_EQ(out.uC[1], 50.0);
   EXPECT_DOUBLE_EQ(out.u[0], out.uN[0] + out.uC[0]);
   two.set_mode(CompensationMode::Off);
-  two.step(in, 0.001, out);
+  ASSERT_TRUE(two.step(in, 0.001, out));
   EXPECT_FALSE(out.compensation_on);
   EXPECT_EQ(out.uC, (std::array<double, 2>{0, 0}));
   in.f_hat = {0.0, 0.0};
   two.set_mode(CompensationMode::On);
-  two.step(in, 0.002, out);
+  ASSERT_TRUE(two.step(in, 0.002, out));
   EXPECT_TRUE(out.compensation_on);
   in.estimate_valid = false;  // a lost observer: never compensate
-  two.step(in, 0.003, out);
+  ASSERT_TRUE(two.step(in, 0.003, out));
   EXPECT_FALSE(out.compensation_on);
 }
 
@@ -76,10 +76,10 @@ TEST(ControllerCore, BumplessFade) {
   ControllerInput in;
   in.f_hat = {1.0, 1.0};
   ControllerOutput out;
-  k.step(in, 0.0, out);
+  ASSERT_TRUE(k.step(in, 0.0, out));
   EXPECT_NEAR(out.compensation_weight, 0.1, 1e-12);
   EXPECT_NEAR(out.uC[0], -5.0, 1e-9);
-  for (int i = 1; i < 10; ++i) k.step(in, i * 1e-3, out);
+  for (int i = 1; i < 10; ++i) ASSERT_TRUE(k.step(in, i * 1e-3, out));
   EXPECT_NEAR(out.uC[0], -50.0, 1e-9);
 }
 
@@ -91,11 +91,11 @@ TEST(ControllerCore, RejectsNonFiniteInputWithoutChangingState) {
   ControllerInput bad = good;
   bad.y[2] = std::nan("");
   ControllerOutput oa, ob;
-  a.step(good, 0, oa);
-  b.step(good, 0, ob);
+  ASSERT_TRUE(a.step(good, 0, oa));
+  ASSERT_TRUE(b.step(good, 0, ob));
   EXPECT_FALSE(a.step(bad, 0.001, oa));
-  a.step(good, 0.001, oa);
-  b.step(good, 0.001, ob);
+  ASSERT_TRUE(a.step(good, 0.001, oa));
+  ASSERT_TRUE(b.step(good, 0.001, ob));
   EXPECT_EQ(oa.u, ob.u);
 }
 
@@ -111,7 +111,7 @@ TEST(ObserverCore, EstimatesAConstantOffsetFromSamples) {
   ObserverOutput out;
   for (int k = 0; k < 3000; ++k) {
     const Vector y = aug.Ce * s;
-    obs.step({y(0), y(1), y(2), y(3)}, {0.0, 0.0}, out);
+    ASSERT_TRUE(obs.step({y(0), y(1), y(2), y(3)}, {0.0, 0.0}, out));
     s = plant.Ad * s;
   }
   EXPECT_NEAR(out.f_hat[0], 1.0, 1e-3);
@@ -130,8 +130,8 @@ TEST(Cores, StepsDoNotAllocate) {
   for (int k = 0; k < 100; ++k) {
     in.y = {0.01 * k, 0.0, 0.001, -0.001};
     in.f_hat = obs.f_hat();
-    ctrl.step(in, k * 1e-3, out);
-    obs.step(in.y, out.u, oo);
+    ASSERT_TRUE(ctrl.step(in, k * 1e-3, out));
+    ASSERT_TRUE(obs.step(in.y, out.u, oo));
   }
   EXPECT_EQ(counter.count(), 0);
 }
@@ -211,11 +211,11 @@ TEST(ContinuousLoop, ContinuousPlantStepsDoNotAllocate) {
   const RoadProfile road(rc, 1.0);
   PlantCore plant(build_halfcar_model(d.config.vehicle), PlantConfig{}, road,
                   {{0.05, Actuator::Both, FaultKind::Ramp, 100.0, ""}}, &loop);
-  ASSERT_EQ(plant.step_continuous(0.0, 1e-3), 0);
+  ASSERT_TRUE(plant.step_continuous(0.0, 1e-3));
   long allocations = 0;
   {
     test::AllocationCounter counter;
-    for (int k = 1; k < 300; ++k) ASSERT_EQ(plant.step_continuous(k * 1e-3, (k + 1) * 1e-3), 0);
+    for (int k = 1; k < 300; ++k) ASSERT_TRUE(plant.step_continuous(k * 1e-3, (k + 1) * 1e-3));
     allocations = counter.count();
   }
   EXPECT_EQ(allocations, 0);
@@ -247,13 +247,13 @@ TEST(ObserverCore, InputCorrectionIsExact) {
   ObserverCore right(paper_design(), 1000.0), corrected(paper_design(), 1000.0);
   ObserverOutput out;
   const std::array<double, 4> y{0.01, -0.002, 0.004, 0.003};
-  right.step(y, {120.0, -80.0}, out);
-  corrected.step(y, {500.0, 20.0}, out);
+  ASSERT_TRUE(right.step(y, {120.0, -80.0}, out));
+  ASSERT_TRUE(corrected.step(y, {500.0, 20.0}, out));
   corrected.correct_last_input({500.0, 20.0}, {120.0, -80.0});
   for (int k = 0; k < 5; ++k) {
     ObserverOutput a, b;
-    right.step(y, {10.0, 10.0}, a);
-    corrected.step(y, {10.0, 10.0}, b);
+    ASSERT_TRUE(right.step(y, {10.0, 10.0}, a));
+    ASSERT_TRUE(corrected.step(y, {10.0, 10.0}, b));
     EXPECT_NEAR(a.f_hat[0], b.f_hat[0], 1e-9 * (1 + std::abs(a.f_hat[0])));
     EXPECT_NEAR(a.f_hat[1], b.f_hat[1], 1e-9 * (1 + std::abs(a.f_hat[1])));
   }

@@ -43,23 +43,18 @@ std::vector<FaultEvent> paper_bump_fault() {
 
 TEST(FaultSchedule, NamesRoundTrip) {
   for (Actuator a : {Actuator::Front, Actuator::Rear, Actuator::Both}) {
-    Actuator parsed = Actuator::Front;
-    ASSERT_TRUE(parse_actuator(to_string(a), parsed));
-    EXPECT_EQ(parsed, a);
+    const std::optional<Actuator> parsed = parse_actuator(to_string(a));
+    ASSERT_TRUE(parsed);
+    EXPECT_EQ(*parsed, a);
   }
   for (FaultKind k : {FaultKind::Ramp, FaultKind::Offset, FaultKind::Loss, FaultKind::Stuck, FaultKind::Clear}) {
-    FaultKind parsed = FaultKind::Clear;
-    ASSERT_TRUE(parse_fault_kind(to_string(k), parsed));
-    EXPECT_EQ(parsed, k);
+    const std::optional<FaultKind> parsed = parse_fault_kind(to_string(k));
+    ASSERT_TRUE(parsed);
+    EXPECT_EQ(*parsed, k);
   }
-  Actuator a = Actuator::Rear;
-  EXPECT_TRUE(parse_actuator("Front", a));
-  EXPECT_EQ(a, Actuator::Front);
-  EXPECT_FALSE(parse_actuator("middle", a));
-  EXPECT_EQ(a, Actuator::Front);  // unchanged
-  FaultKind k = FaultKind::Ramp;
-  EXPECT_FALSE(parse_fault_kind("drift", k));
-  EXPECT_EQ(k, FaultKind::Ramp);
+  EXPECT_EQ(parse_actuator("Front"), Actuator::Front);
+  EXPECT_FALSE(parse_actuator("middle"));
+  EXPECT_FALSE(parse_fault_kind("drift"));
   EXPECT_STREQ(to_string(FaultKind::Stuck), "stuck");
   EXPECT_STREQ(to_string(Actuator::Both), "both");
 }
@@ -169,17 +164,15 @@ TEST(FaultSchedule, SameTimeEventsKeepTheirOrder) {
 }
 
 TEST(FaultSchedule, InvalidEventsAreRejectedWithAReason) {
-  EXPECT_TRUE(validate_fault_event(event(0.0, Actuator::Both, FaultKind::Loss, 1.0)).empty());
-  EXPECT_TRUE(validate_fault_event(event(2.0, Actuator::Front, FaultKind::Ramp, -250.0)).empty());
-  EXPECT_NE(validate_fault_event(event(-1.0, Actuator::Both, FaultKind::Clear)).find("time_s"), std::string::npos);
-  EXPECT_NE(validate_fault_event(event(std::nan(""), Actuator::Both, FaultKind::Clear)).find("time_s"),
-            std::string::npos);
-  EXPECT_NE(validate_fault_event(event(1.0, Actuator::Both, FaultKind::Offset, std::numeric_limits<double>::infinity())).find("value"),
-            std::string::npos);
-  EXPECT_NE(validate_fault_event(event(1.0, Actuator::Both, FaultKind::Loss, 1.5)).find("[0, 1]"),
-            std::string::npos);
-  EXPECT_FALSE(validate_fault_event(event(1.0, Actuator::Both, FaultKind::Loss, -0.1)).empty());
-  EXPECT_FALSE(validate_fault_event(event(1.0, static_cast<Actuator>(7), FaultKind::Ramp)).empty());
+  auto reason = [](const FaultEvent& e) { return std::string(check_fault_event(e).reason); };
+  EXPECT_TRUE(check_fault_event(event(0.0, Actuator::Both, FaultKind::Loss, 1.0)));
+  EXPECT_TRUE(check_fault_event(event(2.0, Actuator::Front, FaultKind::Ramp, -250.0)));
+  EXPECT_EQ(reason(event(-1.0, Actuator::Both, FaultKind::Clear)).rfind("time_s:", 0), 0u);
+  EXPECT_EQ(reason(event(std::nan(""), Actuator::Both, FaultKind::Clear)).rfind("time_s:", 0), 0u);
+  EXPECT_EQ(reason(event(1.0, Actuator::Both, FaultKind::Offset, std::numeric_limits<double>::infinity())).rfind("value:", 0), 0u);
+  EXPECT_NE(reason(event(1.0, Actuator::Both, FaultKind::Loss, 1.5)).find("[0, 1]"), std::string::npos);
+  EXPECT_EQ(check_fault_event(event(1.0, Actuator::Both, FaultKind::Loss, -0.1)).code, StatusCode::kInvalidInput);
+  EXPECT_EQ(reason(event(1.0, static_cast<Actuator>(7), FaultKind::Ramp)).rfind("actuator:", 0), 0u);
 
   FaultEvent bad = event(1.0, Actuator::Rear, FaultKind::Loss, 2.0);
   bad.id = "cmd-17";

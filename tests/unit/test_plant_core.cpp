@@ -60,7 +60,7 @@ TEST(PlantCore, MatchesExactMatrixExponential) {
   double max_rel = 0;
   for (int k = 0; k < 2000; ++k) {
     const std::array<double, 2> u{300.0 * std::sin(0.01 * k), -200.0 * std::cos(0.013 * k)};
-    ASSERT_EQ(plant.step(u, k * 1e-3, (k + 1) * 1e-3), 0);
+    ASSERT_TRUE(plant.step(u, k * 1e-3, (k + 1) * 1e-3));
     Vector uv(2);
     uv << u[0], u[1];
     x = exact.Ad * x + exact.Bd * uv;
@@ -77,7 +77,7 @@ TEST(PlantCore, TruthIsConsistentWithTheModel) {
   rc.speed_m_s = 12.5;
   const RoadProfile road(rc, 2.0);
   PlantCore plant(model(), PlantConfig{}, road, {});
-  for (int k = 0; k < 200; ++k) plant.step({100.0, 50.0}, k * 1e-3, (k + 1) * 1e-3);
+  for (int k = 0; k < 200; ++k) ASSERT_TRUE(plant.step({100.0, 50.0}, k * 1e-3, (k + 1) * 1e-3));
   const PlantTruth& s = plant.truth();
   Eigen::Map<const Eigen::Matrix<double, 8, 1>> x(s.x.data());
   const Vector z = model().C2 * x + model().D2 * Eigen::Vector2d(100.0, 50.0);
@@ -98,12 +98,12 @@ TEST(PlantCore, SaturationAndLag) {
   c.actuator_lag = true;
   c.actuator_time_constant_s = 0.01;
   PlantCore plant(model(), c, road, {});
-  for (int k = 0; k < 10; ++k) plant.step({5000.0, 500.0}, k * 1e-3, (k + 1) * 1e-3);
+  for (int k = 0; k < 10; ++k) ASSERT_TRUE(plant.step({5000.0, 500.0}, k * 1e-3, (k + 1) * 1e-3));
   // After 10 ms of a first-order lag with tau = 10 ms: 1 - e^-1 of the (saturated) command.
-  plant.step({5000.0, 500.0}, 0.010, 0.011);
+  ASSERT_TRUE(plant.step({5000.0, 500.0}, 0.010, 0.011));
   EXPECT_NEAR(plant.truth().force[0], 1000.0 * (1 - std::exp(-1.0)), 1.0);
   EXPECT_NEAR(plant.truth().force[1], 500.0 * (1 - std::exp(-1.0)), 0.5);
-  for (int k = 11; k < 200; ++k) plant.step({5000.0, 500.0}, k * 1e-3, (k + 1) * 1e-3);
+  for (int k = 11; k < 200; ++k) ASSERT_TRUE(plant.step({5000.0, 500.0}, k * 1e-3, (k + 1) * 1e-3));
   EXPECT_NEAR(plant.truth().force[0], 1000.0, 1e-3);
 }
 
@@ -130,8 +130,8 @@ TEST(PlantCore, TyreLiftOffCannotPull) {
   double max_lifting = -1e9, max_linear = -1e9;
   bool lifted = false;
   for (int k = 0; k < 500; ++k) {
-    lifting.step({0, 0}, k * 1e-3, (k + 1) * 1e-3);
-    linear.step({0, 0}, k * 1e-3, (k + 1) * 1e-3);
+    ASSERT_TRUE(lifting.step({0, 0}, k * 1e-3, (k + 1) * 1e-3));
+    ASSERT_TRUE(linear.step({0, 0}, k * 1e-3, (k + 1) * 1e-3));
     max_lifting = std::max(max_lifting, lifting.truth().tire_load_f);
     max_linear = std::max(max_linear, linear.truth().tire_load_f);
     lifted = lifted || lifting.truth().wheel_lifted_f;
@@ -154,9 +154,9 @@ TEST(PlantCore, SeededSensorNoise) {
   const int n = 2000;
   bool differs = false;
   for (int k = 0; k < n; ++k) {
-    a.step({0, 0}, k * 1e-3, (k + 1) * 1e-3);
-    b.step({0, 0}, k * 1e-3, (k + 1) * 1e-3);
-    other.step({0, 0}, k * 1e-3, (k + 1) * 1e-3);
+    ASSERT_TRUE(a.step({0, 0}, k * 1e-3, (k + 1) * 1e-3));
+    ASSERT_TRUE(b.step({0, 0}, k * 1e-3, (k + 1) * 1e-3));
+    ASSERT_TRUE(other.step({0, 0}, k * 1e-3, (k + 1) * 1e-3));
     EXPECT_EQ(a.measurement(), b.measurement());
     differs = differs || a.measurement()[0] != other.measurement()[0];
     sum2 += a.measurement()[0] * a.measurement()[0];
@@ -175,7 +175,7 @@ TEST(PlantCore, FaultsShapeTheAppliedForce) {
   PlantCore plant(model(), PlantConfig{}, road, faults);
   auto at = [&](double t, std::array<double, 2> u) {
     const int k = static_cast<int>(std::lround(t * 1000));
-    plant.step(u, k * 1e-3, (k + 1) * 1e-3);
+    EXPECT_TRUE(plant.step(u, k * 1e-3, (k + 1) * 1e-3));
     return plant.truth();
   };
   for (int k = 0; k < 100; ++k) at(k * 1e-3, {10, 10});
@@ -194,18 +194,18 @@ TEST(PlantCore, StepDoesNotAllocate) {
   rc.speed_m_s = 20.0;
   const RoadProfile road(rc, 2.0);
   PlantCore plant(model(), PlantConfig{}, road, {{0.05, Actuator::Both, FaultKind::Ramp, 100.0, ""}});
-  plant.step({0, 0}, 0.0, 1e-3);
+  ASSERT_TRUE(plant.step({0, 0}, 0.0, 1e-3));
   test::AllocationCounter counter;
-  for (int k = 1; k < 200; ++k) ASSERT_EQ(plant.step({1.0 * k, -1.0 * k}, k * 1e-3, (k + 1) * 1e-3), 0);
+  for (int k = 1; k < 200; ++k) ASSERT_TRUE(plant.step({1.0 * k, -1.0 * k}, k * 1e-3, (k + 1) * 1e-3));
   EXPECT_EQ(counter.count(), 0);
 }
 
 TEST(PlantCore, RejectsBadCommandsAndConfig) {
   const RoadProfile road = flat_road();
   PlantCore plant(model(), PlantConfig{}, road, {});
-  EXPECT_LT(plant.step({std::nan(""), 0.0}, 0.0, 1e-3), 0);
-  EXPECT_LT(plant.step({0.0, 0.0}, 1e-3, 1e-3), 0);
+  EXPECT_FALSE(plant.step({std::nan(""), 0.0}, 0.0, 1e-3));
+  EXPECT_FALSE(plant.step({0.0, 0.0}, 1e-3, 1e-3));
   PlantConfig bad;
   bad.actuator_time_constant_s = -1;
-  EXPECT_THROW(PlantCore(model(), bad, road, {}), std::invalid_argument);
+  EXPECT_THROW(PlantCore(model(), bad, road, {}), InvalidSetting);
 }

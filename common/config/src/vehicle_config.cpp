@@ -26,14 +26,11 @@ const char* to_string(ControllerMethod m) {
   return "paper_hinf";
 }
 
-bool parse_controller_method(const std::string& s, ControllerMethod& out) {
+std::optional<ControllerMethod> parse_controller_method(const std::string& s) {
   for (ControllerMethod m : {ControllerMethod::PaperHinf, ControllerMethod::IsoH2, ControllerMethod::IsoHinf}) {
-    if (s == to_string(m)) {
-      out = m;
-      return true;
-    }
+    if (s == to_string(m)) return m;
   }
-  return false;
+  return std::nullopt;
 }
 
 namespace {
@@ -119,7 +116,9 @@ void read_controller_design(const YamlMap& k, ControllerDesignConfig& kc, bool r
   if (reject_unknown) k.reject_unknown({"method", "Sz", "Sw", "eps_reg", "gamma_backoff", "bisection_rel_tol", "iso"});
   std::string method = to_string(kc.method);
   k.read("method", method, {"paper_hinf", "iso_h2", "iso_hinf"});
-  parse_controller_method(method, kc.method);
+  const std::optional<ControllerMethod> parsed = parse_controller_method(method);
+  if (!parsed) k.fail("method", method, "must be paper_hinf, iso_h2 or iso_hinf");
+  kc.method = *parsed;
   k.read_array("Sz", kc.Sz.data(), kc.Sz.size(), positive, gt0);
   k.read_array("Sw", kc.Sw.data(), kc.Sw.size(), positive, gt0);
   k.read("eps_reg", kc.eps_reg);

@@ -65,7 +65,9 @@ std::string to_fault_event(const aftc_msgs::FaultCommand& c, FaultEvent& out) {
   out.id = c.id();
   FaultEvent check = out;
   if (check.time_s < 0) check.time_s = 0;  // "now" is valid
-  return validate_fault_event(check);
+  const Status checked = check_fault_event(check);
+  if (checked) return "";
+  return std::string(checked.reason) + " (value = " + std::to_string(check.value) + ")";
 }
 
 aftc_msgs::FaultCommand to_fault_command(const FaultEvent& e, unsigned vehicle_id, unsigned run_id) {

@@ -22,36 +22,32 @@ const char* to_string(CompensationMode m) {
   }
   return "?";
 }
-bool parse_controller_type(const std::string& s, ControllerType& out) {
-  if (s == "passive") out = ControllerType::Passive;
-  else if (s == "I") out = ControllerType::I;
-  else if (s == "II") out = ControllerType::II;
-  else return false;
-  return true;
+std::optional<ControllerType> parse_controller_type(const std::string& s) {
+  if (s == "passive") return ControllerType::Passive;
+  if (s == "I") return ControllerType::I;
+  if (s == "II") return ControllerType::II;
+  return std::nullopt;
 }
-bool parse_compensation_mode(const std::string& s, CompensationMode& out) {
-  if (s == "auto") out = CompensationMode::Auto;
-  else if (s == "on") out = CompensationMode::On;
-  else if (s == "off") out = CompensationMode::Off;
-  else return false;
-  return true;
+std::optional<CompensationMode> parse_compensation_mode(const std::string& s) {
+  if (s == "auto") return CompensationMode::Auto;
+  if (s == "on") return CompensationMode::On;
+  if (s == "off") return CompensationMode::Off;
+  return std::nullopt;
 }
 
-std::string validate_diagnosis_config(const DiagnosisConfig& c) {
-  if (c.signal != "f_hat" && c.signal != "residual") return "signal: must be f_hat or residual";
-  if (!(c.on_threshold > 0) || !std::isfinite(c.on_threshold)) return "on_threshold: must be > 0";
+void validate_diagnosis_config(const DiagnosisConfig& c) {
+  if (c.signal != "f_hat" && c.signal != "residual") throw InvalidSetting("signal", "must be f_hat or residual");
+  if (!(c.on_threshold > 0) || !std::isfinite(c.on_threshold)) throw InvalidSetting("on_threshold", "must be > 0");
   if (!(c.off_threshold >= 0) || !(c.off_threshold < c.on_threshold)) {
-    return "off_threshold: must be >= 0 and below on_threshold";
+    throw InvalidSetting("off_threshold", "must be >= 0 and below on_threshold");
   }
-  if (c.confirm_samples < 1 || c.confirm_samples > 100000) return "confirm_samples: must be in 1..100000";
-  if (!(c.release_s >= 0) || !std::isfinite(c.release_s)) return "release_s: must be >= 0";
-  if (!(c.fade_s >= 0) || !std::isfinite(c.fade_s)) return "fade_s: must be >= 0";
-  return "";
+  if (c.confirm_samples < 1 || c.confirm_samples > 100000) throw InvalidSetting("confirm_samples", "must be in 1..100000");
+  if (!(c.release_s >= 0) || !std::isfinite(c.release_s)) throw InvalidSetting("release_s", "must be >= 0");
+  if (!(c.fade_s >= 0) || !std::isfinite(c.fade_s)) throw InvalidSetting("fade_s", "must be >= 0");
 }
 
 FaultDiagnosis::FaultDiagnosis(const DiagnosisConfig& config, double rate_hz) : config_(config) {
-  const std::string problem = validate_diagnosis_config(config);
-  if (!problem.empty()) throw std::invalid_argument("diagnosis: " + problem);
+  validate_diagnosis_config(config);
   if (!(rate_hz > 0)) throw std::invalid_argument("diagnosis: rate must be > 0 Hz");
   use_residual_ = config.signal == "residual";
   release_samples_ = std::max(1, static_cast<int>(std::lround(config.release_s * rate_hz)));
@@ -120,11 +116,11 @@ void ControllerCore::reset() noexcept {
   switch_.reset();
 }
 
-bool ControllerCore::step(const ControllerInput& in, double /*t_s*/, ControllerOutput& out) noexcept {
+Status ControllerCore::step(const ControllerInput& in, double /*t_s*/, ControllerOutput& out) noexcept {
   const Eigen::Map<const Eigen::Matrix<double, kMeasurements, 1>> y(in.y.data());
   const Eigen::Map<const Eigen::Matrix<double, kFaults, 1>> f_hat(in.f_hat.data());
   if (!y.allFinite() || (in.estimate_valid && (!f_hat.allFinite() || !std::isfinite(in.residual_norm)))) {
-    return false;
+    return Status::InvalidInput("measurement or estimate is not finite");
   }
   const Eigen::Vector2d uN = C_ * xc_ + D_ * y;
   xc_next_.noalias() = Ad_ * xc_;
@@ -145,7 +141,7 @@ bool ControllerCore::step(const ControllerInput& in, double /*t_s*/, ControllerO
   out.compensation_on = switch_.requested();
   out.compensation_weight = weight;
   out.fault_detected = switch_.detected();
-  return true;
+  return Status::Ok();
 }
 
 }  // namespace aftc

@@ -39,13 +39,13 @@ bool valid_kind(FaultKind k) noexcept {
 
 /// Allocation-free validity check: nullptr if valid, else a static description of the problem.
 const char* invalid_reason(const FaultEvent& e) noexcept {
-  if (!std::isfinite(e.time_s)) return "time_s must be finite";
-  if (e.time_s < 0) return "time_s must be >= 0";
-  if (!valid_actuator(e.actuator)) return "unknown actuator";
-  if (!valid_kind(e.kind)) return "unknown fault kind";
-  if (!std::isfinite(e.value)) return "value must be finite";
+  if (!std::isfinite(e.time_s)) return "time_s: must be finite";
+  if (e.time_s < 0) return "time_s: must be >= 0";
+  if (!valid_actuator(e.actuator)) return "actuator: unknown (front, rear or both)";
+  if (!valid_kind(e.kind)) return "kind: unknown (ramp, offset, loss, stuck or clear)";
+  if (!std::isfinite(e.value)) return "value: must be finite";
   if (e.kind == FaultKind::Loss && !(e.value >= 0.0 && e.value <= 1.0)) {
-    return "loss effectiveness must be in [0, 1]";
+    return "value: loss effectiveness must be in [0, 1]";
   }
   return nullptr;
 }
@@ -74,45 +74,35 @@ const char* to_string(FaultKind k) {
   return "unknown";
 }
 
-bool parse_actuator(const std::string& s, Actuator& out) {
+std::optional<Actuator> parse_actuator(const std::string& s) {
   const std::string n = lower(s);
   for (Actuator a : {Actuator::Front, Actuator::Rear, Actuator::Both}) {
-    if (n == to_string(a)) {
-      out = a;
-      return true;
-    }
+    if (n == to_string(a)) return a;
   }
-  return false;
+  return std::nullopt;
 }
 
-bool parse_fault_kind(const std::string& s, FaultKind& out) {
+std::optional<FaultKind> parse_fault_kind(const std::string& s) {
   const std::string n = lower(s);
   for (FaultKind k : {FaultKind::Ramp, FaultKind::Offset, FaultKind::Loss, FaultKind::Stuck, FaultKind::Clear}) {
-    if (n == to_string(k)) {
-      out = k;
-      return true;
-    }
+    if (n == to_string(k)) return k;
   }
-  return false;
+  return std::nullopt;
 }
 
-std::string validate_fault_event(const FaultEvent& e) {
+Status check_fault_event(const FaultEvent& e) noexcept {
   const char* reason = invalid_reason(e);
-  if (!reason) return {};
-  std::string msg = reason;
-  if (e.kind == FaultKind::Loss || !std::isfinite(e.value)) msg += " (value = " + num(e.value) + ")";
-  if (!std::isfinite(e.time_s) || e.time_s < 0) msg += " (time_s = " + num(e.time_s) + ")";
-  return msg;
+  return reason ? Status::InvalidInput(reason) : Status::Ok();
 }
 
 ActuatorFaults::ActuatorFaults(std::vector<FaultEvent> schedule) : schedule_(std::move(schedule)) {
   for (std::size_t i = 0; i < schedule_.size(); ++i) {
-    const std::string reason = validate_fault_event(schedule_[i]);
-    if (!reason.empty()) {
+    const Status checked = check_fault_event(schedule_[i]);
+    if (!checked) {
       const FaultEvent& e = schedule_[i];
       throw std::invalid_argument("fault event #" + std::to_string(i) + " (" + to_string(e.kind) + " on " +
                                   to_string(e.actuator) + " at t = " + num(e.time_s) + " s" +
-                                  (e.id.empty() ? "" : ", id '" + e.id + "'") + "): " + reason);
+                                  (e.id.empty() ? "" : ", id '" + e.id + "'") + ", value " + num(e.value) + "): " + checked.reason);
     }
   }
   std::stable_sort(schedule_.begin(), schedule_.end(), earlier);

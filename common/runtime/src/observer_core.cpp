@@ -37,19 +37,19 @@ void ObserverCore::correct_last_input(const std::array<double, kInputs>& u_used,
   s_hat_.noalias() += Bd_.leftCols<kInputs>() * du;
 }
 
-bool ObserverCore::step(const std::array<double, kMeasurements>& y, const std::array<double, kInputs>& u,
-                        ObserverOutput& out) noexcept {
+Status ObserverCore::step(const std::array<double, kMeasurements>& y, const std::array<double, kInputs>& u,
+                          ObserverOutput& out) noexcept {
   Eigen::Matrix<double, kInputs + kMeasurements, 1> in;
   for (int i = 0; i < kInputs; ++i) in(i) = u[i];
   for (int i = 0; i < kMeasurements; ++i) in(kInputs + i) = y[i];
-  if (!in.allFinite()) return false;
+  if (!in.allFinite()) return Status::InvalidInput("measurement or command is not finite");
   const Eigen::Matrix<double, kMeasurements, 1> r = in.tail<kMeasurements>() - Ce_ * s_hat_;
   s_hat_ = Ad_ * s_hat_ + Bd_ * in;
   for (int i = 0; i < kMeasurements; ++i) out.residual[i] = r(i);
   out.residual_norm = r.norm() * residual_scale_;
   for (int i = 0; i < kStates; ++i) out.x_hat[i] = s_hat_(i);
   out.f_hat = f_hat();
-  return true;
+  return Status::Ok();
 }
 
 }  // namespace aftc

@@ -7,27 +7,25 @@
 
 namespace aftc {
 
-std::string validate_plant_config(const PlantConfig& c) {
-  if (!(c.tolerances.relative > 0 && c.tolerances.relative < 1)) return "tolerances.relative: must be in (0, 1)";
-  if (!(c.tolerances.absolute > 0 && std::isfinite(c.tolerances.absolute))) return "tolerances.absolute: must be > 0";
-  if (c.tolerances.max_steps_per_call < 10) return "tolerances.max_steps_per_call: must be >= 10";
-  if (!(c.force_limit_n > 0 && std::isfinite(c.force_limit_n))) return "force_limit_n: must be > 0";
+void validate_plant_config(const PlantConfig& c) {
+  if (!(c.tolerances.relative > 0 && c.tolerances.relative < 1)) throw InvalidSetting("rtol", "must be in (0, 1)");
+  if (!(c.tolerances.absolute > 0 && std::isfinite(c.tolerances.absolute))) throw InvalidSetting("atol", "must be > 0");
+  if (c.tolerances.max_steps_per_call < 10) throw InvalidSetting("max_steps_per_call", "must be >= 10");
+  if (!(c.force_limit_n > 0 && std::isfinite(c.force_limit_n))) throw InvalidSetting("force_limit_n", "must be > 0");
   if (!(c.actuator_time_constant_s > 0 && std::isfinite(c.actuator_time_constant_s))) {
-    return "actuator_time_constant_s: must be > 0";
+    throw InvalidSetting("actuator_time_constant_s", "must be > 0");
   }
-  if (!(c.gravity_m_s2 > 0 && std::isfinite(c.gravity_m_s2))) return "gravity_m_s2: must be > 0";
+  if (!(c.gravity_m_s2 > 0 && std::isfinite(c.gravity_m_s2))) throw InvalidSetting("gravity_m_s2", "must be > 0");
   for (double s : c.sensor_noise_std) {
-    if (!(s >= 0 && std::isfinite(s))) return "sensor_noise_std: must be >= 0";
+    if (!(s >= 0 && std::isfinite(s))) throw InvalidSetting("sensor_noise_std", "must be >= 0");
   }
-  return "";
 }
 
 PlantCore::PlantCore(const HalfCarModel& model, const PlantConfig& config, const RoadProfile& road,
                      std::vector<FaultEvent> faults, ContinuousFeedback* feedback)
     : model_(model), config_(config), road_(road), faults_(std::move(faults)), feedback_(feedback),
       noise_rng_(config.sensor_noise_seed) {
-  const std::string problem = validate_plant_config(config);
-  if (!problem.empty()) throw std::invalid_argument("plant config: " + problem);
+  validate_plant_config(config);
   faults_.reserve(256);
   n_plant_ = kStates + (config.actuator_lag ? 2 : 0);
   n_total_ = n_plant_ + (feedback ? feedback->states() : 0);
@@ -235,8 +233,10 @@ int PlantCore::integrate(double t0, double t1, bool continuous) noexcept {
   return 0;
 }
 
-int PlantCore::step(const std::array<double, 2>& u_cmd, double t0, double t1) noexcept {
-  if (feedback_ || !(t1 > t0) || !std::isfinite(u_cmd[0]) || !std::isfinite(u_cmd[1])) return -100;
+Status PlantCore::step(const std::array<double, 2>& u_cmd, double t0, double t1) noexcept {
+  if (feedback_) return Status::InvalidInterval("sampled step on a plant with continuous feedback");
+  if (!(t1 > t0)) return Status::InvalidInterval("step interval is empty or reversed");
+  if (!std::isfinite(u_cmd[0]) || !std::isfinite(u_cmd[1])) return Status::InvalidInput("command is not finite");
   u_held_ = u_cmd;
   t_ = t0;
   {
@@ -248,22 +248,23 @@ int PlantCore::step(const std::array<double, 2>& u_cmd, double t0, double t1) no
     derivatives(t0, z_.data(), u_cmd, dz.data(), &truth_);
   }
   const int flag = integrate(t0, t1, false);
-  if (flag < 0) return flag;
+  if (flag < 0) return Status::IntegrationFailed(flag, "CVODE failed");
   t_ = t1;
   measure();
-  return 0;
+  return Status::Ok();
 }
 
-int PlantCore::step_continuous(double t0, double t1) noexcept {
-  if (!feedback_ || !(t1 > t0)) return -100;
+Status PlantCore::step_continuous(double t0, double t1) noexcept {
+  if (!feedback_) return Status::InvalidInterval("continuous step on a plant without feedback");
+  if (!(t1 > t0)) return Status::InvalidInterval("step interval is empty or reversed");
   t_ = t0;
   faults_.advance_to(t0, command_at(z_.data()));
   truth_ = truth_now({0, 0});
   const int flag = integrate(t0, t1, true);
-  if (flag < 0) return flag;
+  if (flag < 0) return Status::IntegrationFailed(flag, "CVODE failed");
   t_ = t1;
   measure();
-  return 0;
+  return Status::Ok();
 }
 
 }  // namespace aftc

@@ -75,16 +75,23 @@ void read_faults(const YamlMap& f, Scenario& s) {
     e.read("t", ev.time_s, [](double v) { return v >= 0; }, "must be >= 0 s");
     std::string actuator = "both", kind;
     e.read("actuator", actuator);
-    if (!parse_actuator(actuator, ev.actuator)) e.fail("actuator", actuator, "must be front, rear or both");
+    const std::optional<Actuator> parsed_actuator = parse_actuator(actuator);
+    if (!parsed_actuator) e.fail("actuator", actuator, "must be front, rear or both");
+    ev.actuator = *parsed_actuator;
     if (!e.has("kind")) e.fail("kind", "", "missing (ramp, offset, loss, stuck, clear)");
     e.read("kind", kind);
-    if (!parse_fault_kind(kind, ev.kind)) e.fail("kind", kind, "must be ramp, offset, loss, stuck or clear");
+    const std::optional<FaultKind> parsed_kind = parse_fault_kind(kind);
+    if (!parsed_kind) e.fail("kind", kind, "must be ramp, offset, loss, stuck or clear");
+    ev.kind = *parsed_kind;
     e.read("value", ev.value);
     e.read("id", ev.id);
     if (ev.kind == FaultKind::Ramp || ev.kind == FaultKind::Offset) ev.value *= scale;
     if (ev.time_s > s.duration_s) e.fail("t", std::to_string(ev.time_s), "after the end of the run (duration_s)");
-    const std::string problem = validate_fault_event(ev);
-    if (!problem.empty()) e.fail("value", std::to_string(ev.value), problem);
+    if (const Status checked = check_fault_event(ev); !checked) {
+      const std::string reason = checked.reason;
+      const std::string field = reason.substr(0, reason.find(':'));
+      e.fail(field, field == "time_s" ? std::to_string(ev.time_s) : std::to_string(ev.value), reason.substr(field.size() + 2));
+    }
     s.faults.push_back(ev);
   }
 }
@@ -106,19 +113,11 @@ void read_plant(const YamlMap& p, PlantConfig& c) {
   c.sensor_noise_seed = static_cast<std::uint64_t>(seed);
 }
 
-void read_diagnosis(const YamlMap& d, DiagnosisConfig& c) {
-  d.reject_unknown({"signal", "on_threshold", "off_threshold", "confirm_samples", "release_s", "fade_s"});
-  d.read("signal", c.signal, {"f_hat", "residual"});
-  d.read("on_threshold", c.on_threshold, positive, "must be > 0");
-  d.read("off_threshold", c.off_threshold, [](double v) { return v >= 0; }, "must be >= 0");
-  d.read("confirm_samples", c.confirm_samples, [](int v) { return v >= 1; }, "must be >= 1");
-  d.read("release_s", c.release_s, [](double v) { return v >= 0; }, "must be >= 0");
-  d.read("fade_s", c.fade_s, [](double v) { return v >= 0 && v <= 10; }, "must be in [0, 10] s");
-  // Cross-field checks: the error carries the value in effect (as written, or the default).
-  const std::string problem = validate_diagnosis_config(c);
-  if (problem.empty()) return;
-  const std::string key = problem.substr(0, problem.find(':'));
-  const std::string reason = problem.substr(problem.find(':') + 2);
+/// A cross-field diagnosis error as a ConfigError carrying the value in effect (as written, or
+/// the default).
+[[noreturn]] void fail_diagnosis(const YamlMap& d, const DiagnosisConfig& c, const InvalidSetting& invalid) {
+  const std::string& key = invalid.field();
+  const std::string& reason = invalid.reason();
   auto text = [&](const std::string& k, double v) {
     if (d.has(k)) return yaml_text(d.node()[k]);
     std::ostringstream o;
@@ -131,6 +130,24 @@ void read_diagnosis(const YamlMap& d, DiagnosisConfig& c) {
   if (key == "confirm_samples") d.fail(key, text(key, c.confirm_samples), reason);
   d.fail(key, d.has(key) ? yaml_text(d.node()[key]) : "", reason);
 }
+
+void read_diagnosis(const YamlMap& d, DiagnosisConfig& c) {
+  d.reject_unknown({"signal", "on_threshold", "off_threshold", "confirm_samples", "release_s", "fade_s"});
+  d.read("signal", c.signal, {"f_hat", "residual"});
+  d.read("on_threshold", c.on_threshold, positive, "must be > 0");
+  d.read("off_threshold", c.off_threshold, [](double v) { return v >= 0; }, "must be >= 0");
+  d.read("confirm_samples", c.confirm_samples, [](int v) { return v >= 1; }, "must be >= 1");
+  d.read("release_s", c.release_s, [](double v) { return v >= 0; }, "must be >= 0");
+  d.read("fade_s", c.fade_s, [](double v) { return v >= 0 && v <= 10; }, "must be in [0, 10] s");
+  // Cross-field checks: the error carries the value in effect (as written, or the default).
+  try {
+    validate_diagnosis_config(c);
+    return;
+  } catch (const InvalidSetting& invalid) {
+    fail_diagnosis(d, c, invalid);
+  }
+}
+
 
 void read_cases(const YamlMap& root, Scenario& s) {
   if (!root.has("cases")) {  // default: the paper's six cases
@@ -150,10 +167,14 @@ void read_cases(const YamlMap& root, Scenario& s) {
     SimCase sc;
     std::string controller = "II", compensation = "auto";
     c.read("controller", controller);
-    if (!parse_controller_type(controller, sc.controller)) c.fail("controller", controller, "must be passive, I or II");
+    const std::optional<ControllerType> type = parse_controller_type(controller);
+    if (!type) c.fail("controller", controller, "must be passive, I or II");
+    sc.controller = *type;
     c.read("fault", sc.fault);
     c.read("compensation", compensation);
-    if (!parse_compensation_mode(compensation, sc.compensation)) c.fail("compensation", compensation, "must be auto, on or off");
+    const std::optional<CompensationMode> mode = parse_compensation_mode(compensation);
+    if (!mode) c.fail("compensation", compensation, "must be auto, on or off");
+    sc.compensation = *mode;
     sc.name = std::string(to_string(sc.controller)) + (sc.fault ? "_fault" : "_nofault");
     c.read("name", sc.name);
     if (!names.insert(sc.name).second) c.fail("name", sc.name, "duplicate case name");
@@ -186,8 +207,11 @@ Scenario load_scenario(const std::string& path) {
   root.read("rate_hz", s.rate_hz, [](double v) { return v >= 10 && v <= 100000; }, "must be in [10, 100000] Hz");
   s.record_rate_hz = s.rate_hz;  // default: one record per loop period
   root.read("record_rate_hz", s.record_rate_hz, [](double v) { return v >= 1 && v <= 100000; }, "must be in [1, 100000] Hz");
-  const std::string rates = check_rates(s.rate_hz, s.record_rate_hz);
-  if (!rates.empty()) root.fail("rate_hz", std::to_string(s.rate_hz), rates);
+  try {
+    check_rates(s.rate_hz, s.record_rate_hz);
+  } catch (const InvalidSetting& invalid) {
+    root.fail("rate_hz", std::to_string(s.rate_hz), invalid.reason());
+  }
   std::string mode = "sampled";
   root.read("time_mode", mode, {"sampled", "continuous"});
   s.time_mode = mode == "continuous" ? TimeMode::Continuous : TimeMode::Sampled;

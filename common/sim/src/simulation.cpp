@@ -11,12 +11,11 @@ namespace aftc {
 const std::vector<std::string> kIndicatorNames = {"zs_ddot", "phi_ddot", "defl_f", "defl_r",
                                                   "tire_load_f", "tire_load_r", "u_f", "u_r"};
 
-std::string check_rates(double rate_hz, double record_rate_hz) {
+void check_rates(double rate_hz, double record_rate_hz) {
   const double ratio = rate_hz >= record_rate_hz ? rate_hz / record_rate_hz : record_rate_hz / rate_hz;
-  if (std::abs(ratio - std::round(ratio)) > 1e-9 * ratio) {
-    return "rate_hz and record_rate_hz must be integer multiples of one another";
+  if (!(std::abs(ratio - std::round(ratio)) <= 1e-9 * ratio)) {
+    throw InvalidSetting("record_rate_hz", "rate_hz and record_rate_hz must be integer multiples of one another");
   }
-  return "";
 }
 
 ContinuousLoop::ContinuousLoop(const DesignResult& d, ControllerType type) : type_(type) {
@@ -125,8 +124,7 @@ CaseMetrics compute_metrics(const std::vector<SimRecord>& r, double record_rate_
 
 CaseResult run_case(const Scenario& s, const DesignResult& design, const SimCase& sim_case,
                     const std::atomic<bool>* stop) {
-  const std::string rates = check_rates(s.rate_hz, s.record_rate_hz);
-  if (!rates.empty()) throw std::invalid_argument(rates);
+  check_rates(s.rate_hz, s.record_rate_hz);
   CaseResult result;
   result.sim_case = sim_case;
   const HalfCarModel model = build_halfcar_model(design.config.vehicle);
@@ -155,9 +153,9 @@ CaseResult run_case(const Scenario& s, const DesignResult& design, const SimCase
       rec.y = plant.measurement();
       Eigen::Vector2d uN, uC;
       loop.parts(xf, rec.y.data(), uN, uC);
-      const int flag = plant.step_continuous(t, t + Tr);
-      if (flag < 0) {
-        result.status = flag;
+      const Status stepped = plant.step_continuous(t, t + Tr);
+      if (!stepped) {
+        result.status = report_code(stepped);
         break;
       }
       rec.t = t;
@@ -193,8 +191,9 @@ CaseResult run_case(const Scenario& s, const DesignResult& design, const SimCase
       in.f_hat = observer.f_hat();
       in.residual_norm = residual_norm;
       ControllerOutput out;
-      if (!controller.step(in, t, out)) {
-        result.status = -200;  // non-finite measurement: stop, keep the valid prefix
+      const Status controlled = controller.step(in, t, out);
+      if (!controlled) {
+        result.status = report_code(controlled);  // non-finite measurement: stop, keep the valid prefix
         break;
       }
       for (long sub = 0; sub < records_per_loop; ++sub) {
@@ -202,9 +201,9 @@ CaseResult run_case(const Scenario& s, const DesignResult& design, const SimCase
         // Step boundaries are k T exactly (the distributed plant computes them the same way).
         const double t1 = sub + 1 == records_per_loop ? (k + 1) * T : t + (sub + 1) * T / records_per_loop;
         const std::array<double, kMeasurements> y_now = sub == 0 ? y : plant.measurement();
-        const int flag = plant.step(out.u, t0, t1);
-        if (flag < 0) {
-          result.status = flag;
+        const Status stepped = plant.step(out.u, t0, t1);
+        if (!stepped) {
+          result.status = report_code(stepped);
           break;
         }
         if ((k % loop_per_record) == 0) {
@@ -225,7 +224,11 @@ CaseResult run_case(const Scenario& s, const DesignResult& design, const SimCase
         }
       }
       if (result.status != 0) break;
-      observer.step(y, out.u, obs_out);
+      const Status observed = observer.step(y, out.u, obs_out);
+      if (!observed) {
+        result.status = report_code(observed);
+        break;
+      }
       residual_norm = obs_out.residual_norm;
       y = plant.measurement();
     }

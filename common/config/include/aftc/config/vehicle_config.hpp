@@ -3,6 +3,7 @@
 #pragma once
 
 #include <array>
+#include <optional>
 #include <string>
 
 namespace aftc {
@@ -36,7 +37,7 @@ const char* to_string(ObserverMethod m);
 enum class ControllerMethod { PaperHinf, IsoH2, IsoHinf };
 const char* to_string(ControllerMethod m);
 /// Parses "paper_hinf" | "iso_h2" | "iso_hinf"; false for anything else.
-bool parse_controller_method(const std::string& s, ControllerMethod& out);
+[[nodiscard]] std::optional<ControllerMethod> parse_controller_method(const std::string& s);
 
 /// The ISO-weighted comfort design (methods iso_h2 and iso_hinf). Each performance output is
 /// divided by a reference level (Bryson's rule: the cost counts every output in units of what

@@ -18,6 +18,8 @@
 #include <optional>
 #include <string>
 
+#include "aftc/config/config_error.hpp"
+
 namespace aftc::dds {
 
 struct ParticipantOptions {
@@ -37,9 +39,9 @@ struct ParticipantOptions {
 };
 
 /// Raised when DDS entities cannot be created (bad profile, bad domain, ...).
-class DdsError : public std::runtime_error {
+class DdsError : public aftc::Error {
  public:
-  using std::runtime_error::runtime_error;
+  using aftc::Error::Error;
 };
 
 class Participant {

@@ -13,10 +13,14 @@
 #pragma once
 
 #include <array>
+#include <optional>
 #include <string>
+
+#include "aftc/config/config_error.hpp"
 
 #include "aftc/model/gains.hpp"
 #include "aftc/model/halfcar_model.hpp"
+#include "aftc/runtime/status.hpp"
 #include "aftc/model/discretize.hpp"
 
 namespace aftc {
@@ -25,8 +29,8 @@ enum class ControllerType { Passive, I, II };
 enum class CompensationMode { Auto, On, Off };
 const char* to_string(ControllerType c);
 const char* to_string(CompensationMode m);
-bool parse_controller_type(const std::string& s, ControllerType& out);   // passive | I | II
-bool parse_compensation_mode(const std::string& s, CompensationMode& out);  // auto | on | off
+[[nodiscard]] std::optional<ControllerType> parse_controller_type(const std::string& s);      // passive | I | II
+[[nodiscard]] std::optional<CompensationMode> parse_compensation_mode(const std::string& s);  // auto | on | off
 
 struct DiagnosisConfig {
   std::string signal = "f_hat";   ///< f_hat | residual
@@ -38,8 +42,9 @@ struct DiagnosisConfig {
   /// instead of stepping, so that switching does not kick the wheel-hop modes (0: step).
   double fade_s = 0.0;
 };
-/// Empty if valid, else "field: reason".
-std::string validate_diagnosis_config(const DiagnosisConfig& c);
+/// Checks the rules of a diagnosis config (ranges, off_threshold < on_threshold).
+/// @throws InvalidSetting naming the field and the rule broken.
+void validate_diagnosis_config(const DiagnosisConfig& c);
 
 /// Threshold-with-hysteresis fault diagnosis.
 class FaultDiagnosis {
@@ -109,9 +114,9 @@ class ControllerCore {
                  ControllerType type = ControllerType::II, CompensationMode mode = CompensationMode::Auto);
 
   void reset() noexcept;
-  /// Computes u_k and advances the controller state. Returns false (output untouched, state
-  /// unchanged) if an input is not finite. t_s is the sample time (for the record only).
-  bool step(const ControllerInput& in, double t_s, ControllerOutput& out) noexcept;
+  /// Computes u_k and advances the controller state. Returns InvalidInput (output untouched,
+  /// state unchanged) if an input is not finite. t_s is the sample time (for the record only).
+  Status step(const ControllerInput& in, double t_s, ControllerOutput& out) noexcept;
 
   void set_type(ControllerType t) noexcept { switch_.set_type(t); }
   void set_mode(CompensationMode m) noexcept { switch_.set_mode(m); }

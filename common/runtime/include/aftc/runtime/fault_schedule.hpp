@@ -20,8 +20,11 @@
 #pragma once
 
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
+
+#include "aftc/runtime/status.hpp"
 
 namespace aftc {
 
@@ -31,9 +34,9 @@ enum class FaultKind { Ramp, Offset, Loss, Stuck, Clear };
 const char* to_string(Actuator a);
 const char* to_string(FaultKind k);
 /// Parse "front" | "rear" | "both" and "ramp" | "offset" | "loss" | "stuck" | "clear"
-/// (case-insensitive); return false on an unknown name (out unchanged).
-bool parse_actuator(const std::string& s, Actuator& out);
-bool parse_fault_kind(const std::string& s, FaultKind& out);
+/// (case-insensitive); nullopt for an unknown name.
+[[nodiscard]] std::optional<Actuator> parse_actuator(const std::string& s);
+[[nodiscard]] std::optional<FaultKind> parse_fault_kind(const std::string& s);
 
 struct FaultEvent {
   double time_s = 0;
@@ -43,9 +46,10 @@ struct FaultEvent {
   std::string id;    ///< optional identifier (fault commands over DDS carry one)
 };
 
-/// Returns an empty string if the event is valid, else the reason (negative or non-finite
-/// time, non-finite value, effectiveness outside [0, 1]).
-std::string validate_fault_event(const FaultEvent& e);
+/// Ok if the event is valid, else InvalidInput with a static reason that starts with the field
+/// ("time_s: ...", "value: ..."): negative or non-finite time, unknown actuator or kind,
+/// non-finite value, effectiveness outside [0, 1]. Used on the plant's real-time path.
+Status check_fault_event(const FaultEvent& e) noexcept;
 
 /// State of the two actuators under a fault schedule.
 class ActuatorFaults {

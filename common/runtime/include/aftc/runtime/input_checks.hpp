@@ -10,6 +10,8 @@
 #include <array>
 #include <cmath>
 
+#include "aftc/runtime/status.hpp"
+
 namespace aftc {
 
 struct InputLimits {
@@ -19,21 +21,21 @@ struct InputLimits {
   double command_limit_n = 20000.0;
 };
 
-/// nullptr if the measurement is acceptable, else a static string naming the reason.
-inline const char* measurement_problem(const std::array<double, 4>& y, const InputLimits& l) noexcept {
+/// Ok if the measurement is acceptable, else InvalidInput with a static reason.
+inline Status check_measurement(const std::array<double, 4>& y, const InputLimits& l) noexcept {
   for (double v : y) {
-    if (!std::isfinite(v)) return "not a finite number";
+    if (!std::isfinite(v)) return Status::InvalidInput("not a finite number");
   }
-  if (std::abs(y[0]) > l.max_heave_velocity_m_s) return "heave velocity beyond 20 m/s";
-  if (std::abs(y[1]) > l.max_pitch_rate_rad_s) return "pitch rate beyond 10 rad/s";
+  if (std::abs(y[0]) > l.max_heave_velocity_m_s) return Status::InvalidInput("heave velocity beyond 20 m/s");
+  if (std::abs(y[1]) > l.max_pitch_rate_rad_s) return Status::InvalidInput("pitch rate beyond 10 rad/s");
   if (std::abs(y[2]) > l.max_deflection_m || std::abs(y[3]) > l.max_deflection_m) {
-    return "deflection beyond the physical travel";
+    return Status::InvalidInput("deflection beyond the physical travel");
   }
-  return nullptr;
+  return Status::Ok();
 }
 
 /// Clamps a finite command to the limit; returns true if it had to.
-inline bool clamp_command(std::array<double, 2>& u, const InputLimits& l) noexcept {
+[[nodiscard]] inline bool clamp_command(std::array<double, 2>& u, const InputLimits& l) noexcept {
   bool clamped = false;
   for (double& v : u) {
     if (v > l.command_limit_n) { v = l.command_limit_n; clamped = true; }

@@ -13,6 +13,7 @@
 
 #include "aftc/model/gains.hpp"
 #include "aftc/model/halfcar_model.hpp"
+#include "aftc/runtime/status.hpp"
 #include "aftc/model/discretize.hpp"
 
 namespace aftc {
@@ -30,8 +31,8 @@ class ObserverCore {
   ObserverCore(const LoopGains& design, double rate_hz);
 
   void reset() noexcept;
-  /// Processes sample k. Returns false (state unchanged) if any input is not finite.
-  bool step(const std::array<double, kMeasurements>& y, const std::array<double, kInputs>& u,
+  /// Processes sample k. Returns InvalidInput (state unchanged) if any input is not finite.
+  Status step(const std::array<double, kMeasurements>& y, const std::array<double, kInputs>& u,
             ObserverOutput& out) noexcept;
   /// The last step used input u_used, but u_applied was really applied (a late command the plant
   /// replaced by the held one): corrects the state exactly, s_hat += Bd_u (u_applied - u_used).

@@ -20,9 +20,11 @@
 #include <vector>
 
 #include "aftc/runtime/fault_schedule.hpp"
+#include "aftc/config/config_error.hpp"
 #include "aftc/model/halfcar_model.hpp"
 #include "aftc/runtime/ode_integrator.hpp"
 #include "aftc/runtime/road.hpp"
+#include "aftc/runtime/status.hpp"
 
 namespace aftc {
 
@@ -40,8 +42,9 @@ struct PlantConfig {
   std::uint64_t sensor_noise_seed = 1;
 };
 
-/// Returns an empty string if valid, else the first problem ("field: reason").
-std::string validate_plant_config(const PlantConfig& c);
+/// Checks the plant's settings (tolerances, limits, time constant, noise).
+/// @throws InvalidSetting naming the first field (as in a scenario's plant section) that is wrong.
+void validate_plant_config(const PlantConfig& c);
 
 /// What really happens at time t (for monitoring, recording and metrics).
 struct PlantTruth {
@@ -82,12 +85,15 @@ class PlantCore {
   /// Zero state (static equilibrium) at time t0; resets the feedback states to zero too.
   void reset(double t0);
 
-  /// Sampled mode: applies u_cmd over [t0, t1]. Returns 0, or a negative CVODE flag (the state
-  /// is then left at the last good time). noexcept: the real-time path returns status.
-  int step(const std::array<double, 2>& u_cmd, double t0, double t1) noexcept;
+  /// Sampled mode: applies u_cmd over [t0, t1]. Returns ok, InvalidInterval (t1 <= t0, or a
+  /// plant with feedback), InvalidInput (command not finite) or IntegrationFailed with CVODE's
+  /// flag (the state is then left at the last good time). noexcept: the real-time path returns
+  /// status.
+  Status step(const std::array<double, 2>& u_cmd, double t0, double t1) noexcept;
 
   /// Continuous mode (feedback given): integrates plant and feedback together over [t0, t1].
-  int step_continuous(double t0, double t1) noexcept;
+  /// Returns as step() does.
+  Status step_continuous(double t0, double t1) noexcept;
 
   /// y at the current time (after the last step), with sensor noise if configured.
   const std::array<double, kMeasurements>& measurement() const noexcept { return y_; }

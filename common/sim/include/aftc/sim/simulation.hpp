@@ -85,7 +85,8 @@ class ContinuousLoop final : public ContinuousFeedback {
   double weight_ = 0.0;
 };
 
-/// Runs one case. Throws std::invalid_argument on inconsistent settings (rates). If `stop` is
+/// Runs one case. @throws InvalidSetting on inconsistent rates (check_rates), std::invalid_argument
+/// or ConfigError from building the road and the cores. If `stop` is
 /// given it is read (relaxed) at every loop step: once true, the case ends there with
 /// interrupted = true, its records and metrics covering the time simulated.
 CaseResult run_case(const Scenario& scenario, const DesignResult& design, const SimCase& sim_case,
@@ -94,7 +95,7 @@ CaseResult run_case(const Scenario& scenario, const DesignResult& design, const 
 CaseMetrics compute_metrics(const std::vector<SimRecord>& records, double record_rate_hz);
 
 /// Steps of the loop and record intervals: rate and record rate must be integer multiples of
-/// one another. Returns an empty string if consistent, else the reason.
-std::string check_rates(double rate_hz, double record_rate_hz);
+/// one another. @throws InvalidSetting (field record_rate_hz) if they are not.
+void check_rates(double rate_hz, double record_rate_hz);
 
 }  // namespace aftc
