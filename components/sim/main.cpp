@@ -26,34 +26,84 @@ namespace {
 std::atomic<bool> g_stop{false};  // lock-free: safe to set from the handler
 static_assert(std::atomic<bool>::is_always_lock_free);
 extern "C" void on_signal(int) { g_stop.store(true, std::memory_order_relaxed); }
-}  // namespace
 
-int main(int argc, char** argv) {
-  CLI::App app{"aftc-sim: single-process reference run of a scenario (plant, observer, controller cores)"};
+struct SimOptions {
   std::string scenario_path, out_dir, gains_path, time_mode;
   bool json = false;
-  app.add_option("--scenario", scenario_path, "scenario YAML (deploy/scenarios/*.yaml)")->required()->check(CLI::ExistingFile);
-  app.add_option("--out", out_dir, "run directory (default: out/<scenario name>)");
-  app.add_option("--gains", gains_path, "gains file from aftc-design (default: synthesize at start)")->check(CLI::ExistingFile);
-  app.add_option("--time-mode", time_mode, "override the scenario's time mode")->check(CLI::IsMember({"sampled", "continuous"}));
-  app.add_flag("--json", json, "print report.json on stdout instead of the table");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
-  }
+};
+
+void install_signal_handlers() {
   struct sigaction sa {};
   sa.sa_handler = on_signal;
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
+}
+
+/// Runs the cases on the available cores, in waves, results in case order; each case's CSV is
+/// written as soon as it ends. Sets rc to 1 if a case failed.
+std::vector<aftc::CaseResult> run_cases(const aftc::Scenario& scenario, const aftc::DesignResult& design,
+                                        const std::string& out_dir, int& rc) {
+  std::vector<aftc::CaseResult> results;
+  const std::size_t workers = std::max(1u, std::min(2u, std::thread::hardware_concurrency()));
+  for (std::size_t first = 0; first < scenario.cases.size(); first += workers) {
+    if (g_stop) break;
+    std::vector<std::future<aftc::CaseResult>> wave;
+    for (std::size_t i = first; i < std::min(first + workers, scenario.cases.size()); ++i) {
+      wave.push_back(std::async(std::launch::async, [&, i] {
+        aftc::CaseResult r = aftc::run_case(scenario, design, scenario.cases[i], &g_stop);
+        aftc::write_case_csv(out_dir + "/" + r.sim_case.name + ".csv", r.records);
+        return r;
+      }));
+    }
+    // Printed once the first cases run: from here on a signal cuts them short.
+    if (first == 0) {
+      std::cerr << "aftc-sim: running " << scenario.cases.size() << " case(s), " << workers << " at a time\n";
+    }
+    for (auto& f : wave) {
+      results.push_back(f.get());
+      if (results.back().status != 0) rc = 1;
+    }
+  }
+  return results;
+}
+
+/// report.json (atomically) and the table or the JSON on stdout.
+void write_outputs(const SimOptions& o, const aftc::Scenario& scenario, const aftc::DesignResult& design,
+                   const std::vector<aftc::CaseResult>& results, double elapsed_s) {
+  const auto report = aftc::make_report(scenario, design, results, elapsed_s);
+  aftc::write_file_atomically(o.out_dir + "/report.json", report.dump(2) + "\n");
+  if (o.json) {
+    std::cout << report.dump(2) << std::endl;
+  } else {
+    aftc::print_tables(std::cout, scenario, results);
+    std::cout << "\n" << results.size() << " case(s) in " << elapsed_s << " s; run directory " << o.out_dir << "\n";
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"aftc-sim: single-process reference run of a scenario (plant, observer, controller cores)"};
+  SimOptions o;
+  app.add_option("--scenario", o.scenario_path, "scenario YAML (deploy/scenarios/*.yaml)")->required()->check(CLI::ExistingFile);
+  app.add_option("--out", o.out_dir, "run directory (default: out/<scenario name>)");
+  app.add_option("--gains", o.gains_path, "gains file from aftc-design (default: synthesize at start)")->check(CLI::ExistingFile);
+  app.add_option("--time-mode", o.time_mode, "override the scenario's time mode")->check(CLI::IsMember({"sampled", "continuous"}));
+  app.add_flag("--json", o.json, "print report.json on stdout instead of the table");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  install_signal_handlers();
 
   aftc::Scenario scenario;
   aftc::DesignResult design;
   try {
-    scenario = aftc::load_scenario(scenario_path);
-    if (!time_mode.empty()) scenario.time_mode = time_mode == "continuous" ? aftc::TimeMode::Continuous : aftc::TimeMode::Sampled;
-    design = gains_path.empty() ? aftc::design(scenario.vehicle) : aftc::load_gains_for(gains_path, scenario.vehicle);
+    scenario = aftc::load_scenario(o.scenario_path);
+    if (!o.time_mode.empty()) scenario.time_mode = o.time_mode == "continuous" ? aftc::TimeMode::Continuous : aftc::TimeMode::Sampled;
+    design = o.gains_path.empty() ? aftc::design(scenario.vehicle) : aftc::load_gains_for(o.gains_path, scenario.vehicle);
   } catch (const aftc::ConfigError& e) {
     std::cerr << "aftc-sim: error: " << e.what() << "\n";
     return 2;
@@ -61,39 +111,18 @@ int main(int argc, char** argv) {
     std::cerr << "aftc-sim: design failed: " << e.what() << "\n";
     return 1;
   }
-  if (out_dir.empty()) out_dir = "out/" + scenario.name;
+  if (o.out_dir.empty()) o.out_dir = "out/" + scenario.name;
   try {
-    std::filesystem::create_directories(out_dir);
+    std::filesystem::create_directories(o.out_dir);
   } catch (const std::exception& e) {
-    std::cerr << "aftc-sim: error: cannot create run directory " << out_dir << ": " << e.what() << "\n";
+    std::cerr << "aftc-sim: error: cannot create run directory " << o.out_dir << ": " << e.what() << "\n";
     return 2;
   }
 
   const auto t0 = std::chrono::steady_clock::now();
-  std::vector<aftc::CaseResult> results;
   int rc = 0;
   try {
-    // Cases are independent: run them on the available cores, in waves, results in case order.
-    const std::size_t workers = std::max(1u, std::min(2u, std::thread::hardware_concurrency()));
-    for (std::size_t first = 0; first < scenario.cases.size(); first += workers) {
-      if (g_stop) break;
-      std::vector<std::future<aftc::CaseResult>> wave;
-      for (std::size_t i = first; i < std::min(first + workers, scenario.cases.size()); ++i) {
-        wave.push_back(std::async(std::launch::async, [&, i] {
-          aftc::CaseResult r = aftc::run_case(scenario, design, scenario.cases[i], &g_stop);
-          aftc::write_case_csv(out_dir + "/" + r.sim_case.name + ".csv", r.records);
-          return r;
-        }));
-      }
-      // Printed once the first cases run: from here on a signal cuts them short.
-      if (first == 0) {
-        std::cerr << "aftc-sim: running " << scenario.cases.size() << " case(s), " << workers << " at a time\n";
-      }
-      for (auto& f : wave) {
-        results.push_back(f.get());
-        if (results.back().status != 0) rc = 1;
-      }
-    }
+    const std::vector<aftc::CaseResult> results = run_cases(scenario, design, o.out_dir, rc);
     std::size_t partial = 0;
     for (const auto& r : results) partial += r.interrupted ? 1 : 0;
     if (partial > 0 || results.size() < scenario.cases.size()) {
@@ -101,15 +130,7 @@ int main(int argc, char** argv) {
                 << " cut short) of " << scenario.cases.size() << "\n";
       rc = 130;
     }
-    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const auto report = aftc::make_report(scenario, design, results, elapsed);
-    aftc::write_file_atomically(out_dir + "/report.json", report.dump(2) + "\n");
-    if (json) {
-      std::cout << report.dump(2) << std::endl;
-    } else {
-      aftc::print_tables(std::cout, scenario, results);
-      std::cout << "\n" << results.size() << " case(s) in " << elapsed << " s; run directory " << out_dir << "\n";
-    }
+    write_outputs(o, scenario, design, results, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   } catch (const std::exception& e) {
     std::cerr << "aftc-sim: error: " << e.what() << "\n";
     return 1;

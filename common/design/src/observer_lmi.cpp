@@ -279,6 +279,82 @@ void check_finite(double value, const char* name) {
 
 }  // namespace
 
+namespace {
+
+/// The objective (max b'y, b = -(coefficients of trace(P1) + w trace(Z))) and the three SDP
+/// blocks of the problem.
+void load_problem(DSDP dsdp, const std::vector<BlockData>& data, double gain_weight) {
+  constexpr int n = kAugmentedStates;
+  constexpr int p = kMeasurements;
+  for (int i = 0; i < n; ++i) {
+    check_dsdp(DSDPSetDualObjective(dsdp, 1 + packed_index(i, i), -1.0), "DSDPSetDualObjective");
+  }
+  for (int i = 0; i < p; ++i) {
+    check_dsdp(DSDPSetDualObjective(dsdp, 1 + kZOffset + packed_index(i, i), -gain_weight),
+               "DSDPSetDualObjective");
+  }
+
+  SDPCone cone = nullptr;
+  check_dsdp(DSDPCreateSDPCone(dsdp, kBlockCount, &cone), "DSDPCreateSDPCone");
+  check_dsdp(SDPConeSetBlockSize(cone, kPositivityBlock, n), "SDPConeSetBlockSize");
+  check_dsdp(SDPConeSetBlockSize(cone, kLmiBlock, kLmiSize), "SDPConeSetBlockSize");
+  check_dsdp(SDPConeSetBlockSize(cone, kGainBlock, kGainBlockSize), "SDPConeSetBlockSize");
+  for (const BlockData& d : data) {
+    check_dsdp(
+        SDPConeSetASparseVecMat(cone, d.block, d.variable, d.size, 1.0, 0, d.matrix.index.data(),
+                                d.matrix.value.data(), static_cast<int>(d.matrix.index.size())),
+        "SDPConeSetASparseVecMat");
+  }
+
+}
+
+/// Throws DesignError unless DSDP converged to a primal-dual feasible point with r = 0.
+void require_converged(DSDP dsdp) {
+  DSDPTerminationReason reason = CONTINUE_ITERATING;
+  check_dsdp(DSDPStopReason(dsdp, &reason), "DSDPStopReason");
+  if (reason != DSDP_CONVERGED) {
+    throw DesignError(std::string("lmi_observer_gain: DSDP did not converge (stop reason ") +
+                      std::to_string(static_cast<int>(reason)) + ": " + describe(reason) + ")");
+  }
+  DSDPSolutionType solution_type = DSDP_PDUNKNOWN;
+  check_dsdp(DSDPGetSolutionType(dsdp, &solution_type), "DSDPGetSolutionType");
+  if (solution_type != DSDP_PDFEASIBLE) {
+    throw DesignError(std::string("lmi_observer_gain: DSDP solution type ") +
+                      std::to_string(static_cast<int>(solution_type)) + ": " +
+                      describe(solution_type));
+  }
+  double infeasibility = 0;
+  check_dsdp(DSDPGetR(dsdp, &infeasibility), "DSDPGetR");
+  if (infeasibility != 0.0) {
+    throw DesignError("lmi_observer_gain: DSDP ended with infeasibility variable r = " +
+                      format_number(infeasibility) +
+                      " > 0 (LMI infeasible for this beta and gain_weight)");
+  }
+
+}
+
+/// Independent verification of the returned point: P1 > 0 and the LMI < 0 at (P1, Y1).
+void verify_solution(const AugmentedFaultModel& aug, const Matrix& FeT, const Matrix& De, double beta,
+                     const Matrix& P1, const Matrix& Y1) {
+  if (!P1.allFinite() || !Y1.allFinite()) {
+    throw DesignError("lmi_observer_gain: DSDP returned non-finite P1 or Y1");
+  }
+  const Eigen::SelfAdjointEigenSolver<Matrix> p1_eig(P1, Eigen::EigenvaluesOnly);
+  if (p1_eig.info() != Eigen::Success || !(p1_eig.eigenvalues().minCoeff() > 0)) {
+    throw DesignError("lmi_observer_gain: P1 is not positive definite (min eigenvalue " +
+                      format_number(p1_eig.eigenvalues().minCoeff()) + ")");
+  }
+  const Matrix lmi = lmi_linear_part(aug, FeT, De, P1, Y1) + lmi_constant_part(aug, beta);
+  const Eigen::SelfAdjointEigenSolver<Matrix> lmi_eig(lmi, Eigen::EigenvaluesOnly);
+  if (lmi_eig.info() != Eigen::Success || !(lmi_eig.eigenvalues().maxCoeff() < 0)) {
+    throw DesignError("lmi_observer_gain: DSDP point violates the LMI (max eigenvalue " +
+                      format_number(lmi_eig.eigenvalues().maxCoeff()) + ", must be < 0)");
+  }
+
+}
+
+}  // namespace
+
 Matrix lmi_observer_gain(const AugmentedFaultModel& aug, double beta, double eps_obs,
                          double gain_weight) {
   constexpr int n = kAugmentedStates;
@@ -306,71 +382,16 @@ Matrix lmi_observer_gain(const AugmentedFaultModel& aug, double beta, double eps
   DsdpSolver solver(kVariableCount);
   DSDP dsdp = solver.get();
 
-  // Objective: max b'y with b = -(coefficients of trace(P1) + w trace(Z)).
-  for (int i = 0; i < n; ++i) {
-    check_dsdp(DSDPSetDualObjective(dsdp, 1 + packed_index(i, i), -1.0), "DSDPSetDualObjective");
-  }
-  for (int i = 0; i < p; ++i) {
-    check_dsdp(DSDPSetDualObjective(dsdp, 1 + kZOffset + packed_index(i, i), -gain_weight),
-               "DSDPSetDualObjective");
-  }
-
-  SDPCone cone = nullptr;
-  check_dsdp(DSDPCreateSDPCone(dsdp, kBlockCount, &cone), "DSDPCreateSDPCone");
-  check_dsdp(SDPConeSetBlockSize(cone, kPositivityBlock, n), "SDPConeSetBlockSize");
-  check_dsdp(SDPConeSetBlockSize(cone, kLmiBlock, kLmiSize), "SDPConeSetBlockSize");
-  check_dsdp(SDPConeSetBlockSize(cone, kGainBlock, kGainBlockSize), "SDPConeSetBlockSize");
-  for (const BlockData& d : data) {
-    check_dsdp(
-        SDPConeSetASparseVecMat(cone, d.block, d.variable, d.size, 1.0, 0, d.matrix.index.data(),
-                                d.matrix.value.data(), static_cast<int>(d.matrix.index.size())),
-        "SDPConeSetASparseVecMat");
-  }
-
+  load_problem(dsdp, data, gain_weight);
   check_dsdp(DSDPSetup(dsdp), "DSDPSetup");
   check_dsdp(DSDPSolve(dsdp), "DSDPSolve");
-
-  DSDPTerminationReason reason = CONTINUE_ITERATING;
-  check_dsdp(DSDPStopReason(dsdp, &reason), "DSDPStopReason");
-  if (reason != DSDP_CONVERGED) {
-    throw DesignError(std::string("lmi_observer_gain: DSDP did not converge (stop reason ") +
-                      std::to_string(static_cast<int>(reason)) + ": " + describe(reason) + ")");
-  }
-  DSDPSolutionType solution_type = DSDP_PDUNKNOWN;
-  check_dsdp(DSDPGetSolutionType(dsdp, &solution_type), "DSDPGetSolutionType");
-  if (solution_type != DSDP_PDFEASIBLE) {
-    throw DesignError(std::string("lmi_observer_gain: DSDP solution type ") +
-                      std::to_string(static_cast<int>(solution_type)) + ": " +
-                      describe(solution_type));
-  }
-  double infeasibility = 0;
-  check_dsdp(DSDPGetR(dsdp, &infeasibility), "DSDPGetR");
-  if (infeasibility != 0.0) {
-    throw DesignError("lmi_observer_gain: DSDP ended with infeasibility variable r = " +
-                      format_number(infeasibility) +
-                      " > 0 (LMI infeasible for this beta and gain_weight)");
-  }
+  require_converged(dsdp);
 
   std::vector<double> y(kVariableCount);
   check_dsdp(DSDPGetY(dsdp, y.data(), kVariableCount), "DSDPGetY");
-
-  // Independent verification of the returned point.
   const Matrix P1 = unpack_symmetric(y, 0, n);
   const Matrix Y1 = Eigen::Map<const Matrix>(y.data() + kY1Offset, n, p);
-  if (!P1.allFinite() || !Y1.allFinite()) {
-    throw DesignError("lmi_observer_gain: DSDP returned non-finite P1 or Y1");
-  }
-  const Eigen::SelfAdjointEigenSolver<Matrix> p1_eig(P1, Eigen::EigenvaluesOnly);
-  if (p1_eig.info() != Eigen::Success || !(p1_eig.eigenvalues().minCoeff() > 0)) {
-    throw DesignError("lmi_observer_gain: P1 is not positive definite (min eigenvalue " +
-                      format_number(p1_eig.eigenvalues().minCoeff()) + ")");
-  }
-  const Matrix lmi = lmi_linear_part(aug, FeT, De, P1, Y1) + lmi_constant_part(aug, beta);
-  const Eigen::SelfAdjointEigenSolver<Matrix> lmi_eig(lmi, Eigen::EigenvaluesOnly);
-  if (lmi_eig.info() != Eigen::Success || !(lmi_eig.eigenvalues().maxCoeff() < 0)) {
-    throw DesignError("lmi_observer_gain: DSDP point violates the LMI (max eigenvalue " +
-                      format_number(lmi_eig.eigenvalues().maxCoeff()) + ", must be < 0)");
-  }
+  verify_solution(aug, FeT, De, beta, P1, Y1);
 
   Matrix L = P1.llt().solve(Y1);
   if (!L.allFinite()) throw DesignError("lmi_observer_gain: L = P1^-1 Y1 is not finite");

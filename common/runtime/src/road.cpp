@@ -189,83 +189,100 @@ RoadProfile::RoadProfile(const RoadConfig& config, double duration_s) : config_(
             "must be finite and >= 0 [m]");
     rear_delay_s_ = config_.wheelbase_m / v;
   }
-
-  // Breakpoints of the front track; the rear copies are added at the end.
+  // Breakpoints of the front track; the rear copies are added by set_breakpoints.
   std::vector<double> front_breaks;
   const std::string& type = config_.type;
   if (type == "flat") {
     // nothing to precompute
   } else if (type == "bump") {
-    require(std::isfinite(config_.bump_height_m) && config_.bump_height_m >= 0, "bump_height_m",
-            config_.bump_height_m, "must be finite and >= 0 [m]");
-    require(std::isfinite(config_.bump_length_m) && config_.bump_length_m > 0, "bump_length_m",
-            config_.bump_length_m, "must be finite and > 0 [m]");
-    require(std::isfinite(config_.bump_start_s) && config_.bump_start_s >= 0, "bump_start_s", config_.bump_start_s,
-            "must be finite and >= 0 [s]");
-    front_breaks = {config_.bump_start_s, config_.bump_start_s + config_.bump_length_m / v};
+    front_breaks = build_bump();
   } else if (type == "random") {
-    const double h = config_.grid_step_s;
-    require(std::isfinite(h) && h > 0, "grid_step_s", h, "must be finite and > 0 [s]");
-    require(std::isfinite(config_.cutoff_per_m) && config_.cutoff_per_m >= 0, "cutoff_per_m", config_.cutoff_per_m,
-            "must be finite and >= 0 [1/m]");
-    require(std::isfinite(config_.roughness_gq_m3) && config_.roughness_gq_m3 >= 0, "roughness_gq_m3",
-            config_.roughness_gq_m3, "must be finite and >= 0 [m^3] (0: from iso_class)");
-    const double gq = config_.roughness_gq_m3 > 0 ? config_.roughness_gq_m3 : iso8608_roughness(config_.iso_class);
-
-    // Grid over [0, duration + rear delay] plus two steps of margin for solver overshoot.
-    const double span_s = duration_s_ + rear_delay_s_;
-    const double steps = std::ceil(span_s / h) + 2.0;
-    if (!(steps < static_cast<double>(kMaxGridSamples))) {
-      bad_parameter("grid_step_s", num(h), "too small for a duration of " + num(span_s) + " s (more than " +
-                                               std::to_string(kMaxGridSamples) + " samples)");
-    }
-    const std::size_t n = static_cast<std::size_t>(steps) + 1;
-
-    // q' = -a q + beta w(t), a = 2 pi f0 = 2 pi cutoff v [1/s], beta = 2 pi n0 sqrt(Gq v).
-    // The road spectrum must be ISO 8608's one-sided Gd(n) = Gq (n0/n)^2 (n >> cutoff):
-    // one-sided spatial PSD = v * one-sided temporal PSD = v beta^2 |1/(a + i 2 pi n v)|^2 G_w
-    // -> Gq n0^2 / n^2 * G_w, so w must have a one-sided PSD G_w = 1, i.e. the autocorrelation
-    // E[w(t) w(t')] = delta(t - t') / 2 and an intensity S = beta^2 / 2 = 2 pi^2 n0^2 Gq v [m^2/s].
-    // (With unit two-sided white noise the road would be twice as rough as its class.)
-    // Exact discretization of the Ornstein-Uhlenbeck process on the grid:
-    //   q[k+1] = e^{-a h} q[k] + sqrt(S (1 - e^{-2 a h}) / (2 a)) N(0, 1),   q[0] = 0,
-    // stationary variance S / (2 a) = pi n0^2 Gq / (2 cutoff) [m^2] (class C: sigma = 19 mm).
-    const double a = 2.0 * kPi * config_.cutoff_per_m * v;
-    double intensity = 2.0 * kPi * kPi * kIsoN0PerM * kIsoN0PerM * gq * v;
-    if (config_.white_noise == "unit_intensity") {
-      intensity *= 2.0;
-    } else if (config_.white_noise != "iso8608") {
-      bad_parameter("white_noise", config_.white_noise, "must be iso8608 or unit_intensity");
-    }
-    const double decay = std::exp(-a * h);
-    const double step_variance = a > 0 ? intensity * (-std::expm1(-2.0 * a * h)) / (2.0 * a) : intensity * h;
-    const double noise_std = std::sqrt(step_variance);
-
-    std::mt19937_64 rng(config_.seed);
-    std::normal_distribution<double> normal(0.0, 1.0);
-    grid_dt_ = h;
-    grid_front_.resize(n);
-    grid_front_[0] = 0.0;  // the run starts on the reference level (no initial step for the plant)
-    for (std::size_t k = 1; k < n; ++k) grid_front_[k] = decay * grid_front_[k - 1] + noise_std * normal(rng);
+    build_random();
   } else if (type == "csv") {
-    if (config_.csv_path.empty()) bad_parameter("csv_path", "''", "a csv road needs a file");
-    CsvTrack track = read_csv_track(config_.csv_path);
-    if (track.layout == CsvLayout::Time) {
-      grid_t_ = std::move(track.col0);
-      grid_front_ = std::move(track.col1);
-      grid_rear_ = std::move(track.col2);
-      separate_rear_ = true;  // the recorded rear column is what the rear wheel sees
-    } else {
-      // Distance-based: the front wheel is at x = v t (x = 0 at t = 0).
-      grid_t_ = std::move(track.col0);
-      for (double& x : grid_t_) x /= v;
-      grid_front_ = std::move(track.col1);
-    }
-    front_breaks = {grid_t_.front(), grid_t_.back()};
+    front_breaks = build_csv();
   } else {
     bad_parameter("type", "'" + type + "'", "unknown road type (expected flat, bump, random or csv)");
   }
+  set_breakpoints(front_breaks);
+}
 
+std::vector<double> RoadProfile::build_bump() {
+  const double v = config_.speed_m_s;
+  require(std::isfinite(config_.bump_height_m) && config_.bump_height_m >= 0, "bump_height_m",
+          config_.bump_height_m, "must be finite and >= 0 [m]");
+  require(std::isfinite(config_.bump_length_m) && config_.bump_length_m > 0, "bump_length_m",
+          config_.bump_length_m, "must be finite and > 0 [m]");
+  require(std::isfinite(config_.bump_start_s) && config_.bump_start_s >= 0, "bump_start_s", config_.bump_start_s,
+          "must be finite and >= 0 [s]");
+  return {config_.bump_start_s, config_.bump_start_s + config_.bump_length_m / v};
+}
+
+void RoadProfile::build_random() {
+  const double v = config_.speed_m_s;
+  const double h = config_.grid_step_s;
+  require(std::isfinite(h) && h > 0, "grid_step_s", h, "must be finite and > 0 [s]");
+  require(std::isfinite(config_.cutoff_per_m) && config_.cutoff_per_m >= 0, "cutoff_per_m", config_.cutoff_per_m,
+          "must be finite and >= 0 [1/m]");
+  require(std::isfinite(config_.roughness_gq_m3) && config_.roughness_gq_m3 >= 0, "roughness_gq_m3",
+          config_.roughness_gq_m3, "must be finite and >= 0 [m^3] (0: from iso_class)");
+  const double gq = config_.roughness_gq_m3 > 0 ? config_.roughness_gq_m3 : iso8608_roughness(config_.iso_class);
+
+  // Grid over [0, duration + rear delay] plus two steps of margin for solver overshoot.
+  const double span_s = duration_s_ + rear_delay_s_;
+  const double steps = std::ceil(span_s / h) + 2.0;
+  if (!(steps < static_cast<double>(kMaxGridSamples))) {
+    bad_parameter("grid_step_s", num(h), "too small for a duration of " + num(span_s) + " s (more than " +
+                                             std::to_string(kMaxGridSamples) + " samples)");
+  }
+  const std::size_t n = static_cast<std::size_t>(steps) + 1;
+
+  // q' = -a q + beta w(t), a = 2 pi f0 = 2 pi cutoff v [1/s], beta = 2 pi n0 sqrt(Gq v).
+  // The road spectrum must be ISO 8608's one-sided Gd(n) = Gq (n0/n)^2 (n >> cutoff):
+  // one-sided spatial PSD = v * one-sided temporal PSD = v beta^2 |1/(a + i 2 pi n v)|^2 G_w
+  // -> Gq n0^2 / n^2 * G_w, so w must have a one-sided PSD G_w = 1, i.e. the autocorrelation
+  // E[w(t) w(t')] = delta(t - t') / 2 and an intensity S = beta^2 / 2 = 2 pi^2 n0^2 Gq v [m^2/s].
+  // (With unit two-sided white noise the road would be twice as rough as its class.)
+  // Exact discretization of the Ornstein-Uhlenbeck process on the grid:
+  //   q[k+1] = e^{-a h} q[k] + sqrt(S (1 - e^{-2 a h}) / (2 a)) N(0, 1),   q[0] = 0,
+  // stationary variance S / (2 a) = pi n0^2 Gq / (2 cutoff) [m^2] (class C: sigma = 19 mm).
+  const double a = 2.0 * kPi * config_.cutoff_per_m * v;
+  double intensity = 2.0 * kPi * kPi * kIsoN0PerM * kIsoN0PerM * gq * v;
+  if (config_.white_noise == "unit_intensity") {
+    intensity *= 2.0;
+  } else if (config_.white_noise != "iso8608") {
+    bad_parameter("white_noise", config_.white_noise, "must be iso8608 or unit_intensity");
+  }
+  const double decay = std::exp(-a * h);
+  const double step_variance = a > 0 ? intensity * (-std::expm1(-2.0 * a * h)) / (2.0 * a) : intensity * h;
+  const double noise_std = std::sqrt(step_variance);
+
+  std::mt19937_64 rng(config_.seed);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  grid_dt_ = h;
+  grid_front_.resize(n);
+  grid_front_[0] = 0.0;  // the run starts on the reference level (no initial step for the plant)
+  for (std::size_t k = 1; k < n; ++k) grid_front_[k] = decay * grid_front_[k - 1] + noise_std * normal(rng);
+}
+
+std::vector<double> RoadProfile::build_csv() {
+  const double v = config_.speed_m_s;
+  if (config_.csv_path.empty()) bad_parameter("csv_path", "''", "a csv road needs a file");
+  CsvTrack track = read_csv_track(config_.csv_path);
+  if (track.layout == CsvLayout::Time) {
+    grid_t_ = std::move(track.col0);
+    grid_front_ = std::move(track.col1);
+    grid_rear_ = std::move(track.col2);
+    separate_rear_ = true;  // the recorded rear column is what the rear wheel sees
+  } else {
+    // Distance-based: the front wheel is at x = v t (x = 0 at t = 0).
+    grid_t_ = std::move(track.col0);
+    for (double& x : grid_t_) x /= v;
+    grid_front_ = std::move(track.col1);
+  }
+  return {grid_t_.front(), grid_t_.back()};
+}
+
+void RoadProfile::set_breakpoints(const std::vector<double>& front_breaks) {
   for (double b : front_breaks) {
     breakpoints_.push_back(b);
     if (rear_delay_s_ > 0 && !separate_rear_) breakpoints_.push_back(b + rear_delay_s_);

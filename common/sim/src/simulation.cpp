@@ -122,117 +122,157 @@ CaseMetrics compute_metrics(const std::vector<SimRecord>& r, double record_rate_
   return m;
 }
 
+namespace {
+
+/// What both time modes of one case share.
+struct CaseSetup {
+  const Scenario& scenario;
+  const DesignResult& design;
+  const SimCase& sim_case;
+  HalfCarModel model;
+  RoadProfile road;
+  std::vector<FaultEvent> faults;
+  double fault_unit_n;
+  const std::atomic<bool>* stop;
+
+  /// Reads the stop flag (relaxed); once set, marks the result interrupted.
+  bool stop_requested(CaseResult& result) const {
+    if (stop && stop->load(std::memory_order_relaxed)) result.interrupted = true;
+    return result.interrupted;
+  }
+};
+
+/// The plant, Controller I and the observer integrated together by CVODE, recorded every
+/// record period; the diagnosis is updated at the record rate.
+void run_continuous(const CaseSetup& c, CaseResult& result) {
+  const Scenario& s = c.scenario;
+  const double Tr = 1.0 / s.record_rate_hz;
+  const long n_records = std::lround(s.duration_s * s.record_rate_hz);
+  ContinuousLoop loop(c.design, c.sim_case.controller);
+  PlantCore plant(c.model, s.plant, c.road, c.faults, &loop);
+  CompensationSwitch compensation(s.diagnosis, s.record_rate_hz, c.sim_case.controller, c.sim_case.compensation);
+  for (long k = 0; k < n_records && !c.stop_requested(result); ++k) {
+    const double t = k * Tr;
+    const double* xf = plant.feedback_state();
+    const double f_hat[2] = {xf[loop.states() - 2], xf[loop.states() - 1]};
+    // Continuous mode has no residual signal: the diagnosis always watches |f_hat|.
+    loop.set_compensation_weight(compensation.update(std::max(std::abs(f_hat[0]), std::abs(f_hat[1])), true));
+    SimRecord rec;
+    rec.y = plant.measurement();
+    Eigen::Vector2d uN, uC;
+    loop.parts(xf, rec.y.data(), uN, uC);
+    const Status stepped = plant.step_continuous(t, t + Tr);
+    if (!stepped) {
+      result.status = report_code(stepped);
+      break;
+    }
+    rec.t = t;
+    rec.truth = plant.truth();
+    rec.road_f = rec.truth.road_f;
+    rec.road_r = rec.truth.road_r;
+    rec.uN = {uN(0), uN(1)};
+    rec.uC = {uC(0), uC(1)};
+    rec.u = rec.truth.u_cmd;
+    rec.f_true = {rec.truth.fault_n[0] / c.fault_unit_n, rec.truth.fault_n[1] / c.fault_unit_n};
+    rec.f_hat = {f_hat[0], f_hat[1]};
+    rec.detected = compensation.detected();
+    rec.compensation_on = compensation.requested();
+    result.records.push_back(rec);
+  }
+  result.integrator_steps = plant.integrator_steps();
+}
+
+/// The record of one plant sub-step of the sampled loop.
+SimRecord sampled_record(double t0, const PlantTruth& truth, const std::array<double, kMeasurements>& y,
+                         const ControllerInput& in, const ControllerOutput& out, double fault_unit_n) {
+  SimRecord rec;
+  rec.t = t0;
+  rec.truth = truth;
+  rec.road_f = truth.road_f;
+  rec.road_r = truth.road_r;
+  rec.y = y;
+  rec.u = out.u;
+  rec.uN = out.uN;
+  rec.uC = out.uC;
+  rec.f_true = {truth.fault_n[0] / fault_unit_n, truth.fault_n[1] / fault_unit_n};
+  rec.f_hat = in.f_hat;
+  rec.detected = out.fault_detected;
+  rec.compensation_on = out.compensation_on;
+  return rec;
+}
+
+/// The cores stepped exactly as the distributed components step them: controller on y_k and
+/// f_hat_k, the plant over [kT, (k+1)T] (in sub-steps when recording faster than the loop),
+/// then the observer on y_k and u_k.
+void run_sampled(const CaseSetup& c, CaseResult& result) {
+  const Scenario& s = c.scenario;
+  PlantCore plant(c.model, s.plant, c.road, c.faults);
+  ObserverCore observer(c.design, s.rate_hz);
+  ControllerCore controller(c.design, s.rate_hz, s.diagnosis, c.sim_case.controller, c.sim_case.compensation);
+  const double T = 1.0 / s.rate_hz;
+  // Loop steps per record, or plant sub-steps per loop step when recording faster.
+  const long loop_per_record = std::max(1L, std::lround(s.record_rate_hz >= s.rate_hz ? 1.0 : s.rate_hz / s.record_rate_hz));
+  const long records_per_loop = std::max(1L, std::lround(s.record_rate_hz > s.rate_hz ? s.record_rate_hz / s.rate_hz : 1.0));
+  const long n_steps = std::lround(s.duration_s * s.rate_hz);
+  std::array<double, kMeasurements> y = plant.measurement();
+  ObserverOutput obs_out;
+  double residual_norm = 0;
+  for (long k = 0; k < n_steps && result.status == 0 && !c.stop_requested(result); ++k) {
+    const double t = k * T;
+    ControllerInput in;
+    in.y = y;
+    in.f_hat = observer.f_hat();
+    in.residual_norm = residual_norm;
+    ControllerOutput out;
+    const Status controlled = controller.step(in, t, out);
+    if (!controlled) {
+      result.status = report_code(controlled);  // non-finite measurement: stop, keep the valid prefix
+      break;
+    }
+    for (long sub = 0; sub < records_per_loop; ++sub) {
+      const double t0 = t + sub * T / records_per_loop;
+      // Step boundaries are k T exactly (the distributed plant computes them the same way).
+      const double t1 = sub + 1 == records_per_loop ? (k + 1) * T : t + (sub + 1) * T / records_per_loop;
+      const std::array<double, kMeasurements> y_now = sub == 0 ? y : plant.measurement();
+      const Status stepped = plant.step(out.u, t0, t1);
+      if (!stepped) {
+        result.status = report_code(stepped);
+        break;
+      }
+      if ((k % loop_per_record) == 0) result.records.push_back(sampled_record(t0, plant.truth(), y_now, in, out, c.fault_unit_n));
+    }
+    if (result.status != 0) break;
+    const Status observed = observer.step(y, out.u, obs_out);
+    if (!observed) {
+      result.status = report_code(observed);
+      break;
+    }
+    residual_norm = obs_out.residual_norm;
+    y = plant.measurement();
+  }
+  result.integrator_steps = plant.integrator_steps();
+}
+
+}  // namespace
+
 CaseResult run_case(const Scenario& s, const DesignResult& design, const SimCase& sim_case,
                     const std::atomic<bool>* stop) {
   check_rates(s.rate_hz, s.record_rate_hz);
   CaseResult result;
   result.sim_case = sim_case;
-  const HalfCarModel model = build_halfcar_model(design.config.vehicle);
-  const RoadProfile road(s.road, s.duration_s);
-  const std::vector<FaultEvent> faults = sim_case.fault ? s.faults : std::vector<FaultEvent>{};
-  const double fault_unit_n = design.config.design.fault_gain_n;
-  const double Tr = 1.0 / s.record_rate_hz;
-  const long n_records = std::lround(s.duration_s * s.record_rate_hz);
-  result.records.reserve(n_records);
-  auto stop_requested = [stop, &result]() {
-    if (stop && stop->load(std::memory_order_relaxed)) result.interrupted = true;
-    return result.interrupted;
-  };
-
+  const CaseSetup setup{s,
+                        design,
+                        sim_case,
+                        build_halfcar_model(design.config.vehicle),
+                        RoadProfile(s.road, s.duration_s),
+                        sim_case.fault ? s.faults : std::vector<FaultEvent>{},
+                        design.config.design.fault_gain_n,
+                        stop};
+  result.records.reserve(std::lround(s.duration_s * s.record_rate_hz));
   if (s.time_mode == TimeMode::Continuous) {
-    ContinuousLoop loop(design, sim_case.controller);
-    PlantCore plant(model, s.plant, road, faults, &loop);
-    CompensationSwitch compensation(s.diagnosis, s.record_rate_hz, sim_case.controller, sim_case.compensation);
-    for (long k = 0; k < n_records && !stop_requested(); ++k) {
-      const double t = k * Tr;
-      const double* xf = plant.feedback_state();
-      const double f_hat[2] = {xf[loop.states() - 2], xf[loop.states() - 1]};
-      // Continuous mode has no residual signal: the diagnosis always watches |f_hat|.
-      loop.set_compensation_weight(compensation.update(std::max(std::abs(f_hat[0]), std::abs(f_hat[1])), true));
-      SimRecord rec;
-      rec.y = plant.measurement();
-      Eigen::Vector2d uN, uC;
-      loop.parts(xf, rec.y.data(), uN, uC);
-      const Status stepped = plant.step_continuous(t, t + Tr);
-      if (!stepped) {
-        result.status = report_code(stepped);
-        break;
-      }
-      rec.t = t;
-      rec.truth = plant.truth();
-      rec.road_f = rec.truth.road_f;
-      rec.road_r = rec.truth.road_r;
-      rec.uN = {uN(0), uN(1)};
-      rec.uC = {uC(0), uC(1)};
-      rec.u = rec.truth.u_cmd;
-      rec.f_true = {rec.truth.fault_n[0] / fault_unit_n, rec.truth.fault_n[1] / fault_unit_n};
-      rec.f_hat = {f_hat[0], f_hat[1]};
-      rec.detected = compensation.detected();
-      rec.compensation_on = compensation.requested();
-      result.records.push_back(rec);
-    }
-    result.integrator_steps = plant.integrator_steps();
+    run_continuous(setup, result);
   } else {
-    PlantCore plant(model, s.plant, road, faults);
-    ObserverCore observer(design, s.rate_hz);
-    ControllerCore controller(design, s.rate_hz, s.diagnosis, sim_case.controller, sim_case.compensation);
-    const double T = 1.0 / s.rate_hz;
-    // Loop steps per record, or plant sub-steps per loop step when recording faster.
-    const long loop_per_record = std::max(1L, std::lround(s.record_rate_hz >= s.rate_hz ? 1.0 : s.rate_hz / s.record_rate_hz));
-    const long records_per_loop = std::max(1L, std::lround(s.record_rate_hz > s.rate_hz ? s.record_rate_hz / s.rate_hz : 1.0));
-    const long n_steps = std::lround(s.duration_s * s.rate_hz);
-    std::array<double, kMeasurements> y = plant.measurement();
-    ObserverOutput obs_out;
-    double residual_norm = 0;
-    for (long k = 0; k < n_steps && result.status == 0 && !stop_requested(); ++k) {
-      const double t = k * T;
-      ControllerInput in;
-      in.y = y;
-      in.f_hat = observer.f_hat();
-      in.residual_norm = residual_norm;
-      ControllerOutput out;
-      const Status controlled = controller.step(in, t, out);
-      if (!controlled) {
-        result.status = report_code(controlled);  // non-finite measurement: stop, keep the valid prefix
-        break;
-      }
-      for (long sub = 0; sub < records_per_loop; ++sub) {
-        const double t0 = t + sub * T / records_per_loop;
-        // Step boundaries are k T exactly (the distributed plant computes them the same way).
-        const double t1 = sub + 1 == records_per_loop ? (k + 1) * T : t + (sub + 1) * T / records_per_loop;
-        const std::array<double, kMeasurements> y_now = sub == 0 ? y : plant.measurement();
-        const Status stepped = plant.step(out.u, t0, t1);
-        if (!stepped) {
-          result.status = report_code(stepped);
-          break;
-        }
-        if ((k % loop_per_record) == 0) {
-          SimRecord rec;
-          rec.t = t0;
-          rec.truth = plant.truth();
-          rec.road_f = rec.truth.road_f;
-          rec.road_r = rec.truth.road_r;
-          rec.y = y_now;
-          rec.u = out.u;
-          rec.uN = out.uN;
-          rec.uC = out.uC;
-          rec.f_true = {rec.truth.fault_n[0] / fault_unit_n, rec.truth.fault_n[1] / fault_unit_n};
-          rec.f_hat = in.f_hat;
-          rec.detected = out.fault_detected;
-          rec.compensation_on = out.compensation_on;
-          result.records.push_back(rec);
-        }
-      }
-      if (result.status != 0) break;
-      const Status observed = observer.step(y, out.u, obs_out);
-      if (!observed) {
-        result.status = report_code(observed);
-        break;
-      }
-      residual_norm = obs_out.residual_norm;
-      y = plant.measurement();
-    }
-    result.integrator_steps = plant.integrator_steps();
+    run_sampled(setup, result);
   }
   result.metrics = compute_metrics(result.records, s.record_rate_hz);
   return result;

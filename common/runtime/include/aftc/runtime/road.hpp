@@ -91,6 +91,11 @@ class RoadProfile {
 
  private:
   double front_at(double t) const noexcept;
+  std::vector<double> build_bump();  ///< checks the bump, returns its front breakpoints
+  void build_random();               ///< the seeded grid of the random road
+  std::vector<double> build_csv();   ///< reads the track, returns its front breakpoints
+  /// Front breakpoints, their rear copies, within [0, duration], sorted and unique.
+  void set_breakpoints(const std::vector<double>& front_breaks);
   RoadConfig config_;
   double duration_s_ = 0;
   double rear_delay_s_ = 0;
