@@ -15,6 +15,9 @@ add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-Wall> $<$<COMPILE_LANGUAGE:CXX>:-
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/common/cmake)
 include(AftcDependencies)
+# Installation layout (cmake --install BUILD --prefix P): executables in P/bin, their data in
+# P/share/aftc, the documentation in P/share/doc/aftc.
+include(GNUInstallDirs)
 
 enable_testing()
 

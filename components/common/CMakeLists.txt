@@ -1,4 +1,9 @@
-# Shared process helpers of the aftc executables (options, signals, logging, exit codes).
-add_library(aftc_component STATIC process.cpp)
+# Shared process helpers of the aftc executables (options, signals, logging, exit codes) and the
+# data directory lookup (data_dir.hpp).
+add_library(aftc_component STATIC process.cpp data_dir.cpp)
 target_link_libraries(aftc_component PUBLIC aftc_dds aftc_sim CLI11::CLI11 spdlog::spdlog)
-target_compile_definitions(aftc_component PUBLIC AFTC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The data directory of an installation relative to its executables (GNUInstallDirs), and the
+# one of the build tree: deploy/ of these sources.
+file(RELATIVE_PATH AFTC_INSTALL_DATA_REL "${CMAKE_INSTALL_FULL_BINDIR}" "${CMAKE_INSTALL_FULL_DATADIR}/aftc")
+target_compile_definitions(aftc_component PRIVATE
+  AFTC_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/deploy" AFTC_INSTALL_DATA_REL="${AFTC_INSTALL_DATA_REL}")

@@ -12,10 +12,7 @@
 
 #include "aftc/config/config_error.hpp"
 #include "aftc/design/gains_file.hpp"
-
-#ifndef AFTC_SOURCE_DIR
-#define AFTC_SOURCE_DIR "."
-#endif
+#include "data_dir.hpp"
 
 namespace aftc::app {
 
@@ -45,12 +42,13 @@ bool sleep_unless_stopped(double seconds) {
   return !stop_requested();
 }
 
-std::string default_qos_file() { return std::string(AFTC_SOURCE_DIR) + "/deploy/qos/aftc_qos.xml"; }
+std::string default_qos_file() { return data_file("qos/aftc_qos.xml", "default QoS profiles", "--qos"); }
 
 void add_common_options(CLI::App& app, CommonOptions& o) {
   app.add_option("--domain", o.domain, "DDS domain id")->check(CLI::Range(0, 232));
   app.add_option("--vehicle-id", o.vehicle_id, "vehicle id (topic key)")->check(CLI::Range(0u, 1000000u));
-  app.add_option("--qos", o.qos_file, "QoS XML profiles (default: deploy/qos/aftc_qos.xml)")->check(CLI::ExistingFile);
+  app.add_option("--qos", o.qos_file, "QoS XML profiles (default: qos/aftc_qos.xml of the data directory)")
+      ->check(CLI::ExistingFile);
   app.add_option("--topic-prefix", o.topic_prefix, "topic name prefix (tests use unique ones)");
   app.add_option("--config", o.config, "vehicle/design YAML")->check(CLI::ExistingFile);
   app.add_option("--gains", o.gains, "gains file from aftc-design (default: synthesize at start)")->check(CLI::ExistingFile);
@@ -68,6 +66,7 @@ void add_common_options(CLI::App& app, CommonOptions& o) {
                  "with --security: the identity (subdirectory of DIR) to use (default: the component's name)");
   app.add_option("--log-level", o.log_level, "trace|debug|info|warn|error")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
+  app.footer(data_dir_description() + ". AFTC_DATA_DIR=DIR overrides it.");
 }
 
 void setup_logging(const std::string& component, const std::string& level) {
@@ -79,6 +78,9 @@ dds::ParticipantOptions participant_options(const CommonOptions& o, const std::s
   dds::ParticipantOptions p;
   p.domain_id = o.domain;
   p.qos_file = o.qos_file.empty() ? default_qos_file() : o.qos_file;
+  // Which file: the supervisor's subcommands print their results on stdout, hence debug there.
+  spdlog::log(component == "supervisor" ? spdlog::level::debug : spdlog::level::info, "QoS profiles: {} ({})", p.qos_file,
+              o.qos_file.empty() ? "default; data directory: " + data_dir().origin : std::string("--qos"));
   p.name = "aftc-" + component;
   p.topic_prefix = o.topic_prefix;
   p.security_dir = o.security_dir;
@@ -163,6 +165,10 @@ int run_guarded(const std::string& component, const std::function<int()>& body) 
   try {
     return body();
   } catch (const ConfigError& e) {
+    spdlog::error("{}", e.what());
+    std::fprintf(stderr, "aftc-%s: error: %s\n", component.c_str(), e.what());
+    return kExitUsage;
+  } catch (const DataFileError& e) {
     spdlog::error("{}", e.what());
     std::fprintf(stderr, "aftc-%s: error: %s\n", component.c_str(), e.what());
     return kExitUsage;

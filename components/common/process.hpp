@@ -32,7 +32,7 @@ bool sleep_unless_stopped(double seconds);
 struct CommonOptions {
   int domain = 0;
   unsigned vehicle_id = 1;
-  std::string qos_file;       ///< default: <source>/deploy/qos/aftc_qos.xml
+  std::string qos_file;       ///< default: default_qos_file()
   std::string topic_prefix = "aftc";
   std::string config;         ///< vehicle YAML (default: paper Table 1)
   std::string gains;          ///< gains file (default: synthesize at start)
@@ -78,14 +78,16 @@ DesignResult load_design(const CommonOptions& o, const VehicleConfig& vehicle);
 /// an acceptable one clears the last refusal and returns false.
 bool refuse_run_control(const aftc_msgs::RunControl& control, aftc_msgs::ComponentHealth& health, double loop_rate_hz);
 
-/// The default QoS file shipped with the sources.
+/// The default QoS file: qos/aftc_qos.xml of the data directory (data_dir.hpp: $AFTC_DATA_DIR,
+/// else the installation's share/aftc, else the source tree's deploy/); throws DataFileError
+/// (exit 2) naming the paths tried when it is not there.
 std::string default_qos_file();
 
 /// Parses argv with CLI11; returns -1 to continue, else the exit code (help: 0, errors: 2).
 int parse(CLI::App& app, int argc, char** argv);
 
-/// Runs `body` and maps exceptions to exit codes with a clear message: ConfigError and
-/// CLI/DDS profile errors -> 2, others -> 1.
+/// Runs `body` and maps exceptions to exit codes with a clear message: ConfigError, a missing
+/// default file (DataFileError) and CLI/DDS profile errors -> 2, others -> 1.
 int run_guarded(const std::string& component, const std::function<int()>& body);
 
 }  // namespace aftc::app
