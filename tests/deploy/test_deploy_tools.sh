@@ -32,9 +32,10 @@ done
 timeout 20 "$BUILD/components/supervisor/aftc-supervisor" --qos "$WORK/peers.xml" --domain 104 --wait 0.5 status > "$WORK/status.out" 2>&1 \
   && fail "status found components on an empty domain" || [ $? -eq 3 ] || { cat "$WORK/status.out"; fail "the unicast-peers profile does not load"; }
 
-# install.sh staged below a directory: executables, units, and a complete /etc/aftc/<instance>.
+# install.sh staged below a directory: the installation (cmake --install), units, and a complete /etc/aftc/<instance>.
 "$SRC/deploy/systemd/install.sh" --build "$BUILD" --root "$WORK/root" car1 > /dev/null
 for f in usr/local/bin/aftc-plant usr/local/bin/aftc-supervisor etc/systemd/system/aftc-plant@.service \
+         usr/local/share/aftc/qos/aftc_qos.xml usr/local/share/doc/aftc/README.md \
          etc/aftc/car1/aftc.env etc/aftc/car1/qos.xml etc/aftc/car1/scenario.yaml etc/aftc/car1/gains.yaml; do
   [ -s "$WORK/root/$f" ] || fail "install.sh --root did not write $f"
 done
