@@ -28,3 +28,6 @@ add_subdirectory(bench)
 if(AFTC_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
+
+# cpack -G DEB: the Debian package of the installation above, prefix /usr.
+include(AftcPackaging)
