@@ -88,6 +88,13 @@ set_tests_properties(dds.multihost PROPERTIES LABELS "multiprocess;multihost" TI
 
 add_test(NAME deploy.tools COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy/test_deploy_tools.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(deploy.tools PROPERTIES LABELS deploy TIMEOUT 120 SKIP_RETURN_CODE 77)
+# An installation (cmake --install, moved elsewhere) runs on its own files: design and a short
+# lockstep run over DDS (domain 140) from PREFIX/share/aftc, never from the source tree.
+add_test(NAME deploy.install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy/test_install.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 140)
+set_tests_properties(deploy.install PROPERTIES LABELS deploy TIMEOUT 300)
+# cpack -G DEB: the package's files and Depends line (dpkg-deb only, nothing installed).
+add_test(NAME deploy.deb COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy/test_deb.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(deploy.deb PROPERTIES LABELS deploy TIMEOUT 300 SKIP_RETURN_CODE 77)
 
 # libFuzzer over the config/scenario/gains parsers and the sample handling (clang + ASan, a
 # separate build), bounded in time; crashes found are fixed and kept in tests/fuzz/regressions/.
