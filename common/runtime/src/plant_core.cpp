@@ -210,22 +210,26 @@ int PlantCore::integrate(double t0, double t1, bool continuous) noexcept {
     const double limit = config_.force_limit_n;
     return config_.saturation ? std::array<double, 2>{std::clamp(u[0], -limit, limit), std::clamp(u[1], -limit, limit)} : u;
   };
-  faults_.advance_to(t0, actuator_now());
+  // Time comparisons use kTimeToleranceS: an event or breakpoint that close to the current time
+  // is applied now, one that close to t1 is left to the next step (which applies it at its
+  // start), so no interval shorter than the tolerance is ever handed to the integrator.
+  constexpr double tol = kTimeToleranceS;
+  faults_.advance_to(t0 + tol, actuator_now());
   int flag = ode_->reset(t0, z_.data());
   if (flag < 0) return flag;
   double t = t0;
   while (t < t1) {
     double t_next = t1;
     const double fault_t = faults_.next_event_time();
-    if (fault_t > t && fault_t < t_next) t_next = fault_t;
+    if (fault_t > t + tol && fault_t < t_next - tol) t_next = fault_t;
     for (double b : road_.breakpoints()) {
-      if (b > t && b < t_next) t_next = b;
+      if (b > t + tol && b < t_next - tol) t_next = b;
     }
     flag = ode_->advance(t_next, z_.data());
     if (flag < 0) return flag;
     t = t_next;
     if (t < t1) {
-      faults_.advance_to(t, actuator_now());
+      faults_.advance_to(t + tol, actuator_now());
       flag = ode_->reset(t, z_.data());
       if (flag < 0) return flag;
     }
@@ -235,7 +239,7 @@ int PlantCore::integrate(double t0, double t1, bool continuous) noexcept {
 
 Status PlantCore::step(const std::array<double, 2>& u_cmd, double t0, double t1) noexcept {
   if (feedback_) return Status::InvalidInterval("sampled step on a plant with continuous feedback");
-  if (!(t1 > t0)) return Status::InvalidInterval("step interval is empty or reversed");
+  if (!(t1 - t0 > kTimeToleranceS)) return Status::InvalidInterval("step interval is empty, reversed or shorter than the time tolerance");
   if (!std::isfinite(u_cmd[0]) || !std::isfinite(u_cmd[1])) return Status::InvalidInput("command is not finite");
   u_held_ = u_cmd;
   t_ = t0;
@@ -243,7 +247,7 @@ Status PlantCore::step(const std::array<double, 2>& u_cmd, double t0, double t1)
     // Truth at t0 after processing events due at t0.
     std::array<double, 2> act = u_cmd;
     if (config_.actuator_lag) act = {z_[kStates], z_[kStates + 1]};
-    faults_.advance_to(t0, act);
+    faults_.advance_to(t0 + kTimeToleranceS, act);
     std::array<double, kMaxStates> dz{};
     derivatives(t0, z_.data(), u_cmd, dz.data(), &truth_);
   }
@@ -256,9 +260,9 @@ Status PlantCore::step(const std::array<double, 2>& u_cmd, double t0, double t1)
 
 Status PlantCore::step_continuous(double t0, double t1) noexcept {
   if (!feedback_) return Status::InvalidInterval("continuous step on a plant without feedback");
-  if (!(t1 > t0)) return Status::InvalidInterval("step interval is empty or reversed");
+  if (!(t1 - t0 > kTimeToleranceS)) return Status::InvalidInterval("step interval is empty, reversed or shorter than the time tolerance");
   t_ = t0;
-  faults_.advance_to(t0, command_at(z_.data()));
+  faults_.advance_to(t0 + kTimeToleranceS, command_at(z_.data()));
   truth_ = truth_now({0, 0});
   const int flag = integrate(t0, t1, true);
   if (flag < 0) return Status::IntegrationFailed(flag, "CVODE failed");

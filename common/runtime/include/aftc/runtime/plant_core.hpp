@@ -28,6 +28,10 @@
 
 namespace aftc {
 
+/// Two times closer than this are the same time for the plant [s]: fault events, road
+/// breakpoints and step ends (double rounding puts e.g. a bump's end 2e-16 s before a step end).
+constexpr double kTimeToleranceS = 1e-9;
+
 struct PlantConfig {
   OdeTolerances tolerances;
   bool saturation = false;
