@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "aftc/runtime/fault_schedule.hpp"
-#include "alloc_counter.hpp"
+#include "../alloc_counter.hpp"
 
 using namespace aftc;
 

@@ -7,7 +7,7 @@
 #include "aftc/model/discretize.hpp"
 #include "aftc/runtime/ode_integrator.hpp"
 #include "aftc/runtime/plant_core.hpp"
-#include "alloc_counter.hpp"
+#include "../alloc_counter.hpp"
 
 using namespace aftc;
 

@@ -8,8 +8,8 @@
 #include "aftc/runtime/observer_core.hpp"
 #include "aftc/design/observer_synthesis.hpp"
 #include "aftc/sim/simulation.hpp"
-#include "alloc_counter.hpp"
-#include "design_fixture.hpp"
+#include "../alloc_counter.hpp"
+#include "../design_fixture.hpp"
 
 using namespace aftc;
 using aftc::test::paper_design;

@@ -8,7 +8,7 @@
 
 #include "aftc/config/config_error.hpp"
 #include "aftc/design/gains_file.hpp"
-#include "design_fixture.hpp"
+#include "../design_fixture.hpp"
 
 using namespace aftc;
 using aftc::test::paper_design;

@@ -6,7 +6,7 @@
 
 #include "aftc/model/discretize.hpp"
 #include "aftc/design/observer_synthesis.hpp"
-#include "design_fixture.hpp"
+#include "../design_fixture.hpp"
 
 using namespace aftc;
 

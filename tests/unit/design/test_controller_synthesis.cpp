@@ -6,7 +6,7 @@
 #include "aftc/design/controller_synthesis.hpp"
 #include "aftc/model/discretize.hpp"
 #include "aftc/design/observer_synthesis.hpp"
-#include "design_fixture.hpp"
+#include "../design_fixture.hpp"
 
 using namespace aftc;
 using aftc::test::paper_design;
