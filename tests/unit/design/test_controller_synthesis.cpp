@@ -1,11 +1,10 @@
-// Controller I and observer synthesis: verified results, the known traps, the observer's
-// convergence on a constant actuator offset.
+// Controller I synthesis (weighted H-infinity, verified gamma bisection): the generalised
+// plant, verified results and the known traps.
 #include <gtest/gtest.h>
 
-#include "aftc/config/config_error.hpp"
+#include <cmath>
+
 #include "aftc/design/controller_synthesis.hpp"
-#include "aftc/model/discretize.hpp"
-#include "aftc/design/observer_synthesis.hpp"
 #include "../design_fixture.hpp"
 
 using namespace aftc;
@@ -92,59 +91,4 @@ TEST(ControllerSynthesis, ResultIndependentOfRegularisationScale) {
   cfg.eps_reg = 1e-2;
   const HinfResult r = synthesize_hinf_controller(model(), M50, cfg);
   EXPECT_NEAR(r.gamma_opt, paper_design().gamma_opt, 1e-3 * r.gamma_opt);
-}
-
-TEST(ObserverSynthesis, RiccatiObserverVerified) {
-  const DesignResult& d = paper_design();
-  EXPECT_EQ(d.L.rows(), 10);
-  EXPECT_EQ(d.L.cols(), 4);
-  EXPECT_LT(d.observer_poles.max_real, 0.0);
-  EXPECT_LT(d.observer_norm_verified, 0.8);
-  EXPECT_GT(d.observer_norm_verified, 0.0);
-  EXPECT_NEAR(d.observer_norm_sweep, d.observer_norm_verified, 1e-3 * d.observer_norm_verified);
-}
-
-TEST(ObserverSynthesis, BetaBelowTheAchievableBoundIsRefused) {
-  const AugmentedFaultModel aug = build_augmented_fault_model(model(), M50);
-  ObserverDesignConfig cfg;
-  cfg.beta = 1e-4;
-  EXPECT_THROW(synthesize_observer(aug, cfg), DesignError);
-}
-
-TEST(ObserverSynthesis, ObserverConvergesToAConstantActuatorOffset) {
-  // Plant with a constant offset f = [2, -1] fault units (100 N, -50 N), u = 0, flat road;
-  // the sampled observer (exact ZOH at 1 kHz) must find it.
-  const DesignResult& d = paper_design();
-  const AugmentedFaultModel aug = build_augmented_fault_model(model(), d.M);
-  const double T = 1e-3;
-  const DiscreteStateSpace plant = discretize_zoh(StateSpace{aug.Aef, aug.Bef, aug.Ce, Matrix::Zero(4, 2)}, T);
-  const DiscreteStateSpace obs = discretize_zoh(observer_state_space(aug, d.L), T);
-  Vector s = Vector::Zero(10);
-  s(8) = 2.0;
-  s(9) = -1.0;
-  Vector s_hat = Vector::Zero(10);
-  Vector in = Vector::Zero(6);
-  for (int k = 0; k < 3000; ++k) {
-    in.tail(4) = aug.Ce * s;
-    s_hat = obs.Ad * s_hat + obs.Bd * in;
-    s = plant.Ad * s;
-  }
-  EXPECT_NEAR(s_hat(8), 2.0, 1e-3);
-  EXPECT_NEAR(s_hat(9), -1.0, 1e-3);
-}
-
-TEST(Verification, TamperedGainsAreRejected) {
-  DesignResult d = paper_design();
-  d.L *= 0.0;  // observer without correction: marginal fault modes
-  EXPECT_THROW(verify_design(d), DesignError);
-  DesignResult k = paper_design();
-  k.K.Cc *= -5.0;
-  EXPECT_THROW(verify_design(k), DesignError);
-}
-
-TEST(Verification, SampledLoopsStableAt1kHz) {
-  const SampledFigures f = sampled_figures(paper_design(), 1000.0);
-  EXPECT_LT(f.controller_loop_spectral_radius, 1.0);
-  EXPECT_LT(f.observer_spectral_radius, 1.0);
-  EXPECT_THROW(sampled_figures(paper_design(), 0.0), std::invalid_argument);
 }
