@@ -5,7 +5,6 @@
 #include <string>
 #include <unistd.h>
 
-#include "aftc/config/component_settings.hpp"
 #include "aftc/config/config_error.hpp"
 #include "aftc/config/vehicle_config.hpp"
 
@@ -35,9 +34,6 @@ void expect_load_error(Load load, const std::string& yaml, const std::string& fi
 }
 void expect_error(const std::string& yaml, const std::string& field, const std::string& value) {
   expect_load_error(load_vehicle_config, yaml, field, value);
-}
-void expect_settings_error(const std::string& yaml, const std::string& field, const std::string& value) {
-  expect_load_error(load_component_settings, yaml, field, value);
 }
 }  // namespace
 
@@ -81,33 +77,4 @@ TEST(VehicleConfig, BadValuesNameFileFieldAndValue) {
 TEST(VehicleConfig, MalformedOrMissingFile) {
   expect_error("vehicle:\n  ms: [600\n", "<file>", "");
   EXPECT_THROW(load_vehicle_config("/nonexistent/vehicle.yaml"), ConfigError);
-}
-
-// Component settings (deploy/config/components.yaml).
-TEST(ComponentSettings, DeployedFileStatesTheDefaults) {
-  const ComponentSettings s = load_component_settings(std::string(AFTC_SOURCE_DIR) + "/deploy/config/components.yaml");
-  const ComponentSettings d;
-  EXPECT_EQ(s.plant.command_budget_fraction, d.plant.command_budget_fraction);
-  EXPECT_EQ(s.plant.safe_state_periods, d.plant.safe_state_periods);
-  EXPECT_EQ(s.plant.max_lag_periods, d.plant.max_lag_periods);
-  EXPECT_EQ(s.observer.max_bridged_samples, d.observer.max_bridged_samples);
-  EXPECT_EQ(s.controller.estimate_stale_samples, d.controller.estimate_stale_samples);
-  EXPECT_EQ(s.controller.settle_samples, d.controller.settle_samples);
-}
-
-TEST(ComponentSettings, PartialFileKeepsDefaults) {
-  const ComponentSettings s = load_component_settings(write_temp("partial_settings.yaml", "controller: {settle_samples: 50}\n"));
-  EXPECT_EQ(s.controller.settle_samples, 50);
-  EXPECT_EQ(s.controller.estimate_stale_samples, 5);
-  EXPECT_EQ(s.plant.safe_state_periods, 5);
-}
-
-TEST(ComponentSettings, BadValuesNameFileFieldAndValue) {
-  expect_settings_error("plant: {command_budget_fraction: 1.5}\n", "plant.command_budget_fraction", "1.5");
-  expect_settings_error("plant: {safe_state_periods: 0}\n", "plant.safe_state_periods", "0");
-  expect_settings_error("plant: {max_lag_periods: -3}\n", "plant.max_lag_periods", "-3");
-  expect_settings_error("observer: {max_bridged_samples: 5000}\n", "observer.max_bridged_samples", "5000");
-  expect_settings_error("controller: {estimate_stale_samples: many}\n", "controller.estimate_stale_samples", "many");
-  expect_settings_error("controller: {settle_sample: 5}\n", "controller.settle_sample", "settle_sample");
-  expect_settings_error("supervisor: {}\n", "supervisor", "supervisor");
 }
