@@ -1,4 +1,5 @@
-// Vehicle/design YAML loading and validation: every bad input names file, field and value.
+// Vehicle/design YAML loading and validation (the controller method included): every bad input
+// names file, field and value.
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -35,6 +36,7 @@ void expect_load_error(Load load, const std::string& yaml, const std::string& fi
 void expect_error(const std::string& yaml, const std::string& field, const std::string& value) {
   expect_load_error(load_vehicle_config, yaml, field, value);
 }
+std::string temp(const std::string& name) { return testing::TempDir() + "/" + std::to_string(getpid()) + "_" + name; }
 }  // namespace
 
 TEST(VehicleConfig, DeployedFileEqualsPaperTable1) {
@@ -77,4 +79,27 @@ TEST(VehicleConfig, BadValuesNameFileFieldAndValue) {
 TEST(VehicleConfig, MalformedOrMissingFile) {
   expect_error("vehicle:\n  ms: [600\n", "<file>", "");
   EXPECT_THROW(load_vehicle_config("/nonexistent/vehicle.yaml"), ConfigError);
+}
+
+TEST(ComfortDesign, ConfigSelectsTheMethod) {
+  const VehicleConfig shipped = load_vehicle_config(std::string(AFTC_SOURCE_DIR) + "/deploy/config/vehicle-comfort.yaml");
+  EXPECT_EQ(shipped.design.controller.method, ControllerMethod::IsoH2);
+  EXPECT_EQ(shipped.vehicle, VehicleParams{});
+  const VehicleConfig paper = load_vehicle_config(std::string(AFTC_SOURCE_DIR) + "/deploy/config/vehicle.yaml");
+  EXPECT_EQ(paper.design.controller.method, ControllerMethod::PaperHinf);  // the paper's studies stay the paper's
+  const std::string bad = temp("bad_method.yaml");
+  std::ofstream(bad) << "design:\n  controller:\n    method: lqr\n";
+  try {
+    load_vehicle_config(bad);
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.field(), "design.controller.method");
+    EXPECT_NE(std::string(e.what()).find("lqr"), std::string::npos);
+  }
+  const std::string typo = temp("bad_iso.yaml");
+  std::ofstream(typo) << "design:\n  controller:\n    iso:\n      comfort_ref: 1\n";
+  EXPECT_THROW(load_vehicle_config(typo), ConfigError);
+  const std::string negative = temp("bad_iso_value.yaml");
+  std::ofstream(negative) << "design:\n  controller:\n    iso:\n      max_tyre_load_vs_passive: -1\n";
+  EXPECT_THROW(load_vehicle_config(negative), ConfigError);
 }

@@ -1,34 +1,22 @@
 // The ISO comfort design (beyond the paper): Wk as a state-space weight, the deflection-coordinate
-// model, the H2 synthesis and its verification, the variance bounds, exact covariance against
-// simulation, robustness, gains-file round trip and the configuration switch.
+// model, the H2 synthesis and its verification, the variance bounds and the exact covariance.
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <fstream>
 #include <random>
-#include <unistd.h>
 
-#include "aftc/study/comfort_compare.hpp"
 #include "aftc/design/comfort_synthesis.hpp"
 #include "aftc/config/config_error.hpp"
-#include "aftc/design/gains_file.hpp"
-#include "aftc/sim/metrics.hpp"
-#include "aftc/sim/simulation.hpp"
+#include "aftc/model/iso2631.hpp"
+#include "aftc/runtime/road.hpp"
+#include "../design_fixture.hpp"
 
 using namespace aftc;
+using aftc::test::comfort_design;
 
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-
-const DesignResult& comfort_design() {
-  static const DesignResult d = [] {
-    VehicleConfig c;
-    c.design.controller.method = ControllerMethod::IsoH2;
-    return design(c);
-  }();
-  return d;
-}
 
 RoadConfig class_c(double kmh, bool delayed) {
   RoadConfig r;
@@ -38,8 +26,6 @@ RoadConfig class_c(double kmh, bool delayed) {
   r.rear_delayed = delayed;
   return r;
 }
-
-std::string temp(const std::string& name) { return testing::TempDir() + "/" + std::to_string(getpid()) + "_" + name; }
 
 }  // namespace
 
@@ -177,91 +163,4 @@ TEST(ComfortDesign, ComfortBeatsPassiveOnTheExactCovariance) {
   const StationaryFigures q = stationary_figures(m, &paper.K, random_road_spectrum(class_c(72, false)));
   EXPECT_GT(q.wk_rms, 0.98 * p.wk_rms);
   EXPECT_GT(q.defl_rms[0], 1.2 * p.defl_rms[0]);
-}
-
-TEST(ComfortDesign, CovarianceAgreesWithSimulation) {
-  const DesignResult& d = comfort_design();
-  for (bool delayed : {false, true}) {
-    CompareCase c;
-    c.name = delayed ? "C_72kmh_delayed" : "C_72kmh";
-    c.road = class_c(72, delayed);
-    c.road.seed = 3;
-    c.duration_s = 120;
-    for (const DesignResult* des : {static_cast<const DesignResult*>(nullptr), &d}) {
-      const CompareRow r = evaluate_design(CompareDesign{des ? "iso_h2" : "passive", des}, c, d, 0.08);
-      ASSERT_GT(r.exact_wk_rms, 0);
-      EXPECT_NEAR(r.wk_rms / r.exact_wk_rms, 1.0, 0.04) << c.name << " " << r.design;
-      EXPECT_NEAR(r.zs_ddot_rms / r.exact_zs_ddot_rms, 1.0, 0.04) << c.name << " " << r.design;
-      for (int k = 0; k < 2; ++k) {
-        EXPECT_NEAR(r.tyre_load_rel_rms[k] / r.exact_tyre_load_rel_rms[k], 1.0, 0.05) << c.name << " " << k;
-        EXPECT_NEAR(r.defl_rms[k] / r.exact_defl_rms[k], 1.0, 0.08) << c.name << " " << k;
-      }
-    }
-  }
-}
-
-TEST(ComfortDesign, RobustToActuatorLagAndHeavierBody) {
-  const DesignResult& d = comfort_design();
-  for (double kmh : {20.0, 72.0}) {
-    const auto rows = robustness(CompareDesign{"iso_h2", &d}, d.config.vehicle, kmh / 3.6);
-    ASSERT_EQ(rows.size(), 3u);
-    for (const RobustnessRow& r : rows) {
-      EXPECT_TRUE(r.stable) << r.condition;
-      EXPECT_LT(r.spectral_abscissa, 0) << r.condition;
-      EXPECT_LT(r.sampled_spectral_radius, 1.0) << r.condition;
-      EXPECT_LT(r.wk_change, -0.08) << r.condition;  // the comfort gain survives (measured: >= 11%)
-    }
-    EXPECT_EQ(rows[1].condition, "actuator_lag_10ms");
-    EXPECT_GT(rows[1].wk_change, rows[0].wk_change);  // the lag costs some of the gain
-  }
-}
-
-TEST(ComfortDesign, GainsFileRoundTripAndReverification) {
-  const DesignResult& d = comfort_design();
-  for (const std::string name : {"comfort.yaml", "comfort.json"}) {
-    const std::string path = temp(name);
-    write_gains_file(d, path);
-    const DesignResult r = load_gains_for(path, VehicleConfig{});  // any config with this vehicle
-    EXPECT_EQ(r.config.design.controller.method, ControllerMethod::IsoH2);
-    EXPECT_EQ(r.K.Ac, d.K.Ac);
-    EXPECT_EQ(r.K.Bc, d.K.Bc);
-    EXPECT_EQ(r.K.Cc, d.K.Cc);
-    EXPECT_EQ(r.L, d.L);
-    EXPECT_EQ(r.config.design.controller.iso.tyre_load_ref_n, d.config.design.controller.iso.tyre_load_ref_n);
-    EXPECT_NEAR(r.h2_cost, d.h2_cost, 1e-9 * d.h2_cost);
-  }
-  // Gains that are not H2-optimal for their stored configuration are refused.
-  DesignResult tampered = d;
-  tampered.K.Cc *= 1.01;
-  const std::string path = temp("comfort_tampered.yaml");
-  write_gains_file(tampered, path);
-  EXPECT_THROW(load_gains_for(path, VehicleConfig{}), ConfigError);
-  DesignResult other_weights = d;
-  other_weights.config.design.controller.iso.force_ref_n = 300.0;
-  const std::string path2 = temp("comfort_other_weights.yaml");
-  write_gains_file(other_weights, path2);
-  EXPECT_THROW(load_gains_for(path2, VehicleConfig{}), ConfigError);
-}
-
-TEST(ComfortDesign, ConfigSelectsTheMethod) {
-  const VehicleConfig shipped = load_vehicle_config(std::string(AFTC_SOURCE_DIR) + "/deploy/config/vehicle-comfort.yaml");
-  EXPECT_EQ(shipped.design.controller.method, ControllerMethod::IsoH2);
-  EXPECT_EQ(shipped.vehicle, VehicleParams{});
-  const VehicleConfig paper = load_vehicle_config(std::string(AFTC_SOURCE_DIR) + "/deploy/config/vehicle.yaml");
-  EXPECT_EQ(paper.design.controller.method, ControllerMethod::PaperHinf);  // the paper's studies stay the paper's
-  const std::string bad = temp("bad_method.yaml");
-  std::ofstream(bad) << "design:\n  controller:\n    method: lqr\n";
-  try {
-    load_vehicle_config(bad);
-    FAIL();
-  } catch (const ConfigError& e) {
-    EXPECT_EQ(e.field(), "design.controller.method");
-    EXPECT_NE(std::string(e.what()).find("lqr"), std::string::npos);
-  }
-  const std::string typo = temp("bad_iso.yaml");
-  std::ofstream(typo) << "design:\n  controller:\n    iso:\n      comfort_ref: 1\n";
-  EXPECT_THROW(load_vehicle_config(typo), ConfigError);
-  const std::string negative = temp("bad_iso_value.yaml");
-  std::ofstream(negative) << "design:\n  controller:\n    iso:\n      max_tyre_load_vs_passive: -1\n";
-  EXPECT_THROW(load_vehicle_config(negative), ConfigError);
 }

@@ -1,4 +1,5 @@
-// Gains files: exact round trip (YAML and JSON), refusal of mismatched or damaged files.
+// Gains files: exact round trip (YAML and JSON) of the paper's and the comfort design, refusal
+// of mismatched, damaged or tampered files.
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -11,6 +12,7 @@
 #include "../design_fixture.hpp"
 
 using namespace aftc;
+using aftc::test::comfort_design;
 using aftc::test::paper_design;
 
 namespace {
@@ -106,4 +108,31 @@ TEST(GainsFile, TamperedGainsFailVerification) {
   EXPECT_NO_THROW(read_gains_file(path));  // well-formed
   EXPECT_THROW(load_gains_for(path, VehicleConfig{}), ConfigError);
   EXPECT_NE(slurp(path).find("\"Ac\""), std::string::npos);
+}
+
+TEST(ComfortDesign, GainsFileRoundTripAndReverification) {
+  const DesignResult& d = comfort_design();
+  for (const std::string name : {"comfort.yaml", "comfort.json"}) {
+    const std::string path = temp(name);
+    write_gains_file(d, path);
+    const DesignResult r = load_gains_for(path, VehicleConfig{});  // any config with this vehicle
+    EXPECT_EQ(r.config.design.controller.method, ControllerMethod::IsoH2);
+    EXPECT_EQ(r.K.Ac, d.K.Ac);
+    EXPECT_EQ(r.K.Bc, d.K.Bc);
+    EXPECT_EQ(r.K.Cc, d.K.Cc);
+    EXPECT_EQ(r.L, d.L);
+    EXPECT_EQ(r.config.design.controller.iso.tyre_load_ref_n, d.config.design.controller.iso.tyre_load_ref_n);
+    EXPECT_NEAR(r.h2_cost, d.h2_cost, 1e-9 * d.h2_cost);
+  }
+  // Gains that are not H2-optimal for their stored configuration are refused.
+  DesignResult tampered = d;
+  tampered.K.Cc *= 1.01;
+  const std::string path = temp("comfort_tampered.yaml");
+  write_gains_file(tampered, path);
+  EXPECT_THROW(load_gains_for(path, VehicleConfig{}), ConfigError);
+  DesignResult other_weights = d;
+  other_weights.config.design.controller.iso.force_ref_n = 300.0;
+  const std::string path2 = temp("comfort_other_weights.yaml");
+  write_gains_file(other_weights, path2);
+  EXPECT_THROW(load_gains_for(path2, VehicleConfig{}), ConfigError);
 }
