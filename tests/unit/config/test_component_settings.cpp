@@ -66,3 +66,47 @@ TEST(ComponentSettings, BadValuesNameFileFieldAndValue) {
   expect_settings_error("controller: {settle_sample: 5}\n", "controller.settle_sample", "settle_sample");
   expect_settings_error("supervisor: {}\n", "supervisor", "supervisor");
 }
+
+TEST(ComponentSettings, EveryFieldIsReadAndTheRangeBoundsAreInclusive) {
+  const ComponentSettings lo = load_component_settings(write_temp(
+      "settings_lo.yaml",
+      "plant: {command_budget_fraction: 0.05, safe_state_periods: 1, max_lag_periods: 1}\n"
+      "observer: {max_bridged_samples: 0}\n"
+      "controller: {estimate_stale_samples: 1, settle_samples: 0}\n"));
+  EXPECT_EQ(lo.plant.command_budget_fraction, 0.05);
+  EXPECT_EQ(lo.plant.safe_state_periods, 1);
+  EXPECT_EQ(lo.plant.max_lag_periods, 1);
+  EXPECT_EQ(lo.observer.max_bridged_samples, 0);
+  EXPECT_EQ(lo.controller.estimate_stale_samples, 1);
+  EXPECT_EQ(lo.controller.settle_samples, 0);
+  const ComponentSettings hi = load_component_settings(write_temp(
+      "settings_hi.yaml",
+      "plant: {command_budget_fraction: 0.95, safe_state_periods: 1000, max_lag_periods: 100000}\n"
+      "observer: {max_bridged_samples: 1000}\n"
+      "controller: {estimate_stale_samples: 1000, settle_samples: 1000000}\n"));
+  EXPECT_EQ(hi.plant.command_budget_fraction, 0.95);
+  EXPECT_EQ(hi.plant.safe_state_periods, 1000);
+  EXPECT_EQ(hi.plant.max_lag_periods, 100000);
+  EXPECT_EQ(hi.observer.max_bridged_samples, 1000);
+  EXPECT_EQ(hi.controller.estimate_stale_samples, 1000);
+  EXPECT_EQ(hi.controller.settle_samples, 1000000);
+  // An empty file is all defaults.
+  const ComponentSettings empty = load_component_settings(write_temp("settings_empty.yaml", ""));
+  EXPECT_EQ(empty.plant.max_lag_periods, 20);
+  EXPECT_EQ(empty.observer.max_bridged_samples, 10);
+}
+
+TEST(ComponentSettings, JustOutsideTheRangesIsRefusedWithTheRange) {
+  expect_settings_error("plant: {command_budget_fraction: 0.04}\n", "plant.command_budget_fraction",
+                        "must be in [0.05, 0.95]");
+  expect_settings_error("plant: {safe_state_periods: 1001}\n", "plant.safe_state_periods", "must be in [1, 1000]");
+  expect_settings_error("plant: {max_lag_periods: 100001}\n", "plant.max_lag_periods", "must be in [1, 100000]");
+  expect_settings_error("observer: {max_bridged_samples: -1}\n", "observer.max_bridged_samples", "must be in [0, 1000]");
+  expect_settings_error("controller: {estimate_stale_samples: 0}\n", "controller.estimate_stale_samples",
+                        "must be in [1, 1000]");
+  expect_settings_error("controller: {settle_samples: 1000001}\n", "controller.settle_samples",
+                        "must be in [0, 1000000]");
+  // Integers only where a count is meant; sections must be mappings.
+  expect_settings_error("plant: {safe_state_periods: 2.5}\n", "plant.safe_state_periods", "must be an integer");
+  expect_settings_error("observer: [1]\n", "observer", "must be a mapping");
+}

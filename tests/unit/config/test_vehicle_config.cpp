@@ -2,6 +2,7 @@
 // names file, field and value.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 #include <string>
 #include <unistd.h>
@@ -102,4 +103,104 @@ TEST(ComfortDesign, ConfigSelectsTheMethod) {
   const std::string negative = temp("bad_iso_value.yaml");
   std::ofstream(negative) << "design:\n  controller:\n    iso:\n      max_tyre_load_vs_passive: -1\n";
   EXPECT_THROW(load_vehicle_config(negative), ConfigError);
+}
+
+TEST(VehicleConfig, MethodNamesRoundTripThroughTheFile) {
+  for (ControllerMethod m : {ControllerMethod::PaperHinf, ControllerMethod::IsoH2, ControllerMethod::IsoHinf}) {
+    const VehicleConfig c = load_vehicle_config(write_temp(std::string("method_") + to_string(m) + ".yaml",
+                                                           std::string("design:\n  controller:\n    method: ") +
+                                                               to_string(m) + "\n"));
+    EXPECT_EQ(c.design.controller.method, m) << to_string(m);
+  }
+  EXPECT_STREQ(to_string(ControllerMethod::PaperHinf), "paper_hinf");
+  EXPECT_STREQ(to_string(ControllerMethod::IsoH2), "iso_h2");
+  EXPECT_STREQ(to_string(ControllerMethod::IsoHinf), "iso_hinf");
+  expect_error("design:\n  controller:\n    method: ISO_H2\n", "design.controller.method", "ISO_H2");  // exact names
+  for (ObserverMethod m : {ObserverMethod::Riccati, ObserverMethod::Lmi}) {
+    const VehicleConfig c = load_vehicle_config(write_temp(std::string("observer_") + to_string(m) + ".yaml",
+                                                           std::string("design:\n  observer:\n    method: ") +
+                                                               to_string(m) + "\n"));
+    EXPECT_EQ(c.design.observer.method, m) << to_string(m);
+  }
+}
+
+TEST(VehicleConfig, ParametersCompareFieldByField) {
+  const VehicleParams p;
+  EXPECT_TRUE(p == VehicleParams{});
+  EXPECT_FALSE(p != VehicleParams{});
+  double VehicleParams::*fields[] = {&VehicleParams::ms, &VehicleParams::muf, &VehicleParams::mur, &VehicleParams::Iy,
+                                     &VehicleParams::kf, &VehicleParams::kr,  &VehicleParams::ktf, &VehicleParams::ktr,
+                                     &VehicleParams::cf, &VehicleParams::cr,  &VehicleParams::a,   &VehicleParams::b};
+  for (double VehicleParams::*f : fields) {
+    VehicleParams q;
+    q.*f *= 1.0 + 1e-12;
+    EXPECT_FALSE(p == q);
+    EXPECT_TRUE(p != q);
+  }
+}
+
+TEST(VehicleConfig, ValidateNamesTheSourceFieldAndValue) {
+  auto expect_invalid = [](const VehicleConfig& c, const std::string& field, const std::string& value) {
+    try {
+      validate(c, "<in memory>");
+      FAIL() << field;
+    } catch (const ConfigError& e) {
+      EXPECT_EQ(e.file(), "<in memory>");
+      EXPECT_EQ(e.field(), field) << e.what();
+      EXPECT_EQ(e.value(), value) << e.what();
+    }
+  };
+  EXPECT_NO_THROW(validate(VehicleConfig{}, "<in memory>"));
+  VehicleConfig c;
+  c.vehicle.Iy = 0;
+  expect_invalid(c, "vehicle.Iy", "0");
+  c = VehicleConfig{};
+  c.vehicle.cr = -2.5;
+  expect_invalid(c, "vehicle.cr", "-2.5");
+  c = VehicleConfig{};
+  c.vehicle.cf = 0;  // no damper is allowed
+  EXPECT_NO_THROW(validate(c, "<in memory>"));
+  c = VehicleConfig{};
+  c.design.controller.Sz[4] = 0;
+  expect_invalid(c, "design.controller.Sz[4]", "0");
+  c = VehicleConfig{};
+  c.design.controller.bisection_rel_tol = 0.1;
+  expect_invalid(c, "design.controller.bisection_rel_tol", "0.10000000000000001");  // 17 digits
+  c = VehicleConfig{};
+  c.design.controller.gamma_backoff = 10.0;  // the upper bound is included
+  EXPECT_NO_THROW(validate(c, "<in memory>"));
+  c.design.controller.gamma_backoff = 10.5;
+  expect_invalid(c, "design.controller.gamma_backoff", "10.5");
+  c = VehicleConfig{};
+  c.design.controller.iso.tyre_load_ref_n[1] = -1;
+  expect_invalid(c, "design.controller.iso.tyre_load_ref_n[1]", "-1");
+  c = VehicleConfig{};
+  c.design.controller.iso.pitch_arm_m = 0;  // pitch may be left out of the comfort cost
+  EXPECT_NO_THROW(validate(c, "<in memory>"));
+  c = VehicleConfig{};
+  c.design.observer.lmi_gain_weight = 0;
+  expect_invalid(c, "design.observer.lmi_gain_weight", "0");
+  c = VehicleConfig{};
+  c.design.observer.beta = std::nan("");
+  expect_invalid(c, "design.observer.beta", "nan");
+}
+
+TEST(VehicleConfig, IsoSettingsAreReadFromTheFile) {
+  const VehicleConfig c = load_vehicle_config(write_temp(
+      "iso.yaml",
+      "design:\n  controller:\n    method: iso_hinf\n    iso:\n      comfort_ref_m_s2: 0.5\n"
+      "      deflection_ref_m: [0.02, 0.03]\n      variance_constraints: false\n"
+      "      sensor_noise_density: [1e-3, 1e-4, 1e-5, 1e-6]\n"));
+  EXPECT_EQ(c.design.controller.method, ControllerMethod::IsoHinf);
+  EXPECT_EQ(c.design.controller.iso.comfort_ref_m_s2, 0.5);
+  EXPECT_EQ(c.design.controller.iso.deflection_ref_m[0], 0.02);
+  EXPECT_EQ(c.design.controller.iso.deflection_ref_m[1], 0.03);
+  EXPECT_FALSE(c.design.controller.iso.variance_constraints);
+  EXPECT_EQ(c.design.controller.iso.sensor_noise_density[3], 1e-6);
+  EXPECT_EQ(c.design.controller.iso.force_ref_n, IsoDesignConfig{}.force_ref_n);  // default kept
+  expect_error("design:\n  controller:\n    iso:\n      deflection_ref_m: [0.02, -0.03]\n",
+               "design.controller.iso.deflection_ref_m[1]", "-0.03");
+  expect_error("design:\n  controller:\n    iso:\n      variance_constraints: sometimes\n",
+               "design.controller.iso.variance_constraints", "sometimes");
+  expect_error("design:\n  observer:\n    lmi_gain_weight: -1\n", "design.observer.lmi_gain_weight", "-1");
 }
