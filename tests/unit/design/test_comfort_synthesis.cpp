@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <complex>
 #include <random>
+#include <stdexcept>
 
 #include "aftc/design/comfort_synthesis.hpp"
 #include "aftc/config/config_error.hpp"
@@ -163,4 +165,62 @@ TEST(ComfortDesign, ComfortBeatsPassiveOnTheExactCovariance) {
   const StationaryFigures q = stationary_figures(m, &paper.K, random_road_spectrum(class_c(72, false)));
   EXPECT_GT(q.wk_rms, 0.98 * p.wk_rms);
   EXPECT_GT(q.defl_rms[0], 1.2 * p.defl_rms[0]);
+}
+
+TEST(ComfortSynthesis, SectionsAndSeriesAgainstTheirTransferFunctions) {
+  using cd = std::complex<double>;
+  // (2 s^2 + 3 s + 4) / (5 s^2 + 6 s + 7) and (s + 1) / (s^2 + 0.4 s + 9).
+  const StateSpace a = second_order_section(2, 3, 4, 5, 6, 7), b = second_order_section(0, 1, 1, 1, 0.4, 9);
+  const StateSpace ab = series(a, b);
+  EXPECT_EQ(ab.states(), 4);
+  for (double w : {0.0, 0.7, 3.0, 40.0}) {
+    const cd s(0.0, w);
+    const cd ga = (2.0 * s * s + 3.0 * s + 4.0) / (5.0 * s * s + 6.0 * s + 7.0);
+    const cd gb = (s + 1.0) / (s * s + 0.4 * s + 9.0);
+    EXPECT_NEAR(std::abs(a.frequency_response(w)(0, 0) - ga), 0.0, 1e-13) << w;
+    EXPECT_NEAR(std::abs(b.frequency_response(w)(0, 0) - gb), 0.0, 1e-13) << w;
+    EXPECT_NEAR(std::abs(ab.frequency_response(w)(0, 0) - ga * gb), 0.0, 1e-12) << w;
+  }
+  EXPECT_THROW(second_order_section(1, 1, 1, 0, 1, 1), std::invalid_argument);
+  // A 1-input, 2-output system cannot feed a SISO one.
+  const StateSpace wide{Matrix::Constant(1, 1, -1.0), Matrix::Ones(1, 1), Matrix::Ones(2, 1), Matrix::Zero(2, 1)};
+  EXPECT_THROW(series(wide, a), std::invalid_argument);
+}
+
+TEST(ComfortSynthesis, H2NormsInClosedForm) {
+  // ||b/(s + a)||_2 = b / sqrt(2 a);  ||w0^2/(s^2 + 2 z w0 s + w0^2)||_2^2 = w0 / (4 z).
+  const StateSpace lag{Matrix::Constant(1, 1, -3.0), Matrix::Constant(1, 1, 2.0), Matrix::Ones(1, 1), Matrix::Zero(1, 1)};
+  EXPECT_NEAR(h2_norm(lag), 2.0 / std::sqrt(6.0), 1e-12);
+  const double w0 = 12.0, z = 0.2;
+  StateSpace res = second_order_section(0, 0, w0 * w0, 1, 2 * z * w0, w0 * w0);
+  EXPECT_NEAR(h2_norm(res), std::sqrt(w0 / (4 * z)), 1e-10);
+  // Two independent outputs add in squares.
+  const StateSpace two{Matrix::Constant(1, 1, -3.0), Matrix::Constant(1, 1, 2.0), Matrix::Constant(2, 1, 1.0),
+                       Matrix::Zero(2, 1)};
+  EXPECT_NEAR(h2_norm(two), std::sqrt(2.0) * 2.0 / std::sqrt(6.0), 1e-12);
+  // Feedthrough: infinite; an unstable system: none.
+  StateSpace direct = lag;
+  direct.D(0, 0) = 0.1;
+  EXPECT_THROW(h2_norm(direct), DesignError);
+  StateSpace unstable = lag;
+  unstable.A(0, 0) = 1.0;
+  EXPECT_THROW(h2_norm(unstable), DesignError);
+}
+
+TEST(ComfortSynthesis, RoadIntensityAndStaticLoads) {
+  // ISO 8608: one-sided displacement PSD Gd(n) = Gq (n0/n)^2, n = f/v, so the temporal PSD of
+  // zr is Gq n0^2 v / f^2 and that of zr' is 4 pi^2 Gq n0^2 v (white); a two-sided intensity q
+  // has one-sided PSD 2 q.
+  const double gq = 256e-6, v = 20.0, n0 = 0.1, pi = 3.14159265358979323846;
+  EXPECT_NEAR(iso8608_velocity_intensity(gq, v), 4 * pi * pi * gq * n0 * n0 * v / 2, 1e-18);
+  EXPECT_NEAR(iso8608_velocity_intensity(4 * gq, 2 * v), 8 * iso8608_velocity_intensity(gq, v), 1e-15);
+  // Wheel loads from the moment balance about the other axle, each wheel adding its own weight.
+  VehicleParams p;
+  const auto loads = static_wheel_loads(p, 10.0);
+  EXPECT_NEAR(loads[0], 10.0 * (600.0 * 1.5 / 2.7 + 36.0), 1e-9);
+  EXPECT_NEAR(loads[1], 10.0 * (600.0 * 1.2 / 2.7 + 36.0), 1e-9);
+  p.a = 2.0;  // CG moved back: the rear carries more
+  const auto moved = static_wheel_loads(p);
+  EXPECT_GT(moved[1], moved[0]);
+  EXPECT_NEAR(moved[0] + moved[1], 9.81 * (p.ms + p.muf + p.mur), 1e-9);
 }

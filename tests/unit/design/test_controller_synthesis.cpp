@@ -92,3 +92,62 @@ TEST(ControllerSynthesis, ResultIndependentOfRegularisationScale) {
   const HinfResult r = synthesize_hinf_controller(model(), M50, cfg);
   EXPECT_NEAR(r.gamma_opt, paper_design().gamma_opt, 1e-3 * r.gamma_opt);
 }
+
+namespace {
+/// F_l(P, K)(jw) from the blocks of P(jw) and K(jw), for u = K y (positive feedback):
+///   P11 + P12 K (I - P22 K)^-1 P21.
+Eigen::MatrixXcd lft_from_frequency_responses(const GeneralizedPlant& gp, const Controller& K, double w) {
+  const Eigen::MatrixXcd P = gp.P.frequency_response(w);
+  const Eigen::MatrixXcd k = K.as_state_space().frequency_response(w);
+  const int nw = gp.disturbance_inputs + gp.noise_inputs, nz = gp.performance_outputs;
+  const int nu = gp.control_inputs, ny = gp.measurements;
+  const Eigen::MatrixXcd P11 = P.topLeftCorner(nz, nw), P12 = P.topRightCorner(nz, nu);
+  const Eigen::MatrixXcd P21 = P.bottomLeftCorner(ny, nw), P22 = P.bottomRightCorner(ny, nu);
+  const Eigen::MatrixXcd I = Eigen::MatrixXcd::Identity(ny, ny);
+  return P11 + P12 * k * (I - P22 * k).partialPivLu().solve(P21);
+}
+}  // namespace
+
+TEST(ControllerSynthesis, CloseLoopIsTheLowerFractionalTransformation) {
+  const GeneralizedPlant gp = build_paper_generalized_plant(model(), M50, ControllerDesignConfig{});
+  const Controller& K = paper_design().K;
+  const StateSpace cl = close_loop(gp, K);
+  EXPECT_EQ(cl.states(), gp.P.states() + K.Ac.rows());
+  EXPECT_EQ(cl.inputs(), 8);
+  EXPECT_EQ(cl.outputs(), 6);
+  // A static controller with feedthrough as well, for the Dc terms.
+  Controller K2 = K;
+  K2.Dc(0, 2) = 3000.0;
+  K2.Dc(1, 3) = -1500.0;
+  for (const Controller* k : {&K, static_cast<const Controller*>(&K2)}) {
+    const StateSpace c = close_loop(gp, *k);
+    for (double w : {0.5, 9.0, 66.7, 300.0}) {
+      const Eigen::MatrixXcd expected = lft_from_frequency_responses(gp, *k, w);
+      EXPECT_LT((c.frequency_response(w) - expected).norm(), 1e-8 * expected.norm()) << w;
+    }
+  }
+}
+
+TEST(ControllerSynthesis, PassiveLoopIsTheDisturbanceToPerformanceBlock) {
+  const GeneralizedPlant gp = build_paper_generalized_plant(model(), M50, ControllerDesignConfig{});
+  const StateSpace pl = passive_loop(gp);
+  for (double w : {0.1, 10.0, 70.0}) {
+    const Eigen::MatrixXcd P = gp.P.frequency_response(w);
+    EXPECT_LT((pl.frequency_response(w) - P.topLeftCorner(6, 4)).norm(), 1e-12 * P.norm()) << w;
+  }
+  // Its norm is the passive norm of the design.
+  EXPECT_NEAR(hinf_norm_ab13dd(pl).norm, paper_design().passive_norm, 1e-9 * paper_design().passive_norm);
+}
+
+TEST(ControllerSynthesis, Sb10fdAboveTheOptimumGivesAVerifiedController) {
+  const GeneralizedPlant gp = build_paper_generalized_plant(model(), M50, ControllerDesignConfig{});
+  const double gamma = 1.5 * paper_design().gamma_opt;
+  Controller K;
+  double rcond[4];
+  ASSERT_EQ(sb10fd_central_controller(gp, gamma, K, rcond), 0);
+  EXPECT_EQ(K.Ac.rows(), 12);
+  const StateSpace cl = close_loop(gp, K);
+  EXPECT_LT(spectral_abscissa(cl.A), 0.0);
+  EXPECT_LE(hinf_norm_ab13dd(cl).norm, gamma);
+  for (double r : rcond) EXPECT_GT(r, 0.0);
+}

@@ -3,9 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <functional>
 #include <unistd.h>
 #include <regex>
 #include <sstream>
+
+#include <nlohmann/json.hpp>
 
 #include "aftc/config/config_error.hpp"
 #include "aftc/design/gains_file.hpp"
@@ -135,4 +138,75 @@ TEST(ComfortDesign, GainsFileRoundTripAndReverification) {
   const std::string path2 = temp("comfort_other_weights.yaml");
   write_gains_file(other_weights, path2);
   EXPECT_THROW(load_gains_for(path2, VehicleConfig{}), ConfigError);
+}
+
+TEST(GainsFile, JsonStatesFormatVersionAndShapes) {
+  const std::string text = gains_to_string(paper_design(), "json");
+  const nlohmann::json j = nlohmann::json::parse(text);
+  EXPECT_EQ(j["format"], "aftc-gains");
+  EXPECT_EQ(j["version"], 1);
+  EXPECT_EQ(j["vehicle"]["ms"], 600.0);
+  EXPECT_EQ(j["design"]["fault_gain_n"], 50.0);
+  EXPECT_EQ(j["design"]["controller"]["method"], "paper_hinf");
+  EXPECT_EQ(j["design"]["observer"]["method"], "riccati");
+  EXPECT_EQ(j["controller"]["order"], 12);
+  EXPECT_EQ(j["controller"]["Ac"].size(), 12u);
+  EXPECT_EQ(j["controller"]["Bc"][0].size(), 4u);
+  EXPECT_EQ(j["controller"]["Cc"].size(), 2u);
+  EXPECT_EQ(j["observer"]["L"].size(), 10u);
+  EXPECT_EQ(j["observer"]["L"][9].size(), 4u);
+  EXPECT_EQ(j["observer"]["M"][0][0], 50.0);
+  EXPECT_EQ(j["controller"]["Ac"][3][7].get<double>(), paper_design().K.Ac(3, 7));  // rows of the matrix
+  EXPECT_EQ(j["verified"]["gamma"].get<double>(), paper_design().gamma);
+  EXPECT_EQ(j["verified"]["closed_loop_stable"], true);
+  EXPECT_THROW(gains_to_string(paper_design(), "xml"), std::invalid_argument);
+  // YAML and JSON carry the same numbers.
+  const std::string y = temp("same.yaml"), js = temp("same.json");
+  write_gains_file(paper_design(), y);
+  write_gains_file(paper_design(), js);
+  EXPECT_EQ(slurp(js), text);  // the .json extension selects JSON
+  const DesignResult a = read_gains_file(y), b = read_gains_file(js);
+  EXPECT_EQ(a.K.Ac, b.K.Ac);
+  EXPECT_EQ(a.L, b.L);
+  EXPECT_EQ(a.config.vehicle, b.config.vehicle);
+}
+
+TEST(GainsFile, DamagedFilesNameTheField) {
+  const std::string good = gains_to_string(paper_design(), "json");
+  const std::string path = temp("gains_damaged.json");
+  auto expect_field = [&](const std::string& text, const std::string& field) {
+    std::ofstream(path) << text;
+    try {
+      read_gains_file(path);
+      FAIL() << field;
+    } catch (const ConfigError& e) {
+      EXPECT_EQ(e.field(), field) << e.what();
+      EXPECT_EQ(e.file(), path);
+    }
+  };
+  auto edit = [&](const std::function<void(nlohmann::ordered_json&)>& change) {
+    nlohmann::ordered_json j = nlohmann::ordered_json::parse(good);
+    change(j);
+    return j.dump(2);
+  };
+  expect_field(edit([](auto& j) { j["version"] = 2; }), "version");
+  expect_field(edit([](auto& j) { j["vehicle"].erase("ms"); }), "vehicle.ms");
+  expect_field(edit([](auto& j) { j["vehicle"]["ms"] = -600.0; }), "vehicle.ms");
+  expect_field(edit([](auto& j) { j["controller"]["order"] = 11; }), "controller.order");
+  expect_field(edit([](auto& j) { j["controller"].erase("Dc"); }), "controller.Dc");
+  expect_field(edit([](auto& j) { j["controller"]["Cc"][1].erase(0); }), "controller.Cc[1]");
+  expect_field(edit([](auto& j) { j["controller"]["Bc"][2][3] = "x"; }), "controller.Bc[2][3]");
+  expect_field(edit([](auto& j) { j["observer"]["M"][0][0] = 49.0; }), "observer.M");
+  expect_field(edit([](auto& j) { j["design"]["observer"]["method"] = "kalman"; }), "design.observer.method");
+  expect_field("[1, 2]", "<root>");
+  EXPECT_THROW(read_gains_file(testing::TempDir() + "/no_such_gains.yaml"), ConfigError);
+  // Writing where no file can be made: a ConfigError for the path, nothing left behind.
+  const std::string nowhere = testing::TempDir() + "/no_such_dir/gains.yaml";
+  try {
+    write_gains_file(paper_design(), nowhere);
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.field(), "<file>");
+    EXPECT_EQ(e.file(), nowhere);
+  }
 }

@@ -1,11 +1,14 @@
 // Observer synthesis (Theorem 1, Riccati method): verified result, an unachievable bound, the
 // observer's convergence on a constant actuator offset.
+#include "../design_fixture.hpp"
+#include "aftc/config/config_error.hpp"
+#include "aftc/design/observer_synthesis.hpp"
+#include "aftc/model/discretize.hpp"
+#include <cmath>
+#include <limits>
+#include <stdexcept>
 #include <gtest/gtest.h>
 
-#include "aftc/config/config_error.hpp"
-#include "aftc/model/discretize.hpp"
-#include "aftc/design/observer_synthesis.hpp"
-#include "../design_fixture.hpp"
 
 using namespace aftc;
 using aftc::test::paper_design;
@@ -55,4 +58,62 @@ TEST(ObserverSynthesis, ObserverConvergesToAConstantActuatorOffset) {
   }
   EXPECT_NEAR(s_hat(8), 2.0, 1e-3);
   EXPECT_NEAR(s_hat(9), -1.0, 1e-3);
+}
+
+TEST(ObserverSynthesis, ErrorSystemIsAssembledAsDocumented) {
+  // e' = (Aef - L Ce) e + [Fe, -eps_obs L] w~,  f~ = Cef e, with any L.
+  const AugmentedFaultModel aug = build_augmented_fault_model(model(), M50);
+  Matrix L(10, 4);
+  for (Eigen::Index i = 0; i < L.size(); ++i) L.data()[i] = 0.1 * (i + 1) * (i % 3 ? 1 : -1);
+  const double eps = 3e-4;
+  const StateSpace e = observer_error_system(aug, L, eps);
+  ASSERT_EQ(e.states(), 10);
+  ASSERT_EQ(e.inputs(), 8);  // road (2), fault derivative (2), sensor noise (4)
+  ASSERT_EQ(e.outputs(), 2);
+  EXPECT_EQ(e.A, aug.Aef - L * aug.Ce);
+  EXPECT_EQ(e.B.leftCols(4), aug.Fe);
+  EXPECT_EQ(e.B.rightCols(4), -eps * L);
+  EXPECT_EQ(e.C, aug.Cef);
+  EXPECT_TRUE(e.D.isZero());
+}
+
+TEST(ObserverSynthesis, RiccatiGainMeetsItsBoundForSeveralBetas) {
+  const AugmentedFaultModel aug = build_augmented_fault_model(model(), M50);
+  for (double beta : {0.8, 1.5, 5.0}) {
+    ObserverDesignConfig cfg;
+    cfg.beta = beta;
+    const ObserverResult r = synthesize_observer(aug, cfg);
+    EXPECT_EQ(r.beta, beta);
+    EXPECT_EQ(r.method, ObserverMethod::Riccati);
+    // Checked here independently of the synthesis' own verification.
+    const StateSpace e = observer_error_system(aug, r.L, cfg.eps_obs);
+    const Eigen::VectorXcd poles = eigenvalues(e.A);
+    EXPECT_NEAR(r.spectral_abscissa, poles.real().maxCoeff(), 1e-9) << beta;
+    EXPECT_NEAR(r.fastest_pole_rad_s, poles.cwiseAbs().maxCoeff(), 1e-9 * r.fastest_pole_rad_s) << beta;
+    EXPECT_LT(r.spectral_abscissa, 0.0) << beta;
+    const double norm = hinf_norm_ab13dd(e).norm;
+    EXPECT_LT(norm, beta) << beta;
+    EXPECT_NEAR(r.error_norm.norm, norm, 1e-9 * norm) << beta;
+    EXPECT_NEAR(r.error_norm_sweep, norm, 1e-3 * norm) << beta;
+  }
+}
+
+TEST(ObserverSynthesis, RiccatiGainRejectsInvalidArguments) {
+  const AugmentedFaultModel aug = build_augmented_fault_model(model(), M50);
+  EXPECT_THROW(riccati_observer_gain(aug, 0.0, 2e-4), std::invalid_argument);
+  EXPECT_THROW(riccati_observer_gain(aug, -0.8, 2e-4), std::invalid_argument);
+  EXPECT_THROW(riccati_observer_gain(aug, 0.8, 0.0), std::invalid_argument);
+  EXPECT_THROW(riccati_observer_gain(aug, std::nan(""), 2e-4), std::invalid_argument);
+  EXPECT_THROW(riccati_observer_gain(aug, 0.8, std::numeric_limits<double>::infinity()), std::invalid_argument);
+}
+
+TEST(ObserverSynthesis, LmiMethodIsVerifiedTheSameWay) {
+  const AugmentedFaultModel aug = build_augmented_fault_model(model(), M50);
+  ObserverDesignConfig cfg;
+  cfg.method = ObserverMethod::Lmi;
+  const ObserverResult r = synthesize_observer(aug, cfg);
+  EXPECT_EQ(r.method, ObserverMethod::Lmi);
+  const StateSpace e = observer_error_system(aug, r.L, cfg.eps_obs);
+  EXPECT_LT(spectral_abscissa(e.A), 0.0);
+  EXPECT_LT(hinf_norm_ab13dd(e).norm, cfg.beta);
 }
