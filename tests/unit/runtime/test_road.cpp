@@ -430,3 +430,31 @@ TEST(Road, BadParametersAreRejectedByName) {
   EXPECT_THROW(RoadProfile(RoadConfig{}, -1.0), std::invalid_argument);
   EXPECT_THROW(RoadProfile(RoadConfig{}, std::nan("")), std::invalid_argument);
 }
+
+TEST(Road, RandomRoadSpectrumOfAConfig) {
+  RoadConfig c;
+  c.type = "random";
+  c.iso_class = "D";
+  c.speed_m_s = 20.0;
+  c.cutoff_per_m = 0.02;
+  const RandomRoadSpectrum s = random_road_spectrum(c);
+  EXPECT_EQ(s.speed_m_s, 20.0);
+  EXPECT_DOUBLE_EQ(s.roughness_gq_m3, 1024e-6);
+  EXPECT_EQ(s.cutoff_per_m, 0.02);
+  EXPECT_EQ(s.white_noise_intensity, 0.5);  // iso8608: one-sided unit PSD
+  EXPECT_EQ(s.rear_delay_s, 0.0);
+  c.roughness_gq_m3 = 3e-5;  // explicit roughness wins over the class
+  c.white_noise = "unit_intensity";
+  c.rear_delayed = true;
+  c.wheelbase_m = 2.5;
+  const RandomRoadSpectrum e = random_road_spectrum(c);
+  EXPECT_EQ(e.roughness_gq_m3, 3e-5);
+  EXPECT_EQ(e.white_noise_intensity, 1.0);
+  EXPECT_DOUBLE_EQ(e.rear_delay_s, 2.5 / 20.0);
+  RoadConfig bump;
+  bump.type = "bump";
+  EXPECT_THROW(random_road_spectrum(bump), std::invalid_argument);
+  c.roughness_gq_m3 = 0;
+  c.iso_class = "Z";
+  EXPECT_THROW(random_road_spectrum(c), std::invalid_argument);
+}
