@@ -1,7 +1,7 @@
 # Tier 1: pure unit tests (no DDS).
 file(GLOB_RECURSE AFTC_UNIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
 add_executable(aftc_unit_tests ${AFTC_UNIT_TEST_SOURCES})
-target_link_libraries(aftc_unit_tests PRIVATE aftc_study GTest::gtest_main)
+target_link_libraries(aftc_unit_tests PRIVATE aftc_study spdlog::spdlog GTest::gtest_main)
 # Pure parts of the components (no DDS), e.g. components/plant/realtime_schedule.hpp.
 target_include_directories(aftc_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/components)
 target_compile_definitions(aftc_unit_tests PRIVATE
