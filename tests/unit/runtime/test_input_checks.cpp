@@ -13,6 +13,8 @@ using namespace aftc;
 
 namespace {
 const InputLimits kDefault;
+/// The rule's answer for a measurement: "" if accepted, else its reason (the only place the
+/// tests below call the rule).
 std::string problem(const std::array<double, 4>& y, const InputLimits& l = kDefault) {
   const char* p = measurement_problem(y, l);
   return p ? p : "";
@@ -20,11 +22,11 @@ std::string problem(const std::array<double, 4>& y, const InputLimits& l = kDefa
 }  // namespace
 
 TEST(InputChecks, PlausibleMeasurementsPass) {
-  EXPECT_EQ(measurement_problem({0.0, 0.0, 0.0, 0.0}, kDefault), nullptr);
-  EXPECT_EQ(measurement_problem({1.2, -0.4, 0.05, -0.07}, kDefault), nullptr);
+  EXPECT_EQ(problem({0.0, 0.0, 0.0, 0.0}), "");
+  EXPECT_EQ(problem({1.2, -0.4, 0.05, -0.07}), "");
   // The limits themselves are allowed.
-  EXPECT_EQ(measurement_problem({20.0, -10.0, 0.3, -0.3}, kDefault), nullptr);
-  EXPECT_EQ(measurement_problem({-20.0, 10.0, -0.3, 0.3}, kDefault), nullptr);
+  EXPECT_EQ(problem({20.0, -10.0, 0.3, -0.3}), "");
+  EXPECT_EQ(problem({-20.0, 10.0, -0.3, 0.3}), "");
 }
 
 TEST(InputChecks, NonFiniteValuesAreRejectedInAnyPosition) {
