@@ -1,34 +1,24 @@
 // The ISO comfort design (beyond the paper): Wk as a state-space weight, the deflection-coordinate
-// model, the H2 synthesis and its verification, the variance bounds, exact covariance against
-// simulation, robustness, gains-file round trip and the configuration switch.
+// model, the H2 synthesis and its verification, the variance bounds and the exact covariance.
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <fstream>
+#include <complex>
 #include <random>
-#include <unistd.h>
+#include <stdexcept>
 
-#include "aftc/study/comfort_compare.hpp"
 #include "aftc/design/comfort_synthesis.hpp"
 #include "aftc/config/config_error.hpp"
-#include "aftc/design/gains_file.hpp"
-#include "aftc/sim/metrics.hpp"
-#include "aftc/sim/simulation.hpp"
+#include "aftc/model/iso2631.hpp"
+#include "aftc/runtime/road.hpp"
+#include "../design_fixture.hpp"
 
 using namespace aftc;
+using aftc::test::comfort_design;
 
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-
-const DesignResult& comfort_design() {
-  static const DesignResult d = [] {
-    VehicleConfig c;
-    c.design.controller.method = ControllerMethod::IsoH2;
-    return design(c);
-  }();
-  return d;
-}
 
 RoadConfig class_c(double kmh, bool delayed) {
   RoadConfig r;
@@ -38,8 +28,6 @@ RoadConfig class_c(double kmh, bool delayed) {
   r.rear_delayed = delayed;
   return r;
 }
-
-std::string temp(const std::string& name) { return testing::TempDir() + "/" + std::to_string(getpid()) + "_" + name; }
 
 }  // namespace
 
@@ -179,89 +167,60 @@ TEST(ComfortDesign, ComfortBeatsPassiveOnTheExactCovariance) {
   EXPECT_GT(q.defl_rms[0], 1.2 * p.defl_rms[0]);
 }
 
-TEST(ComfortDesign, CovarianceAgreesWithSimulation) {
-  const DesignResult& d = comfort_design();
-  for (bool delayed : {false, true}) {
-    CompareCase c;
-    c.name = delayed ? "C_72kmh_delayed" : "C_72kmh";
-    c.road = class_c(72, delayed);
-    c.road.seed = 3;
-    c.duration_s = 120;
-    for (const DesignResult* des : {static_cast<const DesignResult*>(nullptr), &d}) {
-      const CompareRow r = evaluate_design(CompareDesign{des ? "iso_h2" : "passive", des}, c, d, 0.08);
-      ASSERT_GT(r.exact_wk_rms, 0);
-      EXPECT_NEAR(r.wk_rms / r.exact_wk_rms, 1.0, 0.04) << c.name << " " << r.design;
-      EXPECT_NEAR(r.zs_ddot_rms / r.exact_zs_ddot_rms, 1.0, 0.04) << c.name << " " << r.design;
-      for (int k = 0; k < 2; ++k) {
-        EXPECT_NEAR(r.tyre_load_rel_rms[k] / r.exact_tyre_load_rel_rms[k], 1.0, 0.05) << c.name << " " << k;
-        EXPECT_NEAR(r.defl_rms[k] / r.exact_defl_rms[k], 1.0, 0.08) << c.name << " " << k;
-      }
-    }
+TEST(ComfortSynthesis, SectionsAndSeriesAgainstTheirTransferFunctions) {
+  using cd = std::complex<double>;
+  // (2 s^2 + 3 s + 4) / (5 s^2 + 6 s + 7) and (s + 1) / (s^2 + 0.4 s + 9).
+  const StateSpace a = second_order_section(2, 3, 4, 5, 6, 7), b = second_order_section(0, 1, 1, 1, 0.4, 9);
+  const StateSpace ab = series(a, b);
+  EXPECT_EQ(ab.states(), 4);
+  for (double w : {0.0, 0.7, 3.0, 40.0}) {
+    const cd s(0.0, w);
+    const cd ga = (2.0 * s * s + 3.0 * s + 4.0) / (5.0 * s * s + 6.0 * s + 7.0);
+    const cd gb = (s + 1.0) / (s * s + 0.4 * s + 9.0);
+    EXPECT_NEAR(std::abs(a.frequency_response(w)(0, 0) - ga), 0.0, 1e-13) << w;
+    EXPECT_NEAR(std::abs(b.frequency_response(w)(0, 0) - gb), 0.0, 1e-13) << w;
+    EXPECT_NEAR(std::abs(ab.frequency_response(w)(0, 0) - ga * gb), 0.0, 1e-12) << w;
   }
+  EXPECT_THROW(second_order_section(1, 1, 1, 0, 1, 1), std::invalid_argument);
+  // A 1-input, 2-output system cannot feed a SISO one.
+  const StateSpace wide{Matrix::Constant(1, 1, -1.0), Matrix::Ones(1, 1), Matrix::Ones(2, 1), Matrix::Zero(2, 1)};
+  EXPECT_THROW(series(wide, a), std::invalid_argument);
 }
 
-TEST(ComfortDesign, RobustToActuatorLagAndHeavierBody) {
-  const DesignResult& d = comfort_design();
-  for (double kmh : {20.0, 72.0}) {
-    const auto rows = robustness(CompareDesign{"iso_h2", &d}, d.config.vehicle, kmh / 3.6);
-    ASSERT_EQ(rows.size(), 3u);
-    for (const RobustnessRow& r : rows) {
-      EXPECT_TRUE(r.stable) << r.condition;
-      EXPECT_LT(r.spectral_abscissa, 0) << r.condition;
-      EXPECT_LT(r.sampled_spectral_radius, 1.0) << r.condition;
-      EXPECT_LT(r.wk_change, -0.08) << r.condition;  // the comfort gain survives (measured: >= 11%)
-    }
-    EXPECT_EQ(rows[1].condition, "actuator_lag_10ms");
-    EXPECT_GT(rows[1].wk_change, rows[0].wk_change);  // the lag costs some of the gain
-  }
+TEST(ComfortSynthesis, H2NormsInClosedForm) {
+  // ||b/(s + a)||_2 = b / sqrt(2 a);  ||w0^2/(s^2 + 2 z w0 s + w0^2)||_2^2 = w0 / (4 z).
+  const StateSpace lag{Matrix::Constant(1, 1, -3.0), Matrix::Constant(1, 1, 2.0), Matrix::Ones(1, 1), Matrix::Zero(1, 1)};
+  EXPECT_NEAR(h2_norm(lag), 2.0 / std::sqrt(6.0), 1e-12);
+  const double w0 = 12.0, z = 0.2;
+  StateSpace res = second_order_section(0, 0, w0 * w0, 1, 2 * z * w0, w0 * w0);
+  EXPECT_NEAR(h2_norm(res), std::sqrt(w0 / (4 * z)), 1e-10);
+  // Two independent outputs add in squares.
+  const StateSpace two{Matrix::Constant(1, 1, -3.0), Matrix::Constant(1, 1, 2.0), Matrix::Constant(2, 1, 1.0),
+                       Matrix::Zero(2, 1)};
+  EXPECT_NEAR(h2_norm(two), std::sqrt(2.0) * 2.0 / std::sqrt(6.0), 1e-12);
+  // Feedthrough: infinite; an unstable system: none.
+  StateSpace direct = lag;
+  direct.D(0, 0) = 0.1;
+  EXPECT_THROW(h2_norm(direct), DesignError);
+  StateSpace unstable = lag;
+  unstable.A(0, 0) = 1.0;
+  EXPECT_THROW(h2_norm(unstable), DesignError);
 }
 
-TEST(ComfortDesign, GainsFileRoundTripAndReverification) {
-  const DesignResult& d = comfort_design();
-  for (const std::string name : {"comfort.yaml", "comfort.json"}) {
-    const std::string path = temp(name);
-    write_gains_file(d, path);
-    const DesignResult r = load_gains_for(path, VehicleConfig{});  // any config with this vehicle
-    EXPECT_EQ(r.config.design.controller.method, ControllerMethod::IsoH2);
-    EXPECT_EQ(r.K.Ac, d.K.Ac);
-    EXPECT_EQ(r.K.Bc, d.K.Bc);
-    EXPECT_EQ(r.K.Cc, d.K.Cc);
-    EXPECT_EQ(r.L, d.L);
-    EXPECT_EQ(r.config.design.controller.iso.tyre_load_ref_n, d.config.design.controller.iso.tyre_load_ref_n);
-    EXPECT_NEAR(r.h2_cost, d.h2_cost, 1e-9 * d.h2_cost);
-  }
-  // Gains that are not H2-optimal for their stored configuration are refused.
-  DesignResult tampered = d;
-  tampered.K.Cc *= 1.01;
-  const std::string path = temp("comfort_tampered.yaml");
-  write_gains_file(tampered, path);
-  EXPECT_THROW(load_gains_for(path, VehicleConfig{}), ConfigError);
-  DesignResult other_weights = d;
-  other_weights.config.design.controller.iso.force_ref_n = 300.0;
-  const std::string path2 = temp("comfort_other_weights.yaml");
-  write_gains_file(other_weights, path2);
-  EXPECT_THROW(load_gains_for(path2, VehicleConfig{}), ConfigError);
-}
-
-TEST(ComfortDesign, ConfigSelectsTheMethod) {
-  const VehicleConfig shipped = load_vehicle_config(std::string(AFTC_SOURCE_DIR) + "/deploy/config/vehicle-comfort.yaml");
-  EXPECT_EQ(shipped.design.controller.method, ControllerMethod::IsoH2);
-  EXPECT_EQ(shipped.vehicle, VehicleParams{});
-  const VehicleConfig paper = load_vehicle_config(std::string(AFTC_SOURCE_DIR) + "/deploy/config/vehicle.yaml");
-  EXPECT_EQ(paper.design.controller.method, ControllerMethod::PaperHinf);  // the paper's studies stay the paper's
-  const std::string bad = temp("bad_method.yaml");
-  std::ofstream(bad) << "design:\n  controller:\n    method: lqr\n";
-  try {
-    load_vehicle_config(bad);
-    FAIL();
-  } catch (const ConfigError& e) {
-    EXPECT_EQ(e.field(), "design.controller.method");
-    EXPECT_NE(std::string(e.what()).find("lqr"), std::string::npos);
-  }
-  const std::string typo = temp("bad_iso.yaml");
-  std::ofstream(typo) << "design:\n  controller:\n    iso:\n      comfort_ref: 1\n";
-  EXPECT_THROW(load_vehicle_config(typo), ConfigError);
-  const std::string negative = temp("bad_iso_value.yaml");
-  std::ofstream(negative) << "design:\n  controller:\n    iso:\n      max_tyre_load_vs_passive: -1\n";
-  EXPECT_THROW(load_vehicle_config(negative), ConfigError);
+TEST(ComfortSynthesis, RoadIntensityAndStaticLoads) {
+  // ISO 8608: one-sided displacement PSD Gd(n) = Gq (n0/n)^2, n = f/v, so the temporal PSD of
+  // zr is Gq n0^2 v / f^2 and that of zr' is 4 pi^2 Gq n0^2 v (white); a two-sided intensity q
+  // has one-sided PSD 2 q.
+  const double gq = 256e-6, v = 20.0, n0 = 0.1, pi = 3.14159265358979323846;
+  EXPECT_NEAR(iso8608_velocity_intensity(gq, v), 4 * pi * pi * gq * n0 * n0 * v / 2, 1e-18);
+  EXPECT_NEAR(iso8608_velocity_intensity(4 * gq, 2 * v), 8 * iso8608_velocity_intensity(gq, v), 1e-15);
+  // Wheel loads from the moment balance about the other axle, each wheel adding its own weight.
+  VehicleParams p;
+  const auto loads = static_wheel_loads(p, 10.0);
+  EXPECT_NEAR(loads[0], 10.0 * (600.0 * 1.5 / 2.7 + 36.0), 1e-9);
+  EXPECT_NEAR(loads[1], 10.0 * (600.0 * 1.2 / 2.7 + 36.0), 1e-9);
+  p.a = 2.0;  // CG moved back: the rear carries more
+  const auto moved = static_wheel_loads(p);
+  EXPECT_GT(moved[1], moved[0]);
+  EXPECT_NEAR(moved[0] + moved[1], 9.81 * (p.ms + p.muf + p.mur), 1e-9);
 }
