@@ -21,8 +21,12 @@ YAML::Node load_yaml_file(const std::string& path) {
 std::string yaml_text(const YAML::Node& node) {
   if (!node.IsDefined() || node.IsNull()) return "null";
   if (node.IsScalar()) return node.Scalar();
+  // Flow style for the whole value, nested sequences and maps included, so that the text of a
+  // value written in block style stays on one line of the error message.
   YAML::Emitter out;
-  out << YAML::Flow << node;
+  out.SetSeqFormat(YAML::Flow);
+  out.SetMapFormat(YAML::Flow);
+  out << node;
   return out.c_str();
 }
 

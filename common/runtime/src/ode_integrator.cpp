@@ -7,6 +7,7 @@
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include <cstring>
+#include <vector>
 #include <stdexcept>
 #include <string>
 
@@ -15,6 +16,7 @@ namespace aftc {
 struct OdeIntegrator::Impl {
   SUNContext ctx = nullptr;
   N_Vector y = nullptr;
+  std::vector<double> last_good;  ///< the state at t_ (restored when CVODE fails)
   SUNMatrix J = nullptr;
   SUNLinearSolver LS = nullptr;
   void* cvode = nullptr;
@@ -64,6 +66,7 @@ OdeIntegrator::OdeIntegrator(int n, Rhs rhs, Jac jac, void* user, const OdeToler
   check(SUNContext_Create(nullptr, &m.ctx), "SUNContext_Create");
   m.y = N_VNew_Serial(n, m.ctx);
   if (!m.y) throw std::runtime_error("CVODE: N_VNew_Serial failed");
+  m.last_good.assign(static_cast<std::size_t>(n), 0.0);
   N_VConst(0.0, m.y);
   m.cvode = CVodeCreate(CV_BDF, m.ctx);
   if (!m.cvode) throw std::runtime_error("CVODE: CVodeCreate failed");
@@ -94,8 +97,14 @@ int OdeIntegrator::advance(double t1, double* x) noexcept {
   int flag = CVodeSetStopTime(impl_->cvode, t1);
   if (flag < 0) return flag;
   realtype t_reached = t_;
+  double* y = N_VGetArrayPointer(impl_->y);
+  std::memcpy(impl_->last_good.data(), y, sizeof(double) * n_);
   flag = CVode(impl_->cvode, t1, impl_->y, &t_reached, CV_NORMAL);
-  if (flag < 0) return flag;
+  if (flag < 0) {
+    // CVODE leaves y at its last internal step; the state stays the one at the last good time.
+    std::memcpy(y, impl_->last_good.data(), sizeof(double) * n_);
+    return flag;
+  }
   t_ = t_reached;
   std::memcpy(x, N_VGetArrayPointer(impl_->y), sizeof(double) * n_);
   return 0;

@@ -190,7 +190,7 @@ TEST(YamlFields, LoadYamlFileNamesTheFile) {
 // message, but a node written in block style keeps its style: "vehicle:\n  - 1\n  - 2" gives
 // the message "...: field 'vehicle' = - 1\n- 2: must be a mapping", split over two lines.
 // Enable when yaml_text() emits block-style nodes on one line too.
-TEST(YamlFields, DISABLED_BlockStyleValuesAreShownOnOneLine) {
+TEST(YamlFields, BlockStyleValuesAreShownOnOneLine) {
   EXPECT_EQ(yaml_text(YAML::Load("- 1\n- 2\n")), "[1, 2]");
   EXPECT_EQ(yaml_text(YAML::Load("a: 1\nb: 2\n")), "{a: 1, b: 2}");
   try {

@@ -159,7 +159,7 @@ TEST(OdeIntegrator, RejectsInvalidSetups) {
 // and the next forward advance() continues from it. PlantCore is not affected (it resets the
 // integrator from its own state at every step); a direct user that does not reset() after a
 // failure is. Enable when a failed advance() leaves the state at time().
-TEST(OdeIntegrator, DISABLED_AfterAFailureTheStateStaysAtTheLastGoodTime) {
+TEST(OdeIntegrator, AfterAFailureTheStateStaysAtTheLastGoodTime) {
   OdeIntegrator ode(1, &failing, nullptr, nullptr, OdeTolerances{});
   double x[1] = {1.0};
   ASSERT_EQ(ode.reset(0.0, x), 0);
