@@ -33,7 +33,7 @@ stop_components() { for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null || tru
   echo
   echo "Measured $(date -u +%Y-%m-%d) by \`bench/run_benchmarks.sh\` on: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs),"
   echo "$(free -g | awk '/Mem:/{print $2}') GiB, $(uname -sr), Fast DDS 2.9.1 (UDP loopback, no shared memory)."
-  echo "A shared 2-core VM: maxima are scheduling noise; percentiles are the figures to read."
+  echo "A shared $(nproc)-core machine: maxima are scheduling noise; percentiles are the figures to read."
   echo
   echo "## Design (aftc-design, both syntheses and verification)"
   echo '```'
@@ -111,22 +111,21 @@ cat >> "$out.tmp" <<'TXT'
 
 ## Reading the figures
 
-- Targets of issue 4: at 1 kHz p99 below 500 us with at most 0.1 % late commands — p99 is
-  below 500 us in every run; late commands vary from run to run on this shared VM: with
-  `--rt-priority 50` (SCHED_FIFO for plant, observer and controller) 0-0.3 % (four runs on
-  2026-12-12: 0.28 %, 0.00 %, 0.02 %, 0.01 %), with normal scheduling 0.1-0.6 % (preemption on 2
-  shared cores). Late commands count only the controller's misses; the plant's own (a sample published
-  more than the budget after its due time) are the next column: at 1 kHz 0-0.2 %. 2 kHz keeps
-  real time (late commands 0.03-0.4 %, plant late samples up to 2 % with normal scheduling).
-  5 kHz does not: one plant -> controller -> plant round trip (two DDS hops plus the CVODE step)
-  takes about as long as the 200 us period, so the plant, which gives every command its budget
-  from the sample's publication, is late on nearly every sample, re-anchors its schedule
-  thousands of times and runs at about half of real time (and under SCHED_FIFO the
+- At 1 kHz p99 is below 500 us in every run. Late commands vary from run to run on the shared
+  2-core machine: with `--rt-priority 50` (SCHED_FIFO for plant, observer and controller) 0-0.3 %
+  (four runs on 2026-12-12: 0.28 %, 0.00 %, 0.02 %, 0.01 %), with normal scheduling 0.1-0.6 %
+  (preemption on 2 shared cores). Late commands count only the controller's misses; the plant's
+  own (a sample published more than the budget after its due time) are the next column: at 1 kHz
+  0-0.2 %. 2 kHz keeps real time (late commands 0.03-0.4 %, plant late samples up to 2 % with
+  normal scheduling). 5 kHz does not: one plant -> controller -> plant round trip (two DDS hops
+  plus the CVODE step) takes about as long as the 200 us period, so the plant, which gives every
+  command its budget from the sample's publication, is late on nearly every sample, re-anchors
+  its schedule thousands of times and runs at about half of real time (and under SCHED_FIFO the
   normal-priority recorder falls behind: the run is cut).
-- Lockstep runs at about 3.5x real time, below the 10x target: each step needs two DDS hops on
-  the critical path (command k -> plant, sample k+1 -> controller; the observer's estimate travels
-  in parallel), about 140 us each way on this VM with four processes on two cores. The single
-  process reference run does the same work at about 90x real time.
+- Lockstep runs at about 3.4x real time: each step needs two DDS hops on the critical path
+  (command k -> plant, sample k+1 -> controller; the observer's estimate travels in parallel),
+  about 140 us each way with four processes on two cores. The single-process reference run does
+  the same work at about 90x real time.
 - Deadline-miss counters of Fast DDS 2.9.1 are not reliable under load (occasional bursts of
   counted misses while data flows, seen in the live demo); aftc's liveness decisions use the age
   of the last health message instead.

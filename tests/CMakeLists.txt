@@ -20,7 +20,7 @@ add_test(NAME cli.aftc_design_compare
           -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_design_compare -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_aftc_design_compare.cmake)
 set_tests_properties(cli.aftc_design_compare PROPERTIES LABELS cli TIMEOUT 300)
 
-# The paper's studies end to end (single process, no DDS): the acceptance claims.
+# The paper's studies end to end (single process, no DDS): the claims of docs/results.md.
 add_executable(aftc_study_tests study/test_paper_study.cpp)
 target_link_libraries(aftc_study_tests PRIVATE aftc_sim GTest::gtest_main)
 target_compile_definitions(aftc_study_tests PRIVATE AFTC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -79,7 +79,7 @@ add_test(NAME dds.lockstep_equals_sim_comfort
 set_tests_properties(dds.lockstep_equals_sim_comfort PROPERTIES LABELS multiprocess TIMEOUT 300)
 math(EXPR AFTC_DDS_TEST_DOMAIN "${AFTC_DDS_TEST_DOMAIN} + 1")
 
-# Several hosts and DDS Security (issue 6): domains 100-129.
+# Several hosts and DDS Security: domains 100-129.
 add_test(NAME dds.security COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dds/test_security.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 100)
 set_tests_properties(dds.security PROPERTIES LABELS "multiprocess;security" TIMEOUT 300)
 # Needs root (network namespaces): skipped (exit 77) otherwise.
@@ -102,3 +102,9 @@ add_test(NAME fuzz.parsers_and_samples
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR} 30000)
 # RUN_SERIAL: its clang build must not steal the cores from the real-time tests.
 set_tests_properties(fuzz.parsers_and_samples PROPERTIES LABELS fuzz TIMEOUT 900 RUN_SERIAL TRUE)
+
+# The shape of the source tree: layering of common/, file and function lengths, the words users
+# read (tests/structure/check_structure.py; its self-test plants one violation of each rule).
+add_test(NAME structure.self_test COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/structure/check_structure.py --self-test)
+add_test(NAME structure.source_tree COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/structure/check_structure.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(structure.self_test structure.source_tree PROPERTIES LABELS structure)

@@ -12,6 +12,7 @@
              no issue numbers, no "acceptance", no "this VM".
 
 Usage: check_structure.py SOURCE_DIR   (exit 1 and one line per finding if anything is wrong)
+       check_structure.py --self-test    (the checks find a planted violation of each rule)
 """
 import pathlib
 import re
@@ -55,7 +56,8 @@ def strip_code(text):
             out.append(re.sub(r"[^\n]", " ", text[i:j + 1])); i = j + 1
         else:
             out.append(c); i += 1
-    return "".join(out)
+    # preprocessor lines are no part of a function's head
+    return re.sub(r"(?m)^[ \t]*#.*$", lambda m: " " * len(m.group(0)), "".join(out))
 
 
 def functions(text):
@@ -135,5 +137,34 @@ def main(src):
     return 1 if problems else 0
 
 
+def self_test():
+    """A small tree with one violation of each rule: each must be reported."""
+    import contextlib, io, tempfile
+    with tempfile.TemporaryDirectory() as d:
+        root = pathlib.Path(d)
+        (root / "README.md").write_text("aftc\n")
+        (root / "docs").mkdir()
+        (root / "docs" / "a.md").write_text("See issue 12 for this.\n")
+        model = root / "common" / "model" / "src"
+        model.mkdir(parents=True)
+        body = "".join(f"  x += {k};\n" for k in range(MAX_FUNCTION_LINES))
+        (model / "m.cpp").write_text('#include "aftc/sim/simulation.hpp"\n'
+                                     "int f(int x) {\n" + body + "  return x;\n}\n"
+                                     "int g(int x) { return x; }  // \"{\" in a comment\n")
+        out = io.StringIO()
+        with contextlib.redirect_stdout(out):
+            rc = main(str(root))
+        text = out.getvalue()
+        expected = ["layering: common/model/src/m.cpp includes aftc/sim/", "m.cpp:2 f has 82 lines", "words: docs/a.md:1"]
+        missing = [e for e in expected if e not in text]
+        if rc != 1 or missing or "g has" in text:
+            print(text + f"self-test failed: rc {rc}, missing {missing}")
+            return 1
+    print("self-test: every planted violation found")
+    return 0
+
+
 if __name__ == "__main__":
+    if len(sys.argv) > 1 and sys.argv[1] == "--self-test":
+        sys.exit(self_test())
     sys.exit(main(sys.argv[1] if len(sys.argv) > 1 else "."))

@@ -1,5 +1,5 @@
 // The paper's two studies run by the reference simulation, checked against the claims that
-// hold up (MODEL.md, issue acceptance): Controller II under fault within 1% of fault-free (also
+// hold up (docs/MODEL.md, docs/results.md): Controller II under fault within 1% of fault-free (also
 // with the comfort controller of vehicle-comfort.yaml as Controller I),
 // Controller I degrades suspension deflection, fault RMS estimated within 2%, sampled and
 // continuous time agree within 1%, and runs are reproducible bit for bit.

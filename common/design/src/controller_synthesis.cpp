@@ -135,7 +135,7 @@ HinfResult synthesize_hinf_controller(const GeneralizedPlant& gp, const Controll
   HinfResult r;
   r.passive_norm = hinf_norm_ab13dd(passive_loop(gp)).norm;
 
-  // Acceptance: SB10FD succeeded, closed loop stable, verified norm <= gamma.
+  // A gamma is accepted when SB10FD succeeded, the closed loop is stable and its verified norm <= gamma.
   auto accepted = [&](double gamma, Controller& K, double rcond[4], HinfNorm& norm) {
     ++r.sb10fd_calls;
     if (sb10fd_central_controller(gp, gamma, K, rcond) != 0) return false;

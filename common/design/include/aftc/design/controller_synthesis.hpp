@@ -1,5 +1,5 @@
 // Controller I: weighted H-infinity dynamic output feedback (paper eq. 21-24), synthesized with
-// SLICOT SB10FD inside a gamma bisection whose acceptance test is the verified closed-loop norm.
+// SLICOT SB10FD inside a gamma bisection that accepts a gamma only if the verified closed-loop norm is below it.
 #pragma once
 
 #include "aftc/model/halfcar_model.hpp"
