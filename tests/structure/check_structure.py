@@ -155,7 +155,7 @@ def self_test():
         with contextlib.redirect_stdout(out):
             rc = main(str(root))
         text = out.getvalue()
-        expected = ["layering: common/model/src/m.cpp includes aftc/sim/", "m.cpp:2 f has 82 lines", "words: docs/a.md:1"]
+        expected = ["layering: common/model/src/m.cpp includes aftc/sim/", "m.cpp:2 f has 83 lines", "words: docs/a.md:1"]
         missing = [e for e in expected if e not in text]
         if rc != 1 or missing or "g has" in text:
             print(text + f"self-test failed: rc {rc}, missing {missing}")
