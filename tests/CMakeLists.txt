@@ -92,7 +92,7 @@ set_tests_properties(deploy.tools PROPERTIES LABELS deploy TIMEOUT 120 SKIP_RETU
 # lockstep run over DDS (domain 140) from PREFIX/share/aftc, never from the source tree.
 add_test(NAME deploy.install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy/test_install.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 140)
 set_tests_properties(deploy.install PROPERTIES LABELS deploy TIMEOUT 300)
-# cpack -G DEB: the package's files and Depends line (dpkg-deb only, nothing installed).
+# cpack -G DEB: the package's files and Depends line; as root, apt-get install and remove of it.
 add_test(NAME deploy.deb COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy/test_deb.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(deploy.deb PROPERTIES LABELS deploy TIMEOUT 300 SKIP_RETURN_CODE 77)
 

@@ -2,7 +2,10 @@
 # The Debian package: `cpack -G DEB` writes aftc_<version>_<arch>.deb with the executables in
 # /usr/bin, the data directory in /usr/share/aftc, the documentation in /usr/share/doc/aftc and
 # nothing else, and a Depends line naming the package of every shared library the executables
-# need (dpkg-shlibdeps). Inspected with dpkg-deb only: nothing is installed.
+# need (dpkg-shlibdeps). Inspected with dpkg-deb; then, as root and where aftc is not installed
+# already, `apt-get install ./aftc_*.deb` must accept it (its dependencies are the build's own
+# libraries, nothing is downloaded), the installed executables must run from /usr with their
+# data directory /usr/share/aftc, and `apt-get remove aftc` must leave none of its files.
 #   test_deb.sh BUILD SRC
 set -euo pipefail
 BUILD="$1"; SRC="$2"
@@ -57,3 +60,23 @@ grep -qx /usr/share/doc/aftc/README.md <<< "$files" || fail "/usr/share/doc/aftc
 stray="$(grep -vE '^/usr/(bin/aftc-[a-z]+|share/aftc/.+|share/doc/aftc/.+)$' <<< "$files" || true)"
 [ -z "$stray" ] || fail "files outside the aftc layout: $stray"
 echo "$(basename "$deb"): $(wc -l <<< "$files") files, Depends: $depends"
+
+if [ "$(id -u)" -ne 0 ] || ! command -v apt-get > /dev/null; then
+  echo "not root or no apt-get: apt-get install of the package not checked"; exit 0
+fi
+if dpkg-query -W -f='${Status}' aftc 2> /dev/null | grep -q "install ok installed"; then
+  echo "aftc is installed on this machine already: apt-get install of the package not checked (left alone)"; exit 0
+fi
+remove() { DEBIAN_FRONTEND=noninteractive apt-get remove -y -q aftc > "$WORK/remove.log" 2>&1 || true; }
+trap remove EXIT
+DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends "$deb" > "$WORK/apt.log" 2>&1 \
+  || { tail -n 20 "$WORK/apt.log"; fail "apt-get install $(basename "$deb") refused it"; }
+/usr/bin/aftc-design --help > "$WORK/design_help" 2>&1 || fail "/usr/bin/aftc-design --help failed"
+/usr/bin/aftc-plant --help > "$WORK/plant_help" 2>&1 || fail "/usr/bin/aftc-plant --help failed"
+grep -q "/usr/share/aftc (installation)" "$WORK/plant_help" || { tail -n 3 "$WORK/plant_help"; fail "installed aftc-plant does not use /usr/share/aftc"; }
+remove
+trap - EXIT
+for f in /usr/bin/aftc-plant /usr/share/aftc/qos/aftc_qos.xml /usr/share/doc/aftc/README.md; do
+  [ ! -e "$f" ] || fail "apt-get remove aftc left $f"
+done
+echo "apt-get install ./$(basename "$deb"): accepted; installed executables use /usr/share/aftc; removed cleanly"
