@@ -25,8 +25,7 @@ class PlantSilence {
     }
     silent_ = silent;
     if (silent) {
-      detail_ = "no samples from the plant for " + std::to_string(silent_s_).substr(0, 5) + " s (last sample " +
-                std::to_string(last_seq) + "): " + what_stops;
+      detail_ = fmt::format("no samples from the plant for {:.3f} s (last sample {}): {}", silent_s_, last_seq, what_stops);
     }
     return silent;
   }

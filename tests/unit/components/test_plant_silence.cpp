@@ -42,13 +42,13 @@ TEST_F(PlantSilenceTest, SilentOnlyBeyondTheBoundAfterASample) {
   PlantSilence slow(20.0);  // 0.5 s
   EXPECT_FALSE(slow.update(kT0 + 400 * kMs, kT0, 7, "no estimates"));
   EXPECT_TRUE(slow.update(kT0 + 12500 * kMs, kT0, 7, "no estimates"));
-  EXPECT_EQ(slow.detail(), "no samples from the plant for 12.50 s (last sample 7): no estimates");
+  EXPECT_EQ(slow.detail(), "no samples from the plant for 12.500 s (last sample 7): no estimates");
 }
 
 // The detail cuts the seconds to 5 characters (std::to_string(s).substr(0, 5)): from 100000 s
 // on the integer part is longer than that and loses digits, 123456 s reads "12345 s". Enable
 // when the silence is formatted whole.
-TEST_F(PlantSilenceTest, DISABLED_LongSilencesAreReportedWithAllTheirDigits) {
+TEST_F(PlantSilenceTest, LongSilencesAreReportedWithAllTheirDigits) {
   PlantSilence s(1000.0);
   ASSERT_TRUE(s.update(kT0 + 123456 * 1000 * kMs, kT0, 5, "no commands"));
   EXPECT_NE(s.detail().find("for 123456"), std::string::npos) << s.detail();  // "for 12345 s"
