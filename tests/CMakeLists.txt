@@ -21,7 +21,7 @@ add_test(NAME cli.aftc_design_compare
 set_tests_properties(cli.aftc_design_compare PROPERTIES LABELS cli TIMEOUT 300)
 
 # The paper's studies end to end (single process, no DDS): the claims of docs/results.md.
-add_executable(aftc_study_tests study/test_paper_study.cpp)
+add_executable(aftc_study_tests study/test_paper_study.cpp study/test_shipped_scenarios.cpp)
 target_link_libraries(aftc_study_tests PRIVATE aftc_sim GTest::gtest_main)
 target_compile_definitions(aftc_study_tests PRIVATE AFTC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(aftc_study_tests PROPERTIES LABELS study DISCOVERY_TIMEOUT 60)
@@ -78,6 +78,14 @@ add_test(NAME dds.lockstep_equals_sim_comfort
           ${AFTC_DDS_TEST_DOMAIN} ${PROJECT_SOURCE_DIR}/deploy/config/vehicle-comfort.yaml)
 set_tests_properties(dds.lockstep_equals_sim_comfort PROPERTIES LABELS multiprocess TIMEOUT 300)
 math(EXPR AFTC_DDS_TEST_DOMAIN "${AFTC_DDS_TEST_DOMAIN} + 1")
+# The shipped fault scenarios beyond the paper's, in lockstep over DDS, each equal to aftc-sim.
+foreach(s loss-of-effectiveness stuck-rear iso-class-a)
+  add_test(NAME dds.lockstep_equals_sim_${s}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dds/test_lockstep_equals_sim.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+            ${AFTC_DDS_TEST_DOMAIN} "" ${PROJECT_SOURCE_DIR}/deploy/scenarios/${s}.yaml)
+  set_tests_properties(dds.lockstep_equals_sim_${s} PROPERTIES LABELS multiprocess TIMEOUT 300)
+  math(EXPR AFTC_DDS_TEST_DOMAIN "${AFTC_DDS_TEST_DOMAIN} + 1")
+endforeach()
 
 # Several hosts and DDS Security: domains 100-129.
 add_test(NAME dds.security COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dds/test_security.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 100)

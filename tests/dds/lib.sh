@@ -3,8 +3,9 @@
 set -euo pipefail
 BUILD="$1"; SRC="$2"; DOMAIN="$3"
 VEHICLE="${4:-}"  # optional vehicle/design config for the gains (default: the paper's design)
+SCENARIO_ARG="${5:-}"  # optional scenario, for the tests that take one
 BIN="$BUILD/components"
-WORK="$BUILD/tests/dds_work/$(basename "$0" .sh)${VEHICLE:+_$(basename "$VEHICLE" .yaml)}"
+WORK="$BUILD/tests/dds_work/$(basename "$0" .sh)${VEHICLE:+_$(basename "$VEHICLE" .yaml)}${SCENARIO_ARG:+_$(basename "$SCENARIO_ARG" .yaml)}"
 PREFIX="t$(basename "$0" .sh | tr -c 'a-z0-9\n' '_')_$$"
 rm -rf "$WORK"; mkdir -p "$WORK"
 PIDS=()
