@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.22)
-project(aftc VERSION 0.1.0 LANGUAGES C CXX Fortran)
+project(aftc VERSION 0.2.0 LANGUAGES C CXX Fortran)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -15,12 +15,19 @@ add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-Wall> $<$<COMPILE_LANGUAGE:CXX>:-
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/common/cmake)
 include(AftcDependencies)
+# Installation layout (cmake --install BUILD --prefix P): executables in P/bin, their data in
+# P/share/aftc, the documentation in P/share/doc/aftc.
+include(GNUInstallDirs)
 
 enable_testing()
 
 add_subdirectory(common)
 add_subdirectory(components)
+add_subdirectory(deploy)
 add_subdirectory(bench)
 if(AFTC_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
+
+# cpack -G DEB: the Debian package of the installation above, prefix /usr.
+include(AftcPackaging)

@@ -1,7 +1,7 @@
 # Tier 1: pure unit tests (no DDS).
 file(GLOB_RECURSE AFTC_UNIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
 add_executable(aftc_unit_tests ${AFTC_UNIT_TEST_SOURCES})
-target_link_libraries(aftc_unit_tests PRIVATE aftc_study aftc_run_lifecycle GTest::gtest_main)
+target_link_libraries(aftc_unit_tests PRIVATE aftc_study aftc_run_lifecycle spdlog::spdlog GTest::gtest_main)
 # Pure parts of the components (no DDS), e.g. components/plant/realtime_schedule.hpp.
 target_include_directories(aftc_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/components)
 target_compile_definitions(aftc_unit_tests PRIVATE
@@ -20,8 +20,8 @@ add_test(NAME cli.aftc_design_compare
           -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_design_compare -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_aftc_design_compare.cmake)
 set_tests_properties(cli.aftc_design_compare PROPERTIES LABELS cli TIMEOUT 300)
 
-# The paper's studies end to end (single process, no DDS): the acceptance claims.
-add_executable(aftc_study_tests study/test_paper_study.cpp)
+# The paper's studies end to end (single process, no DDS): the claims of docs/results.md.
+add_executable(aftc_study_tests study/test_paper_study.cpp study/test_shipped_scenarios.cpp)
 target_link_libraries(aftc_study_tests PRIVATE aftc_sim GTest::gtest_main)
 target_compile_definitions(aftc_study_tests PRIVATE AFTC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(aftc_study_tests PROPERTIES LABELS study DISCOVERY_TIMEOUT 60)
@@ -79,8 +79,16 @@ add_test(NAME dds.lockstep_equals_sim_comfort
           ${AFTC_DDS_TEST_DOMAIN} ${PROJECT_SOURCE_DIR}/deploy/config/vehicle-comfort.yaml)
 set_tests_properties(dds.lockstep_equals_sim_comfort PROPERTIES LABELS multiprocess TIMEOUT 300)
 math(EXPR AFTC_DDS_TEST_DOMAIN "${AFTC_DDS_TEST_DOMAIN} + 1")
+# The shipped fault scenarios beyond the paper's, in lockstep over DDS, each equal to aftc-sim.
+foreach(s loss-of-effectiveness stuck-rear iso-class-a)
+  add_test(NAME dds.lockstep_equals_sim_${s}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dds/test_lockstep_equals_sim.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+            ${AFTC_DDS_TEST_DOMAIN} "" ${PROJECT_SOURCE_DIR}/deploy/scenarios/${s}.yaml)
+  set_tests_properties(dds.lockstep_equals_sim_${s} PROPERTIES LABELS multiprocess TIMEOUT 300)
+  math(EXPR AFTC_DDS_TEST_DOMAIN "${AFTC_DDS_TEST_DOMAIN} + 1")
+endforeach()
 
-# Several hosts and DDS Security (issue 6): domains 100-129.
+# Several hosts and DDS Security: domains 100-129.
 add_test(NAME dds.security COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dds/test_security.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 100)
 set_tests_properties(dds.security PROPERTIES LABELS "multiprocess;security" TIMEOUT 300)
 # Needs root (network namespaces): skipped (exit 77) otherwise.
@@ -89,6 +97,13 @@ set_tests_properties(dds.multihost PROPERTIES LABELS "multiprocess;multihost" TI
 
 add_test(NAME deploy.tools COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy/test_deploy_tools.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(deploy.tools PROPERTIES LABELS deploy TIMEOUT 120 SKIP_RETURN_CODE 77)
+# An installation (cmake --install, moved elsewhere) runs on its own files: design and a short
+# lockstep run over DDS (domain 140) from PREFIX/share/aftc, never from the source tree.
+add_test(NAME deploy.install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy/test_install.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 140)
+set_tests_properties(deploy.install PROPERTIES LABELS deploy TIMEOUT 300)
+# cpack -G DEB: the package's files and Depends line; as root, apt-get install and remove of it.
+add_test(NAME deploy.deb COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy/test_deb.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(deploy.deb PROPERTIES LABELS deploy TIMEOUT 300 SKIP_RETURN_CODE 77)
 
 # libFuzzer over the config/scenario/gains parsers and the sample handling (clang + ASan, a
 # separate build), bounded in time; crashes found are fixed and kept in tests/fuzz/regressions/.
@@ -96,3 +111,9 @@ add_test(NAME fuzz.parsers_and_samples
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR} 30000)
 # RUN_SERIAL: its clang build must not steal the cores from the real-time tests.
 set_tests_properties(fuzz.parsers_and_samples PROPERTIES LABELS fuzz TIMEOUT 900 RUN_SERIAL TRUE)
+
+# The shape of the source tree: layering of common/, file and function lengths, the words users
+# read (tests/structure/check_structure.py; its self-test plants one violation of each rule).
+add_test(NAME structure.self_test COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/structure/check_structure.py --self-test)
+add_test(NAME structure.source_tree COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/structure/check_structure.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(structure.self_test structure.source_tree PROPERTIES LABELS structure)

@@ -327,9 +327,10 @@ void PlantNode::advance_locked(const aftc_msgs::ForceCommand* cmd) {
   const AppliedCommand a = applied_command(cmd);
   u_held_ = a.u;
   const double t0 = k * period_s_, t1 = (k + 1) * period_s_;
-  const int flag = run_.core->step(a.u, t0, t1);
-  if (flag < 0) {
-    spdlog::error("plant integration failed at t = {} s (CVODE flag {}); run {} stopped", t0, flag, lifecycle_.run_id());
+  const Status stepped = run_.core->step(a.u, t0, t1);
+  if (!stepped) {
+    spdlog::error("plant step failed at t = {} s ({}, code {}); run {} stopped", t0, stepped.reason,
+                  report_code(stepped), lifecycle_.run_id());
     lifecycle_.finished();
     return;
   }

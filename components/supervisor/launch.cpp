@@ -51,7 +51,7 @@ pid_t spawn(const Child& c) {
 
 /// Validates every input the components will read before starting any of them: nothing is
 /// started half-way (bad files exit 2, naming file, field and value). Returns the scenario.
-Scenario validate_launch_inputs(const app::CommonOptions& c) {
+Scenario check_launch_inputs(const app::CommonOptions& c) {
   if (c.scenario.empty()) throw ConfigError("--scenario", "--scenario", "", "launch needs the scenario the plant drives");
   Scenario scenario = load_scenario(c.scenario);
   const VehicleConfig vehicle = c.config.empty() ? scenario.vehicle : load_vehicle_config(c.config);
@@ -126,7 +126,7 @@ void stop_children(std::vector<Child>& children) {
 }  // namespace
 
 int cmd_launch(const CliOptions& o) {
-  const Scenario scenario = validate_launch_inputs(o.common);
+  const Scenario scenario = check_launch_inputs(o.common);
   dds::Participant p(app::participant_options(o.common, "supervisor"));  // the QoS file loads
   std::vector<Child> children = children_for(o, scenario);
   LinkOptions link_options;

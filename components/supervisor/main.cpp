@@ -12,6 +12,7 @@
 
 #include <chrono>
 #include <iostream>
+#include <optional>
 #include <thread>
 
 #include "aftc/dds/convert.hpp"
@@ -46,9 +47,8 @@ int send_fault(const CliOptions& o, FaultEvent e, const char* id_prefix) {
   e.time_s = o.at;
   FaultEvent check = e;
   check.time_s = std::max(0.0, e.time_s);
-  const std::string problem = validate_fault_event(check);
-  if (!problem.empty()) {
-    std::fprintf(stderr, "aftc-supervisor: invalid fault: %s\n", problem.c_str());
+  if (const Status checked = check_fault_event(check); !checked) {
+    std::fprintf(stderr, "aftc-supervisor: invalid fault: %s (value = %g, at = %g s)\n", checked.reason, e.value, e.time_s);
     return app::kExitUsage;
   }
   e.id = o.id.empty() ? make_id(id_prefix) : o.id;
@@ -78,7 +78,11 @@ int send_fault(const CliOptions& o, FaultEvent e, const char* id_prefix) {
 }
 
 bool parse_fault_actuator(const CliOptions& o, FaultEvent& e) {
-  if (parse_actuator(o.actuator, e.actuator)) return true;
+  const std::optional<Actuator> actuator = parse_actuator(o.actuator);
+  if (actuator) {
+    e.actuator = *actuator;
+    return true;
+  }
   std::fprintf(stderr, "aftc-supervisor: --actuator '%s' must be front, rear or both\n", o.actuator.c_str());
   return false;
 }
@@ -88,10 +92,12 @@ bool parse_fault_actuator(const CliOptions& o, FaultEvent& e) {
 int cmd_inject(const CliOptions& o) {
   FaultEvent e;
   if (!parse_fault_actuator(o, e)) return app::kExitUsage;
-  if (!parse_fault_kind(o.kind, e.kind)) {
+  const std::optional<FaultKind> kind = parse_fault_kind(o.kind);
+  if (!kind) {
     std::fprintf(stderr, "aftc-supervisor: --kind '%s' must be ramp, offset, loss, stuck or clear\n", o.kind.c_str());
     return app::kExitUsage;
   }
+  e.kind = *kind;
   return send_fault(o, e, "fault");
 }
 
@@ -111,8 +117,9 @@ int cmd_mode(const CliOptions& o) {
   const auto current = link.health().at("controller").msg;
   dds::from_wire(current.controller_type(), t);
   dds::from_wire(current.compensation_mode(), m);
-  if (!o.controller.empty()) parse_controller_type(o.controller, t);
-  if (!o.compensation.empty()) parse_compensation_mode(o.compensation, m);
+  // --controller and --compensation are checked by CLI11 (IsMember): the parses cannot fail.
+  if (const auto parsed = parse_controller_type(o.controller)) t = *parsed;
+  if (const auto parsed = parse_compensation_mode(o.compensation)) m = *parsed;
   aftc_msgs::ModeCommand cmd;
   cmd.vehicle_id(o.common.vehicle_id);
   cmd.id(make_id("mode"));

@@ -1,4 +1,5 @@
-// Vehicle/design YAML loading and validation: every bad input names file, field and value.
+// Component settings (deploy/config/components.yaml): defaults, partial files, and bad values
+// naming file, field and value.
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -7,7 +8,6 @@
 
 #include "aftc/config/component_settings.hpp"
 #include "aftc/config/config_error.hpp"
-#include "aftc/config/vehicle_config.hpp"
 
 using namespace aftc;
 
@@ -33,55 +33,10 @@ void expect_load_error(Load load, const std::string& yaml, const std::string& fi
     EXPECT_NE(std::string(e.what()).find(value), std::string::npos) << e.what();
   }
 }
-void expect_error(const std::string& yaml, const std::string& field, const std::string& value) {
-  expect_load_error(load_vehicle_config, yaml, field, value);
-}
 void expect_settings_error(const std::string& yaml, const std::string& field, const std::string& value) {
   expect_load_error(load_component_settings, yaml, field, value);
 }
 }  // namespace
-
-TEST(VehicleConfig, DeployedFileEqualsPaperTable1) {
-  const VehicleConfig c = load_vehicle_config(std::string(AFTC_SOURCE_DIR) + "/deploy/config/vehicle.yaml");
-  EXPECT_EQ(c.vehicle, VehicleParams{});
-  EXPECT_EQ(c.design.fault_gain_n, 50.0);
-  EXPECT_EQ(c.design.controller.eps_reg, 1e-3);
-  EXPECT_EQ(c.design.controller.gamma_backoff, 1.05);
-  EXPECT_EQ(c.design.observer.method, ObserverMethod::Riccati);
-  EXPECT_EQ(c.design.observer.eps_obs, 2e-4);
-  EXPECT_EQ(c.design.observer.beta, 0.8);
-}
-
-TEST(VehicleConfig, PartialFileKeepsDefaults) {
-  const VehicleConfig c = load_vehicle_config(write_temp("partial.yaml", "vehicle:\n  ms: 720\n"));
-  EXPECT_EQ(c.vehicle.ms, 720.0);
-  EXPECT_EQ(c.vehicle.Iy, 3000.0);
-  const VehicleConfig l = load_vehicle_config(write_temp("lmi.yaml", "design:\n  observer:\n    method: lmi\n"));
-  EXPECT_EQ(l.design.observer.method, ObserverMethod::Lmi);
-}
-
-TEST(VehicleConfig, BadValuesNameFileFieldAndValue) {
-  expect_error("vehicle:\n  ms: -600\n", "vehicle.ms", "-600");
-  expect_error("vehicle:\n  ktf: 0\n", "vehicle.ktf", "0");
-  expect_error("vehicle:\n  cf: -1\n", "vehicle.cf", "-1");
-  expect_error("vehicle:\n  kf: stiff\n", "vehicle.kf", "stiff");
-  expect_error("vehicle:\n  a: .nan\n", "vehicle.a", ".nan");
-  expect_error("vehicle:\n  mass: 600\n", "vehicle.mass", "");
-  expect_error("design:\n  controller:\n    gamma_backoff: 0.9\n", "design.controller.gamma_backoff", "0.9");
-  expect_error("design:\n  controller:\n    eps_reg: 0\n", "design.controller.eps_reg", "0");
-  expect_error("design:\n  controller:\n    Sz: [1, 2, 3]\n", "design.controller.Sz", "[1, 2, 3]");
-  expect_error("design:\n  controller:\n    Sw: [1, 2, -3, 4]\n", "design.controller.Sw[2]", "-3");
-  expect_error("design:\n  observer:\n    method: kalman\n", "design.observer.method", "kalman");
-  expect_error("design:\n  observer:\n    eps_obs: 0\n", "design.observer.eps_obs", "0");
-  expect_error("design:\n  fault_gain_n: -50\n", "design.fault_gain_n", "-50");
-  expect_error("vehicles:\n  ms: 1\n", "vehicles", "");
-  expect_error("vehicle: [1, 2]\n", "vehicle", "[1, 2]");
-}
-
-TEST(VehicleConfig, MalformedOrMissingFile) {
-  expect_error("vehicle:\n  ms: [600\n", "<file>", "");
-  EXPECT_THROW(load_vehicle_config("/nonexistent/vehicle.yaml"), ConfigError);
-}
 
 // Component settings (deploy/config/components.yaml).
 TEST(ComponentSettings, DeployedFileStatesTheDefaults) {
@@ -110,4 +65,48 @@ TEST(ComponentSettings, BadValuesNameFileFieldAndValue) {
   expect_settings_error("controller: {estimate_stale_samples: many}\n", "controller.estimate_stale_samples", "many");
   expect_settings_error("controller: {settle_sample: 5}\n", "controller.settle_sample", "settle_sample");
   expect_settings_error("supervisor: {}\n", "supervisor", "supervisor");
+}
+
+TEST(ComponentSettings, EveryFieldIsReadAndTheRangeBoundsAreInclusive) {
+  const ComponentSettings lo = load_component_settings(write_temp(
+      "settings_lo.yaml",
+      "plant: {command_budget_fraction: 0.05, safe_state_periods: 1, max_lag_periods: 1}\n"
+      "observer: {max_bridged_samples: 0}\n"
+      "controller: {estimate_stale_samples: 1, settle_samples: 0}\n"));
+  EXPECT_EQ(lo.plant.command_budget_fraction, 0.05);
+  EXPECT_EQ(lo.plant.safe_state_periods, 1);
+  EXPECT_EQ(lo.plant.max_lag_periods, 1);
+  EXPECT_EQ(lo.observer.max_bridged_samples, 0);
+  EXPECT_EQ(lo.controller.estimate_stale_samples, 1);
+  EXPECT_EQ(lo.controller.settle_samples, 0);
+  const ComponentSettings hi = load_component_settings(write_temp(
+      "settings_hi.yaml",
+      "plant: {command_budget_fraction: 0.95, safe_state_periods: 1000, max_lag_periods: 100000}\n"
+      "observer: {max_bridged_samples: 1000}\n"
+      "controller: {estimate_stale_samples: 1000, settle_samples: 1000000}\n"));
+  EXPECT_EQ(hi.plant.command_budget_fraction, 0.95);
+  EXPECT_EQ(hi.plant.safe_state_periods, 1000);
+  EXPECT_EQ(hi.plant.max_lag_periods, 100000);
+  EXPECT_EQ(hi.observer.max_bridged_samples, 1000);
+  EXPECT_EQ(hi.controller.estimate_stale_samples, 1000);
+  EXPECT_EQ(hi.controller.settle_samples, 1000000);
+  // An empty file is all defaults.
+  const ComponentSettings empty = load_component_settings(write_temp("settings_empty.yaml", ""));
+  EXPECT_EQ(empty.plant.max_lag_periods, 20);
+  EXPECT_EQ(empty.observer.max_bridged_samples, 10);
+}
+
+TEST(ComponentSettings, JustOutsideTheRangesIsRefusedWithTheRange) {
+  expect_settings_error("plant: {command_budget_fraction: 0.04}\n", "plant.command_budget_fraction",
+                        "must be in [0.05, 0.95]");
+  expect_settings_error("plant: {safe_state_periods: 1001}\n", "plant.safe_state_periods", "must be in [1, 1000]");
+  expect_settings_error("plant: {max_lag_periods: 100001}\n", "plant.max_lag_periods", "must be in [1, 100000]");
+  expect_settings_error("observer: {max_bridged_samples: -1}\n", "observer.max_bridged_samples", "must be in [0, 1000]");
+  expect_settings_error("controller: {estimate_stale_samples: 0}\n", "controller.estimate_stale_samples",
+                        "must be in [1, 1000]");
+  expect_settings_error("controller: {settle_samples: 1000001}\n", "controller.settle_samples",
+                        "must be in [0, 1000000]");
+  // Integers only where a count is meant; sections must be mappings.
+  expect_settings_error("plant: {safe_state_periods: 2.5}\n", "plant.safe_state_periods", "must be an integer");
+  expect_settings_error("observer: [1]\n", "observer", "must be a mapping");
 }

@@ -1,12 +1,11 @@
-// Controller I and observer synthesis: verified results, the known traps, the observer's
-// convergence on a constant actuator offset.
+// Controller I synthesis (weighted H-infinity, verified gamma bisection): the generalised
+// plant, verified results and the known traps.
 #include <gtest/gtest.h>
 
-#include "aftc/config/config_error.hpp"
+#include <cmath>
+
 #include "aftc/design/controller_synthesis.hpp"
-#include "aftc/model/discretize.hpp"
-#include "aftc/design/observer_synthesis.hpp"
-#include "design_fixture.hpp"
+#include "../design_fixture.hpp"
 
 using namespace aftc;
 using aftc::test::paper_design;
@@ -94,57 +93,61 @@ TEST(ControllerSynthesis, ResultIndependentOfRegularisationScale) {
   EXPECT_NEAR(r.gamma_opt, paper_design().gamma_opt, 1e-3 * r.gamma_opt);
 }
 
-TEST(ObserverSynthesis, RiccatiObserverVerified) {
-  const DesignResult& d = paper_design();
-  EXPECT_EQ(d.L.rows(), 10);
-  EXPECT_EQ(d.L.cols(), 4);
-  EXPECT_LT(d.observer_poles.max_real, 0.0);
-  EXPECT_LT(d.observer_norm_verified, 0.8);
-  EXPECT_GT(d.observer_norm_verified, 0.0);
-  EXPECT_NEAR(d.observer_norm_sweep, d.observer_norm_verified, 1e-3 * d.observer_norm_verified);
+namespace {
+/// F_l(P, K)(jw) from the blocks of P(jw) and K(jw), for u = K y (positive feedback):
+///   P11 + P12 K (I - P22 K)^-1 P21.
+Eigen::MatrixXcd lft_from_frequency_responses(const GeneralizedPlant& gp, const Controller& K, double w) {
+  const Eigen::MatrixXcd P = gp.P.frequency_response(w);
+  const Eigen::MatrixXcd k = K.as_state_space().frequency_response(w);
+  const int nw = gp.disturbance_inputs + gp.noise_inputs, nz = gp.performance_outputs;
+  const int nu = gp.control_inputs, ny = gp.measurements;
+  const Eigen::MatrixXcd P11 = P.topLeftCorner(nz, nw), P12 = P.topRightCorner(nz, nu);
+  const Eigen::MatrixXcd P21 = P.bottomLeftCorner(ny, nw), P22 = P.bottomRightCorner(ny, nu);
+  const Eigen::MatrixXcd I = Eigen::MatrixXcd::Identity(ny, ny);
+  return P11 + P12 * k * (I - P22 * k).partialPivLu().solve(P21);
 }
+}  // namespace
 
-TEST(ObserverSynthesis, BetaBelowTheAchievableBoundIsRefused) {
-  const AugmentedFaultModel aug = build_augmented_fault_model(model(), M50);
-  ObserverDesignConfig cfg;
-  cfg.beta = 1e-4;
-  EXPECT_THROW(synthesize_observer(aug, cfg), DesignError);
-}
-
-TEST(ObserverSynthesis, ObserverConvergesToAConstantActuatorOffset) {
-  // Plant with a constant offset f = [2, -1] fault units (100 N, -50 N), u = 0, flat road;
-  // the sampled observer (exact ZOH at 1 kHz) must find it.
-  const DesignResult& d = paper_design();
-  const AugmentedFaultModel aug = build_augmented_fault_model(model(), d.M);
-  const double T = 1e-3;
-  const DiscreteStateSpace plant = discretize_zoh(StateSpace{aug.Aef, aug.Bef, aug.Ce, Matrix::Zero(4, 2)}, T);
-  const DiscreteStateSpace obs = discretize_zoh(observer_state_space(aug, d.L), T);
-  Vector s = Vector::Zero(10);
-  s(8) = 2.0;
-  s(9) = -1.0;
-  Vector s_hat = Vector::Zero(10);
-  Vector in = Vector::Zero(6);
-  for (int k = 0; k < 3000; ++k) {
-    in.tail(4) = aug.Ce * s;
-    s_hat = obs.Ad * s_hat + obs.Bd * in;
-    s = plant.Ad * s;
+TEST(ControllerSynthesis, CloseLoopIsTheLowerFractionalTransformation) {
+  const GeneralizedPlant gp = build_paper_generalized_plant(model(), M50, ControllerDesignConfig{});
+  const Controller& K = paper_design().K;
+  const StateSpace cl = close_loop(gp, K);
+  EXPECT_EQ(cl.states(), gp.P.states() + K.Ac.rows());
+  EXPECT_EQ(cl.inputs(), 8);
+  EXPECT_EQ(cl.outputs(), 6);
+  // A static controller with feedthrough as well, for the Dc terms.
+  Controller K2 = K;
+  K2.Dc(0, 2) = 3000.0;
+  K2.Dc(1, 3) = -1500.0;
+  for (const Controller* k : {&K, static_cast<const Controller*>(&K2)}) {
+    const StateSpace c = close_loop(gp, *k);
+    for (double w : {0.5, 9.0, 66.7, 300.0}) {
+      const Eigen::MatrixXcd expected = lft_from_frequency_responses(gp, *k, w);
+      EXPECT_LT((c.frequency_response(w) - expected).norm(), 1e-8 * expected.norm()) << w;
+    }
   }
-  EXPECT_NEAR(s_hat(8), 2.0, 1e-3);
-  EXPECT_NEAR(s_hat(9), -1.0, 1e-3);
 }
 
-TEST(Verification, TamperedGainsAreRejected) {
-  DesignResult d = paper_design();
-  d.L *= 0.0;  // observer without correction: marginal fault modes
-  EXPECT_THROW(verify_design(d), DesignError);
-  DesignResult k = paper_design();
-  k.K.Cc *= -5.0;
-  EXPECT_THROW(verify_design(k), DesignError);
+TEST(ControllerSynthesis, PassiveLoopIsTheDisturbanceToPerformanceBlock) {
+  const GeneralizedPlant gp = build_paper_generalized_plant(model(), M50, ControllerDesignConfig{});
+  const StateSpace pl = passive_loop(gp);
+  for (double w : {0.1, 10.0, 70.0}) {
+    const Eigen::MatrixXcd P = gp.P.frequency_response(w);
+    EXPECT_LT((pl.frequency_response(w) - P.topLeftCorner(6, 4)).norm(), 1e-12 * P.norm()) << w;
+  }
+  // Its norm is the passive norm of the design.
+  EXPECT_NEAR(hinf_norm_ab13dd(pl).norm, paper_design().passive_norm, 1e-9 * paper_design().passive_norm);
 }
 
-TEST(Verification, SampledLoopsStableAt1kHz) {
-  const SampledFigures f = sampled_figures(paper_design(), 1000.0);
-  EXPECT_LT(f.controller_loop_spectral_radius, 1.0);
-  EXPECT_LT(f.observer_spectral_radius, 1.0);
-  EXPECT_THROW(sampled_figures(paper_design(), 0.0), std::invalid_argument);
+TEST(ControllerSynthesis, Sb10fdAboveTheOptimumGivesAVerifiedController) {
+  const GeneralizedPlant gp = build_paper_generalized_plant(model(), M50, ControllerDesignConfig{});
+  const double gamma = 1.5 * paper_design().gamma_opt;
+  Controller K;
+  double rcond[4];
+  ASSERT_EQ(sb10fd_central_controller(gp, gamma, K, rcond), 0);
+  EXPECT_EQ(K.Ac.rows(), 12);
+  const StateSpace cl = close_loop(gp, K);
+  EXPECT_LT(spectral_abscissa(cl.A), 0.0);
+  EXPECT_LE(hinf_norm_ab13dd(cl).norm, gamma);
+  for (double r : rcond) EXPECT_GT(r, 0.0);
 }
