@@ -159,7 +159,7 @@ void print_summary(const CompareOptions& opt, const std::vector<aftc::CompareRow
   std::printf("\nsimulation vs exact covariance (random roads): worst |difference| of Wk/zs'' RMS %.2f%%\n",
               100 * j["simulation_vs_covariance_worst_acceleration_rel_diff"].get<double>());
   std::printf("\niso_h2 (default comfort design) against passive, simulated:\n");
-  for (const auto& a : j["acceptance_iso_h2"]) {
+  for (const auto& a : j["iso_h2_vs_passive"]) {
     std::printf("  %-16s Wk %+6.1f%%  defl %+6.1f%%  tyre %+6.1f%%  [%s: %s]\n", a["case"].get<std::string>().c_str(),
                 100 * a["wk_change"].get<double>(), 100 * a["defl_change_worst"].get<double>(),
                 100 * a["tyre_load_change_worst"].get<double>(), a["criterion"].get<std::string>().c_str(),
@@ -233,8 +233,8 @@ int run_compare(const aftc::VehicleConfig& base, const CompareOptions& opt) {
   j["simulation_vs_covariance"] = agreement_json(rows, worst);
   j["simulation_vs_covariance_worst_acceleration_rel_diff"] = worst;
   bool all_met = true;
-  j["acceptance_iso_h2"] = criteria_json(rows, designs.size(), all_met);
-  j["acceptance_iso_h2_all_met"] = all_met;
+  j["iso_h2_vs_passive"] = criteria_json(rows, designs.size(), all_met);
+  j["iso_h2_vs_passive_all_met"] = all_met;
   j["robustness"] = robustness_json(designs, base.vehicle);
 
   aftc::write_file_atomically(opt.out_dir + "/frequency_response.csv", frequency_response_csv(designs, base.vehicle));

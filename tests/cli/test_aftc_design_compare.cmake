@@ -13,7 +13,7 @@ expect_exit(0 ${EXE} --compare --config ${SRC}/deploy/config/vehicle-comfort.yam
 expect_contains("compare table" "${last_out}" "C_20kmh" "C_72kmh_delayed" "paper_bump" "iso_h2" "paper_hinf"
                 "passive" "actuator_lag_10ms" "body_mass_plus_20pct" "simulation vs exact covariance")
 file(READ ${WORK}/cmp/compare.json json)
-expect_json_keys("compare.json" "${json}" rows designs acceptance_iso_h2 acceptance_iso_h2_all_met robustness
+expect_json_keys("compare.json" "${json}" rows designs iso_h2_vs_passive iso_h2_vs_passive_all_met robustness
                  simulation_vs_covariance rattle_space_m)
 string(JSON nrows LENGTH "${json}" rows)
 if(NOT nrows EQUAL 20)  # 5 road cases x 4 designs
