@@ -10,8 +10,8 @@ RunDecision RunLifecycle::on_control(const RunRequest& r) {
     d.stop = true;
     return d;
   }
-  d.reason = dds::run_control_problem(r.action, r.timing, r.duration_s, r.rate_hz, options_.loop_rate_hz);
-  if (!d.reason.empty()) {
+  if (const dds::Refusal refusal = dds::run_control_refusal(r.action, r.timing, r.duration_s, r.rate_hz, options_.loop_rate_hz)) {
+    d.reason = *refusal;
     d.refused = true;
     refuse(r.run_id, d.reason);
     return d;

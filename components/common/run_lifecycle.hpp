@@ -1,6 +1,6 @@
 // The run lifecycle the three nodes share (pure: no DDS, no clock; times are given):
 //
-//   - a Prepare or Start the node cannot do (dds::run_control_problem: unknown action or timing,
+//   - a Prepare or Start the node cannot do (dds::run_control_refusal: unknown action or timing,
 //     duration, another loop rate) is refused: the node carries on as it was, and its health
 //     names the refused run and the reason until the next accepted Prepare/Start;
 //   - a Prepare or Start for a run other than the one held prepares that run; one for the run

@@ -149,9 +149,8 @@ void PlantNode::start_run(long long now_ns) {
   publish_sample();
 }
 
-std::string PlantNode::schedule_fault(const aftc_msgs::FaultCommand& c, FaultEvent& e) {
-  std::string reason = dds::to_fault_event(c, e);
-  if (!reason.empty()) return reason;
+dds::Refusal PlantNode::schedule_fault(const aftc_msgs::FaultCommand& c, FaultEvent& e) {
+  if (dds::Refusal refusal = dds::to_fault_event(c, e)) return refusal;
   const bool for_current = c.run_id() == 0 || (run_.core && c.run_id() == lifecycle_.run_id());
   if (for_current && run_.core) {
     const double now = run_.core->time();
@@ -159,13 +158,14 @@ std::string PlantNode::schedule_fault(const aftc_msgs::FaultCommand& c, FaultEve
     if (e.time_s + 1e-12 < now) {
       return "event time " + std::to_string(e.time_s) + " s is in the past (now " + std::to_string(now) + " s)";
     }
-    return run_.core->faults().add(e) ? std::string() : std::string("refused by the fault schedule");
+    if (!run_.core->faults().add(e)) return std::string("refused by the fault schedule");
+    return std::nullopt;
   }
   if (e.time_s < 0) e.time_s = 0;
   auto& list = pending_faults_[c.run_id()];
   if (list.size() >= 1024) return "too many pending events for run " + std::to_string(c.run_id());
   list.push_back(e);
-  return {};
+  return std::nullopt;
 }
 
 void PlantNode::apply_fault(const aftc_msgs::FaultCommand& c) {
@@ -175,17 +175,17 @@ void PlantNode::apply_fault(const aftc_msgs::FaultCommand& c) {
   if (!id.empty() && !applied_fault_ids_.insert(std::to_string(c.run_id()) + "/" + id).second) return;
   ++fault_commands_received_;
   FaultEvent e;
-  const std::string reason = schedule_fault(c, e);
+  const dds::Refusal refusal = schedule_fault(c, e);
   auto& h = health_.message();
   h.last_fault_command_id(id);
-  h.last_fault_command_accepted(reason.empty());
-  h.last_fault_command_reason(dds::clip(reason, dds::text::kFaultReason));
-  if (reason.empty()) {
+  h.last_fault_command_accepted(!refusal);
+  h.last_fault_command_reason(dds::clip(refusal.value_or(""), dds::text::kFaultReason));
+  if (!refusal) {
     spdlog::info("fault command '{}' accepted: {} {} value {} at {} s (run {})", id, to_string(e.actuator),
                  to_string(e.kind), e.value, e.time_s, c.run_id());
   } else {
     ++rejected_inputs_;
-    spdlog::warn("fault command '{}' rejected: {}", id, reason);
+    spdlog::warn("fault command '{}' rejected: {}", id, *refusal);
   }
 }
 

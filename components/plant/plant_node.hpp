@@ -31,6 +31,7 @@
 #include "aftc/config/component_settings.hpp"
 #include "aftc/dds/endpoint.hpp"
 #include "aftc/dds/health.hpp"
+#include "aftc/dds/run_control.hpp"
 #include "aftc/dds/topics.hpp"
 #include "aftc/runtime/latency_stats.hpp"
 #include "aftc/runtime/plant_core.hpp"
@@ -97,7 +98,7 @@ class PlantNode {
   void publish_health();
   std::string health_detail(long long now_ns, unsigned long long foreign_commands, long long foreign_command_ns) const;
   void apply_fault(const aftc_msgs::FaultCommand& c);
-  std::string schedule_fault(const aftc_msgs::FaultCommand& c, FaultEvent& e);
+  dds::Refusal schedule_fault(const aftc_msgs::FaultCommand& c, FaultEvent& e);
 
   PlantNodeConfig config_;
   HalfCarModel model_;

@@ -80,7 +80,7 @@ TEST(DdsInProcess, FaultCommandConversionRoundTrip) {
   FaultEvent e{2.5, Actuator::Rear, FaultKind::Loss, 0.4, "abc"};
   const aftc_msgs::FaultCommand c = dds::to_fault_command(e, 9, 11);
   FaultEvent back;
-  EXPECT_EQ(dds::to_fault_event(c, back), "");
+  EXPECT_FALSE(dds::to_fault_event(c, back));
   EXPECT_EQ(back.time_s, 2.5);
   EXPECT_EQ(back.actuator, Actuator::Rear);
   EXPECT_EQ(back.kind, FaultKind::Loss);
@@ -88,10 +88,10 @@ TEST(DdsInProcess, FaultCommandConversionRoundTrip) {
   EXPECT_EQ(back.id, "abc");
   aftc_msgs::FaultCommand bad = c;
   bad.actuator(7);
-  EXPECT_NE(dds::to_fault_event(bad, back).find("actuator"), std::string::npos);
+  EXPECT_NE(dds::to_fault_event(bad, back).value_or("").find("actuator"), std::string::npos);
   bad = c;
   bad.value(1.5);  // effectiveness > 1
-  EXPECT_NE(dds::to_fault_event(bad, back), "");
+  EXPECT_TRUE(dds::to_fault_event(bad, back));
 }
 
 TEST(DdsInProcess, ProfilesGiveTheIntendedQos) {

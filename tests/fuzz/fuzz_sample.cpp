@@ -3,6 +3,7 @@
 #include <cstring>
 
 #include "aftc/runtime/controller_core.hpp"
+#include "aftc/design/design.hpp"
 #include "aftc/runtime/input_checks.hpp"
 #include "aftc/runtime/observer_core.hpp"
 

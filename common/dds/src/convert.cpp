@@ -17,7 +17,7 @@ bool from_wire(unsigned char v, CompensationMode& out) {
   return true;
 }
 
-std::string to_fault_event(const aftc_msgs::FaultCommand& c, FaultEvent& out) {
+Refusal to_fault_event(const aftc_msgs::FaultCommand& c, FaultEvent& out) {
   if (c.actuator() > 2) return "unknown actuator " + std::to_string(c.actuator()) + " (0 front, 1 rear, 2 both)";
   if (c.kind() > 4) return "unknown fault kind " + std::to_string(c.kind());
   if (!std::isfinite(c.at_time_s())) return "event time is not finite";
@@ -29,7 +29,7 @@ std::string to_fault_event(const aftc_msgs::FaultCommand& c, FaultEvent& out) {
   FaultEvent check = out;
   if (check.time_s < 0) check.time_s = 0;  // "now" is valid
   const Status checked = check_fault_event(check);
-  if (checked) return "";
+  if (checked) return std::nullopt;
   return std::string(checked.reason) + " (value = " + std::to_string(check.value) + ")";
 }
 

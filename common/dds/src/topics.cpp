@@ -32,8 +32,8 @@ const char* to_string(HealthState s) {
   return "?";
 }
 
-std::string run_control_problem(const aftc_msgs::RunControl& c, double loop_rate_hz) {
-  return run_control_problem(c.action(), c.timing(), c.duration_s(), c.rate_hz(), loop_rate_hz);
+Refusal run_control_refusal(const aftc_msgs::RunControl& c, double loop_rate_hz) {
+  return run_control_refusal(c.action(), c.timing(), c.duration_s(), c.rate_hz(), loop_rate_hz);
 }
 
 }  // namespace aftc::dds

@@ -5,6 +5,7 @@
 
 #include <string>
 
+#include "aftc/dds/run_control.hpp"
 #include "aftc/runtime/controller_core.hpp"
 #include "aftc/runtime/fault_schedule.hpp"
 #include "aftc/runtime/observer_core.hpp"
@@ -20,8 +21,8 @@ bool from_wire(unsigned char v, ControllerType& out);
 bool from_wire(unsigned char v, CompensationMode& out);
 
 /// FaultCommand <-> FaultEvent (time = at_time_s; the caller maps "now").
-/// Returns an empty string if the command is valid, else the reason it is refused.
-std::string to_fault_event(const aftc_msgs::FaultCommand& c, FaultEvent& out);
+/// nullopt if the command is valid (out filled), else the reason it is refused.
+[[nodiscard]] Refusal to_fault_event(const aftc_msgs::FaultCommand& c, FaultEvent& out);
 /// The event's id is cut to the IDL bound (text::kId).
 aftc_msgs::FaultCommand to_fault_command(const FaultEvent& e, unsigned vehicle_id, unsigned run_id);
 

@@ -5,12 +5,17 @@
 
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <string>
 
 namespace aftc::dds {
 
 enum class RunAction : unsigned char { Stop = 0, Prepare = 1, Start = 2 };
 enum class Timing : unsigned char { Realtime = 0, Lockstep = 1 };
+
+/// Why a request received over the wire is refused (the text goes into the refusal message:
+/// an acknowledgement or the component's health); nullopt when it is accepted.
+using Refusal = std::optional<std::string>;
 
 /// Longest run a RunControl may ask for [s] (the scenario files' limit); <= 0 means until stopped.
 constexpr double kMaxRunDurationS = 3600.0;
@@ -20,10 +25,10 @@ inline Timing timing_of(unsigned char wire) { return wire == 1 ? Timing::Lockste
 
 /// Checks a Prepare/Start run control (its wire values) against the component that received it:
 /// action and timing known, duration finite and at most kMaxRunDurationS, rate_hz equal to
-/// `loop_rate_hz` (the component's gains and schedule are for that rate). Empty if acceptable,
-/// else the reason.
-inline std::string run_control_problem(unsigned char action, unsigned char timing, double duration_s, double rate_hz,
-                                       double loop_rate_hz) {
+/// `loop_rate_hz` (the component's gains and schedule are for that rate). nullopt if
+/// acceptable, else the refusal's text.
+[[nodiscard]] inline Refusal run_control_refusal(unsigned char action, unsigned char timing, double duration_s,
+                                                 double rate_hz, double loop_rate_hz) {
   if (action > static_cast<unsigned char>(RunAction::Start)) return "unknown action " + std::to_string(action);
   if (timing > static_cast<unsigned char>(Timing::Lockstep)) return "unknown timing " + std::to_string(timing);
   if (!std::isfinite(duration_s) || duration_s > kMaxRunDurationS) {
@@ -37,7 +42,7 @@ inline std::string run_control_problem(unsigned char action, unsigned char timin
                   loop_rate_hz);
     return text;
   }
-  return {};
+  return std::nullopt;
 }
 
 }  // namespace aftc::dds

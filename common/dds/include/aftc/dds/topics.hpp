@@ -47,7 +47,7 @@ constexpr std::size_t kRefusalReason = aftc_msgs::REFUSAL_REASON_MAX_LEN - 1;
 /// The first `max_chars` characters of `s`.
 inline std::string clip(const std::string& s, std::size_t max_chars) { return s.substr(0, max_chars); }
 
-/// run_control_problem (run_control.hpp) of a received RunControl.
-std::string run_control_problem(const aftc_msgs::RunControl& c, double loop_rate_hz);
+/// run_control_refusal (run_control.hpp) of a received RunControl.
+[[nodiscard]] Refusal run_control_refusal(const aftc_msgs::RunControl& c, double loop_rate_hz);
 
 }  // namespace aftc::dds
