@@ -120,7 +120,7 @@ void Reconfiguration::update(const IsolationState& front, const IsolationState& 
     const bool is_stuck = k == IsolatedKind::Stuck;
     if (was_stuck_[i] && !is_stuck) settle_[i] = settle_samples_;
     was_stuck_[i] = is_stuck;
-    const bool off = (any_stuck || settle_[i] > 0) && k == IsolatedKind::None;
+    const bool off = is_stuck || ((any_stuck || settle_[i] > 0) && k == IsolatedKind::None);
     if (settle_[i] > 0) --settle_[i];
     gate_[i] = off ? std::max(0.0, gate_[i] - return_per_step_) : std::min(1.0, gate_[i] + return_per_step_);
     if (k == IsolatedKind::Stuck || rescale) {
