@@ -87,6 +87,10 @@ def check(rows, min_estimate_outages, min_command_outages):
     for a, b in lasting:
         back = resumption(rows, b)
         assert back is not None, f"compensation never resumed after the outage at t = {rows[a]['t']}"
+        # The estimates came back after the last sample known to have a stale one: held (late)
+        # commands at the end of an outage carry the old estimate's age, while the controller's
+        # own (late) answers to those samples may already have counted as fresh.
+        b = 1 + max(k for k in range(a, b) if I(rows[k], "estimate_age") > STALE and not I(rows[k], "command_late"))
         assert back - b >= SETTLE, f"compensation resumed {back - b} samples after the estimates came back"
         f = max(abs(F(rows[back], "f_f")), abs(F(rows[back], "f_r")))
         err = max(abs(F(rows[back], "fhat_f") - F(rows[back], "f_f")), abs(F(rows[back], "fhat_r") - F(rows[back], "f_r")))
