@@ -2,6 +2,8 @@
 
 #include <chrono>
 #include <spdlog/spdlog.h>
+
+#include <cstdio>
 #include <time.h>
 
 #include <cmath>
@@ -329,8 +331,12 @@ void PlantNode::advance_locked(const aftc_msgs::ForceCommand* cmd) {
   const double t0 = k * period_s_, t1 = (k + 1) * period_s_;
   const Status stepped = run_.core->step(a.u, t0, t1);
   if (!stepped) {
-    spdlog::error("plant step failed at t = {} s ({}, code {}); run {} stopped", t0, stepped.reason,
-                  report_code(stepped), lifecycle_.run_id());
+    // The run cannot go on: it ends, the actuators go to the safe state (zero force) and the
+    // health says failed, with the reason and time, until the next run is prepared.
+    failure_ = Failure{lifecycle_.run_id(), report_code(stepped), t0, stepped.reason};
+    spdlog::error("plant integration failed at t = {} s ({}, code {}); run {} stopped, actuators at zero force", t0,
+                  stepped.reason, failure_.code, lifecycle_.run_id());
+    u_held_ = {0.0, 0.0};
     lifecycle_.finished();
     return;
   }
@@ -356,56 +362,6 @@ void PlantNode::publish_truth(unsigned long long k, const AppliedCommand& a, con
   if (cmd) dds::copy_command(*cmd, truth_);     // else the previous command's fields stay: it is the one held
   if (a.missing) dds::clear_controller_part(truth_);  // the safe state applies no controller part at all
   truth_writer_.write(truth_);
-}
-
-std::string PlantNode::health_detail(long long now, unsigned long long foreign_commands, long long foreign_command_ns) const {
-  std::string detail = run_.core ? ("run " + std::to_string(lifecycle_.run_id()) + " '" + run_.case_name + "' t = " +
-                                    std::to_string(run_.k * period_s_).substr(0, 8) + " s")
-                                 : std::string("idle");
-  if (lifecycle_.running() && safe_state_.safe_state()) detail = "no controller: actuators at zero force; " + detail;
-  if (schedule_.overruns() > 0 && now - schedule_.last_overrun_ns() < 1000000000LL) {
-    detail = "plant behind its schedule (" + std::to_string(schedule_.overruns()) + " re-anchors); " + detail;
-  }
-  if (foreign_commands > 0 && now - foreign_command_ns < 1000000000LL) {
-    detail = "second controller refused (" + std::to_string(foreign_commands) + " commands); " + detail;
-  }
-  return detail;
-}
-
-void PlantNode::publish_health() {
-  if (!health_.due()) return;
-  std::lock_guard<std::mutex> step_lock(step_mutex_);
-  const long long now = dds::monotonic_ns();
-  if (const auto rate = rate_.close(now)) measured_rate_hz_ = *rate;
-  unsigned long long foreign_commands;
-  long long foreign_command_ns;
-  {
-    std::lock_guard<std::mutex> lock(writer_mutex_);
-    foreign_commands = foreign_commands_;
-    foreign_command_ns = foreign_command_ns_;
-  }
-  using dds::HealthState;
-  const HealthState state = !lifecycle_.running()       ? HealthState::Ready
-                            : safe_state_.safe_state() ? HealthState::Degraded
-                                                       : HealthState::Running;
-  health_.set_state(state, health_detail(now, foreign_commands, foreign_command_ns));
-  auto& h = health_.message();
-  app::report_run(lifecycle_, h);
-  h.seq(run_.k);
-  h.loop_rate_hz(lifecycle_.running() ? measured_rate_hz_ : 0.0);
-  h.deadline_missed_reader(command_reader_->deadline_missed());
-  h.deadline_missed_writer(sensor_writer_.deadline_missed());
-  h.late_commands(late_commands_);
-  h.rejected_inputs(rejected_inputs_ + foreign_commands + clamped_commands_);
-  h.late_samples(schedule_.late_publications());
-  h.schedule_overruns(schedule_.overruns());
-  const auto lat = round_trip_us_.summary();
-  h.latency_p50_us(lat.p50);
-  h.latency_p99_us(lat.p99);
-  h.latency_max_us(lat.max);
-  h.fault_commands_received(fault_commands_received_);
-  if (run_.core) h.fault_n() = {run_.core->truth().fault_n[0], run_.core->truth().fault_n[1]};
-  health_.publish();
 }
 
 void PlantNode::autostart() {

@@ -14,6 +14,8 @@
 //             commands from a second writer are refused while the first is alive.
 // Runs      : run control as for every node (../common/run_lifecycle.hpp); a Stop ends the run,
 //             --autostart starts a live run at once (road repeating unless a duration is given).
+//             An integration that fails ends the run: actuators at zero force, health `failed`
+//             with the solver's code, the time and the reason, until the next run is prepared.
 #pragma once
 
 #include <atomic>
@@ -96,6 +98,8 @@ class PlantNode {
   void wait_for_controls();
   void publish_sample();
   void publish_health();
+  /// The run held failed (its integration): the health says failed until the next prepare.
+  bool failed() const { return failure_.run_id != 0 && failure_.run_id == lifecycle_.run_id() && !lifecycle_.running(); }
   std::string health_detail(long long now_ns, unsigned long long foreign_commands, long long foreign_command_ns) const;
   void apply_fault(const aftc_msgs::FaultCommand& c);
   dds::Refusal schedule_fault(const aftc_msgs::FaultCommand& c, FaultEvent& e);
@@ -125,6 +129,16 @@ class PlantNode {
 
   app::RunLifecycle lifecycle_;
   Run run_;
+  /// The last run whose integration failed (run_id 0: none): the solver's code, the simulated
+  /// time of the step that failed and the reason. The health shows state failed until the next
+  /// run is prepared; failed_run_id stays until another run fails.
+  struct Failure {
+    unsigned run_id = 0;
+    int code = 0;
+    double t_s = 0;
+    std::string reason;
+  };
+  Failure failure_;
   std::map<unsigned, std::vector<FaultEvent>> pending_faults_;  // by run id (0: the live system)
   std::set<std::string> applied_fault_ids_;  // "<run>/<id>"
   std::array<double, 2> u_held_{0, 0};

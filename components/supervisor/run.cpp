@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <thread>
 
 #include "aftc/config/config_error.hpp"
@@ -18,6 +19,9 @@
 
 namespace aftc::supervisor {
 namespace {
+
+/// A case's status when its samples stopped coming (the components stalled or were lost).
+constexpr int kStatusIncomplete = -300;
 
 /// One `run`: its inputs, the link to the components and what the cases gave so far.
 struct RunContext {
@@ -134,10 +138,19 @@ int prepare_case(RunContext& ctx, const SimCase& c, unsigned run_id) {
   return -1;
 }
 
+/// The plant's report of run `run_id` failing (its integration), if it did.
+std::optional<aftc_msgs::ComponentHealth> plant_failure(const SupervisorLink& link, unsigned run_id) {
+  const auto health = link.health();
+  const auto it = health.find("plant");
+  if (it == health.end() || it->second.msg.failed_run_id() != run_id) return std::nullopt;
+  return it->second.msg;
+}
+
 /// Records the running case: its CSV grows in chunks flushed every 100 ms, so that a killed
 /// supervisor leaves a valid prefix (at most a torn last line, which readers drop). Returns
-/// true when every sample was recorded.
-bool record_case(RunContext& ctx, const std::string& csv_path) {
+/// true when every sample was recorded; false when the components stopped delivering or the
+/// plant reported the run failed (then the samples before the failure are recorded).
+bool record_case(RunContext& ctx, const std::string& csv_path, unsigned run_id) {
   std::ofstream csv(csv_path, std::ios::trunc);
   if (!csv) throw std::runtime_error("cannot write " + csv_path);
   csv << csv_header() << '\n';
@@ -150,6 +163,8 @@ bool record_case(RunContext& ctx, const std::string& csv_path) {
     csv.flush();
     if (ctx.link.recorded() >= ctx.expected) return true;
     if (!alive) return false;
+    // A failed plant sends no more samples: the truth it sent before its failure report is in.
+    if (plant_failure(ctx.link, run_id) && chunk.empty()) return false;
   }
 }
 
@@ -211,7 +226,7 @@ int run_attempt(RunContext& ctx, std::size_t i, int attempt, bool& retry) {
   ctx.link.send(start);
   const auto t_case = std::chrono::steady_clock::now();
   const std::string csv_path = ctx.out_dir + "/" + c.name + ".csv";
-  const bool complete = record_case(ctx, csv_path);
+  const bool complete = record_case(ctx, csv_path, run_id);
   const double wall = seconds_since(t_case);
   const auto truth = ctx.link.take_truth();
   TransportStats stats;
@@ -220,6 +235,15 @@ int run_attempt(RunContext& ctx, std::size_t i, int attempt, bool& retry) {
   result.records = to_records(truth, ctx.design.config.design.fault_gain_n, ctx.expected, stats);
   result.metrics = compute_metrics(result.records, ctx.s.record_rate_hz);
   if (!complete) {
+    if (const auto failure = plant_failure(ctx.link, run_id)) {
+      // Deterministic: a lockstep run would fail again. The case carries the solver's code, as in aftc-sim.
+      std::fprintf(stderr, "aftc-supervisor: case %s failed: plant %s\n", c.name.c_str(),
+                   std::string(failure->detail()).c_str());
+      result.status = failure->failure_code() != 0 ? failure->failure_code() : kStatusIncomplete;
+      ctx.rc = app::kExitFailure;
+      finish_case(ctx, std::move(result), stats, wall, csv_path);
+      return -1;
+    }
     std::fprintf(stderr, "aftc-supervisor: case %s incomplete: %zu of %zu samples recorded (run %u)\n",
                  c.name.c_str(), result.records.size(), ctx.expected, run_id);
     // Lockstep is deterministic: a stalled case (no progress for 10 s) is run once more from
@@ -231,7 +255,7 @@ int run_attempt(RunContext& ctx, std::size_t i, int attempt, bool& retry) {
       retry = true;
       return -1;
     }
-    result.status = -300;
+    result.status = kStatusIncomplete;
     ctx.rc = app::kExitFailure;
   }
   finish_case(ctx, std::move(result), stats, wall, csv_path);
@@ -286,7 +310,9 @@ int cmd_run(const CliOptions& o) {
       if (const int rc = run_attempt(ctx, i, attempt, retry); rc >= 0) return rc;
       if (!retry) break;
     }
-    if (!ctx.results.empty() && ctx.results.back().status != 0) break;
+    // A case the components could not deliver ends the run; a case whose plant failed is a
+    // result like aftc-sim's (the next case starts afresh).
+    if (!ctx.results.empty() && ctx.results.back().status == kStatusIncomplete) break;
   }
   return finish_run(ctx);
 }

@@ -282,7 +282,8 @@ nlohmann::ordered_json status_json(const SupervisorLink& link, double alive_s) {
         {"compensation_on", h.compensation_on()},
         {"controller_type", h.controller_type()},
         {"compensation_mode", h.compensation_mode()},
-        {"refused_run", {{"run_id", h.refused_run_id()}, {"reason", std::string(h.refusal_reason())}}}};
+        {"refused_run", {{"run_id", h.refused_run_id()}, {"reason", std::string(h.refusal_reason())}}},
+        {"failed_run", {{"run_id", h.failed_run_id()}, {"code", h.failure_code()}, {"t_s", h.failure_t_s()}}}};
   }
   return j;
 }

@@ -28,6 +28,7 @@ const char* to_string(HealthState s) {
     case HealthState::Running: return "running";
     case HealthState::Degraded: return "degraded";
     case HealthState::Stopping: return "stopping";
+    case HealthState::Failed: return "failed";
   }
   return "?";
 }

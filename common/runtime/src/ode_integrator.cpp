@@ -13,6 +13,23 @@
 
 namespace aftc {
 
+const char* cvode_failure_text(int flag) noexcept {
+  switch (flag) {
+    case CV_TOO_MUCH_WORK: return "CV_TOO_MUCH_WORK: over plant.max_steps";
+    case CV_TOO_MUCH_ACC: return "CV_TOO_MUCH_ACC: tolerances too tight";
+    case CV_ERR_FAILURE: return "CV_ERR_FAILURE: error test failed";
+    case CV_CONV_FAILURE: return "CV_CONV_FAILURE: Newton failed";
+    case CV_LSETUP_FAIL: return "CV_LSETUP_FAIL: linear setup failed";
+    case CV_LSOLVE_FAIL: return "CV_LSOLVE_FAIL: linear solve failed";
+    case CV_RHSFUNC_FAIL: return "CV_RHSFUNC_FAIL: right-hand side failed";
+    case CV_REPTD_RHSFUNC_ERR: return "CV_REPTD_RHSFUNC_ERR: right-hand side";
+    case CV_TOO_CLOSE: return "CV_TOO_CLOSE: interval too short";
+    case CV_ILL_INPUT: return "CV_ILL_INPUT: invalid input";
+    default: return "CVODE failed";
+  }
+}
+
+
 struct OdeIntegrator::Impl {
   SUNContext ctx = nullptr;
   N_Vector y = nullptr;

@@ -252,7 +252,7 @@ Status PlantCore::step(const std::array<double, 2>& u_cmd, double t0, double t1)
     derivatives(t0, z_.data(), u_cmd, dz.data(), &truth_);
   }
   const int flag = integrate(t0, t1, false);
-  if (flag < 0) return Status::IntegrationFailed(flag, "CVODE failed");
+  if (flag < 0) return Status::IntegrationFailed(flag, cvode_failure_text(flag));
   t_ = t1;
   measure();
   return Status::Ok();
@@ -265,7 +265,7 @@ Status PlantCore::step_continuous(double t0, double t1) noexcept {
   faults_.advance_to(t0 + kTimeToleranceS, command_at(z_.data()));
   truth_ = truth_now({0, 0});
   const int flag = integrate(t0, t1, true);
-  if (flag < 0) return Status::IntegrationFailed(flag, "CVODE failed");
+  if (flag < 0) return Status::IntegrationFailed(flag, cvode_failure_text(flag));
   t_ = t1;
   measure();
   return Status::Ok();

@@ -98,9 +98,12 @@ void read_faults(const YamlMap& f, Scenario& s) {
 
 void read_plant(const YamlMap& p, PlantConfig& c) {
   p.reject_unknown({"rtol", "atol", "saturation", "force_limit_n", "actuator_lag", "actuator_time_constant_s",
-                    "tyre_liftoff", "sensor_noise", "sensor_noise_std", "sensor_noise_seed"});
+                    "tyre_liftoff", "sensor_noise", "sensor_noise_std", "sensor_noise_seed", "max_steps"});
   p.read("rtol", c.tolerances.relative, [](double v) { return v > 0 && v < 1; }, "must be in (0, 1)");
   p.read("atol", c.tolerances.absolute, positive, "must be > 0");
+  int max_steps = static_cast<int>(c.tolerances.max_steps_per_call);
+  p.read("max_steps", max_steps, [](int v) { return v >= 10; }, "must be >= 10");
+  c.tolerances.max_steps_per_call = max_steps;
   p.read("saturation", c.saturation);
   p.read("force_limit_n", c.force_limit_n, positive, "must be > 0");
   p.read("actuator_lag", c.actuator_lag);

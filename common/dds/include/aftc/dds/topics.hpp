@@ -30,7 +30,7 @@ inline const std::string kRunControl = "run_control";
 inline const std::string kHealth = "health";
 }  // namespace topic
 
-enum class HealthState : unsigned char { Starting = 0, Ready = 1, Running = 2, Degraded = 3, Stopping = 4 };
+enum class HealthState : unsigned char { Starting = 0, Ready = 1, Running = 2, Degraded = 3, Stopping = 4, Failed = 5 };
 const char* to_string(HealthState s);
 
 /// How many characters the code puts into the bounded string fields, from the bounds in

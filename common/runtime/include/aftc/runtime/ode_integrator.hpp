@@ -16,6 +16,10 @@ struct OdeTolerances {
   long max_steps_per_call = 100000;
 };
 
+/// What a CVODE return flag means, as a short static string (no allocation; for Status reasons
+/// and the health's detail, at most 40 characters).
+const char* cvode_failure_text(int flag) noexcept;
+
 class OdeIntegrator {
  public:
   /// f(t, x, dxdt, user) and jac(t, x, J column-major n*n, user) return 0 on success, > 0 for a
