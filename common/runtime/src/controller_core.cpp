@@ -96,9 +96,67 @@ double CompensationSwitch::update(double magnitude, bool estimate_valid) noexcep
   return weight_;
 }
 
+Reconfiguration::Reconfiguration(const IsolationConfig& config, double rate_hz) : config_(config) {
+  validate_isolation_config(config);
+  return_per_step_ = config.return_fade_s > 0 ? 1.0 / (config.return_fade_s * rate_hz) : 1.0;
+  settle_samples_ = std::lround(config.settle_s * rate_hz);
+}
+
+void Reconfiguration::reset() noexcept {
+  gate_ = {1, 1};
+  settle_ = {0, 0};
+  was_stuck_ = {false, false};
+  weight_ = {0, 0};
+  divisor_ = {1, 1};
+}
+
+void Reconfiguration::update(const IsolationState& front, const IsolationState& rear) noexcept {
+  const IsolationState* st[2] = {&front, &rear};
+  const bool any_stuck = front.kind == IsolatedKind::Stuck || rear.kind == IsolatedKind::Stuck;
+  for (int i = 0; i < 2; ++i) {
+    const IsolatedKind k = st[i]->kind;
+    const bool rescale = k == IsolatedKind::Loss && config_.loss_response == LossResponse::Rescale;
+    // While an actuator is stuck, a healthy one is not compensated, nor a freed one settling.
+    const bool is_stuck = k == IsolatedKind::Stuck;
+    if (was_stuck_[i] && !is_stuck) settle_[i] = settle_samples_;
+    was_stuck_[i] = is_stuck;
+    const bool off = is_stuck || ((any_stuck || settle_[i] > 0) && k == IsolatedKind::None);
+    if (settle_[i] > 0) --settle_[i];
+    gate_[i] = off ? std::max(0.0, gate_[i] - return_per_step_) : std::min(1.0, gate_[i] + return_per_step_);
+    if (k == IsolatedKind::Stuck || rescale) {
+      weight_[i] = 1.0;
+      divisor_[i] = rescale ? std::max(config_.min_effectiveness, st[i]->effectiveness) : 1.0;
+    } else if (weight_[i] > 0) {
+      weight_[i] = std::max(0.0, weight_[i] - return_per_step_);  // bumpless return
+    }
+  }
+}
+
+void Reconfiguration::apply(const double* uN, const double* uC, double* u, double* uC_used) const noexcept {
+  for (int i = 0; i < 2; ++i) {
+    const double r = weight_[i];
+    if (r == 0 && gate_[i] == 1.0) {  // Controller II unchanged (bit for bit)
+      u[i] = uN[i] + uC[i];
+      uC_used[i] = uC[i];
+      continue;
+    }
+    const double nominal = uN[i] + gate_[i] * uC[i];
+    u[i] = r > 0 ? (1 - r) * nominal + r * (uN[i] / divisor_[i]) : nominal;
+    uC_used[i] = u[i] - uN[i];
+  }
+}
+
+void Reconfiguration::law(int i, double compensation_weight, double& k, double& w) const noexcept {
+  const double r = weight_[i];
+  const double gated = gate_[i] * compensation_weight;
+  k = (1 - r) + r / divisor_[i];
+  w = (1 - r) * gated;
+}
+
 ControllerCore::ControllerCore(const LoopGains& design, double rate_hz, const DiagnosisConfig& diagnosis,
-                               ControllerType type, CompensationMode mode)
-    : switch_(diagnosis, rate_hz, type, mode) {
+                               ControllerType type, CompensationMode mode, const IsolationConfig& isolation)
+    : switch_(diagnosis, rate_hz, type, mode), isolator_(isolation, rate_hz), reconfiguration_(isolation, rate_hz),
+      command_response_(design, rate_hz), nominal_response_(design, rate_hz) {
   if (!(rate_hz > 0) || !std::isfinite(rate_hz)) throw std::invalid_argument("controller: rate must be > 0 Hz");
   if (design.K.Ac.rows() != kOrder) throw std::invalid_argument("controller: Controller I must have 12 states");
   const DiscreteStateSpace k = discretize_zoh(design.K.as_state_space(), 1.0 / rate_hz);
@@ -114,9 +172,14 @@ ControllerCore::ControllerCore(const LoopGains& design, double rate_hz, const Di
 void ControllerCore::reset() noexcept {
   xc_.setZero();
   switch_.reset();
+  isolator_.reset();
+  reconfiguration_.reset();
+  command_response_.reset();
+  nominal_response_.reset();
+  isolation_in_ = FaultIsolator::Sample{};
 }
 
-Status ControllerCore::step(const ControllerInput& in, double /*t_s*/, ControllerOutput& out) noexcept {
+Status ControllerCore::step(const ControllerInput& in, double t_s, ControllerOutput& out) noexcept {
   const Eigen::Map<const Eigen::Matrix<double, kMeasurements, 1>> y(in.y.data());
   const Eigen::Map<const Eigen::Matrix<double, kFaults, 1>> f_hat(in.f_hat.data());
   if (!y.allFinite() || (in.estimate_valid && (!f_hat.allFinite() || !std::isfinite(in.residual_norm)))) {
@@ -133,10 +196,41 @@ Status ControllerCore::step(const ControllerInput& in, double /*t_s*/, Controlle
   const double weight = switch_.update(magnitude, in.estimate_valid);
   const Eigen::Vector2d uC = weight > 0 ? Eigen::Vector2d(-weight * (M_ * f_hat)) : Eigen::Vector2d::Zero();
   const Eigen::Vector2d uN_used = switch_.type() == ControllerType::Passive ? Eigen::Vector2d::Zero() : uN;
+  if (in.estimate_valid) {
+    const Eigen::Vector2d g = M_ * f_hat;
+    const std::array<double, kFaults> fu = command_response_.f_hat(), fn = nominal_response_.f_hat();
+    const Eigen::Vector2d u_seen = -(M_ * Eigen::Vector2d(fu[0], fu[1]));
+    const Eigen::Vector2d x_seen = -(M_ * Eigen::Vector2d(fn[0], fn[1]));
+    for (int i = 0; i < kInputs; ++i) {
+      isolation_in_.x[i] = x_seen(i);
+      isolation_in_.a[i] = u_seen(i) + g(i);
+      isolation_in_.g[i] = g(i);
+    }
+    isolator_.step(isolation_in_, t_s);
+    out.command_seen = {u_seen(0), u_seen(1)};
+  }
   for (int i = 0; i < kInputs; ++i) {
     out.uN[i] = uN_used(i);
     out.uC[i] = uC(i);
     out.u[i] = uN_used(i) + uC(i);
+    out.isolation[i] = isolator_.state(i);
+    out.reconfigured[i] = 0;
+  }
+  if (switch_.type() == ControllerType::II && isolator_.config().enabled) {
+    reconfiguration_.update(isolator_.state(0), isolator_.state(1));
+    const double uN_arr[2] = {uN_used(0), uN_used(1)}, uC_arr[2] = {uC(0), uC(1)};
+    reconfiguration_.apply(uN_arr, uC_arr, out.u.data(), out.uC.data());
+    for (int i = 0; i < kInputs; ++i) out.reconfigured[i] = reconfiguration_.weight(i);
+  }
+  ObserverOutput response;
+  (void)command_response_.step({0, 0, 0, 0}, out.u, response);  // out.u is finite: y, f_hat checked
+  (void)nominal_response_.step({0, 0, 0, 0}, out.uN, response);
+  for (int i = 0; i < kInputs; ++i) {
+    isolation_in_.k[i] = 1.0;
+    isolation_in_.w[i] = weight;
+    if (switch_.type() == ControllerType::II && isolator_.config().enabled) {
+      reconfiguration_.law(i, weight, isolation_in_.k[i], isolation_in_.w[i]);
+    }
   }
   out.compensation_on = switch_.requested();
   out.compensation_weight = weight;

@@ -63,6 +63,14 @@ nlohmann::ordered_json fault_json(const FaultEstimationMetrics& m) {
           {"error_percent_of_rms", m.error_percent_of_rms},
           {"max_abs_error", m.max_abs_error}};
 }
+nlohmann::ordered_json isolation_json(const IsolationSummary& m) {
+  nlohmann::ordered_json j = {{"kind", to_string(m.kind)}, {"isolated_at_s", m.isolated_at_s},
+                              {"delay_s", m.delay_s}};
+  if (m.kind == IsolatedKind::Loss) j["effectiveness"] = m.effectiveness;
+  if (m.kind == IsolatedKind::Stuck) j["stuck_force_n"] = m.stuck_force_n;
+  j["changes"] = m.changes;
+  return j;
+}
 }  // namespace
 
 nlohmann::ordered_json make_report(const Scenario& s, const DesignResult& d, const std::vector<CaseResult>& cases,
@@ -101,6 +109,8 @@ nlohmann::ordered_json make_report(const Scenario& s, const DesignResult& d, con
     e["fault_estimation"] = {{"front", fault_json(c.metrics.fault_front)}, {"rear", fault_json(c.metrics.fault_rear)}};
     e["detection_delay_s"] = c.metrics.detection_delay_s;
     e["compensation_on_fraction"] = c.metrics.compensation_on_fraction;
+    e["reconfigure"] = c.sim_case.reconfigure && s.isolation.enabled;
+    e["isolation"] = {{"front", isolation_json(c.metrics.isolation[0])}, {"rear", isolation_json(c.metrics.isolation[1])}};
     e["integrator_steps"] = c.integrator_steps;
     e["csv"] = c.sim_case.name + ".csv";
     arr.push_back(e);

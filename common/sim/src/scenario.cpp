@@ -151,6 +151,30 @@ void read_diagnosis(const YamlMap& d, DiagnosisConfig& c) {
   }
 }
 
+void read_isolation(const YamlMap& d, IsolationConfig& c) {
+  d.reject_unknown({"enabled", "window_s", "confirm_s", "release_s", "active_threshold_n", "min_excitation_n",
+                    "stuck_ratio", "stuck_max_eff", "loss_max_eff", "loss_min_r2", "recover_min_eff", "loss_response",
+                    "min_effectiveness", "return_fade_s", "settle_s"});
+  d.read("enabled", c.enabled);
+  for (auto [key, value] : {std::pair<const char*, double*>{"window_s", &c.window_s}, {"confirm_s", &c.confirm_s},
+                            {"release_s", &c.release_s}, {"active_threshold_n", &c.active_threshold_n},
+                            {"min_excitation_n", &c.min_excitation_n}, {"stuck_ratio", &c.stuck_ratio},
+                            {"stuck_max_eff", &c.stuck_max_eff},
+                            {"loss_max_eff", &c.loss_max_eff}, {"loss_min_r2", &c.loss_min_r2},
+                            {"recover_min_eff", &c.recover_min_eff}, {"min_effectiveness", &c.min_effectiveness},
+                            {"return_fade_s", &c.return_fade_s}, {"settle_s", &c.settle_s}}) {
+    d.read(key, *value);
+  }
+  std::string response = to_string(c.loss_response);
+  d.read("loss_response", response, {"compensate", "rescale"});
+  c.loss_response = response == "rescale" ? LossResponse::Rescale : LossResponse::Compensate;
+  try {
+    validate_isolation_config(c);
+  } catch (const InvalidSetting& invalid) {
+    const std::string& key = invalid.field();
+    d.fail(key, d.has(key) ? yaml_text(d.node()[key]) : "(default)", invalid.reason());
+  }
+}
 
 void read_cases(const YamlMap& root, Scenario& s) {
   if (!root.has("cases")) {  // default: the paper's six cases
@@ -166,7 +190,7 @@ void read_cases(const YamlMap& root, Scenario& s) {
   std::set<std::string> names;
   for (std::size_t i = 0; i < cases.size(); ++i) {
     const YamlMap c(cases[i], root.file(), "cases[" + std::to_string(i) + "]");
-    c.reject_unknown({"name", "controller", "fault", "compensation"});
+    c.reject_unknown({"name", "controller", "fault", "compensation", "reconfigure"});
     SimCase sc;
     std::string controller = "II", compensation = "auto";
     c.read("controller", controller);
@@ -178,6 +202,7 @@ void read_cases(const YamlMap& root, Scenario& s) {
     const std::optional<CompensationMode> mode = parse_compensation_mode(compensation);
     if (!mode) c.fail("compensation", compensation, "must be auto, on or off");
     sc.compensation = *mode;
+    c.read("reconfigure", sc.reconfigure);
     sc.name = std::string(to_string(sc.controller)) + (sc.fault ? "_fault" : "_nofault");
     c.read("name", sc.name);
     if (!names.insert(sc.name).second) c.fail("name", sc.name, "duplicate case name");
@@ -190,7 +215,7 @@ void read_cases(const YamlMap& root, Scenario& s) {
 Scenario load_scenario(const std::string& path) {
   const YamlMap root(load_yaml_file(path), path, "");
   root.reject_unknown({"name", "description", "vehicle", "duration_s", "rate_hz", "record_rate_hz", "time_mode",
-                       "seed", "road", "fault", "diagnosis", "plant", "cases", "paper_reference"});
+                       "seed", "road", "fault", "diagnosis", "isolation", "plant", "cases", "paper_reference"});
   Scenario s;
   s.source_path = path;
   s.name = std::filesystem::path(path).stem().string();
@@ -226,6 +251,7 @@ Scenario load_scenario(const std::string& path) {
   read_road(root.map("road"), s);
   read_faults(root.map("fault"), s);
   read_diagnosis(root.map("diagnosis"), s.diagnosis);
+  read_isolation(root.map("isolation"), s.isolation);
   read_plant(root.map("plant"), s.plant);
   read_cases(root, s);
   if (root.has("paper_reference")) {

@@ -1,5 +1,6 @@
 #include "aftc/sim/simulation.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -52,6 +53,12 @@ void ContinuousLoop::parts(const double* xf, const double* y, Eigen::Vector2d& u
     uC.noalias() = -weight_ * (M_ * f_hat);
   } else {
     uC.setZero();
+  }
+  if (reconfiguration_ && type_ == ControllerType::II) {
+    const double n[2] = {uN(0), uN(1)}, c[2] = {uC(0), uC(1)};
+    double u[2], used[2];
+    reconfiguration_->apply(n, c, u, used);
+    uC << used[0], used[1];
   }
 }
 
@@ -122,6 +129,36 @@ CaseMetrics compute_metrics(const std::vector<SimRecord>& r, double record_rate_
   return m;
 }
 
+IsolationSummary summarize_isolation(const std::vector<SimRecord>& records, int i, double onset_s) {
+  IsolationSummary out;
+  std::array<long, 4> samples{};
+  IsolatedKind last = IsolatedKind::None;
+  for (const SimRecord& r : records) {
+    const IsolatedKind k = r.isolation[i].kind;
+    ++samples[static_cast<int>(k)];
+    if (k != last) ++out.changes;
+    last = k;
+  }
+  long best = 0;
+  for (int k = 1; k < 4; ++k) {  // longest held; the later (more specific) kind wins a tie
+    if (samples[k] > 0 && samples[k] >= best) {
+      best = samples[k];
+      out.kind = static_cast<IsolatedKind>(k);
+    }
+  }
+  if (out.kind == IsolatedKind::None) return out;
+  std::vector<double> values;  // the estimate over the samples of that kind: its median
+  for (const SimRecord& r : records) {
+    if (r.isolation[i].kind != out.kind) continue;
+    if (out.isolated_at_s < 0) out.isolated_at_s = r.t;
+    values.push_back(out.kind == IsolatedKind::Loss ? r.isolation[i].effectiveness : r.isolation[i].stuck_force_n);
+  }
+  std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
+  (out.kind == IsolatedKind::Loss ? out.effectiveness : out.stuck_force_n) = values[values.size() / 2];
+  if (onset_s >= 0) out.delay_s = out.isolated_at_s - onset_s;
+  return out;
+}
+
 namespace {
 
 /// What both time modes of one case share.
@@ -142,6 +179,13 @@ struct CaseSetup {
   }
 };
 
+FaultIsolator::Sample with_sample(FaultIsolator::Sample in, int i, double x, double a, double g) {
+  in.x[i] = x;
+  in.a[i] = a;
+  in.g[i] = g;
+  return in;
+}
+
 /// The plant, Controller I and the observer integrated together by CVODE, recorded every
 /// record period; the diagnosis is updated at the record rate.
 void run_continuous(const CaseSetup& c, CaseResult& result) {
@@ -151,16 +195,40 @@ void run_continuous(const CaseSetup& c, CaseResult& result) {
   ContinuousLoop loop(c.design, c.sim_case.controller);
   PlantCore plant(c.model, s.plant, c.road, c.faults, &loop);
   CompensationSwitch compensation(s.diagnosis, s.record_rate_hz, c.sim_case.controller, c.sim_case.compensation);
+  // Isolation and reconfiguration at the record rate, on the command of the last record.
+  FaultIsolator isolator(s.isolation, s.record_rate_hz);
+  Reconfiguration reconfiguration(s.isolation, s.record_rate_hz);
+  if (s.isolation.enabled && c.sim_case.reconfigure) loop.set_reconfiguration(&reconfiguration);
+  ObserverCore command_response(c.design, s.record_rate_hz), nominal_response(c.design, s.record_rate_hz);
+  FaultIsolator::Sample iso_in;  // as in ControllerCore
+  const Eigen::Matrix2d M = c.design.M;
   for (long k = 0; k < n_records && !c.stop_requested(result); ++k) {
     const double t = k * Tr;
     const double* xf = plant.feedback_state();
     const double f_hat[2] = {xf[loop.states() - 2], xf[loop.states() - 1]};
     // Continuous mode has no residual signal: the diagnosis always watches |f_hat|.
-    loop.set_compensation_weight(compensation.update(std::max(std::abs(f_hat[0]), std::abs(f_hat[1])), true));
+    const double weight = compensation.update(std::max(std::abs(f_hat[0]), std::abs(f_hat[1])), true);
+    loop.set_compensation_weight(weight);
+    const Eigen::Vector2d g = M * Eigen::Vector2d(f_hat[0], f_hat[1]);
+    const std::array<double, 2> fu = command_response.f_hat(), fn = nominal_response.f_hat();
+    const Eigen::Vector2d seen = -(M * Eigen::Vector2d(fu[0], fu[1])), x_seen = -(M * Eigen::Vector2d(fn[0], fn[1]));
+    for (int i = 0; i < 2; ++i) iso_in = with_sample(iso_in, i, x_seen(i), seen(i) + g(i), g(i));
+    isolator.step(iso_in, t);
+    reconfiguration.update(isolator.state(0), isolator.state(1));
     SimRecord rec;
     rec.y = plant.measurement();
     Eigen::Vector2d uN, uC;
     loop.parts(xf, rec.y.data(), uN, uC);
+    ObserverOutput response;
+    (void)command_response.step({0, 0, 0, 0}, {uN(0) + uC(0), uN(1) + uC(1)}, response);
+    (void)nominal_response.step({0, 0, 0, 0}, {uN(0), uN(1)}, response);
+    for (int i = 0; i < 2; ++i) {
+      iso_in.k[i] = 1.0;
+      iso_in.w[i] = weight;
+      if (s.isolation.enabled && c.sim_case.reconfigure && c.sim_case.controller == ControllerType::II) {
+        reconfiguration.law(i, weight, iso_in.k[i], iso_in.w[i]);
+      }
+    }
     const Status stepped = plant.step_continuous(t, t + Tr);
     if (!stepped) {
       result.status = report_code(stepped);
@@ -177,6 +245,9 @@ void run_continuous(const CaseSetup& c, CaseResult& result) {
     rec.f_hat = {f_hat[0], f_hat[1]};
     rec.detected = compensation.detected();
     rec.compensation_on = compensation.requested();
+    rec.isolation = {isolator.state(0), isolator.state(1)};
+    rec.reconfigured = {reconfiguration.weight(0), reconfiguration.weight(1)};
+    rec.command_seen = {seen(0), seen(1)};
     result.records.push_back(rec);
   }
   result.integrator_steps = plant.integrator_steps();
@@ -198,6 +269,9 @@ SimRecord sampled_record(double t0, const PlantTruth& truth, const std::array<do
   rec.f_hat = in.f_hat;
   rec.detected = out.fault_detected;
   rec.compensation_on = out.compensation_on;
+  rec.isolation = out.isolation;
+  rec.reconfigured = out.reconfigured;
+  rec.command_seen = out.command_seen;
   return rec;
 }
 
@@ -208,7 +282,10 @@ void run_sampled(const CaseSetup& c, CaseResult& result) {
   const Scenario& s = c.scenario;
   PlantCore plant(c.model, s.plant, c.road, c.faults);
   ObserverCore observer(c.design, s.rate_hz);
-  ControllerCore controller(c.design, s.rate_hz, s.diagnosis, c.sim_case.controller, c.sim_case.compensation);
+  IsolationConfig isolation = s.isolation;
+  isolation.enabled = s.isolation.enabled && c.sim_case.reconfigure;
+  ControllerCore controller(c.design, s.rate_hz, s.diagnosis, c.sim_case.controller, c.sim_case.compensation,
+                            isolation);
   const double T = 1.0 / s.rate_hz;
   // Loop steps per record, or plant sub-steps per loop step when recording faster.
   const long loop_per_record = std::max(1L, std::lround(s.record_rate_hz >= s.rate_hz ? 1.0 : s.rate_hz / s.record_rate_hz));
@@ -275,6 +352,14 @@ CaseResult run_case(const Scenario& s, const DesignResult& design, const SimCase
     run_sampled(setup, result);
   }
   result.metrics = compute_metrics(result.records, s.record_rate_hz);
+  for (int i = 0; i < 2; ++i) {
+    double onset = -1;
+    for (const FaultEvent& e : setup.faults) {
+      const bool on_i = e.actuator == Actuator::Both || static_cast<int>(e.actuator) == i;
+      if (on_i && e.kind != FaultKind::Clear && (onset < 0 || e.time_s < onset)) onset = e.time_s;
+    }
+    result.metrics.isolation[i] = summarize_isolation(result.records, i, onset);
+  }
   return result;
 }
 

@@ -10,6 +10,21 @@
 // confirm_samples consecutive samples, and off when it stays below off_threshold for release_s.
 // The signal is |f_hat| [fault units] or the observer's scaled residual norm. Switching is
 // bumpless: uC = -w M f_hat with a weight w that ramps over fade_s.
+// Reconfiguration (Controller II, isolation enabled; fault_isolation.hpp tells the kind):
+//   additive, or loss with loss_response compensate: as above (the paper's Controller II)
+//   loss, rescale: u_i = uN_i / max(eff_hat, min_effectiveness), no compensation on i
+//   stuck:  no compensation on i (its command is not wound up by M f_hat: u_i = uN_i, so the
+//           observer's estimate, fed the command, stays u_i + M f_hat_i = the stuck force and
+//           shows when the actuator follows again); while an actuator is stuck the other one is
+//           compensated only if its own isolation shows a fault, and after a release the freed
+//           one only after settle_s (its estimate still holds the stuck gap as it decays);
+//           compensation fades in and out over return_fade_s
+// The isolator compares M f_hat with the command filtered as the estimate is: by linearity of
+// the observer, f_hat(y, u) = f_hat(y, 0) + f_hat(0, u), and -M f_hat(0, u) is the command through
+// the fault-estimation filter T (DC gain 1); u_T + M f_hat is then T applied to the applied force.
+//   return: when i leaves stuck/rescale, u_i fades from the reconfigured to the nominal law
+//           over return_fade_s (bumpless; Controller I's state needs no reinitialization: it is
+//           driven by y only).
 #pragma once
 
 #include <array>
@@ -20,6 +35,8 @@
 
 #include "aftc/model/gains.hpp"
 #include "aftc/model/halfcar_model.hpp"
+#include "aftc/runtime/fault_isolation.hpp"
+#include "aftc/runtime/observer_core.hpp"
 #include "aftc/runtime/status.hpp"
 #include "aftc/model/discretize.hpp"
 
@@ -91,6 +108,32 @@ class CompensationSwitch {
   bool requested_ = false;
 };
 
+/// The reconfigured law per actuator from the isolated kinds (see the file comment). Shared by
+/// the sampled controller core and the continuous reference loop.
+class Reconfiguration {
+ public:
+  Reconfiguration(const IsolationConfig& config, double rate_hz);
+  void reset() noexcept;
+  /// One sample: the isolation states after this sample.
+  void update(const IsolationState& front, const IsolationState& rear) noexcept;
+  /// From the two parts of Controller II, the command u and the compensation part actually used
+  /// (uC_used = u - uN where the law differs from Controller II, else uC bit for bit).
+  void apply(const double* uN, const double* uC, double* u, double* uC_used) const noexcept;
+  double weight(int i) const noexcept { return weight_[i]; }  ///< of the reconfigured law
+  /// The law on i as u_i = k uN_i - w (M f_hat)_i, for Controller II's compensation weight.
+  void law(int i, double compensation_weight, double& k, double& w) const noexcept;
+
+ private:
+  IsolationConfig config_;
+  double return_per_step_ = 1.0;
+  std::array<double, 2> gate_{1, 1};          // Controller II's compensation on i, faded [0, 1]
+  std::array<long, 2> settle_{0, 0};          // samples left with compensation held off after stuck
+  std::array<bool, 2> was_stuck_{false, false};
+  long settle_samples_ = 1;
+  std::array<double, 2> weight_{};            // weight of the reconfigured law on i
+  std::array<double, 2> divisor_{1, 1};       // reconfigured law: uN_i / divisor_i
+};
+
 struct ControllerInput {
   std::array<double, kMeasurements> y{};
   std::array<double, kFaults> f_hat{};
@@ -105,13 +148,17 @@ struct ControllerOutput {
   bool compensation_on = false;  ///< compensation requested (the weight may still be fading)
   bool fault_detected = false;
   double compensation_weight = 0;  ///< w in [0, 1]
+  std::array<IsolationState, kInputs> isolation{};  ///< per actuator, after this sample
+  std::array<double, kInputs> reconfigured{};       ///< weight of the reconfigured law, [0, 1]
+  std::array<double, kInputs> command_seen{};       ///< the command as the fault estimate sees it [N]
 };
 
 class ControllerCore {
  public:
   /// Throws std::invalid_argument for a bad rate or diagnosis config.
   ControllerCore(const LoopGains& design, double rate_hz, const DiagnosisConfig& diagnosis,
-                 ControllerType type = ControllerType::II, CompensationMode mode = CompensationMode::Auto);
+                 ControllerType type = ControllerType::II, CompensationMode mode = CompensationMode::Auto,
+                 const IsolationConfig& isolation = IsolationConfig{});
 
   void reset() noexcept;
   /// Computes u_k and advances the controller state. Returns InvalidInput (output untouched,
@@ -132,6 +179,12 @@ class ControllerCore {
   Eigen::Matrix<double, kOrder, 1> xc_, xc_next_;
   Eigen::Matrix2d M_;
   CompensationSwitch switch_;
+  FaultIsolator isolator_;
+  Reconfiguration reconfiguration_;
+  // The observer's response to a command alone (y = 0): -M f_hat of it is that command as the
+  // fault estimate sees it (the same filter T). For the total command and for uN.
+  ObserverCore command_response_, nominal_response_;
+  FaultIsolator::Sample isolation_in_;  // k, w of the law of the last sample
 };
 
 }  // namespace aftc

@@ -20,6 +20,9 @@ struct SimCase {
   ControllerType controller = ControllerType::II;
   bool fault = false;
   CompensationMode compensation = CompensationMode::Auto;
+  /// Controller II reconfigures on the isolated fault kind (if the scenario's isolation is
+  /// enabled); false: every fault compensated as additive (the paper's Controller II).
+  bool reconfigure = true;
 };
 
 enum class TimeMode { Sampled, Continuous };
@@ -39,6 +42,7 @@ struct Scenario {
   std::string fault_unit = "newton";  ///< newton | paper (x design.fault_gain_n)
   std::vector<FaultEvent> faults;     ///< amplitudes converted to newtons
   DiagnosisConfig diagnosis;
+  IsolationConfig isolation;  ///< section isolation: (fault_isolation.hpp)
   PlantConfig plant;
   std::vector<SimCase> cases;
   /// Optional numbers reported by the paper, keyed "<case name>.<indicator>" (e.g.

@@ -25,6 +25,9 @@ struct SimRecord {
   std::array<double, 2> f_hat{};   ///< estimate used at this sample [fault units]
   bool detected = false;
   bool compensation_on = false;
+  std::array<IsolationState, 2> isolation{};  ///< per actuator (fault_isolation.hpp)
+  std::array<double, 2> reconfigured{};       ///< weight of the reconfigured law per actuator
+  std::array<double, 2> command_seen{};       ///< the command as the fault estimate sees it [N]
   // How the command came about (a single-process run: always fresh, estimate of this sample).
   bool estimate_valid = true;   ///< the controller had a usable fault estimate
   long long estimate_age = 0;   ///< samples between this sample and the estimate used
@@ -36,6 +39,16 @@ struct SimRecord {
 /// The indicators of report.json ("rms" keys), in this order.
 extern const std::vector<std::string> kIndicatorNames;  // zs_ddot phi_ddot defl_f defl_r tire_load_f tire_load_r u_f u_r
 
+/// The isolation of one actuator over a case: the non-none kind held longest.
+struct IsolationSummary {
+  IsolatedKind kind = IsolatedKind::None;
+  double isolated_at_s = -1;  ///< first time that kind was isolated (< 0: never)
+  double delay_s = -1;        ///< isolated_at_s - the first fault event on that actuator (< 0: none)
+  double effectiveness = 1;   ///< loss: median of the estimated factor over the samples of that kind
+  double stuck_force_n = 0;   ///< stuck: median of the estimated force over the samples of that kind
+  int changes = 0;            ///< number of kind changes over the case
+};
+
 struct CaseMetrics {
   std::map<std::string, double> rms;
   std::map<std::string, double> peak;
@@ -43,6 +56,7 @@ struct CaseMetrics {
   FaultEstimationMetrics fault_front, fault_rear;
   double detection_delay_s = -1;      ///< < 0: not detected (or no fault)
   double compensation_on_fraction = 0;
+  std::array<IsolationSummary, 2> isolation{};  ///< front, rear
 };
 
 struct CaseResult {
@@ -68,6 +82,8 @@ class ContinuousLoop final : public ContinuousFeedback {
   ContinuousLoop(const DesignResult& design, ControllerType type);
   int states() const noexcept override { return kOrder + kAugmentedStates; }
   void set_compensation_weight(double w) noexcept { weight_ = w; }
+  /// Reconfigured law applied to the parts (nullptr: Controller II as the paper's).
+  void set_reconfiguration(const Reconfiguration* r) noexcept { reconfiguration_ = r; }
   /// The two parts of the command for feedback state xf and measurement y.
   void parts(const double* xf, const double* y, Eigen::Vector2d& uN, Eigen::Vector2d& uC) const noexcept;
   void output(const double* xf, const double* y, double* u) const noexcept override;
@@ -83,6 +99,7 @@ class ContinuousLoop final : public ContinuousFeedback {
   Eigen::Matrix<double, kAugmentedStates, kInputs + kMeasurements> obs_B_;
   ControllerType type_;
   double weight_ = 0.0;
+  const Reconfiguration* reconfiguration_ = nullptr;
 };
 
 /// Runs one case. @throws InvalidSetting on inconsistent rates (check_rates), std::invalid_argument
@@ -93,6 +110,8 @@ CaseResult run_case(const Scenario& scenario, const DesignResult& design, const 
                     const std::atomic<bool>* stop = nullptr);
 
 CaseMetrics compute_metrics(const std::vector<SimRecord>& records, double record_rate_hz);
+/// The isolation summary of actuator i; onset_s: time of its first fault event (< 0: none).
+IsolationSummary summarize_isolation(const std::vector<SimRecord>& records, int i, double onset_s);
 
 /// Steps of the loop and record intervals: rate and record rate must be integer multiples of
 /// one another. @throws InvalidSetting (field record_rate_hz) if they are not.

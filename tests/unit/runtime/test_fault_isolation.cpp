@@ -1,0 +1,125 @@
+// Fault isolation on synthetic signals: additive (ramp, offset), loss of effectiveness, stuck,
+// recovery, the isolation delay, the config rules, and no allocation in step().
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+
+#include "aftc/runtime/fault_isolation.hpp"
+#include "../alloc_counter.hpp"
+
+using namespace aftc;
+
+namespace {
+
+constexpr double kRate = 1000.0;
+
+/// A command like the controller's on a rough road: a few incommensurate sines, ~70 N rms (so
+/// that a loss to 0.7 gives an equivalent fault above active_threshold_n).
+double command(double t) {
+  return 80 * std::sin(2 * M_PI * 1.3 * t) + 50 * std::sin(2 * M_PI * 4.7 * t + 1) + 30 * std::sin(2 * M_PI * 11.1 * t);
+}
+
+/// Runs until_s: healthy until 1 s, then applied(u, t) on the rear with Controller I's law
+/// (u = uN, no compensation; the signals taken as already seen through the estimation filter).
+FaultIsolator run(const std::function<double(double, double)>& applied, double until_s = 4.0,
+                  const IsolationConfig& c = IsolationConfig{}) {
+  FaultIsolator iso(c, kRate);
+  for (long k = 0; k < std::lround(until_s * kRate); ++k) {
+    const double t = k / kRate, u = command(t);
+    const double a = t < 1.0 ? u : applied(u, t);
+    FaultIsolator::Sample in;
+    in.x = {u, u};
+    in.a = {u, a};
+    in.g = {0.0, a - u};
+    iso.step(in, t);
+  }
+  return iso;
+}
+
+}  // namespace
+
+TEST(FaultIsolation, HealthyIsNone) {
+  const FaultIsolator iso = run([](double u, double) { return u; });
+  EXPECT_EQ(iso.state(0).kind, IsolatedKind::None);
+  EXPECT_EQ(iso.state(1).kind, IsolatedKind::None);
+}
+
+TEST(FaultIsolation, RampAndOffsetAreAdditive) {
+  const FaultIsolator ramp = run([](double u, double t) { return u + 250 * (t - 1.0); });
+  EXPECT_EQ(ramp.state(1).kind, IsolatedKind::Additive);
+  EXPECT_EQ(ramp.state(0).kind, IsolatedKind::None);
+  const FaultIsolator offset = run([](double u, double) { return u + 100; });
+  EXPECT_EQ(offset.state(1).kind, IsolatedKind::Additive);
+}
+
+TEST(FaultIsolation, LossEstimatesTheEffectiveness) {
+  for (double eff : {0.3, 0.5, 0.7}) {
+    const FaultIsolator iso = run([eff](double u, double) { return eff * u; });
+    EXPECT_EQ(iso.state(1).kind, IsolatedKind::Loss) << eff;
+    EXPECT_NEAR(iso.state(1).effectiveness, eff, 0.02) << eff;
+  }
+}
+
+TEST(FaultIsolation, CompensatedLossIsFoundFromTheLaw) {
+  // u = uN - M f_hat (w = 1): a loss eff gives u = uN / eff, M f_hat = (eff - 1) / eff uN and
+  // an applied force equal to uN.
+  const double eff = 0.5;
+  FaultIsolator iso(IsolationConfig{}, kRate);
+  for (long k = 0; k < 3000; ++k) {
+    const double t = k / kRate, uN = command(t);
+    FaultIsolator::Sample in;
+    in.x = {uN, uN};
+    in.a = {uN, uN};
+    in.g = {0.0, (eff - 1) / eff * uN};
+    in.w = {1.0, 1.0};
+    iso.step(in, t);
+  }
+  EXPECT_EQ(iso.state(1).kind, IsolatedKind::Loss);
+  EXPECT_NEAR(iso.state(1).effectiveness, eff, 1e-6);
+}
+
+TEST(FaultIsolation, StuckEstimatesTheForceWithinTheDocumentedDelay) {
+  const IsolationConfig c;
+  const FaultIsolator iso = run([](double, double) { return 88.0; }, 2.0, c);
+  ASSERT_EQ(iso.state(1).kind, IsolatedKind::Stuck);
+  EXPECT_NEAR(iso.state(1).stuck_force_n, 88.0, 1e-6);
+  EXPECT_GT(iso.state(1).since_s, 1.0);
+  EXPECT_LE(iso.state(1).since_s - 1.0, c.window_s + c.confirm_s + 1e-9);
+}
+
+TEST(FaultIsolation, StuckThenFreedReturnsToNone) {
+  // Freed at 2 s: stuck is left once the window follows the command again (about window_s),
+  // then none after release_s.
+  const auto freed = [](double u, double t) { return t < 2.0 ? 88.0 : u; };
+  EXPECT_NE(run(freed, 2.0 + IsolationConfig{}.window_s + 0.1).state(1).kind, IsolatedKind::Stuck);
+  const FaultIsolator iso = run(freed, 3.5);
+  EXPECT_EQ(iso.state(1).kind, IsolatedKind::None);
+  EXPECT_GT(iso.state(1).since_s, 2.0);
+}
+
+TEST(FaultIsolation, RejectsBadSettings) {
+  IsolationConfig c;
+  c.window_s = 0;
+  EXPECT_THROW(FaultIsolator(c, kRate), InvalidSetting);
+  c = IsolationConfig{};
+  c.stuck_ratio = 1.5;
+  EXPECT_THROW(validate_isolation_config(c), InvalidSetting);
+  c = IsolationConfig{};
+  c.min_effectiveness = 0;
+  EXPECT_THROW(validate_isolation_config(c), InvalidSetting);
+  EXPECT_THROW(FaultIsolator(IsolationConfig{}, 0.0), std::invalid_argument);
+}
+
+TEST(FaultIsolation, StepDoesNotAllocate) {
+  FaultIsolator iso(IsolationConfig{}, kRate);
+  const aftc::test::AllocationCounter counter;
+  FaultIsolator::Sample in;
+  for (int k = 0; k < 1000; ++k) {
+    in.x = {command(k / kRate), command(k / kRate)};
+    in.a = {88.0, 88.0};
+    in.g = {88.0 - in.x[0], 88.0 - in.x[1]};
+    iso.step(in, k / kRate);
+  }
+  EXPECT_EQ(counter.count(), 0);
+}
