@@ -12,7 +12,7 @@ namespace aftc::controller {
 
 ControllerNode::ControllerNode(const ControllerNodeConfig& config, const LoopGains& design, dds::Participant& p)
     : config_(config),
-      core_(design, config.rate_hz, config.diagnosis, config.type, config.mode),
+      core_(design, config.rate_hz, config.diagnosis, config.type, config.mode, config.isolation),
       plant_silence_(config.rate_hz),
       command_writer_(p, dds::topic::kCommand, "periodic_writer", config.rate_hz),
       health_(p, config.vehicle_id, "controller"),
@@ -141,6 +141,8 @@ void ControllerNode::process_sample(const aftc_msgs::SensorSample& s) {
   const unsigned long long k = s.seq();
   ControllerInput in;
   dds::set_measurement(s, in);
+  in.u_applied_prev = {s.u_applied_prev()[0], s.u_applied_prev()[1]};  // a late command was replaced by the held one
+  in.u_applied_known = true;
   const unsigned long long estimate_seq = choose_estimate(k, in);
   ControllerOutput out;
   if (!core_.step(in, s.t_s(), out)) {
@@ -157,6 +159,7 @@ void ControllerNode::process_sample(const aftc_msgs::SensorSample& s) {
   command_.estimate_seq(estimate_seq);
   command_.controller_type(dds::to_wire(core_.type()));
   command_.compensation_mode(dds::to_wire(core_.mode()));
+  command_.reconfigure(core_.reconfigure());
   command_.stamp_ns(dds::monotonic_ns());
   command_writer_.write(command_);
   latency_us_.record((command_.stamp_ns() - s.stamp_ns()) * 1e-3);
@@ -187,10 +190,12 @@ void ControllerNode::on_run_control_locked(const aftc_msgs::RunControl& c) {
   CompensationMode m;
   if (dds::from_wire(c.controller_type(), t)) core_.set_type(t);
   if (dds::from_wire(c.compensation_mode(), m)) core_.set_mode(m);
+  core_.set_reconfigure(c.reconfigure());
   lifecycle_.prepared(c.run_id(), dds::timing_of(c.timing()), dds::monotonic_ns());
   reset_for_run(c.run_id());
-  spdlog::info("run {} '{}' prepared: controller {}, compensation {}", c.run_id(), std::string(c.case_name()),
-               to_string(core_.type()), to_string(core_.mode()));
+  spdlog::info("run {} '{}' prepared: controller {}, compensation {}, reconfiguration {}", c.run_id(),
+               std::string(c.case_name()), to_string(core_.type()), to_string(core_.mode()),
+               core_.reconfigure() ? "on" : "off");
 }
 
 void ControllerNode::publish_health_locked() {
@@ -221,6 +226,10 @@ void ControllerNode::publish_health_locked() {
   h.compensation_on(last_output_.compensation_on);
   h.controller_type(dds::to_wire(core_.type()));
   h.compensation_mode(dds::to_wire(core_.mode()));
+  h.isolated_kind() = command_.isolated_kind();
+  h.effectiveness() = command_.effectiveness();
+  h.stuck_force() = command_.stuck_force();
+  h.isolated_since_s() = command_.isolated_since_s();
   health_.publish();
 }
 

@@ -40,6 +40,7 @@ struct ControllerNodeConfig {
   unsigned vehicle_id = 1;
   double rate_hz = 1000.0;
   DiagnosisConfig diagnosis;
+  IsolationConfig isolation;       ///< fault isolation and reconfiguration (the scenario's section isolation)
   ControllerType type = ControllerType::II;
   CompensationMode mode = CompensationMode::Auto;
   ControllerSettings settings;     ///< estimate staleness and settling (deploy/config/components.yaml)

@@ -32,7 +32,10 @@ int component_main(int argc, char** argv) {
     config.vehicle_id = common.vehicle_id;
     std::optional<Scenario> scenario;
     if (!common.scenario.empty()) scenario = load_scenario(common.scenario);
-    if (scenario) config.diagnosis = scenario->diagnosis;
+    if (scenario) {
+      config.diagnosis = scenario->diagnosis;
+      config.isolation = scenario->isolation;
+    }
     config.rate_hz = app::loop_rate_hz(common, scenario ? &*scenario : nullptr);
     config.settings = app::component_settings(common).controller;
     // Both options are checked by CLI11 (IsMember): the parses cannot fail here.

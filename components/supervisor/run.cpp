@@ -110,6 +110,7 @@ aftc_msgs::RunControl run_control_for(const RunContext& ctx, const SimCase& c, u
   r.controller_type(dds::to_wire(c.controller));
   r.compensation_mode(dds::to_wire(c.compensation));
   r.rate_hz(ctx.s.rate_hz);
+  r.reconfigure(c.reconfigure);
   return r;
 }
 
@@ -233,7 +234,7 @@ int run_attempt(RunContext& ctx, std::size_t i, int attempt, bool& retry) {
   CaseResult result;
   result.sim_case = c;
   result.records = to_records(truth, ctx.design.config.design.fault_gain_n, ctx.expected, stats);
-  result.metrics = compute_metrics(result.records, ctx.s.record_rate_hz);
+  result.metrics = compute_case_metrics(result.records, ctx.s, c);
   if (!complete) {
     if (const auto failure = plant_failure(ctx.link, run_id)) {
       // Deterministic: a lockstep run would fail again. The case carries the solver's code, as in aftc-sim.

@@ -161,6 +161,9 @@ SimRecord to_record(const aftc_msgs::PlantTruth& m, double fault_unit_n) {
   r.command_late = m.command_late();
   r.command_missing = m.command_missing();
   r.stamp_ns = m.sample_stamp_ns();
+  r.isolation = dds::isolation_of(m);
+  r.reconfigured = {m.reconfigured()[0], m.reconfigured()[1]};
+  r.command_seen = {m.command_seen()[0], m.command_seen()[1]};
   return r;
 }
 

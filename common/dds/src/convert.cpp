@@ -84,6 +84,12 @@ void copy_command(const aftc_msgs::ForceCommand& c, aftc_msgs::PlantTruth& m) {
   m.estimate_valid(c.estimate_valid());
   m.estimate_seq(c.estimate_seq());
   m.command_latency_ns(c.stamp_ns() - c.sample_stamp_ns());
+  m.isolated_kind() = c.isolated_kind();
+  m.effectiveness() = c.effectiveness();
+  m.stuck_force() = c.stuck_force();
+  m.isolated_since_s() = c.isolated_since_s();
+  m.reconfigured() = c.reconfigured();
+  m.command_seen() = c.command_seen();
 }
 
 void clear_controller_part(aftc_msgs::PlantTruth& m) {
@@ -98,6 +104,13 @@ void to_message(const ControllerInput& in, const ControllerOutput& out, aftc_msg
     m.uN()[i] = out.uN[i];
     m.uC()[i] = out.uC[i];
     m.f_hat_used()[i] = in.f_hat[i];
+    const IsolationState& iso = out.isolation[i];
+    m.isolated_kind()[i] = static_cast<unsigned char>(iso.kind);
+    m.effectiveness()[i] = iso.effectiveness;
+    m.stuck_force()[i] = iso.stuck_force_n;
+    m.isolated_since_s()[i] = iso.since_s;
+    m.reconfigured()[i] = out.reconfigured[i];
+    m.command_seen()[i] = out.command_seen[i];
   }
   m.compensation_weight(out.compensation_weight);
   m.compensation_on(out.compensation_on);
@@ -107,6 +120,17 @@ void to_message(const ControllerInput& in, const ControllerOutput& out, aftc_msg
 
 void set_measurement(const aftc_msgs::SensorSample& s, ControllerInput& in) {
   for (int i = 0; i < 4; ++i) in.y[i] = s.y()[i];
+}
+
+std::array<IsolationState, 2> isolation_of(const aftc_msgs::PlantTruth& m) {
+  std::array<IsolationState, 2> out{};
+  for (int i = 0; i < 2; ++i) {
+    out[i].kind = m.isolated_kind()[i] <= 3 ? static_cast<IsolatedKind>(m.isolated_kind()[i]) : IsolatedKind::None;
+    out[i].effectiveness = m.effectiveness()[i];
+    out[i].stuck_force_n = m.stuck_force()[i];
+    out[i].since_s = m.isolated_since_s()[i];
+  }
+  return out;
 }
 
 void set_estimate(const aftc_msgs::FaultEstimate& e, ControllerInput& in) {

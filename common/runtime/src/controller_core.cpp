@@ -156,7 +156,7 @@ void Reconfiguration::law(int i, double compensation_weight, double& k, double& 
 ControllerCore::ControllerCore(const LoopGains& design, double rate_hz, const DiagnosisConfig& diagnosis,
                                ControllerType type, CompensationMode mode, const IsolationConfig& isolation)
     : switch_(diagnosis, rate_hz, type, mode), isolator_(isolation, rate_hz), reconfiguration_(isolation, rate_hz),
-      command_response_(design, rate_hz), nominal_response_(design, rate_hz) {
+      command_response_(design, rate_hz), nominal_response_(design, rate_hz), reconfigure_(isolation.enabled) {
   if (!(rate_hz > 0) || !std::isfinite(rate_hz)) throw std::invalid_argument("controller: rate must be > 0 Hz");
   if (design.K.Ac.rows() != kOrder) throw std::invalid_argument("controller: Controller I must have 12 states");
   const DiscreteStateSpace k = discretize_zoh(design.K.as_state_space(), 1.0 / rate_hz);
@@ -177,6 +177,14 @@ void ControllerCore::reset() noexcept {
   command_response_.reset();
   nominal_response_.reset();
   isolation_in_ = FaultIsolator::Sample{};
+  has_last_command_ = false;
+}
+
+void ControllerCore::advance_command_response(const ControllerInput& in) noexcept {
+  if (!has_last_command_) return;
+  ObserverOutput response;  // inputs finite: computed from checked inputs, or checked above
+  (void)command_response_.step({0, 0, 0, 0}, in.u_applied_known ? in.u_applied_prev : last_u_, response);
+  (void)nominal_response_.step({0, 0, 0, 0}, last_uN_, response);
 }
 
 Status ControllerCore::step(const ControllerInput& in, double t_s, ControllerOutput& out) noexcept {
@@ -185,6 +193,10 @@ Status ControllerCore::step(const ControllerInput& in, double t_s, ControllerOut
   if (!y.allFinite() || (in.estimate_valid && (!f_hat.allFinite() || !std::isfinite(in.residual_norm)))) {
     return Status::InvalidInput("measurement or estimate is not finite");
   }
+  if (in.u_applied_known && !(std::isfinite(in.u_applied_prev[0]) && std::isfinite(in.u_applied_prev[1]))) {
+    return Status::InvalidInput("applied command is not finite");
+  }
+  advance_command_response(in);
   const Eigen::Vector2d uN = C_ * xc_ + D_ * y;
   xc_next_.noalias() = Ad_ * xc_;
   xc_next_.noalias() += Bd_ * y;
@@ -216,19 +228,19 @@ Status ControllerCore::step(const ControllerInput& in, double t_s, ControllerOut
     out.isolation[i] = isolator_.state(i);
     out.reconfigured[i] = 0;
   }
-  if (switch_.type() == ControllerType::II && isolator_.config().enabled) {
+  if (switch_.type() == ControllerType::II && reconfigure_) {
     reconfiguration_.update(isolator_.state(0), isolator_.state(1));
     const double uN_arr[2] = {uN_used(0), uN_used(1)}, uC_arr[2] = {uC(0), uC(1)};
     reconfiguration_.apply(uN_arr, uC_arr, out.u.data(), out.uC.data());
     for (int i = 0; i < kInputs; ++i) out.reconfigured[i] = reconfiguration_.weight(i);
   }
-  ObserverOutput response;
-  (void)command_response_.step({0, 0, 0, 0}, out.u, response);  // out.u is finite: y, f_hat checked
-  (void)nominal_response_.step({0, 0, 0, 0}, out.uN, response);
+  last_u_ = out.u;
+  last_uN_ = out.uN;
+  has_last_command_ = true;
   for (int i = 0; i < kInputs; ++i) {
     isolation_in_.k[i] = 1.0;
     isolation_in_.w[i] = weight;
-    if (switch_.type() == ControllerType::II && isolator_.config().enabled) {
+    if (switch_.type() == ControllerType::II && reconfigure_) {
       reconfiguration_.law(i, weight, isolation_in_.k[i], isolation_in_.w[i]);
     }
   }

@@ -15,7 +15,8 @@ std::string csv_header() {
          "zs,zs_dot,phi,phi_dot,zuf,zur,zuf_dot,zur_dot,"
          "zs_ddot,phi_ddot,defl_f,defl_r,tire_load_f,tire_load_r,"
          "force_f,force_r,u_f,u_r,uN_f,uN_r,uC_f,uC_r,f_f,f_r,fhat_f,fhat_r,detected,compensation_on,"
-         "estimate_valid,estimate_age,command_late,command_missing,stamp_ns";
+         "estimate_valid,estimate_age,command_late,command_missing,"
+         "iso_f,iso_r,eff_hat_f,eff_hat_r,stuck_hat_f,stuck_hat_r,reconf_f,reconf_r,stamp_ns";
 }
 
 std::string csv_line(const SimRecord& r) {
@@ -28,8 +29,12 @@ std::string csv_line(const SimRecord& r) {
                      s.zs_ddot, s.phi_ddot, s.defl_f, s.defl_r, s.tire_load_f, s.tire_load_r, s.force[0],
                      s.force[1], r.u[0], r.u[1], r.uN[0], r.uN[1], r.uC[0], r.uC[1], r.f_true[0], r.f_true[1],
                      r.f_hat[0], r.f_hat[1], r.detected ? 1 : 0, r.compensation_on ? 1 : 0);
-  n += std::snprintf(buf + n, sizeof buf - n, ",%d,%lld,%d,%d,%lld", r.estimate_valid ? 1 : 0, r.estimate_age,
-                     r.command_late ? 1 : 0, r.command_missing ? 1 : 0, r.stamp_ns);
+  n += std::snprintf(buf + n, sizeof buf - n, ",%d,%lld,%d,%d", r.estimate_valid ? 1 : 0, r.estimate_age,
+                     r.command_late ? 1 : 0, r.command_missing ? 1 : 0);
+  const auto& iso = r.isolation;
+  n += std::snprintf(buf + n, sizeof buf - n, ",%d,%d,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%lld", static_cast<int>(iso[0].kind),
+                     static_cast<int>(iso[1].kind), iso[0].effectiveness, iso[1].effectiveness, iso[0].stuck_force_n,
+                     iso[1].stuck_force_n, r.reconfigured[0], r.reconfigured[1], r.stamp_ns);
   return std::string(buf, n);
 }
 

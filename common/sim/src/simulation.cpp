@@ -351,16 +351,21 @@ CaseResult run_case(const Scenario& s, const DesignResult& design, const SimCase
   } else {
     run_sampled(setup, result);
   }
-  result.metrics = compute_metrics(result.records, s.record_rate_hz);
+  result.metrics = compute_case_metrics(result.records, s, sim_case);
+  return result;
+}
+
+CaseMetrics compute_case_metrics(const std::vector<SimRecord>& records, const Scenario& s, const SimCase& sim_case) {
+  CaseMetrics m = compute_metrics(records, s.record_rate_hz);
   for (int i = 0; i < 2; ++i) {
     double onset = -1;
-    for (const FaultEvent& e : setup.faults) {
+    for (const FaultEvent& e : sim_case.fault ? s.faults : std::vector<FaultEvent>{}) {
       const bool on_i = e.actuator == Actuator::Both || static_cast<int>(e.actuator) == i;
       if (on_i && e.kind != FaultKind::Clear && (onset < 0 || e.time_s < onset)) onset = e.time_s;
     }
-    result.metrics.isolation[i] = summarize_isolation(result.records, i, onset);
+    m.isolation[i] = summarize_isolation(records, i, onset);
   }
-  return result;
+  return m;
 }
 
 }  // namespace aftc

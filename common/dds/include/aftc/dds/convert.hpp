@@ -45,6 +45,8 @@ void to_message(const ControllerInput& in, const ControllerOutput& out, aftc_msg
 void set_measurement(const aftc_msgs::SensorSample& s, ControllerInput& in);
 /// ... and from an estimate (f_hat, residual_norm).
 void set_estimate(const aftc_msgs::FaultEstimate& e, ControllerInput& in);
+/// The controller's isolation per actuator carried by a truth sample (from its command).
+std::array<IsolationState, 2> isolation_of(const aftc_msgs::PlantTruth& m);
 
 /// An observer step into its estimate: f_hat, residual, residual_norm. Header, stamps and the
 /// detected flag are the caller's.

@@ -139,6 +139,10 @@ struct ControllerInput {
   std::array<double, kFaults> f_hat{};
   double residual_norm = 0;
   bool estimate_valid = true;  ///< false: no usable estimate (compensation is then withheld)
+  /// The command really applied over the last period, when known (the plant's sample carries
+  /// it: a late command is replaced by the held one). Unknown: the last command computed.
+  std::array<double, kInputs> u_applied_prev{};
+  bool u_applied_known = false;
 };
 
 struct ControllerOutput {
@@ -169,8 +173,14 @@ class ControllerCore {
   void set_mode(CompensationMode m) noexcept { switch_.set_mode(m); }
   ControllerType type() const noexcept { return switch_.type(); }
   CompensationMode mode() const noexcept { return switch_.mode(); }
+  /// Controller II reconfigures on the isolated kind (only if the isolation config enables it);
+  /// false: every fault compensated as additive (the paper's). Isolation is diagnosed either way.
+  void set_reconfigure(bool on) noexcept { reconfigure_ = on && isolator_.config().enabled; }
+  bool reconfigure() const noexcept { return reconfigure_; }
 
  private:
+  /// Steps the command-response copies with the command of the last period (see ControllerInput).
+  void advance_command_response(const ControllerInput& in) noexcept;
   static constexpr int kOrder = kStates + 4;  // Controller I order (gains files enforce it)
   Eigen::Matrix<double, kOrder, kOrder> Ad_;
   Eigen::Matrix<double, kOrder, kMeasurements> Bd_;
@@ -185,6 +195,9 @@ class ControllerCore {
   // fault estimate sees it (the same filter T). For the total command and for uN.
   ObserverCore command_response_, nominal_response_;
   FaultIsolator::Sample isolation_in_;  // k, w of the law of the last sample
+  bool reconfigure_ = true;
+  bool has_last_command_ = false;                      // a command was computed since the reset
+  std::array<double, kInputs> last_u_{}, last_uN_{};  // it, and its Controller I part
 };
 
 }  // namespace aftc

@@ -110,6 +110,9 @@ CaseResult run_case(const Scenario& scenario, const DesignResult& design, const 
                     const std::atomic<bool>* stop = nullptr);
 
 CaseMetrics compute_metrics(const std::vector<SimRecord>& records, double record_rate_hz);
+/// compute_metrics plus each actuator's isolation summary, its delay counted from the case's
+/// first fault event on that actuator. What a case's report shows (aftc-sim and supervisor run).
+CaseMetrics compute_case_metrics(const std::vector<SimRecord>& records, const Scenario& s, const SimCase& sim_case);
 /// The isolation summary of actuator i; onset_s: time of its first fault event (< 0: none).
 IsolationSummary summarize_isolation(const std::vector<SimRecord>& records, int i, double onset_s);
 
