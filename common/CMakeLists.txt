@@ -22,7 +22,8 @@ aftc_area(config
   SOURCES config/src/yaml_fields.cpp config/src/vehicle_config.cpp config/src/component_settings.cpp
   PUBLIC yaml-cpp)
 aftc_area(model
-  SOURCES model/src/state_space.cpp model/src/halfcar_model.cpp model/src/discretize.cpp model/src/iso2631.cpp
+  SOURCES model/src/state_space.cpp model/src/halfcar_model.cpp model/src/discretize.cpp model/src/sampled_gains.cpp
+          model/src/iso2631.cpp
   PUBLIC aftc_config Eigen3::Eigen)
 aftc_area(design
   SOURCES design/src/hinf_norm.cpp design/src/controller_synthesis.cpp design/src/comfort_synthesis.cpp

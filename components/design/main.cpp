@@ -174,7 +174,7 @@ int main(int argc, char** argv) {
     const aftc::DesignResult d = aftc::design(config);
     const double elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const aftc::SampledFigures s = aftc::sampled_figures(d, rate_hz);
-    if (!out_path.empty()) aftc::write_gains_file(d, out_path);
+    if (!out_path.empty()) aftc::write_gains_file(d, out_path, rate_hz);
     if (json) {
       std::cout << report_json(d, s, elapsed_s).dump(2) << std::endl;
     } else {

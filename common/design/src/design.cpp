@@ -4,7 +4,7 @@
 
 #include "aftc/design/comfort_synthesis.hpp"
 #include "aftc/config/config_error.hpp"
-#include "aftc/model/discretize.hpp"
+#include "aftc/model/sampled_gains.hpp"
 
 namespace aftc {
 
@@ -75,15 +75,14 @@ SampledFigures sampled_figures(const DesignResult& d, double rate_hz) {
   }
   const double T = 1.0 / rate_hz;
   const HalfCarModel model = build_halfcar_model(d.config.vehicle);
-  const AugmentedFaultModel aug = build_augmented_fault_model(model, d.M);
   const DiscreteStateSpace plant = discretize_zoh(StateSpace{model.A, model.B, model.C1,
                                                              Matrix::Zero(kMeasurements, kInputs)}, T);
-  const DiscreteStateSpace k = discretize_zoh(d.K.as_state_space(), T);
+  const DiscreteStateSpace k = sampled_controller(d.K, rate_hz);
   const Eigen::Index n = model.A.rows(), nk = d.K.Ac.rows();
   // x[k+1] = Ap x + Bp (Cc xc + Dc C1 x),  xc[k+1] = Ak xc + Bk C1 x
   Matrix loop(n + nk, n + nk);
   loop << plant.Ad + plant.Bd * k.D * model.C1, plant.Bd * k.C, k.Bd * model.C1, k.Ad;
-  const DiscreteStateSpace obs = discretize_zoh(observer_state_space(aug, d.L), T);
+  const DiscreteStateSpace obs = sampled_observer(d, rate_hz);
   SampledFigures f;
   f.rate_hz = rate_hz;
   f.controller_loop_spectral_radius = eigenvalues(loop).cwiseAbs().maxCoeff();

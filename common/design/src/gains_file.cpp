@@ -10,6 +10,7 @@
 
 #include "aftc/config/config_error.hpp"
 #include "aftc/config/yaml_fields.hpp"
+#include "aftc/model/sampled_gains.hpp"
 
 namespace aftc {
 
@@ -51,7 +52,17 @@ nlohmann::ordered_json iso_json(const IsoDesignConfig& i) {
           {"sensor_noise_density", i.sensor_noise_density}};
 }
 
-nlohmann::ordered_json to_json(const DesignResult& d) {
+/// The controller and observer as the cores run them at rate_hz (sampled_gains.hpp).
+nlohmann::ordered_json sampled_json(const DesignResult& d, double rate_hz) {
+  const DiscreteStateSpace k = sampled_controller(d.K, rate_hz);
+  const DiscreteStateSpace o = sampled_observer(d, rate_hz);
+  return {{"rate_hz", rate_hz},
+          {"controller", {{"Ad", matrix_json(k.Ad)}, {"Bd", matrix_json(k.Bd)}, {"Cd", matrix_json(k.C)},
+                          {"Dd", matrix_json(k.D)}}},
+          {"observer", {{"Ad", matrix_json(o.Ad)}, {"Bd", matrix_json(o.Bd)}, {"Ce", matrix_json(o.C)}}}};
+}
+
+nlohmann::ordered_json to_json(const DesignResult& d, double rate_hz) {
   const VehicleParams& v = d.config.vehicle;
   const DesignConfig& c = d.config.design;
   nlohmann::ordered_json j;
@@ -74,6 +85,7 @@ nlohmann::ordered_json to_json(const DesignResult& d) {
   j["controller"] = {{"order", d.K.Ac.rows()}, {"Ac", matrix_json(d.K.Ac)}, {"Bc", matrix_json(d.K.Bc)},
                      {"Cc", matrix_json(d.K.Cc)}, {"Dc", matrix_json(d.K.Dc)}};
   j["observer"] = {{"L", matrix_json(d.L)}, {"M", matrix_json(d.M)}};
+  j["sampled"] = sampled_json(d, rate_hz);
   j["verified"] = {{"gamma_opt", d.gamma_opt},
                    {"gamma", d.gamma},
                    {"hinf_norm_verified", d.hinf_norm_verified},
@@ -153,6 +165,46 @@ Matrix read_matrix(const YamlMap& parent, const std::string& key, Eigen::Index r
   return m;
 }
 
+/// Reads `key` of `parent` and refuses it unless it equals `expected` (the exact ZOH of the
+/// continuous gains) within 1e-12 of the matrix's largest entry.
+void check_sampled_matrix(const YamlMap& parent, const std::string& key, const Matrix& expected, double rate_hz) {
+  const Matrix m = read_matrix(parent, key, expected.rows(), expected.cols());
+  const double tol = 1e-12 * expected.cwiseAbs().maxCoeff();
+  for (Eigen::Index i = 0; i < m.rows(); ++i) {
+    for (Eigen::Index k = 0; k < m.cols(); ++k) {
+      if (std::abs(m(i, k) - expected(i, k)) <= tol) continue;
+      std::ostringstream value, want;
+      value.precision(17);
+      want.precision(17);
+      value << m(i, k);
+      want << expected(i, k) << " at " << rate_hz << " Hz";
+      parent.fail(key + "[" + std::to_string(i) + "][" + std::to_string(k) + "]", value.str(),
+                  "differs from the exact ZOH of the continuous gains (expected " + want.str() + ")");
+    }
+  }
+}
+
+/// The `sampled` section: present, its rate valid, every matrix the exact ZOH of the continuous
+/// controller and observer at that rate. Returns the rate.
+double read_sampled(const YamlMap& root, const DesignResult& d) {
+  if (!root.has("sampled")) root.fail("sampled", "", "missing (the controller and observer sampled at the loop rate)");
+  const YamlMap s = root.map("sampled");
+  if (!s.has("rate_hz")) s.fail("rate_hz", "", "missing");
+  double rate_hz = 0;
+  s.read("rate_hz", rate_hz, [](double r) { return r > 0 && r <= 1e6; }, "must be in (0, 1e6] Hz");
+  const DiscreteStateSpace k = sampled_controller(d.K, rate_hz);
+  const DiscreteStateSpace o = sampled_observer(d, rate_hz);
+  const YamlMap sk = s.map("controller"), so = s.map("observer");
+  check_sampled_matrix(sk, "Ad", k.Ad, rate_hz);
+  check_sampled_matrix(sk, "Bd", k.Bd, rate_hz);
+  check_sampled_matrix(sk, "Cd", k.C, rate_hz);
+  check_sampled_matrix(sk, "Dd", k.D, rate_hz);
+  check_sampled_matrix(so, "Ad", o.Ad, rate_hz);
+  check_sampled_matrix(so, "Bd", o.Bd, rate_hz);
+  check_sampled_matrix(so, "Ce", o.C, rate_hz);
+  return rate_hz;
+}
+
 VehicleConfig read_design_config(const YamlMap& root) {
   // The vehicle/design sections use exactly the layout of vehicle.yaml.
   VehicleConfig c;
@@ -181,19 +233,19 @@ VehicleConfig read_design_config(const YamlMap& root) {
 
 }  // namespace
 
-std::string gains_to_string(const DesignResult& design, const std::string& format) {
-  const nlohmann::ordered_json j = to_json(design);
+std::string gains_to_string(const DesignResult& design, const std::string& format, double rate_hz) {
+  const nlohmann::ordered_json j = to_json(design, rate_hz);
   if (format == "json") return j.dump(2) + "\n";
   if (format != "yaml") throw std::invalid_argument("gains_to_string: format must be yaml or json");
   YAML::Emitter out;
   out.SetDoublePrecision(17);
-  out << YAML::Comment("aftc gains file: Controller I (Ac, Bc, Cc, Dc), observer gain L, fault gain M");
+  out << YAML::Comment("aftc gains file: Controller I (Ac, Bc, Cc, Dc), observer gain L, fault gain M, both sampled");
   emit_yaml(out, j, false);
   return std::string(out.c_str()) + "\n";
 }
 
-void write_gains_file(const DesignResult& design, const std::string& path) {
-  const std::string text = gains_to_string(design, is_json_path(path) ? "json" : "yaml");
+void write_gains_file(const DesignResult& design, const std::string& path, double rate_hz) {
+  const std::string text = gains_to_string(design, is_json_path(path) ? "json" : "yaml", rate_hz);
   const std::string tmp = path + ".tmp";
   {
     std::ofstream out(tmp, std::ios::trunc);
@@ -244,6 +296,7 @@ DesignResult read_gains_file(const std::string& path) {
   if ((d.M - d.config.design.fault_gain_n * Matrix::Identity(2, 2)).norm() != 0.0) {
     o.fail("M", yaml_text(o.node()["M"]), "does not equal design.fault_gain_n * I");
   }
+  d.sampled_rate_hz = read_sampled(root, d);
   return d;
 }
 

@@ -101,7 +101,7 @@ ControllerCore::ControllerCore(const LoopGains& design, double rate_hz, const Di
     : switch_(diagnosis, rate_hz, type, mode) {
   if (!(rate_hz > 0) || !std::isfinite(rate_hz)) throw std::invalid_argument("controller: rate must be > 0 Hz");
   if (design.K.Ac.rows() != kOrder) throw std::invalid_argument("controller: Controller I must have 12 states");
-  const DiscreteStateSpace k = discretize_zoh(design.K.as_state_space(), 1.0 / rate_hz);
+  const DiscreteStateSpace k = sampled_controller(design.K, rate_hz);
   Ad_ = k.Ad;
   Bd_ = k.Bd;
   C_ = k.C;

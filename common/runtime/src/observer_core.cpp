@@ -9,11 +9,10 @@ namespace aftc {
 ObserverCore::ObserverCore(const LoopGains& design, double rate_hz) {
   if (!(rate_hz > 0) || !std::isfinite(rate_hz)) throw std::invalid_argument("observer: rate must be > 0 Hz");
   T_ = 1.0 / rate_hz;
-  const AugmentedFaultModel aug = build_augmented_fault_model(build_halfcar_model(design.config.vehicle), design.M);
-  const DiscreteStateSpace d = discretize_zoh(observer_state_space(aug, design.L), T_);
+  const DiscreteStateSpace d = sampled_observer(design, rate_hz);
   Ad_ = d.Ad;
   Bd_ = d.Bd;
-  Ce_ = aug.Ce;
+  Ce_ = d.C;
   residual_scale_ = 1.0 / design.config.design.observer.eps_obs;
   reset();
 }

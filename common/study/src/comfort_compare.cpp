@@ -4,7 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "aftc/model/discretize.hpp"
+#include "aftc/model/sampled_gains.hpp"
 #include "aftc/sim/simulation.hpp"
 
 namespace aftc {
@@ -96,7 +96,7 @@ namespace {
 /// Spectral radius of the plant (ZOH at 1 kHz, optional first-order actuator lag) with the
 /// discretized controller; 0 for the passive car's plant alone.
 double sampled_radius(const HalfCarModel& m, const Controller* K, double tau) {
-  const double T = 1e-3;
+  const double rate_hz = 1000.0, T = 1.0 / rate_hz;
   const int na = tau > 0 ? kInputs : 0;
   StateSpace plant;  // states [x, F], input u_cmd, output y
   plant.A = Matrix::Zero(kStates + na, kStates + na);
@@ -114,7 +114,7 @@ double sampled_radius(const HalfCarModel& m, const Controller* K, double tau) {
   plant.D = Matrix::Zero(kMeasurements, kInputs);
   const DiscreteStateSpace p = discretize_zoh(plant, T);
   if (!K) return eigenvalues(p.Ad).cwiseAbs().maxCoeff();
-  const DiscreteStateSpace k = discretize_zoh(K->as_state_space(), T);
+  const DiscreteStateSpace k = sampled_controller(*K, rate_hz);
   const Eigen::Index n = p.Ad.rows(), nk = k.Ad.rows();
   Matrix loop(n + nk, n + nk);
   loop << p.Ad + p.Bd * k.D * plant.C, p.Bd * k.C, k.Bd * plant.C, k.Ad;

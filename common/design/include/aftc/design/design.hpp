@@ -44,6 +44,8 @@ struct DesignResult : LoopGains {
   double h2_cost_optimal = 0;  ///< the optimum for the stored configuration, recomputed (SB10HD)
   double h2_cost_road = 0;     ///< ||F_l(P,K)||_2 over the disturbances (road and loads), no sensor noise
   double passive_h2_cost = 0;  ///< K = 0, the same disturbances
+  /// Read from a gains file: the loop rate of its sampled matrices [Hz] (0: not from a file).
+  double sampled_rate_hz = 0;
 };
 
 /// Synthesizes Controller I (by config.design.controller.method) and the observer for `config`

@@ -8,14 +8,22 @@
 
 namespace aftc {
 
-/// Writes the design to `path` atomically (temp file + rename). Format by extension.
-void write_gains_file(const DesignResult& design, const std::string& path);
+/// Loop rate of the `sampled` section unless told otherwise [Hz] (aftc-design --rate).
+constexpr double kDefaultGainsRateHz = 1000.0;
+
+/// Writes the design to `path` atomically (temp file + rename). Format by extension. Next to the
+/// continuous gains it writes the controller and observer sampled at rate_hz (`sampled`: the
+/// exact ZOH matrices of aftc/model/sampled_gains.hpp, with the rate).
+void write_gains_file(const DesignResult& design, const std::string& path, double rate_hz = kDefaultGainsRateHz);
 
 /// Serializes to a string in the given format ("yaml" or "json").
-std::string gains_to_string(const DesignResult& design, const std::string& format);
+std::string gains_to_string(const DesignResult& design, const std::string& format,
+                            double rate_hz = kDefaultGainsRateHz);
 
 /// Reads a gains file; checks format/version, matrix dimensions (Ac 12x12, Bc 12x4, Cc 2x12,
-/// Dc 2x4, L 10x4, M 2x2) and finiteness. Throws ConfigError naming file, field and value.
+/// Dc 2x4, L 10x4, M 2x2) and finiteness, and that the sampled matrices equal the exact ZOH of
+/// the continuous ones at their rate (within 1e-12 of each matrix's largest entry; the result's
+/// sampled_rate_hz is that rate). Throws ConfigError naming file, field and value.
 DesignResult read_gains_file(const std::string& path);
 
 /// Reads a gains file and refuses it (ConfigError) unless it was designed for exactly the

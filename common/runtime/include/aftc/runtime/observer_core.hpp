@@ -14,7 +14,7 @@
 #include "aftc/model/gains.hpp"
 #include "aftc/model/halfcar_model.hpp"
 #include "aftc/runtime/status.hpp"
-#include "aftc/model/discretize.hpp"
+#include "aftc/model/sampled_gains.hpp"
 
 namespace aftc {
 
