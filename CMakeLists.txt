@@ -23,6 +23,7 @@ enable_testing()
 
 add_subdirectory(common)
 add_subdirectory(components)
+add_subdirectory(examples)
 add_subdirectory(deploy)
 add_subdirectory(bench)
 if(AFTC_BUILD_TESTS)

@@ -10,6 +10,7 @@ packages=(
   libeigen3-dev libsundials-dev libslicot-dev libdsdp-dev liblapack-dev libblas-dev
   libyaml-cpp-dev libcli11-dev libspdlog-dev nlohmann-json3-dev libgtest-dev
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
+  cyclonedds-dev cyclonedds-tools libcjson-dev
   python3 python3-matplotlib
   clang libclang-rt-14-dev
   openssl libssl-dev iproute2 util-linux
