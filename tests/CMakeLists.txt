@@ -88,6 +88,19 @@ foreach(s loss-of-effectiveness stuck-rear iso-class-a)
   math(EXPR AFTC_DDS_TEST_DOMAIN "${AFTC_DDS_TEST_DOMAIN} + 1")
 endforeach()
 
+# Components of another DDS implementation (Cyclone DDS: examples/, docs/interface.md), when it
+# is installed: domains 150-159.
+if(AFTC_HAVE_CYCLONE)
+  find_package(CycloneDDS REQUIRED)
+  idlc_generate(TARGET aftc_probe_types FILES ${CMAKE_CURRENT_SOURCE_DIR}/interop/probe_types.idl DEFAULT_EXTENSIBILITY final)
+  add_executable(aftc-interop-probe interop/cyclone_probe.c)
+  target_link_libraries(aftc-interop-probe PRIVATE aftc_cyclone_types aftc_probe_types CycloneDDS::ddsc)
+  target_compile_definitions(aftc-interop-probe PRIVATE _DEFAULT_SOURCE)
+  add_test(NAME dds.cyclone_controller COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dds/test_cyclone_controller.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 150)
+  add_test(NAME dds.interop_mismatches COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/interop/test_mismatches.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 151)
+  set_tests_properties(dds.cyclone_controller dds.interop_mismatches PROPERTIES LABELS "multiprocess;interop" TIMEOUT 300)
+endif()
+
 # Several hosts and DDS Security: domains 100-129.
 add_test(NAME dds.security COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dds/test_security.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 100)
 set_tests_properties(dds.security PROPERTIES LABELS "multiprocess;security" TIMEOUT 300)
