@@ -13,6 +13,9 @@
  *         sensor_xcdr2                   the same writer offering XCDR2 only
  *         sensor_unkeyed                 SensorSample's members without @key, same type name
  *         sensor_other_layout            another struct under the type name aftc_msgs::SensorSample
+ *         sensor_readers                 no writer: the readers of <prefix>/sensor discovered, and
+ *                                        how many of them announced XTypes type information
+ *                                        (prints readers=N type_information=M)
  * Exit codes: 0 printed, 2 bad usage, 1 DDS failure. */
 #include <dds/dds.h>
 #include <stdio.h>
@@ -38,6 +41,26 @@ static const char *policy_name(uint32_t id) {
   }
 }
 
+/* The readers of `topic` seen in discovery after wait_s, and those with type information. */
+static int count_readers(dds_entity_t p, const char *topic, double wait_s) {
+  const dds_entity_t r = dds_create_reader(p, DDS_BUILTIN_TOPIC_DCPSSUBSCRIPTION, NULL, NULL);
+  dds_sleepfor((dds_duration_t)(wait_s * 1e9));
+  void *samples[64] = {NULL};
+  dds_sample_info_t infos[64];
+  const int n = dds_read(r, samples, infos, 64, 64);
+  int readers = 0, typed = 0;
+  for (int i = 0; i < n; ++i) {
+    dds_builtintopic_endpoint_t *e = samples[i];
+    if (!infos[i].valid_data || strcmp(e->topic_name, topic) != 0) continue;
+    const dds_typeinfo_t *info = NULL;
+    ++readers;
+    if (dds_builtintopic_get_endpoint_type_info(e, &info) == DDS_RETCODE_OK && info) ++typed;
+  }
+  if (n > 0) dds_return_loan(r, samples, n);
+  printf("readers=%d type_information=%d\n", readers, typed);
+  return 0;
+}
+
 int main(int argc, char **argv) {
   if (argc < 4) {
     fprintf(stderr, "usage: aftc-interop-probe CASE DOMAIN PREFIX [WAIT_S]\n");
@@ -58,7 +81,7 @@ int main(int argc, char **argv) {
                                        base->m_keys, base->m_nops, base->m_ops, base->m_meta, none, none,
                                        base->restrict_data_representation};
   const char *known[] = {"fault_command_transient_local", "fault_command_volatile", "sensor_xcdr1", "sensor_no_deadline", "sensor_xcdr2",
-                         "sensor_unkeyed", "sensor_other_layout"};
+                         "sensor_unkeyed", "sensor_other_layout", "sensor_readers"};
   int ok = 0;
   for (size_t i = 0; i < sizeof known / sizeof known[0]; ++i) ok |= !strcmp(c, known[i]);
   if (!ok) {
@@ -70,6 +93,11 @@ int main(int argc, char **argv) {
   const dds_entity_t p = dds_create_participant((dds_domainid_t)domain, NULL, NULL);
   char name[256];
   snprintf(name, sizeof name, "%s/%s", argv[3], fault ? "fault_command" : "sensor");
+  if (!strcmp(c, "sensor_readers")) {
+    const int rc = count_readers(p, name, wait_s);
+    dds_delete(p);
+    return rc;
+  }
   const dds_entity_t t = dds_create_topic(p, &desc, name, NULL, NULL);
   dds_qos_t *q = dds_create_qos();
   dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));

@@ -4,7 +4,8 @@
 # docs/interface.md: the contract matches; a volatile fault_command writer, an XCDR2 writer and
 # a periodic writer offering no deadline do not (an incompatible QoS on the writer's side); the
 # same members without @key match nothing and raise no incompatibility; another struct under
-# aftc's type name matches (Fast DDS 2.9.1 sends no type information: the type name alone).
+# aftc's type name matches: Fast DDS 2.9.1 announces no type information (the observer's sensor
+# reader, as Cyclone's discovery sees it), so endpoints match by the type name alone.
 #   test_mismatches.sh BUILD SRC DOMAIN
 source "$(dirname "$0")/../dds/lib.sh"
 PROBE="$BUILD/tests/aftc-interop-probe"
@@ -31,6 +32,7 @@ expect sensor_no_deadline "matched=0 incompatible=1 policy=deadline"
 expect sensor_xcdr2 "matched=0 incompatible=1 policy=data_representation"
 expect sensor_unkeyed "matched=0 incompatible=0 policy=none"
 expect sensor_other_layout "matched=1 incompatible=0 policy=none"
+expect sensor_readers "readers=1 type_information=0"
 # The Fast DDS side says nothing about any of them.
 ! grep -qi "incompatible" "$WORK/plant.log" "$WORK/observer.log" || fail "aftc logged an incompatibility"
 echo "each mismatch of the contract behaves as docs/interface.md says"
