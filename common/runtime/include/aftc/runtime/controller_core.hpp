@@ -38,7 +38,7 @@
 #include "aftc/runtime/fault_isolation.hpp"
 #include "aftc/runtime/observer_core.hpp"
 #include "aftc/runtime/status.hpp"
-#include "aftc/model/discretize.hpp"
+#include "aftc/model/sampled_gains.hpp"
 
 namespace aftc {
 
