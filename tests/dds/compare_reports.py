@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """Compares the per-case figures of two report.json files (aftc-sim vs a run over DDS).
 
-Usage: compare_reports.py A B [REL_TOL]. Exits 1 listing every number that differs by more
-than REL_TOL relative (default 1e-12; 0 demands bit-for-bit equality)."""
+Usage: compare_reports.py A B [REL_TOL] [--skip KEY]... Exits 1 listing every number that
+differs by more than REL_TOL relative (default 1e-12; 0 demands bit-for-bit equality); keys
+named by --skip are not compared (e.g. isolation, for a controller that does not isolate)."""
 import json
 import sys
 
@@ -36,9 +37,14 @@ def main():
     if len(sys.argv) < 3:
         print(__doc__)
         return 2
-    a = json.load(open(sys.argv[1]))
-    b = json.load(open(sys.argv[2]))
-    tol = float(sys.argv[3]) if len(sys.argv) > 3 else 1e-12
+    args = sys.argv[1:]
+    while "--skip" in args:
+        i = args.index("--skip")
+        SKIP.add(args[i + 1])
+        del args[i:i + 2]
+    a = json.load(open(args[0]))
+    b = json.load(open(args[1]))
+    tol = float(args[2]) if len(args) > 2 else 1e-12
     out = []
     walk(a["cases"], b["cases"], "cases", tol, out)
     for line in out[:40]:

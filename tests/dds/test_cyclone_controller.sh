@@ -31,8 +31,10 @@ grep -E "^controller +yes .* $PID_cyclone " "$WORK/status.txt" > /dev/null || fa
 supervisor --gains "$G" --wait 30 run "$SCEN" --out "$WORK/dds" > "$WORK/supervisor.log" 2>&1 \
   || { cat "$WORK/supervisor.log"; fail "supervisor run with the Cyclone controller failed"; }
 "$BIN/sim/aftc-sim" --scenario "$SCEN" --gains "$G" --out "$WORK/sim" > /dev/null
-/usr/bin/python3 "$SRC/tests/dds/compare_reports.py" "$WORK/sim/report.json" "$WORK/dds/report.json" 1e-9 \
+/usr/bin/python3 "$SRC/tests/dds/compare_reports.py" "$WORK/sim/report.json" "$WORK/dds/report.json" 1e-9 --skip isolation \
   || fail "the run with the Cyclone controller differs from aftc-sim's"
+# It does not isolate faults (the fields are optional on the wire): the report shows none.
+[ "$(json "$WORK/dds/report.json" "j['cases'][5]['isolation']['front']['kind']")" = none ] || fail "isolation not shown as none"
 [ "$(json "$WORK/dds/report.json" "len(j['cases'])")" = 6 ] || fail "not the six cases of the paper bump"
 
 # Mode commands reach it and its health says so.
