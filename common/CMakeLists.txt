@@ -28,12 +28,13 @@ aftc_area(model
 aftc_area(design
   SOURCES design/src/hinf_norm.cpp design/src/controller_synthesis.cpp design/src/comfort_synthesis.cpp
           design/src/observer_synthesis.cpp design/src/observer_lmi.cpp design/src/design.cpp design/src/gains_file.cpp
+          design/src/single_actuator.cpp
   PUBLIC aftc_model
   PRIVATE nlohmann_json::nlohmann_json ${SLICOT_LIBRARY} ${DSDP_LIBRARY} ${LAPACK_LIBRARIES} gfortran m)
 target_include_directories(aftc_design PRIVATE ${DSDP_INCLUDE_DIR})
 aftc_area(runtime
   SOURCES runtime/src/ode_integrator.cpp runtime/src/plant_core.cpp runtime/src/observer_core.cpp
-          runtime/src/controller_core.cpp runtime/src/fault_isolation.cpp runtime/src/road.cpp runtime/src/fault_schedule.cpp
+          runtime/src/controller_core.cpp runtime/src/fault_isolation.cpp runtime/src/single_actuator_control.cpp runtime/src/road.cpp runtime/src/fault_schedule.cpp
   PUBLIC aftc_model
   PRIVATE SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunlinsoldense_shared SUNDIALS::sunmatrixdense_shared)
 aftc_area(sim

@@ -44,12 +44,14 @@ CASES = [
 ]
 
 
-def run(sim, gains, road, unit, events, work):
+def run(sim, gains, road, unit, events, work, isolation=None):
     scenario = {
         "name": "table", "vehicle": os.path.abspath(os.path.join(HERE, "..", "deploy", "config", "vehicle.yaml")),
         "duration_s": 10, "rate_hz": 1000, "seed": 17, "road": road,
         "fault": {"unit": unit, "events": events}, "cases": CASES,
     }
+    if isolation:
+        scenario["isolation"] = isolation
     path = os.path.join(work, "table.yaml")
     with open(path, "w") as f:
         yaml.safe_dump(scenario, f, sort_keys=False)
@@ -74,12 +76,20 @@ def isolation_text(case):
     return ", ".join(parts) or "none"
 
 
+# Per fault kind, the other response the isolation settings offer, run as one more row.
+ALTERNATIVE = {"loss": ({"loss_response": "rescale"}, "II reconfigured, rescale 1/eff"),
+               "stuck": ({"stuck_response": "takeover"}, "II reconfigured, single-actuator takeover")}
+
+
 def table(sim, gains):
     lines = []
     for road_name, road in ROADS.items():
         for fault_name, (unit, events) in FAULTS.items():
+            kind = next((k for k in ALTERNATIVE if any(e["kind"] == k for e in events)), None)
             with tempfile.TemporaryDirectory() as work:
                 cases = run(sim, gains, road, unit, events, work)
+                if kind:
+                    cases["alternative"] = run(sim, gains, road, unit, events, work, ALTERNATIVE[kind][0])["II_reconfigured"]
             ref = cases["II_nofault"]["rms"]
             lines.append("\n### %s, %s\n" % (road_name, fault_name))
             lines.append("| controller | " + " | ".join(SIX) + " | u_r RMS / peak [N] | isolated (II reconfigured: acts on it) |")
@@ -87,8 +97,10 @@ def table(sim, gains):
             cells = ["%.4g" % ref[k] for k in SIX]
             lines.append("| II fault-free | " + " | ".join(cells) + " | %.0f / %.0f | - |"
                          % (ref["u_r"], cases["II_nofault"]["peak"]["u_r"]))
-            for name, label in (("passive", "passive"), ("I", "I"), ("II_paper", "II (paper)"),
-                                ("II_reconfigured", "II reconfigured")):
+            rows = [("passive", "passive"), ("I", "I"), ("II_paper", "II (paper)"), ("II_reconfigured", "II reconfigured")]
+            if kind:
+                rows.append(("alternative", ALTERNATIVE[kind][1]))
+            for name, label in rows:
                 c = cases[name]
                 cells = ["%.4g (%+.1f %%)" % (c["rms"][k], 100 * (c["rms"][k] / ref[k] - 1)) for k in SIX]
                 lines.append("| %s | %s | %.0f / %.0f | %s |" % (label, " | ".join(cells), c["rms"]["u_r"],
@@ -101,6 +113,8 @@ def main():
     p.add_argument("--sim", required=True)
     p.add_argument("--gains", required=True)
     p.add_argument("--out", default=os.path.join(HERE, "fault_tolerance_table.md"))
+    p.add_argument("--results", default=os.path.join(HERE, "results.md"),
+                   help="also replaces the table between the fault-table markers of this file")
     a = p.parse_args()
     body = table(a.sim, a.gains)
     head = ("# Fault kind x controller\n\n"
@@ -113,6 +127,14 @@ def main():
             % (datetime.date.today().isoformat(), platform.machine()))
     with open(a.out, "w") as f:
         f.write(head + body + "\n")
+    begin, end = "<!-- fault-table: begin -->", "<!-- fault-table: end -->"
+    with open(a.results) as f:
+        text = f.read()
+    if begin in text and end in text:
+        intro = head.split("\n", 2)[2].strip()
+        text = text[:text.index(begin) + len(begin)] + "\n" + intro + "\n" + body + "\n" + text[text.index(end):]
+        with open(a.results, "w") as f:
+            f.write(text)
 
 
 if __name__ == "__main__":

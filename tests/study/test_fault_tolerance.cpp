@@ -158,3 +158,34 @@ TEST(FaultTolerance, NewScenariosIsolateTheirFault) {
   EXPECT_EQ(bump.metrics.isolation[1].kind, IsolatedKind::Stuck);
   EXPECT_LE(bump.metrics.peak.at("u_r"), scenario("stuck-rear-bump").plant.force_limit_n);
 }
+
+// stuck_response takeover: the design's front-only controller drives the front actuator while the
+// rear is stuck (faded in after the isolation, out after the release); before the isolation the
+// commands are those of stuck_response controller_i bit for bit, and the rear command stays
+// within the force limit with the release no larger a step than with Controller I's part.
+TEST(FaultTolerance, StuckRearTakeoverBySingleActuatorController) {
+  Scenario s = scenario("stuck-rear");
+  s.isolation.stuck_response = StuckResponse::Takeover;
+  SimCase c;
+  for (const SimCase& k : s.cases) {
+    if (k.name == "II_fault") c = k;
+  }
+  const CaseResult take = run_case(s, paper_design(s), c);
+  const CaseResult& keep = run("stuck-rear", "II_fault");
+  ASSERT_EQ(take.status, 0);
+  ASSERT_EQ(take.records.size(), keep.records.size());
+  const double isolated_at = take.metrics.isolation[1].isolated_at_s;
+  ASSERT_GT(isolated_at, 2.0);
+  double before = 0, during = 0;
+  for (std::size_t k = 0; k < take.records.size(); ++k) {
+    const double t = take.records[k].t;
+    const double diff = std::abs(take.records[k].u[0] - keep.records[k].u[0]);
+    if (t < isolated_at) before = std::max(before, diff);
+    if (t > isolated_at + 0.5 && t < 7.5) during = std::max(during, diff);
+  }
+  EXPECT_EQ(before, 0.0);
+  EXPECT_GT(during, 1.0);  // [N]: another controller drives the front actuator
+  EXPECT_LE(take.metrics.peak.at("u_r"), s.plant.force_limit_n);
+  EXPECT_LE(largest_force_step(take.records, 1, 7.9, 9.0),
+            largest_force_step(run("stuck-rear", "I_fault").records, 1, 7.9, 9.0) + 1.0);
+}

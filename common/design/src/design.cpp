@@ -1,4 +1,5 @@
 #include "aftc/design/design.hpp"
+#include "aftc/design/single_actuator.hpp"
 
 #include <cmath>
 
@@ -56,6 +57,13 @@ DesignResult design(const VehicleConfig& config) {
     r.gamma = k.gamma;
     r.sb10fd_calls = k.sb10fd_calls;
     synthesized_norm = k.closed_loop.norm;
+  }
+  // The backup controllers for one actuator alone (the other stuck): the paper's weighting.
+  for (int i = 0; i < 2; ++i) {
+    const HinfResult s = synthesize_single_actuator_controller(model, r.M, kc, i);
+    r.single_actuator[i] = s.K;
+    r.single_actuator_gamma[i] = s.gamma;
+    r.sb10fd_calls += s.sb10fd_calls;
   }
   const ObserverResult o = synthesize_observer(aug, config.design.observer);
   r.L = o.L;
@@ -141,6 +149,11 @@ void verify_design(DesignResult& r) {
                                          : build_iso_generalized_plant(model, kc.iso));
   }
   verify_observer(r, aug);
+  for (int i = 0; i < 2; ++i) {
+    if (!r.has_single_actuator(i)) continue;
+    r.single_actuator_norm[i] = verify_single_actuator_controller(model, r.M, kc, i, r.single_actuator[i],
+                                                                  r.single_actuator_gamma[i]);
+  }
 }
 
 namespace {

@@ -85,6 +85,13 @@ nlohmann::ordered_json to_json(const DesignResult& d, double rate_hz) {
   j["controller"] = {{"order", d.K.Ac.rows()}, {"Ac", matrix_json(d.K.Ac)}, {"Bc", matrix_json(d.K.Bc)},
                      {"Cc", matrix_json(d.K.Cc)}, {"Dc", matrix_json(d.K.Dc)}};
   j["observer"] = {{"L", matrix_json(d.L)}, {"M", matrix_json(d.M)}};
+  for (int i = 0; i < 2; ++i) {
+    if (!d.has_single_actuator(i)) continue;
+    const Controller& k = d.single_actuator[i];
+    j["single_actuator"][i == 0 ? "front" : "rear"] = {
+        {"gamma", d.single_actuator_gamma[i]}, {"norm_verified", d.single_actuator_norm[i]},
+        {"Ac", matrix_json(k.Ac)}, {"Bc", matrix_json(k.Bc)}, {"Cc", matrix_json(k.Cc)}, {"Dc", matrix_json(k.Dc)}};
+  }
   j["sampled"] = sampled_json(d, rate_hz);
   j["verified"] = {{"gamma_opt", d.gamma_opt},
                    {"gamma", d.gamma},
@@ -260,6 +267,27 @@ void write_gains_file(const DesignResult& design, const std::string& path, doubl
   }
 }
 
+namespace {
+/// The optional `single_actuator` section: front and/or rear, each 12 states, 5 inputs, 1 output.
+void read_single_actuator(const YamlMap& root, DesignResult& d) {
+  if (!root.has("single_actuator")) return;
+  const YamlMap s = root.map("single_actuator");
+  s.reject_unknown({"front", "rear"});
+  for (int i = 0; i < 2; ++i) {
+    const char* name = i == 0 ? "front" : "rear";
+    if (!s.has(name)) continue;
+    const YamlMap k = s.map(name);
+    k.read("gamma", d.single_actuator_gamma[i], [](double g) { return g > 0; }, "must be > 0");
+    k.read("norm_verified", d.single_actuator_norm[i]);
+    constexpr int order = kStates + 4;
+    d.single_actuator[i].Ac = read_matrix(k, "Ac", order, order);
+    d.single_actuator[i].Bc = read_matrix(k, "Bc", order, kMeasurements + 1);
+    d.single_actuator[i].Cc = read_matrix(k, "Cc", 1, order);
+    d.single_actuator[i].Dc = read_matrix(k, "Dc", 1, kMeasurements + 1);
+  }
+}
+}  // namespace
+
 DesignResult read_gains_file(const std::string& path) {
   // yaml-cpp parses both YAML and JSON.
   const YamlMap root(load_yaml_file(path), path, "");
@@ -296,6 +324,7 @@ DesignResult read_gains_file(const std::string& path) {
   if ((d.M - d.config.design.fault_gain_n * Matrix::Identity(2, 2)).norm() != 0.0) {
     o.fail("M", yaml_text(o.node()["M"]), "does not equal design.fault_gain_n * I");
   }
+  read_single_actuator(root, d);
   d.sampled_rate_hz = read_sampled(root, d);
   return d;
 }

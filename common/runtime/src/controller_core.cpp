@@ -108,6 +108,7 @@ void Reconfiguration::reset() noexcept {
   was_stuck_ = {false, false};
   weight_ = {0, 0};
   divisor_ = {1, 1};
+  takeover_ = {0, 0};
 }
 
 void Reconfiguration::update(const IsolationState& front, const IsolationState& rear) noexcept {
@@ -129,6 +130,9 @@ void Reconfiguration::update(const IsolationState& front, const IsolationState& 
     } else if (weight_[i] > 0) {
       weight_[i] = std::max(0.0, weight_[i] - return_per_step_);  // bumpless return
     }
+    const bool other_stuck = st[1 - i]->kind == IsolatedKind::Stuck;
+    takeover_[i] = other_stuck && takeover_available_[i] ? std::min(1.0, takeover_[i] + return_per_step_)
+                                                         : std::max(0.0, takeover_[i] - return_per_step_);
   }
 }
 
@@ -156,7 +160,11 @@ void Reconfiguration::law(int i, double compensation_weight, double& k, double& 
 ControllerCore::ControllerCore(const LoopGains& design, double rate_hz, const DiagnosisConfig& diagnosis,
                                ControllerType type, CompensationMode mode, const IsolationConfig& isolation)
     : switch_(diagnosis, rate_hz, type, mode), isolator_(isolation, rate_hz), reconfiguration_(isolation, rate_hz),
-      command_response_(design, rate_hz), nominal_response_(design, rate_hz), reconfigure_(isolation.enabled) {
+      command_response_(design, rate_hz), nominal_response_(design, rate_hz), single_(design, rate_hz),
+      reconfigure_(isolation.enabled) {
+  for (int i = 0; i < kInputs; ++i) {
+    reconfiguration_.enable_takeover(i, single_.available(i) && isolation.stuck_response == StuckResponse::Takeover);
+  }
   if (!(rate_hz > 0) || !std::isfinite(rate_hz)) throw std::invalid_argument("controller: rate must be > 0 Hz");
   if (design.K.Ac.rows() != kOrder) throw std::invalid_argument("controller: Controller I must have 12 states");
   const DiscreteStateSpace k = sampled_controller(design.K, rate_hz);
@@ -176,6 +184,7 @@ void ControllerCore::reset() noexcept {
   reconfiguration_.reset();
   command_response_.reset();
   nominal_response_.reset();
+  single_.reset();
   isolation_in_ = FaultIsolator::Sample{};
   has_last_command_ = false;
 }
@@ -207,7 +216,7 @@ Status ControllerCore::step(const ControllerInput& in, double t_s, ControllerOut
                                                      : f_hat.cwiseAbs().maxCoeff();
   const double weight = switch_.update(magnitude, in.estimate_valid);
   const Eigen::Vector2d uC = weight > 0 ? Eigen::Vector2d(-weight * (M_ * f_hat)) : Eigen::Vector2d::Zero();
-  const Eigen::Vector2d uN_used = switch_.type() == ControllerType::Passive ? Eigen::Vector2d::Zero() : uN;
+  Eigen::Vector2d uN_used = switch_.type() == ControllerType::Passive ? Eigen::Vector2d::Zero() : uN;
   if (in.estimate_valid) {
     const Eigen::Vector2d g = M_ * f_hat;
     const std::array<double, kFaults> fu = command_response_.f_hat(), fn = nominal_response_.f_hat();
@@ -227,9 +236,25 @@ Status ControllerCore::step(const ControllerInput& in, double t_s, ControllerOut
     out.u[i] = uN_used(i) + uC(i);
     out.isolation[i] = isolator_.state(i);
     out.reconfigured[i] = 0;
+    out.takeover[i] = 0;
   }
+  // The single-actuator controllers follow y every sample; the other's stuck force is known once isolated.
+  std::array<double, kInputs> u_single{}, stuck{};
+  for (int i = 0; i < kInputs; ++i) {
+    stuck[i] = isolator_.state(i).kind == IsolatedKind::Stuck ? isolator_.state(i).stuck_force_n : 0.0;
+  }
+  single_.step(in.y, stuck, u_single);
   if (switch_.type() == ControllerType::II && reconfigure_) {
     reconfiguration_.update(isolator_.state(0), isolator_.state(1));
+    for (int i = 0; i < kInputs; ++i) {
+      const double s = reconfiguration_.takeover(i);
+      out.takeover[i] = s;
+      if (s > 0) {
+        uN_used(i) = (1 - s) * uN_used(i) + s * u_single[i];
+        out.uN[i] = uN_used(i);
+        out.u[i] = uN_used(i) + uC(i);
+      }
+    }
     const double uN_arr[2] = {uN_used(0), uN_used(1)}, uC_arr[2] = {uC(0), uC(1)};
     reconfiguration_.apply(uN_arr, uC_arr, out.u.data(), out.uC.data());
     for (int i = 0; i < kInputs; ++i) out.reconfigured[i] = reconfiguration_.weight(i);

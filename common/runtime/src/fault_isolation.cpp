@@ -16,6 +16,10 @@ const char* to_string(IsolatedKind k) {
   return "?";
 }
 
+const char* to_string(StuckResponse r) {
+  return r == StuckResponse::Takeover ? "takeover" : "controller_i";
+}
+
 const char* to_string(LossResponse r) { return r == LossResponse::Rescale ? "rescale" : "compensate"; }
 
 void validate_isolation_config(const IsolationConfig& c) {

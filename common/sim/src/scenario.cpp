@@ -154,7 +154,7 @@ void read_diagnosis(const YamlMap& d, DiagnosisConfig& c) {
 void read_isolation(const YamlMap& d, IsolationConfig& c) {
   d.reject_unknown({"enabled", "window_s", "confirm_s", "release_s", "active_threshold_n", "min_excitation_n",
                     "stuck_ratio", "stuck_max_eff", "loss_max_eff", "loss_min_r2", "recover_min_eff", "loss_response",
-                    "min_effectiveness", "return_fade_s", "settle_s"});
+                    "min_effectiveness", "return_fade_s", "settle_s", "stuck_response"});
   d.read("enabled", c.enabled);
   for (auto [key, value] : {std::pair<const char*, double*>{"window_s", &c.window_s}, {"confirm_s", &c.confirm_s},
                             {"release_s", &c.release_s}, {"active_threshold_n", &c.active_threshold_n},
@@ -168,6 +168,9 @@ void read_isolation(const YamlMap& d, IsolationConfig& c) {
   std::string response = to_string(c.loss_response);
   d.read("loss_response", response, {"compensate", "rescale"});
   c.loss_response = response == "rescale" ? LossResponse::Rescale : LossResponse::Compensate;
+  std::string stuck = to_string(c.stuck_response);
+  d.read("stuck_response", stuck, {"controller_i", "takeover"});
+  c.stuck_response = stuck == "takeover" ? StuckResponse::Takeover : StuckResponse::ControllerI;
   try {
     validate_isolation_config(c);
   } catch (const InvalidSetting& invalid) {
@@ -252,6 +255,10 @@ Scenario load_scenario(const std::string& path) {
   read_faults(root.map("fault"), s);
   read_diagnosis(root.map("diagnosis"), s.diagnosis);
   read_isolation(root.map("isolation"), s.isolation);
+  if (s.time_mode == TimeMode::Continuous && s.isolation.stuck_response == StuckResponse::Takeover) {
+    root.map("isolation").fail("stuck_response", "takeover",
+                               "the single-actuator takeover runs in sampled mode (time_mode: sampled)");
+  }
   read_plant(root.map("plant"), s.plant);
   read_cases(root, s);
   if (root.has("paper_reference")) {

@@ -46,6 +46,9 @@ struct DesignResult : LoopGains {
   double passive_h2_cost = 0;  ///< K = 0, the same disturbances
   /// Read from a gains file: the loop rate of its sampled matrices [Hz] (0: not from a file).
   double sampled_rate_hz = 0;
+  /// The single-actuator controllers (LoopGains::single_actuator): gamma and verified norm.
+  std::array<double, 2> single_actuator_gamma{};
+  std::array<double, 2> single_actuator_norm{};
 };
 
 /// Synthesizes Controller I (by config.design.controller.method) and the observer for `config`

@@ -6,6 +6,8 @@
 
 #include <Eigen/Core>
 
+#include <array>
+
 #include "aftc/config/vehicle_config.hpp"
 #include "aftc/model/state_space.hpp"
 
@@ -28,6 +30,11 @@ struct LoopGains {
   Controller K;          ///< Controller I: Ac 12x12, Bc 12x4, Cc 2x12, Dc 2x4
   Matrix L;              ///< observer gain 10x4 (augmented state of docs/MODEL.md)
   Matrix M;              ///< fault gain 2x2 (uC = -M f_hat) [N per fault unit]
+  /// [i]: the controller for actuator i alone while the other one is stuck (12 states, inputs
+  /// [y (4); the stuck force in fault units], output u_i [N]); Ac empty: none (Controller I's
+  /// part on the healthy actuator stays).
+  std::array<Controller, 2> single_actuator;
+  bool has_single_actuator(int i) const { return single_actuator[i].Ac.rows() > 0; }
 };
 
 }  // namespace aftc

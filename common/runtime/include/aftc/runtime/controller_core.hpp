@@ -37,6 +37,7 @@
 #include "aftc/model/halfcar_model.hpp"
 #include "aftc/runtime/fault_isolation.hpp"
 #include "aftc/runtime/observer_core.hpp"
+#include "aftc/runtime/single_actuator_control.hpp"
 #include "aftc/runtime/status.hpp"
 #include "aftc/model/sampled_gains.hpp"
 
@@ -120,6 +121,11 @@ class Reconfiguration {
   /// (uC_used = u - uN where the law differs from Controller II, else uC bit for bit).
   void apply(const double* uN, const double* uC, double* u, double* uC_used) const noexcept;
   double weight(int i) const noexcept { return weight_[i]; }  ///< of the reconfigured law
+  /// A single-actuator controller exists for actuator i (it takes over i while the other is stuck).
+  void enable_takeover(int i, bool available) noexcept { takeover_available_[i] = available; }
+  /// Weight [0, 1] of the single-actuator controller's command in actuator i's Controller I
+  /// part: 1 while the other actuator is stuck, faded in and out over return_fade_s.
+  double takeover(int i) const noexcept { return takeover_[i]; }
   /// The law on i as u_i = k uN_i - w (M f_hat)_i, for Controller II's compensation weight.
   void law(int i, double compensation_weight, double& k, double& w) const noexcept;
 
@@ -132,6 +138,8 @@ class Reconfiguration {
   long settle_samples_ = 1;
   std::array<double, 2> weight_{};            // weight of the reconfigured law on i
   std::array<double, 2> divisor_{1, 1};       // reconfigured law: uN_i / divisor_i
+  std::array<bool, 2> takeover_available_{false, false};
+  std::array<double, 2> takeover_{0, 0};
 };
 
 struct ControllerInput {
@@ -155,6 +163,9 @@ struct ControllerOutput {
   std::array<IsolationState, kInputs> isolation{};  ///< per actuator, after this sample
   std::array<double, kInputs> reconfigured{};       ///< weight of the reconfigured law, [0, 1]
   std::array<double, kInputs> command_seen{};       ///< the command as the fault estimate sees it [N]
+  /// Weight of the single-actuator controller in each actuator's Controller I part [0, 1]
+  /// (uN reports the blend: (1 - s) Controller I + s single-actuator controller).
+  std::array<double, kInputs> takeover{};
 };
 
 class ControllerCore {
@@ -194,6 +205,7 @@ class ControllerCore {
   // The observer's response to a command alone (y = 0): -M f_hat of it is that command as the
   // fault estimate sees it (the same filter T). For the total command and for uN.
   ObserverCore command_response_, nominal_response_;
+  SingleActuatorControl single_;  // takes over the healthy actuator while the other is stuck
   FaultIsolator::Sample isolation_in_;  // k, w of the law of the last sample
   bool reconfigure_ = true;
   bool has_last_command_ = false;                      // a command was computed since the reset

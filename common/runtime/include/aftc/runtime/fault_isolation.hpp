@@ -51,6 +51,12 @@ const char* to_string(IsolatedKind k);
 enum class LossResponse { Compensate, Rescale };
 const char* to_string(LossResponse r);
 
+/// What drives the healthy actuator while the other is stuck: Controller I's part for it (as
+/// without the fault), or the single-actuator controller of the design (single_actuator.hpp),
+/// which takes over with the stuck force as a known input.
+enum class StuckResponse { ControllerI, Takeover };
+const char* to_string(StuckResponse r);
+
 struct IsolationConfig {
   bool enabled = true;              ///< false: every fault is treated as additive (Controller II)
   double window_s = 0.5;            ///< sliding window [s]
@@ -64,6 +70,7 @@ struct IsolationConfig {
   double loss_min_r2 = 0.8;         ///< loss only if the command explains the estimate (r2)
   double recover_min_eff = 0.8;     ///< stuck -> following again when eff above this
   LossResponse loss_response = LossResponse::Compensate;
+  StuckResponse stuck_response = StuckResponse::ControllerI;
   double min_effectiveness = 0.2;   ///< rescaling never divides by less
   double return_fade_s = 0.2;       ///< fade back to the nominal controller after a recovery [s]
   double settle_s = 0.5;            ///< after a release, no compensation on it for this long [s]

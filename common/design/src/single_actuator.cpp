@@ -1,0 +1,91 @@
+#include "aftc/design/single_actuator.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "aftc/config/config_error.hpp"
+#include "aftc/design/hinf_norm.hpp"
+
+namespace aftc {
+
+GeneralizedPlant build_single_actuator_plant(const HalfCarModel& model, const Matrix& M,
+                                             const ControllerDesignConfig& cfg, int working) {
+  if (working != 0 && working != 1) throw std::invalid_argument("single-actuator plant: actuator must be 0 or 1");
+  const GeneralizedPlant paper = build_paper_generalized_plant(model, M, cfg);
+  const int stuck = 1 - working;
+  const int nw = paper.disturbance_inputs, nv = paper.noise_inputs, nz = paper.performance_outputs;
+  const int ny = paper.measurements;
+  const StateSpace& P = paper.P;
+  const Eigen::Index n = P.states();
+  GeneralizedPlant gp;
+  gp.disturbance_inputs = nw;
+  gp.noise_inputs = nv + 1;
+  gp.control_inputs = 1;
+  gp.performance_outputs = nz - 1;
+  gp.measurements = ny + 1;
+  const int m = gp.disturbance_inputs + gp.noise_inputs + gp.control_inputs;
+  const int p = gp.performance_outputs + gp.measurements;
+  gp.P.A = P.A;
+  gp.P.B = Matrix::Zero(n, m);
+  gp.P.B.leftCols(nw + nv) = P.B.leftCols(nw + nv);
+  gp.P.B.col(m - 1) = P.B.col(nw + nv + working);
+  gp.P.C = Matrix::Zero(p, n);
+  gp.P.D = Matrix::Zero(p, m);
+  // Rows kept from the paper's: every performance output but the stuck actuator's command
+  // (row 4 + stuck: u_f, u_r are the last two), then the four measurements.
+  int row = 0;
+  for (int r = 0; r < nz + ny; ++r) {
+    if (r == nz - 2 + stuck) continue;
+    gp.P.C.row(row) = P.C.row(r);
+    gp.P.D.block(row, 0, 1, nw + nv) = P.D.block(r, 0, 1, nw + nv);
+    gp.P.D(row, m - 1) = P.D(r, nw + nv + working);
+    ++row;
+  }
+  // The fifth measurement: the stuck force in fault units, f~_j = Sw_f,j w_n,2+j, plus noise.
+  gp.P.D(row, 2 + stuck) = cfg.Sw[2 + stuck];
+  gp.P.D(row, nw + nv) = cfg.eps_reg;
+  gp.P.check_dimensions("single-actuator generalized plant");
+  return gp;
+}
+
+HinfResult synthesize_single_actuator_controller(const HalfCarModel& model, const Matrix& M,
+                                                 const ControllerDesignConfig& cfg, int working) {
+  try {
+    return synthesize_hinf_controller(build_single_actuator_plant(model, M, cfg, working), cfg);
+  } catch (const DesignError& e) {
+    throw DesignError(std::string(working == 0 ? "front" : "rear") + "-only controller: " + e.what());
+  }
+}
+
+double verify_single_actuator_controller(const HalfCarModel& model, const Matrix& M,
+                                         const ControllerDesignConfig& cfg, int working, const Controller& K,
+                                         double gamma) {
+  const std::string name = std::string(working == 0 ? "front" : "rear") + "-only controller";
+  const GeneralizedPlant gp = build_single_actuator_plant(model, M, cfg, working);
+  const Eigen::Index n = gp.P.states();
+  if (K.Ac.rows() != n || K.Ac.cols() != n || K.Bc.rows() != n || K.Bc.cols() != gp.measurements ||
+      K.Cc.rows() != 1 || K.Cc.cols() != n || K.Dc.rows() != 1 || K.Dc.cols() != gp.measurements) {
+    throw DesignError("verification: " + name + " must have " + std::to_string(n) + " states, " +
+                      std::to_string(gp.measurements) + " inputs and 1 output");
+  }
+  const StateSpace cl = close_loop(gp, K);
+  const double abscissa = spectral_abscissa(cl.A);
+  if (!(abscissa < 0)) {
+    throw DesignError("verification: " + name + " closed loop is unstable (max Re(eig) = " +
+                      std::to_string(abscissa) + ")");
+  }
+  const double norm = hinf_norm_ab13dd(cl).norm;
+  if (!(norm <= gamma * (1 + 1e-9))) {
+    throw DesignError("verification: " + name + " closed-loop norm " + std::to_string(norm) +
+                      " exceeds its bound gamma = " + std::to_string(gamma));
+  }
+  const double sweep = hinf_norm_sweep(cl, 1e-3, 1e5).norm;
+  if (std::abs(sweep - norm) > 1e-4 * norm) {
+    throw DesignError("verification: AB13DD (" + std::to_string(norm) + ") and frequency sweep (" +
+                      std::to_string(sweep) + ") disagree on the " + name + " norm");
+  }
+  return norm;
+}
+
+}  // namespace aftc
