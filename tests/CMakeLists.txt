@@ -67,7 +67,7 @@ add_executable(aftc-test-rogue dds/rogue_participant.cpp)
 target_link_libraries(aftc-test-rogue PRIVATE aftc_dds)
 set(AFTC_DDS_TEST_DOMAIN 60)
 foreach(t lockstep_equals_sim realtime_inject stopped_writer supervisor_cli controller_lost observer_lost recording_survives_kill second_controller bad_samples
-          detection_bounds plant_lost supervisor_lost run_control plant_failure)
+          detection_bounds plant_lost supervisor_lost run_control plant_failure realtime_isolation)
   add_test(NAME dds.${t} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dds/test_${t}.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${AFTC_DDS_TEST_DOMAIN})
   set_tests_properties(dds.${t} PROPERTIES LABELS multiprocess TIMEOUT 300)
   math(EXPR AFTC_DDS_TEST_DOMAIN "${AFTC_DDS_TEST_DOMAIN} + 1")
@@ -80,7 +80,7 @@ add_test(NAME dds.lockstep_equals_sim_comfort
 set_tests_properties(dds.lockstep_equals_sim_comfort PROPERTIES LABELS multiprocess TIMEOUT 300)
 math(EXPR AFTC_DDS_TEST_DOMAIN "${AFTC_DDS_TEST_DOMAIN} + 1")
 # The shipped fault scenarios beyond the paper's, in lockstep over DDS, each equal to aftc-sim.
-foreach(s loss-of-effectiveness stuck-rear iso-class-a)
+foreach(s loss-of-effectiveness stuck-rear iso-class-a ramp-then-stuck stuck-rear-takeover)
   add_test(NAME dds.lockstep_equals_sim_${s}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dds/test_lockstep_equals_sim.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
             ${AFTC_DDS_TEST_DOMAIN} "" ${PROJECT_SOURCE_DIR}/deploy/scenarios/${s}.yaml)

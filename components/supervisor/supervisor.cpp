@@ -189,6 +189,42 @@ std::vector<SimRecord> to_records(const std::map<unsigned long long, aftc_msgs::
   return records;
 }
 
+namespace {
+const char* kind_name(unsigned char kind) {
+  return kind <= 3 ? to_string(static_cast<IsolatedKind>(kind)) : "?";
+}
+
+/// "front none, rear stuck 88 N": the controller's isolation per actuator.
+std::string isolation_text(const aftc_msgs::ComponentHealth& h) {
+  std::string text;
+  for (int i = 0; i < 2; ++i) {
+    char part[64];
+    const unsigned char kind = h.isolated_kind()[i];
+    std::snprintf(part, sizeof part, "%s %s", i == 0 ? "front" : ", rear", kind_name(kind));
+    text += part;
+    if (kind == static_cast<unsigned char>(IsolatedKind::Loss)) {
+      std::snprintf(part, sizeof part, " %.2f", h.effectiveness()[i]);
+      text += part;
+    } else if (kind == static_cast<unsigned char>(IsolatedKind::Stuck)) {
+      std::snprintf(part, sizeof part, " %.0f N", h.stuck_force()[i]);
+      text += part;
+    }
+  }
+  return text;
+}
+
+nlohmann::ordered_json isolation_json(const aftc_msgs::ComponentHealth& h) {
+  nlohmann::ordered_json j;
+  for (int i = 0; i < 2; ++i) {
+    j[i == 0 ? "front" : "rear"] = {{"kind", kind_name(h.isolated_kind()[i])},
+                                    {"effectiveness", h.effectiveness()[i]},
+                                    {"stuck_force_n", h.stuck_force()[i]},
+                                    {"since_s", h.isolated_since_s()[i]}};
+  }
+  return j;
+}
+}  // namespace
+
 std::string status_table(const SupervisorLink& link, double alive_s) {
   const auto health = link.health();
   std::ostringstream out;
@@ -244,7 +280,7 @@ std::string status_table(const SupervisorLink& link, double alive_s) {
     dds::from_wire(ctl->second.msg.controller_type(), t);
     dds::from_wire(ctl->second.msg.compensation_mode(), m);
     out << "; controller " << to_string(t) << ", compensation " << to_string(m) << " ("
-        << (ctl->second.msg.compensation_on() ? "ON" : "off") << ")";
+        << (ctl->second.msg.compensation_on() ? "ON" : "off") << "), isolation " << isolation_text(ctl->second.msg);
   }
   out << "\n";
   return out.str();
@@ -287,6 +323,7 @@ nlohmann::ordered_json status_json(const SupervisorLink& link, double alive_s) {
         {"compensation_mode", h.compensation_mode()},
         {"refused_run", {{"run_id", h.refused_run_id()}, {"reason", std::string(h.refusal_reason())}}},
         {"failed_run", {{"run_id", h.failed_run_id()}, {"code", h.failure_code()}, {"t_s", h.failure_t_s()}}}};
+    if (name == "controller") j["components"][name]["isolation"] = isolation_json(h);
   }
   return j;
 }

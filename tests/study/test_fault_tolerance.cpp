@@ -88,8 +88,8 @@ TEST(FaultTolerance, StuckRearIsIsolatedWithoutWindUp) { check_stuck_rear(0.01);
 
 // Not met: before the isolation (0.62 s after the fault) Controller II compensates, and the front
 // estimate, disturbed by the rear gap, moves the front force by 3.3 N RMS over 2.0-2.6 s. Measured
-// (II reconfigured / I): zs'' 0.6705 / 0.6703, phi'' 0.0430 / 0.0428 (+0.5 %), tyre load rear
-// 379.59 / 379.48 N; the other three are better or equal.
+// (II reconfigured / I): zs'' 0.67052 / 0.67028 (+0.04 %), phi'' 0.042987 / 0.042827 (+0.37 %),
+// defl_f +0.01 %, defl_r +0.12 %, tyre load rear 379.59 / 379.48 N (+0.03 %), front equal.
 TEST(FaultTolerance, DISABLED_StuckRearNoIndicatorWorseThanControllerI) { check_stuck_rear(0.0); }
 
 

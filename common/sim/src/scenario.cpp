@@ -255,10 +255,6 @@ Scenario load_scenario(const std::string& path) {
   read_faults(root.map("fault"), s);
   read_diagnosis(root.map("diagnosis"), s.diagnosis);
   read_isolation(root.map("isolation"), s.isolation);
-  if (s.time_mode == TimeMode::Continuous && s.isolation.stuck_response == StuckResponse::Takeover) {
-    root.map("isolation").fail("stuck_response", "takeover",
-                               "the single-actuator takeover runs in sampled mode (time_mode: sampled)");
-  }
   read_plant(root.map("plant"), s.plant);
   read_cases(root, s);
   if (root.has("paper_reference")) {

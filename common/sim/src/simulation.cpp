@@ -19,7 +19,12 @@ void check_rates(double rate_hz, double record_rate_hz) {
   }
 }
 
-ContinuousLoop::ContinuousLoop(const DesignResult& d, ControllerType type) : type_(type) {
+ContinuousLoop::ContinuousLoop(const DesignResult& d, ControllerType type, bool with_takeover)
+    : type_(type), takeover_(with_takeover) {
+  if (takeover_ && !(d.has_single_actuator(0) && d.has_single_actuator(1))) {
+    throw std::invalid_argument("continuous loop: the takeover needs both single-actuator controllers in the gains");
+  }
+  if (takeover_) single_ = d.single_actuator;
   const Controller& K = d.K;
   if (K.Ac.rows() != kOrder || K.Ac.cols() != kOrder || K.Bc.cols() != kMeasurements || K.Cc.rows() != kInputs ||
       K.Dc.rows() != kInputs || K.Dc.cols() != kMeasurements || d.M.rows() != kInputs || d.M.cols() != kFaults || d.L.rows() != kAugmentedStates ||
@@ -54,6 +59,15 @@ void ContinuousLoop::parts(const double* xf, const double* y, Eigen::Vector2d& u
   } else {
     uC.setZero();
   }
+  if (reconfiguration_ && type_ == ControllerType::II && takeover_) {
+    for (int i = 0; i < kInputs; ++i) {
+      const double s = reconfiguration_->takeover(i);
+      if (s <= 0) continue;
+      const Eigen::Map<const Eigen::Matrix<double, kOrder, 1>> xs(xf + kOrder + kAugmentedStates + i * kOrder);
+      const double u_single = (single_[i].Cc * xs + single_[i].Dc * single_input(i, y))(0, 0);
+      uN(i) = (1 - s) * uN(i) + s * u_single;
+    }
+  }
   if (reconfiguration_ && type_ == ControllerType::II) {
     const double n[2] = {uN(0), uN(1)}, c[2] = {uC(0), uC(1)};
     double u[2], used[2];
@@ -81,6 +95,21 @@ void ContinuousLoop::derivative(const double* xf, const double* y, const double*
   in << u[0], u[1], yv;
   ds.noalias() = obs_A_ * s_hat;
   ds.noalias() += obs_B_ * in;
+  if (!takeover_) return;
+  for (int i = 0; i < kInputs; ++i) {
+    const int at = kOrder + kAugmentedStates + i * kOrder;
+    const Eigen::Map<const Eigen::Matrix<double, kOrder, 1>> xs(xf + at);
+    Eigen::Map<Eigen::Matrix<double, kOrder, 1>> dxs(dxf + at);
+    dxs.noalias() = single_[i].Ac * xs;
+    dxs.noalias() += single_[i].Bc * single_input(i, y);
+  }
+}
+
+Eigen::Matrix<double, kMeasurements + 1, 1> ContinuousLoop::single_input(int i, const double* y) const noexcept {
+  const int j = 1 - i;
+  Eigen::Matrix<double, kMeasurements + 1, 1> in;
+  in << y[0], y[1], y[2], y[3], stuck_force_n_[j] / M_(j, j);
+  return in;
 }
 
 namespace {
@@ -192,12 +221,14 @@ void run_continuous(const CaseSetup& c, CaseResult& result) {
   const Scenario& s = c.scenario;
   const double Tr = 1.0 / s.record_rate_hz;
   const long n_records = std::lround(s.duration_s * s.record_rate_hz);
-  ContinuousLoop loop(c.design, c.sim_case.controller);
+  const bool takeover = s.isolation.enabled && c.sim_case.reconfigure && s.isolation.stuck_response == StuckResponse::Takeover;
+  ContinuousLoop loop(c.design, c.sim_case.controller, takeover);
   PlantCore plant(c.model, s.plant, c.road, c.faults, &loop);
   CompensationSwitch compensation(s.diagnosis, s.record_rate_hz, c.sim_case.controller, c.sim_case.compensation);
   // Isolation and reconfiguration at the record rate, on the command of the last record.
   FaultIsolator isolator(s.isolation, s.record_rate_hz);
   Reconfiguration reconfiguration(s.isolation, s.record_rate_hz);
+  for (int i = 0; i < 2; ++i) reconfiguration.enable_takeover(i, takeover);
   if (s.isolation.enabled && c.sim_case.reconfigure) loop.set_reconfiguration(&reconfiguration);
   ObserverCore command_response(c.design, s.record_rate_hz), nominal_response(c.design, s.record_rate_hz);
   FaultIsolator::Sample iso_in;  // as in ControllerCore
@@ -205,7 +236,7 @@ void run_continuous(const CaseSetup& c, CaseResult& result) {
   for (long k = 0; k < n_records && !c.stop_requested(result); ++k) {
     const double t = k * Tr;
     const double* xf = plant.feedback_state();
-    const double f_hat[2] = {xf[loop.states() - 2], xf[loop.states() - 1]};
+    const double f_hat[2] = {xf[ContinuousLoop::f_hat_index(0)], xf[ContinuousLoop::f_hat_index(1)]};
     // Continuous mode has no residual signal: the diagnosis always watches |f_hat|.
     const double weight = compensation.update(std::max(std::abs(f_hat[0]), std::abs(f_hat[1])), true);
     loop.set_compensation_weight(weight);
@@ -215,6 +246,11 @@ void run_continuous(const CaseSetup& c, CaseResult& result) {
     for (int i = 0; i < 2; ++i) iso_in = with_sample(iso_in, i, x_seen(i), seen(i) + g(i), g(i));
     isolator.step(iso_in, t);
     reconfiguration.update(isolator.state(0), isolator.state(1));
+    std::array<double, 2> stuck{};
+    for (int i = 0; i < 2; ++i) {
+      stuck[i] = isolator.state(i).kind == IsolatedKind::Stuck ? isolator.state(i).stuck_force_n : 0.0;
+    }
+    loop.set_stuck_force(stuck);
     SimRecord rec;
     rec.y = plant.measurement();
     Eigen::Vector2d uN, uC;

@@ -211,6 +211,11 @@ TEST(ContinuousLoop, RefusesGainsOfTheWrongShape) {
   m.M = Matrix::Identity(3, 3);
   EXPECT_THROW(ContinuousLoop(m, ControllerType::II), std::invalid_argument);
   EXPECT_EQ(ContinuousLoop(paper_design(), ControllerType::I).states(), 22);
+  // With the single-actuator takeover: both controllers' states too; without them in the gains, refused.
+  EXPECT_EQ(ContinuousLoop(paper_design(), ControllerType::II, true).states(), 46);
+  DesignResult none = paper_design();
+  none.single_actuator[1] = Controller{};
+  EXPECT_THROW(ContinuousLoop(none, ControllerType::II, true), std::invalid_argument);
 }
 
 TEST(CaseMetrics, ComputedFromTheRecords) {

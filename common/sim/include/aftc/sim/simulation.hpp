@@ -79,8 +79,14 @@ class ContinuousLoop final : public ContinuousFeedback {
   static constexpr int kOrder = kStates + 4;  ///< Controller I order (as ControllerCore)
   /// Throws std::invalid_argument unless Controller I has kOrder states, kMeasurements inputs
   /// and kInputs outputs, M is kInputs x kFaults and L kAugmentedStates x kMeasurements.
-  ContinuousLoop(const DesignResult& design, ControllerType type);
-  int states() const noexcept override { return kOrder + kAugmentedStates; }
+  /// with_takeover: the design's single-actuator controllers are integrated too (24 more states
+  /// after Controller I's and the observer's), for isolation.stuck_response takeover.
+  ContinuousLoop(const DesignResult& design, ControllerType type, bool with_takeover = false);
+  int states() const noexcept override { return kOrder + kAugmentedStates + (takeover_ ? 2 * kOrder : 0); }
+  /// Index in the feedback state of the estimate f_hat_i [fault units].
+  static constexpr int f_hat_index(int i) { return kOrder + kStates + i; }
+  /// The stuck force per actuator [N] the single-actuator controllers take (0: not stuck).
+  void set_stuck_force(const std::array<double, 2>& force_n) noexcept { stuck_force_n_ = force_n; }
   void set_compensation_weight(double w) noexcept { weight_ = w; }
   /// Reconfigured law applied to the parts (nullptr: Controller II as the paper's).
   void set_reconfiguration(const Reconfiguration* r) noexcept { reconfiguration_ = r; }
@@ -100,6 +106,11 @@ class ContinuousLoop final : public ContinuousFeedback {
   ControllerType type_;
   double weight_ = 0.0;
   const Reconfiguration* reconfiguration_ = nullptr;
+  bool takeover_ = false;
+  std::array<Controller, 2> single_;     // the design's single-actuator controllers (takeover_)
+  std::array<double, 2> stuck_force_n_{};
+  /// The single-actuator controller of i: its input [y; stuck force of the other / M_jj].
+  Eigen::Matrix<double, kMeasurements + 1, 1> single_input(int i, const double* y) const noexcept;
 };
 
 /// Runs one case. @throws InvalidSetting on inconsistent rates (check_rates), std::invalid_argument

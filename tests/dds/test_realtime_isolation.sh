@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# Real time at 1 kHz over DDS with the rear actuator stuck (2-6 s): the controller isolates it,
+# `status` shows the isolation while it lasts, Controller II does not wind up (the rear command
+# stays near Controller I's instead of running to kilonewtons), and the report carries it.
+source "$(dirname "$0")/lib.sh"
+cat > "$WORK/stuck.yaml" <<YAML
+name: realtime-stuck
+vehicle: $SRC/deploy/config/vehicle.yaml
+duration_s: 8
+rate_hz: 1000
+seed: 17
+road: {type: random, speed_kmh: 20, iso_class: C}
+fault:
+  unit: newton
+  events:
+    - {t: 2.0, actuator: rear, kind: stuck}
+    - {t: 6.0, actuator: rear, kind: clear}
+cases:
+  - {name: II_stuck, controller: II, fault: true}
+YAML
+for c in observer controller plant; do start "$c" --scenario "$WORK/stuck.yaml" --gains "$WORK/gains.yaml"; done
+supervisor_bg "$WORK/supervisor.log" --gains "$WORK/gains.yaml" --wait 30 run "$WORK/stuck.yaml" --timing realtime --out "$WORK/run"
+RUN_PID=$SUP_PID
+# While the run goes on, poll the controller's isolation in `status` until it says stuck.
+seen=""
+for _ in $(seq 200); do
+  kill -0 "$RUN_PID" 2>/dev/null || break
+  supervisor status --json --wait 1 > "$WORK/status.json" 2>/dev/null || true
+  kind="$(json "$WORK/status.json" "j.get('components',{}).get('controller',{}).get('isolation',{}).get('rear',{}).get('kind','')" 2>/dev/null || true)"
+  if [ "$kind" = stuck ]; then seen=yes; supervisor status > "$WORK/status.txt" 2>/dev/null || true; break; fi
+  sleep 0.1
+done
+[ -n "$seen" ] || fail "status never showed the rear actuator isolated as stuck (last: $(cat "$WORK/status.json"))"
+grep -q "isolation front none, rear stuck [-0-9]* N" "$WORK/status.txt" || fail "status table lacks the isolation: $(cat "$WORK/status.txt")"
+wait $RUN_PID || { cat "$WORK/supervisor.log"; fail "the real-time run failed"; }
+/usr/bin/python3 - "$WORK/run/report.json" <<'PY' || exit 1
+import json, sys
+r = json.load(open(sys.argv[1])); c = r["cases"][0]
+iso = c["isolation"]["rear"]
+assert iso["kind"] == "stuck", f"rear isolation {iso}"
+assert 0 < iso["delay_s"] < 1.5, f"isolation delay {iso['delay_s']}"
+assert c["reconfigure"] is True
+# No wind-up: without isolation the rear command runs to ~1.5 kN RMS on this road.
+assert c["rms"]["u_r"] < 150, f"rear command RMS {c['rms']['u_r']} N: wound up"
+assert c["peak"]["u_r"] < 600, f"rear command peak {c['peak']['u_r']} N"
+print(f"realtime stuck rear: isolated after {iso['delay_s']:.2f} s at {iso['stuck_force_n']:.0f} N, "
+      f"u_r RMS {c['rms']['u_r']:.1f} N peak {c['peak']['u_r']:.0f} N")
+PY
