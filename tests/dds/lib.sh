@@ -86,5 +86,17 @@ start_live_system() {
   start observer --scenario "$SCEN" --gains "$WORK/gains.yaml"
   start controller --scenario "$SCEN" --gains "$WORK/gains.yaml"
   start plant --scenario "$SCEN" --autostart
-  supervisor --wait 30 status --json > "$WORK/up.json" || fail "components not up"
+  await_status "$WORK/up.json" --json || fail "components not up within 30 s"
+}
+
+# await_status FILE [STATUS ARGS...]: `status` into FILE until it sees all three components,
+# bounded 30 s (one status call waits at most 3 s; a loaded machine may take longer to start
+# three processes). Returns status's last exit code.
+await_status() {
+  local out="$1" rc=0; shift
+  for _ in $(seq 10); do
+    rc=0; supervisor --wait 3 status "$@" > "$out" || rc=$?
+    [ "$rc" -eq 0 ] && return 0
+  done
+  return "$rc"
 }

@@ -22,7 +22,7 @@ grep -q "no_bd.json: field 'sampled.controller.Bd': missing matrix" "$WORK/no_bd
 "$CYC" --domain "$DOMAIN" --topic-prefix "$PREFIX" --gains "$G" > "$WORK/cyclone.log" 2>&1 &
 PID_cyclone=$!; PIDS+=($PID_cyclone)
 for c in observer plant; do start "$c" --scenario "$SCEN" --gains "$G"; done
-supervisor --wait 30 status --json > "$WORK/up.json" || { cat "$WORK/up.json"; fail "components not up"; }
+await_status "$WORK/up.json" --json || { cat "$WORK/up.json"; fail "components not up"; }
 [ "$(json "$WORK/up.json" "j['components']['controller']['pid']")" = "$PID_cyclone" ] \
   || fail "status does not show the Cyclone controller (pid $PID_cyclone): $(cat "$WORK/up.json")"
 supervisor status > "$WORK/status.txt"

@@ -17,7 +17,7 @@ sed -e 's/^duration_s: 10$/duration_s: 6/' -e 's/^rate_hz: 1000$/rate_hz: 500/' 
 printf 'cases: [{controller: II, fault: true}]\n' >> "$SCEN"
 grep -q '^rate_hz: 500$' "$SCEN" && grep -q '^duration_s: 6$' "$SCEN" || fail "could not write the 500 Hz scenario"
 for c in observer controller plant; do start "$c" --scenario "$SCEN" --gains "$WORK/gains.yaml"; done
-supervisor --wait 30 status --json > "$WORK/up.json" || fail "components not up"
+await_status "$WORK/up.json" --json || fail "components not up"
 for c in plant observer controller; do
   [ "$(json "$WORK/up.json" "j['components']['$c']['state']")" = ready ] || fail "$c not ready: $(cat "$WORK/up.json")"
 done

@@ -5,7 +5,7 @@ source "$(dirname "$0")/lib.sh"
 SCEN="$SRC/deploy/scenarios/paper-bump.yaml"
 for c in observer controller; do start "$c" --scenario "$SCEN" --gains "$WORK/gains.yaml"; done
 start plant --scenario "$SCEN" --autostart
-supervisor --wait 30 status --json > "$WORK/before.json" || { cat "$WORK/before.json"; fail "components not up"; }
+await_status "$WORK/before.json" --json || { cat "$WORK/before.json"; fail "components not up"; }
 sleep 1
 supervisor status --json > "$WORK/before.json"
 BEFORE=$(json "$WORK/before.json" "j['components']['controller']['deadline_missed_reader']")

@@ -29,7 +29,7 @@ set -e
 SCEN="$SRC/deploy/scenarios/paper-bump.yaml"
 for c in observer controller; do start "$c" --scenario "$SCEN" --gains "$WORK/gains.yaml"; done
 start plant --scenario "$SCEN" --autostart
-supervisor --wait 30 status > "$WORK/status.txt" || { cat "$WORK/status.txt"; fail "status should exit 0 with all components"; }
+await_status "$WORK/status.txt" || { cat "$WORK/status.txt"; fail "status should exit 0 with all components"; }
 for w in plant observer controller "compensation auto"; do grep -q "$w" "$WORK/status.txt" || fail "status lacks '$w'"; done
 supervisor inject --actuator rear --kind ramp --value 50 --id cli-ramp > "$WORK/inject.txt" || fail "inject failed"
 grep -q "cli-ramp' accepted" "$WORK/inject.txt" || fail "no acknowledgement: $(cat "$WORK/inject.txt")"

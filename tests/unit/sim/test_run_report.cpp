@@ -54,6 +54,11 @@ SimRecord sample_record() {
   r.f_hat = {0.19, 0.11};
   r.detected = true;
   r.compensation_on = false;
+  r.isolation[0].kind = IsolatedKind::Loss;
+  r.isolation[0].effectiveness = 0.45;
+  r.isolation[1].kind = IsolatedKind::Stuck;
+  r.isolation[1].stuck_force_n = 88.5;
+  r.reconfigured = {0.0, 1.0};
   r.estimate_valid = false;
   r.estimate_age = 7;
   r.command_late = true;
@@ -86,7 +91,7 @@ CaseResult made_up_case(const std::string& name, ControllerType type, bool fault
 TEST(RunReport, CsvLineHasAValueUnderEveryHeaderColumn) {
   const std::vector<std::string> header = split(csv_header());
   const std::vector<std::string> values = split(csv_line(sample_record()));
-  ASSERT_EQ(header.size(), 40u);
+  ASSERT_EQ(header.size(), 48u);
   ASSERT_EQ(values.size(), header.size());
   std::map<std::string, std::string> v;
   for (std::size_t i = 0; i < header.size(); ++i) v[header[i]] = values[i];
@@ -111,6 +116,13 @@ TEST(RunReport, CsvLineHasAValueUnderEveryHeaderColumn) {
   EXPECT_EQ(v["command_late"], "1");
   EXPECT_EQ(v["command_missing"], "0");
   EXPECT_EQ(v["stamp_ns"], "123456789012345");
+  EXPECT_EQ(v["iso_f"], "2");  // loss
+  EXPECT_EQ(v["iso_r"], "3");  // stuck
+  EXPECT_EQ(v["eff_hat_f"], "0.45");
+  EXPECT_EQ(v["eff_hat_r"], "1");
+  EXPECT_EQ(v["stuck_hat_f"], "0");
+  EXPECT_EQ(v["stuck_hat_r"], "88.5");
+  EXPECT_EQ(v["reconf_r"], "1");
   // Nine significant digits for the physical values.
   SimRecord r;
   r.truth.zs_ddot = 1.0 / 3.0;
