@@ -76,20 +76,21 @@ int cyc_controller_step(cyc_controller *c, const cyc_input *in, cyc_output *out)
   if (in->estimate_valid && (!isfinite(in->f_hat[0]) || !isfinite(in->f_hat[1]) || !isfinite(in->residual_norm))) {
     return -1;
   }
-  double uN[CYC_NU], next[CYC_ORDER];
+  const int n = g->order;
+  double uN[CYC_NU], next[CYC_MAX_ORDER];
   for (int i = 0; i < CYC_NU; ++i) {
     double s = 0;
-    for (int k = 0; k < CYC_ORDER; ++k) s += g->Cd[i][k] * c->xc[k];
+    for (int k = 0; k < n; ++k) s += g->Cd[i][k] * c->xc[k];
     for (int k = 0; k < CYC_NY; ++k) s += g->Dd[i][k] * in->y[k];
     uN[i] = s;
   }
-  for (int i = 0; i < CYC_ORDER; ++i) {
+  for (int i = 0; i < n; ++i) {
     double s = 0;
-    for (int k = 0; k < CYC_ORDER; ++k) s += g->Ad[i][k] * c->xc[k];
+    for (int k = 0; k < n; ++k) s += g->Ad[i][k] * c->xc[k];
     for (int k = 0; k < CYC_NY; ++k) s += g->Bd[i][k] * in->y[k];
     next[i] = s;
   }
-  memcpy(c->xc, next, sizeof next);
+  memcpy(c->xc, next, (size_t)n * sizeof next[0]);
 
   const double magnitude = !in->estimate_valid ? 0.0
                            : c->diag.use_residual ? in->residual_norm

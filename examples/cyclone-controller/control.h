@@ -46,7 +46,7 @@ typedef struct {
   cyc_diagnosis diag;
   int release_samples;
   double fade_per_step;
-  double xc[CYC_ORDER];
+  double xc[CYC_MAX_ORDER];
   int above, below, detected, requested;
   double weight;
   cyc_type type;

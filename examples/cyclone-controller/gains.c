@@ -50,9 +50,9 @@ static const cJSON *at(const cJSON *root, const char *dotted) {
   return node;
 }
 
-/* Reads the rows x cols matrix `section.key` into `out` (row-major, `cols` per row). */
+/* Reads the rows x cols matrix `section.key` into `out` (row-major, `stride` per row). */
 static int read_matrix(const load_ctx *c, const cJSON *root, const char *section, const char *key, int rows,
-                       int cols, double *out) {
+                       int cols, int stride, double *out) {
   char field[96], text[48];
   snprintf(field, sizeof field, "%s.%s", section, key);
   const cJSON *m = at(root, field);
@@ -79,7 +79,7 @@ static int read_matrix(const load_ctx *c, const cJSON *root, const char *section
       snprintf(efield, sizeof efield, "%s[%d]", rfield, k);
       if (!cJSON_IsNumber(v)) return fail(c, efield, cJSON_IsString(v) ? v->valuestring : "", "must be a number");
       if (!isfinite(v->valuedouble)) return fail(c, efield, "", "must be finite");
-      out[i * cols + k] = v->valuedouble;
+      out[i * stride + k] = v->valuedouble;
     }
   }
   return 0;
@@ -98,11 +98,19 @@ static int read_all(const load_ctx *c, const cJSON *root, cyc_gains *g) {
     return fail(c, "sampled.rate_hz", text, "must be a number in (0, 1e6] Hz");
   }
   g->rate_hz = rate->valuedouble;
-  if (read_matrix(c, root, "sampled.controller", "Ad", CYC_ORDER, CYC_ORDER, &g->Ad[0][0]) ||
-      read_matrix(c, root, "sampled.controller", "Bd", CYC_ORDER, CYC_NY, &g->Bd[0][0]) ||
-      read_matrix(c, root, "sampled.controller", "Cd", CYC_NU, CYC_ORDER, &g->Cd[0][0]) ||
-      read_matrix(c, root, "sampled.controller", "Dd", CYC_NU, CYC_NY, &g->Dd[0][0]) ||
-      read_matrix(c, root, "observer", "M", CYC_NU, CYC_NU, &g->M[0][0])) {
+  const cJSON *ad = at(root, "sampled.controller.Ad");
+  g->order = cJSON_IsArray(ad) ? cJSON_GetArraySize(ad) : 0;
+  if (g->order > CYC_MAX_ORDER) {
+    char text[48];
+    snprintf(text, sizeof text, "%d rows", g->order);
+    return fail(c, "sampled.controller.Ad", text, "Controller I of more states than this program holds (CYC_MAX_ORDER)");
+  }
+  const int n = g->order;
+  if (read_matrix(c, root, "sampled.controller", "Ad", n, n, CYC_MAX_ORDER, &g->Ad[0][0]) ||
+      read_matrix(c, root, "sampled.controller", "Bd", n, CYC_NY, CYC_NY, &g->Bd[0][0]) ||
+      read_matrix(c, root, "sampled.controller", "Cd", CYC_NU, n, CYC_MAX_ORDER, &g->Cd[0][0]) ||
+      read_matrix(c, root, "sampled.controller", "Dd", CYC_NU, CYC_NY, CYC_NY, &g->Dd[0][0]) ||
+      read_matrix(c, root, "observer", "M", CYC_NU, CYC_NU, CYC_NU, &g->M[0][0])) {
     return -1;
   }
   return 0;

@@ -9,11 +9,14 @@
 
 #include <stddef.h>
 
-enum { CYC_ORDER = 12, CYC_NY = 4, CYC_NU = 2 };
+/* Controller I may have any order up to CYC_MAX_ORDER (aftc's own designs: 12; a user's own
+ * controller, aftc-design --controller-file: any, 0 for a static u = Dd y). */
+enum { CYC_MAX_ORDER = 64, CYC_NY = 4, CYC_NU = 2 };
 
 typedef struct {
   double rate_hz; /* sampled.rate_hz: the only loop rate these matrices are for */
-  double Ad[CYC_ORDER][CYC_ORDER], Bd[CYC_ORDER][CYC_NY], Cd[CYC_NU][CYC_ORDER], Dd[CYC_NU][CYC_NY];
+  int order;      /* n: the rows of sampled.controller.Ad */
+  double Ad[CYC_MAX_ORDER][CYC_MAX_ORDER], Bd[CYC_MAX_ORDER][CYC_NY], Cd[CYC_NU][CYC_MAX_ORDER], Dd[CYC_NU][CYC_NY];
   double M[CYC_NU][CYC_NU]; /* observer.M [N per fault unit] */
 } cyc_gains;
 

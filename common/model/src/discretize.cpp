@@ -1,7 +1,10 @@
 #include "aftc/model/discretize.hpp"
 
 #include <unsupported/Eigen/MatrixFunctions>
+#include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
+#include <string>
 #include <stdexcept>
 
 namespace aftc {
@@ -23,6 +26,29 @@ DiscreteStateSpace discretize_zoh(const StateSpace& sys, double T) {
   d.D = sys.D;
   d.sample_time_s = T;
   return d;
+}
+
+StateSpace continuous_equivalent_zoh(const DiscreteStateSpace& d) {
+  const double T = d.sample_time_s;
+  if (!(T > 0) || !std::isfinite(T)) {
+    throw std::invalid_argument("continuous_equivalent_zoh: sample time must be finite and > 0");
+  }
+  const Eigen::Index n = d.Ad.rows(), m = d.Bd.cols();
+  if (n > 0) {
+    const Eigen::VectorXcd ev = Eigen::EigenSolver<Matrix>(d.Ad, false).eigenvalues();
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const double scale = std::max(1.0, std::abs(ev(i)));
+      if (ev(i).real() <= 0 && std::abs(ev(i).imag()) <= 1e-12 * scale) {
+        throw std::domain_error("Ad has the eigenvalue " + std::to_string(ev(i).real()) +
+                                " on the closed negative real axis: no continuous equivalent (matrix logarithm)");
+      }
+    }
+  }
+  Matrix aug = Matrix::Identity(n + m, n + m);
+  aug.topLeftCorner(n, n) = d.Ad;
+  aug.topRightCorner(n, m) = d.Bd;
+  const Matrix logm = aug.log() / T;
+  return StateSpace{logm.topLeftCorner(n, n), logm.topRightCorner(n, m), d.C, d.D};
 }
 
 }  // namespace aftc

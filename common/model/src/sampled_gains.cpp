@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 #include "aftc/model/halfcar_model.hpp"
 
@@ -16,6 +17,17 @@ double sample_time(double rate_hz) {
 
 DiscreteStateSpace sampled_controller(const Controller& K, double rate_hz) {
   return discretize_zoh(K.as_state_space(), sample_time(rate_hz));
+}
+
+DiscreteStateSpace sampled_controller(const LoopGains& gains, double rate_hz) {
+  if (!gains.K_discrete.given()) return sampled_controller(gains.K, rate_hz);
+  const DiscreteController& k = gains.K_discrete;
+  const double T = sample_time(rate_hz);
+  if (rate_hz != k.rate_hz) {
+    throw std::invalid_argument("Controller I is discrete at " + std::to_string(k.rate_hz) +
+                                " Hz and cannot run at " + std::to_string(rate_hz) + " Hz");
+  }
+  return DiscreteStateSpace{k.Ad, k.Bd, k.Cd, k.Dd, T};
 }
 
 DiscreteStateSpace sampled_observer(const LoopGains& gains, double rate_hz) {

@@ -158,15 +158,19 @@ ControllerCore::ControllerCore(const LoopGains& design, double rate_hz, const Di
     : switch_(diagnosis, rate_hz, type, mode), isolator_(isolation, rate_hz), reconfiguration_(isolation, rate_hz),
       command_response_(design, rate_hz), nominal_response_(design, rate_hz), reconfigure_(isolation.enabled) {
   if (!(rate_hz > 0) || !std::isfinite(rate_hz)) throw std::invalid_argument("controller: rate must be > 0 Hz");
-  if (design.K.Ac.rows() != kOrder) throw std::invalid_argument("controller: Controller I must have 12 states");
-  const DiscreteStateSpace k = sampled_controller(design.K, rate_hz);
+  const DiscreteStateSpace k = sampled_controller(design, rate_hz);
+  const Eigen::Index n = k.Ad.rows();
+  if (k.Ad.cols() != n || k.Bd.rows() != n || k.Bd.cols() != kMeasurements || k.C.rows() != kInputs ||
+      k.C.cols() != n || k.D.rows() != kInputs || k.D.cols() != kMeasurements) {
+    throw std::invalid_argument("controller: Controller I must be n x n, n x 4, 2 x n and 2 x 4");
+  }
   Ad_ = k.Ad;
   Bd_ = k.Bd;
   C_ = k.C;
   D_ = k.D;
   M_ = design.M;
-  xc_.setZero();
-  xc_next_.setZero();
+  xc_ = Eigen::VectorXd::Zero(n);
+  xc_next_ = Eigen::VectorXd::Zero(n);
 }
 
 void ControllerCore::reset() noexcept {
@@ -197,7 +201,9 @@ Status ControllerCore::step(const ControllerInput& in, double t_s, ControllerOut
     return Status::InvalidInput("applied command is not finite");
   }
   advance_command_response(in);
-  const Eigen::Vector2d uN = C_ * xc_ + D_ * y;
+  Eigen::Vector2d uN;  // no temporaries: the real-time path does not allocate
+  uN.noalias() = C_ * xc_;
+  uN.noalias() += D_ * y;
   xc_next_.noalias() = Ad_ * xc_;
   xc_next_.noalias() += Bd_ * y;
   xc_.swap(xc_next_);

@@ -21,12 +21,18 @@ void check_rates(double rate_hz, double record_rate_hz) {
 
 ContinuousLoop::ContinuousLoop(const DesignResult& d, ControllerType type) : type_(type) {
   const Controller& K = d.K;
-  if (K.Ac.rows() != kOrder || K.Ac.cols() != kOrder || K.Bc.cols() != kMeasurements || K.Cc.rows() != kInputs ||
-      K.Dc.rows() != kInputs || K.Dc.cols() != kMeasurements || d.M.rows() != kInputs || d.M.cols() != kFaults || d.L.rows() != kAugmentedStates ||
-      d.L.cols() != kMeasurements) {
+  const Eigen::Index n = K.Ac.rows();
+  if (K.Ac.cols() != n || K.Bc.rows() != n || K.Bc.cols() != kMeasurements || K.Cc.rows() != kInputs ||
+      K.Cc.cols() != n || K.Dc.rows() != kInputs || K.Dc.cols() != kMeasurements || d.M.rows() != kInputs ||
+      d.M.cols() != kFaults || d.L.rows() != kAugmentedStates || d.L.cols() != kMeasurements) {
     throw std::invalid_argument(
-        "continuous loop: Controller I must have 12 states, 4 inputs and 2 outputs, M 2 x 2 and L 10 x 4");
+        "continuous loop: Controller I must be n x n, n x 4, 2 x n and 2 x 4, M 2 x 2 and L 10 x 4");
   }
+  if (d.K_discrete.given()) {
+    throw std::invalid_argument("continuous loop: Controller I is given in discrete time (" +
+                                std::to_string(d.K_discrete.rate_hz) + " Hz); time mode continuous needs a continuous one");
+  }
+  order_ = static_cast<int>(n);
   Ac_ = K.Ac;
   Bc_ = K.Bc;
   Cc_ = K.Cc;
@@ -40,7 +46,7 @@ ContinuousLoop::ContinuousLoop(const DesignResult& d, ControllerType type) : typ
 
 void ContinuousLoop::parts(const double* xf, const double* y, Eigen::Vector2d& uN,
                            Eigen::Vector2d& uC) const noexcept {
-  const Eigen::Map<const Eigen::Matrix<double, kOrder, 1>> xc(xf);
+  const Eigen::Map<const Eigen::VectorXd> xc(xf, order_);
   const Eigen::Map<const Eigen::Matrix<double, kMeasurements, 1>> yv(y);
   if (type_ == ControllerType::Passive) {
     uN.setZero();
@@ -48,7 +54,7 @@ void ContinuousLoop::parts(const double* xf, const double* y, Eigen::Vector2d& u
     uN.noalias() = Cc_ * xc;
     uN.noalias() += Dc_ * yv;
   }
-  const Eigen::Vector2d f_hat(xf[kOrder + kStates], xf[kOrder + kStates + 1]);
+  const Eigen::Vector2d f_hat(xf[order_ + kStates], xf[order_ + kStates + 1]);
   if (weight_ > 0) {
     uC.noalias() = -weight_ * (M_ * f_hat);
   } else {
@@ -70,11 +76,11 @@ void ContinuousLoop::output(const double* xf, const double* y, double* u) const 
 }
 
 void ContinuousLoop::derivative(const double* xf, const double* y, const double* u, double* dxf) const noexcept {
-  const Eigen::Map<const Eigen::Matrix<double, kOrder, 1>> xc(xf);
-  const Eigen::Map<const Eigen::Matrix<double, kAugmentedStates, 1>> s_hat(xf + kOrder);
+  const Eigen::Map<const Eigen::VectorXd> xc(xf, order_);
+  const Eigen::Map<const Eigen::Matrix<double, kAugmentedStates, 1>> s_hat(xf + order_);
   const Eigen::Map<const Eigen::Matrix<double, kMeasurements, 1>> yv(y);
-  Eigen::Map<Eigen::Matrix<double, kOrder, 1>> dxc(dxf);
-  Eigen::Map<Eigen::Matrix<double, kAugmentedStates, 1>> ds(dxf + kOrder);
+  Eigen::Map<Eigen::VectorXd> dxc(dxf, order_);
+  Eigen::Map<Eigen::Matrix<double, kAugmentedStates, 1>> ds(dxf + order_);
   dxc.noalias() = Ac_ * xc;
   dxc.noalias() += Bc_ * yv;
   Eigen::Matrix<double, kInputs + kMeasurements, 1> in;

@@ -258,9 +258,17 @@ TEST(ControllerCore, BadSettingsNameTheField) {
   expect_refused(c, "fade_s");
   EXPECT_NO_THROW(FaultDiagnosis(DiagnosisConfig{}, 1000.0));
   EXPECT_THROW(FaultDiagnosis(DiagnosisConfig{}, 0.0), std::invalid_argument);
-  // The core: a rate and a Controller I of the order the gains files fix.
+  // The core: a rate, and Controller I matrices that fit together (any order).
   EXPECT_THROW(ControllerCore(paper_design(), 0.0, DiagnosisConfig{}), std::invalid_argument);
   DesignResult small = paper_design();
   small.K = Controller::zeros(4, 4, 2);
+  EXPECT_NO_THROW(ControllerCore(small, 1000.0, DiagnosisConfig{}));
+  small.K.Bc = Matrix::Zero(4, 3);
   EXPECT_THROW(ControllerCore(small, 1000.0, DiagnosisConfig{}), std::invalid_argument);
+  // A discrete Controller I runs only at its own rate.
+  DesignResult discrete = paper_design();
+  const DiscreteStateSpace k = sampled_controller(discrete.K, 1000.0);
+  discrete.K_discrete = DiscreteController{1000.0, k.Ad, k.Bd, k.C, k.D};
+  EXPECT_NO_THROW(ControllerCore(discrete, 1000.0, DiagnosisConfig{}));
+  EXPECT_THROW(ControllerCore(discrete, 500.0, DiagnosisConfig{}), std::invalid_argument);
 }

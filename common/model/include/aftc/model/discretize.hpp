@@ -15,4 +15,10 @@ struct DiscreteStateSpace {
 /// Preconditions: sample_time_s > 0 and finite. Throws std::invalid_argument otherwise.
 DiscreteStateSpace discretize_zoh(const StateSpace& sys, double sample_time_s);
 
+/// The inverse of discretize_zoh: the continuous system whose exact ZOH is `d`, by the principal
+/// matrix logarithm  [[A, B], [0, 0]] T = log([[Ad, Bd], [0, I]])  (C and D unchanged). It exists
+/// (real) only if no eigenvalue of Ad lies on the closed negative real axis: throws
+/// std::domain_error naming the eigenvalue otherwise, std::invalid_argument for a bad sample time.
+StateSpace continuous_equivalent_zoh(const DiscreteStateSpace& d);
+
 }  // namespace aftc

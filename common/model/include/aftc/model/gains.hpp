@@ -22,10 +22,23 @@ struct Controller {
   StateSpace as_state_space() const { return StateSpace{Ac, Bc, Cc, Dc}; }
 };
 
+/// A controller given in discrete time (a user's controller, aftc-design --controller-file):
+///   xc[k+1] = Ad xc[k] + Bd y[k],  u[k] = Cd xc[k] + Dd y[k]  at rate_hz.
+struct DiscreteController {
+  double rate_hz = 0;  ///< 0: none (Controller I is continuous)
+  Matrix Ad, Bd, Cd, Dd;
+  bool given() const noexcept { return rate_hz > 0; }
+};
+
 /// Everything the plant, observer and controller cores take from a design.
 struct LoopGains {
   VehicleConfig config;  ///< the vehicle (and design settings) the gains were made for
-  Controller K;          ///< Controller I: Ac 12x12, Bc 12x4, Cc 2x12, Dc 2x4
+  /// Controller I of any order n: Ac n x n, Bc n x 4, Cc 2 x n, Dc 2 x 4 (the built-in designs:
+  /// n = 12). For a discrete controller, its continuous equivalent (inverse ZOH, discretize.hpp).
+  Controller K;
+  /// Given (rate_hz > 0) when Controller I was given in discrete time: the cores run exactly
+  /// these matrices, and only at their rate (sampled_gains.hpp).
+  DiscreteController K_discrete;
   Matrix L;              ///< observer gain 10x4 (augmented state of docs/MODEL.md)
   Matrix M;              ///< fault gain 2x2 (uC = -M f_hat) [N per fault unit]
 };

@@ -16,6 +16,11 @@ namespace aftc {
 /// finite and > 0.
 DiscreteStateSpace sampled_controller(const Controller& K, double rate_hz);
 
+/// Controller I of `gains` as it runs at rate_hz: the ZOH of K, or, for a controller given in
+/// discrete time, its own matrices. Throws std::invalid_argument for a bad rate, or a rate other
+/// than a discrete controller's (its message names both rates).
+DiscreteStateSpace sampled_controller(const LoopGains& gains, double rate_hz);
+
 /// The observer of `gains` (L, M and the vehicle) sampled at rate_hz: inputs [uf, ur, y (4)],
 /// output the predicted measurement Ce s. Throws std::invalid_argument for a bad rate.
 DiscreteStateSpace sampled_observer(const LoopGains& gains, double rate_hz);

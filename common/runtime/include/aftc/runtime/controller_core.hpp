@@ -159,7 +159,8 @@ struct ControllerOutput {
 
 class ControllerCore {
  public:
-  /// Throws std::invalid_argument for a bad rate or diagnosis config.
+  /// Throws std::invalid_argument for a bad rate or diagnosis config, for Controller I matrices
+  /// that do not fit (n x n, n x 4, 2 x n, 2 x 4), or for a discrete Controller I at another rate.
   ControllerCore(const LoopGains& design, double rate_hz, const DiagnosisConfig& diagnosis,
                  ControllerType type = ControllerType::II, CompensationMode mode = CompensationMode::Auto,
                  const IsolationConfig& isolation = IsolationConfig{});
@@ -181,12 +182,12 @@ class ControllerCore {
  private:
   /// Steps the command-response copies with the command of the last period (see ControllerInput).
   void advance_command_response(const ControllerInput& in) noexcept;
-  static constexpr int kOrder = kStates + 4;  // Controller I order (gains files enforce it)
-  Eigen::Matrix<double, kOrder, kOrder> Ad_;
-  Eigen::Matrix<double, kOrder, kMeasurements> Bd_;
-  Eigen::Matrix<double, kInputs, kOrder> C_;
+  // Controller I of any order n (the built-in designs: 12), sampled at the loop rate.
+  Matrix Ad_;                                        // n x n
+  Matrix Bd_;                                        // n x 4
+  Matrix C_;                                         // 2 x n
   Eigen::Matrix<double, kInputs, kMeasurements> D_;
-  Eigen::Matrix<double, kOrder, 1> xc_, xc_next_;
+  Eigen::VectorXd xc_, xc_next_;                     // n (allocated at construction only)
   Eigen::Matrix2d M_;
   CompensationSwitch switch_;
   FaultIsolator isolator_;

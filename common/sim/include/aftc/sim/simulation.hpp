@@ -69,18 +69,17 @@ struct CaseResult {
 };
 
 /// Controller I and the observer as continuous systems integrated with the plant (the paper's
-/// setting, continuous time mode). States xf = [xc (12), s_hat (10)]:
+/// setting, continuous time mode). States xf = [xc (n: Controller I's order), s_hat (10)]:
 ///   xc' = Ac xc + Bc y,  s_hat' = (Aef - L Ce) s_hat + [Bef L] [u; y]
 ///   u = uN + uC,  uN = Cc xc + Dc y (0 passive),  uC = -w M f_hat (w: compensation weight)
-/// Fixed-size matrices: output() and derivative(), called from the CVODE right-hand side, do
-/// not allocate.
+/// output() and derivative(), called from the CVODE right-hand side, do not allocate.
 class ContinuousLoop final : public ContinuousFeedback {
  public:
-  static constexpr int kOrder = kStates + 4;  ///< Controller I order (as ControllerCore)
-  /// Throws std::invalid_argument unless Controller I has kOrder states, kMeasurements inputs
-  /// and kInputs outputs, M is kInputs x kFaults and L kAugmentedStates x kMeasurements.
+  /// Throws std::invalid_argument unless Controller I is n x n, n x kMeasurements, kInputs x n,
+  /// kInputs x kMeasurements, M is kInputs x kFaults and L kAugmentedStates x kMeasurements, or
+  /// if Controller I was given in discrete time (it has no continuous form to run).
   ContinuousLoop(const DesignResult& design, ControllerType type);
-  int states() const noexcept override { return kOrder + kAugmentedStates; }
+  int states() const noexcept override { return order_ + kAugmentedStates; }
   void set_compensation_weight(double w) noexcept { weight_ = w; }
   /// Reconfigured law applied to the parts (nullptr: Controller II as the paper's).
   void set_reconfiguration(const Reconfiguration* r) noexcept { reconfiguration_ = r; }
@@ -90,9 +89,10 @@ class ContinuousLoop final : public ContinuousFeedback {
   void derivative(const double* xf, const double* y, const double* u, double* dxf) const noexcept override;
 
  private:
-  Eigen::Matrix<double, kOrder, kOrder> Ac_;
-  Eigen::Matrix<double, kOrder, kMeasurements> Bc_;
-  Eigen::Matrix<double, kInputs, kOrder> Cc_;
+  int order_ = 0;  // n
+  Matrix Ac_;      // n x n
+  Matrix Bc_;      // n x 4
+  Matrix Cc_;      // 2 x n
   Eigen::Matrix<double, kInputs, kMeasurements> Dc_;
   Eigen::Matrix<double, kInputs, kFaults> M_;
   Eigen::Matrix<double, kAugmentedStates, kAugmentedStates> obs_A_;
