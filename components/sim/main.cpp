@@ -81,6 +81,20 @@ void write_outputs(const SimOptions& o, const aftc::Scenario& scenario, const af
   }
 }
 
+/// A Controller I given in discrete time runs only sampled, at its own rate.
+void check_discrete_controller(const aftc::DesignResult& d, const aftc::Scenario& s, const SimOptions& o) {
+  if (!d.K_discrete.given()) return;
+  const std::string rate = std::to_string(d.K_discrete.rate_hz);
+  if (s.time_mode == aftc::TimeMode::Continuous) {
+    throw aftc::ConfigError(o.gains_path, "controller.time", "discrete",
+                            "a discrete Controller I (" + rate + " Hz) cannot run in time mode continuous; use time mode sampled");
+  }
+  if (s.rate_hz != d.K_discrete.rate_hz) {
+    throw aftc::ConfigError(o.scenario_path, "rate_hz", std::to_string(s.rate_hz),
+                            "the Controller I of " + o.gains_path + " is discrete at " + rate + " Hz and runs only at that rate");
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -104,6 +118,7 @@ int main(int argc, char** argv) {
     scenario = aftc::load_scenario(o.scenario_path);
     if (!o.time_mode.empty()) scenario.time_mode = o.time_mode == "continuous" ? aftc::TimeMode::Continuous : aftc::TimeMode::Sampled;
     design = o.gains_path.empty() ? aftc::design(scenario.vehicle) : aftc::load_gains_for(o.gains_path, scenario.vehicle);
+    check_discrete_controller(design, scenario, o);
   } catch (const aftc::ConfigError& e) {
     std::cerr << "aftc-sim: error: " << e.what() << "\n";
     return 2;

@@ -14,20 +14,22 @@ bool VehicleParams::operator==(const VehicleParams& o) const {
 }
 
 const char* to_string(ObserverMethod m) {
-  return m == ObserverMethod::Riccati ? "riccati" : "lmi";
+  return m == ObserverMethod::Riccati ? "riccati" : m == ObserverMethod::Lmi ? "lmi" : "user";
 }
 
 const char* to_string(ControllerMethod m) {
   switch (m) {
     case ControllerMethod::IsoH2: return "iso_h2";
     case ControllerMethod::IsoHinf: return "iso_hinf";
+    case ControllerMethod::User: return "user";
     case ControllerMethod::PaperHinf: break;
   }
   return "paper_hinf";
 }
 
 std::optional<ControllerMethod> parse_controller_method(const std::string& s) {
-  for (ControllerMethod m : {ControllerMethod::PaperHinf, ControllerMethod::IsoH2, ControllerMethod::IsoHinf}) {
+  for (ControllerMethod m : {ControllerMethod::PaperHinf, ControllerMethod::IsoH2, ControllerMethod::IsoHinf,
+                             ControllerMethod::User}) {
     if (s == to_string(m)) return m;
   }
   return std::nullopt;
@@ -115,7 +117,12 @@ void read_controller_design(const YamlMap& k, ControllerDesignConfig& kc, bool r
   const std::string gt0 = "must be > 0";
   if (reject_unknown) k.reject_unknown({"method", "Sz", "Sw", "eps_reg", "gamma_backoff", "bisection_rel_tol", "iso"});
   std::string method = to_string(kc.method);
-  k.read("method", method, {"paper_hinf", "iso_h2", "iso_hinf"});
+  // A user's controller is only recorded in gains files (read with reject_unknown false).
+  if (reject_unknown) {
+    k.read("method", method, {"paper_hinf", "iso_h2", "iso_hinf"});
+  } else {
+    k.read("method", method, {"paper_hinf", "iso_h2", "iso_hinf", "user"});
+  }
   const std::optional<ControllerMethod> parsed = parse_controller_method(method);
   if (!parsed) k.fail("method", method, "must be paper_hinf, iso_h2 or iso_hinf");
   kc.method = *parsed;

@@ -1,6 +1,7 @@
 #include "aftc/design/design.hpp"
 
 #include <cmath>
+#include <limits>
 
 #include "aftc/design/comfort_synthesis.hpp"
 #include "aftc/config/config_error.hpp"
@@ -32,8 +33,15 @@ Matrix plant_controller_loop(const HalfCarModel& m, const Controller& K) {
 }
 }  // namespace
 
+PoleSummary vehicle_controller_loop_poles(const HalfCarModel& model, const Controller& K) {
+  return summarize_poles(plant_controller_loop(model, K));
+}
+
 DesignResult design(const VehicleConfig& config) {
   validate(config, "<design config>");
+  if (config.design.controller.method == ControllerMethod::User) {
+    throw DesignError("design.controller.method user: a user's controller is read from its file (aftc-design --controller-file)");
+  }
   DesignResult r;
   r.config = config;
   r.M = fault_gain(config.design);
@@ -77,7 +85,7 @@ SampledFigures sampled_figures(const DesignResult& d, double rate_hz) {
   const HalfCarModel model = build_halfcar_model(d.config.vehicle);
   const DiscreteStateSpace plant = discretize_zoh(StateSpace{model.A, model.B, model.C1,
                                                              Matrix::Zero(kMeasurements, kInputs)}, T);
-  const DiscreteStateSpace k = sampled_controller(d.K, rate_hz);
+  const DiscreteStateSpace k = sampled_controller(d, rate_hz);
   const Eigen::Index n = model.A.rows(), nk = d.K.Ac.rows();
   // x[k+1] = Ap x + Bp (Cc xc + Dc C1 x),  xc[k+1] = Ak xc + Bk C1 x
   Matrix loop(n + nk, n + nk);
@@ -127,13 +135,54 @@ void verify_h2_controller(DesignResult& r, const HalfCarModel& model) {
   r.controller_loop_poles = summarize_poles(plant_controller_loop(model, r.K));
 }
 
+/// H2 norm, or infinity for a loop with a direct feedthrough (a controller with Dc != 0 on a plant
+/// with sensor noise).
+double h2_or_infinity(const StateSpace& sys) {
+  try {
+    return h2_norm(sys);
+  } catch (const DesignError&) {
+    if (!sys.D.isZero(0.0)) return std::numeric_limits<double>::infinity();
+    throw;
+  }
+}
+
+/// method user: a user's controller need not be optimal, so no bound applies; its loop with the
+/// vehicle must be stable. Figures on the built-in designs' criteria: the paper's weighted
+/// H-infinity norm (AB13DD, and the sweep beside it) and the comfort design's H2 costs.
+void verify_user_controller(DesignResult& r, const HalfCarModel& model) {
+  const ControllerDesignConfig& kc = r.config.design.controller;
+  r.controller_loop_poles = summarize_poles(plant_controller_loop(model, r.K));
+  r.closed_loop_stable = r.controller_loop_poles.max_real < 0;
+  if (!r.closed_loop_stable) {
+    throw DesignError("verification: Controller I (user) closed loop with the vehicle is unstable (max Re(eig) = " +
+                      std::to_string(r.controller_loop_poles.max_real) + " rad/s)");
+  }
+  const GeneralizedPlant paper = build_paper_generalized_plant(model, r.M, kc);
+  const StateSpace cl = stable_design_loop(r, paper);
+  const HinfNorm n = hinf_norm_ab13dd(cl);
+  r.gamma_opt = r.gamma = 0;
+  r.hinf_norm_verified = n.norm;
+  r.hinf_peak_frequency_rad_s = n.peak_frequency_rad_s;
+  r.hinf_norm_sweep = hinf_norm_sweep(cl, 1e-3, 1e5).norm;
+  r.passive_norm = hinf_norm_ab13dd(passive_loop(paper)).norm;
+  const GeneralizedPlant iso = build_iso_generalized_plant(model, kc.iso);
+  const StateSpace icl = stable_design_loop(r, iso);
+  r.h2_cost = h2_or_infinity(icl);
+  r.h2_cost_road = h2_or_infinity(StateSpace{icl.A, icl.B.leftCols(iso.disturbance_inputs), icl.C,
+                                             icl.D.leftCols(iso.disturbance_inputs)});
+  r.passive_h2_cost = h2_norm(passive_loop(iso));
+  r.h2_cost_optimal = 0;
+}
+
 }  // namespace
 
 void verify_design(DesignResult& r) {
   const HalfCarModel model = build_halfcar_model(r.config.vehicle);
   const AugmentedFaultModel aug = build_augmented_fault_model(model, r.M);
   const ControllerDesignConfig& kc = r.config.design.controller;
-  if (kc.method == ControllerMethod::IsoH2) {
+  if (kc.method == ControllerMethod::User) {
+    verify_user_controller(r, model);
+  } else if (kc.method == ControllerMethod::IsoH2) {
     verify_h2_controller(r, model);
   } else {
     verify_hinf_controller(r, model, kc.method == ControllerMethod::PaperHinf
@@ -177,6 +226,8 @@ void verify_observer(DesignResult& r, const AugmentedFaultModel& aug) {
   r.observer_norm_verified = hinf_norm_ab13dd(e).norm;
   r.observer_norm_sweep =
       hinf_norm_sweep(e, 1e-7, std::max(1e5, 10.0 * r.observer_poles.max_modulus), 60).norm;
+  // A user's observer gain need not meet the bound (its norm is reported); only stability.
+  if (r.observer_method == ObserverMethod::User) return;
   if (!(r.observer_norm_verified < r.beta)) {
     throw DesignError("verification: observer norm " + std::to_string(r.observer_norm_verified) +
                       " exceeds its bound beta = " + std::to_string(r.beta));

@@ -7,9 +7,11 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <tuple>
 
 #include "aftc/config/config_error.hpp"
 #include "aftc/config/yaml_fields.hpp"
+#include "matrix_yaml.hpp"
 #include "aftc/model/sampled_gains.hpp"
 
 namespace aftc {
@@ -18,16 +20,6 @@ namespace {
 
 constexpr const char* kFormat = "aftc-gains";
 constexpr int kVersion = 1;
-
-nlohmann::ordered_json matrix_json(const Matrix& m) {
-  nlohmann::ordered_json rows = nlohmann::ordered_json::array();
-  for (Eigen::Index i = 0; i < m.rows(); ++i) {
-    nlohmann::ordered_json row = nlohmann::ordered_json::array();
-    for (Eigen::Index j = 0; j < m.cols(); ++j) row.push_back(m(i, j));
-    rows.push_back(row);
-  }
-  return rows;
-}
 
 nlohmann::ordered_json poles_json(const PoleSummary& p) {
   return {{"max_real", p.max_real}, {"min_real", p.min_real}, {"max_modulus", p.max_modulus},
@@ -54,7 +46,7 @@ nlohmann::ordered_json iso_json(const IsoDesignConfig& i) {
 
 /// The controller and observer as the cores run them at rate_hz (sampled_gains.hpp).
 nlohmann::ordered_json sampled_json(const DesignResult& d, double rate_hz) {
-  const DiscreteStateSpace k = sampled_controller(d.K, rate_hz);
+  const DiscreteStateSpace k = sampled_controller(d, rate_hz);
   const DiscreteStateSpace o = sampled_observer(d, rate_hz);
   return {{"rate_hz", rate_hz},
           {"controller", {{"Ad", matrix_json(k.Ad)}, {"Bd", matrix_json(k.Bd)}, {"Cd", matrix_json(k.C)},
@@ -82,8 +74,13 @@ nlohmann::ordered_json to_json(const DesignResult& d, double rate_hz) {
       {"observer",
        {{"method", to_string(c.observer.method)}, {"beta", c.observer.beta},
         {"eps_obs", c.observer.eps_obs}, {"lmi_gain_weight", c.observer.lmi_gain_weight}}}};
-  j["controller"] = {{"order", d.K.Ac.rows()}, {"Ac", matrix_json(d.K.Ac)}, {"Bc", matrix_json(d.K.Bc)},
-                     {"Cc", matrix_json(d.K.Cc)}, {"Dc", matrix_json(d.K.Dc)}};
+  j["controller"] = {{"order", d.K.Ac.rows()}};
+  if (d.K_discrete.given()) {  // given in discrete time: sampled.controller is it, Ac..Dc its continuous equivalent
+    j["controller"]["time"] = "discrete";
+    j["controller"]["rate_hz"] = d.K_discrete.rate_hz;
+  }
+  j["controller"].update({{"Ac", matrix_json(d.K.Ac)}, {"Bc", matrix_json(d.K.Bc)},
+                          {"Cc", matrix_json(d.K.Cc)}, {"Dc", matrix_json(d.K.Dc)}});
   j["observer"] = {{"L", matrix_json(d.L)}, {"M", matrix_json(d.M)}};
   j["sampled"] = sampled_json(d, rate_hz);
   j["verified"] = {{"gamma_opt", d.gamma_opt},
@@ -136,40 +133,11 @@ bool is_json_path(const std::string& path) {
   return path.size() >= 5 && path.compare(path.size() - 5, 5, ".json") == 0;
 }
 
-Matrix read_matrix(const YamlMap& parent, const std::string& key, Eigen::Index rows, Eigen::Index cols) {
-  if (!parent.has(key)) parent.fail(key, "", "missing matrix");
-  const YAML::Node n = parent.node()[key];
-  auto dims = std::to_string(rows) + "x" + std::to_string(cols);
-  if (!n.IsSequence() || static_cast<Eigen::Index>(n.size()) != rows) {
-    parent.fail(key, std::to_string(n.IsSequence() ? n.size() : 0) + " rows", "must be a " + dims + " matrix (list of rows)");
-  }
-  Matrix m(rows, cols);
-  for (Eigen::Index i = 0; i < rows; ++i) {
-    const YAML::Node row = n[i];
-    if (!row.IsSequence() || static_cast<Eigen::Index>(row.size()) != cols) {
-      parent.fail(key + "[" + std::to_string(i) + "]", yaml_text(row).substr(0, 60),
-                  "must be a row of " + std::to_string(cols) + " numbers (" + dims + " matrix)");
-    }
-    for (Eigen::Index k = 0; k < cols; ++k) {
-      const std::string f = key + "[" + std::to_string(i) + "][" + std::to_string(k) + "]";
-      double v = 0;
-      try {
-        v = row[k].as<double>();
-      } catch (const YAML::Exception&) {
-        parent.fail(f, yaml_text(row[k]), "must be a number");
-      }
-      if (!std::isfinite(v)) parent.fail(f, yaml_text(row[k]), "must be finite");
-      m(i, k) = v;
-    }
-  }
-  return m;
-}
-
 /// Reads `key` of `parent` and refuses it unless it equals `expected` (the exact ZOH of the
 /// continuous gains) within 1e-12 of the matrix's largest entry.
 void check_sampled_matrix(const YamlMap& parent, const std::string& key, const Matrix& expected, double rate_hz) {
   const Matrix m = read_matrix(parent, key, expected.rows(), expected.cols());
-  const double tol = 1e-12 * expected.cwiseAbs().maxCoeff();
+  const double tol = expected.size() > 0 ? 1e-12 * expected.cwiseAbs().maxCoeff() : 0.0;
   for (Eigen::Index i = 0; i < m.rows(); ++i) {
     for (Eigen::Index k = 0; k < m.cols(); ++k) {
       if (std::abs(m(i, k) - expected(i, k)) <= tol) continue;
@@ -192,7 +160,11 @@ double read_sampled(const YamlMap& root, const DesignResult& d) {
   if (!s.has("rate_hz")) s.fail("rate_hz", "", "missing");
   double rate_hz = 0;
   s.read("rate_hz", rate_hz, [](double r) { return r > 0 && r <= 1e6; }, "must be in (0, 1e6] Hz");
-  const DiscreteStateSpace k = sampled_controller(d.K, rate_hz);
+  if (d.K_discrete.given() && rate_hz != d.K_discrete.rate_hz) {
+    s.fail("rate_hz", yaml_text(s.node()["rate_hz"]),
+           "differs from controller.rate_hz = " + std::to_string(d.K_discrete.rate_hz) + " (a discrete Controller I runs only at its rate)");
+  }
+  const DiscreteStateSpace k = sampled_controller(d, rate_hz);
   const DiscreteStateSpace o = sampled_observer(d, rate_hz);
   const YamlMap sk = s.map("controller"), so = s.map("observer");
   check_sampled_matrix(sk, "Ad", k.Ad, rate_hz);
@@ -203,6 +175,38 @@ double read_sampled(const YamlMap& root, const DesignResult& d) {
   check_sampled_matrix(so, "Bd", o.Bd, rate_hz);
   check_sampled_matrix(so, "Ce", o.C, rate_hz);
   return rate_hz;
+}
+
+/// controller.time: discrete (a user's controller given in discrete time): its matrices are
+/// sampled.controller, read as they are; Ac..Dc must be their continuous equivalent.
+void read_discrete_controller(const YamlMap& root, const YamlMap& k, DesignResult& d) {
+  std::string time = "continuous";
+  k.read("time", time, {"continuous", "discrete"});
+  if (time != "discrete") return;
+  DiscreteController kd;
+  k.read("rate_hz", kd.rate_hz, [](double r) { return r > 0 && r <= 1e6; }, "must be in (0, 1e6] Hz");
+  if (!k.has("rate_hz")) k.fail("rate_hz", "", "missing (the rate of the discrete controller)");
+  const YamlMap sk = root.map("sampled").map("controller");
+  const Eigen::Index n = d.K.Ac.rows();
+  kd.Ad = read_matrix(sk, "Ad", n, n);
+  kd.Bd = read_matrix(sk, "Bd", n, kMeasurements);
+  kd.Cd = read_matrix(sk, "Cd", kInputs, n);
+  kd.Dd = read_matrix(sk, "Dd", kInputs, kMeasurements);
+  StateSpace c;
+  try {
+    c = continuous_equivalent_zoh(DiscreteStateSpace{kd.Ad, kd.Bd, kd.Cd, kd.Dd, 1.0 / kd.rate_hz});
+  } catch (const std::domain_error& e) {
+    sk.fail("Ad", "", e.what());
+  }
+  for (const auto& [key, stored, expected] : {std::tuple{"Ac", &d.K.Ac, &c.A}, {"Bc", &d.K.Bc, &c.B},
+                                              {"Cc", &d.K.Cc, &c.C}, {"Dc", &d.K.Dc, &c.D}}) {
+    if (stored->size() == 0) continue;
+    const double tol = 1e-9 * std::max(1.0, expected->cwiseAbs().maxCoeff());
+    if ((*stored - *expected).cwiseAbs().maxCoeff() > tol) {
+      k.fail(key, "", "is not the continuous equivalent (inverse ZOH) of sampled.controller");
+    }
+  }
+  d.K_discrete = kd;
 }
 
 VehicleConfig read_design_config(const YamlMap& root) {
@@ -222,8 +226,10 @@ VehicleConfig read_design_config(const YamlMap& root) {
   read_controller_design(d.map("controller"), c.design.controller, false);
   const YamlMap o = d.map("observer");
   std::string method = "riccati";
-  o.read("method", method, {"riccati", "lmi"});
-  c.design.observer.method = method == "lmi" ? ObserverMethod::Lmi : ObserverMethod::Riccati;
+  o.read("method", method, {"riccati", "lmi", "user"});
+  c.design.observer.method = method == "lmi"    ? ObserverMethod::Lmi
+                             : method == "user" ? ObserverMethod::User
+                                                : ObserverMethod::Riccati;
   o.read("beta", c.design.observer.beta);
   o.read("eps_obs", c.design.observer.eps_obs);
   o.read("lmi_gain_weight", c.design.observer.lmi_gain_weight);
@@ -273,15 +279,14 @@ DesignResult read_gains_file(const std::string& path) {
   DesignResult d;
   d.config = read_design_config(root);
   const YamlMap k = root.map("controller");
-  int order = 0;
-  k.read("order", order, [](int v) { return v > 0 && v <= 1000; }, "must be in 1..1000");
-  if (order != kStates + 4) {
-    k.fail("order", std::to_string(order), "Controller I must have 12 states (8 plant + 4 weight states)");
-  }
+  int order = -1;
+  if (!k.has("order")) k.fail("order", "", "missing");
+  k.read("order", order, [](int v) { return v >= 0 && v <= 1000; }, "must be in 0..1000");
   d.K.Ac = read_matrix(k, "Ac", order, order);
   d.K.Bc = read_matrix(k, "Bc", order, kMeasurements);
   d.K.Cc = read_matrix(k, "Cc", kInputs, order);
   d.K.Dc = read_matrix(k, "Dc", kInputs, kMeasurements);
+  read_discrete_controller(root, k, d);
   const YamlMap o = root.map("observer");
   d.L = read_matrix(o, "L", kAugmentedStates, kMeasurements);
   d.M = read_matrix(o, "M", kInputs, kFaults);

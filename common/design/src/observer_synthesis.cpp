@@ -70,6 +70,7 @@ ObserverResult synthesize_observer(const AugmentedFaultModel& aug, const Observe
   ObserverResult r;
   r.beta = cfg.beta;
   r.method = cfg.method;
+  if (cfg.method == ObserverMethod::User) throw DesignError("observer method user: the gain is read from its file (aftc-design --observer-file)");
   r.L = cfg.method == ObserverMethod::Riccati
             ? riccati_observer_gain(aug, cfg.beta, cfg.eps_obs)
             : lmi_observer_gain(aug, cfg.beta, cfg.eps_obs, cfg.lmi_gain_weight);

@@ -192,7 +192,8 @@ TEST(GainsFile, DamagedFilesNameTheField) {
   expect_field(edit([](auto& j) { j["version"] = 2; }), "version");
   expect_field(edit([](auto& j) { j["vehicle"].erase("ms"); }), "vehicle.ms");
   expect_field(edit([](auto& j) { j["vehicle"]["ms"] = -600.0; }), "vehicle.ms");
-  expect_field(edit([](auto& j) { j["controller"]["order"] = 11; }), "controller.order");
+  expect_field(edit([](auto& j) { j["controller"]["order"] = -1; }), "controller.order");
+  expect_field(edit([](auto& j) { j["controller"]["order"] = 11; }), "controller.Ac");  // 12 rows
   expect_field(edit([](auto& j) { j["controller"].erase("Dc"); }), "controller.Dc");
   expect_field(edit([](auto& j) { j["controller"]["Cc"][1].erase(0); }), "controller.Cc[1]");
   expect_field(edit([](auto& j) { j["controller"]["Bc"][2][3] = "x"; }), "controller.Bc[2][3]");

@@ -27,16 +27,20 @@ struct VehicleParams {
   bool operator!=(const VehicleParams& o) const { return !(*this == o); }
 };
 
-enum class ObserverMethod { Riccati, Lmi };
+/// How the observer gain is made: riccati, lmi, or user (supplied by the user: aftc-design
+/// --observer-file; only in gains files).
+enum class ObserverMethod { Riccati, Lmi, User };
 const char* to_string(ObserverMethod m);
 
 /// How Controller I is designed (design.controller.method):
 ///  - paper_hinf: the paper's weighted H-infinity problem (eq. 21-24), Sz/Sw/eps_reg below;
 ///  - iso_h2:     H2 (LQG) output feedback on the ISO-weighted plant (comfort_synthesis.hpp);
-///  - iso_hinf:   H-infinity output feedback on the same ISO-weighted plant.
-enum class ControllerMethod { PaperHinf, IsoH2, IsoHinf };
+///  - iso_hinf:   H-infinity output feedback on the same ISO-weighted plant;
+///  - user:       supplied by the user (aftc-design --controller-file), not designed by aftc;
+///                only in gains files (a vehicle configuration cannot ask for it).
+enum class ControllerMethod { PaperHinf, IsoH2, IsoHinf, User };
 const char* to_string(ControllerMethod m);
-/// Parses "paper_hinf" | "iso_h2" | "iso_hinf"; false for anything else.
+/// Parses "paper_hinf" | "iso_h2" | "iso_hinf" | "user"; false for anything else.
 [[nodiscard]] std::optional<ControllerMethod> parse_controller_method(const std::string& s);
 
 /// The ISO-weighted comfort design (methods iso_h2 and iso_hinf). Each performance output is

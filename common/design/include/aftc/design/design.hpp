@@ -19,6 +19,9 @@ struct PoleSummary {
 };
 PoleSummary summarize_poles(const Matrix& A);
 
+/// Poles of the loop of the vehicle (8 states) and Controller I (u = K y, any order).
+PoleSummary vehicle_controller_loop_poles(const HalfCarModel& model, const Controller& K);
+
 /// Gains and verified figures. Everything the run-time components need is in the LoopGains base.
 /// The gains (config, K, L, M: aftc/model/gains.hpp) are what the run-time cores take.
 struct DesignResult : LoopGains {
