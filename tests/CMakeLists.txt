@@ -88,6 +88,15 @@ foreach(s loss-of-effectiveness stuck-rear iso-class-a)
   math(EXPR AFTC_DDS_TEST_DOMAIN "${AFTC_DDS_TEST_DOMAIN} + 1")
 endforeach()
 
+# A user's own Controller I and observer gain (aftc-design --controller-file, docs/own_gains.md):
+# refusals and aftc-sim runs, and a lockstep run over DDS of a static controller (domain 152).
+add_test(NAME cli.own_gains COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_own_gains.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.own_gains PROPERTIES LABELS cli TIMEOUT 300)
+add_test(NAME dds.lockstep_equals_sim_own_controller
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dds/test_lockstep_equals_sim.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+          152 "" "" ${CMAKE_CURRENT_SOURCE_DIR}/cli/skyhook.yaml)
+set_tests_properties(dds.lockstep_equals_sim_own_controller PROPERTIES LABELS multiprocess TIMEOUT 300)
+
 # Components of another DDS implementation (Cyclone DDS: examples/, docs/interface.md), when it
 # is installed: domains 150-159.
 if(AFTC_HAVE_CYCLONE)

@@ -4,8 +4,9 @@ set -euo pipefail
 BUILD="$1"; SRC="$2"; DOMAIN="$3"
 VEHICLE="${4:-}"  # optional vehicle/design config for the gains (default: the paper's design)
 SCENARIO_ARG="${5:-}"  # optional scenario, for the tests that take one
+CONTROLLER_ARG="${6:-}"  # optional user's controller file (aftc-design --controller-file) for the gains
 BIN="$BUILD/components"
-WORK="$BUILD/tests/dds_work/$(basename "$0" .sh)${VEHICLE:+_$(basename "$VEHICLE" .yaml)}${SCENARIO_ARG:+_$(basename "$SCENARIO_ARG" .yaml)}"
+WORK="$BUILD/tests/dds_work/$(basename "$0" .sh)${VEHICLE:+_$(basename "$VEHICLE" .yaml)}${SCENARIO_ARG:+_$(basename "$SCENARIO_ARG" .yaml)}${CONTROLLER_ARG:+_$(basename "$CONTROLLER_ARG" .yaml)}"
 PREFIX="t$(basename "$0" .sh | tr -c 'a-z0-9\n' '_')_$$"
 rm -rf "$WORK"; mkdir -p "$WORK"
 PIDS=()
@@ -69,7 +70,8 @@ supervisor_bg() {
   SUP_PID=$!; PIDS+=($SUP_PID)
 }
 
-"$BIN/design/aftc-design" ${VEHICLE:+--config "$VEHICLE"} --out "$WORK/gains.yaml" > /dev/null
+"$BIN/design/aftc-design" ${VEHICLE:+--config "$VEHICLE"} ${CONTROLLER_ARG:+--controller-file "$CONTROLLER_ARG"} \
+  --out "$WORK/gains.yaml" > /dev/null
 
 # short_bump FILE SECONDS: the paper bump study shortened to SECONDS per case (all fault events
 # of the study happen before 6 s), for the slower secured runs.

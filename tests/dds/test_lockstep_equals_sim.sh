@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # Multi-process lockstep run of a scenario (default: the paper bump) over loopback DDS equals
 # aftc-sim's report and recordings bit for bit (same cores, same gains; only the transport differs).
-#   test_lockstep_equals_sim.sh BUILD SRC DOMAIN [VEHICLE|""] [SCENARIO]
+#   test_lockstep_equals_sim.sh BUILD SRC DOMAIN [VEHICLE|""] [SCENARIO|""] [CONTROLLER_FILE]
+# (CONTROLLER_FILE: the gains are made with a user's own Controller I, aftc-design --controller-file)
 source "$(dirname "$0")/lib.sh"
 SCEN="${SCENARIO_ARG:-$SRC/deploy/scenarios/paper-bump.yaml}"
+[ -z "$CONTROLLER_ARG" ] || grep -q "method: user" "$WORK/gains.yaml" || fail "the gains do not record method user"
 for c in observer controller plant; do start "$c" --scenario "$SCEN" --gains "$WORK/gains.yaml"; done
 supervisor --gains "$WORK/gains.yaml" --wait 30 run "$SCEN" --out "$WORK/dds" > "$WORK/supervisor.log" 2>&1 \
   || { cat "$WORK/supervisor.log"; fail "supervisor run failed"; }

@@ -205,8 +205,13 @@ TEST(ContinuousLoop, RefusesGainsOfTheWrongShape) {
   l.L = Matrix::Zero(9, 4);
   EXPECT_THROW(ContinuousLoop(l, ControllerType::II), std::invalid_argument);
   DesignResult k = paper_design();
-  k.K = Controller::zeros(10, 4, 2);
+  k.K = Controller::zeros(10, 4, 2);  // any order n, with matrices that fit together
+  EXPECT_EQ(ContinuousLoop(k, ControllerType::I).states(), 20);
+  k.K.Cc = Matrix::Zero(2, 9);
   EXPECT_THROW(ContinuousLoop(k, ControllerType::I), std::invalid_argument);
+  DesignResult d = paper_design();  // a discrete Controller I has no continuous form to run
+  d.K_discrete = DiscreteController{1000.0, Matrix::Zero(0, 0), Matrix::Zero(0, 4), Matrix::Zero(2, 0), Matrix::Zero(2, 4)};
+  EXPECT_THROW(ContinuousLoop(d, ControllerType::I), std::invalid_argument);
   DesignResult m = paper_design();
   m.M = Matrix::Identity(3, 3);
   EXPECT_THROW(ContinuousLoop(m, ControllerType::II), std::invalid_argument);
