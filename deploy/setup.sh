@@ -12,6 +12,7 @@ packages=(
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
   cyclonedds-dev cyclonedds-tools libcjson-dev
   python3 python3-matplotlib
+  octave octave-control
   clang libclang-rt-14-dev
   openssl libssl-dev iproute2 util-linux
 )

@@ -92,6 +92,9 @@ endforeach()
 # refusals and aftc-sim runs, and a lockstep run over DDS of a static controller (domain 152).
 add_test(NAME cli.own_gains COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_own_gains.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli.own_gains PROPERTIES LABELS cli TIMEOUT 300)
+# docs/own_gains_example.m writes K.yaml from an Octave ss object (skipped without octave-control).
+add_test(NAME cli.octave_controller COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_octave_controller.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.octave_controller PROPERTIES LABELS cli TIMEOUT 300 SKIP_RETURN_CODE 77)
 add_test(NAME dds.lockstep_equals_sim_own_controller
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dds/test_lockstep_equals_sim.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
           152 "" "" ${CMAKE_CURRENT_SOURCE_DIR}/cli/skyhook.yaml)
