@@ -20,10 +20,12 @@ void write_gains_file(const DesignResult& design, const std::string& path, doubl
 std::string gains_to_string(const DesignResult& design, const std::string& format,
                             double rate_hz = kDefaultGainsRateHz);
 
-/// Reads a gains file; checks format/version, matrix dimensions (Ac 12x12, Bc 12x4, Cc 2x12,
-/// Dc 2x4, L 10x4, M 2x2) and finiteness, and that the sampled matrices equal the exact ZOH of
-/// the continuous ones at their rate (within 1e-12 of each matrix's largest entry; the result's
-/// sampled_rate_hz is that rate). Throws ConfigError naming file, field and value.
+/// Reads a gains file; checks format/version, matrix dimensions (for Controller I's order n:
+/// Ac n x n, Bc n x 4, Cc 2 x n, Dc 2 x 4; L 10x4, M 2x2) and finiteness, and that the sampled
+/// matrices equal the exact ZOH of the continuous ones at their rate (within 1e-12 of each
+/// matrix's largest entry; the result's sampled_rate_hz is that rate). A controller given in
+/// discrete time (controller.time: discrete) is its sampled matrices, and Ac..Dc must be their
+/// continuous equivalent (continuous_equivalent_zoh). Throws ConfigError naming file, field and value.
 DesignResult read_gains_file(const std::string& path);
 
 /// Reads a gains file and refuses it (ConfigError) unless it was designed for exactly the
