@@ -111,6 +111,11 @@ if(AFTC_HAVE_CYCLONE)
   add_test(NAME dds.cyclone_controller COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dds/test_cyclone_controller.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 150)
   add_test(NAME dds.interop_mismatches COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/interop/test_mismatches.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 151)
   set_tests_properties(dds.cyclone_controller dds.interop_mismatches PROPERTIES LABELS "multiprocess;interop" TIMEOUT 300)
+  # The same with a user's static controller (order 0: the example holds any order).
+  add_test(NAME dds.cyclone_controller_own_controller
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dds/test_cyclone_controller.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 153
+            "" "" ${CMAKE_CURRENT_SOURCE_DIR}/cli/skyhook.yaml)
+  set_tests_properties(dds.cyclone_controller_own_controller PROPERTIES LABELS "multiprocess;interop" TIMEOUT 300)
 endif()
 
 # Several hosts and DDS Security: domains 100-129.

@@ -4,13 +4,14 @@
 # lockstep with the Fast DDS plant and observer gives aftc-sim's report within 1e-9 relative on
 # every figure, the supervisor's status shows it as the controller (its pid), a mode command
 # reaches it, a run at another rate is refused with the reason, and it stops cleanly on SIGINT.
-#   test_cyclone_controller.sh BUILD SRC DOMAIN
+#   test_cyclone_controller.sh BUILD SRC DOMAIN ["" "" CONTROLLER_FILE]
+# (CONTROLLER_FILE: the gains are made with a user's own Controller I of any order)
 source "$(dirname "$0")/lib.sh"
 CYC="$BUILD/examples/cyclone-controller/aftc-cyclone-controller"
 [ -x "$CYC" ] || fail "$CYC not built"
 SCEN="$SRC/deploy/scenarios/paper-bump.yaml"
 G="$WORK/gains.json"
-"$BIN/design/aftc-design" --out "$G" > /dev/null
+"$BIN/design/aftc-design" ${CONTROLLER_ARG:+--controller-file "$CONTROLLER_ARG"} --out "$G" > /dev/null
 # A gains file without its sampled section is refused naming file, field and value.
 /usr/bin/python3 -c "import json,sys; j=json.load(open(sys.argv[1])); del j['sampled']['controller']['Bd']; json.dump(j, open(sys.argv[2], 'w'))" "$G" "$WORK/no_bd.json"
 set +e
