@@ -15,6 +15,7 @@
 #include <future>
 #include <thread>
 #include <iostream>
+#include <sstream>
 
 #include "aftc/config/config_error.hpp"
 #include "aftc/design/design.hpp"
@@ -84,13 +85,19 @@ void write_outputs(const SimOptions& o, const aftc::Scenario& scenario, const af
 /// A Controller I given in discrete time runs only sampled, at its own rate.
 void check_discrete_controller(const aftc::DesignResult& d, const aftc::Scenario& s, const SimOptions& o) {
   if (!d.K_discrete.given()) return;
-  const std::string rate = std::to_string(d.K_discrete.rate_hz);
+  auto text = [](double v) {
+    std::ostringstream s;
+    s.precision(12);
+    s << v;
+    return s.str();
+  };
+  const std::string rate = text(d.K_discrete.rate_hz);
   if (s.time_mode == aftc::TimeMode::Continuous) {
     throw aftc::ConfigError(o.gains_path, "controller.time", "discrete",
                             "a discrete Controller I (" + rate + " Hz) cannot run in time mode continuous; use time mode sampled");
   }
   if (s.rate_hz != d.K_discrete.rate_hz) {
-    throw aftc::ConfigError(o.scenario_path, "rate_hz", std::to_string(s.rate_hz),
+    throw aftc::ConfigError(o.scenario_path, "rate_hz", text(s.rate_hz),
                             "the Controller I of " + o.gains_path + " is discrete at " + rate + " Hz and runs only at that rate");
   }
 }

@@ -3,7 +3,7 @@
 #  - the built-in design written out (--export-controller/--export-observer) and read back
 #    (--controller-file/--observer-file) gives aftc-sim's report and recordings bit for bit;
 #  - so does the built-in controller given in discrete time (its sampled matrices) at the loop
-#    rate; at another rate, or in continuous time mode, it is refused;
+#    rate; at another rate (aftc-design, a scenario), or in continuous time mode, it is refused;
 #  - an unstable controller, wrong sizes, NaN are refused (exit 2) naming file, field and value;
 #  - a static skyhook controller (order 0) runs, better than passive in ride comfort.
 #   test_own_gains.sh BUILD SRC
@@ -47,6 +47,10 @@ same_run sim_builtin sim_discrete
 refused "discrete controller at another rate" "Kd.yaml" "'rate_hz' = 1000" -- "$DESIGN" --controller-file Kd.yaml --rate 500
 refused "discrete controller in continuous time" "discrete.json" "'controller.time' = discrete" -- \
   "$SIM" --scenario "$SCEN" --gains discrete.json --time-mode continuous --out sim_x
+
+sed -e 's/^rate_hz: .*/rate_hz: 500/' -e "s|^vehicle: \.\./config/|vehicle: $SRC/deploy/config/|" "$SCEN" > bump500.yaml
+refused "discrete controller in a 500 Hz scenario" "bump500.yaml" "'rate_hz' = 500" "discrete at 1000 Hz" -- \
+  "$SIM" --scenario bump500.yaml --gains discrete.json --out sim_x
 
 # Refused files.
 printf 'time: continuous\nAc: []\nBc: []\nCc: []\nDc: [[20000, 0, 0, 0], [20000, 0, 0, 0]]\n' > unstable.yaml

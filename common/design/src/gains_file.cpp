@@ -162,7 +162,8 @@ double read_sampled(const YamlMap& root, const DesignResult& d) {
   s.read("rate_hz", rate_hz, [](double r) { return r > 0 && r <= 1e6; }, "must be in (0, 1e6] Hz");
   if (d.K_discrete.given() && rate_hz != d.K_discrete.rate_hz) {
     s.fail("rate_hz", yaml_text(s.node()["rate_hz"]),
-           "differs from controller.rate_hz = " + std::to_string(d.K_discrete.rate_hz) + " (a discrete Controller I runs only at its rate)");
+           "differs from controller.rate_hz = " + yaml_text(root.map("controller").node()["rate_hz"]) +
+               " (a discrete Controller I runs only at its rate)");
   }
   const DiscreteStateSpace k = sampled_controller(d, rate_hz);
   const DiscreteStateSpace o = sampled_observer(d, rate_hz);

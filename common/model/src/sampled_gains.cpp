@@ -1,8 +1,8 @@
 #include "aftc/model/sampled_gains.hpp"
 
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
-#include <string>
 
 #include "aftc/model/halfcar_model.hpp"
 
@@ -24,8 +24,10 @@ DiscreteStateSpace sampled_controller(const LoopGains& gains, double rate_hz) {
   const DiscreteController& k = gains.K_discrete;
   const double T = sample_time(rate_hz);
   if (rate_hz != k.rate_hz) {
-    throw std::invalid_argument("Controller I is discrete at " + std::to_string(k.rate_hz) +
-                                " Hz and cannot run at " + std::to_string(rate_hz) + " Hz");
+    std::ostringstream m;
+    m.precision(12);
+    m << "Controller I is discrete at " << k.rate_hz << " Hz and cannot run at " << rate_hz << " Hz";
+    throw std::invalid_argument(m.str());
   }
   return DiscreteStateSpace{k.Ad, k.Bd, k.Cd, k.Dd, T};
 }
