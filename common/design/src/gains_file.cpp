@@ -202,6 +202,7 @@ void read_discrete_controller(const YamlMap& root, const YamlMap& k, DesignResul
   for (const auto& [key, stored, expected] : {std::tuple{"Ac", &d.K.Ac, &c.A}, {"Bc", &d.K.Bc, &c.B},
                                               {"Cc", &d.K.Cc, &c.C}, {"Dc", &d.K.Dc, &c.D}}) {
     if (stored->size() == 0) continue;
+    if (!expected->allFinite()) sk.fail("Ad", "", "has no finite continuous equivalent (matrix logarithm)");
     const double tol = 1e-9 * std::max(1.0, expected->cwiseAbs().maxCoeff());
     if ((*stored - *expected).cwiseAbs().maxCoeff() > tol) {
       k.fail(key, "", "is not the continuous equivalent (inverse ZOH) of sampled.controller");
