@@ -88,6 +88,18 @@ foreach(s loss-of-effectiveness stuck-rear iso-class-a ramp-then-stuck stuck-rea
   math(EXPR AFTC_DDS_TEST_DOMAIN "${AFTC_DDS_TEST_DOMAIN} + 1")
 endforeach()
 
+# A user's own Controller I and observer gain (aftc-design --controller-file, docs/own_gains.md):
+# refusals and aftc-sim runs, and a lockstep run over DDS of a static controller (domain 152).
+add_test(NAME cli.own_gains COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_own_gains.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.own_gains PROPERTIES LABELS cli TIMEOUT 300)
+# docs/own_gains_example.m writes K.yaml from an Octave ss object (skipped without octave-control).
+add_test(NAME cli.octave_controller COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_octave_controller.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.octave_controller PROPERTIES LABELS cli TIMEOUT 300 SKIP_RETURN_CODE 77)
+add_test(NAME dds.lockstep_equals_sim_own_controller
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dds/test_lockstep_equals_sim.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+          152 "" "" ${CMAKE_CURRENT_SOURCE_DIR}/cli/skyhook.yaml)
+set_tests_properties(dds.lockstep_equals_sim_own_controller PROPERTIES LABELS multiprocess TIMEOUT 300)
+
 # Components of another DDS implementation (Cyclone DDS: examples/, docs/interface.md), when it
 # is installed: domains 150-159.
 if(AFTC_HAVE_CYCLONE)
@@ -99,6 +111,11 @@ if(AFTC_HAVE_CYCLONE)
   add_test(NAME dds.cyclone_controller COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dds/test_cyclone_controller.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 150)
   add_test(NAME dds.interop_mismatches COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/interop/test_mismatches.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 151)
   set_tests_properties(dds.cyclone_controller dds.interop_mismatches PROPERTIES LABELS "multiprocess;interop" TIMEOUT 300)
+  # The same with a user's static controller (order 0: the example holds any order).
+  add_test(NAME dds.cyclone_controller_own_controller
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dds/test_cyclone_controller.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 153
+            "" "" ${CMAKE_CURRENT_SOURCE_DIR}/cli/skyhook.yaml)
+  set_tests_properties(dds.cyclone_controller_own_controller PROPERTIES LABELS "multiprocess;interop" TIMEOUT 300)
 endif()
 
 # Several hosts and DDS Security: domains 100-129.

@@ -1,6 +1,7 @@
 #include "aftc/model/sampled_gains.hpp"
 
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 
 #include "aftc/model/halfcar_model.hpp"
@@ -16,6 +17,19 @@ double sample_time(double rate_hz) {
 
 DiscreteStateSpace sampled_controller(const Controller& K, double rate_hz) {
   return discretize_zoh(K.as_state_space(), sample_time(rate_hz));
+}
+
+DiscreteStateSpace sampled_controller(const LoopGains& gains, double rate_hz) {
+  if (!gains.K_discrete.given()) return sampled_controller(gains.K, rate_hz);
+  const DiscreteController& k = gains.K_discrete;
+  const double T = sample_time(rate_hz);
+  if (rate_hz != k.rate_hz) {
+    std::ostringstream m;
+    m.precision(12);
+    m << "Controller I is discrete at " << k.rate_hz << " Hz and cannot run at " << rate_hz << " Hz";
+    throw std::invalid_argument(m.str());
+  }
+  return DiscreteStateSpace{k.Ad, k.Bd, k.Cd, k.Dd, T};
 }
 
 DiscreteStateSpace sampled_observer(const LoopGains& gains, double rate_hz) {

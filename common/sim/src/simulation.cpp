@@ -26,12 +26,18 @@ ContinuousLoop::ContinuousLoop(const DesignResult& d, ControllerType type, bool 
   }
   if (takeover_) single_ = d.single_actuator;
   const Controller& K = d.K;
-  if (K.Ac.rows() != kOrder || K.Ac.cols() != kOrder || K.Bc.cols() != kMeasurements || K.Cc.rows() != kInputs ||
-      K.Dc.rows() != kInputs || K.Dc.cols() != kMeasurements || d.M.rows() != kInputs || d.M.cols() != kFaults || d.L.rows() != kAugmentedStates ||
-      d.L.cols() != kMeasurements) {
+  const Eigen::Index n = K.Ac.rows();
+  if (K.Ac.cols() != n || K.Bc.rows() != n || K.Bc.cols() != kMeasurements || K.Cc.rows() != kInputs ||
+      K.Cc.cols() != n || K.Dc.rows() != kInputs || K.Dc.cols() != kMeasurements || d.M.rows() != kInputs ||
+      d.M.cols() != kFaults || d.L.rows() != kAugmentedStates || d.L.cols() != kMeasurements) {
     throw std::invalid_argument(
-        "continuous loop: Controller I must have 12 states, 4 inputs and 2 outputs, M 2 x 2 and L 10 x 4");
+        "continuous loop: Controller I must be n x n, n x 4, 2 x n and 2 x 4, M 2 x 2 and L 10 x 4");
   }
+  if (d.K_discrete.given()) {
+    throw std::invalid_argument("continuous loop: Controller I is given in discrete time (" +
+                                std::to_string(d.K_discrete.rate_hz) + " Hz); time mode continuous needs a continuous one");
+  }
+  order_ = static_cast<int>(n);
   Ac_ = K.Ac;
   Bc_ = K.Bc;
   Cc_ = K.Cc;
@@ -45,7 +51,7 @@ ContinuousLoop::ContinuousLoop(const DesignResult& d, ControllerType type, bool 
 
 void ContinuousLoop::parts(const double* xf, const double* y, Eigen::Vector2d& uN,
                            Eigen::Vector2d& uC) const noexcept {
-  const Eigen::Map<const Eigen::Matrix<double, kOrder, 1>> xc(xf);
+  const Eigen::Map<const Eigen::VectorXd> xc(xf, order_);
   const Eigen::Map<const Eigen::Matrix<double, kMeasurements, 1>> yv(y);
   if (type_ == ControllerType::Passive) {
     uN.setZero();
@@ -53,7 +59,7 @@ void ContinuousLoop::parts(const double* xf, const double* y, Eigen::Vector2d& u
     uN.noalias() = Cc_ * xc;
     uN.noalias() += Dc_ * yv;
   }
-  const Eigen::Vector2d f_hat(xf[kOrder + kStates], xf[kOrder + kStates + 1]);
+  const Eigen::Vector2d f_hat(xf[order_ + kStates], xf[order_ + kStates + 1]);
   if (weight_ > 0) {
     uC.noalias() = -weight_ * (M_ * f_hat);
   } else {
@@ -63,7 +69,7 @@ void ContinuousLoop::parts(const double* xf, const double* y, Eigen::Vector2d& u
     for (int i = 0; i < kInputs; ++i) {
       const double s = reconfiguration_->takeover(i);
       if (s <= 0) continue;
-      const Eigen::Map<const Eigen::Matrix<double, kOrder, 1>> xs(xf + kOrder + kAugmentedStates + i * kOrder);
+      const Eigen::Map<const Eigen::Matrix<double, kSingleOrder, 1>> xs(xf + order_ + kAugmentedStates + i * kSingleOrder);
       const double u_single = (single_[i].Cc * xs + single_[i].Dc * single_input(i, y))(0, 0);
       uN(i) = (1 - s) * uN(i) + s * u_single;
     }
@@ -84,11 +90,11 @@ void ContinuousLoop::output(const double* xf, const double* y, double* u) const 
 }
 
 void ContinuousLoop::derivative(const double* xf, const double* y, const double* u, double* dxf) const noexcept {
-  const Eigen::Map<const Eigen::Matrix<double, kOrder, 1>> xc(xf);
-  const Eigen::Map<const Eigen::Matrix<double, kAugmentedStates, 1>> s_hat(xf + kOrder);
+  const Eigen::Map<const Eigen::VectorXd> xc(xf, order_);
+  const Eigen::Map<const Eigen::Matrix<double, kAugmentedStates, 1>> s_hat(xf + order_);
   const Eigen::Map<const Eigen::Matrix<double, kMeasurements, 1>> yv(y);
-  Eigen::Map<Eigen::Matrix<double, kOrder, 1>> dxc(dxf);
-  Eigen::Map<Eigen::Matrix<double, kAugmentedStates, 1>> ds(dxf + kOrder);
+  Eigen::Map<Eigen::VectorXd> dxc(dxf, order_);
+  Eigen::Map<Eigen::Matrix<double, kAugmentedStates, 1>> ds(dxf + order_);
   dxc.noalias() = Ac_ * xc;
   dxc.noalias() += Bc_ * yv;
   Eigen::Matrix<double, kInputs + kMeasurements, 1> in;
@@ -97,9 +103,9 @@ void ContinuousLoop::derivative(const double* xf, const double* y, const double*
   ds.noalias() += obs_B_ * in;
   if (!takeover_) return;
   for (int i = 0; i < kInputs; ++i) {
-    const int at = kOrder + kAugmentedStates + i * kOrder;
-    const Eigen::Map<const Eigen::Matrix<double, kOrder, 1>> xs(xf + at);
-    Eigen::Map<Eigen::Matrix<double, kOrder, 1>> dxs(dxf + at);
+    const int at = order_ + kAugmentedStates + i * kSingleOrder;
+    const Eigen::Map<const Eigen::Matrix<double, kSingleOrder, 1>> xs(xf + at);
+    Eigen::Map<Eigen::Matrix<double, kSingleOrder, 1>> dxs(dxf + at);
     dxs.noalias() = single_[i].Ac * xs;
     dxs.noalias() += single_[i].Bc * single_input(i, y);
   }
@@ -236,7 +242,7 @@ void run_continuous(const CaseSetup& c, CaseResult& result) {
   for (long k = 0; k < n_records && !c.stop_requested(result); ++k) {
     const double t = k * Tr;
     const double* xf = plant.feedback_state();
-    const double f_hat[2] = {xf[ContinuousLoop::f_hat_index(0)], xf[ContinuousLoop::f_hat_index(1)]};
+    const double f_hat[2] = {xf[loop.f_hat_index(0)], xf[loop.f_hat_index(1)]};
     // Continuous mode has no residual signal: the diagnosis always watches |f_hat|.
     const double weight = compensation.update(std::max(std::abs(f_hat[0]), std::abs(f_hat[1])), true);
     loop.set_compensation_weight(weight);

@@ -69,22 +69,22 @@ struct CaseResult {
 };
 
 /// Controller I and the observer as continuous systems integrated with the plant (the paper's
-/// setting, continuous time mode). States xf = [xc (12), s_hat (10)]:
+/// setting, continuous time mode). States xf = [xc (n: Controller I's order), s_hat (10)]:
 ///   xc' = Ac xc + Bc y,  s_hat' = (Aef - L Ce) s_hat + [Bef L] [u; y]
 ///   u = uN + uC,  uN = Cc xc + Dc y (0 passive),  uC = -w M f_hat (w: compensation weight)
-/// Fixed-size matrices: output() and derivative(), called from the CVODE right-hand side, do
-/// not allocate.
+/// output() and derivative(), called from the CVODE right-hand side, do not allocate.
 class ContinuousLoop final : public ContinuousFeedback {
  public:
-  static constexpr int kOrder = kStates + 4;  ///< Controller I order (as ControllerCore)
-  /// Throws std::invalid_argument unless Controller I has kOrder states, kMeasurements inputs
-  /// and kInputs outputs, M is kInputs x kFaults and L kAugmentedStates x kMeasurements.
+  static constexpr int kSingleOrder = kStates + 4;  ///< order of the single-actuator controllers
+  /// Throws std::invalid_argument unless Controller I is n x n, n x kMeasurements, kInputs x n,
+  /// kInputs x kMeasurements, M is kInputs x kFaults and L kAugmentedStates x kMeasurements, or
+  /// if Controller I was given in discrete time (it has no continuous form to run).
   /// with_takeover: the design's single-actuator controllers are integrated too (24 more states
   /// after Controller I's and the observer's), for isolation.stuck_response takeover.
   ContinuousLoop(const DesignResult& design, ControllerType type, bool with_takeover = false);
-  int states() const noexcept override { return kOrder + kAugmentedStates + (takeover_ ? 2 * kOrder : 0); }
+  int states() const noexcept override { return order_ + kAugmentedStates + (takeover_ ? 2 * kSingleOrder : 0); }
   /// Index in the feedback state of the estimate f_hat_i [fault units].
-  static constexpr int f_hat_index(int i) { return kOrder + kStates + i; }
+  int f_hat_index(int i) const noexcept { return order_ + kStates + i; }
   /// The stuck force per actuator [N] the single-actuator controllers take (0: not stuck).
   void set_stuck_force(const std::array<double, 2>& force_n) noexcept { stuck_force_n_ = force_n; }
   void set_compensation_weight(double w) noexcept { weight_ = w; }
@@ -96,9 +96,10 @@ class ContinuousLoop final : public ContinuousFeedback {
   void derivative(const double* xf, const double* y, const double* u, double* dxf) const noexcept override;
 
  private:
-  Eigen::Matrix<double, kOrder, kOrder> Ac_;
-  Eigen::Matrix<double, kOrder, kMeasurements> Bc_;
-  Eigen::Matrix<double, kInputs, kOrder> Cc_;
+  int order_ = 0;  // n
+  Matrix Ac_;      // n x n
+  Matrix Bc_;      // n x 4
+  Matrix Cc_;      // 2 x n
   Eigen::Matrix<double, kInputs, kMeasurements> Dc_;
   Eigen::Matrix<double, kInputs, kFaults> M_;
   Eigen::Matrix<double, kAugmentedStates, kAugmentedStates> obs_A_;
