@@ -162,9 +162,13 @@ ControllerCore::ControllerCore(const LoopGains& design, double rate_hz, const Di
     : switch_(diagnosis, rate_hz, type, mode), isolator_(isolation, rate_hz), reconfiguration_(isolation, rate_hz),
       command_response_(design, rate_hz), nominal_response_(design, rate_hz), single_(design, rate_hz),
       reconfigure_(isolation.enabled) {
-  for (int i = 0; i < kInputs; ++i) {
-    reconfiguration_.enable_takeover(i, single_.available(i) && isolation.stuck_response == StuckResponse::Takeover);
+  const bool takeover = isolation.enabled && isolation.stuck_response == StuckResponse::Takeover;
+  if (takeover && !(single_.available(0) && single_.available(1))) {
+    throw std::invalid_argument(
+        "isolation.stuck_response takeover needs the single-actuator controllers in the gains (aftc-design writes "
+        "them for its own designs; a gains file without the single_actuator section has none)");
   }
+  for (int i = 0; i < kInputs; ++i) reconfiguration_.enable_takeover(i, takeover);
   if (!(rate_hz > 0) || !std::isfinite(rate_hz)) throw std::invalid_argument("controller: rate must be > 0 Hz");
   const DiscreteStateSpace k = sampled_controller(design, rate_hz);
   const Eigen::Index n = k.Ad.rows();
