@@ -2,8 +2,27 @@
 #pragma once
 
 #include "aftc/design/design.hpp"
+#include "aftc/model/halfcar_model.hpp"
+#include "aftc/runtime/road.hpp"
 
 namespace aftc::test {
+
+/// The paper's half-car (Table 1) and its fault gain M = 50 I.
+inline const HalfCarModel& paper_model() {
+  static const HalfCarModel m = build_halfcar_model(VehicleParams{});
+  return m;
+}
+inline Matrix paper_fault_gain() { return 50.0 * Matrix::Identity(2, 2); }
+
+/// ISO 8608 class C random road at `kmh`, the rear on the front's track (delayed) or not.
+inline RoadConfig class_c(double kmh, bool delayed) {
+  RoadConfig r;
+  r.type = "random";
+  r.iso_class = "C";
+  r.speed_m_s = kmh / 3.6;
+  r.rear_delayed = delayed;
+  return r;
+}
 
 inline const DesignResult& paper_design() {
   static const DesignResult d = design(VehicleConfig{});

@@ -251,7 +251,7 @@ Status ControllerCore::step(const ControllerInput& in, double t_s, ControllerOut
   // The single-actuator controllers follow y every sample; the other's stuck force is known once isolated.
   std::array<double, kInputs> u_single{}, stuck{};
   for (int i = 0; i < kInputs; ++i) {
-    stuck[i] = isolator_.state(i).kind == IsolatedKind::Stuck ? isolator_.state(i).stuck_force_n : 0.0;
+    stuck[i] = isolated_stuck_force(isolator_.state(i));
   }
   single_.step(in.y, stuck, u_single);
   if (switch_.type() == ControllerType::II && reconfigure_) {

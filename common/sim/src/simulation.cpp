@@ -254,7 +254,7 @@ void run_continuous(const CaseSetup& c, CaseResult& result) {
     reconfiguration.update(isolator.state(0), isolator.state(1));
     std::array<double, 2> stuck{};
     for (int i = 0; i < 2; ++i) {
-      stuck[i] = isolator.state(i).kind == IsolatedKind::Stuck ? isolator.state(i).stuck_force_n : 0.0;
+      stuck[i] = isolated_stuck_force(isolator.state(i));
     }
     loop.set_stuck_force(stuck);
     SimRecord rec;

@@ -14,11 +14,8 @@ using namespace aftc;
 using aftc::test::paper_design;
 
 namespace {
-const HalfCarModel& model() {
-  static const HalfCarModel m = build_halfcar_model(VehicleParams{});
-  return m;
-}
-const Matrix M50 = 50.0 * Matrix::Identity(2, 2);
+const HalfCarModel& model() { return test::paper_model(); }
+const Matrix M50 = test::paper_fault_gain();
 }  // namespace
 
 TEST(ObserverSynthesis, RiccatiObserverVerified) {

@@ -15,9 +15,7 @@
 using namespace aftc;
 
 namespace {
-
-Matrix fault_gain() { return 50.0 * Matrix::Identity(2, 2); }
-
+Matrix fault_gain() { return test::paper_fault_gain(); }
 }  // namespace
 
 TEST(SingleActuator, PlantHasOneInputAndTheStuckForceAsAMeasurement) {

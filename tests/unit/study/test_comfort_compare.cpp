@@ -17,14 +17,7 @@ using aftc::test::paper_design;
 
 namespace {
 
-RoadConfig class_c(double kmh, bool delayed) {
-  RoadConfig r;
-  r.type = "random";
-  r.iso_class = "C";
-  r.speed_m_s = kmh / 3.6;
-  r.rear_delayed = delayed;
-  return r;
-}
+using test::class_c;
 
 }  // namespace
 

@@ -85,6 +85,11 @@ struct IsolationState {
   double since_s = -1.0;       ///< time the current kind was isolated (< 0: never)
 };
 
+/// The force a stuck actuator holds as isolated [N]; 0 unless its kind is stuck.
+inline double isolated_stuck_force(const IsolationState& s) noexcept {
+  return s.kind == IsolatedKind::Stuck ? s.stuck_force_n : 0.0;
+}
+
 class FaultIsolator {
  public:
   /// @throws InvalidSetting for a bad config, std::invalid_argument for a bad rate.
