@@ -4,3 +4,6 @@ target_link_libraries(aftc-bench-design PRIVATE aftc_design)
 add_executable(aftc-bench-sim bench_sim.cpp)
 target_link_libraries(aftc-bench-sim PRIVATE aftc_sim)
 target_compile_definitions(aftc-bench-sim PRIVATE AFTC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The DDS floor: round trip of a sample-sized message with aftc's QoS profiles and transport.
+add_executable(aftc-bench-ping bench_ping.cpp)
+target_link_libraries(aftc-bench-ping PRIVATE aftc_component nlohmann_json::nlohmann_json)

@@ -14,6 +14,8 @@ domain=88
 pids=()
 cleanup() { for p in "${pids[@]:-}"; do kill -TERM "$p" 2>/dev/null || true; done; wait 2>/dev/null || true; rm -rf "$work"; }
 trap cleanup EXIT
+# shellcheck source=bench/floor.sh
+source "$here/bench/floor.sh"
 out="$here/bench/RESULTS.md"
 "$bin/design/aftc-design" --out "$work/gains.yaml" > /dev/null
 
@@ -45,6 +47,16 @@ stop_components() { for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null || tru
   "$build/bench/aftc-bench-sim"
   "$build/bench/aftc-bench-sim" "$here/deploy/scenarios/paper-random.yaml"
   echo '```'
+  echo
+  echo "## The floor: DDS round trip of a sample-sized message (aftc-bench-ping)"
+  echo
+  echo "A SensorSample out and echoed back with aftc's participant profile, transport and the loop"
+  echo "topics' QoS (periodic writer/reader, deadlines derived from 1 kHz), measured in this run. The loop's"
+  echo "figures below are also given as a multiple of it: a lockstep step or a real-time round trip needs"
+  echo "one such round trip (sample to the controller, command back) plus the computation."
+  echo
+  floor_measure "$build/bench" "$domain" "$work" 1000
+  floor_table
   echo
   echo "## Over loopback DDS: real time, 10 s of the paper's random road, Controller II"
   echo
