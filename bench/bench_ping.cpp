@@ -167,6 +167,7 @@ int ping_main(int argc, char** argv) {
   double rate_hz = 0;
   std::string label;
   bool as_json = false;
+  double wait_s = 30;
   cli.add_option("mode", mode, "pong (echo) | ping (against a pong process) | inprocess (both here)")
       ->required()
       ->check(CLI::IsMember({"pong", "ping", "inprocess"}));
@@ -176,6 +177,7 @@ int ping_main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 100000.0));
   cli.add_option("--label", label, "name printed with the figures (default: the mode and pace)");
   cli.add_flag("--json", as_json, "print one JSON object");
+  cli.add_option("--wait", wait_s, "how long to wait for the echo to match [s]")->check(CLI::Range(0.1, 600.0));
   if (const int rc = app::parse(cli, argc, argv); rc >= 0) return rc;
   app::setup_logging("bench-ping", common.log_level);
   app::install_signal_handlers();
@@ -193,8 +195,9 @@ int ping_main(int argc, char** argv) {
     std::unique_ptr<Echo> local_echo;
     if (mode == "inprocess") local_echo = std::make_unique<Echo>(participant, deadline_rate);
     Pinger pinger(participant, deadline_rate);
-    if (!wait_until([&] { return pinger.matched() && (!local_echo || local_echo->matched()); }, 30)) {
-      spdlog::error("no echo matched within 30 s on domain {} (is `aftc-bench-ping pong` running?)", common.domain);
+    if (!wait_until([&] { return pinger.matched() && (!local_echo || local_echo->matched()); }, wait_s)) {
+      spdlog::error("no echo matched within {} s on domain {} (is `aftc-bench-ping pong` running?)", wait_s,
+                    common.domain);
       return 1;
     }
     const Figures f = measure(pinger, count, rate_hz);
