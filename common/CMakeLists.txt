@@ -39,7 +39,9 @@ aftc_area(runtime
   PRIVATE SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunlinsoldense_shared SUNDIALS::sunmatrixdense_shared)
 aftc_area(sim
   SOURCES sim/src/scenario.cpp sim/src/simulation.cpp sim/src/metrics.cpp sim/src/run_report.cpp
-  PUBLIC aftc_runtime aftc_design nlohmann_json::nlohmann_json)
+          sim/src/record_columns.cpp sim/src/mat_recording.cpp
+  PUBLIC aftc_runtime aftc_design nlohmann_json::nlohmann_json
+  PRIVATE PkgConfig::MATIO)
 aftc_area(study
   SOURCES study/src/comfort_compare.cpp
   PUBLIC aftc_sim)

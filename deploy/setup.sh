@@ -8,7 +8,7 @@ build="${1:-$here/build}"
 packages=(
   cmake make g++ gfortran pkg-config
   libeigen3-dev libsundials-dev libslicot-dev libdsdp-dev liblapack-dev libblas-dev
-  libyaml-cpp-dev libcli11-dev libspdlog-dev nlohmann-json3-dev libgtest-dev
+  libyaml-cpp-dev libcli11-dev libspdlog-dev nlohmann-json3-dev libgtest-dev libmatio-dev
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
   cyclonedds-dev cyclonedds-tools libcjson-dev
   python3 python3-matplotlib

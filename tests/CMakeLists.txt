@@ -1,7 +1,8 @@
 # Tier 1: pure unit tests (no DDS).
 file(GLOB_RECURSE AFTC_UNIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
 add_executable(aftc_unit_tests ${AFTC_UNIT_TEST_SOURCES})
-target_link_libraries(aftc_unit_tests PRIVATE aftc_study aftc_run_lifecycle spdlog::spdlog GTest::gtest_main)
+target_link_libraries(aftc_unit_tests PRIVATE aftc_study aftc_run_lifecycle spdlog::spdlog GTest::gtest_main
+                      PkgConfig::MATIO)  # reads the MAT recordings back
 # Pure parts of the components (no DDS), e.g. components/plant/realtime_schedule.hpp.
 target_include_directories(aftc_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/components)
 target_compile_definitions(aftc_unit_tests PRIVATE
@@ -95,6 +96,11 @@ set_tests_properties(cli.own_gains PROPERTIES LABELS cli TIMEOUT 300)
 # docs/own_gains_example.m writes K.yaml from an Octave ss object (skipped without octave-control).
 add_test(NAME cli.octave_controller COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_octave_controller.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli.octave_controller PROPERTIES LABELS cli TIMEOUT 300 SKIP_RETURN_CODE 77)
+# MAT recordings in Octave against the CSVs and report.json: aftc-sim (both, mat, a failing
+# plant, SIGINT) and supervisor run --format mat over DDS (domain 185; skipped without octave).
+add_test(NAME cli.mat_recording
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_mat_recording.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 185)
+set_tests_properties(cli.mat_recording PROPERTIES LABELS "cli;multiprocess" TIMEOUT 300 SKIP_RETURN_CODE 77)
 add_test(NAME dds.lockstep_equals_sim_own_controller
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dds/test_lockstep_equals_sim.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
           152 "" "" ${CMAKE_CURRENT_SOURCE_DIR}/cli/skyhook.yaml)

@@ -42,6 +42,12 @@ find_library(DSDP_LIBRARY NAMES dsdp)
 aftc_require(DSDP_INCLUDE_DIR "DSDP 5.8 headers" libdsdp-dev)
 aftc_require(DSDP_LIBRARY "DSDP 5.8 library" libdsdp-dev)
 
+# matio writes the MAT recordings (MATLAB 5 and 7.3) that MATLAB and Octave load.
+find_package(PkgConfig QUIET)
+aftc_require(PKG_CONFIG_FOUND "pkg-config" pkg-config)
+pkg_check_modules(MATIO QUIET IMPORTED_TARGET matio)
+aftc_require(MATIO_FOUND "matio" libmatio-dev)
+
 if(AFTC_BUILD_TESTS)
   find_package(GTest QUIET)
   aftc_require(GTest_FOUND "GoogleTest" libgtest-dev)

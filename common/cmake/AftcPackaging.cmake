@@ -18,7 +18,8 @@ set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)  # aftc_<version>_<arch>.deb
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_PRIORITY optional)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
-# make_profile.py, make_security.sh, the discovery server unit, the figure scripts
+# make_profile.py, make_security.sh, the discovery server unit, the figure scripts; Octave
+# loads the MAT recordings
 set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "python3, openssl")
-set(CPACK_DEBIAN_PACKAGE_SUGGESTS "fastdds-tools, python3-matplotlib, systemd")
+set(CPACK_DEBIAN_PACKAGE_SUGGESTS "fastdds-tools, python3-matplotlib, octave, systemd")
 include(CPack)

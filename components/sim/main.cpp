@@ -2,11 +2,13 @@
 // distributed components use and writes DIR/report.json, DIR/<case>.csv (1 kHz) and a table.
 //
 //   aftc-sim --scenario deploy/scenarios/<name>.yaml [--out DIR] [--json] [--gains FILE]
-//            [--time-mode sampled|continuous]
+//            [--time-mode sampled|continuous] [--format csv|mat|both]
+//
+// --format: one CSV per case (default), one MAT file per run (DIR/run.mat, mat_recording.hpp) or both.
 //
 // Exit codes: 0 ok, 2 bad usage or input file, 1 design or simulation failure, 130 interrupted
 // (SIGINT/SIGTERM): the running cases stop at the next step, and what was simulated is written
-// (CSVs, report.json with those cases' status "interrupted").
+// (CSVs or run.mat, report.json with those cases' status "interrupted").
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <chrono>
@@ -20,6 +22,7 @@
 #include "aftc/config/config_error.hpp"
 #include "aftc/design/design.hpp"
 #include "aftc/design/gains_file.hpp"
+#include "aftc/sim/mat_recording.hpp"
 #include "aftc/sim/run_report.hpp"
 #include "aftc/sim/scenario.hpp"
 
@@ -29,7 +32,7 @@ static_assert(std::atomic<bool>::is_always_lock_free);
 extern "C" void on_signal(int) { g_stop.store(true, std::memory_order_relaxed); }
 
 struct SimOptions {
-  std::string scenario_path, out_dir, gains_path, time_mode;
+  std::string scenario_path, out_dir, gains_path, time_mode, format = "csv";
   bool json = false;
 };
 
@@ -41,10 +44,11 @@ void install_signal_handlers() {
   sigaction(SIGTERM, &sa, nullptr);
 }
 
-/// Runs the cases on the available cores, in waves, results in case order; each case's CSV is
-/// written as soon as it ends. Sets rc to 1 if a case failed.
+/// Runs the cases on the available cores, in waves, results in case order; each case's CSV (if
+/// CSVs are written) is written as soon as it ends. Sets rc to 1 if a case failed.
 std::vector<aftc::CaseResult> run_cases(const aftc::Scenario& scenario, const aftc::DesignResult& design,
-                                        const std::string& out_dir, int& rc) {
+                                        const SimOptions& o, int& rc) {
+  const bool csv = aftc::writes_csv(aftc::parse_recording_format(o.format));
   std::vector<aftc::CaseResult> results;
   const std::size_t workers = std::max(1u, std::min(2u, std::thread::hardware_concurrency()));
   for (std::size_t first = 0; first < scenario.cases.size(); first += workers) {
@@ -53,7 +57,7 @@ std::vector<aftc::CaseResult> run_cases(const aftc::Scenario& scenario, const af
     for (std::size_t i = first; i < std::min(first + workers, scenario.cases.size()); ++i) {
       wave.push_back(std::async(std::launch::async, [&, i] {
         aftc::CaseResult r = aftc::run_case(scenario, design, scenario.cases[i], &g_stop);
-        aftc::write_case_csv(out_dir + "/" + r.sim_case.name + ".csv", r.records);
+        if (csv) aftc::write_case_csv(o.out_dir + "/" + r.sim_case.name + ".csv", r.records);
         return r;
       }));
     }
@@ -69,10 +73,22 @@ std::vector<aftc::CaseResult> run_cases(const aftc::Scenario& scenario, const af
   return results;
 }
 
-/// report.json (atomically) and the table or the JSON on stdout.
+/// The run's MAT file (a MATLAB 7.3 one said on stderr: Octave does not load those).
+void write_mat(const std::string& path, const nlohmann::ordered_json& report, const std::vector<aftc::CaseResult>& results) {
+  const aftc::MatWriteResult r = aftc::write_run_mat(path, report, results);
+  if (r.mat73) {
+    std::cerr << "aftc-sim: " << path << " written as MATLAB 7.3 (HDF5): a case's " << r.column_bytes
+              << " bytes of columns exceed what a MATLAB 5 variable holds\n";
+  }
+}
+
+/// run.mat and report.json (both atomically) and the table or the JSON on stdout.
 void write_outputs(const SimOptions& o, const aftc::Scenario& scenario, const aftc::DesignResult& design,
                    const std::vector<aftc::CaseResult>& results, double elapsed_s) {
-  const auto report = aftc::make_report(scenario, design, results, elapsed_s);
+  const aftc::RecordingFormat format = aftc::parse_recording_format(o.format);
+  auto report = aftc::make_report(scenario, design, results, elapsed_s);
+  aftc::annotate_recordings(report, format, results);
+  if (aftc::writes_mat(format)) write_mat(o.out_dir + "/" + aftc::kMatFileName, report, results);
   aftc::write_file_atomically(o.out_dir + "/report.json", report.dump(2) + "\n");
   if (o.json) {
     std::cout << report.dump(2) << std::endl;
@@ -111,6 +127,8 @@ int main(int argc, char** argv) {
   app.add_option("--out", o.out_dir, "run directory (default: out/<scenario name>)");
   app.add_option("--gains", o.gains_path, "gains file from aftc-design (default: synthesize at start)")->check(CLI::ExistingFile);
   app.add_option("--time-mode", o.time_mode, "override the scenario's time mode")->check(CLI::IsMember({"sampled", "continuous"}));
+  app.add_option("--format", o.format, "recordings: one CSV per case, one MAT file per run (run.mat) or both")
+      ->check(CLI::IsMember(aftc::kRecordingFormatNames));
   app.add_flag("--json", o.json, "print report.json on stdout instead of the table");
   try {
     app.parse(argc, argv);
@@ -144,7 +162,7 @@ int main(int argc, char** argv) {
   const auto t0 = std::chrono::steady_clock::now();
   int rc = 0;
   try {
-    const std::vector<aftc::CaseResult> results = run_cases(scenario, design, o.out_dir, rc);
+    const std::vector<aftc::CaseResult> results = run_cases(scenario, design, o, rc);
     std::size_t partial = 0;
     for (const auto& r : results) partial += r.interrupted ? 1 : 0;
     if (partial > 0 || results.size() < scenario.cases.size()) {

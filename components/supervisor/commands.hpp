@@ -21,7 +21,7 @@ struct CliOptions {
   // mode
   std::string controller, compensation;
   // run
-  std::string run_scenario, out_dir, timing = "lockstep";
+  std::string run_scenario, out_dir, timing = "lockstep", format = "csv";
   // launch
   bool autostart = false, watch = false, restart = true;
   // watch

@@ -2,6 +2,7 @@
 //
 //   aftc-supervisor [common options] launch [--autostart] [--watch]
 //   aftc-supervisor [common options] run SCENARIO [--out DIR] [--timing lockstep|realtime]
+//                                         [--format csv|mat|both]
 //   aftc-supervisor [common options] inject --actuator front|rear|both --kind ramp|offset|loss|stuck
 //                                            [--value V] [--unit newton|paper] [--at T] [--id ID]
 //   aftc-supervisor [common options] clear [--actuator both]
@@ -16,6 +17,7 @@
 #include <thread>
 
 #include "aftc/dds/convert.hpp"
+#include "aftc/sim/mat_recording.hpp"
 #include "commands.hpp"
 #include "supervisor.hpp"
 
@@ -180,6 +182,8 @@ Subcommands add_subcommands(CLI::App& cli, CliOptions& o) {
   sc.run->add_option("scenario", o.run_scenario, "scenario YAML")->required()->check(CLI::ExistingFile);
   sc.run->add_option("--out", o.out_dir, "run directory (default out/<scenario>-dds)");
   sc.run->add_option("--timing", o.timing, "lockstep (deterministic) or realtime")->check(CLI::IsMember({"lockstep", "realtime"}));
+  sc.run->add_option("--format", o.format, "recordings: one CSV per case, one MAT file per run (run.mat) or both")
+      ->check(CLI::IsMember(kRecordingFormatNames));
   sc.inject = cli.add_subcommand("inject", "inject one actuator fault now or at a simulated time");
   sc.inject->add_option("--actuator", o.actuator, "front | rear | both");
   sc.inject->add_option("--kind", o.kind, "ramp [N/s] | offset [N] | loss [0..1] | stuck | clear")->required();

@@ -1,5 +1,6 @@
 // aftc-supervisor run: drives a scenario's cases over DDS in lockstep or real time and writes a
-// run directory like aftc-sim's (report.json with a transport section, one CSV per case).
+// run directory like aftc-sim's (report.json with a transport section, one CSV per case and/or
+// run.mat as --format says).
 #include <spdlog/spdlog.h>
 
 #include <chrono>
@@ -13,6 +14,7 @@
 
 #include "aftc/config/config_error.hpp"
 #include "aftc/dds/convert.hpp"
+#include "aftc/sim/mat_recording.hpp"
 #include "aftc/sim/run_report.hpp"
 #include "commands.hpp"
 #include "supervisor.hpp"
@@ -32,6 +34,7 @@ struct RunContext {
   const DesignResult& design;
   SupervisorLink& link;
   std::string out_dir;
+  RecordingFormat format = RecordingFormat::Csv;
   bool lockstep = true;
   unsigned base_run_id = 0;
   std::size_t expected = 0;  ///< samples per case
@@ -147,21 +150,27 @@ std::optional<aftc_msgs::ComponentHealth> plant_failure(const SupervisorLink& li
   return it->second.msg;
 }
 
-/// Records the running case: its CSV grows in chunks flushed every 100 ms, so that a killed
-/// supervisor leaves a valid prefix (at most a torn last line, which readers drop). Returns
-/// true when every sample was recorded; false when the components stopped delivering or the
-/// plant reported the run failed (then the samples before the failure are recorded).
+/// Records the running case: its CSV (if CSVs are written) grows in chunks flushed every 100 ms,
+/// so that a killed supervisor leaves a valid prefix (at most a torn last line, which readers
+/// drop). Returns true when every sample was recorded; false when the components stopped
+/// delivering or the plant reported the run failed (then the samples before the failure are
+/// recorded).
 bool record_case(RunContext& ctx, const std::string& csv_path, unsigned run_id) {
-  std::ofstream csv(csv_path, std::ios::trunc);
-  if (!csv) throw std::runtime_error("cannot write " + csv_path);
-  csv << csv_header() << '\n';
+  std::ofstream csv;
+  if (writes_csv(ctx.format)) {
+    csv.open(csv_path, std::ios::trunc);
+    if (!csv) throw std::runtime_error("cannot write " + csv_path);
+    csv << csv_header() << '\n';
+  }
   unsigned long long next = 0;
   std::vector<aftc_msgs::PlantTruth> chunk;
   while (true) {
     chunk.clear();
     const bool alive = ctx.link.poll_contiguous(next, 0.1, ctx.lockstep ? 10.0 : 2.0, chunk);
-    for (const auto& m : chunk) csv << csv_line(to_record(m, ctx.design.config.design.fault_gain_n)) << '\n';
-    csv.flush();
+    if (csv.is_open()) {
+      for (const auto& m : chunk) csv << csv_line(to_record(m, ctx.design.config.design.fault_gain_n)) << '\n';
+      csv.flush();
+    }
     if (ctx.link.recorded() >= ctx.expected) return true;
     if (!alive) return false;
     // A failed plant sends no more samples: the truth it sent before its failure report is in.
@@ -199,19 +208,32 @@ double seconds_since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
 
+/// run.mat (with every case so far) and report.json, both atomically: a killed supervisor keeps
+/// the finished cases.
+void write_run_files(const RunContext& ctx, nlohmann::ordered_json report) {
+  annotate_recordings(report, ctx.format, ctx.results);
+  if (writes_mat(ctx.format)) {
+    const std::string path = ctx.out_dir + "/" + kMatFileName;
+    if (write_run_mat(path, report, ctx.results).mat73) {
+      std::fprintf(stderr, "aftc-supervisor: %s written as MATLAB 7.3 (HDF5): a case exceeds what a MATLAB 5 variable holds\n",
+                   path.c_str());
+    }
+  }
+  write_file_atomically(ctx.out_dir + "/report.json", report.dump(2) + "\n");
+}
+
 /// A recorded case: final CSV, transport figures, its line on stdout, report.json so far.
 void finish_case(RunContext& ctx, CaseResult result, const TransportStats& stats, double wall, const std::string& csv_path) {
-  write_case_csv(csv_path, result.records);  // the final, complete file (atomic)
+  if (writes_csv(ctx.format)) write_case_csv(csv_path, result.records);  // the final, complete file (atomic)
   ctx.transport.push_back(transport_entry(result.sim_case, stats, wall, ctx.link.health()));
   std::printf("case %-16s %zu samples in %.2f s (%.0f steps/s), %zu late commands, latency p50 %.0f us p99 %.0f us\n",
               result.sim_case.name.c_str(), stats.samples, wall, stats.samples / std::max(1e-9, wall), stats.late_commands,
               stats.sensor_to_command_us.p50, stats.sensor_to_command_us.p99);
   std::fflush(stdout);
   ctx.results.push_back(std::move(result));
-  // report.json after every case (atomically): a killed supervisor keeps the finished cases.
   auto partial = make_report(ctx.s, ctx.design, ctx.results, seconds_since(ctx.t_start));
   partial["transport"] = {{"timing", ctx.o.timing}, {"domain", ctx.o.common.domain}, {"cases", ctx.transport}};
-  write_file_atomically(ctx.out_dir + "/report.json", partial.dump(2) + "\n");
+  write_run_files(ctx, std::move(partial));
 }
 
 /// Attempt `attempt` of case i: fault schedule, prepare, start, record. Returns -1 when the
@@ -272,7 +294,7 @@ int finish_run(RunContext& ctx) {
   auto report = make_report(ctx.s, ctx.design, ctx.results, seconds_since(ctx.t_start));
   report["transport"] = {{"timing", ctx.o.timing}, {"domain", ctx.o.common.domain}, {"lockstep_retries", ctx.retries},
                          {"cases", ctx.transport}};
-  write_file_atomically(ctx.out_dir + "/report.json", report.dump(2) + "\n");
+  write_run_files(ctx, std::move(report));
   if (app::stop_requested()) {
     std::fprintf(stderr, "aftc-supervisor: interrupted; %zu case(s) written to %s\n", ctx.results.size(),
                  ctx.out_dir.c_str());
@@ -301,6 +323,7 @@ int cmd_run(const CliOptions& o) {
 
   RunContext ctx(o, s, design, link);
   ctx.out_dir = out_dir;
+  ctx.format = parse_recording_format(o.format);
   ctx.lockstep = o.timing == "lockstep";
   ctx.base_run_id = static_cast<unsigned>((std::time(nullptr) % 400000) * 10000);
   ctx.expected = static_cast<std::size_t>(std::llround(s.duration_s * s.rate_hz));

@@ -4,21 +4,7 @@
 # case afresh, and `status` shows the plant failed with the reason and the time.
 #   test_plant_failure.sh BUILD SRC DOMAIN
 source "$(dirname "$0")/lib.sh"
-SCEN="$WORK/plant-failure.yaml"
-# CVODE limited to 10 internal steps per sample: enough on the flat road, too few where the bump
-# starts (t = 0.5 s): CV_TOO_MUCH_WORK (-1), deterministically.
-cat > "$SCEN" <<YAML
-name: plant-failure
-vehicle: $SRC/deploy/config/vehicle.yaml
-duration_s: 1.5
-rate_hz: 1000
-time_mode: sampled
-road: {type: bump, speed_kmh: 45, height_m: 0.1, length_m: 5, start_s: 0.5, rear: delayed}
-plant: {max_steps: 10}
-cases:
-  - {name: I_nofault, controller: I}
-  - {name: II_nofault, controller: II}
-YAML
+SCEN="$SRC/tests/dds/plant-failure.yaml"  # CVODE too limited for the bump at t = 0.5 s
 for c in observer controller plant; do start "$c" --scenario "$SCEN" --gains "$WORK/gains.yaml"; done
 rc=0
 supervisor --gains "$WORK/gains.yaml" --wait 30 run "$SCEN" --out "$WORK/dds" > "$WORK/supervisor.log" 2>&1 || rc=$?

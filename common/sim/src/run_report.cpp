@@ -8,15 +8,17 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "aftc/sim/record_columns.hpp"
+
 namespace aftc {
 
 std::string csv_header() {
-  return "t,road_f,road_r,y_zs_dot,y_phi_dot,y_defl_f,y_defl_r,"
-         "zs,zs_dot,phi,phi_dot,zuf,zur,zuf_dot,zur_dot,"
-         "zs_ddot,phi_ddot,defl_f,defl_r,tire_load_f,tire_load_r,"
-         "force_f,force_r,u_f,u_r,uN_f,uN_r,uC_f,uC_r,f_f,f_r,fhat_f,fhat_r,detected,compensation_on,"
-         "estimate_valid,estimate_age,command_late,command_missing,"
-         "iso_f,iso_r,eff_hat_f,eff_hat_r,stuck_hat_f,stuck_hat_r,reconf_f,reconf_r,stamp_ns";
+  std::string header;
+  for (const RecordColumn& c : kRecordColumns) {
+    if (!header.empty()) header += ',';
+    header += c.name;
+  }
+  return header;
 }
 
 std::string csv_line(const SimRecord& r) {

@@ -11,18 +11,11 @@
 #include <vector>
 
 #include "aftc/sim/run_report.hpp"
+#include "csv_fields.hpp"
 
 using namespace aftc;
 
 namespace {
-
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> out;
-  std::stringstream s(line);
-  std::string item;
-  while (std::getline(s, item, ',')) out.push_back(item);
-  return out;
-}
 
 std::string temp(const std::string& name) { return testing::TempDir() + "/" + std::to_string(getpid()) + "_" + name; }
 
@@ -89,8 +82,8 @@ CaseResult made_up_case(const std::string& name, ControllerType type, bool fault
 }  // namespace
 
 TEST(RunReport, CsvLineHasAValueUnderEveryHeaderColumn) {
-  const std::vector<std::string> header = split(csv_header());
-  const std::vector<std::string> values = split(csv_line(sample_record()));
+  const std::vector<std::string> header = split_fields(csv_header());
+  const std::vector<std::string> values = split_fields(csv_line(sample_record()));
   ASSERT_EQ(header.size(), 48u);
   ASSERT_EQ(values.size(), header.size());
   std::map<std::string, std::string> v;
@@ -126,7 +119,7 @@ TEST(RunReport, CsvLineHasAValueUnderEveryHeaderColumn) {
   // Nine significant digits for the physical values.
   SimRecord r;
   r.truth.zs_ddot = 1.0 / 3.0;
-  EXPECT_EQ(split(csv_line(r))[15], "0.333333333");
+  EXPECT_EQ(split_fields(csv_line(r))[15], "0.333333333");
 }
 
 TEST(RunReport, ReportKeysAndValuesOfMadeUpCases) {
@@ -224,7 +217,7 @@ TEST(RunReport, CaseCsvIsWrittenWholeAndInPlace) {
   ASSERT_EQ(lines.size(), 5u);
   EXPECT_EQ(lines[0], csv_header());
   EXPECT_EQ(lines[3], csv_line(records[2]));
-  EXPECT_EQ(split(lines[4])[0], "0.003000");
+  EXPECT_EQ(split_fields(lines[4])[0], "0.003000");
   EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));  // renamed into place
   // Rewriting replaces the file.
   write_file_atomically(path, "replaced\n");

@@ -12,7 +12,8 @@
 
 namespace aftc {
 
-/// The CSV header (one line, comma separated) of the per-case time series.
+/// The CSV header (one line, comma separated) of the per-case time series: the names of
+/// kRecordColumns (record_columns.hpp).
 std::string csv_header();
 /// One CSV line for a record (no newline).
 std::string csv_line(const SimRecord& r);
