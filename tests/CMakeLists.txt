@@ -100,7 +100,7 @@ set_tests_properties(cli.octave_controller PROPERTIES LABELS cli TIMEOUT 300 SKI
 # plant, SIGINT) and supervisor run --format mat over DDS (domain 185; skipped without octave).
 add_test(NAME cli.mat_recording
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_mat_recording.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 185)
-set_tests_properties(cli.mat_recording PROPERTIES LABELS "cli;multiprocess" TIMEOUT 300 SKIP_RETURN_CODE 77)
+set_tests_properties(cli.mat_recording PROPERTIES LABELS "cli;multiprocess" TIMEOUT 600 SKIP_RETURN_CODE 77)
 add_test(NAME dds.lockstep_equals_sim_own_controller
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dds/test_lockstep_equals_sim.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
           152 "" "" ${CMAKE_CURRENT_SOURCE_DIR}/cli/skyhook.yaml)

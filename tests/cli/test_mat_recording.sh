@@ -21,6 +21,12 @@ check_mat() {
 }
 
 short_bump "$WORK/bump.yaml" 6
+cat >> "$WORK/bump.yaml" <<'YAML'
+cases:
+  - {name: I_nofault, controller: I}
+  - {name: I_fault, controller: I, fault: true}
+  - {name: II_fault, controller: II, fault: true}
+YAML
 "$SIM" --scenario "$WORK/bump.yaml" --gains "$WORK/gains.yaml" --format both --out "$WORK/sim" > /dev/null
 ls "$WORK"/sim/*.csv > /dev/null 2>&1 || fail "--format both wrote no CSV"
 [ "$(json "$WORK/sim/report.json" "j['mat']")" = run.mat ] || fail "report.json does not name run.mat"

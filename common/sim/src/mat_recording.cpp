@@ -38,10 +38,42 @@ Var make_numeric(const std::string& name, matio_classes cls, matio_types type, s
 
 Var make_double(const std::string& name, double v) { return make_numeric(name, MAT_C_DOUBLE, MAT_T_DOUBLE, 1, &v); }
 
+/// UTF-8 text as UTF-16 code units (a byte that does not decode becomes U+FFFD).
+std::vector<mat_uint16_t> to_utf16(const std::string& text) {
+  std::vector<mat_uint16_t> out;
+  for (std::size_t i = 0; i < text.size();) {
+    const auto b = static_cast<unsigned char>(text[i]);
+    const int extra = b < 0x80 ? 0 : (b >> 5) == 0x6 ? 1 : (b >> 4) == 0xE ? 2 : (b >> 3) == 0x1E ? 3 : -1;
+    char32_t cp = extra == 0 ? b : extra == 1 ? b & 0x1F : extra == 2 ? b & 0x0F : b & 0x07;
+    bool ok = extra >= 0 && i + static_cast<std::size_t>(extra) < text.size();
+    for (int k = 1; ok && k <= extra; ++k) {
+      const auto c = static_cast<unsigned char>(text[i + k]);
+      ok = (c >> 6) == 0x2;
+      cp = (cp << 6) | (c & 0x3F);
+    }
+    if (!ok || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) {
+      out.push_back(0xFFFD);
+      ++i;
+      continue;
+    }
+    if (cp >= 0x10000) {
+      out.push_back(static_cast<mat_uint16_t>(0xD800 + ((cp - 0x10000) >> 10)));
+      out.push_back(static_cast<mat_uint16_t>(0xDC00 + ((cp - 0x10000) & 0x3FF)));
+    } else {
+      out.push_back(static_cast<mat_uint16_t>(cp));
+    }
+    i += static_cast<std::size_t>(extra) + 1;
+  }
+  return out;
+}
+
+/// A char row, stored as UTF-16 as MATLAB keeps its text (Octave cannot read compressed UTF-8
+/// text that is not ASCII).
 Var make_string(const std::string& name, const std::string& text) {
-  std::size_t dims[2] = {1, text.size()};
-  void* data = text.empty() ? nullptr : const_cast<char*>(text.data());
-  return checked(Mat_VarCreate(name.c_str(), MAT_C_CHAR, MAT_T_UTF8, 2, dims, data, 0), name);
+  std::vector<mat_uint16_t> units = to_utf16(text);
+  std::size_t dims[2] = {1, units.size()};
+  return checked(Mat_VarCreate(name.c_str(), MAT_C_CHAR, MAT_T_UINT16, 2, dims, units.empty() ? nullptr : units.data(), 0),
+                 name);
 }
 
 /// Puts `value` into field `field` of struct `s` (which has that field), owned by `s` from here on.
@@ -195,7 +227,11 @@ RecordingFormat parse_recording_format(const std::string& text) {
 
 std::string matlab_identifier(std::string_view text) {
   std::string id;
-  for (const char ch : text) id += std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' ? ch : '_';
+  for (const char ch : text) {
+    const auto b = static_cast<unsigned char>(ch);
+    if ((b & 0xC0) == 0x80) continue;  // the rest of a UTF-8 character: one '_' for all of it
+    id += (b < 0x80 && std::isalnum(b)) || ch == '_' ? ch : '_';
+  }
   if (matlab_keywords().count(id) != 0) {
     id[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(id[0])));
     id = "x" + id;

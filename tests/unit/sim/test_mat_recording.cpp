@@ -172,6 +172,7 @@ TEST(MatRecording, NamesAreValidMatlabIdentifiers) {
   EXPECT_EQ(matlab_identifier("II_fault"), "II_fault");
   EXPECT_EQ(matlab_identifier("1 fault-front"), "x1_fault_front");
   EXPECT_EQ(matlab_identifier("_x"), "x_x");
+  EXPECT_EQ(matlab_identifier("f\xc3\xbcr"), "f_r");  // one '_' for the two bytes of U+00FC
   EXPECT_EQ(matlab_identifier(""), "x");
   EXPECT_EQ(matlab_identifier("end"), "xEnd");
   EXPECT_EQ(matlab_identifier("function"), "xFunction");
@@ -247,6 +248,24 @@ TEST(MatRecording, WrittenFileReadsBackWithEveryColumnUnitAndFigure) {
   EXPECT_EQ(Mat_VarGetStructFieldByName(run.get(), "cases", 0)->class_type, MAT_C_CELL);
   EXPECT_EQ(text(Mat_VarGetCell(field(run.get(), "cases"), 0)), "I_fault");
   EXPECT_EQ(text(Mat_VarGetCell(field(run.get(), "case_names"), 0)), "I fault");
+}
+
+TEST(MatRecording, TextIsUtf16AsMatlabKeepsIt) {
+  const std::string dir = temp_dir("mat_utf16");
+  // U+00FC, U+2192, U+1F697 (a surrogate pair) and a byte that is not UTF-8.
+  const std::vector<CaseResult> cases = {made_up_case("f\xc3\xbc \xe2\x86\x92 \xf0\x9f\x9a\x97 \xff", 1)};
+  write_run_mat(dir + "/run.mat", made_up_report(cases), cases);
+  std::unique_ptr<mat_t, MatClose> mat(Mat_Open((dir + "/run.mat").c_str(), MAT_ACC_RDONLY));
+  ASSERT_NE(mat, nullptr);
+  EXPECT_EQ(mat_case_variables(cases)[0], "f_______");
+  std::unique_ptr<matvar_t, VarFree> v(Mat_VarRead(mat.get(), "f_______"));
+  ASSERT_NE(v, nullptr);
+  matvar_t* name = field(v.get(), "name");
+  ASSERT_EQ(name->class_type, MAT_C_CHAR);
+  const std::vector<mat_uint16_t> expected = {'f', 0xFC, ' ', 0x2192, ' ', 0xD83D, 0xDE97, ' ', 0xFFFD};
+  ASSERT_EQ(name->dims[1], expected.size());
+  const auto* units = static_cast<const mat_uint16_t*>(name->data);
+  EXPECT_EQ(std::vector<mat_uint16_t>(units, units + expected.size()), expected);
 }
 
 TEST(MatRecording, LargeCasesAreWrittenAsMatlab73) {

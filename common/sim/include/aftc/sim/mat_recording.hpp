@@ -36,8 +36,8 @@ constexpr const char* kMatFileName = "run.mat";
 /// The name of the run's own struct in the MAT file (no case takes it).
 constexpr const char* kMatRunVariable = "aftc_run";
 
-/// `text` as a valid MATLAB identifier: characters other than letters, digits and '_' become
-/// '_'; a name not starting with a letter gets the prefix "x"; a MATLAB keyword gets the prefix
+/// `text` as a valid MATLAB identifier: characters other than ASCII letters, digits and '_'
+/// become '_' (one for each UTF-8 character); a name not starting with a letter gets the prefix "x"; a MATLAB keyword gets the prefix
 /// "x" and its first letter capitalized ("end" -> "xEnd"); at most 63 characters.
 std::string matlab_identifier(std::string_view text);
 
