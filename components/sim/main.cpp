@@ -73,7 +73,7 @@ std::vector<aftc::CaseResult> run_cases(const aftc::Scenario& scenario, const af
   return results;
 }
 
-/// The run's MAT file (a MATLAB 7.3 one said on stderr: Octave does not load those).
+/// The run's MAT file (a MATLAB 7.3 one said on stderr: Octave reads those only in part).
 void write_mat(const std::string& path, const nlohmann::ordered_json& report, const std::vector<aftc::CaseResult>& results) {
   const aftc::MatWriteResult r = aftc::write_run_mat(path, report, results);
   if (r.mat73) {
