@@ -23,9 +23,10 @@ ControllerNode::ControllerNode(const ControllerNodeConfig& config, const LoopGai
       p, dds::topic::kSensor, "periodic_reader",
       [this, vid](const aftc_msgs::SensorSample& s) {
         if (s.vehicle_id() != vid) return;
+        const long long received = dds::monotonic_ns();
         std::lock_guard<std::mutex> lock(mutex_);
         if (samples_.size() > 256) samples_.pop_front();
-        samples_.push_back(s);
+        samples_.push_back({s, received});
         drain_locked();  // process in the listener: the shortest path from sample to command
         cv_.notify_all();
       },
@@ -34,11 +35,12 @@ ControllerNode::ControllerNode(const ControllerNodeConfig& config, const LoopGai
       p, dds::topic::kEstimate, "periodic_reader",
       [this, vid](const aftc_msgs::FaultEstimate& e) {
         if (e.vehicle_id() != vid) return;
+        const long long received = dds::monotonic_ns();
         std::lock_guard<std::mutex> lock(mutex_);
         if (e.run_id() != lifecycle_.run_id()) return;
         if (estimates_.size() > 256) estimates_.erase(estimates_.begin());
-        estimates_[e.seq()] = e;
-        if (!latest_estimate_ || e.seq() >= latest_estimate_->seq()) latest_estimate_ = e;
+        estimates_[e.seq()] = {e, received};
+        if (!latest_estimate_ || e.seq() >= latest_estimate_->msg.seq()) latest_estimate_ = Arrived<aftc_msgs::FaultEstimate>{e, received};
         drain_locked();
         cv_.notify_all();
       },
@@ -64,7 +66,7 @@ void ControllerNode::reset_for_run(unsigned run_id) {
   last_sample_ns_ = 0;  // silence counts from the first sample of this run
   estimates_.clear();
   latest_estimate_.reset();
-  while (!samples_.empty() && samples_.front().run_id() != run_id) samples_.pop_front();
+  while (!samples_.empty() && samples_.front().msg.run_id() != run_id) samples_.pop_front();
   gate_.reset();
   processed_in_run_ = false;
   last_seq_ = 0;
@@ -73,7 +75,8 @@ void ControllerNode::reset_for_run(unsigned run_id) {
 
 void ControllerNode::drain_locked() {
   while (!samples_.empty()) {
-    const aftc_msgs::SensorSample s = samples_.front();
+    const Arrived<aftc_msgs::SensorSample> arrived = samples_.front();
+    const aftc_msgs::SensorSample& s = arrived.msg;
     const app::SampleRun run = lifecycle_.sample_run(s.run_id(), dds::monotonic_ns());
     if (run == app::SampleRun::Straggler) {
       samples_.pop_front();  // a straggler of the previous run, just after a prepare
@@ -83,6 +86,8 @@ void ControllerNode::drain_locked() {
       // A run we were not prepared for (live system, or we restarted): join it.
       lifecycle_.joined(s.run_id());
       reset_for_run(s.run_id());
+      run_samples_ = 0;  // a live run: until stopped
+      deadlines_.arm(sensor_reader_->info().deadline_ms, command_writer_.info().deadline_ms);
       spdlog::info("joined run {} at sample {} (realtime)", s.run_id(), s.seq());
     }
     if (processed_in_run_ && s.seq() <= last_seq_) {
@@ -97,7 +102,8 @@ void ControllerNode::drain_locked() {
     }
     if (lifecycle_.timing() == dds::Timing::Lockstep && s.seq() > 0 && !estimates_.count(s.seq())) return;  // wait for f_hat_k
     samples_.pop_front();
-    process_sample(s);
+    deadlines_.input.arrived(arrived.received_ns);
+    process_sample(arrived);
   }
 }
 
@@ -108,23 +114,32 @@ void ControllerNode::reject(unsigned long long seq, const char* reason) {
   }
 }
 
+void ControllerNode::set_estimate_stamps(const Arrived<aftc_msgs::FaultEstimate>& e) {
+  command_.estimate_received_ns(e.received_ns);
+  command_.estimate_stamp_ns(e.msg.stamp_ns());
+  command_.estimate_inputs_ns(e.msg.inputs_ns());
+}
+
 unsigned long long ControllerNode::choose_estimate(unsigned long long k, ControllerInput& in) {
   in.estimate_valid = true;
+  set_estimate_stamps(Arrived<aftc_msgs::FaultEstimate>{});  // none used (yet)
   if (k == 0) {
     in.f_hat = {0, 0};  // the observer starts from zero: f_hat_0 = 0 exactly
     return k;           // lockstep and k = 0: the estimate of this very sample
   }
   if (lifecycle_.timing() == dds::Timing::Lockstep) {
     auto it = estimates_.find(k);
-    dds::set_estimate(it->second, in);
+    dds::set_estimate(it->second.msg, in);
+    set_estimate_stamps(it->second);
     estimates_.erase(estimates_.begin(), it);
     return k;
   }
   // Realtime: the newest estimate, if fresh (EstimateGate: staleness and settling).
-  const unsigned long long estimate_seq = latest_estimate_ ? latest_estimate_->seq() : 0;
+  const unsigned long long estimate_seq = latest_estimate_ ? latest_estimate_->msg.seq() : 0;
   const auto v = gate_.update(k, latest_estimate_.has_value(), estimate_seq);
   if (v.fresh) {
-    dds::set_estimate(*latest_estimate_, in);
+    dds::set_estimate(latest_estimate_->msg, in);
+    set_estimate_stamps(*latest_estimate_);
   } else {
     ++stale_estimates_;
   }
@@ -137,7 +152,8 @@ unsigned long long ControllerNode::choose_estimate(unsigned long long k, Control
   return estimate_seq;
 }
 
-void ControllerNode::process_sample(const aftc_msgs::SensorSample& s) {
+void ControllerNode::process_sample(const Arrived<aftc_msgs::SensorSample>& arrived) {
+  const aftc_msgs::SensorSample& s = arrived.msg;
   const unsigned long long k = s.seq();
   ControllerInput in;
   dds::set_measurement(s, in);
@@ -155,6 +171,7 @@ void ControllerNode::process_sample(const aftc_msgs::SensorSample& s) {
   command_.seq(k);
   command_.t_s(s.t_s());
   command_.sample_stamp_ns(s.stamp_ns());
+  command_.sample_received_ns(arrived.received_ns);
   dds::to_message(in, out, command_);
   command_.estimate_seq(estimate_seq);
   command_.controller_type(dds::to_wire(core_.type()));
@@ -162,6 +179,8 @@ void ControllerNode::process_sample(const aftc_msgs::SensorSample& s) {
   command_.reconfigure(core_.reconfigure());
   command_.stamp_ns(dds::monotonic_ns());
   command_writer_.write(command_);
+  deadlines_.output.arrived(command_.stamp_ns());
+  if (run_samples_ > 0 && k + 1 >= run_samples_) deadlines_.disarm();  // the run's last sample: its streams end here
   latency_us_.record((command_.stamp_ns() - s.stamp_ns()) * 1e-3);
   last_seq_ = k;
   processed_in_run_ = true;
@@ -185,6 +204,7 @@ void ControllerNode::on_mode_locked(const aftc_msgs::ModeCommand& mode) {
 
 void ControllerNode::on_run_control_locked(const aftc_msgs::RunControl& c) {
   const app::RunDecision d = app::decide_run_control(lifecycle_, c);
+  if (d.stop) deadlines_.disarm();  // the samples end with the run: no deadline after it
   if (!d.prepare) return;  // refused (it carries on as it was), a Stop, or the run it holds
   ControllerType t;
   CompensationMode m;
@@ -193,9 +213,19 @@ void ControllerNode::on_run_control_locked(const aftc_msgs::RunControl& c) {
   core_.set_reconfigure(c.reconfigure());
   lifecycle_.prepared(c.run_id(), dds::timing_of(c.timing()), dds::monotonic_ns());
   reset_for_run(c.run_id());
+  arm_deadlines(dds::timing_of(c.timing()), c.duration_s());
   spdlog::info("run {} '{}' prepared: controller {}, compensation {}, reconfiguration {}", c.run_id(),
                std::string(c.case_name()), to_string(core_.type()), to_string(core_.mode()),
                core_.reconfigure() ? "on" : "off");
+}
+
+void ControllerNode::arm_deadlines(dds::Timing timing, double duration_s) {
+  run_samples_ = duration_s > 0 ? static_cast<unsigned long long>(std::llround(duration_s * config_.rate_hz)) : 0;
+  if (timing == dds::Timing::Realtime) {
+    deadlines_.arm(sensor_reader_->info().deadline_ms, command_writer_.info().deadline_ms);
+  } else {
+    deadlines_.not_applicable();  // a lockstep step has no deadline
+  }
 }
 
 void ControllerNode::publish_health_locked() {
@@ -215,12 +245,12 @@ void ControllerNode::publish_health_locked() {
   app::report_run(lifecycle_, h);
   h.seq(last_seq_);
   h.loop_rate_hz(rate_.close(now).value_or(0.0));
-  h.deadline_missed_reader(sensor_reader_->deadline_missed());
-  h.deadline_missed_writer(command_writer_.deadline_missed());
+  deadlines_.report(now, h);
   h.rejected_inputs(rejected_inputs_);
   const auto lat = latency_us_.summary();
   h.latency_p50_us(lat.p50);
   h.latency_p99_us(lat.p99);
+  h.latency_p999_us(lat.p999);
   h.latency_max_us(lat.max);
   h.f_hat() = {command_.f_hat_used()[0], command_.f_hat_used()[1]};
   h.compensation_on(last_output_.compensation_on);

@@ -28,6 +28,7 @@
 #include "../common/plant_silence.hpp"
 #include "../common/rate_meter.hpp"
 #include "../common/run_lifecycle.hpp"
+#include "../common/stream_deadlines.hpp"
 #include "aftc/config/component_settings.hpp"
 #include "aftc/dds/health.hpp"
 #include "aftc/runtime/controller_core.hpp"
@@ -54,14 +55,23 @@ class ControllerNode {
   int run(const std::atomic<bool>& stop);
 
  private:
+  /// An input as it reached the controller: when its listener had it (CLOCK_MONOTONIC ns).
+  template <class T>
+  struct Arrived {
+    T msg;
+    long long received_ns = 0;
+  };
   // All of these need mutex_ held. The listeners call drain_locked() themselves.
   /// The node's state for a run the lifecycle now holds (prepared or joined).
   void reset_for_run(unsigned run_id);
   void drain_locked();
-  void process_sample(const aftc_msgs::SensorSample& s);
+  void process_sample(const Arrived<aftc_msgs::SensorSample>& s);
   /// The estimate for sample k into `in`; returns the sample index of the estimate used.
   unsigned long long choose_estimate(unsigned long long k, ControllerInput& in);
   void reject(unsigned long long seq, const char* reason);
+  void set_estimate_stamps(const Arrived<aftc_msgs::FaultEstimate>& e);
+  /// Deadline monitoring for the run prepared: real time only, until its last sample.
+  void arm_deadlines(dds::Timing timing, double duration_s);
   void on_mode_locked(const aftc_msgs::ModeCommand& mode);
   void on_run_control_locked(const aftc_msgs::RunControl& c);
   void publish_health_locked();
@@ -82,9 +92,9 @@ class ControllerNode {
   // Sample/command buffers draw their nodes from this pool (guarded by mutex_, like them): after
   // the first periods every insert reuses a freed node, so the listeners do not allocate.
   std::pmr::unsynchronized_pool_resource pool_;
-  std::pmr::deque<aftc_msgs::SensorSample> samples_{&pool_};
-  std::pmr::map<unsigned long long, aftc_msgs::FaultEstimate> estimates_{&pool_};  // current run, by seq
-  std::optional<aftc_msgs::FaultEstimate> latest_estimate_;
+  std::pmr::deque<Arrived<aftc_msgs::SensorSample>> samples_{&pool_};
+  std::pmr::map<unsigned long long, Arrived<aftc_msgs::FaultEstimate>> estimates_{&pool_};  // current run, by seq
+  std::optional<Arrived<aftc_msgs::FaultEstimate>> latest_estimate_;
   std::optional<aftc_msgs::ModeCommand> mode_inbox_;
   std::optional<aftc_msgs::RunControl> run_inbox_;
 
@@ -96,6 +106,8 @@ class ControllerNode {
   aftc_msgs::ForceCommand command_;
   ControllerOutput last_output_;
   LatencyStats latency_us_;
+  app::StreamDeadlines deadlines_;    ///< samples in, commands out (real-time runs)
+  unsigned long long run_samples_ = 0; ///< samples of the run prepared (0: until stopped)
   unsigned long long rejected_inputs_ = 0, stale_estimates_ = 0, processed_ = 0;
   app::RateMeter rate_;  ///< commands per second (health loop_rate_hz)
 };

@@ -2,6 +2,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include <cmath>
+
 #include "../common/process.hpp"
 #include "aftc/dds/convert.hpp"
 #include "aftc/runtime/input_checks.hpp"
@@ -62,6 +64,7 @@ void ObserverNode::on_sample_locked(const aftc_msgs::SensorSample& s) {
     return;
   }
   if (next_k_ == kUnaligned) next_k_ = s.seq();  // joined a running run: start here
+  deadlines_.input.arrived(dds::monotonic_ns());
   samples_.erase(samples_.begin(), samples_.lower_bound(next_k_));  // nothing older is needed
   if (samples_.size() > 256) samples_.erase(samples_.begin());     // then lost_samples resolves it
   if (s.seq() < next_k_ || samples_.count(s.seq())) {
@@ -83,6 +86,12 @@ void ObserverNode::reset_for_run(unsigned run_id, RunEntry entry, dds::Timing ti
   }
   latest_sample_run_ = run_id;
   sample_run_seen_ = false;
+  run_samples_ = 0;  // joined: a live run, until stopped
+  if (timing == dds::Timing::Realtime) {
+    deadlines_.arm(sensor_reader_->info().deadline_ms, estimate_writer_.info().deadline_ms);
+  } else {
+    deadlines_.not_applicable();  // a lockstep step has no deadline
+  }
   next_k_ = entry == RunEntry::Prepared ? 0 : kUnaligned;
   u_prev_ = {0, 0};
   have_u_used_ = false;
@@ -107,6 +116,7 @@ void ObserverNode::drain_locked() {
       return;  // wait for command k
     }
     const aftc_msgs::SensorSample sample = s->second;
+    inputs_ns_ = dds::monotonic_ns();  // sample and command k are here: the estimate k+1 begins
     samples_.erase(samples_.begin(), std::next(s));
     if (c != commands_.end()) commands_.erase(commands_.begin(), std::next(c));
     next_k_ = sample.seq() + 1;
@@ -147,8 +157,11 @@ void ObserverNode::publish_estimate_locked(const aftc_msgs::SensorSample& sample
   estimate_.t_s(sample.t_s() + core_.sample_time_s());
   dds::to_message(out, estimate_);
   estimate_.detected(detected);
+  estimate_.inputs_ns(inputs_ns_);
   estimate_.stamp_ns(dds::monotonic_ns());
   estimate_writer_.write(estimate_);
+  deadlines_.output.arrived(estimate_.stamp_ns());
+  if (run_samples_ > 0 && sample.seq() + 1 >= run_samples_) deadlines_.disarm();  // the run's last sample
   last_sample_ns_ = dds::monotonic_ns();
   ++processed_;
   rate_.count();
@@ -190,8 +203,10 @@ bool ObserverNode::resolve_lost_samples_locked() {
 bool ObserverNode::on_run_control_locked(const aftc_msgs::RunControl& c) {
   const app::RunDecision d = app::decide_run_control(lifecycle_, c);
   if (d.refused) return false;  // it carries on as it was
+  if (d.stop) deadlines_.disarm();  // the samples end with the run: no deadline after it
   if (d.prepare) {
     reset_for_run(c.run_id(), RunEntry::Prepared, dds::timing_of(c.timing()));
+    run_samples_ = c.duration_s() > 0 ? static_cast<unsigned long long>(std::llround(c.duration_s() * config_.rate_hz)) : 0;
     spdlog::info("run {} '{}' prepared", c.run_id(), std::string(c.case_name()));
   }
   return true;  // a Stop changes nothing here: the observer acts only on samples
@@ -217,8 +232,7 @@ void ObserverNode::publish_health_locked() {
   app::report_run(lifecycle_, h);
   h.seq(next_k_);
   h.loop_rate_hz(rate_.close(now).value_or(0.0));
-  h.deadline_missed_reader(sensor_reader_->deadline_missed() + command_reader_->deadline_missed());
-  h.deadline_missed_writer(estimate_writer_.deadline_missed());
+  deadlines_.report(now, h);
   h.rejected_inputs(rejected_inputs_);
   h.late_commands(held_commands_);
   h.f_hat() = {estimate_.f_hat()[0], estimate_.f_hat()[1]};

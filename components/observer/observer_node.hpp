@@ -20,6 +20,7 @@
 #include "../common/plant_silence.hpp"
 #include "../common/rate_meter.hpp"
 #include "../common/run_lifecycle.hpp"
+#include "../common/stream_deadlines.hpp"
 #include "aftc/config/component_settings.hpp"
 #include "aftc/dds/health.hpp"
 #include "aftc/runtime/controller_core.hpp"
@@ -92,8 +93,11 @@ class ObserverNode {
   bool have_u_used_ = false;
   unsigned long long corrections_ = 0;  ///< steps corrected to the input the plant really applied
   aftc_msgs::FaultEstimate estimate_;
+  long long inputs_ns_ = 0;  ///< when the inputs of the estimate being computed were there
   unsigned long long processed_ = 0, held_commands_ = 0, rejected_inputs_ = 0, lost_samples_ = 0;
   app::RateMeter rate_;  ///< estimates per second (health loop_rate_hz)
+  app::StreamDeadlines deadlines_;     ///< samples in, estimates out (real-time runs)
+  unsigned long long run_samples_ = 0; ///< samples of the run prepared (0: until stopped)
 };
 
 }  // namespace aftc::observer

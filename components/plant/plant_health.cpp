@@ -49,16 +49,21 @@ void PlantNode::publish_health() {
   app::report_run(lifecycle_, h);
   h.seq(run_.k);
   h.loop_rate_hz(lifecycle_.running() ? measured_rate_hz_ : 0.0);
-  h.deadline_missed_reader(command_reader_->deadline_missed());
-  h.deadline_missed_writer(sensor_writer_.deadline_missed());
   h.late_commands(late_commands_);
   h.rejected_inputs(rejected_inputs_ + foreign_commands + clamped_commands_);
   h.late_samples(schedule_.late_publications());
   h.schedule_overruns(schedule_.overruns());
-  const auto lat = round_trip_us_.summary();
-  h.latency_p50_us(lat.p50);
-  h.latency_p99_us(lat.p99);
-  h.latency_max_us(lat.max);
+  {
+    // Deadline misses from the arrival stamps (stream_deadlines.hpp); the latency is the round
+    // trip, sample published -> command at the plant, of every command of the run.
+    std::lock_guard<std::mutex> lock(mutex_);
+    deadlines_.report(now, h);
+    const auto lat = round_trip_us_.summary();
+    h.latency_p50_us(lat.p50);
+    h.latency_p99_us(lat.p99);
+    h.latency_p999_us(lat.p999);
+    h.latency_max_us(lat.max);
+  }
   h.fault_commands_received(fault_commands_received_);
   if (run_.core) h.fault_n() = {run_.core->truth().fault_n[0], run_.core->truth().fault_n[1]};
   h.failed_run_id(failure_.run_id);

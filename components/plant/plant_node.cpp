@@ -62,44 +62,6 @@ PlantNode::~PlantNode() {
   run_reader_.reset();
 }
 
-bool PlantNode::accept_writer(const eprosima::fastrtps::rtps::InstanceHandle_t& writer) {
-  // One controller per vehicle: the plant follows the first command writer it hears and refuses
-  // any other while the first one is alive (silent for less than 0.5 s) — two command streams
-  // are never mixed. The refusal is counted and shown in the health.
-  std::lock_guard<std::mutex> lock(writer_mutex_);
-  const long long now = dds::monotonic_ns();
-  if (!controller_writer_set_ || now - controller_writer_seen_ns_ > 500000000LL) {
-    if (controller_writer_set_ && controller_writer_ != writer) spdlog::info("following a new controller");
-    controller_writer_ = writer;
-    controller_writer_set_ = true;
-  }
-  if (writer == controller_writer_) {
-    controller_writer_seen_ns_ = now;
-    return true;
-  }
-  if (foreign_commands_++ == 0) spdlog::warn("a second controller publishes commands for vehicle {}: refused", config_.vehicle_id);
-  foreign_command_ns_ = now;
-  return false;
-}
-
-void PlantNode::on_command(const aftc_msgs::ForceCommand& c) {
-  {
-    // Lockstep: step right here in the listener, the shortest path from command k to sample k+1.
-    std::lock_guard<std::mutex> step_lock(step_mutex_);
-    if (lifecycle_.running() && run_.core && lifecycle_.timing() == dds::Timing::Lockstep &&
-        c.run_id() == lifecycle_.run_id() && c.seq() == run_.k) {
-      advance_locked(&c);
-      if (lifecycle_.running()) publish_sample();
-      return;
-    }
-  }
-  std::lock_guard<std::mutex> lock(mutex_);
-  if (c.run_id() != commands_run_) return;
-  if (commands_.size() > 64) commands_.erase(commands_.begin());
-  commands_[c.seq()] = c;
-  cv_.notify_all();
-}
-
 void PlantNode::on_fault_command(const aftc_msgs::FaultCommand& c) {
   if (c.vehicle_id() != config_.vehicle_id) return;
   std::lock_guard<std::mutex> lock(mutex_);
@@ -118,6 +80,11 @@ void PlantNode::prepare(unsigned run_id, dds::Timing timing, double duration_s, 
     std::lock_guard<std::mutex> lock(mutex_);
     commands_run_ = run_id;
     commands_.clear();
+    round_trip_us_.reset();
+    late_seq_ = ~0ULL;
+    late_received_ns_ = 0;
+    arrivals_ = Arrivals{};
+    deadlines_.not_applicable();  // armed when a real-time run starts
   }
   run_.core = std::move(core);
   run_.road = std::move(new_road);
@@ -127,7 +94,6 @@ void PlantNode::prepare(unsigned run_id, dds::Timing timing, double duration_s, 
   lifecycle_.prepared(run_id, timing, dds::monotonic_ns());
   u_held_ = {0, 0};
   safe_state_.reset();
-  round_trip_us_.reset();
   spdlog::info("run {} '{}' prepared ({}, {} s, {} scheduled fault events)", run_id, name,
                timing == dds::Timing::Lockstep ? "lockstep" : "realtime", duration_s, faults.size());
 }
@@ -146,6 +112,15 @@ bool PlantNode::try_prepare(unsigned run_id, dds::Timing timing, double duration
 
 void PlantNode::start_run(long long now_ns) {
   lifecycle_.started();
+  lockstep_.store(lifecycle_.timing() == dds::Timing::Lockstep, std::memory_order_release);
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (lifecycle_.timing() == dds::Timing::Realtime) {
+      deadlines_.arm(command_reader_->info().deadline_ms, sensor_writer_.info().deadline_ms);
+    } else {
+      deadlines_.not_applicable();
+    }
+  }
   schedule_.start(run_.k, now_ns);
   rate_.restart(now_ns);
   publish_sample();
@@ -212,6 +187,7 @@ void PlantNode::on_run_control(const aftc_msgs::RunControl& c) {
     if (run_.core) spdlog::info("run {} stopped at sample {}", lifecycle_.run_id(), run_.k);
     run_.core.reset();
     lifecycle_.stopped();
+    end_monitoring();
     return;
   }
   // A run this plant cannot do is refused (health refused_run_id and refusal_reason), and the
@@ -235,23 +211,8 @@ void PlantNode::publish_sample() {
   sample_.u_applied_prev() = {u_held_[0], u_held_[1]};
   sample_.stamp_ns(dds::monotonic_ns());
   sensor_writer_.write(sample_);
-}
-
-bool PlantNode::wait_command(unsigned long long k, long long deadline_ns, aftc_msgs::ForceCommand& out) {
-  std::unique_lock<std::mutex> lock(mutex_);
-  while (true) {
-    auto it = commands_.find(k);
-    if (it != commands_.end()) {
-      out = it->second;
-      commands_.erase(commands_.begin(), std::next(it));
-      return true;
-    }
-    if (stop_->load() || run_inbox_ || !fault_inbox_.empty()) return false;
-    const long long now = dds::monotonic_ns();
-    if (deadline_ns > 0 && now >= deadline_ns) return false;
-    const long long wait_ns = deadline_ns > 0 ? deadline_ns - now : 20000000LL;
-    cv_.wait_for(lock, std::chrono::nanoseconds(wait_ns));
-  }
+  std::lock_guard<std::mutex> lock(mutex_);
+  deadlines_.output.arrived(sample_.stamp_ns());
 }
 
 void PlantNode::step_once_realtime() {
@@ -263,9 +224,9 @@ void PlantNode::step_once_realtime() {
     k = run_.k;
     budget_ns = schedule_.command_deadline_ns(k, sample_.stamp_ns());  // sample k: the last published
   }
-  aftc_msgs::ForceCommand cmd;
+  ArrivedCommand arrived;
   bool got = false;
-  while (!(got = wait_command(k, budget_ns, cmd)) && dds::monotonic_ns() < budget_ns && !stop_->load()) {
+  while (!(got = wait_command(k, budget_ns, arrived)) && dds::monotonic_ns() < budget_ns && !stop_->load()) {
     handle_controls();  // a control message woke us up
     std::lock_guard<std::mutex> step_lock(step_mutex_);
     if (!lifecycle_.running() || run_.k != k) return;
@@ -274,7 +235,8 @@ void PlantNode::step_once_realtime() {
   {
     std::lock_guard<std::mutex> step_lock(step_mutex_);
     if (!lifecycle_.running() || run_.k != k) return;
-    advance_locked(got ? &cmd : nullptr);
+    stamps_.deadline_ns = budget_ns;
+    advance_locked(take_command(k, got, arrived));
     if (!lifecycle_.running()) return;
     const unsigned long long overruns = schedule_.overruns();
     next_tick_ns = schedule_.publish_at_ns(run_.k, dds::monotonic_ns());
@@ -300,7 +262,6 @@ PlantNode::AppliedCommand PlantNode::applied_command(const aftc_msgs::ForceComma
       }
       a.u = received;
       status = SafeStateRule::Command::Valid;
-      round_trip_us_.record((dds::monotonic_ns() - sample_.stamp_ns()) * 1e-3);
     } else {
       ++rejected_inputs_;
       a.late = true;
@@ -329,7 +290,9 @@ void PlantNode::advance_locked(const aftc_msgs::ForceCommand* cmd) {
   const AppliedCommand a = applied_command(cmd);
   u_held_ = a.u;
   const double t0 = k * period_s_, t1 = (k + 1) * period_s_;
+  stamps_.start_ns = dds::monotonic_ns();
   const Status stepped = run_.core->step(a.u, t0, t1);
+  stamps_.end_ns = dds::monotonic_ns();
   if (!stepped) {
     // The run cannot go on: it ends, the actuators go to the safe state (zero force) and the
     // health says failed, with the reason and time, until the next run is prepared.
@@ -338,6 +301,7 @@ void PlantNode::advance_locked(const aftc_msgs::ForceCommand* cmd) {
                   stepped.reason, failure_.code, lifecycle_.run_id());
     u_held_ = {0.0, 0.0};
     lifecycle_.finished();
+    end_monitoring();
     return;
   }
   publish_truth(k, a, cmd);
@@ -347,6 +311,7 @@ void PlantNode::advance_locked(const aftc_msgs::ForceCommand* cmd) {
     spdlog::info("run {} '{}' finished: {} samples, {} late commands", lifecycle_.run_id(), run_.case_name, run_.k,
                  late_commands_);
     lifecycle_.finished();
+    end_monitoring();
   }
 }
 
@@ -361,6 +326,19 @@ void PlantNode::publish_truth(unsigned long long k, const AppliedCommand& a, con
   truth_.sample_stamp_ns(sample_.stamp_ns());  // sample k: the last one published
   if (cmd) dds::copy_command(*cmd, truth_);     // else the previous command's fields stay: it is the one held
   if (a.missing) dds::clear_controller_part(truth_);  // the safe state applies no controller part at all
+  if (!cmd) dds::clear_stage_stamps(truth_);          // no command of this step: no controller stages
+  truth_.command_received_ns(stamps_.received_ns);
+  truth_.command_deadline_ns(stamps_.deadline_ns);
+  truth_.late_command_received_ns(stamps_.late_prev_received_ns);
+  truth_.step_start_ns(stamps_.start_ns);
+  truth_.step_end_ns(stamps_.end_ns);
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    truth_.command_arrivals(arrivals_.count);
+    truth_.first_arrival_ns(arrivals_.first_ns);
+    truth_.last_arrival_ns(arrivals_.last_ns);
+    arrivals_ = Arrivals{};
+  }
   truth_writer_.write(truth_);
 }
 

@@ -30,6 +30,7 @@
 
 #include "../common/rate_meter.hpp"
 #include "../common/run_lifecycle.hpp"
+#include "../common/stream_deadlines.hpp"
 #include "aftc/config/component_settings.hpp"
 #include "aftc/dds/endpoint.hpp"
 #include "aftc/dds/health.hpp"
@@ -69,6 +70,18 @@ class PlantNode {
     std::unique_ptr<PlantCore> core;
     unsigned long long k = 0;
   };
+  /// A command as it reached the plant: when its listener had it (CLOCK_MONOTONIC ns).
+  struct ArrivedCommand {
+    aftc_msgs::ForceCommand command;
+    long long received_ns = 0;
+  };
+  /// The stage stamps of the step being made (truth k carries them; docs/timing.md).
+  struct StepStamps {
+    long long received_ns = 0;        ///< command k reached the plant (0: not within its budget)
+    long long deadline_ns = 0;        ///< realtime: the budget's end for command k (0: lockstep)
+    long long late_prev_received_ns = 0; ///< command k-1 came after its budget, at this time (0: on time or never)
+    long long start_ns = 0, end_ns = 0;  ///< the integration of step k
+  };
   /// The force applied over one step, and why.
   struct AppliedCommand {
     std::array<double, 2> u{};
@@ -77,6 +90,13 @@ class PlantNode {
   };
 
   void on_command(const aftc_msgs::ForceCommand& c);
+  /// Lockstep: command k steps the plant at once, in the listener. False: not a lockstep step.
+  bool step_lockstep(const aftc_msgs::ForceCommand& c, long long received_ns);
+  /// A command of the run reached the plant at `received_ns`: the deadline monitor, the round
+  /// trip (sample published -> command here), a late arrival. Needs mutex_.
+  void note_arrival_locked(const aftc_msgs::ForceCommand& c, long long received_ns);
+  /// The run stopped stepping: deadline monitoring ends with it. Needs step_mutex_.
+  void end_monitoring();
   bool accept_writer(const eprosima::fastrtps::rtps::InstanceHandle_t& writer);
   void on_fault_command(const aftc_msgs::FaultCommand& c);
   void handle_controls();
@@ -94,7 +114,9 @@ class PlantNode {
   void advance_locked(const aftc_msgs::ForceCommand* cmd);
   AppliedCommand applied_command(const aftc_msgs::ForceCommand* cmd);
   void publish_truth(unsigned long long k, const AppliedCommand& a, const aftc_msgs::ForceCommand* cmd);
-  bool wait_command(unsigned long long k, long long deadline_ns, aftc_msgs::ForceCommand& out);
+  bool wait_command(unsigned long long k, long long deadline_ns, ArrivedCommand& out);
+  /// Realtime: the command for step k as waited for (nullptr: late, the held one applies); sets stamps_.
+  const aftc_msgs::ForceCommand* take_command(unsigned long long k, bool got, const ArrivedCommand& arrived);
   void wait_for_controls();
   void publish_sample();
   void publish_health();
@@ -122,8 +144,20 @@ class PlantNode {
   // Sample/command buffers draw their nodes from this pool (guarded by mutex_, like them): after
   // the first periods every insert reuses a freed node, so the listeners do not allocate.
   std::pmr::unsynchronized_pool_resource pool_;
-  std::pmr::map<unsigned long long, aftc_msgs::ForceCommand> commands_{&pool_};  // by seq, run commands_run_ only
+  std::pmr::map<unsigned long long, ArrivedCommand> commands_{&pool_};  // by seq, run commands_run_ only
   unsigned commands_run_ = 0;
+  app::StreamDeadlines deadlines_;  ///< commands in, samples out (guarded by mutex_)
+  LatencyStats round_trip_us_;      ///< sample published -> command reached the plant, every command of the run (mutex_)
+  unsigned long long late_seq_ = ~0ULL;  ///< the last command that missed its budget (mutex_)
+  long long late_received_ns_ = 0;       ///< when it came after all (0: not yet)
+  StepStamps stamps_;                    ///< guarded by step_mutex_
+  std::atomic<bool> lockstep_{false};    ///< a lockstep run is stepping: the command listener steps it
+  /// Commands of the run that reached the plant since the last truth (mutex_): truth k carries them.
+  struct Arrivals {
+    unsigned long count = 0;
+    long long first_ns = 0, last_ns = 0;
+  };
+  Arrivals arrivals_;
   std::deque<aftc_msgs::FaultCommand> fault_inbox_;
   std::optional<aftc_msgs::RunControl> run_inbox_;
 
@@ -144,7 +178,6 @@ class PlantNode {
   std::array<double, 2> u_held_{0, 0};
   aftc_msgs::SensorSample sample_;
   aftc_msgs::PlantTruth truth_;
-  LatencyStats round_trip_us_;
   unsigned long long late_commands_ = 0, rejected_inputs_ = 0;
   unsigned long long clamped_commands_ = 0;  ///< commands beyond the command limit (clamped)
   SafeStateRule safe_state_;  ///< actuators at zero force while the controller is silent (safe_state.hpp)

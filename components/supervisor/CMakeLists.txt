@@ -1,2 +1,2 @@
-add_executable(aftc-supervisor main.cpp run.cpp launch.cpp supervisor.cpp)
+add_executable(aftc-supervisor main.cpp run.cpp launch.cpp stages.cpp supervisor.cpp)
 target_link_libraries(aftc-supervisor PRIVATE aftc_component)

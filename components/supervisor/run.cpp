@@ -15,6 +15,7 @@
 #include "aftc/dds/convert.hpp"
 #include "aftc/sim/run_report.hpp"
 #include "commands.hpp"
+#include "stages.hpp"
 #include "supervisor.hpp"
 
 namespace aftc::supervisor {
@@ -169,15 +170,34 @@ bool record_case(RunContext& ctx, const std::string& csv_path, unsigned run_id) 
   }
 }
 
+/// The deadline misses of a case: counted from the arrival stamps in a real-time run (each one
+/// an arrival gap longer than the deadline); a lockstep step has no deadline, so there they are
+/// not applicable.
+nlohmann::ordered_json deadline_entry(bool lockstep, const std::map<std::string, HealthEntry>& h) {
+  if (lockstep) return "not applicable (lockstep: a step has no real-time deadline)";
+  nlohmann::ordered_json out = {{"counted_from", "arrival stamps: gaps longer than the deadline"}};
+  for (const char* name : {"plant", "controller", "observer"}) {
+    if (!h.count(name)) continue;
+    const auto& m = h.at(name).msg;
+    if (!m.deadline_monitored()) {
+      out[name] = "not monitored";
+      continue;
+    }
+    out[name] = {{"reader", m.deadline_missed_reader()}, {"writer", m.deadline_missed_writer()},
+                 {"deadline_ms", m.deadline_ms()}, {"longest_gap_ms", m.longest_gap_ms()}};
+  }
+  return out;
+}
+
 /// The case's transport figures for report.json; the plant's own real-time misses (samples it
 /// published late, times it re-anchored its schedule) from its health at the end of the case.
-nlohmann::ordered_json transport_entry(const SimCase& c, const TransportStats& stats, double wall,
-                                       const std::map<std::string, HealthEntry>& h) {
+nlohmann::ordered_json transport_entry(const SimCase& c, const TransportStats& stats, double wall, bool lockstep,
+                                       const std::map<std::string, HealthEntry>& h, const StageReport& stages) {
   auto of = [&](const char* name, auto field) -> unsigned long long {
     return h.count(name) ? field(h.at(name).msg) : 0;
   };
   using Health = aftc_msgs::ComponentHealth;
-  return {{"case", c.name},
+  nlohmann::ordered_json e = {{"case", c.name},
           {"samples", stats.samples},
           {"missing_samples", stats.missing_truth},
           {"late_commands", stats.late_commands},
@@ -189,10 +209,10 @@ nlohmann::ordered_json transport_entry(const SimCase& c, const TransportStats& s
                                     {"p99", stats.sensor_to_command_us.p99},
                                     {"p999", stats.sensor_to_command_us.p999},
                                     {"max", stats.sensor_to_command_us.max}}},
-          {"deadline_missed", {{"plant_reader", of("plant", [](const Health& m) { return m.deadline_missed_reader(); })},
-                               {"plant_writer", of("plant", [](const Health& m) { return m.deadline_missed_writer(); })},
-                               {"controller_reader", of("controller", [](const Health& m) { return m.deadline_missed_reader(); })},
-                               {"observer_reader", of("observer", [](const Health& m) { return m.deadline_missed_reader(); })}}}};
+          {"deadline_missed", deadline_entry(lockstep, h)}};
+  const nlohmann::ordered_json stage_figures = to_json(stages);
+  for (const auto& [key, value] : stage_figures.items()) e[key] = value;
+  return e;
 }
 
 double seconds_since(std::chrono::steady_clock::time_point t) {
@@ -200,9 +220,10 @@ double seconds_since(std::chrono::steady_clock::time_point t) {
 }
 
 /// A recorded case: final CSV, transport figures, its line on stdout, report.json so far.
-void finish_case(RunContext& ctx, CaseResult result, const TransportStats& stats, double wall, const std::string& csv_path) {
+void finish_case(RunContext& ctx, CaseResult result, const TransportStats& stats, double wall, const std::string& csv_path,
+                 const StageReport& stages) {
   write_case_csv(csv_path, result.records);  // the final, complete file (atomic)
-  ctx.transport.push_back(transport_entry(result.sim_case, stats, wall, ctx.link.health()));
+  ctx.transport.push_back(transport_entry(result.sim_case, stats, wall, ctx.lockstep, ctx.link.health(), stages));
   std::printf("case %-16s %zu samples in %.2f s (%.0f steps/s), %zu late commands, latency p50 %.0f us p99 %.0f us\n",
               result.sim_case.name.c_str(), stats.samples, wall, stats.samples / std::max(1e-9, wall), stats.late_commands,
               stats.sensor_to_command_us.p50, stats.sensor_to_command_us.p99);
@@ -212,6 +233,26 @@ void finish_case(RunContext& ctx, CaseResult result, const TransportStats& stats
   auto partial = make_report(ctx.s, ctx.design, ctx.results, seconds_since(ctx.t_start));
   partial["transport"] = {{"timing", ctx.o.timing}, {"domain", ctx.o.common.domain}, {"cases", ctx.transport}};
   write_file_atomically(ctx.out_dir + "/report.json", partial.dump(2) + "\n");
+}
+
+/// Where a case that stopped delivering stands: the last truth's stage stamps (how far its
+/// step got) and each component's own count, so that a stall can be traced to its stage.
+void report_stall(const RunContext& ctx, const std::map<unsigned long long, aftc_msgs::PlantTruth>& truth, unsigned run_id) {
+  std::string where = "no truth sample recorded";
+  if (!truth.empty()) {
+    const aftc_msgs::PlantTruth& m = truth.rbegin()->second;
+    const long long t0 = m.sample_stamp_ns();
+    auto rel = [&](long long t) { return t > 0 ? std::to_string((t - t0) / 1000) + " us" : std::string("-"); };
+    where = "last truth " + std::to_string(m.seq()) + ": sample published +0, at the controller " +
+            rel(m.ctrl_sample_received_ns()) + ", estimate there " + rel(m.ctrl_estimate_received_ns()) +
+            ", command published " + rel(m.command_stamp_ns()) + ", at the plant " + rel(m.command_received_ns()) +
+            ", step done " + rel(m.step_end_ns());
+  }
+  std::string seqs;
+  for (const auto& [name, e] : ctx.link.health()) {
+    seqs += " " + name + " run " + std::to_string(e.msg.run_id()) + " seq " + std::to_string(e.msg.seq()) + ";";
+  }
+  std::fprintf(stderr, "aftc-supervisor: run %u stalled: %s; health:%s\n", run_id, where.c_str(), seqs.c_str());
 }
 
 /// Attempt `attempt` of case i: fault schedule, prepare, start, record. Returns -1 when the
@@ -235,6 +276,9 @@ int run_attempt(RunContext& ctx, std::size_t i, int attempt, bool& retry) {
   result.sim_case = c;
   result.records = to_records(truth, ctx.design.config.design.fault_gain_n, ctx.expected, stats);
   result.metrics = compute_case_metrics(result.records, ctx.s, c);
+  const StageReport stages = stage_report(truth, ctx.expected);
+  std::filesystem::create_directories(ctx.out_dir + "/stamps");
+  write_file_atomically(ctx.out_dir + "/stamps/" + c.name + ".csv", stamps_csv(truth));
   if (!complete) {
     if (const auto failure = plant_failure(ctx.link, run_id)) {
       // Deterministic: a lockstep run would fail again. The case carries the solver's code, as in aftc-sim.
@@ -242,11 +286,12 @@ int run_attempt(RunContext& ctx, std::size_t i, int attempt, bool& retry) {
                    std::string(failure->detail()).c_str());
       result.status = failure->failure_code() != 0 ? failure->failure_code() : kStatusIncomplete;
       ctx.rc = app::kExitFailure;
-      finish_case(ctx, std::move(result), stats, wall, csv_path);
+      finish_case(ctx, std::move(result), stats, wall, csv_path, stages);
       return -1;
     }
     std::fprintf(stderr, "aftc-supervisor: case %s incomplete: %zu of %zu samples recorded (run %u)\n",
                  c.name.c_str(), result.records.size(), ctx.expected, run_id);
+    report_stall(ctx, truth, run_id);
     // Lockstep is deterministic: a stalled case (no progress for 10 s) is run once more from
     // scratch with a new run id; the result is the same, and the retry is reported.
     if (ctx.lockstep && attempt == 0 && !app::stop_requested()) {
@@ -259,7 +304,7 @@ int run_attempt(RunContext& ctx, std::size_t i, int attempt, bool& retry) {
     result.status = kStatusIncomplete;
     ctx.rc = app::kExitFailure;
   }
-  finish_case(ctx, std::move(result), stats, wall, csv_path);
+  finish_case(ctx, std::move(result), stats, wall, csv_path, stages);
   return -1;
 }
 

@@ -244,8 +244,12 @@ std::string status_table(const SupervisorLink& link, double alive_s) {
     const double age = (now - it->second.received_ns) * 1e-9;
     const bool alive = link.alive(name, alive_s);
     char dl[32], lat[40];
-    std::snprintf(dl, sizeof dl, "%llu/%llu", static_cast<unsigned long long>(h.deadline_missed_reader()),
-                  static_cast<unsigned long long>(h.deadline_missed_writer()));
+    if (h.deadline_monitored()) {
+      std::snprintf(dl, sizeof dl, "%llu/%llu", static_cast<unsigned long long>(h.deadline_missed_reader()),
+                    static_cast<unsigned long long>(h.deadline_missed_writer()));
+    } else {
+      std::snprintf(dl, sizeof dl, "n/a");  // lockstep, or no run: no real-time deadline
+    }
     std::snprintf(lat, sizeof lat, "%.0f/%.0f", h.latency_p50_us(), h.latency_p99_us());
     std::snprintf(line, sizeof line, "%-11s %-5s %-16.16s %7d %-7s %-9s %8.1f %11s %7llu %6llu %17s  %s%s\n", name.c_str(),
                   alive ? "yes" : "NO", std::string(h.host()).c_str(), h.pid(), h.security_subject().size() == 0 ? "no" : "yes",
@@ -304,14 +308,18 @@ nlohmann::ordered_json status_json(const SupervisorLink& link, double alive_s) {
         {"run_id", h.run_id()},
         {"seq", h.seq()},
         {"loop_rate_hz", h.loop_rate_hz()},
+        {"deadline_monitored", h.deadline_monitored()},
         {"deadline_missed_reader", h.deadline_missed_reader()},
         {"deadline_missed_writer", h.deadline_missed_writer()},
+        {"deadline_ms", h.deadline_ms()},
+        {"longest_gap_ms", h.longest_gap_ms()},
         {"late_commands", h.late_commands()},
         {"rejected_inputs", h.rejected_inputs()},
         {"callback_errors", h.callback_errors()},
         {"late_samples", h.late_samples()},
         {"schedule_overruns", h.schedule_overruns()},
-        {"latency_us", {{"p50", h.latency_p50_us()}, {"p99", h.latency_p99_us()}, {"max", h.latency_max_us()}}},
+        {"latency_us", {{"p50", h.latency_p50_us()}, {"p99", h.latency_p99_us()}, {"p999", h.latency_p999_us()},
+                        {"max", h.latency_max_us()}}},
         {"fault_commands_received", h.fault_commands_received()},
         {"last_fault_command", {{"id", std::string(h.last_fault_command_id())},
                                 {"accepted", h.last_fault_command_accepted()},

@@ -90,6 +90,19 @@ void copy_command(const aftc_msgs::ForceCommand& c, aftc_msgs::PlantTruth& m) {
   m.isolated_since_s() = c.isolated_since_s();
   m.reconfigured() = c.reconfigured();
   m.command_seen() = c.command_seen();
+  m.command_stamp_ns(c.stamp_ns());
+  m.ctrl_sample_received_ns(c.sample_received_ns());
+  m.ctrl_estimate_received_ns(c.estimate_received_ns());
+  m.estimate_stamp_ns(c.estimate_stamp_ns());
+  m.estimate_inputs_ns(c.estimate_inputs_ns());
+}
+
+void clear_stage_stamps(aftc_msgs::PlantTruth& m) {
+  m.command_stamp_ns(0);
+  m.ctrl_sample_received_ns(0);
+  m.ctrl_estimate_received_ns(0);
+  m.estimate_stamp_ns(0);
+  m.estimate_inputs_ns(0);
 }
 
 void clear_controller_part(aftc_msgs::PlantTruth& m) {

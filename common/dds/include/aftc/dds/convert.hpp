@@ -32,8 +32,11 @@ void to_message(const PlantTruth& truth, aftc_msgs::PlantTruth& m);
 /// Back: the core's truth of a truth message (t = t_s; wheel_lifted is not carried: false).
 PlantTruth to_core(const aftc_msgs::PlantTruth& m);
 /// The command a truth sample applied, as the controller sent it: uN, uC, f_hat_used,
-/// fault_detected, compensation_on, estimate_valid, estimate_seq, command_latency_ns.
+/// fault_detected, compensation_on, estimate_valid, estimate_seq, command_latency_ns, and the
+/// controller's and observer's stage stamps.
 void copy_command(const aftc_msgs::ForceCommand& c, aftc_msgs::PlantTruth& m);
+/// No command for this step: the controller's and observer's stage stamps are zero.
+void clear_stage_stamps(aftc_msgs::PlantTruth& m);
 /// The safe state applies no controller part: uN = uC = 0, compensation off.
 void clear_controller_part(aftc_msgs::PlantTruth& m);
 

@@ -1,0 +1,110 @@
+// aftc-plant: the commands as they reach the plant — one controller per vehicle, the lockstep
+// step in the listener, the real-time wait with its budget, and the arrival stamps that the
+// round trip, the late commands and the deadline monitoring are counted from.
+#include <chrono>
+#include <spdlog/spdlog.h>
+
+#include "plant_node.hpp"
+
+namespace aftc::plant {
+
+bool PlantNode::accept_writer(const eprosima::fastrtps::rtps::InstanceHandle_t& writer) {
+  // One controller per vehicle: the plant follows the first command writer it hears and refuses
+  // any other while the first one is alive (silent for less than 0.5 s) — two command streams
+  // are never mixed. The refusal is counted and shown in the health.
+  std::lock_guard<std::mutex> lock(writer_mutex_);
+  const long long now = dds::monotonic_ns();
+  if (!controller_writer_set_ || now - controller_writer_seen_ns_ > 500000000LL) {
+    if (controller_writer_set_ && controller_writer_ != writer) spdlog::info("following a new controller");
+    controller_writer_ = writer;
+    controller_writer_set_ = true;
+  }
+  if (writer == controller_writer_) {
+    controller_writer_seen_ns_ = now;
+    return true;
+  }
+  if (foreign_commands_++ == 0) spdlog::warn("a second controller publishes commands for vehicle {}: refused", config_.vehicle_id);
+  foreign_command_ns_ = now;
+  return false;
+}
+
+void PlantNode::on_command(const aftc_msgs::ForceCommand& c) {
+  // Lockstep: the listener steps the plant. Real time: it never waits for the plant's step (only
+  // for the inbox lock), and stamps the arrival under that lock, the one the plant's wait checks
+  // the budget under: a command stamped within its budget is always found within it.
+  if (lockstep_.load(std::memory_order_acquire) && step_lockstep(c, dds::monotonic_ns())) return;
+  std::lock_guard<std::mutex> lock(mutex_);
+  const long long received = dds::monotonic_ns();
+  if (c.run_id() != commands_run_) return;
+  note_arrival_locked(c, received);
+  if (commands_.size() > 64) commands_.erase(commands_.begin());
+  commands_[c.seq()] = ArrivedCommand{c, received};
+  cv_.notify_all();
+}
+
+bool PlantNode::step_lockstep(const aftc_msgs::ForceCommand& c, long long received_ns) {
+  // Lockstep: step right here in the listener, the shortest path from command k to sample k+1.
+  std::lock_guard<std::mutex> step_lock(step_mutex_);
+  if (!(lifecycle_.running() && run_.core && lifecycle_.timing() == dds::Timing::Lockstep &&
+        c.run_id() == lifecycle_.run_id() && c.seq() == run_.k)) {
+    return false;
+  }
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    note_arrival_locked(c, received_ns);
+  }
+  stamps_ = StepStamps{received_ns, 0, 0, 0, 0};
+  advance_locked(&c);
+  if (lifecycle_.running()) publish_sample();
+  return true;
+}
+
+void PlantNode::note_arrival_locked(const aftc_msgs::ForceCommand& c, long long received_ns) {
+  deadlines_.input.arrived(received_ns);
+  ++arrivals_.count;
+  if (arrivals_.first_ns == 0) arrivals_.first_ns = received_ns;
+  arrivals_.last_ns = received_ns;
+  if (c.sample_stamp_ns() > 0) round_trip_us_.record((received_ns - c.sample_stamp_ns()) * 1e-3);
+  if (c.seq() == late_seq_ && late_received_ns_ == 0) late_received_ns_ = received_ns;
+}
+
+void PlantNode::end_monitoring() {
+  lockstep_.store(false, std::memory_order_release);
+  std::lock_guard<std::mutex> lock(mutex_);
+  deadlines_.disarm();
+}
+
+bool PlantNode::wait_command(unsigned long long k, long long deadline_ns, ArrivedCommand& out) {
+  std::unique_lock<std::mutex> lock(mutex_);
+  while (true) {
+    auto it = commands_.find(k);
+    if (it != commands_.end()) {
+      out = it->second;
+      commands_.erase(commands_.begin(), std::next(it));
+      return true;
+    }
+    if (stop_->load() || run_inbox_ || !fault_inbox_.empty()) return false;
+    const long long now = dds::monotonic_ns();
+    if (deadline_ns > 0 && now >= deadline_ns) return false;
+    const long long wait_ns = deadline_ns > 0 ? deadline_ns - now : 20000000LL;
+    cv_.wait_for(lock, std::chrono::nanoseconds(wait_ns));
+  }
+}
+
+const aftc_msgs::ForceCommand* PlantNode::take_command(unsigned long long k, bool got, const ArrivedCommand& arrived) {
+  // Late means: not at the plant by the end of its budget, by the listener's arrival stamp (a
+  // command that came in time is applied even if the plant's own thread woke up late; one that
+  // came after the budget is not, even if the plant had not got round to looking yet). So the
+  // late commands are exactly the round trips longer than the budget (docs/timing.md).
+  const bool on_time = got && arrived.received_ns <= stamps_.deadline_ns;
+  std::lock_guard<std::mutex> lock(mutex_);
+  stamps_.received_ns = on_time ? arrived.received_ns : 0;
+  stamps_.late_prev_received_ns = k > 0 && late_seq_ == k - 1 ? late_received_ns_ : 0;
+  if (!on_time) {
+    late_seq_ = k;
+    late_received_ns_ = got ? arrived.received_ns : 0;  // else the listener stamps it if it comes
+  }
+  return on_time ? &arrived.command : nullptr;
+}
+
+}  // namespace aftc::plant

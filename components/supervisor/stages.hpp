@@ -1,0 +1,55 @@
+// aftc-supervisor: where a step's time goes, from the stage stamps a recording carries
+// (PlantTruth, idl/aftc.idl; docs/timing.md). Pure: no DDS, no clock.
+//
+// Per step k (CLOCK_MONOTONIC of one host, so only between components on the same host):
+//   sample_to_controller    plant published sample k        -> the controller's listener had it
+//   estimate_wait           the controller had sample k     -> it had estimate k too (lockstep waits for it)
+//   controller_compute      it had both                     -> it published command k
+//   command_to_plant        the controller published        -> the plant's listener had command k
+//   plant_wakeup            the plant's listener had it     -> the plant began integrating step k
+//   plant_integrate         the plant integrated step k (CVODE)
+//   plant_publish           integration done                -> sample k+1 published (truth k on the way; lockstep)
+//   step                    sample k published              -> sample k+1 published (lockstep)
+//   observer_compute        the observer had sample and command k-1 -> it published estimate k
+//   estimate_to_controller  the observer published estimate k -> the controller's listener had it
+//   round_trip              sample k published              -> command k at the plant (every command that came,
+//                                                              late ones too)
+//   round_trip_applied      sample k published              -> the plant began the step with command k
+#pragma once
+
+#include <map>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "aftc/dds/topics.hpp"
+
+namespace aftc::supervisor {
+
+/// Percentiles of one stage [us].
+struct StageSummary {
+  std::size_t count = 0;
+  double mean = 0, p50 = 0, p99 = 0, p999 = 0, max = 0;
+};
+
+/// The stages of a recorded case, and how its late commands compare with its round trips.
+struct StageReport {
+  std::map<std::string, StageSummary> stages;  ///< by the names above (a stage never stamped is absent)
+  std::size_t commands_late = 0;         ///< truth: the plant held the previous command
+  std::size_t round_trips_over_budget = 0; ///< realtime: commands that came after their budget's end, or never
+  std::size_t commands_never_arrived = 0;  ///< realtime: late commands the plant never saw at all
+};
+
+StageSummary summarize(std::vector<double> values_us);
+
+/// The stages of the truth samples 0..expected-1 (missing ones skipped).
+StageReport stage_report(const std::map<unsigned long long, aftc_msgs::PlantTruth>& truth, std::size_t expected);
+
+/// The stage stamps of every recorded step, one line per truth sample (header first): the
+/// recording the figures above are computed from, for checks and analysis (docs/timing.md).
+std::string stamps_csv(const std::map<unsigned long long, aftc_msgs::PlantTruth>& truth);
+
+/// {"stage": {"count", "mean", "p50", "p99", "p999", "max"}, ...} [us] with the late-command check.
+nlohmann::ordered_json to_json(const StageReport& r);
+
+}  // namespace aftc::supervisor
