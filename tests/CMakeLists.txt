@@ -118,6 +118,12 @@ if(AFTC_HAVE_CYCLONE)
   set_tests_properties(dds.cyclone_controller_own_controller PROPERTIES LABELS "multiprocess;interop" TIMEOUT 300)
 endif()
 
+# Timing: deadline monitoring cross-checked against the recorded stamps, two vehicles on one
+# domain (domains 190-199).
+add_test(NAME dds.deadline_crosscheck COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dds/test_deadline_crosscheck.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 190)
+add_test(NAME dds.fleet COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dds/test_fleet.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 191)
+set_tests_properties(dds.deadline_crosscheck dds.fleet PROPERTIES LABELS multiprocess TIMEOUT 300)
+
 # Several hosts and DDS Security: domains 100-129.
 add_test(NAME dds.security COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dds/test_security.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 100)
 set_tests_properties(dds.security PROPERTIES LABELS "multiprocess;security" TIMEOUT 300)

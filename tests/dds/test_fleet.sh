@@ -1,0 +1,64 @@
+#!/usr/bin/env bash
+# Two vehicles on one domain at the same time, no crosstalk: vehicle 1 runs the paper bump study
+# and vehicle 2 the random-road study with another seed (so that a sample, command or estimate
+# of the other vehicle taken by mistake would show), each with its own plant, observer,
+# controller and supervisor, both lockstep runs at once. Each report and recording equals its
+# own aftc-sim run bit for bit; each vehicle's components saw only their own vehicle.
+source "$(dirname "$0")/lib.sh"
+sed -e 's/^duration_s: 10$/duration_s: 6/' -e "s|^vehicle: \.\./config/|vehicle: $SRC/deploy/config/|" \
+  "$SRC/deploy/scenarios/paper-bump.yaml" > "$WORK/v1.yaml"
+sed -e 's/^duration_s: 10$/duration_s: 6/' -e 's/^seed: 1$/seed: 7/' -e "s|^vehicle: \.\./config/|vehicle: $SRC/deploy/config/|" \
+  "$SRC/deploy/scenarios/paper-random.yaml" > "$WORK/v2.yaml"
+grep -q '^seed: 7$' "$WORK/v2.yaml" && grep -q '^duration_s: 6$' "$WORK/v1.yaml" || fail "could not write the scenarios"
+for v in 1 2; do
+  for c in observer controller plant; do
+    "$BIN/$c/aftc-$c" "${COMMON[@]}" --vehicle-id "$v" --scenario "$WORK/v$v.yaml" --gains "$WORK/gains.yaml" \
+      > "$WORK/$c$v.log" 2>&1 &
+    PIDS+=($!)
+  done
+done
+sups=()
+for v in 1 2; do
+  "$BIN/supervisor/aftc-supervisor" "${COMMON[@]}" --vehicle-id "$v" --gains "$WORK/gains.yaml" --wait 30 \
+    run "$WORK/v$v.yaml" --out "$WORK/dds$v" > "$WORK/supervisor$v.log" 2>&1 &
+  sups+=($!); PIDS+=($!)
+done
+for v in 1 2; do wait "${sups[$((v - 1))]}" || { cat "$WORK/supervisor$v.log"; fail "vehicle $v: supervisor run failed"; }; done
+# Both ran at the same time: their first cases overlap in wall time.
+/usr/bin/python3 - "$WORK/dds1/stamps" "$WORK/dds2/stamps" <<'PY' || fail "the two vehicles did not run at the same time"
+import csv, glob, sys
+def span(d):
+    t = [int(r["sample_stamp_ns"]) for f in glob.glob(d + "/*.csv") for r in csv.DictReader(open(f))]
+    return min(t), max(t)
+(a0, a1), (b0, b1) = span(sys.argv[1]), span(sys.argv[2])
+overlap = min(a1, b1) - max(a0, b0)
+print(f"vehicles ran {overlap * 1e-9:.1f} s at the same time")
+sys.exit(0 if overlap > 1e9 else 1)
+PY
+for v in 1 2; do
+  "$BIN/sim/aftc-sim" --scenario "$WORK/v$v.yaml" --gains "$WORK/gains.yaml" --out "$WORK/sim$v" > /dev/null
+  /usr/bin/python3 "$SRC/tests/dds/compare_reports.py" "$WORK/sim$v/report.json" "$WORK/dds$v/report.json" 0 \
+    || fail "vehicle $v: the report differs from its aftc-sim run"
+  n=0
+  for f in "$WORK/sim$v"/*.csv; do
+    c="$(basename "$f")"; n=$((n + 1))
+    cmp -s <(sed 's/,[^,]*$//' "$WORK/dds$v/$c") <(sed 's/,[^,]*$//' "$f") || fail "vehicle $v: $c differs from aftc-sim's"
+  done
+  [ "$n" -eq 6 ] || fail "vehicle $v: $n cases instead of 6"
+  # No component took the other vehicle's input for its own: nothing rejected (a duplicated or
+  # out-of-order sample, a second controller), and each shows its own vehicle's last run.
+  supervisor --vehicle-id "$v" --wait 5 status --json > "$WORK/status$v.json" || fail "vehicle $v: status failed"
+  /usr/bin/python3 - "$WORK/status$v.json" "$v" <<'PY' || fail "vehicle $v: a component saw foreign input"
+import json, sys
+j = json.load(open(sys.argv[1]))
+assert j["vehicle_id"] == int(sys.argv[2]), j["vehicle_id"]
+for name in ("plant", "observer", "controller"):
+    c = j["components"][name]
+    assert c["rejected_inputs"] == 0, (name, c["rejected_inputs"], c["detail"])
+PY
+done
+# The two studies really differ (crosstalk would not go unnoticed).
+for f in "$WORK"/sim1/*.csv; do
+  cmp -s "$f" "$WORK/sim2/$(basename "$f")" && fail "the two vehicles' case $(basename "$f") is the same"
+done
+echo "two vehicles on one domain: each equals its own aftc-sim run bit for bit"
