@@ -54,8 +54,13 @@ bool PlantNode::step_lockstep(const aftc_msgs::ForceCommand& c, long long receiv
     note_arrival_locked(c, received_ns);
   }
   stamps_ = StepStamps{received_ns, 0, 0, 0, 0};
-  advance_locked(&c);
-  if (lifecycle_.running()) publish_sample();
+  // Sample k+1 before truth k: the truth goes to the recorder only, the sample is on the loop's
+  // critical path.
+  if (advance_locked(&c, false)) {
+    const aftc_msgs::SensorSample sample_k = sample_;
+    if (lifecycle_.running()) publish_sample();
+    publish_truth(pending_truth_.k, pending_truth_.applied, &c, sample_k);
+  }
   return true;
 }
 

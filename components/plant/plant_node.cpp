@@ -285,7 +285,7 @@ PlantNode::AppliedCommand PlantNode::applied_command(const aftc_msgs::ForceComma
   return a;
 }
 
-void PlantNode::advance_locked(const aftc_msgs::ForceCommand* cmd) {
+bool PlantNode::advance_locked(const aftc_msgs::ForceCommand* cmd, bool truth_now) {
   const unsigned long long k = run_.k;
   const AppliedCommand a = applied_command(cmd);
   u_held_ = a.u;
@@ -302,9 +302,10 @@ void PlantNode::advance_locked(const aftc_msgs::ForceCommand* cmd) {
     u_held_ = {0.0, 0.0};
     lifecycle_.finished();
     end_monitoring();
-    return;
+    return false;
   }
-  publish_truth(k, a, cmd);
+  if (truth_now) publish_truth(k, a, cmd, sample_);  // sample k: the last one published
+  pending_truth_ = PendingTruth{k, a};
   run_.k = k + 1;
   rate_.count();
   if (run_.duration_s > 0 && run_.k * period_s_ >= run_.duration_s - 1e-12) {
@@ -313,17 +314,19 @@ void PlantNode::advance_locked(const aftc_msgs::ForceCommand* cmd) {
     lifecycle_.finished();
     end_monitoring();
   }
+  return true;
 }
 
-void PlantNode::publish_truth(unsigned long long k, const AppliedCommand& a, const aftc_msgs::ForceCommand* cmd) {
+void PlantNode::publish_truth(unsigned long long k, const AppliedCommand& a, const aftc_msgs::ForceCommand* cmd,
+                              const aftc_msgs::SensorSample& sample_k) {
   dds::to_message(run_.core->truth(), truth_);
   truth_.run_id(lifecycle_.run_id());
   truth_.seq(k);
   truth_.t_s(k * period_s_);
-  truth_.y() = sample_.y();
+  truth_.y() = sample_k.y();
   truth_.command_late(a.late);
   truth_.command_missing(a.missing);
-  truth_.sample_stamp_ns(sample_.stamp_ns());  // sample k: the last one published
+  truth_.sample_stamp_ns(sample_k.stamp_ns());
   if (cmd) dds::copy_command(*cmd, truth_);     // else the previous command's fields stay: it is the one held
   if (a.missing) dds::clear_controller_part(truth_);  // the safe state applies no controller part at all
   if (!cmd) dds::clear_stage_stamps(truth_);          // no command of this step: no controller stages

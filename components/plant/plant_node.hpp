@@ -110,10 +110,14 @@ class PlantNode {
   bool realtime_running();
   void step_once_realtime();
   /// One plant step with command k (nullptr: none came, the held one applies); publishes
-  /// truth k. Needs step_mutex_.
-  void advance_locked(const aftc_msgs::ForceCommand* cmd);
+  /// truth k unless `truth_now` is false (then the caller publishes pending_truth_ after the next
+  /// sample: lockstep, the sample first on the critical path). False: the integration failed.
+  /// Needs step_mutex_.
+  bool advance_locked(const aftc_msgs::ForceCommand* cmd, bool truth_now = true);
   AppliedCommand applied_command(const aftc_msgs::ForceCommand* cmd);
-  void publish_truth(unsigned long long k, const AppliedCommand& a, const aftc_msgs::ForceCommand* cmd);
+  /// Truth k: step k made with `a` (command `cmd`), sample k as published.
+  void publish_truth(unsigned long long k, const AppliedCommand& a, const aftc_msgs::ForceCommand* cmd,
+                     const aftc_msgs::SensorSample& sample_k);
   bool wait_command(unsigned long long k, long long deadline_ns, ArrivedCommand& out);
   /// Realtime: the command for step k as waited for (nullptr: late, the held one applies); sets stamps_.
   const aftc_msgs::ForceCommand* take_command(unsigned long long k, bool got, const ArrivedCommand& arrived);
@@ -151,6 +155,11 @@ class PlantNode {
   unsigned long long late_seq_ = ~0ULL;  ///< the last command that missed its budget (mutex_)
   long long late_received_ns_ = 0;       ///< when it came after all (0: not yet)
   StepStamps stamps_;                    ///< guarded by step_mutex_
+  struct PendingTruth {
+    unsigned long long k = 0;
+    AppliedCommand applied;
+  };
+  PendingTruth pending_truth_;           ///< the step just made (step_mutex_)
   std::atomic<bool> lockstep_{false};    ///< a lockstep run is stepping: the command listener steps it
   /// Commands of the run that reached the plant since the last truth (mutex_): truth k carries them.
   struct Arrivals {

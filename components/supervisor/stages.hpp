@@ -8,7 +8,7 @@
 //   command_to_plant        the controller published        -> the plant's listener had command k
 //   plant_wakeup            the plant's listener had it     -> the plant began integrating step k
 //   plant_integrate         the plant integrated step k (CVODE)
-//   plant_publish           integration done                -> sample k+1 published (truth k on the way; lockstep)
+//   plant_publish           integration done                -> sample k+1 stamped (lockstep; truth k follows it)
 //   step                    sample k published              -> sample k+1 published (lockstep)
 //   observer_compute        the observer had sample and command k-1 -> it published estimate k
 //   estimate_to_controller  the observer published estimate k -> the controller's listener had it
