@@ -15,6 +15,7 @@ pids=()
 cleanup() { for p in "${pids[@]:-}"; do kill -TERM "$p" 2>/dev/null || true; done; wait 2>/dev/null || true; rm -rf "$work"; }
 trap cleanup EXIT
 out="$here/bench/RESULTS.md"
+source "$here/bench/bench_lib.sh"
 "$bin/design/aftc-design" --out "$work/gains.yaml" > /dev/null
 
 start_components() {  # scenario rate [extra options]
@@ -63,15 +64,7 @@ stop_components() { for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null || tru
 for sched in normal fifo; do
 for rate in 1000 2000 5000; do
   extra=(); [ "$sched" = fifo ] && extra=(--rt-priority 50)
-  cat > "$work/rt$rate.yaml" <<YAML
-name: bench-realtime-$rate
-vehicle: $here/deploy/config/vehicle.yaml
-duration_s: 10
-rate_hz: $rate
-record_rate_hz: $rate
-road: {type: random, speed_kmh: 20, iso_class: C}
-cases: [{name: II_rt, controller: II, fault: false}]
-YAML
+  random_road_scenario "$work/rt$rate.yaml" "bench-realtime-$rate" "$rate" 10
   start_components "$work/rt$rate.yaml" "$rate" "${extra[@]}"
   "$bin/supervisor/aftc-supervisor" --domain "$domain" --rate "$rate" --gains "$work/gains.yaml" --log-level warn --wait 60 \
     run "$work/rt$rate.yaml" --timing realtime --out "$work/rt$rate" > "$work/rt$rate.log" 2>&1 || true
@@ -83,7 +76,7 @@ n = max(1, t["samples"])
 sched = "normal" if sys.argv[3] == "normal" else "SCHED_FIFO 50"
 print(f"| {int(sys.argv[2])/1000:g} kHz | {sched} | {t['samples']} | {t['steps_per_s'] / int(sys.argv[2]):.2f} | {t['late_commands']} ({100*t['late_commands']/n:.2f}%) | "
       f"{t['plant_late_samples']} ({100*t['plant_late_samples']/(10*int(sys.argv[2])):.2f}%) / {t['plant_schedule_overruns']} | "
-      f"{l['p50']:.0f} us | {l['p99']:.0f} us | {l['p999']:.0f} us | {l['max']:.0f} us | {t['deadline_missed']['plant_reader']} |")
+      f"{l['p50']:.0f} us | {l['p99']:.0f} us | {l['p999']:.0f} us | {l['max']:.0f} us | {t['deadline_missed']['plant']['reader']} |")
 PY
   rm -rf "$work/rt$rate"
 done
@@ -126,13 +119,17 @@ cat >> "$out.tmp" <<'TXT'
   (command k -> plant, sample k+1 -> controller; the observer's estimate travels in parallel),
   about 140 us each way with four processes on two cores. The single-process reference run does
   the same work at about 90x real time.
-- Deadline-miss counters of Fast DDS 2.9.1 are not reliable under load (occasional bursts of
-  counted misses while data flows, seen in the live demo); aftc's liveness decisions use the age
-  of the last health message instead.
+- Deadline misses are counted from the arrival stamps (gaps between commands at the plant longer
+  than the deadline, docs/timing.md), not by Fast DDS 2.9.1's counter, which is not reliable
+  under load; in lockstep they are not applicable. The round trip (sample published -> command at
+  the plant) and where a lockstep step's time goes: the sections of bench/timing_benchmarks.sh.
 TXT
-# keep the section of bench/run_multihost_benchmarks.sh (it needs root and runs separately)
-if [ -f "$out" ] && grep -q '<!-- multihost:begin' "$out"; then
-  { echo; sed -n '/<!-- multihost:begin/,/<!-- multihost:end -->/p' "$out"; } >> "$out.tmp"
+# keep the sections of the scripts that run separately: bench/run_multihost_benchmarks.sh (it
+# needs root), bench/timing_benchmarks.sh and bench/fleet_benchmarks.sh (any layout)
+if [ -f "$out" ]; then
+  for name in $(grep -o '<!-- [a-z-]*:begin' "$out" | sed 's/<!-- \(.*\):begin/\1/'); do
+    { echo; sed -n "/<!-- $name:begin/,/<!-- $name:end -->/p" "$out"; } >> "$out.tmp"
+  done
 fi
 mv "$out.tmp" "$out"
 cat "$out"

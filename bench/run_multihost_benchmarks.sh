@@ -25,15 +25,8 @@ netns_setup 3
 "$here/deploy/security/make_security.sh" --topic-prefix '*' --domains "$domain-$((domain + 10))" "$work/sec" > /dev/null
 "$here/deploy/qos/make_profile.py" multicast -o "$work/multicast.xml"
 "$here/deploy/qos/make_profile.py" unicast-peers --peers "$(host_addr 1),$(host_addr 2),$(host_addr 3)" -o "$work/peers.xml"
-cat > "$work/rt.yaml" <<YAML
-name: bench-realtime-1000
-vehicle: $here/deploy/config/vehicle.yaml
-duration_s: 10
-rate_hz: 1000
-record_rate_hz: 1000
-road: {type: random, speed_kmh: 20, iso_class: C}
-cases: [{name: II_rt, controller: II, fault: false}]
-YAML
+source "$here/bench/bench_lib.sh"
+random_road_scenario "$work/rt.yaml" bench-realtime-1000 1000 10
 
 # measure LABEL TIMING SCENARIO SPREAD(yes|no) OPTIONS...: one run, one table row
 measure() {

@@ -1,0 +1,59 @@
+#!/usr/bin/env bash
+# Several vehicles on one domain (vehicle ids 1..N, one loop each): the scaling table for
+# N = 1, 2, 4, 8 in lockstep and real time — steps/s per vehicle, late commands, CPU per vehicle.
+# Not a test (numbers, not pass/fail); writes the fleet section of bench/RESULTS.md.
+# Usage: bench/fleet_benchmarks.sh [--layout separate|ecu|single] [--sizes "1 2 4 8"] [build-dir]
+# (about 4 minutes with the defaults)
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+layout=separate; sizes="1 2 4 8"; build="$here/build"
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --layout) layout="$2"; shift 2 ;;
+    --sizes) sizes="$2"; shift 2 ;;
+    *) build="$1"; shift ;;
+  esac
+done
+bin="$build/components"
+work="$(mktemp -d)"
+domain=193
+pids=(); declare -A vehicle_pids=()
+source "$here/bench/bench_lib.sh"
+cleanup() { stop_all; rm -rf "$work"; }
+trap cleanup EXIT
+results="$here/bench/RESULTS.md"
+suffix=""; [ "$layout" = separate ] || suffix="-$layout"
+"$bin/design/aftc-design" --out "$work/gains.yaml" > /dev/null
+random_road_scenario "$work/fleet.yaml" bench-fleet 1000 5
+rows="$work/fleet.rows"; : > "$rows"
+tck=$(getconf CLK_TCK)
+load_before="$(cut -d' ' -f1-3 /proc/loadavg)"
+for timing in lockstep realtime; do
+  for n in $sizes; do
+    vehicle_pids=()
+    for v in $(seq "$n"); do start_vehicle "$layout" "$v" "$work/fleet.yaml" 1000; done
+    # every vehicle's components up before the clock starts
+    for v in $(seq "$n"); do
+      "$bin/supervisor/aftc-supervisor" --domain "$domain" --vehicle-id "$v" --log-level warn --wait 60 status > /dev/null 2>&1 || true
+    done
+    declare -A before=()
+    for v in $(seq "$n"); do before[$v]=$(cpu_ticks ${vehicle_pids[$v]}); done
+    t0=$(date +%s.%N)
+    sups=()
+    for v in $(seq "$n"); do
+      "$bin/supervisor/aftc-supervisor" --domain "$domain" --vehicle-id "$v" --gains "$work/gains.yaml" --log-level warn \
+        --wait 60 run "$work/fleet.yaml" --timing "$timing" --out "$work/r$n-$v" > "$work/sup$n-$v.log" 2>&1 &
+      sups+=($!)
+    done
+    for p in "${sups[@]}"; do wait "$p" || true; done
+    t1=$(date +%s.%N)
+    cpu=""
+    for v in $(seq "$n"); do cpu+="$(( $(cpu_ticks ${vehicle_pids[$v]}) - ${before[$v]} )) "; done
+    stop_all
+    reports=(); for v in $(seq "$n"); do reports+=("$work/r$n-$v/report.json"); done
+    /usr/bin/python3 "$here/bench/fleet_table.py" row "$timing" "$n" "$t0" "$t1" "$tck" "$cpu" "${reports[@]}" >> "$rows"
+  done
+done
+/usr/bin/python3 "$here/bench/fleet_table.py" table "$rows" "$layout" "$(machine)" "$load_before" "$(cut -d' ' -f1-3 /proc/loadavg)" \
+  | /usr/bin/python3 "$here/bench/write_section.py" "$results" "fleet$suffix" bench/fleet_benchmarks.sh
+sed -n "/<!-- fleet$suffix:begin/,/<!-- fleet$suffix:end -->/p" "$results"
