@@ -42,7 +42,7 @@ for timing in lockstep realtime; do
     sups=()
     for v in $(seq "$n"); do
       "$bin/supervisor/aftc-supervisor" --domain "$domain" --vehicle-id "$v" --gains "$work/gains.yaml" --log-level warn \
-        --wait 60 run "$work/fleet.yaml" --timing "$timing" --out "$work/r$n-$v" > "$work/sup$n-$v.log" 2>&1 &
+        --wait 60 run "$work/fleet.yaml" --timing "$timing" --out "$work/$timing$n-$v" > "$work/sup-$timing$n-$v.log" 2>&1 &
       sups+=($!)
     done
     for p in "${sups[@]}"; do wait "$p" || true; done
@@ -50,10 +50,16 @@ for timing in lockstep realtime; do
     cpu=""
     for v in $(seq "$n"); do cpu+="$(( $(cpu_ticks ${vehicle_pids[$v]}) - ${before[$v]} )) "; done
     stop_all
-    reports=(); for v in $(seq "$n"); do reports+=("$work/r$n-$v/report.json"); done
+    reports=(); for v in $(seq "$n"); do reports+=("$work/$timing$n-$v/report.json"); done
+    # why a vehicle's run did not complete: its supervisor's first error line
+    for v in $(seq "$n"); do
+      [ -f "$work/$timing$n-$v/report.json" ] || echo "$timing, $n vehicles, vehicle $v: $(grep -m1 -i 'error\|incomplete\|stalled\|did not' "$work/sup-$timing$n-$v.log" || echo 'no report')" >> "$work/failures"
+    done
     /usr/bin/python3 "$here/bench/fleet_table.py" row "$timing" "$n" "$t0" "$t1" "$tck" "$cpu" "${reports[@]}" >> "$rows"
   done
 done
 /usr/bin/python3 "$here/bench/fleet_table.py" table "$rows" "$layout" "$(machine)" "$load_before" "$(cut -d' ' -f1-3 /proc/loadavg)" \
   | /usr/bin/python3 "$here/bench/write_section.py" "$results" "fleet$suffix" bench/fleet_benchmarks.sh
+{ echo "Runs of the fleet table above that did not complete:"; [ -f "$work/failures" ] && sed 's/^/- /' "$work/failures" || echo "- none"; } \
+  | /usr/bin/python3 "$here/bench/write_section.py" "$results" "fleet$suffix-failures" bench/fleet_benchmarks.sh
 sed -n "/<!-- fleet$suffix:begin/,/<!-- fleet$suffix:end -->/p" "$results"

@@ -97,19 +97,20 @@ bool PlantNode::wait_command(unsigned long long k, long long deadline_ns, Arrive
 }
 
 const aftc_msgs::ForceCommand* PlantNode::take_command(unsigned long long k, bool got, const ArrivedCommand& arrived) {
-  // Late means: not at the plant by the end of its budget, by the listener's arrival stamp (a
-  // command that came in time is applied even if the plant's own thread woke up late; one that
-  // came after the budget is not, even if the plant had not got round to looking yet). So the
-  // late commands are exactly the round trips longer than the budget (docs/timing.md).
-  const bool on_time = got && arrived.received_ns <= stamps_.deadline_ns;
+  // Late means: not at the plant when it looked at the end of the budget. The listener stamps
+  // every arrival under the lock the wait checks, so a command stamped within its budget is
+  // always found. One found with a stamp after the budget came while the plant itself was late
+  // (its thread woke up after the budget's end): it applies, and it is the plant's own miss, not
+  // the controller's — the recording shows it (command_received_ns > command_deadline_ns). So
+  // the round trips over the budget are exactly the late commands plus those (docs/timing.md).
   std::lock_guard<std::mutex> lock(mutex_);
-  stamps_.received_ns = on_time ? arrived.received_ns : 0;
+  stamps_.received_ns = got ? arrived.received_ns : 0;
   stamps_.late_prev_received_ns = k > 0 && late_seq_ == k - 1 ? late_received_ns_ : 0;
-  if (!on_time) {
+  if (!got) {
     late_seq_ = k;
-    late_received_ns_ = got ? arrived.received_ns : 0;  // else the listener stamps it if it comes
+    late_received_ns_ = 0;  // the listener stamps it if it comes
   }
-  return on_time ? &arrived.command : nullptr;
+  return got ? &arrived.command : nullptr;
 }
 
 }  // namespace aftc::plant

@@ -68,6 +68,7 @@ StageReport stage_report(const std::map<unsigned long long, aftc_msgs::PlantTrut
     if (m.command_late()) ++r.commands_late;
     if (!lockstep && (arrival == 0 || arrival > m.command_deadline_ns())) ++r.round_trips_over_budget;
     if (!lockstep && arrival == 0) ++r.commands_never_arrived;
+    if (!lockstep && m.command_received_ns() > m.command_deadline_ns()) ++r.applied_after_budget;
   }
   for (auto& [name, values] : v) r.stages[name] = summarize(std::move(values));
   return r;
@@ -101,7 +102,8 @@ nlohmann::ordered_json to_json(const StageReport& r) {
   return {{"stages_us", stages},
           {"commands_late", r.commands_late},
           {"round_trips_over_budget", r.round_trips_over_budget},
-          {"commands_never_arrived", r.commands_never_arrived}};
+          {"commands_never_arrived", r.commands_never_arrived},
+          {"applied_after_budget", r.applied_after_budget}};
 }
 
 }  // namespace aftc::supervisor

@@ -38,6 +38,9 @@ struct StageReport {
   std::size_t commands_late = 0;         ///< truth: the plant held the previous command
   std::size_t round_trips_over_budget = 0; ///< realtime: commands that came after their budget's end, or never
   std::size_t commands_never_arrived = 0;  ///< realtime: late commands the plant never saw at all
+  /// realtime: commands that came after their budget while the plant itself was late (its thread
+  /// looked only after they came): applied, the plant's own miss. over budget = late + these.
+  std::size_t applied_after_budget = 0;
 };
 
 StageSummary summarize(std::vector<double> values_us);

@@ -9,8 +9,9 @@ and last arrival. Gaps between rows are exact; inside a row holding several arri
 span is known, which bounds the misses it can hide. The plant's count (report.json,
 transport.cases[0].deadline_missed.plant.reader) must lie within those bounds: every counted
 miss is a recorded arrival gap longer than the deadline, and every such gap is counted. Also
-checks that the late commands are exactly the round trips over the budget, and that the run
-had at least MIN_MISSES misses (the gaps the test made on purpose)."""
+checks that the round trips over the budget are exactly the late commands plus the commands
+applied after their budget because the plant itself was late, and that the run had at least
+MIN_MISSES misses (the gaps the test made on purpose)."""
 import csv
 import json
 import math
@@ -54,15 +55,15 @@ def main():
     lo, hi, longest = bounds(rows, deadline_ns)
     print(f"plant command deadline {plant['deadline_ms']} ms: counted {counted} misses, recorded gaps allow {lo}..{hi}; "
           f"longest gap counted {plant['longest_gap_ms']:.1f} ms, recorded >= {longest * 1e-6:.1f} ms")
-    print(f"late commands {t['commands_late']}, round trips over the budget {t['round_trips_over_budget']} "
-          f"(never arrived {t['commands_never_arrived']})")
+    print(f"late commands {t['commands_late']}, applied after the budget (plant late) {t['applied_after_budget']}, "
+          f"round trips over the budget {t['round_trips_over_budget']} (never arrived {t['commands_never_arrived']})")
     errors = []
     if not lo <= counted <= hi:
         errors.append(f"counted misses {counted} not within the recorded {lo}..{hi}")
     if counted < min_misses:
         errors.append(f"only {counted} misses counted, the run had {min_misses} gaps made on purpose")
-    if t["commands_late"] != t["round_trips_over_budget"]:
-        errors.append("late commands differ from the round trips over the budget")
+    if t["commands_late"] + t["applied_after_budget"] != t["round_trips_over_budget"]:
+        errors.append("late commands and those applied after the budget do not add up to the round trips over it")
     if t["commands_late"] != t["late_commands"]:
         errors.append("the stage check and the recording count late commands differently")
     for e in errors:
