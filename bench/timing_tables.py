@@ -96,7 +96,7 @@ def cmd_roundtrip_row(report, rate, sched):
     print(json.dumps({"rate": int(rate), "sched": sched, "samples": t["samples"], "rt_factor": t["steps_per_s"] / int(rate),
                       "late": t["late_commands"], "late_pct": 100 * t["late_commands"] / n,
                       "over": t["round_trips_over_budget"], "over_pct": 100 * t["round_trips_over_budget"] / n,
-                      "never": t["commands_never_arrived"],
+                      "never": t["commands_never_arrived"], "plant_late_applied": t.get("applied_after_budget", 0),
                       "rt": st.get("round_trip", {}), "applied": st.get("round_trip_applied", {}),
                       "s2c": t["sensor_to_command_us"], "back": st.get("command_to_plant", {}),
                       "misses": pl.get("reader", "-"), "longest": pl.get("longest_gap_ms", 0),
@@ -121,7 +121,7 @@ def cmd_roundtrip(rows_file, layout, machine):
     print("the plant's command arrival gaps longer than its deadline (counted from the arrival stamps).")
     print()
     print("| rate | scheduling | samples | real-time factor | round trip p50 | p99 | p99.9 | max | applied p99 | "
-          "sensor-to-command p50 / p99 / p99.9 | way back p50 / p99 | late commands | over budget (never came) | "
+          "sensor-to-command p50 / p99 / p99.9 | way back p50 / p99 | late commands | over budget (never came; applied, plant late) | "
           "plant late samples | deadline misses (longest gap) |")
     print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for r in rows:
@@ -133,11 +133,12 @@ def cmd_roundtrip(rows_file, layout, machine):
         g = lambda d, k: f"{d.get(k, 0):.0f}"
         print(f"| {r['rate'] / 1000:g} kHz | {sched} | {r['samples']} | {r['rt_factor']:.2f} | {g(rt, 'p50')} us | {g(rt, 'p99')} us | "
               f"{g(rt, 'p999')} us | {g(rt, 'max')} us | {g(ap, 'p99')} us | {g(s2c, 'p50')} / {g(s2c, 'p99')} / {g(s2c, 'p999')} us | "
-              f"{g(back, 'p50')} / {g(back, 'p99')} us | {r['late']} ({r['late_pct']:.2f} %) | {r['over']} ({r['over_pct']:.2f} %) ({r['never']}) | "
+              f"{g(back, 'p50')} / {g(back, 'p99')} us | {r['late']} ({r['late_pct']:.2f} %) | {r['over']} ({r['over_pct']:.2f} %) ({r['never']}; {r['plant_late_applied']}) | "
               f"{r['plant_late']} | {r['misses']} ({r['longest']:.1f} ms) |")
     print()
-    print("Reading the table: a command is late when its round trip is longer than the budget, so \"late commands\"")
-    print("and \"over budget\" are the same count (a command the plant never saw counts in both). The")
+    print("Reading the table: a command is late when it is not at the plant when the plant looks at the end of its")
+    print("budget. The round trips over the budget are the late commands plus those that came after the budget")
+    print("while the plant itself was late to look (applied: the plant's miss); a command never seen counts in both. The")
     print("controller's sensor-to-command figure is only the way there: the way back (the controller's write,")
     print("the transport and the plant's listener) costs about as much again, so a sensor-to-command p99.9 within")
     print("the budget still leaves the round trip's tail above it — the late fraction is the share of round trips")
