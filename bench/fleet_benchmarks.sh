@@ -53,7 +53,7 @@ for timing in lockstep realtime; do
     reports=(); for v in $(seq "$n"); do reports+=("$work/$timing$n-$v/report.json"); done
     # why a vehicle's run did not complete: its supervisor's first error line
     for v in $(seq "$n"); do
-      [ -f "$work/$timing$n-$v/report.json" ] || echo "$timing, $n vehicles, vehicle $v: $(grep -m1 -i 'error\|incomplete\|stalled\|did not' "$work/sup-$timing$n-$v.log" || echo 'no report')" >> "$work/failures"
+      [ -f "$work/$timing$n-$v/report.json" ] || echo "$timing, $n vehicles, vehicle $v: $(grep -m1 -i 'error\|not found\|incomplete\|stalled\|did not' "$work/sup-$timing$n-$v.log" || echo 'no report')" >> "$work/failures"
     done
     /usr/bin/python3 "$here/bench/fleet_table.py" row "$timing" "$n" "$t0" "$t1" "$tck" "$cpu" "${reports[@]}" >> "$rows"
   done
