@@ -130,9 +130,12 @@ cat >> "$out.tmp" <<'TXT'
   counted misses while data flows, seen in the live demo); aftc's liveness decisions use the age
   of the last health message instead.
 TXT
-# keep the section of bench/run_multihost_benchmarks.sh (it needs root and runs separately)
-if [ -f "$out" ] && grep -q '<!-- multihost:begin' "$out"; then
-  { echo; sed -n '/<!-- multihost:begin/,/<!-- multihost:end -->/p' "$out"; } >> "$out.tmp"
-fi
+# keep the sections of bench/run_multihost_benchmarks.sh (it needs root and runs separately) and
+# of bench/run_dashboard_benchmark.sh
+for section in multihost dashboard; do
+  if [ -f "$out" ] && grep -q "<!-- $section:begin" "$out"; then
+    { echo; sed -n "/<!-- $section:begin/,/<!-- $section:end -->/p" "$out"; } >> "$out.tmp"
+  fi
+done
 mv "$out.tmp" "$out"
 cat "$out"

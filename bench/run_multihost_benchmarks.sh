@@ -98,12 +98,5 @@ section="$work/section.md"
   echo "<!-- multihost:end -->"
 } > "$section"
 out="$here/bench/RESULTS.md"
-/usr/bin/python3 - "$out" "$section" <<'PY'
-import re, sys
-out, sec = sys.argv[1], open(sys.argv[2]).read()
-text = open(out).read()
-pat = re.compile(r"<!-- multihost:begin.*?<!-- multihost:end -->\n", re.S)
-text = pat.sub(lambda _: sec, text) if pat.search(text) else text.rstrip("\n") + "\n\n" + sec
-open(out, "w").write(text)
-PY
+/usr/bin/python3 "$here/bench/replace_section.py" multihost "$out" "$section"
 cat "$section"

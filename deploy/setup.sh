@@ -15,6 +15,7 @@ packages=(
   octave octave-control
   clang libclang-rt-14-dev
   openssl libssl-dev iproute2 util-linux
+  libcpp-httplib-dev libjs-dygraphs chromium chromium-driver python3-selenium
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -1,7 +1,7 @@
 # Tier 1: pure unit tests (no DDS).
 file(GLOB_RECURSE AFTC_UNIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
 add_executable(aftc_unit_tests ${AFTC_UNIT_TEST_SOURCES})
-target_link_libraries(aftc_unit_tests PRIVATE aftc_study aftc_run_lifecycle spdlog::spdlog GTest::gtest_main)
+target_link_libraries(aftc_unit_tests PRIVATE aftc_study aftc_run_lifecycle aftc_dashboard_core spdlog::spdlog GTest::gtest_main)
 # Pure parts of the components (no DDS), e.g. components/plant/realtime_schedule.hpp.
 target_include_directories(aftc_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/components)
 target_compile_definitions(aftc_unit_tests PRIVATE
@@ -124,6 +124,14 @@ set_tests_properties(dds.security PROPERTIES LABELS "multiprocess;security" TIME
 # Needs root (network namespaces): skipped (exit 77) otherwise.
 add_test(NAME dds.multihost COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dds/test_multihost.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 101)
 set_tests_properties(dds.multihost PROPERTIES LABELS "multiprocess;multihost" TIMEOUT 400 SKIP_RETURN_CODE 77)
+
+# The live dashboard (aftc-supervisor dashboard): domains 160-169. Over HTTP (stream, controls,
+# 401/400/413, read-only, replay) and in headless chromium (skipped, 77, only without chromium,
+# chromium-driver or python3-selenium; deploy/setup.sh installs them).
+add_test(NAME dds.dashboard_http COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dds/test_dashboard_http.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 160)
+set_tests_properties(dds.dashboard_http PROPERTIES LABELS "multiprocess;dashboard" TIMEOUT 300)
+add_test(NAME dds.dashboard_browser COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dds/test_dashboard_browser.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 161)
+set_tests_properties(dds.dashboard_browser PROPERTIES LABELS "multiprocess;dashboard;browser" TIMEOUT 300 SKIP_RETURN_CODE 77)
 
 add_test(NAME deploy.tools COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy/test_deploy_tools.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(deploy.tools PROPERTIES LABELS deploy TIMEOUT 120 SKIP_RETURN_CODE 77)

@@ -42,6 +42,13 @@ find_library(DSDP_LIBRARY NAMES dsdp)
 aftc_require(DSDP_INCLUDE_DIR "DSDP 5.8 headers" libdsdp-dev)
 aftc_require(DSDP_LIBRARY "DSDP 5.8 library" libdsdp-dev)
 
+# The dashboard's HTTP server (aftc-supervisor dashboard): Debian builds it as a library with
+# its pkg-config file (the compile definitions must match the library's).
+find_package(PkgConfig QUIET)
+aftc_require(PkgConfig_FOUND "pkg-config" pkg-config)
+pkg_check_modules(HTTPLIB QUIET IMPORTED_TARGET cpp-httplib)
+aftc_require(HTTPLIB_FOUND "cpp-httplib" libcpp-httplib-dev)
+
 if(AFTC_BUILD_TESTS)
   find_package(GTest QUIET)
   aftc_require(GTest_FOUND "GoogleTest" libgtest-dev)

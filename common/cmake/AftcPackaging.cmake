@@ -18,6 +18,9 @@ set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)  # aftc_<version>_<arch>.deb
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_PRIORITY optional)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+# The dashboard's page loads Debian's chart library from /usr/share/javascript/dygraphs (no
+# shared library: shlibdeps cannot find it).
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "libjs-dygraphs")
 # make_profile.py, make_security.sh, the discovery server unit, the figure scripts
 set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "python3, openssl")
 set(CPACK_DEBIAN_PACKAGE_SUGGESTS "fastdds-tools, python3-matplotlib, systemd")

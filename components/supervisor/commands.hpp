@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "../common/process.hpp"
+#include "dashboard/dashboard_config.hpp"
 
 namespace aftc::supervisor {
 
@@ -28,6 +29,8 @@ struct CliOptions {
   int count = 0;
   // status
   bool json = false;
+  // dashboard
+  dashboard::DashboardConfig dashboard;
 };
 
 /// The components a vehicle runs.

@@ -7,6 +7,7 @@
 //   aftc-supervisor [common options] clear [--actuator both]
 //   aftc-supervisor [common options] mode [--controller passive|I|II] [--compensation auto|on|off]
 //   aftc-supervisor [common options] status | watch [--count N]
+//   aftc-supervisor [common options] dashboard [--listen HOST:PORT] [--token-file F] [--read-only] [--run DIR]
 // Exit codes: 0 ok, 1 failure (e.g. command rejected), 2 bad usage or input, 3 components not found in time.
 #include <unistd.h>
 
@@ -17,6 +18,8 @@
 
 #include "aftc/dds/convert.hpp"
 #include "commands.hpp"
+#include "dashboard/dashboard.hpp"
+#include "fault_request.hpp"
 #include "supervisor.hpp"
 
 namespace aftc::supervisor {
@@ -37,21 +40,25 @@ int not_found(const std::vector<std::string>& missing, double wait_s) {
 namespace {
 
 // ---------------------------------------------------------------- inject / clear / mode
-/// Sends one fault event to the plant and waits for its acknowledgement. `id_prefix` names
-/// a generated id (no --id).
-int send_fault(const CliOptions& o, FaultEvent e, const char* id_prefix) {
-  e.value = o.value;
-  if (o.unit == "paper" && (e.kind == FaultKind::Ramp || e.kind == FaultKind::Offset)) {
-    e.value *= app::vehicle_config(o.common).design.fault_gain_n;
-  }
-  e.time_s = o.at;
-  FaultEvent check = e;
-  check.time_s = std::max(0.0, e.time_s);
-  if (const Status checked = check_fault_event(check); !checked) {
-    std::fprintf(stderr, "aftc-supervisor: invalid fault: %s (value = %g, at = %g s)\n", checked.reason, e.value, e.time_s);
+/// Sends the fault event of the options to the plant and waits for its acknowledgement.
+/// `id_prefix` names a generated id (no --id).
+int send_fault(const CliOptions& o, const std::string& kind, const char* id_prefix) {
+  FaultRequest r;
+  r.actuator = o.actuator;
+  r.kind = kind;
+  r.unit = o.unit;
+  r.value = o.value;
+  r.at_s = o.at;
+  r.id = o.id;
+  std::string error;
+  const double gain = r.unit == "paper" ? app::vehicle_config(o.common).design.fault_gain_n : 1.0;
+  std::optional<FaultEvent> event = make_fault_event(r, gain, error);
+  if (!event) {
+    std::fprintf(stderr, "aftc-supervisor: invalid fault: %s\n", error.c_str());
     return app::kExitUsage;
   }
-  e.id = o.id.empty() ? make_id(id_prefix) : o.id;
+  FaultEvent& e = *event;
+  if (e.id.empty()) e.id = make_id(id_prefix);
   dds::Participant p(app::participant_options(o.common, "supervisor"));
   SupervisorLink link(p, o.common.vehicle_id);
   if (const auto missing = link.wait_alive({"plant"}, o.wait_s); !missing.empty()) return not_found(missing, o.wait_s);
@@ -70,43 +77,17 @@ int send_fault(const CliOptions& o, FaultEvent e, const char* id_prefix) {
     std::printf("fault command '%s' REJECTED by the plant: %s\n", e.id.c_str(), std::string(h.last_fault_command_reason()).c_str());
     return app::kExitFailure;
   }
-  std::printf("fault command '%s' accepted by the plant: %s %s value %g%s\n", e.id.c_str(), to_string(e.actuator),
-              to_string(e.kind), e.value, e.time_s < 0 ? " now" : (" at t = " + std::to_string(e.time_s) + " s").c_str());
+  std::printf("fault command '%s' accepted by the plant: %s\n", e.id.c_str(), describe(e).c_str());
   // Let DDS deliver our reliable sample to every reader before the participant goes away.
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
   return app::kExitOk;
 }
 
-bool parse_fault_actuator(const CliOptions& o, FaultEvent& e) {
-  const std::optional<Actuator> actuator = parse_actuator(o.actuator);
-  if (actuator) {
-    e.actuator = *actuator;
-    return true;
-  }
-  std::fprintf(stderr, "aftc-supervisor: --actuator '%s' must be front, rear or both\n", o.actuator.c_str());
-  return false;
-}
-
 }  // namespace
 
-int cmd_inject(const CliOptions& o) {
-  FaultEvent e;
-  if (!parse_fault_actuator(o, e)) return app::kExitUsage;
-  const std::optional<FaultKind> kind = parse_fault_kind(o.kind);
-  if (!kind) {
-    std::fprintf(stderr, "aftc-supervisor: --kind '%s' must be ramp, offset, loss, stuck or clear\n", o.kind.c_str());
-    return app::kExitUsage;
-  }
-  e.kind = *kind;
-  return send_fault(o, e, "fault");
-}
+int cmd_inject(const CliOptions& o) { return send_fault(o, o.kind, "fault"); }
 
-int cmd_clear(const CliOptions& o) {
-  FaultEvent e;
-  if (!parse_fault_actuator(o, e)) return app::kExitUsage;
-  e.kind = FaultKind::Clear;
-  return send_fault(o, e, "clear");
-}
+int cmd_clear(const CliOptions& o) { return send_fault(o, "clear", "clear"); }
 
 int cmd_mode(const CliOptions& o) {
   ControllerType t = ControllerType::II;
@@ -167,7 +148,7 @@ namespace {
 
 /// The subcommands and their options; `cli` keeps the pointers to them.
 struct Subcommands {
-  CLI::App *launch, *run, *inject, *clear, *mode, *status, *watch;
+  CLI::App *launch, *run, *inject, *clear, *mode, *status, *watch, *dashboard;
 };
 
 Subcommands add_subcommands(CLI::App& cli, CliOptions& o) {
@@ -198,6 +179,7 @@ Subcommands add_subcommands(CLI::App& cli, CliOptions& o) {
   sc.status->add_flag("--json", o.json, "print JSON instead of the table");
   sc.watch = cli.add_subcommand("watch", "the status table, live");
   sc.watch->add_option("--count", o.count, "stop after N tables (0: until Ctrl-C)");
+  sc.dashboard = add_dashboard_subcommand(cli, o.dashboard);
   return sc;
 }
 
@@ -208,6 +190,7 @@ int dispatch(const Subcommands& sc, const CliOptions& o) {
   if (sc.clear->parsed()) return cmd_clear(o);
   if (sc.mode->parsed()) return cmd_mode(o);
   if (sc.watch->parsed()) return cmd_watch(o);
+  if (sc.dashboard->parsed()) return cmd_dashboard(o);
   return cmd_status(o);
 }
 

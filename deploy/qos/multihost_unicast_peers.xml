@@ -94,6 +94,15 @@
         <durability><kind>VOLATILE</kind></durability>
       </qos>
     </data_reader>
+    <!-- the dashboard's view of the truth: best effort, shallow. The plant's writer never resends or
+         waits for it, and the dashboard takes only the newest samples it plots -->
+    <data_reader profile_name="dashboard_truth_reader">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_reader>
     <data_reader profile_name="fault_command_reader">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos></topic>
       <qos>

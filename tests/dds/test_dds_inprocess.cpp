@@ -113,6 +113,10 @@ TEST(DdsInProcess, ProfilesGiveTheIntendedQos) {
   const DataReaderQos health = p.reader_qos("health_reader");
   EXPECT_EQ(health.deadline().period.to_ns(), 500000000LL);
   EXPECT_EQ(p.reader_qos("truth_reader").history().depth, 4000);
+  // The dashboard's truth reader: best effort, so that the plant's writer never resends to it.
+  const DataReaderQos dashboard = p.reader_qos("dashboard_truth_reader");
+  EXPECT_EQ(dashboard.reliability().kind, BEST_EFFORT_RELIABILITY_QOS);
+  EXPECT_EQ(dashboard.history().depth, 64);
   // Derived deadlines: 3 periods, never below 3 ms (2.9.1 rounds timers to whole ms).
   EXPECT_EQ(dds::derived_deadline(1000.0).to_ns(), 3000000LL);
   EXPECT_EQ(dds::derived_deadline(5000.0).to_ns(), 3000000LL);

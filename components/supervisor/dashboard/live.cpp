@@ -1,0 +1,156 @@
+#include "live.hpp"
+
+#include <limits>
+
+#include "../commands.hpp"
+#include "aftc/dds/convert.hpp"
+#include "aftc/runtime/controller_core.hpp"
+
+namespace aftc::supervisor::dashboard {
+
+namespace {
+
+std::size_t keep_for(const Window& w) { return static_cast<std::size_t>(w.seconds / w.bucket_s) + 10; }
+
+Sample to_sample(const aftc_msgs::PlantTruth& t, double fault_unit_n) {
+  Sample s{};
+  s[kFaultF] = t.fault_n()[0];
+  s[kFaultR] = t.fault_n()[1];
+  s[kFhatF] = t.f_hat_used()[0] * fault_unit_n;
+  s[kFhatR] = t.f_hat_used()[1] * fault_unit_n;
+  s[kDeflF] = t.defl()[0];
+  s[kDeflR] = t.defl()[1];
+  s[kZsDdot] = t.zs_ddot();
+  s[kPhiDdot] = t.phi_ddot();
+  s[kUF] = t.u_cmd()[0];
+  s[kUR] = t.u_cmd()[1];
+  s[kUNF] = t.uN()[0];
+  s[kUNR] = t.uN()[1];
+  s[kUCF] = t.uC()[0];
+  s[kUCR] = t.uC()[1];
+  // No command (safe state) or no stamp: no latency for this sample.
+  s[kLatencyUs] = t.command_missing() || t.command_latency_ns() <= 0 ? std::numeric_limits<double>::quiet_NaN()
+                                                                       : t.command_latency_ns() * 1e-3;
+  return s;
+}
+
+}  // namespace
+
+LiveSystem::LiveSystem(dds::Participant& p, unsigned vehicle_id, double fault_unit_n, double ack_timeout_s)
+    : vehicle_id_(vehicle_id),
+      fault_unit_n_(fault_unit_n),
+      ack_timeout_s_(ack_timeout_s),
+      link_(p, vehicle_id),
+      fine_(kWindows[0].bucket_s, keep_for(kWindows[0])),
+      coarse_(kWindows[1].bucket_s, keep_for(kWindows[1])) {
+  truth_reader_ = std::make_unique<dds::Reader<aftc_msgs::PlantTruth, aftc_msgs::PlantTruthPubSubType>>(
+      p, dds::topic::kTruth, "dashboard_truth_reader", [this](const aftc_msgs::PlantTruth& t) { on_truth(t); });
+}
+
+LiveSystem::~LiveSystem() { truth_reader_.reset(); }
+
+void LiveSystem::on_truth(const aftc_msgs::PlantTruth& t) {
+  if (t.vehicle_id() != vehicle_id_) return;
+  const Sample s = to_sample(t, fault_unit_n_);
+  const bool late = t.command_late() || t.command_missing();
+  std::lock_guard<std::mutex> lock(mutex_);
+  ++received_;
+  if (t.run_id() != run_id_) {
+    run_id_ = t.run_id();
+    fine_.reset();
+    coarse_.reset();
+  }
+  fine_.add(t.t_s(), s, late);
+  coarse_.add(t.t_s(), s, late);
+}
+
+nlohmann::json LiveSystem::buckets(std::size_t w, unsigned& generation, long long& after) const {
+  std::vector<Bucket> b;
+  bool reset = false;
+  unsigned run_id = 0;
+  {
+    // Only the copy under the lock: the truth listener waits for nothing longer.
+    std::lock_guard<std::mutex> lock(mutex_);
+    const Decimator& d = w == 0 ? fine_ : coarse_;
+    reset = generation != d.generation();
+    if (reset) {
+      generation = d.generation();
+      after = std::numeric_limits<long long>::min();
+    }
+    b = d.since(after, keep_for(kWindows[w]));
+    run_id = run_id_;
+  }
+  if (!b.empty()) after = b.back().index;
+  return {{"reset", reset}, {"run_id", run_id}, {"window_s", kWindows[w].seconds},
+          {"bucket_s", kWindows[w].bucket_s}, {"rows", to_rows(b)}};
+}
+
+unsigned long long LiveSystem::truth_received() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return received_;
+}
+
+nlohmann::json LiveSystem::health(double alive_s) const {
+  nlohmann::json j = status_json(link_, alive_s);
+  j["truth_received"] = truth_received();
+  return j;
+}
+
+Reply LiveSystem::inject(const std::string& body, bool clear) {
+  RequestError error;
+  const std::optional<FaultRequest> r = parse_fault_body(body, clear, error);
+  if (!r) return {400, {{"error", error.reason}}};
+  std::string reason;
+  std::optional<FaultEvent> e = make_fault_event(*r, fault_unit_n_, reason);
+  if (!e) return {400, {{"error", "invalid fault: " + reason}}};
+  if (e->id.empty()) e->id = make_id(clear ? "clear" : "fault");
+  return send_fault(*e);
+}
+
+Reply LiveSystem::send_fault(FaultEvent e) {
+  std::lock_guard<std::mutex> lock(command_mutex_);
+  if (!link_.alive("plant")) return {503, {{"error", "the plant is not alive: no fault command sent"}}};
+  aftc_msgs::FaultCommand c = dds::to_fault_command(e, vehicle_id_, 0);
+  link_.send(c);
+  const bool acked = link_.wait_health("plant", [&](const aftc_msgs::ComponentHealth& h) {
+    return std::string(h.last_fault_command_id()) == e.id;
+  }, ack_timeout_s_);
+  if (!acked) return {504, {{"error", "the plant did not acknowledge fault command '" + e.id + "' within " +
+                                          std::to_string(ack_timeout_s_) + " s"}}};
+  const auto h = link_.health().at("plant").msg;
+  if (!h.last_fault_command_accepted()) {
+    return {409, {{"accepted", false}, {"id", e.id},
+                  {"error", "fault command '" + e.id + "' REJECTED by the plant: " + std::string(h.last_fault_command_reason())}}};
+  }
+  return {200, {{"accepted", true}, {"id", e.id},
+                {"message", "fault command '" + e.id + "' accepted by the plant: " + describe(e)}}};
+}
+
+Reply LiveSystem::mode(const std::string& body) {
+  RequestError error;
+  const std::optional<ModeRequest> m = parse_mode_body(body, error);
+  if (!m) return {400, {{"error", error.reason}}};
+  std::lock_guard<std::mutex> lock(command_mutex_);
+  if (!link_.alive("controller")) return {503, {{"error", "the controller is not alive: no mode command sent"}}};
+  const auto current = link_.health().at("controller").msg;
+  ControllerType t = ControllerType::II;
+  CompensationMode c = CompensationMode::Auto;
+  dds::from_wire(current.controller_type(), t);
+  dds::from_wire(current.compensation_mode(), c);
+  if (const auto parsed = parse_controller_type(m->controller)) t = *parsed;
+  if (const auto parsed = parse_compensation_mode(m->compensation)) c = *parsed;
+  aftc_msgs::ModeCommand cmd;
+  cmd.vehicle_id(vehicle_id_);
+  cmd.id(make_id("mode"));
+  cmd.controller_type(dds::to_wire(t));
+  cmd.compensation_mode(dds::to_wire(c));
+  link_.send(cmd);
+  const bool ok = link_.wait_health("controller", [&](const aftc_msgs::ComponentHealth& h) {
+    return h.controller_type() == dds::to_wire(t) && h.compensation_mode() == dds::to_wire(c);
+  }, ack_timeout_s_);
+  if (!ok) return {504, {{"error", "the controller did not take the mode within " + std::to_string(ack_timeout_s_) + " s"}}};
+  return {200, {{"accepted", true},
+                {"message", std::string("controller now: ") + to_string(t) + ", compensation " + to_string(c)}}};
+}
+
+}  // namespace aftc::supervisor::dashboard

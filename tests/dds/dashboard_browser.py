@@ -1,0 +1,143 @@
+#!/usr/bin/env python3
+"""The dashboard in a real browser (headless Debian chromium through chromium-driver and
+python3-selenium), against a live system (tests/dds/test_dashboard_browser.sh).
+
+  dashboard_browser.py URL STATUS_CMD CONTROLLER_PID SCREENSHOT
+
+STATUS_CMD: a shell command printing `aftc-supervisor status --json`. Checks: the page loads with
+all three components alive, the plots advance, an inject from the page is acknowledged and shows
+up in the plant's truth (the plotted fault) and in `status`, a bad value shows its error, killing
+the controller turns its row dead; writes the screenshot. Exit 77 without a browser."""
+import json
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+
+try:
+    from selenium import webdriver
+    from selenium.webdriver.chrome.service import Service
+    from selenium.webdriver.common.by import By
+    from selenium.webdriver.support.ui import Select, WebDriverWait
+except ImportError:
+    print("SKIP: python3-selenium is not installed")
+    sys.exit(77)
+
+CHROMIUM = shutil.which("chromium")
+DRIVER = shutil.which("chromedriver") or "/usr/bin/chromedriver"
+if not CHROMIUM or not os.path.exists(DRIVER):
+    print("SKIP: chromium or chromium-driver is not installed")
+    sys.exit(77)
+
+
+def fail(msg):
+    print(f"FAIL: {msg}", file=sys.stderr)
+    sys.exit(1)
+
+
+def ok(msg):
+    print(f"ok: {msg}")
+
+
+def main(url, status_cmd, controller_pid, screenshot):
+    opts = webdriver.ChromeOptions()
+    opts.binary_location = CHROMIUM
+    for a in ("--headless=new", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage", "--window-size=1600,1060"):
+        opts.add_argument(a)
+    driver = webdriver.Chrome(service=Service(DRIVER), options=opts)
+    try:
+        run(driver, url, status_cmd, controller_pid, screenshot)
+    finally:
+        driver.quit()
+
+
+def wait(driver, seconds, what, pred):
+    try:
+        return WebDriverWait(driver, seconds, poll_frequency=0.05).until(lambda d: pred(d))
+    except Exception as e:
+        print(f"page: mode '{text_of(driver, 'mode')}', link '{text_of(driver, 'link')}', result '{text_of(driver, 'result')}'",
+              file=sys.stderr)
+        fail(f"{what} (not within {seconds} s: {type(e).__name__} {e})")
+
+
+# The page rebuilds the health table 4 times a second: read it in one script call, never
+# through element handles that go stale between two calls.
+def row_class(driver, name):
+    return driver.execute_script(f"const r = document.getElementById('row-{name}'); return r ? r.className : null;")
+
+
+def text_of(driver, element_id):
+    return driver.execute_script(f"const e = document.getElementById('{element_id}'); return e ? e.textContent : null;")
+
+
+def clock(driver):
+    text = text_of(driver, "clock")  # "t = 12.34 s"
+    try:
+        return float(text.split()[2])
+    except (IndexError, ValueError):
+        return None
+
+
+def run(driver, url, status_cmd, controller_pid, screenshot):
+    driver.get(url)
+    wait(driver, 20, "the health table shows plant, observer and controller alive",
+         lambda d: all(row_class(d, n) == "alive" for n in ("plant", "observer", "controller")))
+    ok("the page loads; plant, observer and controller alive")
+    t1 = wait(driver, 10, "the plots show a time", clock)
+    time.sleep(1.5)
+    t2 = clock(driver)
+    if not t2 or t2 <= t1 + 0.1:
+        fail(f"the plots do not advance: t = {t1} then {t2} s")
+    ok(f"the plots advance (t = {t1:.2f} -> {t2:.2f} s in 1.5 s)")
+    n_points = driver.execute_script("return charts[0].numRows();")
+    if n_points < 100:
+        fail(f"the fault plot has {n_points} points")
+
+    form = driver.find_element(By.ID, "inject-form")
+    Select(form.find_element(By.NAME, "actuator")).select_by_visible_text("front")
+    Select(form.find_element(By.NAME, "kind")).select_by_visible_text("offset")
+    value = form.find_element(By.NAME, "value")
+    value.clear()
+    value.send_keys("250")
+    driver.find_element(By.ID, "inject").click()
+    wait(driver, 15, "the page shows the plant's acknowledgement",
+         lambda d: "accepted by the plant" in text_of(d, "result"))
+    ok(f"inject from the page: '{text_of(driver, 'result')}'")
+    # The plotted truth: the newest bucket of the front fault at 250 N.
+    wait(driver, 5, "the plant's truth (fault plot) shows 250 N front",
+         lambda d: d.execute_script("const r = rows[rows.length - 1]; return r && Math.abs(r[4] - 250) < 1e-6;"))
+    ok("the plant's truth in the fault plot: 250 N front")
+    status = json.loads(subprocess.run(status_cmd, shell=True, capture_output=True, text=True, check=True).stdout)
+    plant = status["components"]["plant"]
+    if abs(plant["fault_n"][0] - 250) > 1e-6 or not plant["last_fault_command"]["accepted"]:
+        fail(f"status does not show the page's fault: {plant['fault_n']} {plant['last_fault_command']}")
+    ok(f"aftc-supervisor status: fault {plant['fault_n'][0]} N front, command '{plant['last_fault_command']['id']}'")
+
+    for kind, text, reason in (("offset", "abc", "must be a finite number"), ("loss", "1.5", "effectiveness")):
+        Select(form.find_element(By.NAME, "kind")).select_by_visible_text(kind)
+        value.clear()
+        value.send_keys(text)
+        driver.find_element(By.ID, "inject").click()
+        wait(driver, 10, f"{kind} {text} shows its error ({reason})",
+             lambda d: d.execute_script("return document.getElementById('result').className;") == "error"
+             and reason in text_of(d, "result"))
+        ok(f"{kind} {text} refused: '{text_of(driver, 'result')}'")
+    time.sleep(2)  # the estimate has converged on the plotted fault: the screenshot shows both
+    driver.save_screenshot(screenshot)
+    if os.path.getsize(screenshot) < 10000:
+        fail("the screenshot is nearly empty")
+    ok(f"screenshot {screenshot}")
+
+    os.kill(controller_pid, signal.SIGKILL)
+    killed = time.monotonic()
+    wait(driver, 5, "the controller's row turns dead", lambda d: row_class(d, "controller") == "dead")
+    delay = time.monotonic() - killed
+    ok(f"controller killed: its row dead after {delay:.2f} s")
+    if delay > 2.0:
+        fail(f"the dead controller took {delay:.2f} s to show (nominal: 0.6 s silence + 0.25 s push)")
+
+
+if __name__ == "__main__":
+    main(sys.argv[1], sys.argv[2], int(sys.argv[3]), sys.argv[4])

@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# The dashboard in headless chromium (selenium) on a live system: page, advancing plots, an
+# inject from the page in the plant's truth and in status, a bad value's error, a killed
+# controller's row dead, a screenshot (copied to $AFTC_DASHBOARD_SCREENSHOT when set, e.g.
+# docs/dashboard.png). Exit 77 (skipped) only when chromium, chromium-driver or selenium is absent.
+source "$(dirname "$0")/lib.sh"
+command -v chromium > /dev/null && [ -x /usr/bin/chromedriver ] && /usr/bin/python3 -c "import selenium" 2> /dev/null \
+  || { echo "SKIP: chromium, chromium-driver or python3-selenium is not installed"; exit 77; }
+start_live_system
+"$BIN/supervisor/aftc-supervisor" "${COMMON[@]}" dashboard --listen 127.0.0.1:0 > "$WORK/dashboard.log" 2>&1 &
+PIDS+=($!); PID_dashboard=$!
+url=""
+for _ in $(seq 100); do
+  url="$(grep -o 'http://127.0.0.1:[0-9]*/' "$WORK/dashboard.log" | head -n 1 || true)"; [ -n "$url" ] && break; sleep 0.1
+done
+[ -n "$url" ] || fail "the dashboard printed no address"
+status_cmd="$BIN/supervisor/aftc-supervisor --domain $DOMAIN --topic-prefix $PREFIX --log-level warn --wait 3 status --json"
+# chromium keeps its profile in HOME: a throwaway one per run
+HOME="$WORK/home" /usr/bin/python3 "$SRC/tests/dds/dashboard_browser.py" "$url" "$status_cmd" "$PID_controller" "$WORK/dashboard.png" \
+  || fail "browser checks"
+[ -z "${AFTC_DASHBOARD_SCREENSHOT:-}" ] || cp "$WORK/dashboard.png" "$AFTC_DASHBOARD_SCREENSHOT"
+stop_cleanly dashboard INT
+echo "dashboard browser checks passed"
