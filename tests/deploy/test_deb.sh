@@ -2,7 +2,7 @@
 # The Debian package: `cpack -G DEB` writes aftc_<version>_<arch>.deb with the executables in
 # /usr/bin, the data directory in /usr/share/aftc, the documentation in /usr/share/doc/aftc and
 # nothing else, and a Depends line naming the package of every shared library the executables
-# need (dpkg-shlibdeps). Inspected with dpkg-deb; then, as root and where aftc is not installed
+# need (dpkg-shlibdeps) and libjs-dygraphs (the dashboard's charts). Inspected with dpkg-deb; then, as root and where aftc is not installed
 # already, `apt-get install ./aftc_*.deb` must accept it (its dependencies are the build's own
 # libraries, nothing is downloaded), the installed executables must run from /usr with their
 # data directory /usr/share/aftc, and `apt-get remove aftc` must leave none of its files.
@@ -51,12 +51,14 @@ files="$(awk '$1 !~ /^d/ { print $NF }' "$WORK/contents" | sed 's|^\./|/|')"
 for c in design sim plant observer controller supervisor; do
   grep -qE "^-rwxr-xr-x .* \./usr/bin/aftc-$c\$" "$WORK/contents" || fail "/usr/bin/aftc-$c missing or not executable"
 done
-(cd "$SRC/deploy" && find qos config scenarios systemd security -type f ! -path '*/__pycache__/*' ! -name '*.pyc') > "$WORK/shipped"
+(cd "$SRC/deploy" && find qos config scenarios systemd security dashboard -type f ! -path '*/__pycache__/*' ! -name '*.pyc') > "$WORK/shipped"
 while read -r f; do grep -qx "/usr/share/aftc/$f" <<< "$files" || fail "/usr/share/aftc/$f missing"; done < "$WORK/shipped"
 for f in systemd/install.sh security/make_security.sh qos/make_profile.py; do
   grep -qE "^-rwxr-xr-x .* \./usr/share/aftc/$f\$" "$WORK/contents" || fail "/usr/share/aftc/$f not executable"
 done
 grep -qx /usr/share/doc/aftc/README.md <<< "$files" || fail "/usr/share/doc/aftc/README.md missing"
+# The dashboard's chart library is a Debian package of JavaScript files (no shared library).
+grep -qx libjs-dygraphs <<< "$dep_names" || fail "Depends lacks libjs-dygraphs (the dashboard's chart library): $depends"
 stray="$(grep -vE '^/usr/(bin/aftc-[a-z]+|share/aftc/.+|share/doc/aftc/.+)$' <<< "$files" || true)"
 [ -z "$stray" ] || fail "files outside the aftc layout: $stray"
 echo "$(basename "$deb"): $(wc -l <<< "$files") files, Depends: $depends"

@@ -7,7 +7,8 @@
 # from PREFIX/share/aftc: their --help and logs name it, never the source tree; as root the
 # source tree's deploy/ is also hidden (empty) in a private mount namespace, so that reading it
 # fails the run. A missing default file exits 2 naming the paths tried. install.sh of the
-# installation stages units running PREFIX/bin/aftc-*.
+# installation stages units running PREFIX/bin/aftc-*. The installed dashboard serves its page from
+# PREFIX/share/aftc/dashboard.
 #   test_install.sh BUILD SRC DOMAIN
 set -euo pipefail
 BUILD="$1"; SRC="$2"; DOMAIN="$3"
@@ -58,7 +59,7 @@ mkdir -p "$T/opt" "$RUN"
 mv "$T/staging" "$P"
 for c in design sim plant observer controller supervisor; do [ -x "$P/bin/aftc-$c" ] || fail "bin/aftc-$c not installed"; done
 # Every file of deploy/'s data directories, unchanged (scripts executable).
-(cd "$SRC/deploy" && find qos config scenarios systemd security -type f ! -path '*/__pycache__/*' ! -name '*.pyc') > "$T/shipped"
+(cd "$SRC/deploy" && find qos config scenarios systemd security dashboard -type f ! -path '*/__pycache__/*' ! -name '*.pyc') > "$T/shipped"
 [ -s "$T/shipped" ] || fail "no files found in $SRC/deploy"
 while read -r f; do
   cmp -s "$SRC/deploy/$f" "$D/$f" || fail "share/aftc/$f missing or not the file of deploy/$f"
@@ -118,6 +119,22 @@ for c in I_nofault II_fault; do [ "$(wc -l < "dds/$c.csv")" -eq 6001 ] || fail "
 kill -TERM "$LAUNCH"
 rc=0; wait "$LAUNCH" || rc=$?
 [ "$rc" -eq 0 ] || fail "launch exited $rc on SIGTERM"
+
+# The dashboard of the installation replays the run from its own page files (share/aftc/dashboard).
+"$P/bin/aftc-supervisor" --log-level info dashboard --run dds --listen 127.0.0.1:0 > dashboard.log 2>&1 &
+DASH=$!; PIDS+=($DASH)
+url=""
+for _ in $(seq 100); do url="$(grep -o 'http://127.0.0.1:[0-9]*/' dashboard.log | head -n 1 || true)"; [ -n "$url" ] && break; sleep 0.1; done
+[ -n "$url" ] || fail "the installed dashboard printed no address: $(tail -n 3 dashboard.log)"
+/usr/bin/python3 - "$url" "$D/dashboard/index.html" <<'PY' || fail "the installed dashboard does not serve its installed page and the run"
+import json, sys, urllib.request
+url, page = sys.argv[1], open(sys.argv[2], "rb").read()
+assert urllib.request.urlopen(url).read() == page
+assert json.load(urllib.request.urlopen(url + "api/case?name=II_fault&points=100"))["rows"]
+PY
+kill -INT "$DASH"; rc=0; wait "$DASH" || rc=$?
+[ "$rc" -eq 0 ] || fail "the installed dashboard exited $rc on SIGINT"
+! grep -qF "$SRC" dashboard.log || fail "the installed dashboard named the source tree"
 
 # 6. Every process loaded the installed QoS profiles, none a file of the source tree.
 qos_line="QoS profiles: $D/qos/aftc_qos.xml (default; data directory: installation)"
