@@ -50,7 +50,10 @@ function makeCharts(live) {
 function redraw(dateWindow) {
   for (const g of charts) {
     const opts = { file: rows.length ? rows.map((r) => chartRow(r, g.plot)) : [[0].concat(g.plot.series.map(() => null))] };
-    if (dateWindow !== undefined) opts.dateWindow = dateWindow;
+    if (dateWindow !== undefined) {
+      opts.dateWindow = dateWindow;
+      opts.valueRange = null;  // new data for a new range: the y axis fits it again
+    }
     g.updateOptions(opts);
   }
   if (rows.length) $('clock').textContent = `t = ${rows[rows.length - 1][0].toFixed(2)} s`;

@@ -3,11 +3,14 @@
 python3-selenium), against a live system (tests/dds/test_dashboard_browser.sh).
 
   dashboard_browser.py URL STATUS_CMD CONTROLLER_PID SCREENSHOT
+  dashboard_browser.py --replay URL CASE
 
 STATUS_CMD: a shell command printing `aftc-supervisor status --json`. Checks: the page loads with
 all three components alive, the plots advance, an inject from the page is acknowledged and shows
 up in the plant's truth (the plotted fault) and in `status`, a bad value shows its error, killing
-the controller turns its row dead; writes the screenshot. Exit 77 without a browser."""
+the controller turns its row dead; writes the screenshot. --replay: the report's table, the case
+selector, the plots of a case and a zoom (finer buckets of the zoomed range). Exit 77 without a
+browser."""
 import json
 import os
 import shutil
@@ -41,6 +44,21 @@ def ok(msg):
     print(f"ok: {msg}")
 
 
+def replay(driver, url, case):
+    driver.get(url)
+    wait(driver, 20, "the report's table lists the cases",
+         lambda d: d.execute_script("return document.querySelectorAll('#report tbody tr').length;") >= 2)
+    ok("replay: the report's table")
+    driver.execute_script(f"const s = document.getElementById('case'); s.value = '{case}'; s.dispatchEvent(new Event('change'));")
+    wait(driver, 30, f"the plots show case {case}",
+         lambda d: d.execute_script("return rows.length > 100 && charts[0].numRows() === rows.length && rows[0][0] < 0.1;"))
+    ok(f"replay: case {case} plotted ({driver.execute_script('return rows.length;')} buckets)")
+    driver.execute_script("zoomTo(2, 3, null);")  # what a drag over a plot calls
+    wait(driver, 30, "the zoom loads finer buckets of 2..3 s",
+         lambda d: d.execute_script("return rows.length > 100 && rows[0][0] >= 1.99 && rows[rows.length - 1][0] <= 3.01;"))
+    ok("replay: zoomed to 2..3 s with finer buckets")
+
+
 def main(url, status_cmd, controller_pid, screenshot):
     opts = webdriver.ChromeOptions()
     opts.binary_location = CHROMIUM
@@ -48,7 +66,10 @@ def main(url, status_cmd, controller_pid, screenshot):
         opts.add_argument(a)
     driver = webdriver.Chrome(service=Service(DRIVER), options=opts)
     try:
-        run(driver, url, status_cmd, controller_pid, screenshot)
+        if url == "--replay":
+            replay(driver, status_cmd, controller_pid)
+        else:
+            run(driver, url, status_cmd, int(controller_pid), screenshot)
     finally:
         driver.quit()
 
@@ -140,4 +161,7 @@ def run(driver, url, status_cmd, controller_pid, screenshot):
 
 
 if __name__ == "__main__":
-    main(sys.argv[1], sys.argv[2], int(sys.argv[3]), sys.argv[4])
+    if sys.argv[1] == "--replay":
+        main("--replay", sys.argv[2], sys.argv[3], None)
+    else:
+        main(sys.argv[1], sys.argv[2], sys.argv[3], sys.argv[4])

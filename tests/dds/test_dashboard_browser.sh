@@ -2,7 +2,7 @@
 # The dashboard in headless chromium (selenium) on a live system: page, advancing plots, an
 # inject from the page in the plant's truth and in status, a bad value's error, a killed
 # controller's row dead, a screenshot (copied to $AFTC_DASHBOARD_SCREENSHOT when set, e.g.
-# docs/dashboard.png). Exit 77 (skipped) only when chromium, chromium-driver or selenium is absent.
+# docs/dashboard.png); the replay of a run (report, case, zoom). Exit 77 (skipped) only when chromium, chromium-driver or selenium is absent.
 source "$(dirname "$0")/lib.sh"
 command -v chromium > /dev/null && [ -x /usr/bin/chromedriver ] && /usr/bin/python3 -c "import selenium" 2> /dev/null \
   || { echo "SKIP: chromium, chromium-driver or python3-selenium is not installed"; exit 77; }
@@ -20,4 +20,16 @@ HOME="$WORK/home" /usr/bin/python3 "$SRC/tests/dds/dashboard_browser.py" "$url" 
   || fail "browser checks"
 [ -z "${AFTC_DASHBOARD_SCREENSHOT:-}" ] || cp "$WORK/dashboard.png" "$AFTC_DASHBOARD_SCREENSHOT"
 stop_cleanly dashboard INT
+# The replay of an aftc-sim run (the bump study shortened to 6 s per case).
+short_bump "$WORK/bump6.yaml" 6
+"$BIN/sim/aftc-sim" --scenario "$WORK/bump6.yaml" --gains "$WORK/gains.yaml" --out "$WORK/run" > "$WORK/sim.log"
+"$BIN/supervisor/aftc-supervisor" "${COMMON[@]}" dashboard --run "$WORK/run" --listen 127.0.0.1:0 > "$WORK/replay.log" 2>&1 &
+PIDS+=($!); PID_replay=$!
+url=""
+for _ in $(seq 100); do
+  url="$(grep -o 'http://127.0.0.1:[0-9]*/' "$WORK/replay.log" | head -n 1 || true)"; [ -n "$url" ] && break; sleep 0.1
+done
+[ -n "$url" ] || fail "the replay dashboard printed no address"
+HOME="$WORK/home" /usr/bin/python3 "$SRC/tests/dds/dashboard_browser.py" --replay "$url" II_fault || fail "browser replay checks"
+stop_cleanly replay TERM
 echo "dashboard browser checks passed"

@@ -167,25 +167,27 @@ void DashboardServer::stream(const httplib::Request& req, httplib::Response& res
   struct State {
     unsigned generation = ~0u;
     long long after = 0;
-    bool first = true;
-    std::chrono::steady_clock::time_point next_health{};
+    std::chrono::steady_clock::time_point next_push{}, next_health{};
   };
   auto state = std::make_shared<State>();
   res.set_header("Cache-Control", "no-cache");
   res.set_chunked_content_provider(
       "text/event-stream",
       [this, state, w](std::size_t, httplib::DataSink& sink) {
-        if (!state->first) std::this_thread::sleep_for(std::chrono::duration<double>(1.0 / config_.push_hz));
-        state->first = false;
+        // On a fixed schedule (not a sleep after the work): the push rate holds under load; a
+        // stream that fell more than a period behind starts its schedule again from now.
+        using clock = std::chrono::steady_clock;
+        const auto period = std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(1.0 / config_.push_hz));
+        if (state->next_push != clock::time_point{}) std::this_thread::sleep_until(state->next_push);
+        const auto start = clock::now();
+        state->next_push = state->next_push + period < start ? start + period : state->next_push + period;
         if (stopping_) return false;
         std::string out;
         const json b = live_->buckets(w, state->generation, state->after);
         if (b["reset"].get<bool>() || !b["rows"].empty()) out += "event: buckets\ndata: " + b.dump() + "\n\n";
-        const auto now = std::chrono::steady_clock::now();
-        if (now >= state->next_health) {
+        if (start >= state->next_health) {
           out += "event: health\ndata: " + live_->health(config_.alive_s).dump() + "\n\n";
-          state->next_health = now + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                         std::chrono::duration<double>(1.0 / config_.health_hz));
+          state->next_health = start + std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(1.0 / config_.health_hz));
         }
         if (out.empty()) out = ": idle\n\n";  // a write each period also finds closed pages
         return sink.write(out.data(), out.size());
