@@ -102,3 +102,16 @@ await_status() {
   done
   return "$rc"
 }
+
+# dashboard_bg NAME ARGS...: a dashboard in the background; sets URL_<NAME> from its first line.
+dashboard_bg() {
+  local name="$1" url=""; shift
+  "$BIN/supervisor/aftc-supervisor" "${COMMON[@]}" dashboard --listen 127.0.0.1:0 "$@" > "$WORK/$name.log" 2>&1 &
+  PIDS+=($!); eval "PID_${name}=$!"
+  for _ in $(seq 100); do
+    url="$(grep -o 'http://127.0.0.1:[0-9]*/' "$WORK/$name.log" | head -n 1 || true)"
+    [ -n "$url" ] && break; sleep 0.1
+  done
+  [ -n "$url" ] || fail "dashboard $name printed no address: $(tail -n 5 "$WORK/$name.log")"
+  eval "URL_${name}=$url"
+}

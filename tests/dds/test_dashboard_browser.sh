@@ -7,29 +7,17 @@ source "$(dirname "$0")/lib.sh"
 command -v chromium > /dev/null && [ -x /usr/bin/chromedriver ] && /usr/bin/python3 -c "import selenium" 2> /dev/null \
   || { echo "SKIP: chromium, chromium-driver or python3-selenium is not installed"; exit 77; }
 start_live_system
-"$BIN/supervisor/aftc-supervisor" "${COMMON[@]}" dashboard --listen 127.0.0.1:0 > "$WORK/dashboard.log" 2>&1 &
-PIDS+=($!); PID_dashboard=$!
-url=""
-for _ in $(seq 100); do
-  url="$(grep -o 'http://127.0.0.1:[0-9]*/' "$WORK/dashboard.log" | head -n 1 || true)"; [ -n "$url" ] && break; sleep 0.1
-done
-[ -n "$url" ] || fail "the dashboard printed no address"
+dashboard_bg dashboard
 status_cmd="$BIN/supervisor/aftc-supervisor --domain $DOMAIN --topic-prefix $PREFIX --log-level warn --wait 3 status --json"
 # chromium keeps its profile in HOME: a throwaway one per run
-HOME="$WORK/home" /usr/bin/python3 "$SRC/tests/dds/dashboard_browser.py" "$url" "$status_cmd" "$PID_controller" "$WORK/dashboard.png" \
+HOME="$WORK/home" /usr/bin/python3 "$SRC/tests/dds/dashboard_browser.py" "$URL_dashboard" "$status_cmd" "$PID_controller" "$WORK/dashboard.png" \
   || fail "browser checks"
 [ -z "${AFTC_DASHBOARD_SCREENSHOT:-}" ] || cp "$WORK/dashboard.png" "$AFTC_DASHBOARD_SCREENSHOT"
 stop_cleanly dashboard INT
 # The replay of an aftc-sim run (the bump study shortened to 6 s per case).
 short_bump "$WORK/bump6.yaml" 6
 "$BIN/sim/aftc-sim" --scenario "$WORK/bump6.yaml" --gains "$WORK/gains.yaml" --out "$WORK/run" > "$WORK/sim.log"
-"$BIN/supervisor/aftc-supervisor" "${COMMON[@]}" dashboard --run "$WORK/run" --listen 127.0.0.1:0 > "$WORK/replay.log" 2>&1 &
-PIDS+=($!); PID_replay=$!
-url=""
-for _ in $(seq 100); do
-  url="$(grep -o 'http://127.0.0.1:[0-9]*/' "$WORK/replay.log" | head -n 1 || true)"; [ -n "$url" ] && break; sleep 0.1
-done
-[ -n "$url" ] || fail "the replay dashboard printed no address"
-HOME="$WORK/home" /usr/bin/python3 "$SRC/tests/dds/dashboard_browser.py" --replay "$url" II_fault || fail "browser replay checks"
+dashboard_bg replay --run "$WORK/run"
+HOME="$WORK/home" /usr/bin/python3 "$SRC/tests/dds/dashboard_browser.py" --replay "$URL_replay" II_fault || fail "browser replay checks"
 stop_cleanly replay TERM
 echo "dashboard browser checks passed"

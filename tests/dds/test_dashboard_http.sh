@@ -21,19 +21,6 @@ supervisor dashboard --run "$WORK/badrun" --listen 127.0.0.1:0 > "$WORK/badrun.t
 grep -q "cases" "$WORK/badrun.txt" || fail "the refusal does not name the field: $(cat "$WORK/badrun.txt")"
 set -e
 
-# dashboard_bg NAME ARGS...: a dashboard in the background; sets URL_<NAME> from its first line.
-dashboard_bg() {
-  local name="$1" url=""; shift
-  "$BIN/supervisor/aftc-supervisor" "${COMMON[@]}" dashboard --listen 127.0.0.1:0 "$@" > "$WORK/$name.log" 2>&1 &
-  PIDS+=($!); eval "PID_${name}=$!"
-  for _ in $(seq 100); do
-    url="$(grep -o 'http://127.0.0.1:[0-9]*/' "$WORK/$name.log" | head -n 1 || true)"
-    [ -n "$url" ] && break; sleep 0.1
-  done
-  [ -n "$url" ] || fail "dashboard $name printed no address: $(tail -n 5 "$WORK/$name.log")"
-  eval "URL_${name}=$url"
-}
-
 start_live_system
 head -c 24 /dev/urandom | base64 | tr -d '/+=' > "$WORK/token"
 dashboard_bg dash --token-file "$WORK/token"
