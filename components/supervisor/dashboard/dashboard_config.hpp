@@ -17,7 +17,6 @@ struct DashboardConfig {
   double alive_s = 0.6;                   ///< a component not heard for this long shows as dead
   int max_clients = 8;                    ///< --max-clients: open streams at once
   std::size_t max_body_bytes = 4096;      ///< request bodies above: 413
-  double ack_timeout_s = 5;               ///< wait for the plant's / controller's acknowledgement
   std::string chart_dir = "/usr/share/javascript/dygraphs";  ///< Debian's libjs-dygraphs
   std::string web_dir;                    ///< the page (default: dashboard/ of the data directory)
 };
