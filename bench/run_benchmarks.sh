@@ -137,7 +137,8 @@ cat >> "$out.tmp" <<'TXT'
   the plant) and where a lockstep step's time goes: the sections of bench/timing_benchmarks.sh.
 TXT
 # keep the sections of the scripts that run separately: bench/run_multihost_benchmarks.sh (it
-# needs root), bench/timing_benchmarks.sh and bench/fleet_benchmarks.sh (any layout)
+# needs root), bench/timing_benchmarks.sh and bench/fleet_benchmarks.sh (any layout),
+# bench/run_dashboard_benchmark.sh
 if [ -f "$out" ]; then
   for name in $(grep -o '<!-- [a-z-]*:begin' "$out" | sed 's/<!-- \(.*\):begin/\1/'); do
     { echo; sed -n "/<!-- $name:begin/,/<!-- $name:end -->/p" "$out"; } >> "$out.tmp"

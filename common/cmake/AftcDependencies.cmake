@@ -42,11 +42,15 @@ find_library(DSDP_LIBRARY NAMES dsdp)
 aftc_require(DSDP_INCLUDE_DIR "DSDP 5.8 headers" libdsdp-dev)
 aftc_require(DSDP_LIBRARY "DSDP 5.8 library" libdsdp-dev)
 
-# matio writes the MAT recordings (MATLAB 5 and 7.3) that MATLAB and Octave load.
+# pkg-config finds matio (the MAT recordings MATLAB and Octave load) and cpp-httplib (the
+# dashboard's HTTP server: Debian builds it as a library with its pkg-config file, and the compile
+# definitions must match the library's).
 find_package(PkgConfig QUIET)
 aftc_require(PKG_CONFIG_FOUND "pkg-config" pkg-config)
 pkg_check_modules(MATIO QUIET IMPORTED_TARGET matio)
 aftc_require(MATIO_FOUND "matio" libmatio-dev)
+pkg_check_modules(HTTPLIB QUIET IMPORTED_TARGET cpp-httplib)
+aftc_require(HTTPLIB_FOUND "cpp-httplib" libcpp-httplib-dev)
 
 if(AFTC_BUILD_TESTS)
   find_package(GTest QUIET)
