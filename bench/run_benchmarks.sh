@@ -17,12 +17,23 @@ trap cleanup EXIT
 out="$here/bench/RESULTS.md"
 "$bin/design/aftc-design" --out "$work/gains.yaml" > /dev/null
 
-start_components() {  # scenario rate [extra options]
+# start_components LAYOUT SCENARIO RATE [extra options]: the components in the processes of a
+# layout (as `aftc-supervisor launch --layout`): separate (three executables), ecu (the plant and
+# aftc-node with observer and controller) or single (one aftc-node).
+start_components() {
   pids=()
-  local scenario="$1" rate="$2"; shift 2
-  for c in observer controller plant; do
-    "$bin/$c/aftc-$c" --domain "$domain" --scenario "$scenario" --rate "$rate" --gains "$work/gains.yaml" --log-level warn "$@" \
-      > "$work/$c.log" 2>&1 &
+  local layout="$1" scenario="$2" rate="$3"; shift 3
+  local procs=()
+  case "$layout" in
+    separate) procs=(observer controller plant) ;;
+    ecu) procs=(node:observer,controller plant) ;;
+    single) procs=(node:observer,controller,plant) ;;
+  esac
+  for p in "${procs[@]}"; do
+    local exe="${p%%:*}" args=()
+    [ "$exe" = node ] && args=(--components "${p#*:}")
+    "$bin/$exe/aftc-$exe" "${args[@]}" --domain "$domain" --scenario "$scenario" --rate "$rate" --gains "$work/gains.yaml" \
+      --log-level warn "$@" > "$work/$exe.log" 2>&1 &
     pids+=($!)
   done
 }
@@ -56,12 +67,16 @@ stop_components() { for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null || tru
   echo "it was more than 20 periods behind and moved its schedule. Real-time factor: simulated over wall"
   echo "time of the run (1.00: the plant kept its schedule)."
   echo
-  echo "| rate | scheduling | samples | real-time factor | late commands | plant late samples / re-anchors | sensor-to-command p50 | p99 | p99.9 | max | deadline misses (plant reader) |"
-  echo "|---|---|---|---|---|---|---|---|---|---|---|"
+  echo "Layouts: separate (plant, observer, controller: three processes), ecu (the plant; observer and"
+  echo "controller in one aftc-node), single (one aftc-node); the supervisor recording is a process of its own."
+  echo
+  echo "| rate | layout | scheduling | samples | real-time factor | late commands | plant late samples / re-anchors | sensor-to-command p50 | p99 | p99.9 | max | deadline misses (plant reader) |"
+  echo "|---|---|---|---|---|---|---|---|---|---|---|---|"
 } > "$out.tmp"
 
 for sched in normal fifo; do
 for rate in 1000 2000 5000; do
+for layout in separate ecu single; do
   extra=(); [ "$sched" = fifo ] && extra=(--rt-priority 50)
   cat > "$work/rt$rate.yaml" <<YAML
 name: bench-realtime-$rate
@@ -72,40 +87,64 @@ record_rate_hz: $rate
 road: {type: random, speed_kmh: 20, iso_class: C}
 cases: [{name: II_rt, controller: II, fault: false}]
 YAML
-  start_components "$work/rt$rate.yaml" "$rate" "${extra[@]}"
+  start_components "$layout" "$work/rt$rate.yaml" "$rate" "${extra[@]}"
   "$bin/supervisor/aftc-supervisor" --domain "$domain" --rate "$rate" --gains "$work/gains.yaml" --log-level warn --wait 60 \
     run "$work/rt$rate.yaml" --timing realtime --out "$work/rt$rate" > "$work/rt$rate.log" 2>&1 || true
   stop_components
-  /usr/bin/python3 - "$work/rt$rate/report.json" "$rate" "$sched" >> "$out.tmp" <<'PY'
+  /usr/bin/python3 - "$work/rt$rate/report.json" "$rate" "$sched" "$layout" >> "$out.tmp" <<'PY'
 import json, sys
 r = json.load(open(sys.argv[1])); t = r["transport"]["cases"][0]; l = t["sensor_to_command_us"]
 n = max(1, t["samples"])
 sched = "normal" if sys.argv[3] == "normal" else "SCHED_FIFO 50"
-print(f"| {int(sys.argv[2])/1000:g} kHz | {sched} | {t['samples']} | {t['steps_per_s'] / int(sys.argv[2]):.2f} | {t['late_commands']} ({100*t['late_commands']/n:.2f}%) | "
+print(f"| {int(sys.argv[2])/1000:g} kHz | {sys.argv[4]} | {sched} | {t['samples']} | {t['steps_per_s'] / int(sys.argv[2]):.2f} | {t['late_commands']} ({100*t['late_commands']/n:.2f}%) | "
       f"{t['plant_late_samples']} ({100*t['plant_late_samples']/(10*int(sys.argv[2])):.2f}%) / {t['plant_schedule_overruns']} | "
       f"{l['p50']:.0f} us | {l['p99']:.0f} us | {l['p999']:.0f} us | {l['max']:.0f} us | {t['deadline_missed']['plant_reader']} |")
 PY
   rm -rf "$work/rt$rate"
 done
 done
+done
 
-start_components "$here/deploy/scenarios/paper-bump.yaml" 1000
-"$bin/supervisor/aftc-supervisor" --domain "$domain" --gains "$work/gains.yaml" --log-level warn --wait 60 \
-  run "$here/deploy/scenarios/paper-bump.yaml" --out "$work/lock" > "$work/lock.log" 2>&1
-stop_components
+# Lockstep, the paper bump study, in each layout. Per layout the figures go to bash variables for
+# the ratio to the DDS floor of the same run: lockstep_steps_per_s[LAYOUT] and lockstep_step_us[LAYOUT]
+# (wall time per step: one plant -> controller -> plant round trip plus the plant's CVODE step).
+declare -A lockstep_steps_per_s lockstep_step_us
 "$bin/sim/aftc-sim" --scenario "$here/deploy/scenarios/paper-bump.yaml" --gains "$work/gains.yaml" --out "$work/sim" > /dev/null
-/usr/bin/python3 - "$work/lock/report.json" "$work/sim/report.json" >> "$out.tmp" <<'PY'
+for layout in separate ecu single; do
+  start_components "$layout" "$here/deploy/scenarios/paper-bump.yaml" 1000
+  "$bin/supervisor/aftc-supervisor" --domain "$domain" --gains "$work/gains.yaml" --log-level warn --wait 60 \
+    run "$here/deploy/scenarios/paper-bump.yaml" --out "$work/lock_$layout" > "$work/lock_$layout.log" 2>&1
+  stop_components
+  read -r lockstep_steps_per_s[$layout] lockstep_step_us[$layout] < <(/usr/bin/python3 - "$work/lock_$layout/report.json" <<'PY'
 import json, sys
-d = json.load(open(sys.argv[1])); s = json.load(open(sys.argv[2]))
-cases = d["transport"]["cases"]
+cases = json.load(open(sys.argv[1]))["transport"]["cases"]
 steps = sum(c["samples"] for c in cases); wall = sum(c["wall_s"] for c in cases)
+print(f"{steps / wall:.0f} {1e6 * wall / steps:.1f}")
+PY
+)
+done
+/usr/bin/python3 - "$work/sim/report.json" "$work" >> "$out.tmp" <<'PY'
+import json, os, sys
+s = json.load(open(sys.argv[1]))
 print()
 print("## Over loopback DDS: lockstep, the paper bump study (6 cases x 10 000 steps)")
 print()
-print(f"- DDS lockstep: {steps} steps in {wall:.2f} s = {steps/wall:.0f} steps/s ({steps/wall/1000:.1f}x real time at 1 kHz)")
-print(f"- aftc-sim (same cores, one process, two worker threads): {steps} steps in {s['elapsed_s']:.2f} s = {steps/s['elapsed_s']:.0f} steps/s")
-lat = [c["sensor_to_command_us"]["p50"] for c in cases]
-print(f"- sensor-to-command p50 per case: {', '.join(f'{x:.0f}' for x in lat)} us")
+print(f"Load average before the lockstep runs: {os.getloadavg()[0]:.2f} (1 min). Per step: wall time of one")
+print("plant -> controller -> plant round trip with the plant's CVODE step (the observer's estimate travels in parallel).")
+print()
+print("| layout | processes | steps | wall | steps/s | real time | per step | sensor-to-command p50 per case |")
+print("|---|---|---|---|---|---|---|---|")
+procs = {"separate": "plant, observer, controller", "ecu": "plant; observer + controller", "single": "plant + observer + controller"}
+for layout in ("separate", "ecu", "single"):
+    cases = json.load(open(os.path.join(sys.argv[2], f"lock_{layout}", "report.json")))["transport"]["cases"]
+    steps = sum(c["samples"] for c in cases); wall = sum(c["wall_s"] for c in cases)
+    lat = ", ".join(f"{c['sensor_to_command_us']['p50']:.0f}" for c in cases)
+    print(f"| {layout} | {procs[layout]} | {steps} | {wall:.2f} s | {steps / wall:.0f} | {steps / wall / 1000:.1f}x | "
+          f"{1e6 * wall / steps:.0f} us | {lat} us |")
+steps = 60000
+print()
+print(f"aftc-sim (same cores, one process, two worker threads): {steps} steps in {s['elapsed_s']:.2f} s = {steps / s['elapsed_s']:.0f} steps/s "
+      f"({steps / s['elapsed_s'] / 1000:.0f}x real time)")
 PY
 cat >> "$out.tmp" <<'TXT'
 
@@ -130,6 +169,10 @@ cat >> "$out.tmp" <<'TXT'
   counted misses while data flows, seen in the live demo); aftc's liveness decisions use the age
   of the last health message instead.
 TXT
+# keep the hand-written account of what was tried for lockstep speed
+if [ -f "$out" ] && grep -q '<!-- lockstep-tried:begin' "$out"; then
+  { echo; sed -n '/<!-- lockstep-tried:begin/,/<!-- lockstep-tried:end -->/p' "$out"; } >> "$out.tmp"
+fi
 # keep the section of bench/run_multihost_benchmarks.sh (it needs root and runs separately)
 if [ -f "$out" ] && grep -q '<!-- multihost:begin' "$out"; then
   { echo; sed -n '/<!-- multihost:begin/,/<!-- multihost:end -->/p' "$out"; } >> "$out.tmp"

@@ -1,7 +1,7 @@
 # Tier 1: pure unit tests (no DDS).
 file(GLOB_RECURSE AFTC_UNIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
 add_executable(aftc_unit_tests ${AFTC_UNIT_TEST_SOURCES})
-target_link_libraries(aftc_unit_tests PRIVATE aftc_study aftc_run_lifecycle spdlog::spdlog GTest::gtest_main)
+target_link_libraries(aftc_unit_tests PRIVATE aftc_study aftc_run_lifecycle aftc_composition spdlog::spdlog GTest::gtest_main)
 # Pure parts of the components (no DDS), e.g. components/plant/realtime_schedule.hpp.
 target_include_directories(aftc_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/components)
 target_compile_definitions(aftc_unit_tests PRIVATE
@@ -87,6 +87,20 @@ foreach(s loss-of-effectiveness stuck-rear iso-class-a ramp-then-stuck stuck-rea
   set_tests_properties(dds.lockstep_equals_sim_${s} PROPERTIES LABELS multiprocess TIMEOUT 300)
   math(EXPR AFTC_DDS_TEST_DOMAIN "${AFTC_DDS_TEST_DOMAIN} + 1")
 endforeach()
+
+# Process layouts (aftc-node, `launch --layout`): domains 170-179. The lockstep run equals aftc-sim
+# in each layout; a killed ECU process (observer and controller) puts the plant in the safe state.
+set(AFTC_LAYOUT_TEST_DOMAIN 170)
+foreach(layout separate ecu single)
+  add_test(NAME dds.lockstep_equals_sim_layout_${layout}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dds/test_lockstep_equals_sim.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+            ${AFTC_LAYOUT_TEST_DOMAIN} "" "" "" ${layout})
+  set_tests_properties(dds.lockstep_equals_sim_layout_${layout} PROPERTIES LABELS multiprocess TIMEOUT 300)
+  math(EXPR AFTC_LAYOUT_TEST_DOMAIN "${AFTC_LAYOUT_TEST_DOMAIN} + 1")
+endforeach()
+add_test(NAME dds.ecu_lost COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dds/test_ecu_lost.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 173)
+add_test(NAME dds.node_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dds/test_node_cli.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 174)
+set_tests_properties(dds.ecu_lost dds.node_cli PROPERTIES LABELS multiprocess TIMEOUT 300)
 
 # A user's own Controller I and observer gain (aftc-design --controller-file, docs/own_gains.md):
 # refusals and aftc-sim runs, and a lockstep run over DDS of a static controller (domain 152).

@@ -2,11 +2,9 @@
 //   aftc-observer [--scenario S | --config V] [--gains G] [--domain N] [--vehicle-id V] [--qos FILE] [--rate HZ]
 #include <spdlog/spdlog.h>
 
-#include <optional>
-
 #include "../common/process.hpp"
-#include "aftc/config/config_error.hpp"
 #include "observer_node.hpp"
+#include "observer_options.hpp"
 
 namespace aftc {
 int component_main(int argc, char** argv);
@@ -24,13 +22,7 @@ int component_main(int argc, char** argv) {
   app::install_signal_handlers();
   app::apply_realtime_priority(common.rt_priority);
   return app::run_guarded([&] {
-    observer::ObserverNodeConfig config;
-    config.vehicle_id = common.vehicle_id;
-    std::optional<Scenario> scenario;
-    if (!common.scenario.empty()) scenario = load_scenario(common.scenario);
-    if (scenario) config.diagnosis = scenario->diagnosis;
-    config.rate_hz = app::loop_rate_hz(common, scenario ? &*scenario : nullptr);
-    config.settings = app::component_settings(common).observer;
+    const observer::ObserverNodeConfig config = observer::observer_node_config(common);
     const DesignResult design = app::load_design(common, app::vehicle_config(common));
     dds::Participant participant(app::participant_options(common, "observer"));
     observer::ObserverNode node(config, design, participant);

@@ -24,6 +24,7 @@ struct CliOptions {
   std::string run_scenario, out_dir, timing = "lockstep";
   // launch
   bool autostart = false, watch = false, restart = true;
+  std::string layout = "separate";  ///< separate | ecu | single (processes: 3, 2, 1)
   // watch
   int count = 0;
   // status

@@ -1,11 +1,14 @@
-// aftc-supervisor launch: starts plant, observer and controller on this host, restarts the ones
-// that exit, keeps the live fault state for restarted plants, and stops them on SIGINT/SIGTERM.
+// aftc-supervisor launch: starts plant, observer and controller on this host in the processes of
+// a layout (separate: one each; ecu: the plant, and observer with controller in one aftc-node;
+// single: one aftc-node), restarts the processes that exit, keeps the live fault state for
+// restarted plants, and stops them on SIGINT/SIGTERM.
 #include <signal.h>
 #include <spdlog/spdlog.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <iostream>
@@ -27,6 +30,20 @@ std::string component_binary(const std::string& name) {
     if (fs::exists(candidate)) return candidate.string();
   }
   throw std::runtime_error("cannot find the aftc-" + name + " executable next to aftc-supervisor");
+}
+
+/// One process of a layout: an executable of one component, or aftc-node with several.
+struct Process {
+  std::string name;                     ///< the executable's component (plant ...) or "node"
+  std::vector<std::string> components;  ///< what it runs
+  std::string identity;                 ///< its DDS Security identity
+};
+
+/// The processes of a layout, in start order (the plant last).
+std::vector<Process> layout_processes(const std::string& layout) {
+  if (layout == "ecu") return {{"node", {"observer", "controller"}, "ecu"}, {"plant", {"plant"}, "plant"}};
+  if (layout == "single") return {{"node", {"observer", "controller", "plant"}, "single"}};
+  return {{"observer", {"observer"}, "observer"}, {"controller", {"controller"}, "controller"}, {"plant", {"plant"}, "plant"}};
 }
 
 struct Child {
@@ -51,19 +68,19 @@ pid_t spawn(const Child& c) {
 
 /// Validates every input the components will read before starting any of them: nothing is
 /// started half-way (bad files exit 2, naming file, field and value). Returns the scenario.
-Scenario check_launch_inputs(const app::CommonOptions& c) {
+Scenario check_launch_inputs(const app::CommonOptions& c, const std::string& layout) {
   if (c.scenario.empty()) throw ConfigError("--scenario", "--scenario", "", "launch needs the scenario the plant drives");
   Scenario scenario = load_scenario(c.scenario);
   const VehicleConfig vehicle = c.config.empty() ? scenario.vehicle : load_vehicle_config(c.config);
   if (!c.gains.empty()) load_gains_for(c.gains, vehicle);
   app::component_settings(c);  // its errors name the file, the field and the value
   if (!c.security_dir.empty()) {
-    for (const auto& name : kComponents) dds::validate_security_files(dds::security_files(c.security_dir, name));
+    for (const auto& p : layout_processes(layout)) dds::validate_security_files(dds::security_files(c.security_dir, p.identity));
   }
   return scenario;
 }
 
-/// The three components' command lines: the supervisor's common options, each its own identity.
+/// The layout's command lines: the supervisor's common options, each process its own identity.
 std::vector<Child> children_for(const CliOptions& o, const Scenario& scenario) {
   const app::CommonOptions& c = o.common;
   std::vector<std::string> shared = {"--domain", std::to_string(c.domain), "--vehicle-id", std::to_string(c.vehicle_id),
@@ -76,12 +93,18 @@ std::vector<Child> children_for(const CliOptions& o, const Scenario& scenario) {
   if (!c.config.empty()) shared.insert(shared.end(), {"--config", c.config});
   if (!c.settings.empty()) shared.insert(shared.end(), {"--settings", c.settings});
   std::vector<Child> children;
-  for (const auto& name : {"observer", "controller", "plant"}) {
+  for (const Process& p : layout_processes(o.layout)) {
     Child ch;
-    ch.name = name;
-    ch.argv = {component_binary(name)};
+    ch.argv = {component_binary(p.name)};
+    if (p.name == "node") {
+      std::string list;
+      for (const auto& c : p.components) list += (list.empty() ? "" : ",") + c;
+      ch.argv.insert(ch.argv.end(), {"--components", list});
+    }
+    ch.name = p.name == "node" ? "aftc-node " + ch.argv.back() : p.name;
     ch.argv.insert(ch.argv.end(), shared.begin(), shared.end());
-    if (ch.name == "plant" && o.autostart) ch.argv.push_back("--autostart");
+    const bool has_plant = std::find(p.components.begin(), p.components.end(), "plant") != p.components.end();
+    if (has_plant && o.autostart) ch.argv.push_back("--autostart");
     children.push_back(ch);
   }
   return children;
@@ -126,7 +149,7 @@ void stop_children(std::vector<Child>& children) {
 }  // namespace
 
 int cmd_launch(const CliOptions& o) {
-  const Scenario scenario = check_launch_inputs(o.common);
+  const Scenario scenario = check_launch_inputs(o.common, o.layout);
   dds::Participant p(app::participant_options(o.common, "supervisor"));  // the QoS file loads
   std::vector<Child> children = children_for(o, scenario);
   LinkOptions link_options;

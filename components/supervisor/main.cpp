@@ -1,6 +1,6 @@
 // aftc-supervisor: the operator's CLI and monitor (see supervisor.hpp for topics).
 //
-//   aftc-supervisor [common options] launch [--autostart] [--watch]
+//   aftc-supervisor [common options] launch [--layout separate|ecu|single] [--autostart] [--watch]
 //   aftc-supervisor [common options] run SCENARIO [--out DIR] [--timing lockstep|realtime]
 //   aftc-supervisor [common options] inject --actuator front|rear|both --kind ramp|offset|loss|stuck
 //                                            [--value V] [--unit newton|paper] [--at T] [--id ID]
@@ -173,6 +173,10 @@ struct Subcommands {
 Subcommands add_subcommands(CLI::App& cli, CliOptions& o) {
   Subcommands sc{};
   sc.launch = cli.add_subcommand("launch", "start plant, observer and controller here and supervise them");
+  sc.launch->add_option("--layout", o.layout,
+                        "separate: three processes; ecu: the plant and one process of observer and controller "
+                        "(aftc-node); single: one process (aftc-node)")
+      ->check(CLI::IsMember({"separate", "ecu", "single"}));
   sc.launch->add_flag("--autostart", o.autostart, "the plant starts a live real-time run at once");
   sc.launch->add_flag("--watch", o.watch, "print the status table every second");
   sc.launch->add_flag("!--no-restart", o.restart, "do not restart components that exit");

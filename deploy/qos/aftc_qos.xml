@@ -4,6 +4,11 @@
      value it fills in is the deadline of periodic topics, derived from the loop rate, and only
      where a profile leaves it unset (each process logs the deadlines it uses). -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <!-- Samples between nodes of one process (aftc-node) go straight from writer to reader, without
+       the transport (FULL, the Fast DDS default, written out here; OFF sends them over the transport). -->
+  <library_settings>
+    <intraprocess_delivery>FULL</intraprocess_delivery>
+  </library_settings>
   <profiles>
     <transport_descriptors>
       <transport_descriptor>
@@ -38,6 +43,22 @@
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
+      </qos>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod></times>
+    </data_writer>
+    <!-- a process that runs several nodes (aftc-node): intra-process delivery runs the reader's
+         callback inside write(), and the nodes answer inside their callbacks, so the loop
+         (plant, controller, plant ...) would run inside one write, one stack frame deeper per
+         step, and two threads would take the nodes' locks in opposite orders. The writers of
+         sensor, command and estimate whose topic has a reader in the same process take this
+         profile instead of periodic_writer: write() queues the sample and one thread of the
+         participant delivers it. -->
+    <data_writer profile_name="periodic_writer_composed">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <publishMode><kind>ASYNCHRONOUS</kind></publishMode>
       </qos>
       <times><heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod></times>
     </data_writer>

@@ -11,6 +11,8 @@
 # OUT_DIR/permissions_ca.pem      permissions CA certificate       }
 # OUT_DIR/governance.xml|.p7s     governance (signed)              }
 # OUT_DIR/<component>/cert.pem    certificate (CN=<component>), key.pem, permissions.xml|.p7s
+# OUT_DIR/ecu/, OUT_DIR/single/   the same for the processes of several nodes (aftc-node):
+#                                 observer and controller; plant, observer and controller
 #
 # --days N: lifetime of the CAs, the certificates and the permission grants (default 365).
 # --domains MIN-MAX: DDS domain ids the grants cover (default 0-232).
@@ -43,19 +45,24 @@ command -v openssl > /dev/null || { echo "make_security.sh: openssl is missing (
 
 # The components and the topics each may publish / subscribe (and nothing else: default DENY).
 # Only the supervisor publishes fault and mode commands and run control; only the plant sensor
-# samples and truth; only the controller force commands; the observer estimates.
-components=(plant observer controller supervisor)
+# samples and truth; only the controller force commands; the observer estimates. An aftc-node
+# process of several nodes (ecu: observer and controller; single: all three) has their union.
+components=(plant observer controller supervisor ecu single)
 declare -A publish=(
   [plant]="sensor truth health"
   [observer]="estimate health"
   [controller]="command health"
   [supervisor]="fault_command mode_command run_control health"
+  [ecu]="estimate command health"
+  [single]="sensor truth estimate command health"
 )
 declare -A subscribe=(
   [plant]="command fault_command run_control"
   [observer]="sensor command run_control"
   [controller]="sensor estimate mode_command run_control"
   [supervisor]="health truth fault_command"
+  [ecu]="sensor command estimate mode_command run_control"
+  [single]="sensor command estimate fault_command mode_command run_control"
 )
 
 sign() {  # sign XML P7S: S/MIME signature by the permissions CA (what Fast DDS verifies)

@@ -32,7 +32,7 @@ done
 [ -n "$instance" ] || { echo "install.sh: give the instance name (e.g. car1)" >&2; exit 2; }
 [[ "$instance" =~ ^[A-Za-z0-9_.-]+$ ]] || { echo "install.sh: instance '$instance' may use letters, digits, _ . - only" >&2; exit 2; }
 [ -n "$root" ] || [ "$(id -u)" -eq 0 ] || { echo "install.sh: run as root (or stage with --root DIR)" >&2; exit 1; }
-components=(plant observer controller supervisor design sim)
+components=(plant observer controller node supervisor design sim)
 
 if [ -f "$data/../CMakeLists.txt" ] && [ -d "$data/../components" ]; then
   # The sources: install the build first.
@@ -78,4 +78,4 @@ if [ -z "$root" ]; then
   [ ! -d "$etc/security" ] || chown -R aftc:aftc "$etc/security"
   systemctl daemon-reload 2> /dev/null || echo "install.sh: systemctl daemon-reload failed (no systemd running?)" >&2
 fi
-echo "aftc installed for instance '$instance': executables in $prefix/bin, data in $prefix/share/aftc, configuration in $etc_run${root:+ (below $root)}, units aftc-{plant,observer,controller,supervisor,discovery-server}@$instance"
+echo "aftc installed for instance '$instance': executables in $prefix/bin, data in $prefix/share/aftc, configuration in $etc_run${root:+ (below $root)}, units aftc-{plant,observer,controller,ecu,supervisor,discovery-server}@$instance"

@@ -5,8 +5,9 @@ BUILD="$1"; SRC="$2"; DOMAIN="$3"
 VEHICLE="${4:-}"  # optional vehicle/design config for the gains (default: the paper's design)
 SCENARIO_ARG="${5:-}"  # optional scenario, for the tests that take one
 CONTROLLER_ARG="${6:-}"  # optional user's controller file (aftc-design --controller-file) for the gains
+LAYOUT_ARG="${7:-}"  # optional process layout (separate, ecu, single), for the tests that take one
 BIN="$BUILD/components"
-WORK="$BUILD/tests/dds_work/$(basename "$0" .sh)${VEHICLE:+_$(basename "$VEHICLE" .yaml)}${SCENARIO_ARG:+_$(basename "$SCENARIO_ARG" .yaml)}${CONTROLLER_ARG:+_$(basename "$CONTROLLER_ARG" .yaml)}"
+WORK="$BUILD/tests/dds_work/$(basename "$0" .sh)${VEHICLE:+_$(basename "$VEHICLE" .yaml)}${SCENARIO_ARG:+_$(basename "$SCENARIO_ARG" .yaml)}${CONTROLLER_ARG:+_$(basename "$CONTROLLER_ARG" .yaml)}${LAYOUT_ARG:+_$LAYOUT_ARG}"
 PREFIX="t$(basename "$0" .sh | tr -c 'a-z0-9\n' '_')_$$"
 rm -rf "$WORK"; mkdir -p "$WORK"
 PIDS=()
@@ -89,6 +90,71 @@ start_live_system() {
   start controller --scenario "$SCEN" --gains "$WORK/gains.yaml"
   start plant --scenario "$SCEN" --autostart
   await_status "$WORK/up.json" --json || fail "components not up within 30 s"
+}
+
+# launch_layout LAYOUT LOG ARGS... [-- LAUNCH_ARGS...]: `supervisor ARGS launch --layout LAYOUT
+# --no-restart LAUNCH_ARGS` in the background (ARGS: e.g. --scenario and --gains; LAUNCH_ARGS: e.g. --autostart),
+# then waits until status sees all three components and checks that they run in the layout's
+# processes (the pids of the status: observer and controller share one in ecu, all three in
+# single). Sets LAUNCH_PID and PID_OF_plant, PID_OF_observer, PID_OF_controller.
+launch_layout() {
+  local layout="$1" log="$2" args=(); shift 2
+  while [ $# -gt 0 ] && [ "$1" != -- ]; do args+=("$1"); shift; done
+  [ $# -eq 0 ] || shift
+  supervisor_bg "$log" "${args[@]}" launch --layout "$layout" --no-restart "$@"; LAUNCH_PID=$SUP_PID
+  await_status "$WORK/layout.json" --json || fail "components of layout $layout not up within 30 s"
+  for c in plant observer controller; do eval "PID_OF_$c=$(json "$WORK/layout.json" "j['components']['$c']['pid']")"; done
+  local distinct; distinct=$(printf '%s\n' "$PID_OF_plant" "$PID_OF_observer" "$PID_OF_controller" | sort -u | wc -l)
+  case "$layout" in
+    separate) [ "$distinct" -eq 3 ] || fail "layout separate: not three processes" ;;
+    ecu) [ "$PID_OF_observer" = "$PID_OF_controller" ] && [ "$PID_OF_plant" != "$PID_OF_observer" ] \
+           || fail "layout ecu: observer and controller not in one process apart from the plant" ;;
+    single) [ "$distinct" -eq 1 ] || fail "layout single: not one process" ;;
+  esac
+  for pid in "$PID_OF_plant" "$PID_OF_observer"; do
+    [ "$(ps -o ppid= -p "$pid" | tr -d ' ')" = "$LAUNCH_PID" ] || fail "pid $pid is not a child of the launch"
+  done
+}
+
+# await_plant_safe_state FILE WHAT: after WHAT (e.g. "the controller was killed") the plant must
+# report the safe state (state degraded, detail "zero force"); the last status is left in FILE.
+# Bound: 5 periods (5 ms) in the plant; the health that says so is published at 10 Hz, and the
+# status query itself takes a discovery round (slow on a loaded machine): allow 8 s to observe it.
+await_plant_safe_state() {
+  local out="$1" what="$2" deadline=$((SECONDS + 8)) state=""
+  while [ $SECONDS -lt $deadline ]; do
+    supervisor status --json > "$out" 2>/dev/null || true
+    state=$(json "$out" "j['components']['plant']['state']")
+    [ "$state" = degraded ] && break
+  done
+  [ "$state" = degraded ] || fail "plant did not enter the safe state after $what (state '$state')"
+  json "$out" "j['components']['plant']['detail']" | grep -q "zero force" || fail "safe state not explained"
+}
+
+# until_t T: waits until the recording $CSV of the run whose supervisor is $RUN_PID has reached
+# simulated time T [s] (the CSV grows every 100 ms).
+until_t() {
+  local deadline=$((SECONDS + 60)) t
+  while [ $SECONDS -lt $deadline ]; do
+    t=$(tail -n 2 "$CSV" 2>/dev/null | head -n 1 | cut -d, -f1) || true
+    [[ "$t" =~ ^[0-9.]+$ ]] && awk -v a="$t" -v b="$1" 'BEGIN{exit !(a >= b)}' && return 0
+    kill -0 "$RUN_PID" 2>/dev/null || fail "the run ended before t = $1 s"
+    sleep 0.05
+  done
+  fail "the recording did not reach t = $1 s"
+}
+
+# await_state COMPONENT STATE FILE: bounded wait (10 s) until status shows COMPONENT in STATE
+# (e.g. a live run under way: the controller joins it at its first sample); status left in FILE.
+await_state() {
+  local comp="$1" want="$2" out="$3" state=""
+  for _ in $(seq 20); do
+    supervisor status --json > "$out" 2>/dev/null || true
+    state=$(json "$out" "j['components']['$comp']['state']")
+    [ "$state" = "$want" ] && return 0
+    sleep 0.5
+  done
+  fail "$comp not $want within 10 s (state '$state')"
 }
 
 # await_status FILE [STATUS ARGS...]: `status` into FILE until it sees all three components,

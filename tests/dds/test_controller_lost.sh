@@ -6,16 +6,7 @@ source "$(dirname "$0")/lib.sh"
 start_live_system
 sleep 1
 kill -KILL "$PID_controller"
-# Bound: 5 periods (5 ms) in the plant; the health that says so is published at 10 Hz, and the
-# status query itself takes a discovery round (slow on a loaded machine): allow 8 s to observe it.
-deadline=$((SECONDS + 8)); state=""
-while [ $SECONDS -lt $deadline ]; do
-  supervisor status --json > "$WORK/lost.json" 2>/dev/null || true
-  state=$(json "$WORK/lost.json" "j['components']['plant']['state']")
-  [ "$state" = degraded ] && break
-done
-[ "$state" = degraded ] || fail "plant did not enter the safe state after the controller was killed (state '$state')"
-json "$WORK/lost.json" "j['components']['plant']['detail']" | grep -q "zero force" || fail "safe state not explained"
+await_plant_safe_state "$WORK/lost.json" "the controller was killed"
 start controller --scenario "$SCEN" --gains "$WORK/gains.yaml"
 deadline=$((SECONDS + 20)); state=""
 while [ $SECONDS -lt $deadline ]; do

@@ -39,17 +39,6 @@ for c in observer controller plant; do start "$c" --scenario "$WORK/bounds.yaml"
 supervisor_bg "$WORK/supervisor.log" --gains "$WORK/gains.yaml" --wait 30 run "$WORK/bounds.yaml" --timing realtime --out "$WORK/run"
 RUN_PID=$SUP_PID
 CSV="$WORK/run/II_outages.csv"
-# until_t T: waits until the recording has reached simulated time T [s] (the CSV grows every 100 ms).
-until_t() {
-  local deadline=$((SECONDS + 60)) t
-  while [ $SECONDS -lt $deadline ]; do
-    t=$(tail -n 2 "$CSV" 2>/dev/null | head -n 1 | cut -d, -f1) || true
-    [[ "$t" =~ ^[0-9.]+$ ]] && awk -v a="$t" -v b="$1" 'BEGIN{exit !(a >= b)}' && return 0
-    kill -0 "$RUN_PID" 2>/dev/null || fail "the run ended before t = $1 s"
-    sleep 0.05
-  done
-  fail "the recording did not reach t = $1 s"
-}
 until_t 2.0; kill -STOP "$PID_observer"
 sleep 2.5; kill -CONT "$PID_observer"  # wall time: the frozen observer does not advance the run
 # Frozen for longer than the participant lease (1 s) and the reader histories: the same process

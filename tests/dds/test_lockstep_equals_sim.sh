@@ -1,12 +1,17 @@
 #!/usr/bin/env bash
 # Multi-process lockstep run of a scenario (default: the paper bump) over loopback DDS equals
 # aftc-sim's report and recordings bit for bit (same cores, same gains; only the transport differs).
-#   test_lockstep_equals_sim.sh BUILD SRC DOMAIN [VEHICLE|""] [SCENARIO|""] [CONTROLLER_FILE]
-# (CONTROLLER_FILE: the gains are made with a user's own Controller I, aftc-design --controller-file)
+#   test_lockstep_equals_sim.sh BUILD SRC DOMAIN [VEHICLE|""] [SCENARIO|""] [CONTROLLER_FILE|""] [LAYOUT]
+# (CONTROLLER_FILE: the gains are made with a user's own Controller I, aftc-design --controller-file;
+# LAYOUT: the components started by `aftc-supervisor launch --layout LAYOUT`, else as three processes)
 source "$(dirname "$0")/lib.sh"
 SCEN="${SCENARIO_ARG:-$SRC/deploy/scenarios/paper-bump.yaml}"
 [ -z "$CONTROLLER_ARG" ] || grep -q "method: user" "$WORK/gains.yaml" || fail "the gains do not record method user"
-for c in observer controller plant; do start "$c" --scenario "$SCEN" --gains "$WORK/gains.yaml"; done
+if [ -n "$LAYOUT_ARG" ]; then
+  launch_layout "$LAYOUT_ARG" "$WORK/launch.log" --scenario "$SCEN" --gains "$WORK/gains.yaml"
+else
+  for c in observer controller plant; do start "$c" --scenario "$SCEN" --gains "$WORK/gains.yaml"; done
+fi
 supervisor --gains "$WORK/gains.yaml" --wait 30 run "$SCEN" --out "$WORK/dds" > "$WORK/supervisor.log" 2>&1 \
   || { cat "$WORK/supervisor.log"; fail "supervisor run failed"; }
 "$BIN/sim/aftc-sim" --scenario "$SCEN" --gains "$WORK/gains.yaml" --out "$WORK/sim" > /dev/null
@@ -26,4 +31,4 @@ done
 [ "$cases" -gt 0 ] || fail "aftc-sim wrote no case"
 first="$(ls "$WORK"/sim/*.csv | head -n 1)"
 [ "$(json "$WORK/dds/report.json" "j['transport']['cases'][0]['samples']")" = "$(( $(wc -l < "$first") - 1 ))" ] || fail "transport statistics missing"
-echo "lockstep over DDS equals aftc-sim bit for bit ($(basename "$SCEN"), $cases cases)"
+echo "lockstep over DDS equals aftc-sim bit for bit ($(basename "$SCEN"), $cases cases${LAYOUT_ARG:+, layout $LAYOUT_ARG})"

@@ -44,7 +44,7 @@ grep -q '^vehicle: /etc/aftc/car1/vehicle.yaml$' "$WORK/root/etc/aftc/car1/scena
 grep -q gamma "$WORK/root/etc/aftc/car1/gains.yaml" || fail "no gains made"
 
 if ! command -v systemd-analyze > /dev/null; then echo "systemd-analyze missing: unit files not verified (SKIP)"; exit 77; fi
-for c in plant observer controller supervisor; do ln -s "$BUILD/components/$c/aftc-$c" "$WORK/bin/"; done
+for c in plant observer controller node supervisor; do ln -s "$BUILD/components/$c/aftc-$c" "$WORK/bin/"; done
 for u in "$SRC"/deploy/systemd/*.service; do
   b="$(basename "$u")"; sed "s|/usr/local/bin/|$WORK/bin/|" "$u" > "$WORK/units/${b/@/@test}"
 done

@@ -56,7 +56,7 @@ trap cleanup EXIT INT TERM
 cmake --install "$BUILD" --prefix "$T/staging" > "$T/install.log" || fail "cmake --install failed"
 mkdir -p "$T/opt" "$RUN"
 mv "$T/staging" "$P"
-for c in design sim plant observer controller supervisor; do [ -x "$P/bin/aftc-$c" ] || fail "bin/aftc-$c not installed"; done
+for c in design sim plant observer controller node supervisor; do [ -x "$P/bin/aftc-$c" ] || fail "bin/aftc-$c not installed"; done
 # Every file of deploy/'s data directories, unchanged (scripts executable).
 (cd "$SRC/deploy" && find qos config scenarios systemd security -type f ! -path '*/__pycache__/*' ! -name '*.pyc') > "$T/shipped"
 [ -s "$T/shipped" ] || fail "no files found in $SRC/deploy"

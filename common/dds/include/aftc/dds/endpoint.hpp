@@ -39,9 +39,11 @@ template <class T, class PubSubType>
 class Writer final : public eprosima::fastdds::dds::DataWriterListener {
  public:
   /// rate_hz > 0: periodic topic, deadline derived from it if the profile has none.
-  Writer(Participant& p, const std::string& topic, const std::string& profile, double rate_hz = 0) {
+  /// The profile is the participant's for this topic (Participant::writer_profile).
+  Writer(Participant& p, const std::string& topic, const std::string& requested_profile, double rate_hz = 0) {
     using namespace eprosima::fastdds::dds;
     auto* t = p.topic(topic, TypeSupport(new PubSubType()));
+    const std::string profile = p.writer_profile(topic, requested_profile);
     DataWriterQos qos = p.writer_qos(profile);
     info_ = apply_deadline(qos.deadline(), rate_hz, topic, profile);
     writer_ = p.publisher()->create_datawriter(

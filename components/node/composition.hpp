@@ -1,0 +1,26 @@
+// Which nodes one aftc-node process runs (--components LIST), and the names that follow from the
+// list: the process's log and participant name and its DDS Security identity. Pure, no DDS.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace aftc::node {
+
+/// The nodes of one process, each at most once, in the order they are created: observer and
+/// controller before the plant, so that the plant's first sample finds their readers.
+struct Composition {
+  bool plant = false, observer = false, controller = false;
+  /// "plant", "observer+controller", "plant+observer+controller" (creation order).
+  std::string name() const;
+  /// The security identity a process of these nodes uses unless --security-identity says
+  /// otherwise: the component's own for one node, "ecu" for observer and controller, "single"
+  /// for all three (deploy/security/make_security.sh makes all five). Empty for the other pairs.
+  std::string default_identity() const;
+};
+
+/// Parses the list given to --components (names plant, observer, controller); throws ConfigError
+/// naming --components and the value for an unknown or repeated name or an empty list.
+Composition parse_composition(const std::vector<std::string>& names);
+
+}  // namespace aftc::node

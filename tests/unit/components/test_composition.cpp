@@ -1,0 +1,38 @@
+// The --components list of aftc-node (components/node/composition.hpp).
+#include <gtest/gtest.h>
+
+#include "aftc/config/config_error.hpp"
+#include "node/composition.hpp"
+
+namespace aftc::node {
+namespace {
+
+TEST(Composition, NamesFollowTheCreationOrderWhateverTheListOrder) {
+  const Composition c = parse_composition({"controller", "plant", "observer"});
+  EXPECT_TRUE(c.plant && c.observer && c.controller);
+  EXPECT_EQ(c.name(), "plant+observer+controller");
+  EXPECT_EQ(c.default_identity(), "single");
+  const Composition ecu = parse_composition({"controller", "observer"});
+  EXPECT_FALSE(ecu.plant);
+  EXPECT_EQ(ecu.name(), "observer+controller");
+  EXPECT_EQ(ecu.default_identity(), "ecu");
+  EXPECT_EQ(parse_composition({"plant"}).default_identity(), "plant");
+  // Pairs with the plant have no identity of their own: the process must be given one.
+  EXPECT_EQ(parse_composition({"plant", "controller"}).default_identity(), "");
+}
+
+TEST(Composition, RefusesUnknownRepeatedAndEmptyListsNamingTheValue) {
+  try {
+    parse_composition({"observer", "gearbox"});
+    FAIL() << "an unknown name was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.field(), "--components");
+    EXPECT_EQ(e.value(), "observer,gearbox");
+    EXPECT_NE(std::string(e.what()).find("'gearbox' is not one of"), std::string::npos);
+  }
+  EXPECT_THROW(parse_composition({"plant", "plant"}), ConfigError);
+  EXPECT_THROW(parse_composition({}), ConfigError);
+}
+
+}  // namespace
+}  // namespace aftc::node
