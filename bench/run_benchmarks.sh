@@ -109,6 +109,7 @@ done
 # the ratio to the DDS floor of the same run: lockstep_steps_per_s[LAYOUT] and lockstep_step_us[LAYOUT]
 # (wall time per step: one plant -> controller -> plant round trip plus the plant's CVODE step).
 declare -A lockstep_steps_per_s lockstep_step_us
+lockstep_load="$(cut -d' ' -f1 /proc/loadavg)"  # before the runs: how quiet the machine was
 "$bin/sim/aftc-sim" --scenario "$here/deploy/scenarios/paper-bump.yaml" --gains "$work/gains.yaml" --out "$work/sim" > /dev/null
 for layout in separate ecu single; do
   start_components "$layout" "$here/deploy/scenarios/paper-bump.yaml" 1000
@@ -123,13 +124,13 @@ print(f"{steps / wall:.0f} {1e6 * wall / steps:.1f}")
 PY
 )
 done
-/usr/bin/python3 - "$work/sim/report.json" "$work" >> "$out.tmp" <<'PY'
+/usr/bin/python3 - "$work/sim/report.json" "$work" "$lockstep_load" >> "$out.tmp" <<'PY'
 import json, os, sys
 s = json.load(open(sys.argv[1]))
 print()
 print("## Over loopback DDS: lockstep, the paper bump study (6 cases x 10 000 steps)")
 print()
-print(f"Load average before the lockstep runs: {os.getloadavg()[0]:.2f} (1 min). Per step: wall time of one")
+print(f"Load average before the lockstep runs: {sys.argv[3]} (1 min). Per step: wall time of one")
 print("plant -> controller -> plant round trip with the plant's CVODE step (the observer's estimate travels in parallel).")
 print()
 print("| layout | processes | steps | wall | steps/s | real time | per step | sensor-to-command p50 per case |")
