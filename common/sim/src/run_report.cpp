@@ -1,5 +1,7 @@
 #include "aftc/sim/run_report.hpp"
 
+#include <array>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -19,23 +21,78 @@ std::string csv_header() {
          "iso_f,iso_r,eff_hat_f,eff_hat_r,stuck_hat_f,stuck_hat_r,reconf_f,reconf_r,stamp_ns";
 }
 
-std::string csv_line(const SimRecord& r) {
-  char buf[1024];
+namespace {
+
+/// Appends comma-separated fields to a fixed buffer: doubles in the shortest form that reads back
+/// to the same value (std::to_chars), integers as they are.
+class CsvFields {
+ public:
+  void add(double v) {
+    sep();
+    // Whole numbers below 1e5 (zeros, flags held as doubles, round forces) print as std::to_chars
+    // prints them, without its general path (fixed wins over exponent form there).
+    if (v == 0 && !std::signbit(v)) {
+      *at_++ = '0';
+    } else if (std::abs(v) < 1e5 && v == static_cast<double>(static_cast<long>(v)) && v != 0) {
+      at_ = std::to_chars(at_, end_, static_cast<long>(v)).ptr;
+    } else {
+      at_ = std::to_chars(at_, end_, v).ptr;
+    }
+  }
+  void add(long long v) {
+    sep();
+    const auto r = std::to_chars(at_, end_, v);
+    at_ = r.ptr;
+  }
+  void add(bool v) { add(static_cast<long long>(v ? 1 : 0)); }
+  template <std::size_t N>
+  void add(const std::array<double, N>& v) {
+    for (double x : v) add(x);
+  }
+  std::string text() const { return std::string(buf_, static_cast<std::size_t>(at_ - buf_)); }
+  /// The fields and a newline; false on a write error.
+  bool write_line(std::FILE* out) {
+    *at_++ = '\n';
+    const auto n = static_cast<std::size_t>(at_ - buf_);
+    return std::fwrite(buf_, 1, n, out) == n;
+  }
+
+ private:
+  void sep() {
+    if (at_ != buf_) *at_++ = ',';
+  }
+  // 48 fields of at most 24 characters each (shortest double form) plus separators.
+  char buf_[2048];
+  char* at_ = buf_;
+  char* const end_ = buf_ + sizeof buf_;
+};
+
+void fill_csv_fields(CsvFields& f, const SimRecord& r) {
   const PlantTruth& s = r.truth;
-  int n = std::snprintf(buf, sizeof buf, "%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g", r.t, r.road_f, r.road_r, r.y[0],
-                        r.y[1], r.y[2], r.y[3]);
-  for (double v : s.x) n += std::snprintf(buf + n, sizeof buf - n, ",%.9g", v);
-  n += std::snprintf(buf + n, sizeof buf - n, ",%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%d,%d",
-                     s.zs_ddot, s.phi_ddot, s.defl_f, s.defl_r, s.tire_load_f, s.tire_load_r, s.force[0],
-                     s.force[1], r.u[0], r.u[1], r.uN[0], r.uN[1], r.uC[0], r.uC[1], r.f_true[0], r.f_true[1],
-                     r.f_hat[0], r.f_hat[1], r.detected ? 1 : 0, r.compensation_on ? 1 : 0);
-  n += std::snprintf(buf + n, sizeof buf - n, ",%d,%lld,%d,%d", r.estimate_valid ? 1 : 0, r.estimate_age,
-                     r.command_late ? 1 : 0, r.command_missing ? 1 : 0);
+  f.add(r.t);
+  f.add(r.road_f);
+  f.add(r.road_r);
+  f.add(r.y);
+  f.add(s.x);
+  for (double v : {s.zs_ddot, s.phi_ddot, s.defl_f, s.defl_r, s.tire_load_f, s.tire_load_r}) f.add(v);
+  for (const std::array<double, 2>* pair : {&s.force, &r.u, &r.uN, &r.uC, &r.f_true, &r.f_hat}) f.add(*pair);
+  for (bool flag : {r.detected, r.compensation_on, r.estimate_valid}) f.add(flag);
+  f.add(r.estimate_age);
+  for (bool flag : {r.command_late, r.command_missing}) f.add(flag);
   const auto& iso = r.isolation;
-  n += std::snprintf(buf + n, sizeof buf - n, ",%d,%d,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%lld", static_cast<int>(iso[0].kind),
-                     static_cast<int>(iso[1].kind), iso[0].effectiveness, iso[1].effectiveness, iso[0].stuck_force_n,
-                     iso[1].stuck_force_n, r.reconfigured[0], r.reconfigured[1], r.stamp_ns);
-  return std::string(buf, n);
+  f.add(static_cast<long long>(iso[0].kind));
+  f.add(static_cast<long long>(iso[1].kind));
+  for (double v : {iso[0].effectiveness, iso[1].effectiveness, iso[0].stuck_force_n, iso[1].stuck_force_n}) f.add(v);
+  f.add(r.reconfigured);
+  f.add(r.stamp_ns);
+}
+
+}  // namespace
+
+std::string csv_line(const SimRecord& r) {
+  CsvFields f;
+  fill_csv_fields(f, r);
+  return f.text();
 }
 
 void write_file_atomically(const std::string& path, const std::string& text) {
@@ -51,13 +108,23 @@ void write_file_atomically(const std::string& path, const std::string& text) {
 }
 
 void write_case_csv(const std::string& path, const std::vector<SimRecord>& records) {
-  std::string text = csv_header() + "\n";
-  text.reserve(records.size() * 400);
-  for (const auto& r : records) {
-    text += csv_line(r);
-    text += '\n';
+  // Streamed through a 1 MiB stdio buffer into the temporary file, then renamed.
+  const std::string tmp = path + ".tmp";
+  std::FILE* out = std::fopen(tmp.c_str(), "w");
+  if (!out) throw std::runtime_error("cannot write " + tmp);
+  std::vector<char> buffer(1 << 20);
+  std::setvbuf(out, buffer.data(), _IOFBF, buffer.size());
+  const std::string header = csv_header() + "\n";
+  bool ok = std::fwrite(header.data(), 1, header.size(), out) == header.size();
+  for (std::size_t i = 0; ok && i < records.size(); ++i) {
+    CsvFields f;
+    fill_csv_fields(f, records[i]);
+    ok = f.write_line(out);
   }
-  write_file_atomically(path, text);
+  ok = std::fflush(out) == 0 && ok;
+  ok = std::fclose(out) == 0 && ok;
+  if (!ok) throw std::runtime_error("write failed: " + tmp);
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) throw std::runtime_error("cannot rename " + tmp + " to " + path);
 }
 
 namespace {
@@ -89,6 +156,7 @@ nlohmann::ordered_json make_report(const Scenario& s, const DesignResult& d, con
   j["duration_s"] = s.duration_s;
   j["seed"] = s.seed;
   j["road"] = {{"type", s.road.type}, {"speed_m_s", s.road.speed_m_s}, {"rear", s.road.rear_delayed ? "delayed" : "identical"}};
+  j["plant_integrator"] = to_string(s.plant.integrator);
   j["fault_unit_n"] = d.config.design.fault_gain_n;
   j["design"] = {{"gamma_opt", d.gamma_opt}, {"gamma", d.gamma}, {"hinf_norm_verified", d.hinf_norm_verified},
                  {"passive_norm", d.passive_norm}, {"beta", d.beta},

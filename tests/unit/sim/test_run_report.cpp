@@ -2,9 +2,12 @@
 // keys and values for small made-up cases, atomic writes and the readable tables.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <random>
 #include <sstream>
 #include <string>
 #include <unistd.h>
@@ -96,7 +99,7 @@ TEST(RunReport, CsvLineHasAValueUnderEveryHeaderColumn) {
   std::map<std::string, std::string> v;
   for (std::size_t i = 0; i < header.size(); ++i) v[header[i]] = values[i];
   EXPECT_EQ(v.size(), header.size());  // no duplicate column names
-  EXPECT_EQ(v["t"], "0.500000");
+  EXPECT_EQ(v["t"], "0.5");
   EXPECT_EQ(v["road_r"], "0.02");
   EXPECT_EQ(v["y_defl_r"], "0.4");
   EXPECT_EQ(v["zs"], "1");
@@ -123,10 +126,28 @@ TEST(RunReport, CsvLineHasAValueUnderEveryHeaderColumn) {
   EXPECT_EQ(v["stuck_hat_f"], "0");
   EXPECT_EQ(v["stuck_hat_r"], "88.5");
   EXPECT_EQ(v["reconf_r"], "1");
-  // Nine significant digits for the physical values.
+  // The shortest text that reads back to the same double.
   SimRecord r;
   r.truth.zs_ddot = 1.0 / 3.0;
-  EXPECT_EQ(split(csv_line(r))[15], "0.333333333");
+  EXPECT_EQ(split(csv_line(r))[15], "0.3333333333333333");
+}
+
+TEST(RunReport, CsvValuesReadBackBitForBit) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> mantissa(-1.0, 1.0);
+  std::uniform_int_distribution<int> exponent(-300, 300);
+  for (int n = 0; n < 2000; ++n) {
+    SimRecord r;
+    r.t = n * 1e-3;
+    r.truth.x[3] = std::ldexp(mantissa(rng), exponent(rng));
+    r.truth.tire_load_f = mantissa(rng) * 1e4;
+    r.f_hat[1] = std::nextafter(mantissa(rng), 2.0);
+    const std::vector<std::string> v = split(csv_line(r));
+    EXPECT_EQ(std::strtod(v[0].c_str(), nullptr), r.t);
+    EXPECT_EQ(std::strtod(v[10].c_str(), nullptr), r.truth.x[3]);
+    EXPECT_EQ(std::strtod(v[19].c_str(), nullptr), r.truth.tire_load_f);
+    EXPECT_EQ(std::strtod(v[32].c_str(), nullptr), r.f_hat[1]);
+  }
 }
 
 TEST(RunReport, ReportKeysAndValuesOfMadeUpCases) {
@@ -167,6 +188,7 @@ TEST(RunReport, ReportKeysAndValuesOfMadeUpCases) {
   EXPECT_EQ(j["road"]["type"], "random");
   EXPECT_EQ(j["road"]["speed_m_s"], 20.0);
   EXPECT_EQ(j["road"]["rear"], "delayed");
+  EXPECT_EQ(j["plant_integrator"], "cvode");
   EXPECT_EQ(j["fault_unit_n"], 50.0);
   EXPECT_EQ(j["design"]["gamma"], 1.575);
   EXPECT_EQ(j["design"]["observer_norm_verified"], 0.7);
@@ -224,7 +246,7 @@ TEST(RunReport, CaseCsvIsWrittenWholeAndInPlace) {
   ASSERT_EQ(lines.size(), 5u);
   EXPECT_EQ(lines[0], csv_header());
   EXPECT_EQ(lines[3], csv_line(records[2]));
-  EXPECT_EQ(split(lines[4])[0], "0.003000");
+  EXPECT_EQ(split(lines[4])[0], "0.003");
   EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));  // renamed into place
   // Rewriting replaces the file.
   write_file_atomically(path, "replaced\n");
