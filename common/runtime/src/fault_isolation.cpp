@@ -61,6 +61,7 @@ void FaultIsolator::reset() noexcept {
   for (int i = 0; i < 2; ++i) {
     for (auto* v : {&x_[i], &a_[i], &g_[i]}) std::fill(v->begin(), v->end(), 0.0);
     state_[i] = IsolationState{};
+    sums_[i] = {};
     pending_[i] = IsolatedKind::None;
     pending_count_[i] = 0;
     pending_value_[i] = 0;
@@ -70,14 +71,11 @@ void FaultIsolator::reset() noexcept {
 IsolatedKind FaultIsolator::candidate(int i, const Sample& in, double& value) const noexcept {
   const IsolatedKind current = state_[i].kind;
   const double n = n_;
-  double sx = 0, sa = 0, sg = 0, sxx = 0, saa = 0, sgg = 0, sxa = 0, sxg = 0, stx = 0, sta = 0, stg = 0;
-  for (int j = 0; j < n_; ++j) {  // j: chronological index in the window
-    const int p = (head_ + j) % n_;
-    const double x = x_[i][p], a = a_[i][p], g = g_[i][p], tau = j - 0.5 * (n - 1);
-    sx += x; sa += a; sg += g;
-    sxx += x * x; saa += a * a; sgg += g * g; sxa += x * a; sxg += x * g;
-    stx += tau * x; sta += tau * a; stg += tau * g;
-  }
+  const std::array<double, kSums>& S = sums_[i];
+  const double sx = S[kX], sa = S[kA], sg = S[kG], sxx = S[kXX], saa = S[kAA], sgg = S[kGG], sxa = S[kXA],
+               sxg = S[kXG];
+  // sum tau v with tau = j - (n - 1)/2
+  const double stx = S[kJX] - 0.5 * (n - 1) * sx, sta = S[kJA] - 0.5 * (n - 1) * sa, stg = S[kJG] - 0.5 * (n - 1) * sg;
   value = 0;
   const double mean_g = sg / n, rms_g = std::sqrt(sgg / n);
   if (std::abs(mean_g) < config_.active_threshold_n && rms_g < config_.active_threshold_n) return IsolatedKind::None;
@@ -116,15 +114,44 @@ IsolatedKind FaultIsolator::candidate(int i, const Sample& in, double& value) co
   return IsolatedKind::Additive;
 }
 
+void FaultIsolator::resum(int i) noexcept {
+  std::array<double, kSums> S{};
+  for (int j = 0; j < n_; ++j) {  // j: chronological index in the window
+    const int p = head_ + j < n_ ? head_ + j : head_ + j - n_;
+    const double x = x_[i][p], a = a_[i][p], g = g_[i][p];
+    S[kX] += x; S[kA] += a; S[kG] += g;
+    S[kXX] += x * x; S[kAA] += a * a; S[kGG] += g * g; S[kXA] += x * a; S[kXG] += x * g;
+    S[kJX] += j * x; S[kJA] += j * a; S[kJG] += j * g;
+  }
+  sums_[i] = S;
+}
+
 void FaultIsolator::step(const Sample& in, double t_s) noexcept {
   auto finite = [](double v) { return std::isfinite(v) ? v : 0.0; };
+  const double last = n_ - 1;
   for (int i = 0; i < 2; ++i) {
-    x_[i][head_] = finite(in.x[i]);
-    a_[i][head_] = finite(in.a[i]);
-    g_[i][head_] = finite(in.g[i]);
+    // The oldest sample (chronological index 0, at head_) leaves, the new one enters at n - 1;
+    // every other index drops by one.
+    const double x = finite(in.x[i]), a = finite(in.a[i]), g = finite(in.g[i]);
+    double& ox = x_[i][head_];
+    double& oa = a_[i][head_];
+    double& og = g_[i][head_];
+    std::array<double, kSums>& S = sums_[i];
+    S[kJX] += last * x - (S[kX] - ox);
+    S[kJA] += last * a - (S[kA] - oa);
+    S[kJG] += last * g - (S[kG] - og);
+    S[kX] += x - ox; S[kA] += a - oa; S[kG] += g - og;
+    S[kXX] += x * x - ox * ox; S[kAA] += a * a - oa * oa; S[kGG] += g * g - og * og;
+    S[kXA] += x * a - ox * oa; S[kXG] += x * g - ox * og;
+    ox = x;
+    oa = a;
+    og = g;
   }
   head_ = (head_ + 1) % n_;
   ++count_;
+  if (head_ == 0) {
+    for (int i = 0; i < 2; ++i) resum(i);
+  }
   if (count_ < n_) return;  // judge full windows only
   for (int i = 0; i < 2; ++i) {
     double value = 0;

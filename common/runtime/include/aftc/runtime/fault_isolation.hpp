@@ -108,6 +108,13 @@ class FaultIsolator {
 
  private:
   IsolatedKind candidate(int i, const Sample& in, double& value) const noexcept;
+  /// The window's sums of actuator i, from its ring in chronological order.
+  void resum(int i) noexcept;
+  /// Running sums over the window (updated per sample, summed afresh once per window so that
+  /// rounding cannot build up): x, a, g, xx, aa, gg, xa, xg and sum_j j v for v = x, a, g, with j
+  /// the chronological index 0..n-1.
+  enum Sum { kX, kA, kG, kXX, kAA, kGG, kXA, kXG, kJX, kJA, kJG, kSums };
+  std::array<std::array<double, kSums>, 2> sums_{};
   IsolationConfig config_;
   int n_ = 1;
   int confirm_ = 1;
