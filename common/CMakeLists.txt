@@ -33,12 +33,12 @@ aftc_area(design
   PRIVATE nlohmann_json::nlohmann_json ${SLICOT_LIBRARY} ${DSDP_LIBRARY} ${LAPACK_LIBRARIES} gfortran m)
 target_include_directories(aftc_design PRIVATE ${DSDP_INCLUDE_DIR})
 aftc_area(runtime
-  SOURCES runtime/src/ode_integrator.cpp runtime/src/plant_core.cpp runtime/src/observer_core.cpp
+  SOURCES runtime/src/ode_integrator.cpp runtime/src/exact_integrator.cpp runtime/src/plant_core.cpp runtime/src/observer_core.cpp
           runtime/src/controller_core.cpp runtime/src/fault_isolation.cpp runtime/src/single_actuator_control.cpp runtime/src/road.cpp runtime/src/fault_schedule.cpp
   PUBLIC aftc_model
   PRIVATE SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunlinsoldense_shared SUNDIALS::sunmatrixdense_shared)
 aftc_area(sim
-  SOURCES sim/src/scenario.cpp sim/src/simulation.cpp sim/src/metrics.cpp sim/src/run_report.cpp
+  SOURCES sim/src/scenario.cpp sim/src/sweep.cpp sim/src/batch_summary.cpp sim/src/simulation.cpp sim/src/metrics.cpp sim/src/run_report.cpp
   PUBLIC aftc_runtime aftc_design nlohmann_json::nlohmann_json)
 aftc_area(study
   SOURCES study/src/comfort_compare.cpp

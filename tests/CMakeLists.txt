@@ -90,6 +90,9 @@ endforeach()
 
 # A user's own Controller I and observer gain (aftc-design --controller-file, docs/own_gains.md):
 # refusals and aftc-sim runs, and a lockstep run over DDS of a static controller (domain 152).
+# Studies over seeds (aftc-sim --seeds, sweep:) against single runs, bad studies, the exact integrator.
+add_test(NAME cli.aftc_sim_study COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_aftc_sim_study.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.aftc_sim_study PROPERTIES LABELS cli TIMEOUT 600)
 add_test(NAME cli.own_gains COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_own_gains.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli.own_gains PROPERTIES LABELS cli TIMEOUT 300)
 # docs/own_gains_example.m writes K.yaml from an Octave ss object (skipped without octave-control).

@@ -2,7 +2,11 @@
 // distributed components use and writes DIR/report.json, DIR/<case>.csv (1 kHz) and a table.
 //
 //   aftc-sim --scenario deploy/scenarios/<name>.yaml [--out DIR] [--json] [--gains FILE]
-//            [--time-mode sampled|continuous]
+//            [--time-mode sampled|continuous] [--seed N]
+//   aftc-sim --scenario S --seeds 1-100 [--jobs N] [--csv]     (a study; also a scenario's sweep:)
+//
+// A study (batch.hpp) runs every run of the sweep in parallel and writes DIR/<run>/report.json
+// per run and DIR/summary.json, DIR/summary.txt: the statistics over the seeds.
 //
 // Exit codes: 0 ok, 2 bad usage or input file, 1 design or simulation failure, 130 interrupted
 // (SIGINT/SIGTERM): the running cases stop at the next step, and what was simulated is written
@@ -22,6 +26,8 @@
 #include "aftc/design/gains_file.hpp"
 #include "aftc/sim/run_report.hpp"
 #include "aftc/sim/scenario.hpp"
+#include "aftc/sim/sweep.hpp"
+#include "batch.hpp"
 
 namespace {
 std::atomic<bool> g_stop{false};  // lock-free: safe to set from the handler
@@ -29,8 +35,10 @@ static_assert(std::atomic<bool>::is_always_lock_free);
 extern "C" void on_signal(int) { g_stop.store(true, std::memory_order_relaxed); }
 
 struct SimOptions {
-  std::string scenario_path, out_dir, gains_path, time_mode;
-  bool json = false;
+  std::string scenario_path, out_dir, gains_path, time_mode, seeds;
+  long long seed = -1;
+  unsigned jobs = 0;
+  bool json = false, csv = false;
 };
 
 void install_signal_handlers() {
@@ -102,6 +110,14 @@ void check_discrete_controller(const aftc::DesignResult& d, const aftc::Scenario
   }
 }
 
+std::vector<std::uint64_t> seeds_option(const std::string& text) {
+  try {
+    return aftc::parse_seed_list(text);
+  } catch (const aftc::InvalidSetting& e) {
+    throw aftc::ConfigError("--seeds", "seeds", text, e.reason());
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -111,7 +127,12 @@ int main(int argc, char** argv) {
   app.add_option("--out", o.out_dir, "run directory (default: out/<scenario name>)");
   app.add_option("--gains", o.gains_path, "gains file from aftc-design (default: synthesize at start)")->check(CLI::ExistingFile);
   app.add_option("--time-mode", o.time_mode, "override the scenario's time mode")->check(CLI::IsMember({"sampled", "continuous"}));
-  app.add_flag("--json", o.json, "print report.json on stdout instead of the table");
+  app.add_flag("--json", o.json, "print report.json (a study: summary.json) on stdout instead of the table");
+  app.add_option("--seed", o.seed, "run once with this seed (the scenario's and its random road's)")->check(CLI::Range(0LL, 2147483647LL));
+  auto* seeds = app.add_option("--seeds", o.seeds, "a study over these seeds: 1-100, or 1,4,9-12 (replaces sweep.seeds)");
+  app.add_option("--jobs", o.jobs, "a study's worker threads (default: every core)")->check(CLI::Range(1u, 1024u));
+  app.add_flag("--csv", o.csv, "a study: write each case's CSV too (default: only the reports)");
+  seeds->excludes(app.get_option("--seed"));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -124,6 +145,13 @@ int main(int argc, char** argv) {
   try {
     scenario = aftc::load_scenario(o.scenario_path);
     if (!o.time_mode.empty()) scenario.time_mode = o.time_mode == "continuous" ? aftc::TimeMode::Continuous : aftc::TimeMode::Sampled;
+    aftc::check_plant_integrator(scenario);
+    if (o.seed >= 0) {
+      aftc::apply_seed(scenario, static_cast<std::uint64_t>(o.seed));
+      scenario.sweep = {};  // one run
+    }
+    if (!o.seeds.empty()) scenario.sweep.seeds = seeds_option(o.seeds);
+    if (!scenario.sweep.empty()) (void)aftc::expand_sweep(scenario, scenario.sweep);  // refuse a bad study now
     design = o.gains_path.empty() ? aftc::design(scenario.vehicle) : aftc::load_gains_for(o.gains_path, scenario.vehicle);
     check_discrete_controller(design, scenario, o);
   } catch (const aftc::ConfigError& e) {
@@ -141,6 +169,16 @@ int main(int argc, char** argv) {
     return 2;
   }
 
+  if (!scenario.sweep.empty()) {
+    try {
+      const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+      return aftc_sim::run_batch(scenario, scenario.sweep, design, {o.out_dir, o.jobs > 0 ? o.jobs : cores, o.csv, o.json},
+                                 g_stop);
+    } catch (const std::exception& e) {
+      std::cerr << "aftc-sim: error: " << e.what() << "\n";
+      return 1;
+    }
+  }
   const auto t0 = std::chrono::steady_clock::now();
   int rc = 0;
   try {

@@ -12,17 +12,10 @@ BUILD="$1"; SRC="$2"
 DESIGN="$BUILD/components/design/aftc-design"; SIM="$BUILD/components/sim/aftc-sim"
 SCEN="$SRC/deploy/scenarios/paper-bump.yaml"
 W="$BUILD/tests/cli_own_gains"; rm -rf "$W"; mkdir -p "$W"; cd "$W"
-fail() { echo "FAIL: $*" >&2; exit 1; }
+. "$SRC/tests/cli/cli_lib.sh"
 same_run() {  # same_run DIR_A DIR_B: reports equal with tolerance 0, every recording identical
   /usr/bin/python3 "$SRC/tests/dds/compare_reports.py" "$1/report.json" "$2/report.json" 0 || fail "$2 differs from $1"
   for f in "$1"/*.csv; do cmp -s "$f" "$2/$(basename "$f")" || fail "$2/$(basename "$f") differs"; done
-}
-refused() {  # refused WHAT EXPECTED... -- COMMAND...: exit 2 and every EXPECTED text in the error
-  local what="$1"; shift; local want=()
-  while [ "$1" != -- ]; do want+=("$1"); shift; done; shift
-  local rc=0; "$@" > out.txt 2> err.txt || rc=$?
-  [ "$rc" -eq 2 ] || fail "$what: exit $rc, not 2: $(cat err.txt)"
-  for t in "${want[@]}"; do grep -qF -- "$t" err.txt || fail "$what: '$t' not in: $(cat err.txt)"; done
 }
 
 "$DESIGN" --out builtin.yaml --export-controller K.yaml --export-observer L.yaml > /dev/null

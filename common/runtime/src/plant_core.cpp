@@ -19,7 +19,17 @@ void validate_plant_config(const PlantConfig& c) {
   for (double s : c.sensor_noise_std) {
     if (!(s >= 0 && std::isfinite(s))) throw InvalidSetting("sensor_noise_std", "must be >= 0");
   }
+  if (c.integrator == PlantIntegrator::Exact && c.saturation) {
+    throw InvalidSetting("integrator", "exact needs a linear plant, and saturation makes it nonlinear "
+                                       "(set saturation: false or integrator: cvode)");
+  }
+  if (c.integrator == PlantIntegrator::Exact && c.tyre_liftoff) {
+    throw InvalidSetting("integrator", "exact needs a linear plant, and tyre_liftoff makes it nonlinear "
+                                       "(set tyre_liftoff: false or integrator: cvode)");
+  }
 }
+
+const char* to_string(PlantIntegrator i) noexcept { return i == PlantIntegrator::Exact ? "exact" : "cvode"; }
 
 PlantCore::PlantCore(const HalfCarModel& model, const PlantConfig& config, const RoadProfile& road,
                      std::vector<FaultEvent> faults, ContinuousFeedback* feedback)
@@ -34,11 +44,16 @@ PlantCore::PlantCore(const HalfCarModel& model, const PlantConfig& config, const
   static_load_[1] = config.gravity_m_s2 * (p.ms * p.a / (p.a + p.b) + p.mur);
   if (n_total_ > kMaxStates) throw std::invalid_argument("plant: too many feedback states");
   z_.assign(n_total_, 0.0);
-  // The analytic Jacobian covers the plant; with feedback states difference quotients into
-  // stack scratch (CVODE's own difference quotients allocate vectors at every Jacobian update).
-  ode_ = std::make_unique<OdeIntegrator>(n_total_, &PlantCore::rhs,
-                                         feedback ? &PlantCore::jacobian_dq : &PlantCore::jacobian, this,
-                                         config.tolerances);
+  if (config.integrator == PlantIntegrator::Exact) {
+    if (feedback) throw InvalidSetting("integrator", "exact integrates the sampled plant only; time mode continuous needs cvode");
+    exact_ = std::make_unique<ExactIntegrator>(n_plant_, config.actuator_lag ? 6 : 4);
+  } else {
+    // The analytic Jacobian covers the plant; with feedback states difference quotients into
+    // stack scratch (CVODE's own difference quotients allocate vectors at every Jacobian update).
+    ode_ = std::make_unique<OdeIntegrator>(n_total_, &PlantCore::rhs,
+                                           feedback ? &PlantCore::jacobian_dq : &PlantCore::jacobian, this,
+                                           config.tolerances);
+  }
   reset(0.0);
 }
 
@@ -48,7 +63,7 @@ void PlantCore::reset(double t0) {
   std::fill(z_.begin(), z_.end(), 0.0);
   t_ = t0;
   u_held_ = {0, 0};
-  ode_->reset(t0, z_.data());
+  if (ode_) ode_->reset(t0, z_.data());
   measure();
   truth_ = truth_now({0, 0});
 }
@@ -57,7 +72,7 @@ const double* PlantCore::feedback_state() const noexcept {
   return feedback_ ? z_.data() + n_plant_ : nullptr;
 }
 
-long PlantCore::integrator_steps() const noexcept { return ode_->total_steps(); }
+long PlantCore::integrator_steps() const noexcept { return ode_ ? ode_->total_steps() : exact_->steps(); }
 
 std::array<double, 2> PlantCore::command_at(const double* z) const noexcept {
   if (!feedback_) return u_held_;
@@ -202,39 +217,116 @@ PlantTruth PlantCore::truth_now(const std::array<double, 2>& u_cmd) const noexce
   return truth;
 }
 
+std::array<double, 2> PlantCore::actuator_now(bool continuous) const noexcept {
+  if (config_.actuator_lag) return {z_[kStates], z_[kStates + 1]};
+  const auto u = continuous ? command_at(z_.data()) : u_held_;
+  const double limit = config_.force_limit_n;
+  return config_.saturation ? std::array<double, 2>{std::clamp(u[0], -limit, limit), std::clamp(u[1], -limit, limit)} : u;
+}
+
+// Time comparisons use kTimeToleranceS: an event or breakpoint that close to the current time
+// is applied now, one that close to t1 is left to the next step (which applies it at its
+// start), so no interval shorter than the tolerance is ever handed to the integrator.
+double PlantCore::next_restart(double t, double t1) const noexcept {
+  constexpr double tol = kTimeToleranceS;
+  double t_next = t1;
+  const double fault_t = faults_.next_event_time();
+  if (fault_t > t + tol && fault_t < t_next - tol) t_next = fault_t;
+  for (double b : road_.breakpoints()) {
+    if (b > t + tol && b < t_next - tol) t_next = b;
+  }
+  return t_next;
+}
+
 int PlantCore::integrate(double t0, double t1, bool continuous) noexcept {
   // Restart at t0 (the held command jumps here) and at every discontinuity inside the step.
-  auto actuator_now = [&]() -> std::array<double, 2> {
-    if (config_.actuator_lag) return {z_[kStates], z_[kStates + 1]};
-    const auto u = continuous ? command_at(z_.data()) : u_held_;
-    const double limit = config_.force_limit_n;
-    return config_.saturation ? std::array<double, 2>{std::clamp(u[0], -limit, limit), std::clamp(u[1], -limit, limit)} : u;
-  };
-  // Time comparisons use kTimeToleranceS: an event or breakpoint that close to the current time
-  // is applied now, one that close to t1 is left to the next step (which applies it at its
-  // start), so no interval shorter than the tolerance is ever handed to the integrator.
   constexpr double tol = kTimeToleranceS;
-  faults_.advance_to(t0 + tol, actuator_now());
+  faults_.advance_to(t0 + tol, actuator_now(continuous));
+  if (exact_) {
+    integrate_exact(t0, t1);
+    return 0;
+  }
   int flag = ode_->reset(t0, z_.data());
   if (flag < 0) return flag;
   double t = t0;
   while (t < t1) {
-    double t_next = t1;
-    const double fault_t = faults_.next_event_time();
-    if (fault_t > t + tol && fault_t < t_next - tol) t_next = fault_t;
-    for (double b : road_.breakpoints()) {
-      if (b > t + tol && b < t_next - tol) t_next = b;
-    }
+    const double t_next = next_restart(t, t1);
     flag = ode_->advance(t_next, z_.data());
     if (flag < 0) return flag;
     t = t_next;
     if (t < t1) {
-      faults_.advance_to(t + tol, actuator_now());
+      faults_.advance_to(t + tol, actuator_now(continuous));
       flag = ode_->reset(t, z_.data());
       if (flag < 0) return flag;
     }
   }
   return 0;
+}
+
+void PlantCore::integrate_exact(double t0, double t1) noexcept {
+  constexpr double tol = kTimeToleranceS;
+  double t = t0;
+  while (t < t1) {
+    double t_next = next_restart(t, t1);
+    const double kink = road_.next_kink_after(t, tol);
+    if (kink < t_next - tol) t_next = kink;
+    exact_piece(t, t_next);
+    t = t_next;
+    if (t < t1) faults_.advance_to(t + tol, actuator_now(false));
+  }
+}
+
+ExactIntegrator::InputVector PlantCore::exact_input(double t) const noexcept {
+  const RoadSample road = road_.at(t);
+  ExactIntegrator::InputVector w(config_.actuator_lag ? 6 : 4);
+  if (config_.actuator_lag) {
+    const std::array<double, 2> offset = faults_.applied({0, 0}, t);  // offset, or the stuck force
+    w << offset[0], offset[1], road.front_m, road.rear_m, u_held_[0], u_held_[1];
+  } else {
+    const std::array<double, 2> force = faults_.applied(u_held_, t);
+    w << force[0], force[1], road.front_m, road.rear_m;
+  }
+  return w;
+}
+
+void PlantCore::set_exact_system() noexcept {
+  // The matrices depend on the fault state only with the actuator lag (its gains stand in A).
+  ExactIntegrator::Key gain{1.0, 1.0};
+  if (config_.actuator_lag) {
+    for (int a = 0; a < 2; ++a) gain[a] = faults_.stuck(a) ? 0.0 : faults_.effectiveness(a);
+  }
+  if (exact_->has_system() && exact_->key() == gain) return;
+  const int n = n_plant_;
+  ExactIntegrator::StateMatrix Ac = ExactIntegrator::StateMatrix::Zero(n, n);
+  ExactIntegrator::InputMatrix Bc = ExactIntegrator::InputMatrix::Zero(n, config_.actuator_lag ? 6 : 4);
+  Ac.topLeftCorner(kStates, kStates) = model_.A;
+  Bc.block(0, 2, kStates, 2) = model_.Bd;
+  if (config_.actuator_lag) {
+    const double tau = config_.actuator_time_constant_s;
+    for (int a = 0; a < 2; ++a) {
+      Ac.block(0, kStates + a, kStates, 1) = model_.B.col(a) * gain[a];
+      Ac(kStates + a, kStates + a) = -1.0 / tau;
+      Bc(kStates + a, 4 + a) = 1.0 / tau;
+    }
+  }
+  Bc.block(0, 0, kStates, 2) = model_.B;  // the applied force, or the offset added to the lag's
+  exact_->set_system(gain, Ac, Bc);
+}
+
+void PlantCore::exact_piece(double t, double te) noexcept {
+  // w affine through its values at the Gauss-Legendre points s_a, s_b of [t, te], extended to
+  // the ends: w0 = w(s_a) - s_a/(s_b - s_a) (w(s_b) - w(s_a)), w1 = w0 + h/(s_b - s_a) (...).
+  const double h = te - t;
+  const double off = 0.5 / std::sqrt(3.0);
+  const double sa = h * (0.5 - off), sb = h * (0.5 + off);
+  const ExactIntegrator::InputVector wa = exact_input(t + sa), wb = exact_input(t + sb);
+  const ExactIntegrator::InputVector slope = (wb - wa) / (sb - sa);
+  const ExactIntegrator::InputVector w0 = wa - sa * slope;
+  const ExactIntegrator::InputVector w1 = w0 + h * slope;
+  set_exact_system();
+  ExactIntegrator::Vector z = Eigen::Map<const Eigen::VectorXd>(z_.data(), n_plant_);
+  exact_->advance(h, te, w0, w1, z);
+  std::copy(z.data(), z.data() + n_plant_, z_.begin());
 }
 
 Status PlantCore::step(const std::array<double, 2>& u_cmd, double t0, double t1) noexcept {

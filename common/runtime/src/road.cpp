@@ -314,6 +314,34 @@ double RoadProfile::front_at(double t) const noexcept {
   return 0.0;  // flat
 }
 
+double RoadProfile::front_kink_after(double t, double tol) const noexcept {
+  constexpr double none = std::numeric_limits<double>::infinity();
+  if (grid_dt_ > 0) {  // random: the grid points, up to the last one (held beyond it)
+    if (t + tol < 0) return 0.0;
+    const double k = std::floor((t + tol) / grid_dt_) + 1;
+    double at = k * grid_dt_;
+    if (at <= t + tol) at = (k + 1) * grid_dt_;
+    return at <= static_cast<double>(grid_front_.size() - 1) * grid_dt_ ? at : none;
+  }
+  if (!grid_t_.empty()) {  // csv: every row
+    const auto it = std::upper_bound(grid_t_.begin(), grid_t_.end(), t + tol);
+    return it == grid_t_.end() ? none : *it;
+  }
+  return none;  // flat, bump: smooth between the breakpoints
+}
+
+double RoadProfile::next_kink_after(double t, double tol) const noexcept {
+  double base = 0;
+  if (config_.repeat && duration_s_ > 0 && t >= duration_s_) base = duration_s_ * std::floor(t / duration_s_);
+  const double local = t - base;
+  double next = front_kink_after(local, tol);
+  if (rear_delay_s_ > 0 && !separate_rear_) {
+    next = std::min(next, rear_delay_s_ + front_kink_after(local - rear_delay_s_, tol));
+  }
+  if (config_.repeat && duration_s_ > 0) next = std::min(next, duration_s_);  // the wrap is a jump
+  return base + next;
+}
+
 RoadSample RoadProfile::at(double t) const noexcept {
   if (config_.repeat && duration_s_ > 0 && t >= duration_s_) t = std::fmod(t, duration_s_);
   RoadSample s;

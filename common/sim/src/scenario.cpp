@@ -8,6 +8,7 @@
 #include "aftc/config/config_error.hpp"
 #include "aftc/sim/simulation.hpp"
 #include "aftc/config/yaml_fields.hpp"
+#include "aftc/sim/sweep.hpp"
 
 namespace aftc {
 
@@ -97,8 +98,11 @@ void read_faults(const YamlMap& f, Scenario& s) {
 }
 
 void read_plant(const YamlMap& p, PlantConfig& c) {
-  p.reject_unknown({"rtol", "atol", "saturation", "force_limit_n", "actuator_lag", "actuator_time_constant_s",
+  p.reject_unknown({"integrator", "rtol", "atol", "saturation", "force_limit_n", "actuator_lag", "actuator_time_constant_s",
                     "tyre_liftoff", "sensor_noise", "sensor_noise_std", "sensor_noise_seed", "max_steps"});
+  std::string integrator = to_string(c.integrator);
+  p.read("integrator", integrator, {"cvode", "exact"});
+  c.integrator = integrator == "exact" ? PlantIntegrator::Exact : PlantIntegrator::Cvode;
   p.read("rtol", c.tolerances.relative, [](double v) { return v > 0 && v < 1; }, "must be in (0, 1)");
   p.read("atol", c.tolerances.absolute, positive, "must be > 0");
   int max_steps = static_cast<int>(c.tolerances.max_steps_per_call);
@@ -114,6 +118,11 @@ void read_plant(const YamlMap& p, PlantConfig& c) {
   int seed = 1;
   p.read("sensor_noise_seed", seed, [](int v) { return v >= 0; }, "must be >= 0");
   c.sensor_noise_seed = static_cast<std::uint64_t>(seed);
+  try {
+    validate_plant_config(c);
+  } catch (const InvalidSetting& invalid) {
+    p.fail(invalid.field(), p.has(invalid.field()) ? yaml_text(p.node()[invalid.field()]) : "(default)", invalid.reason());
+  }
 }
 
 /// A cross-field diagnosis error as a ConfigError carrying the value in effect (as written, or
@@ -215,10 +224,18 @@ void read_cases(const YamlMap& root, Scenario& s) {
 
 }  // namespace
 
+void check_plant_integrator(const Scenario& s) {
+  if (s.plant.integrator == PlantIntegrator::Exact && s.time_mode == TimeMode::Continuous) {
+    throw ConfigError(s.source_path, "plant.integrator", "exact",
+                      "the exact integrator runs the sampled loop only; time mode continuous integrates the "
+                      "controller with the plant and needs integrator cvode");
+  }
+}
+
 Scenario load_scenario(const std::string& path) {
   const YamlMap root(load_yaml_file(path), path, "");
   root.reject_unknown({"name", "description", "vehicle", "duration_s", "rate_hz", "record_rate_hz", "time_mode",
-                       "seed", "road", "fault", "diagnosis", "isolation", "plant", "cases", "paper_reference"});
+                       "seed", "road", "fault", "diagnosis", "isolation", "plant", "cases", "paper_reference", "sweep"});
   Scenario s;
   s.source_path = path;
   s.name = std::filesystem::path(path).stem().string();
@@ -257,6 +274,8 @@ Scenario load_scenario(const std::string& path) {
   read_isolation(root.map("isolation"), s.isolation);
   read_plant(root.map("plant"), s.plant);
   read_cases(root, s);
+  check_plant_integrator(s);
+  if (root.has("sweep")) s.sweep = read_sweep(root.map("sweep"), s);
   if (root.has("paper_reference")) {
     const YAML::Node ref = root.node()["paper_reference"];
     if (!ref.IsMap()) root.fail("paper_reference", yaml_text(ref), "must be a mapping of name: number");

@@ -1,5 +1,6 @@
-// Plant core: the half-car integrated by SUNDIALS CVODE (BDF, dense direct solver), driven by a
-// road profile and actuator faults. Pure (no DDS, no clock): time is passed in.
+// Plant core: the half-car integrated by SUNDIALS CVODE (BDF, dense direct solver; the default
+// and the reference) or by the exact discretization of the linear plant (exact_integrator.hpp),
+// driven by a road profile and actuator faults. Pure (no DDS, no clock): time is passed in.
 //
 //   step(u_cmd, t0, t1): the command [N] is held over [t0, t1]; the integrator restarts at t0
 //   and at every road breakpoint or fault event inside the step (discontinuities of the input).
@@ -11,6 +12,16 @@
 //   actuator lag F' = (sat(u_cmd) - F)/tau: the actuator force follows the command
 //   tyre lift-off the tyre cannot pull: dynamic tyre force ktf (zuf - zrf) <= static wheel load
 // Force path: u_cmd -> saturate -> [lag] -> fault (effectiveness, offset, stuck) -> saturate.
+//
+// Integrator exact: the plant is linear between restarts (no saturation, no lift-off: refused at
+// configuration), its input w = [applied force, road] (with actuator lag: [fault offset or stuck
+// force, road, command], the lag and the actuator gains in the matrices) is affine between
+// restarts: held command, fault offsets that are ramps, the random and csv roads interpolated
+// linearly. The step is split at fault events, road breakpoints and every kink of the road's
+// interpolation (RoadProfile::next_kink_after), and each piece is advanced by the exact
+// discretization with w the line through its values at the piece's two Gauss-Legendre points
+// (never at its ends, where an input may jump). Exact for affine inputs; for the bump's cosine
+// the 2-point rule leaves an error of order h^4.
 #pragma once
 
 #include <array>
@@ -22,6 +33,7 @@
 #include "aftc/runtime/fault_schedule.hpp"
 #include "aftc/config/config_error.hpp"
 #include "aftc/model/halfcar_model.hpp"
+#include "aftc/runtime/exact_integrator.hpp"
 #include "aftc/runtime/ode_integrator.hpp"
 #include "aftc/runtime/road.hpp"
 #include "aftc/runtime/status.hpp"
@@ -32,8 +44,11 @@ namespace aftc {
 /// breakpoints and step ends (double rounding puts e.g. a bump's end 2e-16 s before a step end).
 constexpr double kTimeToleranceS = 1e-9;
 
+enum class PlantIntegrator { Cvode, Exact };
+
 struct PlantConfig {
-  OdeTolerances tolerances;
+  PlantIntegrator integrator = PlantIntegrator::Cvode;
+  OdeTolerances tolerances;  ///< CVODE's
   bool saturation = false;
   double force_limit_n = 3000.0;
   bool actuator_lag = false;
@@ -46,9 +61,12 @@ struct PlantConfig {
   std::uint64_t sensor_noise_seed = 1;
 };
 
-/// Checks the plant's settings (tolerances, limits, time constant, noise).
+/// Checks the plant's settings (tolerances, limits, time constant, noise; integrator exact only
+/// with a linear plant: no saturation, no tyre lift-off).
 /// @throws InvalidSetting naming the first field (as in a scenario's plant section) that is wrong.
 void validate_plant_config(const PlantConfig& c);
+
+const char* to_string(PlantIntegrator i) noexcept;
 
 /// What really happens at time t (for monitoring, recording and metrics).
 struct PlantTruth {
@@ -78,8 +96,9 @@ class ContinuousFeedback {
 
 class PlantCore {
  public:
-  /// `feedback` (optional, not owned, must outlive the core) selects the continuous mode.
-  /// Throws std::invalid_argument on an invalid config or fault schedule.
+  /// `feedback` (optional, not owned, must outlive the core) selects the continuous mode (CVODE
+  /// only). Throws std::invalid_argument on an invalid config or fault schedule, InvalidSetting
+  /// (field integrator) for integrator exact with feedback.
   PlantCore(const HalfCarModel& model, const PlantConfig& config, const RoadProfile& road,
             std::vector<FaultEvent> faults, ContinuousFeedback* feedback = nullptr);
   ~PlantCore();
@@ -121,6 +140,13 @@ class PlantCore {
                    PlantTruth* truth) const noexcept;
   std::array<double, 2> command_at(const double* z) const noexcept;
   int integrate(double t0, double t1, bool continuous) noexcept;
+  /// The next restart after t, at most t1: a fault event or road breakpoint.
+  double next_restart(double t, double t1) const noexcept;
+  std::array<double, 2> actuator_now(bool continuous) const noexcept;
+  void integrate_exact(double t0, double t1) noexcept;
+  void exact_piece(double t, double te) noexcept;
+  void set_exact_system() noexcept;
+  ExactIntegrator::InputVector exact_input(double t) const noexcept;
   void measure() noexcept;
 
   static constexpr int kMaxStates = 64;  // plant + lag + feedback, for scratch arrays
@@ -132,7 +158,8 @@ class PlantCore {
   int n_plant_ = kStates;  // + 2 with actuator lag
   int n_total_ = kStates;
   std::array<double, 2> static_load_{0, 0};
-  std::unique_ptr<OdeIntegrator> ode_;
+  std::unique_ptr<OdeIntegrator> ode_;      // integrator cvode
+  std::unique_ptr<ExactIntegrator> exact_;  // integrator exact
   std::vector<double> z_;
   std::array<double, 2> u_held_{0, 0};
   double t_ = 0;

@@ -87,10 +87,17 @@ class RoadProfile {
   /// first/last row, and their rear copies; for the solver.
   const std::vector<double>& breakpoints() const noexcept { return breakpoints_; }
 
+  /// The first time after t + tol where the profile's interpolation has a kink that breakpoints()
+  /// does not list (the random grid, every csv row, their rear copies; the wrap of a repeated
+  /// profile); infinity if none. For the exact plant integrator, whose input must be affine
+  /// between restarts. noexcept, no allocation.
+  double next_kink_after(double t, double tol) const noexcept;
+
   const RoadConfig& config() const noexcept { return config_; }
 
  private:
   double front_at(double t) const noexcept;
+  double front_kink_after(double t, double tol) const noexcept;
   std::vector<double> build_bump();  ///< checks the bump, returns its front breakpoints
   void build_random();               ///< the seeded grid of the random road
   std::vector<double> build_csv();   ///< reads the track, returns its front breakpoints

@@ -27,6 +27,16 @@ struct SimCase {
 
 enum class TimeMode { Sampled, Continuous };
 
+/// A study over several runs of a scenario (section sweep:, or aftc-sim --seeds): the cross
+/// product of the lists given; an empty list keeps the scenario's own value.
+struct SweepConfig {
+  std::vector<std::uint64_t> seeds;       ///< the scenario's seed (the random road's)
+  std::vector<double> speeds_kmh;         ///< road.speed
+  std::vector<std::string> road_classes;  ///< road.iso_class (random roads: A..H)
+  std::vector<double> fault_scales;       ///< factor on every ramp slope and offset of the fault schedule
+  bool empty() const { return seeds.empty() && speeds_kmh.empty() && road_classes.empty() && fault_scales.empty(); }
+};
+
 struct Scenario {
   std::string name;
   std::string description;
@@ -48,6 +58,7 @@ struct Scenario {
   /// Optional numbers reported by the paper, keyed "<case name>.<indicator>" (e.g.
   /// "I_fault.zs_ddot") or "fault_rms_true"/"fault_rms_estimate", shown beside ours.
   std::map<std::string, double> paper_reference;
+  SweepConfig sweep;  ///< section sweep: (empty: a single run)
 };
 
 /// Loads and validates a scenario. Relative paths inside (vehicle config, road csv) are relative
@@ -55,5 +66,10 @@ struct Scenario {
 Scenario load_scenario(const std::string& path);
 
 const char* to_string(TimeMode m);
+
+/// Time mode and plant integrator fit together (integrator exact: time mode sampled only).
+/// load_scenario checks it; call it again after changing the time mode.
+/// @throws ConfigError naming the scenario file and plant.integrator.
+void check_plant_integrator(const Scenario& s);
 
 }  // namespace aftc
