@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Runs the benchmarks and writes bench/RESULTS.md (not a test: numbers, not pass/fail):
 #   - design time (both observer methods)
-#   - single-process reference run speed (paper bump study)
+#   - single-process reference run speed (paper bump and random studies, both integrators, CSV
+#     on) and the 100-seed random-road study on every core
 #   - over loopback DDS: real-time sensor-to-command latency (p50, p99, p99.9, max) and late
 #     commands at 1, 2 and 5 kHz; lockstep steps per second against aftc-sim's.
 # Usage: bench/run_benchmarks.sh [build-dir]   (about 2 minutes)
@@ -40,10 +41,36 @@ stop_components() { for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null || tru
   "$build/bench/aftc-bench-design" 5
   echo '```'
   echo
-  echo "## Single-process reference run (aftc-sim cores, sampled, CVODE rtol 1e-6)"
+  echo "## Single-process reference run (aftc-sim cores, sampled; CVODE rtol 1e-6 or the exact integrator)"
+  echo
+  echo "One worker thread, gains read from a gains file, each case's CSV written; the best of 3."
+  echo "CPU time beside wall time: on a shared machine the wall time includes waiting for a core."
   echo '```'
-  "$build/bench/aftc-bench-sim"
-  "$build/bench/aftc-bench-sim" "$here/deploy/scenarios/paper-random.yaml"
+  for integrator in cvode exact; do
+    "$build/bench/aftc-bench-sim" --integrator "$integrator" --gains "$work/gains.yaml"
+    "$build/bench/aftc-bench-sim" "$here/deploy/scenarios/paper-random.yaml" --integrator "$integrator" --gains "$work/gains.yaml"
+  done
+  echo '```'
+  echo
+  echo "## Study: the paper's random road over 100 seeds (aftc-sim --seeds 1-100, every core, reports only)"
+  echo '```'
+  for integrator in cvode exact; do
+    sed "s/^time_mode: sampled/time_mode: sampled\nplant: {integrator: $integrator}/" "$here/deploy/scenarios/paper-random.yaml" \
+      | sed "s|^vehicle: ../config/vehicle.yaml|vehicle: $here/deploy/config/vehicle.yaml|" > "$work/study-$integrator.yaml"
+    start=$(date +%s.%N)
+    "$bin/sim/aftc-sim" --scenario "$work/study-$integrator.yaml" --gains "$work/gains.yaml" --seeds 1-100 \
+      --out "$work/study-$integrator" > /dev/null 2>&1
+    end=$(date +%s.%N)
+    /usr/bin/python3 - "$work/study-$integrator/summary.json" "$integrator" "$start" "$end" <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1]))
+wall = float(sys.argv[4]) - float(sys.argv[3])
+cases = s["runs"] * len(s["groups"][0]["cases"])
+print(f"paper-random, integrator {sys.argv[2]}: {s['complete_runs']} of {s['runs']} runs x {len(s['groups'][0]['cases'])} cases "
+      f"(10 s each) on {s['worker_threads']} worker threads: {s['elapsed_s']:.1f} s ({wall:.1f} s with design load and start), "
+      f"{cases * 10 / s['elapsed_s']:.0f}x real time in total")
+PY
+  done
   echo '```'
   echo
   echo "## Over loopback DDS: real time, 10 s of the paper's random road, Controller II"
