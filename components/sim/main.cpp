@@ -133,6 +133,18 @@ std::vector<std::uint64_t> seeds_option(const std::string& text) {
   }
 }
 
+/// A study (the scenario's sweep, or --seeds): every run in parallel, reports and the summary.
+int run_study(const aftc::Scenario& scenario, const aftc::DesignResult& design, const SimOptions& o) {
+  try {
+    const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+    return aftc_sim::run_batch(scenario, scenario.sweep, design, {o.out_dir, o.jobs > 0 ? o.jobs : cores, o.csv, o.json},
+                               g_stop);
+  } catch (const std::exception& e) {
+    std::cerr << "aftc-sim: error: " << e.what() << "\n";
+    return 1;
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -178,6 +190,11 @@ int main(int argc, char** argv) {
     std::cerr << "aftc-sim: design failed: " << e.what() << "\n";
     return 1;
   }
+  if (!scenario.sweep.empty() && o.format != "csv") {
+    std::cerr << "aftc-sim: error: --format " << o.format
+              << ": a study writes each run's report.json (and with --csv its CSVs), not MAT files\n";
+    return 2;
+  }
   if (o.out_dir.empty()) o.out_dir = "out/" + scenario.name;
   try {
     std::filesystem::create_directories(o.out_dir);
@@ -186,21 +203,7 @@ int main(int argc, char** argv) {
     return 2;
   }
 
-  if (!scenario.sweep.empty()) {
-    if (o.format != "csv") {
-      std::cerr << "aftc-sim: error: --format " << o.format
-                << ": a study writes each run's report.json (and with --csv its CSVs), not MAT files\n";
-      return 2;
-    }
-    try {
-      const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-      return aftc_sim::run_batch(scenario, scenario.sweep, design, {o.out_dir, o.jobs > 0 ? o.jobs : cores, o.csv, o.json},
-                                 g_stop);
-    } catch (const std::exception& e) {
-      std::cerr << "aftc-sim: error: " << e.what() << "\n";
-      return 1;
-    }
-  }
+  if (!scenario.sweep.empty()) return run_study(scenario, design, o);
   const auto t0 = std::chrono::steady_clock::now();
   int rc = 0;
   try {

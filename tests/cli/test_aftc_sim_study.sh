@@ -3,7 +3,7 @@
 #  - a study of 4 seeds (2 worker threads) gives each run's report.json and CSVs bit for bit as
 #    the 4 single runs (--seed N) do, and summary.json's statistics are those of the 4 reports;
 #  - progress on stderr as plain lines when it is not a terminal;
-#  - a bad study (empty range, unknown key, 10^7 runs, --seed with --seeds) is refused, exit 2;
+#  - a bad study (empty range, unknown key, 10^7 runs, --seed with --seeds, --format mat) is refused, exit 2;
 #  - plant.integrator exact is refused with saturation and in time mode continuous, exit 2, and
 #    agrees with CVODE at tight tolerances within 1e-5 on every RMS.
 #   test_aftc_sim_study.sh BUILD SRC
@@ -65,6 +65,7 @@ PY
 # Refusals.
 refused "empty range" "--seeds" "5-1" "empty" -- "$SIM" --scenario short.yaml --gains gains.yaml --seeds 5-1 --out bad
 refused "10^7 runs" "1-10000000" "at most 10000" -- "$SIM" --scenario short.yaml --gains gains.yaml --seeds 1-10000000 --out bad
+refused "a study as MAT" "--format mat" "not MAT files" -- "$SIM" --scenario short.yaml --gains gains.yaml --seeds 1-2 --format mat --out bad
 refused "--seed with --seeds" "excludes" -- "$SIM" --scenario short.yaml --gains gains.yaml --seeds 1-2 --seed 3 --out bad
 { cat short.yaml; echo "sweep: {seeds: 1-3, speed: [10, 20]}"; } > unknown.yaml
 refused "unknown key" "unknown.yaml" "sweep.speed" -- "$SIM" --scenario unknown.yaml --gains gains.yaml --out bad
