@@ -110,8 +110,11 @@ PY
   echo "Layouts: separate (plant, observer, controller: three processes), ecu (the plant; observer and"
   echo "controller in one aftc-node), single (one aftc-node); the supervisor recording is a process of its own."
   echo
-  echo "| rate | layout | scheduling | samples | real-time factor | late commands | plant late samples / re-anchors | sensor-to-command p50 | p99 | p99.9 | max | deadline misses (plant reader) |"
-  echo "|---|---|---|---|---|---|---|---|---|---|---|---|"
+  echo "Floor ratios: sensor-to-command p50 and p99 over the floor's round trip paced at 1 kHz (the"
+  echo "same percentile; two processes for separate and ecu, one process for single)."
+  echo
+  echo "| rate | layout | scheduling | samples | real-time factor | late commands | plant late samples / re-anchors | sensor-to-command p50 | p99 | p99.9 | max | p50 / floor | p99 / floor | deadline misses (plant reader) |"
+  echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
 } > "$out.tmp"
 
 for sched in normal fifo; do
@@ -123,14 +126,18 @@ for layout in separate ecu single; do
   "$bin/supervisor/aftc-supervisor" --domain "$domain" --rate "$rate" --gains "$work/gains.yaml" --log-level warn --wait 60 \
     run "$work/rt$rate.yaml" --timing realtime --out "$work/rt$rate" > "$work/rt$rate.log" 2>&1 || true
   stop_components
-  /usr/bin/python3 - "$work/rt$rate/report.json" "$rate" "$sched" "$layout" >> "$out.tmp" <<'PY'
+  floor_kind=TWO_PACED; [ "$layout" = single ] && floor_kind=ONE_PACED
+  floor_p50="FLOOR_${floor_kind}_P50"; floor_p99="FLOOR_${floor_kind}_P99"
+  /usr/bin/python3 - "$work/rt$rate/report.json" "$rate" "$sched" "$layout" "${!floor_p50}" "${!floor_p99}" >> "$out.tmp" <<'PY'
 import json, sys
 r = json.load(open(sys.argv[1])); t = r["transport"]["cases"][0]; l = t["sensor_to_command_us"]
+f50, f99 = float(sys.argv[5]), float(sys.argv[6])
 n = max(1, t["samples"])
 sched = "normal" if sys.argv[3] == "normal" else "SCHED_FIFO 50"
 print(f"| {int(sys.argv[2])/1000:g} kHz | {sys.argv[4]} | {sched} | {t['samples']} | {t['steps_per_s'] / int(sys.argv[2]):.2f} | {t['late_commands']} ({100*t['late_commands']/n:.2f}%) | "
       f"{t['plant_late_samples']} ({100*t['plant_late_samples']/(10*int(sys.argv[2])):.2f}%) / {t['plant_schedule_overruns']} | "
-      f"{l['p50']:.0f} us | {l['p99']:.0f} us | {l['p999']:.0f} us | {l['max']:.0f} us | {t['deadline_missed']['plant']['reader']} |")
+      f"{l['p50']:.0f} us | {l['p99']:.0f} us | {l['p999']:.0f} us | {l['max']:.0f} us | "
+      f"{l['p50'] / f50:.1f}x | {l['p99'] / f99:.1f}x | {t['deadline_missed']['plant']['reader']} |")
 PY
   rm -rf "$work/rt$rate"
 done
@@ -156,24 +163,28 @@ print(f"{steps / wall:.0f} {1e6 * wall / steps:.1f}")
 PY
 )
 done
-/usr/bin/python3 - "$work/sim/report.json" "$work" "$lockstep_load" >> "$out.tmp" <<'PY'
+/usr/bin/python3 - "$work/sim/report.json" "$work" "$lockstep_load" "$FLOOR_TWO_FLAT_P50" "$FLOOR_ONE_FLAT_P50" >> "$out.tmp" <<'PY'
 import json, os, sys
 s = json.load(open(sys.argv[1]))
+floor = {"separate": float(sys.argv[4]), "ecu": float(sys.argv[4]), "single": float(sys.argv[5])}
 print()
 print("## Over loopback DDS: lockstep, the paper bump study (6 cases x 10 000 steps)")
 print()
 print(f"Load average before the lockstep runs: {sys.argv[3]} (1 min). Per step: wall time of one")
 print("plant -> controller -> plant round trip with the plant's CVODE step (the observer's estimate travels in parallel).")
 print()
-print("| layout | processes | steps | wall | steps/s | real time | per step | sensor-to-command p50 per case |")
-print("|---|---|---|---|---|---|---|---|")
+print("Per step / floor: the step's wall time over the floor's round trip flat out (p50; two processes")
+print("for separate and ecu, one process for single).")
+print()
+print("| layout | processes | steps | wall | steps/s | real time | per step | per step / floor | sensor-to-command p50 per case |")
+print("|---|---|---|---|---|---|---|---|---|")
 procs = {"separate": "plant, observer, controller", "ecu": "plant; observer + controller", "single": "plant + observer + controller"}
 for layout in ("separate", "ecu", "single"):
     cases = json.load(open(os.path.join(sys.argv[2], f"lock_{layout}", "report.json")))["transport"]["cases"]
     steps = sum(c["samples"] for c in cases); wall = sum(c["wall_s"] for c in cases)
     lat = ", ".join(f"{c['sensor_to_command_us']['p50']:.0f}" for c in cases)
     print(f"| {layout} | {procs[layout]} | {steps} | {wall:.2f} s | {steps / wall:.0f} | {steps / wall / 1000:.1f}x | "
-          f"{1e6 * wall / steps:.0f} us | {lat} us |")
+          f"{1e6 * wall / steps:.0f} us | {1e6 * wall / steps / floor[layout]:.1f}x | {lat} us |")
 steps = 60000
 print()
 print(f"aftc-sim (same cores, one process, two worker threads): {steps} steps in {s['elapsed_s']:.2f} s = {steps / s['elapsed_s']:.0f} steps/s "
@@ -183,21 +194,19 @@ cat >> "$out.tmp" <<'TXT'
 
 ## Reading the figures
 
-- At 1 kHz p99 is below 500 us in every run. Late commands vary from run to run on the shared
-  2-core machine: with `--rt-priority 50` (SCHED_FIFO for plant, observer and controller) 0-0.3 %
-  (four runs on 2026-12-12: 0.28 %, 0.00 %, 0.02 %, 0.01 %), with normal scheduling 0.1-0.6 %
-  (preemption on 2 shared cores). Late commands count only the controller's misses; the plant's
-  own (a sample published more than the budget after its due time) are the next column: at 1 kHz
-  0-0.2 %. 2 kHz keeps real time (late commands 0.03-0.4 %, plant late samples up to 2 % with
-  normal scheduling). 5 kHz does not: one plant -> controller -> plant round trip (two DDS hops
-  plus the CVODE step) takes about as long as the 200 us period, so the plant, which gives every
-  command its budget from the sample's publication, is late on nearly every sample, re-anchors
-  its schedule thousands of times and runs at about half of real time (and under SCHED_FIFO the
-  normal-priority recorder falls behind: the run is cut).
-- Lockstep runs at about 3.4x real time: each step needs two DDS hops on the critical path
-  (command k -> plant, sample k+1 -> controller; the observer's estimate travels in parallel),
-  about 140 us each way with four processes on two cores. The single-process reference run does
-  the same work at about 90x real time.
+- The floor is what any loop over Fast DDS pays per step on this machine: the lockstep step is
+  one floor round trip (sample to the controller, command back; the observer's estimate travels
+  in parallel and the controller waits for it) plus the computation (the stage table of
+  bench/timing_benchmarks.sh splits it). Paced at the loop rate the round trip is slower than
+  flat out: between two samples the threads sleep and wake up again.
+- Real time: "late commands" count the commands not at the plant when it looks at the end of
+  their budget (80 % of a period); the plant's own misses (a sample published after its due time)
+  are the next column. Where a rate is more than the loop's round trip allows (5 kHz: a 200 us
+  period for a round trip of about the floor plus the computation), the plant is late on nearly
+  every sample and re-anchors its schedule; the real-time factor then falls below 1.
+- Layouts: ecu and single take Fast DDS's intra-process path between the nodes of one process,
+  with asynchronous publication through one delivery thread (docs/architecture.md); their known
+  limit at rates they cannot keep is stated there.
 - Deadline misses are counted from the arrival stamps (gaps between commands at the plant longer
   than the deadline, docs/timing.md), not by Fast DDS 2.9.1's counter, which is not reliable
   under load; in lockstep they are not applicable. The round trip (sample published -> command at

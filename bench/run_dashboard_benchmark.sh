@@ -69,7 +69,6 @@ PY
 
 section="$work/section.md"
 {
-  echo "<!-- dashboard:begin (bench/run_dashboard_benchmark.sh) -->"
   echo "## The dashboard and the control loop: real time, 1 kHz, 20 s random road, Controller II"
   echo
   echo "Measured $(date -u +%Y-%m-%d) on $(nproc) cores ($(uname -m), $(. /etc/os-release && echo "$PRETTY_NAME")) by"
@@ -86,8 +85,7 @@ section="$work/section.md"
   measure "dashboard, 2 clients" 2
   echo
   echo "Load average at the end: $(cut -d' ' -f1-3 /proc/loadavg)."
-  echo "<!-- dashboard:end -->"
 } > "$section"
 out="$here/bench/RESULTS.md"
-/usr/bin/python3 "$here/bench/replace_section.py" dashboard "$out" "$section"
+/usr/bin/python3 "$here/bench/write_section.py" "$out" dashboard bench/run_dashboard_benchmark.sh < "$section"
 cat "$section"

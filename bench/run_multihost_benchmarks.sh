@@ -61,7 +61,6 @@ PY
 
 section="$work/section.md"
 {
-  echo "<!-- multihost:begin (bench/run_multihost_benchmarks.sh) -->"
   echo "## Several hosts (network namespaces) and DDS Security: real time, 1 kHz, 10 s random road, Controller II"
   echo
   echo "Measured $(date -u +%Y-%m-%d) by \`bench/run_multihost_benchmarks.sh\`, normal scheduling. \"3 hosts\": plant,"
@@ -88,8 +87,7 @@ section="$work/section.md"
   measure "3 hosts, multicast discovery, unsecured" lockstep "$here/deploy/scenarios/paper-bump.yaml" yes --qos "$work/multicast.xml"
   echo
   echo "Load average at the end: $(cut -d' ' -f1-3 /proc/loadavg)."
-  echo "<!-- multihost:end -->"
 } > "$section"
 out="$here/bench/RESULTS.md"
-/usr/bin/python3 "$here/bench/replace_section.py" multihost "$out" "$section"
+/usr/bin/python3 "$here/bench/write_section.py" "$out" multihost bench/run_multihost_benchmarks.sh < "$section"
 cat "$section"

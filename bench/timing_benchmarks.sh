@@ -27,6 +27,8 @@ work="$(mktemp -d)"
 domain=192
 pids=(); declare -A vehicle_pids=(); load_pids=()
 source "$here/bench/bench_lib.sh"
+# shellcheck source=bench/floor.sh
+source "$here/bench/floor.sh"
 cleanup() { stop_all; for p in "${load_pids[@]:-}"; do kill "$p" 2>/dev/null || true; done; rm -rf "$work"; }
 trap cleanup EXIT
 results="$here/bench/RESULTS.md"
@@ -36,6 +38,16 @@ supervisor() { "$bin/supervisor/aftc-supervisor" --domain "$domain" --gains "$wo
 
 part() { case " $parts " in *" $1 "*) return 0 ;; *) return 1 ;; esac; }
 lockstep_step_us=0; rt_round_trip_p50_us=0; rt_round_trip_p99_us=0
+# The DDS floor in this run (bench/floor.sh): the figures below are also given as multiples of it,
+# two processes' round trip for separate and ecu, one process's for single.
+floor_measure "$build/bench" "$domain" "$work" 1000
+floor_two_or_one=TWO; [ "$layout" = single ] && floor_two_or_one=ONE
+floor_note() {  # what value_us per_what flat|paced stat
+  local kind="${floor_two_or_one}_$(echo "$4" | tr a-z A-Z)" var
+  var="FLOOR_${kind}_$5"
+  echo
+  echo "Against the DDS floor of this run (aftc-bench-ping, ${floor_two_or_one,,} process(es), $4, $5 ${!var} us): $1 $2 us = $(floor_ratio "$2" "$kind" "$5") $3."
+}
 
 # --- stages: lockstep, the paper bump study
 if part stages; then
@@ -46,7 +58,8 @@ supervisor run "$bump" --out "$work/lock" > "$work/lock.log" 2>&1
 stop_all
 # lockstep_step_us: the mean lockstep step [us] (for a ratio to the DDS floor of the ping benchmark)
 lockstep_step_us=$(/usr/bin/python3 "$here/bench/timing_tables.py" step "$work/lock/report.json")
-/usr/bin/python3 "$here/bench/timing_tables.py" stages "$work/lock/report.json" "$layout" "$(machine); load average $load" \
+{ /usr/bin/python3 "$here/bench/timing_tables.py" stages "$work/lock/report.json" "$layout" "$(machine); load average $load"
+  floor_note "the mean lockstep step" "$lockstep_step_us" "the floor's round trip" flat P50; } \
   | /usr/bin/python3 "$here/bench/write_section.py" "$results" "stages$suffix" bench/timing_benchmarks.sh
 fi
 
@@ -66,7 +79,9 @@ for sched in normal fifo; do
 done
 # rt_round_trip_p50_us / rt_round_trip_p99_us: 1 kHz, normal scheduling (for a ratio to the DDS floor)
 read -r rt_round_trip_p50_us rt_round_trip_p99_us < <(/usr/bin/python3 "$here/bench/timing_tables.py" rt-figures "$work/rt1000normal/report.json" 2>/dev/null || echo "0 0")
-/usr/bin/python3 "$here/bench/timing_tables.py" roundtrip "$rows" "$layout" "$(machine); load average $load" \
+{ /usr/bin/python3 "$here/bench/timing_tables.py" roundtrip "$rows" "$layout" "$(machine); load average $load"
+  floor_note "the 1 kHz round trip (normal scheduling) p50" "$rt_round_trip_p50_us" "the floor's" paced P50
+  floor_note "its p99" "$rt_round_trip_p99_us" "the floor's" paced P99; } \
   | /usr/bin/python3 "$here/bench/write_section.py" "$results" "roundtrip$suffix" bench/timing_benchmarks.sh
 fi
 
