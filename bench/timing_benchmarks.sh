@@ -41,12 +41,13 @@ lockstep_step_us=0; rt_round_trip_p50_us=0; rt_round_trip_p99_us=0
 # The DDS floor in this run (bench/floor.sh): the figures below are also given as multiples of it,
 # two processes' round trip for separate and ecu, one process's for single.
 floor_measure "$build/bench" "$domain" "$work" 1000
-floor_two_or_one=TWO; [ "$layout" = single ] && floor_two_or_one=ONE
+floor_two_or_one=TWO; floor_where="two processes"
+[ "$layout" = single ] && { floor_two_or_one=ONE; floor_where="one process"; }
 floor_note() {  # what value_us per_what flat|paced stat
   local kind="${floor_two_or_one}_$(echo "$4" | tr a-z A-Z)" var
   var="FLOOR_${kind}_$5"
   echo
-  echo "Against the DDS floor of this run (aftc-bench-ping, ${floor_two_or_one,,} process(es), $4, $5 ${!var} us): $1 $2 us = $(floor_ratio "$2" "$kind" "$5") $3."
+  echo "Against the DDS floor of this run (aftc-bench-ping, $floor_where, $4, $5 ${!var} us): $1 $2 us = $(floor_ratio "$2" "$kind" "$5") $3."
 }
 
 # --- stages: lockstep, the paper bump study
