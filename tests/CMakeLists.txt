@@ -160,7 +160,10 @@ set_tests_properties(dds.multihost PROPERTIES LABELS "multiprocess;multihost" TI
 add_test(NAME dds.dashboard_http COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dds/test_dashboard_http.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 160)
 set_tests_properties(dds.dashboard_http PROPERTIES LABELS "multiprocess;dashboard" TIMEOUT 300)
 add_test(NAME dds.dashboard_browser COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dds/test_dashboard_browser.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 161)
-set_tests_properties(dds.dashboard_browser PROPERTIES LABELS "multiprocess;dashboard;browser" TIMEOUT 300 SKIP_RETURN_CODE 77)
+# RUN_SERIAL: chromium beside another multi-process test starves the page's script on 2 cores
+# (selenium calls then take tens of seconds); alone it takes about 15 s.
+set_tests_properties(dds.dashboard_browser PROPERTIES LABELS "multiprocess;dashboard;browser" TIMEOUT 300 SKIP_RETURN_CODE 77
+  RUN_SERIAL TRUE)
 
 add_test(NAME deploy.tools COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy/test_deploy_tools.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(deploy.tools PROPERTIES LABELS deploy TIMEOUT 120 SKIP_RETURN_CODE 77)

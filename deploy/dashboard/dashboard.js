@@ -11,7 +11,7 @@ const PLOTS = [
   { title: "body accelerations: zs'' [m/s²], phi'' [rad/s²]", series: ['zs_ddot', 'phi_ddot'], labels: ["zs''", "phi''"] },
   { title: 'forces front [N]', series: ['u_f', 'uN_f', 'uC_f'], labels: ['u', 'uN', 'uC'] },
   { title: 'forces rear [N]', series: ['u_r', 'uN_r', 'uC_r'], labels: ['u', 'uN', 'uC'] },
-  { title: 'loop latency, sample to command [µs]', series: ['latency_us'], labels: ['latency'], live: true },
+  { title: 'loop round trip, sample to command at the plant [µs]', series: ['round_trip_us'], labels: ['round trip'], live: true },
 ];
 let config = null, charts = [], rows = [], windowS = 10, source = null, redrawPending = false, rangeFromZoom = false;
 
@@ -59,10 +59,23 @@ function redraw(dateWindow) {
   if (rows.length) $('clock').textContent = `t = ${rows[rows.length - 1][0].toFixed(2)} s`;
 }
 
+// Redraws of the live plots: at most 10 per second, and never more than a quarter of the page's
+// time (the gap grows with the cost of the last redraw), so that on a busy machine the page stays
+// responsive to its controls instead of redrawing every pushed batch.
+const MIN_REDRAW_GAP_MS = 100;
+const redrawStats = { count: 0, lastMs: 0, lastEnd: 0 };
 function scheduleRedraw() {
   if (redrawPending) return;
   redrawPending = true;
-  requestAnimationFrame(() => { redrawPending = false; redraw(); });
+  const gap = Math.max(MIN_REDRAW_GAP_MS, 3 * redrawStats.lastMs);
+  setTimeout(() => requestAnimationFrame(() => {
+    redrawPending = false;
+    const start = performance.now();
+    redraw();
+    redrawStats.lastEnd = performance.now();
+    redrawStats.lastMs = redrawStats.lastEnd - start;
+    redrawStats.count++;
+  }), Math.max(0, redrawStats.lastEnd + gap - performance.now()));
 }
 
 // ---------------------------------------------------------------- live

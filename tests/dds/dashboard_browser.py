@@ -111,7 +111,9 @@ def run(driver, url, status_cmd, controller_pid, screenshot):
     t2 = clock(driver)
     if not t2 or t2 <= t1 + 0.1:
         fail(f"the plots do not advance: t = {t1} then {t2} s")
-    ok(f"the plots advance (t = {t1:.2f} -> {t2:.2f} s in 1.5 s)")
+    ok(f"the plots advance (t = {t1:.2f} -> {t2:.2f} s in 1.5 s; "
+       f"{driver.execute_script('return redrawStats.count;')} redraws so far, the last took "
+       f"{driver.execute_script('return redrawStats.lastMs;'):.1f} ms)")
     n_points = driver.execute_script("return charts[0].numRows();")
     if n_points < 100:
         fail(f"the fault plot has {n_points} points")
@@ -123,7 +125,7 @@ def run(driver, url, status_cmd, controller_pid, screenshot):
     value.clear()
     value.send_keys("250")
     driver.find_element(By.ID, "inject").click()
-    wait(driver, 15, "the page shows the plant's acknowledgement",
+    wait(driver, 30, "the page shows the plant's acknowledgement",
          lambda d: "accepted by the plant" in text_of(d, "result"))
     ok(f"inject from the page: '{text_of(driver, 'result')}'")
     # The plotted truth: the newest bucket of the front fault at 250 N.
@@ -141,7 +143,7 @@ def run(driver, url, status_cmd, controller_pid, screenshot):
         value.clear()
         value.send_keys(text)
         driver.find_element(By.ID, "inject").click()
-        wait(driver, 10, f"{kind} {text} shows its error ({reason})",
+        wait(driver, 20, f"{kind} {text} shows its error ({reason})",
              lambda d: d.execute_script("return document.getElementById('result').className;") == "error"
              and reason in text_of(d, "result"))
         ok(f"{kind} {text} refused: '{text_of(driver, 'result')}'")

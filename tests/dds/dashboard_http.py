@@ -121,6 +121,13 @@ def live(url, token, limit):
         rows = check_rows(ev)
         span = rows[-1][0] - rows[0][0]
         expect(span > 1.0, f"client {k}: the plots advance ({span:.2f} s of simulated time in 3 s)")
+        # The loop's round trip (plant's sample stamp -> command at the plant): a positive
+        # duration in most buckets, well under a second on loopback.
+        c = 3 + 3 * cfg["channels"].index("round_trip_us")
+        trips = [(r[c], r[c + 2]) for r in rows if r[c] is not None]
+        expect(len(trips) > len(rows) / 2 and all(0 < lo <= hi < 1e6 for lo, hi in trips),
+               f"client {k}: round trip in {len(trips)} of {len(rows)} buckets, "
+               f"{min(lo for lo, _ in trips):.0f}..{max(hi for _, hi in trips):.0f} us")
         per_bucket = max(r[1] for r in rows)
         expect(per_bucket <= 11, f"client {k}: 10 ms buckets of at most 10-11 samples at 1 kHz (max {per_bucket})")
     ev60 = read_stream(url, token, 1.0, window="60")

@@ -6,6 +6,9 @@
 # LAYOUT: the components started by `aftc-supervisor launch --layout LAYOUT`, else as three processes)
 source "$(dirname "$0")/lib.sh"
 SCEN="${SCENARIO_ARG:-$SRC/deploy/scenarios/paper-bump.yaml}"
+# A variant of the gains or of the layout: the bump study at 6 s per case (every fault event in
+# it); the full 10 s study stays with the plain run.
+if [ -z "$SCENARIO_ARG" ] && [ -n "$VEHICLE$CONTROLLER_ARG$LAYOUT_ARG" ]; then short_bump "$WORK/bump6.yaml" 6; SCEN="$WORK/bump6.yaml"; fi
 [ -z "$CONTROLLER_ARG" ] || grep -q "method: user" "$WORK/gains.yaml" || fail "the gains do not record method user"
 if [ -n "$LAYOUT_ARG" ]; then
   launch_layout "$LAYOUT_ARG" "$WORK/launch.log" --scenario "$SCEN" --gains "$WORK/gains.yaml"

@@ -12,7 +12,9 @@ cmake -S "$SRC/tests/fuzz" -B "$BUILD" -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_CO
   || { cat "$BUILD.configure.log"; exit 1; }
 cmake --build "$BUILD" -j "$(nproc)" > "$BUILD.build.log" 2>&1 || { tail -30 "$BUILD.build.log"; exit 1; }
 work="$BUILD/corpus"; rm -rf "$work"; mkdir -p "$work"
-for t in config scenario gains sample; do
+# fuzz_one TARGET: its seed corpus, then its bounded run (log in $BUILD/fuzz_TARGET.log).
+fuzz_one() {
+  local t="$1" runs="$RUNS"
   mkdir -p "$work/$t"
   case $t in
     config) cp "$SRC/deploy/config/vehicle.yaml" "$work/$t/";;
@@ -21,11 +23,23 @@ for t in config scenario gains sample; do
     sample) head -c 480 /dev/zero > "$work/$t/zeros";;
   esac
   [ -d "$SRC/tests/fuzz/regressions/$t" ] && cp "$SRC/tests/fuzz/regressions/$t"/* "$work/$t/" 2>/dev/null || true
-  runs=$RUNS; [ "$t" = sample ] && runs=$((RUNS * 20))
-  echo "== fuzz_$t: $runs runs"
+  [ "$t" = sample ] && runs=$((RUNS * 20))
   ( cd "$BUILD" && ASAN_OPTIONS=detect_leaks=0 ./fuzz_$t -runs="$runs" -max_total_time=120 -max_len=4096 -timeout=10 \
-      -rss_limit_mb=2048 -seed=1 -print_final_stats=1 "$work/$t" > "$BUILD/fuzz_$t.log" 2>&1 ) \
-    || { tail -40 "$BUILD/fuzz_$t.log"; echo "fuzz_$t found a crash (input saved in $BUILD)"; exit 1; }
-  grep -E "stat::number_of_executed_units|Done" "$BUILD/fuzz_$t.log" | tail -2
+      -rss_limit_mb=2048 -seed=1 -print_final_stats=1 "$work/$t" > "$BUILD/fuzz_$t.log" 2>&1 )
+}
+# Two targets at a time (the test runs alone, both cores are its own); each is single-threaded.
+failed=0
+for pair in "config scenario" "gains sample"; do
+  pids=()
+  for t in $pair; do fuzz_one "$t" & pids+=("$!:$t"); done
+  for p in "${pids[@]}"; do
+    t="${p#*:}"
+    if wait "${p%%:*}"; then
+      echo "== fuzz_$t: $(grep -E "^Done" "$BUILD/fuzz_$t.log" | tail -1)"
+    else
+      tail -40 "$BUILD/fuzz_$t.log"; echo "fuzz_$t found a crash (input saved in $BUILD)"; failed=1
+    fi
+  done
 done
+[ "$failed" -eq 0 ] || exit 1
 echo "fuzzing: no crash"

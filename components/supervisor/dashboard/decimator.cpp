@@ -9,7 +9,7 @@ namespace aftc::supervisor::dashboard {
 const std::array<const char*, kChannelCount>& channel_names() {
   static const std::array<const char*, kChannelCount> names = {
       "f_f", "fhat_f", "f_r", "fhat_r", "defl_f", "defl_r", "zs_ddot", "phi_ddot",
-      "u_f", "u_r", "uN_f", "uN_r", "uC_f", "uC_r", "latency_us"};
+      "u_f", "u_r", "uN_f", "uN_r", "uC_f", "uC_r", "round_trip_us"};
   return names;
 }
 

@@ -22,7 +22,7 @@ enum Channel : std::size_t {
   kDeflF, kDeflR,                    // suspension deflections [m]
   kZsDdot, kPhiDdot,                 // body accelerations [m/s^2], [rad/s^2]
   kUF, kUR, kUNF, kUNR, kUCF, kUCR,  // command u, its Controller I part uN, its compensation uC [N]
-  kLatencyUs,                        // sample -> command latency [us] (NaN: not recorded)
+  kRoundTripUs,                      // loop round trip, sample published -> command at the plant [us] (NaN: none)
   kChannelCount
 };
 

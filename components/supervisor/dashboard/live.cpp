@@ -28,9 +28,12 @@ Sample to_sample(const aftc_msgs::PlantTruth& t, double fault_unit_n) {
   s[kUNR] = t.uN()[1];
   s[kUCF] = t.uC()[0];
   s[kUCR] = t.uC()[1];
-  // No command (safe state) or no stamp: no latency for this sample.
-  s[kLatencyUs] = t.command_missing() || t.command_latency_ns() <= 0 ? std::numeric_limits<double>::quiet_NaN()
-                                                                       : t.command_latency_ns() * 1e-3;
+  // The loop's round trip: sample k published -> command k at the plant (both the plant's
+  // clock, so it holds across hosts). None while in the safe state or when the command missed its
+  // budget (its arrival comes with the next sample: see on_truth).
+  s[kRoundTripUs] = t.command_missing() || t.command_received_ns() <= 0 || t.sample_stamp_ns() <= 0
+                        ? std::numeric_limits<double>::quiet_NaN()
+                        : (t.command_received_ns() - t.sample_stamp_ns()) * 1e-3;
   return s;
 }
 
@@ -51,7 +54,7 @@ LiveSystem::~LiveSystem() { truth_reader_.reset(); }
 
 void LiveSystem::on_truth(const aftc_msgs::PlantTruth& t) {
   if (t.vehicle_id() != vehicle_id_) return;
-  const Sample s = to_sample(t, fault_unit_n_);
+  Sample s = to_sample(t, fault_unit_n_);
   const bool late = t.command_late() || t.command_missing();
   std::lock_guard<std::mutex> lock(mutex_);
   ++received_;
@@ -59,7 +62,15 @@ void LiveSystem::on_truth(const aftc_msgs::PlantTruth& t) {
     run_id_ = t.run_id();
     fine_.reset();
     coarse_.reset();
+    previous_sample_stamp_ns_ = 0;
   }
+  // The previous command arrived after its budget: its round trip (the longer of the two shows).
+  if (t.late_command_received_ns() > 0 && previous_sample_stamp_ns_ > 0 && previous_seq_ + 1 == t.seq()) {
+    const double late_us = (t.late_command_received_ns() - previous_sample_stamp_ns_) * 1e-3;
+    if (!(s[kRoundTripUs] >= late_us)) s[kRoundTripUs] = late_us;  // also when this one has none (NaN)
+  }
+  previous_seq_ = t.seq();
+  previous_sample_stamp_ns_ = t.sample_stamp_ns();
   fine_.add(t.t_s(), s, late);
   coarse_.add(t.t_s(), s, late);
 }

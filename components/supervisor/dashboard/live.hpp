@@ -57,6 +57,10 @@ class LiveSystem {
   Decimator fine_, coarse_;
   unsigned run_id_ = 0;
   unsigned long long received_ = 0;
+  // The previous truth sample (its seq and sample stamp [ns]), for the round trip of a command
+  // that reached the plant after its budget (the next sample carries its arrival).
+  unsigned long long previous_seq_ = 0;
+  long long previous_sample_stamp_ns_ = 0;
   std::mutex command_mutex_;  // one control request at a time: each waits for its own acknowledgement
   std::unique_ptr<dds::Reader<aftc_msgs::PlantTruth, aftc_msgs::PlantTruthPubSubType>> truth_reader_;
 };

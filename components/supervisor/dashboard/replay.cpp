@@ -37,7 +37,7 @@ Columns find_columns(const std::vector<std::string>& header, const std::string& 
   Columns c;
   c.t = need("t");
   const auto& names = channel_names();
-  for (std::size_t k = 0; k < kChannelCount; ++k) c.channel[k] = k == kLatencyUs ? may(names[k]) : need(names[k]);
+  for (std::size_t k = 0; k < kChannelCount; ++k) c.channel[k] = k == kRoundTripUs ? may(names[k]) : need(names[k]);
   c.late = may("command_late");
   c.missing = may("command_missing");
   return c;

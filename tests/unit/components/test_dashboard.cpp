@@ -82,7 +82,7 @@ TEST(DashboardDecimator, TimeGoingBackStartsOverWithANewGeneration) {
 TEST(DashboardDecimator, ARowHasTimeCountLateAndMinMeanMaxWithNullsForUnrecordedChannels) {
   Decimator d(0.01, 10);
   Sample s = constant(4.0);
-  s[kLatencyUs] = std::nan("");
+  s[kRoundTripUs] = std::nan("");
   d.add(0.0, s, false);
   d.flush();
   const auto row = to_row(d.since(kNone, 10).at(0));
@@ -90,7 +90,7 @@ TEST(DashboardDecimator, ARowHasTimeCountLateAndMinMeanMaxWithNullsForUnrecorded
   EXPECT_EQ(row[1], 1);
   EXPECT_EQ(row[3], 4.0);
   EXPECT_EQ(row[5], 4.0);
-  EXPECT_TRUE(row[3 + 3 * kLatencyUs].is_null());
+  EXPECT_TRUE(row[3 + 3 * kRoundTripUs].is_null());
 }
 
 TEST(DashboardRequests, RefusesMalformedJsonUnknownFieldsAndWrongTypesWithTheReason) {
@@ -207,7 +207,7 @@ TEST(DashboardReplay, ReadsARunByColumnNameAndZoomsWithFinerBuckets) {
   for (const auto& r : rows) {
     spike = std::max(spike, r[3 + 3 * kZsDdot + 2].get<double>());
     fault = std::max(fault, r[3 + 3 * kFaultF + 2].get<double>());
-    EXPECT_TRUE(r[3 + 3 * kLatencyUs].is_null());  // not in this recording
+    EXPECT_TRUE(r[3 + 3 * kRoundTripUs].is_null());  // not in this recording
   }
   EXPECT_EQ(spike, 9);    // one sample of 1001, kept by min/max
   EXPECT_EQ(fault, 100);  // fault units x 50 N
