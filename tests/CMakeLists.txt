@@ -102,6 +102,9 @@ endforeach()
 add_test(NAME dds.ecu_lost COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dds/test_ecu_lost.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 173)
 add_test(NAME dds.node_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dds/test_node_cli.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 174)
 set_tests_properties(dds.ecu_lost dds.node_cli PROPERTIES LABELS multiprocess TIMEOUT 300)
+# RUN_SERIAL: it saturates both cores on purpose (a rate the composed layouts cannot keep).
+add_test(NAME dds.composed_overload COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dds/test_composed_overload.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 175)
+set_tests_properties(dds.composed_overload PROPERTIES LABELS multiprocess TIMEOUT 300 RUN_SERIAL TRUE)
 
 # A user's own Controller I and observer gain (aftc-design --controller-file, docs/own_gains.md):
 # refusals and aftc-sim runs, and a lockstep run over DDS of a static controller (domain 152).

@@ -24,11 +24,14 @@ ControllerNode::ControllerNode(const ControllerNodeConfig& config, const LoopGai
       [this, vid](const aftc_msgs::SensorSample& s) {
         if (s.vehicle_id() != vid) return;
         const long long received = dds::monotonic_ns();
-        std::lock_guard<std::mutex> lock(mutex_);
-        if (samples_.size() > 256) samples_.pop_front();
-        samples_.push_back({s, received});
-        drain_locked();  // process in the listener: the shortest path from sample to command
-        cv_.notify_all();
+        {
+          std::lock_guard<std::mutex> lock(mutex_);
+          if (samples_.size() > 256) samples_.pop_front();
+          samples_.push_back({s, received});
+          drain_locked();  // process in the listener: the shortest path from sample to command
+          cv_.notify_all();
+        }
+        flush_commands();
       },
       config.rate_hz);
   estimate_reader_ = std::make_unique<dds::Reader<aftc_msgs::FaultEstimate, aftc_msgs::FaultEstimatePubSubType>>(
@@ -36,13 +39,16 @@ ControllerNode::ControllerNode(const ControllerNodeConfig& config, const LoopGai
       [this, vid](const aftc_msgs::FaultEstimate& e) {
         if (e.vehicle_id() != vid) return;
         const long long received = dds::monotonic_ns();
-        std::lock_guard<std::mutex> lock(mutex_);
-        if (e.run_id() != lifecycle_.run_id()) return;
-        if (estimates_.size() > 256) estimates_.erase(estimates_.begin());
-        estimates_[e.seq()] = {e, received};
-        if (!latest_estimate_ || e.seq() >= latest_estimate_->msg.seq()) latest_estimate_ = Arrived<aftc_msgs::FaultEstimate>{e, received};
-        drain_locked();
-        cv_.notify_all();
+        {
+          std::lock_guard<std::mutex> lock(mutex_);
+          if (e.run_id() != lifecycle_.run_id()) return;
+          if (estimates_.size() > 256) estimates_.erase(estimates_.begin());
+          estimates_[e.seq()] = {e, received};
+          if (!latest_estimate_ || e.seq() >= latest_estimate_->msg.seq()) latest_estimate_ = Arrived<aftc_msgs::FaultEstimate>{e, received};
+          drain_locked();
+          cv_.notify_all();
+        }
+        flush_commands();
       },
       config.rate_hz);
   mode_reader_ = dds::latest_sample_reader<aftc_msgs::ModeCommand, aftc_msgs::ModeCommandPubSubType>(
@@ -105,6 +111,10 @@ void ControllerNode::drain_locked() {
     deadlines_.input.arrived(arrived.received_ns);
     process_sample(arrived);
   }
+}
+
+void ControllerNode::flush_commands() noexcept {
+  commands_out_.flush(mutex_, [this](aftc_msgs::ForceCommand& c) { command_writer_.write(c); });
 }
 
 void ControllerNode::reject(unsigned long long seq, const char* reason) {
@@ -178,7 +188,7 @@ void ControllerNode::process_sample(const Arrived<aftc_msgs::SensorSample>& arri
   command_.compensation_mode(dds::to_wire(core_.mode()));
   command_.reconfigure(core_.reconfigure());
   command_.stamp_ns(dds::monotonic_ns());
-  command_writer_.write(command_);
+  commands_out_.push_locked(command_);  // written once the lock is released (flush_commands)
   deadlines_.output.arrived(command_.stamp_ns());
   if (run_samples_ > 0 && k + 1 >= run_samples_) deadlines_.disarm();  // the run's last sample: its streams end here
   latency_us_.record((command_.stamp_ns() - s.stamp_ns()) * 1e-3);
@@ -277,6 +287,8 @@ int ControllerNode::run(const std::atomic<bool>& stop) {
     if (control) on_run_control_locked(*control);
     drain_locked();
     if (health_.due()) publish_health_locked();
+    lock.unlock();
+    flush_commands();
   }
   health_.publish_state(dds::HealthState::Stopping, "stopping");
   spdlog::info("stopped cleanly ({} commands, {} rejected inputs, {} stale estimates)", processed_, rejected_inputs_,

@@ -25,6 +25,7 @@
 #include <mutex>
 #include <optional>
 
+#include "../common/ordered_outbox.hpp"
 #include "../common/plant_silence.hpp"
 #include "../common/rate_meter.hpp"
 #include "../common/run_lifecycle.hpp"
@@ -75,6 +76,8 @@ class ControllerNode {
   void on_mode_locked(const aftc_msgs::ModeCommand& mode);
   void on_run_control_locked(const aftc_msgs::RunControl& c);
   void publish_health_locked();
+  /// Writes the commands made under the lock, in order; called without it (ordered_outbox.hpp).
+  void flush_commands() noexcept;
 
   ControllerNodeConfig config_;
   ControllerCore core_;
@@ -94,6 +97,7 @@ class ControllerNode {
   std::pmr::unsynchronized_pool_resource pool_;
   std::pmr::deque<Arrived<aftc_msgs::SensorSample>> samples_{&pool_};
   std::pmr::map<unsigned long long, Arrived<aftc_msgs::FaultEstimate>> estimates_{&pool_};  // current run, by seq
+  app::OrderedOutbox<aftc_msgs::ForceCommand> commands_out_{&pool_};  ///< commands made, not yet written
   std::optional<Arrived<aftc_msgs::FaultEstimate>> latest_estimate_;
   std::optional<aftc_msgs::ModeCommand> mode_inbox_;
   std::optional<aftc_msgs::RunControl> run_inbox_;

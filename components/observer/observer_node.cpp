@@ -23,21 +23,27 @@ ObserverNode::ObserverNode(const ObserverNodeConfig& config, const LoopGains& de
       p, dds::topic::kSensor, "periodic_reader",
       [this, vid](const aftc_msgs::SensorSample& s) {
         if (s.vehicle_id() != vid) return;
-        std::lock_guard<std::mutex> lock(mutex_);
-        on_sample_locked(s);
-        cv_.notify_all();
+        {
+          std::lock_guard<std::mutex> lock(mutex_);
+          on_sample_locked(s);
+          cv_.notify_all();
+        }
+        flush_estimates();
       },
       config.rate_hz);
   command_reader_ = std::make_unique<dds::Reader<aftc_msgs::ForceCommand, aftc_msgs::ForceCommandPubSubType>>(
       p, dds::topic::kCommand, "periodic_reader",
       [this, vid](const aftc_msgs::ForceCommand& c) {
         if (c.vehicle_id() != vid) return;
-        std::lock_guard<std::mutex> lock(mutex_);
-        if (c.run_id() != lifecycle_.run_id()) return;
-        if (commands_.size() > 256) commands_.erase(commands_.begin());
-        commands_[c.seq()] = c;
-        drain_locked();
-        cv_.notify_all();
+        {
+          std::lock_guard<std::mutex> lock(mutex_);
+          if (c.run_id() != lifecycle_.run_id()) return;
+          if (commands_.size() > 256) commands_.erase(commands_.begin());
+          commands_[c.seq()] = c;
+          drain_locked();
+          cv_.notify_all();
+        }
+        flush_estimates();
       },
       config.rate_hz);
   run_reader_ = dds::latest_sample_reader<aftc_msgs::RunControl, aftc_msgs::RunControlPubSubType>(
@@ -159,12 +165,16 @@ void ObserverNode::publish_estimate_locked(const aftc_msgs::SensorSample& sample
   estimate_.detected(detected);
   estimate_.inputs_ns(inputs_ns_);
   estimate_.stamp_ns(dds::monotonic_ns());
-  estimate_writer_.write(estimate_);
+  estimates_out_.push_locked(estimate_);  // written once the lock is released (flush_estimates)
   deadlines_.output.arrived(estimate_.stamp_ns());
   if (run_samples_ > 0 && sample.seq() + 1 >= run_samples_) deadlines_.disarm();  // the run's last sample
   last_sample_ns_ = dds::monotonic_ns();
   ++processed_;
   rate_.count();
+}
+
+void ObserverNode::flush_estimates() noexcept {
+  estimates_out_.flush(mutex_, [this](aftc_msgs::FaultEstimate& e) { estimate_writer_.write(e); });
 }
 
 bool ObserverNode::resolve_lost_samples_locked() {
@@ -255,6 +265,8 @@ int ObserverNode::run(const std::atomic<bool>& stop) {
     }
     drain_locked();
     if (health_.due()) publish_health_locked();
+    lock.unlock();
+    flush_estimates();
   }
   health_.publish_state(dds::HealthState::Stopping, "stopping");
   spdlog::info("stopped cleanly ({} estimates, {} held commands, {} input corrections, {} rejected inputs, {} lost samples)",

@@ -17,6 +17,7 @@
 #include <mutex>
 #include <optional>
 
+#include "../common/ordered_outbox.hpp"
 #include "../common/plant_silence.hpp"
 #include "../common/rate_meter.hpp"
 #include "../common/run_lifecycle.hpp"
@@ -56,6 +57,8 @@ class ObserverNode {
   void drain_locked();  // processes every sample whose command is there
   void publish_estimate_locked(const aftc_msgs::SensorSample& sample, const ObserverOutput& out, bool detected);
   void publish_health_locked();
+  /// Writes the estimates made under the lock, in order; called without it (ordered_outbox.hpp).
+  void flush_estimates() noexcept;
   /// Samples that will never come (lost while frozen): bridged by prediction when at most
   /// settings.max_bridged_samples, else the estimate restarts at the first sample here. Needs mutex_.
   /// Returns false when nothing is lost (yet).
@@ -81,6 +84,7 @@ class ObserverNode {
   std::pmr::unsynchronized_pool_resource pool_;
   std::pmr::map<unsigned long long, aftc_msgs::SensorSample> samples_{&pool_};   // by seq
   std::pmr::map<unsigned long long, aftc_msgs::ForceCommand> commands_{&pool_};  // by seq
+  app::OrderedOutbox<aftc_msgs::FaultEstimate> estimates_out_{&pool_};  ///< estimates made, not yet written
   std::optional<aftc_msgs::RunControl> run_inbox_;
   app::RunLifecycle lifecycle_;
   unsigned latest_sample_run_ = 0;  ///< the run of the latest sample of another run (to join)
