@@ -1,58 +1,113 @@
-// Writes of a node outside its lock, in the order they were made.
+// Writes of a node in the order they were made, never with the node's lock held, and — in a
+// process of several nodes — never from inside a DDS callback.
 //
-// A node computes its output under its own lock (its listeners and its loop share the state)
-// and must not call DataWriter::write() with that lock held: in a process that runs several
-// nodes, the participant's delivery thread runs another node's listener, which waits for that
-// node's lock, while a write() blocked on a full asynchronous history waits for the delivery
-// thread (Fast DDS 2.9.1 drops the oldest sample under the delivery lock): a deadlock.
-//
-// So the node queues a copy under its lock (push_locked) and, once it has let go of the lock,
-// calls flush(): one thread at a time writes, oldest first. A thread that finds another one
-// writing leaves its samples to it (try-lock, it never waits), and that thread looks again after
-// it is done, so nothing stays queued and no thread blocks on another's write.
+// A node computes its output under its own lock (its listeners and its loop share the state).
+// Two ways a write() could then hang the process (Fast DDS 2.9.1, both seen here):
+//  - with the node's lock held: the participant's delivery thread runs another node's listener,
+//    which waits for that lock, while the write, its asynchronous history full, waits for the
+//    delivery thread;
+//  - from a listener run by the delivery thread (aftc-node): the delivery thread holds its flow
+//    controller's lock while it runs the callback, and a write there waits for the writer's lock,
+//    which a receive thread holds while it waits for that flow controller (removing a change
+//    acknowledged by a reader).
+// So the node queues a copy under its lock (push) and the outbox writes it afterwards, oldest
+// first, one write at a time:
+//  - inline (one node per process): flush(), called once the node's lock is released, writes in
+//    the calling thread; a thread that finds another one writing leaves its samples to it
+//    (try-lock, it never waits) and that thread looks again after it is done;
+//  - on a writer thread of its own (start_writer_thread, aftc-node): push wakes the thread, which
+//    writes; flush() does nothing. One thread switch per sample, no write in any callback.
 #pragma once
 
+#include <condition_variable>
 #include <deque>
+#include <functional>
 #include <memory_resource>
 #include <mutex>
+#include <thread>
+#include <utility>
 
 namespace aftc::app {
 
 template <class Msg>
 class OrderedOutbox {
  public:
-  /// pool: the node's pool (guarded by the node's lock, like the queue).
-  explicit OrderedOutbox(std::pmr::memory_resource* pool) : queue_(pool) {}
+  using WriteFn = std::function<void(Msg&)>;
 
-  /// Queues a copy of `m`; the node's lock must be held.
-  void push_locked(const Msg& m) { queue_.push_back(m); }
+  /// write: the DataWriter call (noexcept in effect: Writer::write returns a status).
+  explicit OrderedOutbox(WriteFn write) : write_(std::move(write)) {}
+  ~OrderedOutbox() {
+    if (!thread_.joinable()) return;
+    {
+      std::lock_guard<std::mutex> lock(queue_mutex_);
+      stopping_ = true;
+    }
+    queue_cv_.notify_all();
+    thread_.join();
+  }
+  OrderedOutbox(const OrderedOutbox&) = delete;
+  OrderedOutbox& operator=(const OrderedOutbox&) = delete;
 
-  /// Writes everything queued, in order, with `write(const Msg&)`; called without the node's
-  /// lock (`node_mutex`, taken here only to take each message off the queue).
-  template <class Write>
-  void flush(std::mutex& node_mutex, Write&& write) noexcept {
+  /// Writes from now on on a thread of its own (call once, before the first push).
+  void start_writer_thread() {
+    thread_ = std::thread([this] { writer_loop(); });
+  }
+
+  /// Queues a copy of `m` (any locks of the caller may be held: this lock is a leaf).
+  void push(const Msg& m) {
+    {
+      std::lock_guard<std::mutex> lock(queue_mutex_);
+      queue_.push_back(m);
+    }
+    if (thread_.joinable()) queue_cv_.notify_one();
+  }
+
+  /// Inline: writes everything queued, in order; call it without the node's lock. With a writer
+  /// thread: nothing to do.
+  void flush() noexcept {
+    if (thread_.joinable()) return;
     for (;;) {
       std::unique_lock<std::mutex> writing(write_mutex_, std::try_to_lock);
       if (!writing.owns_lock()) return;  // the writing thread takes ours too (it looks again below)
-      for (;;) {
-        {
-          std::lock_guard<std::mutex> lock(node_mutex);
-          if (queue_.empty()) break;
-          out_ = queue_.front();
-          queue_.pop_front();
-        }
-        write(out_);
-      }
+      while (pop(out_)) write_(out_);
       writing.unlock();
-      std::lock_guard<std::mutex> lock(node_mutex);
+      std::lock_guard<std::mutex> lock(queue_mutex_);
       if (queue_.empty()) return;  // else queued by a thread that found us writing
     }
   }
 
  private:
-  std::pmr::deque<Msg> queue_;  ///< guarded by the node's lock
-  std::mutex write_mutex_;      ///< held by the one thread writing
-  Msg out_{};                   ///< the message being written (guarded by write_mutex_)
+  bool pop(Msg& m) {
+    std::lock_guard<std::mutex> lock(queue_mutex_);
+    if (queue_.empty()) return false;
+    m = queue_.front();
+    queue_.pop_front();
+    return true;
+  }
+
+  void writer_loop() {
+    std::unique_lock<std::mutex> lock(queue_mutex_);
+    for (;;) {
+      queue_cv_.wait(lock, [&] { return stopping_ || !queue_.empty(); });
+      if (stopping_) return;
+      out_ = queue_.front();
+      queue_.pop_front();
+      lock.unlock();
+      write_(out_);
+      lock.lock();
+    }
+  }
+
+  WriteFn write_;
+  std::mutex queue_mutex_;  ///< guards queue_, pool_ and stopping_; held for nothing else
+  std::condition_variable queue_cv_;
+  // After the first periods every push reuses a freed node: no allocation in the loop.
+  std::pmr::unsynchronized_pool_resource pool_;
+  std::pmr::deque<Msg> queue_{&pool_};
+  bool stopping_ = false;
+  std::mutex write_mutex_;  ///< inline: held by the one thread writing
+  Msg out_{};               ///< the message being written (inline: under write_mutex_; else the writer thread's)
+  std::thread thread_;
 };
 
 }  // namespace aftc::app

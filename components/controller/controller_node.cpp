@@ -18,6 +18,7 @@ ControllerNode::ControllerNode(const ControllerNodeConfig& config, const LoopGai
       health_(p, config.vehicle_id, "controller"),
       lifecycle_(app::RunLifecycle::Options{config.rate_hz}),
       gate_(config.settings.estimate_stale_samples, config.settings.settle_samples) {
+  if (config.writes_on_own_thread) commands_out_.start_writer_thread();  // before any listener runs
   const unsigned vid = config.vehicle_id;
   sensor_reader_ = std::make_unique<dds::Reader<aftc_msgs::SensorSample, aftc_msgs::SensorSamplePubSubType>>(
       p, dds::topic::kSensor, "periodic_reader",
@@ -113,9 +114,7 @@ void ControllerNode::drain_locked() {
   }
 }
 
-void ControllerNode::flush_commands() noexcept {
-  commands_out_.flush(mutex_, [this](aftc_msgs::ForceCommand& c) { command_writer_.write(c); });
-}
+void ControllerNode::flush_commands() noexcept { commands_out_.flush(); }
 
 void ControllerNode::reject(unsigned long long seq, const char* reason) {
   ++rejected_inputs_;
@@ -188,7 +187,7 @@ void ControllerNode::process_sample(const Arrived<aftc_msgs::SensorSample>& arri
   command_.compensation_mode(dds::to_wire(core_.mode()));
   command_.reconfigure(core_.reconfigure());
   command_.stamp_ns(dds::monotonic_ns());
-  commands_out_.push_locked(command_);  // written once the lock is released (flush_commands)
+  commands_out_.push(command_);  // written once the lock is released (flush_commands)
   deadlines_.output.arrived(command_.stamp_ns());
   if (run_samples_ > 0 && k + 1 >= run_samples_) deadlines_.disarm();  // the run's last sample: its streams end here
   latency_us_.record((command_.stamp_ns() - s.stamp_ns()) * 1e-3);

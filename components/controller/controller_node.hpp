@@ -46,6 +46,9 @@ struct ControllerNodeConfig {
   ControllerType type = ControllerType::II;
   CompensationMode mode = CompensationMode::Auto;
   ControllerSettings settings;     ///< estimate staleness and settling (deploy/config/components.yaml)
+  /// Writes from a thread of its own, never in a DDS callback (set by aftc-node for a process of
+  /// several nodes: there the delivery thread runs the listeners; ordered_outbox.hpp).
+  bool writes_on_own_thread = false;
 };
 
 class ControllerNode {
@@ -97,7 +100,8 @@ class ControllerNode {
   std::pmr::unsynchronized_pool_resource pool_;
   std::pmr::deque<Arrived<aftc_msgs::SensorSample>> samples_{&pool_};
   std::pmr::map<unsigned long long, Arrived<aftc_msgs::FaultEstimate>> estimates_{&pool_};  // current run, by seq
-  app::OrderedOutbox<aftc_msgs::ForceCommand> commands_out_{&pool_};  ///< commands made, not yet written
+  /// Commands made, not yet written (ordered_outbox.hpp)
+  app::OrderedOutbox<aftc_msgs::ForceCommand> commands_out_{[this](aftc_msgs::ForceCommand& m) { command_writer_.write(m); }};
   std::optional<Arrived<aftc_msgs::FaultEstimate>> latest_estimate_;
   std::optional<aftc_msgs::ModeCommand> mode_inbox_;
   std::optional<aftc_msgs::RunControl> run_inbox_;

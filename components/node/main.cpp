@@ -7,11 +7,11 @@
 // node's housekeeping (run control, health at 10 Hz, the plant's real-time pacing by absolute
 // deadlines); the loop's data path runs in the DDS callbacks, so it is the same in every layout.
 // Intra-process delivery calls a reader's callback in the writer's thread, and the nodes answer
-// inside their callbacks (plant -> controller -> plant ...), some while holding their own lock:
-// the loop writers whose topic has a reader in this process take the profile
-// periodic_writer_composed (asynchronous publication, one delivery thread for the participant)
-// instead of periodic_writer, so that a write never runs the next node's step inside it (no
-// recursion through the loop, no lock taken in the opposite order by two threads).
+// inside their callbacks (plant -> controller -> plant ...): the loop writers whose topic has a
+// reader in this process take the profile periodic_writer_composed (asynchronous publication,
+// one delivery thread for the participant) instead of periodic_writer, so that a write never
+// runs the next node's step inside it. That delivery thread then runs the listeners, and the
+// nodes write from threads of their own, never in a callback (ordered_outbox.hpp).
 #include <spdlog/spdlog.h>
 
 #include <memory>
@@ -118,6 +118,13 @@ int run_nodes(const app::CommonOptions& common, const NodeOptions& o, const node
   if (c.plant) plant_config = plant::plant_node_config(common, o.plant);
   if (c.observer) observer_config = observer::observer_node_config(common);
   if (c.controller) controller_config = controller::controller_node_config(common, o.controller);
+  // Several nodes: the participant's delivery thread runs their listeners, where no write may
+  // happen (it could wait for a writer that waits for the delivery thread): each node writes
+  // from threads of its own.
+  const bool composed = static_cast<int>(c.plant) + static_cast<int>(c.observer) + static_cast<int>(c.controller) > 1;
+  if (plant_config) plant_config->writes_on_own_thread = composed;
+  if (observer_config) observer_config->writes_on_own_thread = composed;
+  if (controller_config) controller_config->writes_on_own_thread = composed;
   std::optional<DesignResult> design;
   if (c.observer || c.controller) design = app::load_design(common, app::vehicle_config(common));
   dds::Participant participant(node_participant_options(common, c));

@@ -18,6 +18,7 @@ ObserverNode::ObserverNode(const ObserverNodeConfig& config, const LoopGains& de
       estimate_writer_(p, dds::topic::kEstimate, "periodic_writer", config.rate_hz),
       health_(p, config.vehicle_id, "observer"),
       lifecycle_(app::RunLifecycle::Options{config.rate_hz}) {
+  if (config.writes_on_own_thread) estimates_out_.start_writer_thread();  // before any listener runs
   const unsigned vid = config.vehicle_id;
   sensor_reader_ = std::make_unique<dds::Reader<aftc_msgs::SensorSample, aftc_msgs::SensorSamplePubSubType>>(
       p, dds::topic::kSensor, "periodic_reader",
@@ -165,7 +166,7 @@ void ObserverNode::publish_estimate_locked(const aftc_msgs::SensorSample& sample
   estimate_.detected(detected);
   estimate_.inputs_ns(inputs_ns_);
   estimate_.stamp_ns(dds::monotonic_ns());
-  estimates_out_.push_locked(estimate_);  // written once the lock is released (flush_estimates)
+  estimates_out_.push(estimate_);  // written once the lock is released (flush_estimates)
   deadlines_.output.arrived(estimate_.stamp_ns());
   if (run_samples_ > 0 && sample.seq() + 1 >= run_samples_) deadlines_.disarm();  // the run's last sample
   last_sample_ns_ = dds::monotonic_ns();
@@ -173,9 +174,7 @@ void ObserverNode::publish_estimate_locked(const aftc_msgs::SensorSample& sample
   rate_.count();
 }
 
-void ObserverNode::flush_estimates() noexcept {
-  estimates_out_.flush(mutex_, [this](aftc_msgs::FaultEstimate& e) { estimate_writer_.write(e); });
-}
+void ObserverNode::flush_estimates() noexcept { estimates_out_.flush(); }
 
 bool ObserverNode::resolve_lost_samples_locked() {
   // The plant publishes in order on a reliable topic: when samples 3 or more ahead of the one

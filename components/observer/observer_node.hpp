@@ -34,6 +34,9 @@ struct ObserverNodeConfig {
   double rate_hz = 1000.0;
   DiagnosisConfig diagnosis;  ///< for the `detected` flag of the estimates
   ObserverSettings settings;  ///< lost-sample bridging (deploy/config/components.yaml)
+  /// Writes from a thread of its own, never in a DDS callback (set by aftc-node for a process of
+  /// several nodes: there the delivery thread runs the listeners; ordered_outbox.hpp).
+  bool writes_on_own_thread = false;
 };
 
 class ObserverNode {
@@ -84,7 +87,8 @@ class ObserverNode {
   std::pmr::unsynchronized_pool_resource pool_;
   std::pmr::map<unsigned long long, aftc_msgs::SensorSample> samples_{&pool_};   // by seq
   std::pmr::map<unsigned long long, aftc_msgs::ForceCommand> commands_{&pool_};  // by seq
-  app::OrderedOutbox<aftc_msgs::FaultEstimate> estimates_out_{&pool_};  ///< estimates made, not yet written
+  /// Estimates made, not yet written (ordered_outbox.hpp)
+  app::OrderedOutbox<aftc_msgs::FaultEstimate> estimates_out_{[this](aftc_msgs::FaultEstimate& m) { estimate_writer_.write(m); }};
   std::optional<aftc_msgs::RunControl> run_inbox_;
   app::RunLifecycle lifecycle_;
   unsigned latest_sample_run_ = 0;  ///< the run of the latest sample of another run (to join)

@@ -35,6 +35,10 @@ PlantNode::PlantNode(const PlantNodeConfig& config, dds::Participant& p)
       health_(p, config.vehicle_id, "plant"),
       lifecycle_(app::RunLifecycle::Options{config.rate_hz}),
       safe_state_(config.settings.safe_state_periods) {
+  if (config.writes_on_own_thread) {  // before any listener runs
+    samples_out_.start_writer_thread();
+    truth_out_.start_writer_thread();
+  }
   command_reader_ = std::make_unique<dds::Reader<aftc_msgs::ForceCommand, aftc_msgs::ForceCommandPubSubType>>(
       p, dds::topic::kCommand, "periodic_reader",
       [this](const aftc_msgs::ForceCommand& c, const eprosima::fastdds::dds::SampleInfo& info) {
@@ -210,7 +214,11 @@ void PlantNode::publish_sample() {
   for (int i = 0; i < 4; ++i) sample_.y()[i] = y[i];
   sample_.u_applied_prev() = {u_held_[0], u_held_[1]};
   sample_.stamp_ns(dds::monotonic_ns());
-  sensor_writer_.write(sample_);
+  if (config_.writes_on_own_thread) {
+    samples_out_.push(sample_);
+  } else {
+    sensor_writer_.write(sample_);
+  }
   std::lock_guard<std::mutex> lock(mutex_);
   deadlines_.output.arrived(sample_.stamp_ns());
 }
@@ -342,7 +350,11 @@ void PlantNode::publish_truth(unsigned long long k, const AppliedCommand& a, con
     truth_.last_arrival_ns(arrivals_.last_ns);
     arrivals_ = Arrivals{};
   }
-  truth_writer_.write(truth_);
+  if (config_.writes_on_own_thread) {
+    truth_out_.push(truth_);
+  } else {
+    truth_writer_.write(truth_);
+  }
 }
 
 void PlantNode::autostart() {

@@ -28,6 +28,7 @@
 #include <optional>
 #include <set>
 
+#include "../common/ordered_outbox.hpp"
 #include "../common/rate_meter.hpp"
 #include "../common/run_lifecycle.hpp"
 #include "../common/stream_deadlines.hpp"
@@ -52,6 +53,9 @@ struct PlantNodeConfig {
   bool autostart = false;          ///< start a live run at once (no supervisor needed), road repeating
   double autostart_duration_s = 0; ///< <= 0: until stopped
   PlantSettings settings;          ///< budget, safe state, lag (deploy/config/components.yaml)
+  /// Writes samples and truth from threads of their own, never in a DDS callback (set by
+  /// aftc-node for a process of several nodes: there the delivery thread runs the listeners).
+  bool writes_on_own_thread = false;
 };
 
 class PlantNode {
@@ -136,6 +140,10 @@ class PlantNode {
   RealtimeSchedule schedule_;  ///< realtime: when samples are due; guarded by step_mutex_
   dds::Writer<aftc_msgs::SensorSample, aftc_msgs::SensorSamplePubSubType> sensor_writer_;
   dds::Writer<aftc_msgs::PlantTruth, aftc_msgs::PlantTruthPubSubType> truth_writer_;
+  // config_.writes_on_own_thread: samples and truth are written by threads of their own
+  // (ordered_outbox.hpp); else directly.
+  app::OrderedOutbox<aftc_msgs::SensorSample> samples_out_{[this](aftc_msgs::SensorSample& m) { sensor_writer_.write(m); }};
+  app::OrderedOutbox<aftc_msgs::PlantTruth> truth_out_{[this](aftc_msgs::PlantTruth& m) { truth_writer_.write(m); }};
   dds::HealthPublisher health_;  ///< its message is guarded by step_mutex_
   std::unique_ptr<dds::Reader<aftc_msgs::ForceCommand, aftc_msgs::ForceCommandPubSubType>> command_reader_;
   std::unique_ptr<dds::Reader<aftc_msgs::FaultCommand, aftc_msgs::FaultCommandPubSubType>> fault_reader_;

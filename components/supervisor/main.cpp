@@ -92,31 +92,16 @@ int cmd_inject(const CliOptions& o) { return send_fault(o, o.kind, "fault"); }
 int cmd_clear(const CliOptions& o) { return send_fault(o, "clear", "clear"); }
 
 int cmd_mode(const CliOptions& o) {
-  ControllerType t = ControllerType::II;
-  CompensationMode m = CompensationMode::Auto;
   dds::Participant p(app::participant_options(o.common, "supervisor"));
   SupervisorLink link(p, o.common.vehicle_id);
   if (const auto missing = link.wait_alive({"controller"}, o.wait_s); !missing.empty()) return not_found(missing, o.wait_s);
-  const auto current = link.health().at("controller").msg;
-  dds::from_wire(current.controller_type(), t);
-  dds::from_wire(current.compensation_mode(), m);
-  // --controller and --compensation are checked by CLI11 (IsMember): the parses cannot fail.
-  if (const auto parsed = parse_controller_type(o.controller)) t = *parsed;
-  if (const auto parsed = parse_compensation_mode(o.compensation)) m = *parsed;
-  aftc_msgs::ModeCommand cmd;
-  cmd.vehicle_id(o.common.vehicle_id);
-  cmd.id(make_id("mode"));
-  cmd.controller_type(dds::to_wire(t));
-  cmd.compensation_mode(dds::to_wire(m));
-  link.send(cmd);
-  const bool ok = link.wait_health("controller", [&](const aftc_msgs::ComponentHealth& h) {
-    return h.controller_type() == dds::to_wire(t) && h.compensation_mode() == dds::to_wire(m);
-  }, o.timeout_s);
-  if (!ok) {
+  // --controller and --compensation are checked by CLI11 (IsMember).
+  const ModeOutcome m = send_mode(link, o.common.vehicle_id, o.controller, o.compensation, make_id("mode"), o.timeout_s);
+  if (!m.taken) {
     std::fprintf(stderr, "aftc-supervisor: the controller did not take the mode within %.1f s\n", o.timeout_s);
     return app::kExitNotFound;
   }
-  std::printf("controller now: %s, compensation %s\n", to_string(t), to_string(m));
+  std::printf("controller now: %s, compensation %s\n", to_string(m.controller), to_string(m.compensation));
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
   return app::kExitOk;
 }

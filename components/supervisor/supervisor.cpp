@@ -336,4 +336,24 @@ nlohmann::ordered_json status_json(const SupervisorLink& link, double alive_s) {
   return j;
 }
 
+ModeOutcome send_mode(SupervisorLink& link, unsigned vehicle_id, const std::string& controller,
+                      const std::string& compensation, const std::string& id, double timeout_s) {
+  ModeOutcome m;
+  const auto current = link.health().at("controller").msg;
+  dds::from_wire(current.controller_type(), m.controller);
+  dds::from_wire(current.compensation_mode(), m.compensation);
+  if (const auto parsed = parse_controller_type(controller)) m.controller = *parsed;
+  if (const auto parsed = parse_compensation_mode(compensation)) m.compensation = *parsed;
+  aftc_msgs::ModeCommand cmd;
+  cmd.vehicle_id(vehicle_id);
+  cmd.id(id);
+  cmd.controller_type(dds::to_wire(m.controller));
+  cmd.compensation_mode(dds::to_wire(m.compensation));
+  link.send(cmd);
+  m.taken = link.wait_health("controller", [&](const aftc_msgs::ComponentHealth& h) {
+    return h.controller_type() == dds::to_wire(m.controller) && h.compensation_mode() == dds::to_wire(m.compensation);
+  }, timeout_s);
+  return m;
+}
+
 }  // namespace aftc::supervisor

@@ -21,6 +21,7 @@
 
 #include "aftc/dds/endpoint.hpp"
 #include "aftc/dds/topics.hpp"
+#include "aftc/runtime/controller_core.hpp"
 #include "aftc/runtime/latency_stats.hpp"
 #include "aftc/sim/simulation.hpp"
 
@@ -105,6 +106,20 @@ std::string status_table(const SupervisorLink& link, double alive_s = 1.0);
 
 /// The same as JSON: {"components": {name: {alive, host, pid, state, ...}}} for scripts and tests.
 nlohmann::ordered_json status_json(const SupervisorLink& link, double alive_s = 1.0);
+
+/// A mode command and whether the controller took it.
+struct ModeOutcome {
+  ControllerType controller = ControllerType::II;
+  CompensationMode compensation = CompensationMode::Auto;
+  bool taken = false;  ///< the controller's health showed the mode within the timeout
+};
+
+/// Sends the controller of `link` (which must be alive) a mode command: `controller` (passive, I,
+/// II) and `compensation` (auto, on, off) by name, each empty to keep what the controller reports
+/// now (names checked by the caller: an unknown one keeps it too), with id `id`; then waits up to
+/// timeout_s for its health to show that mode. Shared by `mode` and the dashboard.
+ModeOutcome send_mode(SupervisorLink& link, unsigned vehicle_id, const std::string& controller,
+                      const std::string& compensation, const std::string& id, double timeout_s);
 
 /// Statistics of a recorded run over DDS.
 struct TransportStats {

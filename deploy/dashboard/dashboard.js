@@ -11,7 +11,7 @@ const PLOTS = [
   { title: "body accelerations: zs'' [m/s²], phi'' [rad/s²]", series: ['zs_ddot', 'phi_ddot'], labels: ["zs''", "phi''"] },
   { title: 'forces front [N]', series: ['u_f', 'uN_f', 'uC_f'], labels: ['u', 'uN', 'uC'] },
   { title: 'forces rear [N]', series: ['u_r', 'uN_r', 'uC_r'], labels: ['u', 'uN', 'uC'] },
-  { title: 'loop round trip, sample to command at the plant [µs]', series: ['round_trip_us'], labels: ['round trip'], live: true },
+  { title: 'loop round trip, sample to command at the plant [µs]', series: ['round_trip_us'], labels: ['round trip'], roundTrip: true },
 ];
 let config = null, charts = [], rows = [], windowS = 10, source = null, redrawPending = false, rangeFromZoom = false;
 
@@ -33,7 +33,7 @@ function chartRow(row, plot) {
 
 function makeCharts(live) {
   $('plots').innerHTML = '';
-  charts = PLOTS.filter((p) => live || !p.live).map((plot, i) => {
+  charts = PLOTS.filter((p) => !p.roundTrip || config.round_trip).map((plot, i) => {
     const box = document.createElement('div');
     box.innerHTML = `<div class="plot-title">${plot.title}</div><div class="plot" id="plot-${i}"></div>`;
     $('plots').appendChild(box);

@@ -101,7 +101,7 @@ def live(url, token, limit):
         expect(status == 200 and lib == f.read(), "the chart library is Debian's installed file")
     status, cfg = request(url, path=f"/api/config?token={token}")
     cfg = json.loads(cfg)
-    expect(cfg["mode"] == "live" and not cfg["read_only"], "config: live, controls on")
+    expect(cfg["mode"] == "live" and not cfg["read_only"] and cfg["round_trip"], "config: live, controls on, round trip")
 
     # Two clients at once: both get the stream.
     results = {}
@@ -183,6 +183,7 @@ def replay(url, case):
     status, cfg = request(url, path="/api/config")
     cfg = json.loads(cfg)
     expect(status == 200 and cfg["mode"] == "replay" and cfg["read_only"], "replay: config mode replay, no controls")
+    expect(cfg["round_trip"] is False, "replay of an aftc-sim run: no round trip (it has no stamps)")
     status, rep = request(url, path="/api/report")
     rep = json.loads(rep)
     expect(status == 200 and any(c["name"] == case for c in rep["cases"]), f"replay: the report lists case {case}")

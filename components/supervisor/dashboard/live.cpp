@@ -143,25 +143,11 @@ Reply LiveSystem::mode(const std::string& body) {
   if (!m) return {400, {{"error", error.reason}}};
   std::lock_guard<std::mutex> lock(command_mutex_);
   if (!link_.alive("controller")) return {503, {{"error", "the controller is not alive: no mode command sent"}}};
-  const auto current = link_.health().at("controller").msg;
-  ControllerType t = ControllerType::II;
-  CompensationMode c = CompensationMode::Auto;
-  dds::from_wire(current.controller_type(), t);
-  dds::from_wire(current.compensation_mode(), c);
-  if (const auto parsed = parse_controller_type(m->controller)) t = *parsed;
-  if (const auto parsed = parse_compensation_mode(m->compensation)) c = *parsed;
-  aftc_msgs::ModeCommand cmd;
-  cmd.vehicle_id(vehicle_id_);
-  cmd.id(make_id("mode"));
-  cmd.controller_type(dds::to_wire(t));
-  cmd.compensation_mode(dds::to_wire(c));
-  link_.send(cmd);
-  const bool ok = link_.wait_health("controller", [&](const aftc_msgs::ComponentHealth& h) {
-    return h.controller_type() == dds::to_wire(t) && h.compensation_mode() == dds::to_wire(c);
-  }, ack_timeout_s_);
-  if (!ok) return {504, {{"error", "the controller did not take the mode within " + std::to_string(ack_timeout_s_) + " s"}}};
+  const ModeOutcome taken = send_mode(link_, vehicle_id_, m->controller, m->compensation, make_id("mode"), ack_timeout_s_);
+  if (!taken.taken) return {504, {{"error", "the controller did not take the mode within " + std::to_string(ack_timeout_s_) + " s"}}};
   return {200, {{"accepted", true},
-                {"message", std::string("controller now: ") + to_string(t) + ", compensation " + to_string(c)}}};
+                {"message", std::string("controller now: ") + to_string(taken.controller) + ", compensation " +
+                                to_string(taken.compensation)}}};
 }
 
 }  // namespace aftc::supervisor::dashboard

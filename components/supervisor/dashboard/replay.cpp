@@ -93,6 +93,52 @@ RecordedCase read_case_csv(const std::string& path, const std::string& name, dou
   return rc;
 }
 
+void read_round_trip_csv(const std::string& path, double rate_hz, RecordedCase& c) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError(path, "(file)", "", "the file cannot be read");
+  std::string line;
+  if (!std::getline(in, line)) throw ConfigError(path, "header", "", "the file is empty");
+  const std::vector<std::string> header = split(line);
+  std::map<std::string, int> at;
+  for (std::size_t i = 0; i < header.size(); ++i) at[header[i]] = static_cast<int>(i);
+  for (const char* name : {"seq", "sample_stamp_ns", "command_received_ns", "late_command_received_ns"}) {
+    if (!at.count(name)) throw ConfigError(path, "header", "", std::string("no column '") + name + "' (not the stamps of supervisor run)");
+  }
+  std::vector<double> trip_us;  // by seq
+  long long previous_stamp_ns = 0;
+  unsigned long long previous_seq = 0;
+  std::size_t line_no = 1;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (line.empty()) continue;
+    const std::vector<std::string> cells = split(line);
+    if (cells.size() != header.size()) {
+      if (in.peek() == EOF) break;  // cut short by a killed recorder
+      throw ConfigError(path, "line " + std::to_string(line_no), std::to_string(cells.size()) + " columns",
+                        "the header has " + std::to_string(header.size()));
+    }
+    const double seq_d = number(cells, at["seq"], path, line_no, header);
+    if (!(seq_d >= 0 && seq_d < 1e9)) throw ConfigError(path, "line " + std::to_string(line_no) + ", column seq", cells[at["seq"]], "out of range");
+    const auto seq = static_cast<unsigned long long>(seq_d);
+    const auto stamp = static_cast<long long>(number(cells, at["sample_stamp_ns"], path, line_no, header));
+    const auto received = static_cast<long long>(number(cells, at["command_received_ns"], path, line_no, header));
+    const auto late = static_cast<long long>(number(cells, at["late_command_received_ns"], path, line_no, header));
+    if (trip_us.size() <= seq) trip_us.resize(seq + 1, std::nan(""));
+    if (received > 0 && stamp > 0) trip_us[seq] = (received - stamp) * 1e-3;
+    if (late > 0 && previous_stamp_ns > 0 && previous_seq + 1 == seq) {
+      const double late_us = (late - previous_stamp_ns) * 1e-3;
+      if (!(trip_us[seq] >= late_us)) trip_us[seq] = late_us;  // the longer of the two shows
+    }
+    previous_seq = seq;
+    previous_stamp_ns = stamp;
+  }
+  for (std::size_t i = 0; i < c.t.size(); ++i) {
+    const double k = std::round(c.t[i] * rate_hz);
+    if (k >= 0 && k < static_cast<double>(trip_us.size())) c.samples[i][kRoundTripUs] = trip_us[static_cast<std::size_t>(k)];
+  }
+  c.has_round_trip = true;
+}
+
 RecordedRun::RecordedRun(const std::string& dir) : dir_(dir) {
   const std::string path = dir + "/report.json";
   std::ifstream in(path);
@@ -115,6 +161,15 @@ RecordedRun::RecordedRun(const std::string& dir) : dir_(dir) {
     }
     const std::string name = c["name"].get<std::string>();
     cases_[name] = read_case_csv(dir + "/" + c["csv"].get<std::string>(), name, unit->get<double>());
+    // A run over DDS has its stage stamps: the round trip of every sample (aftc-sim's has none).
+    const std::string stamps = dir + "/stamps/" + name + ".csv";
+    if (std::ifstream(stamps).good()) {
+      const auto rate = report_.find("rate_hz");
+      if (rate == report_.end() || !rate->is_number() || !(rate->get<double>() > 0)) {
+        throw ConfigError(path, "rate_hz", "", "missing or not a positive number (needed for " + stamps + ")");
+      }
+      read_round_trip_csv(stamps, rate->get<double>(), cases_[name]);
+    }
   }
 }
 

@@ -127,7 +127,7 @@ void DashboardServer::add_static_routes() {
     for (const Window& w : kWindows) windows.push_back(w.seconds);
     reply(res, 200, {{"mode", live_ ? "live" : "replay"}, {"read_only", config_.read_only || !live_},
                      {"windows", windows}, {"channels", channel_names()}, {"push_hz", config_.push_hz},
-                     {"run_dir", run_ ? run_->dir() : ""}});
+                     {"run_dir", run_ ? run_->dir() : ""}, {"round_trip", live_ != nullptr || (run_ && run_->has_round_trip())}});
   });
 }
 

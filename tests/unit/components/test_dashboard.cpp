@@ -236,3 +236,29 @@ TEST(DashboardReplay, ErrorsNameTheFileLineAndColumn) {
   }
   EXPECT_THROW(RecordedRun("/nonexistent/run"), ConfigError);
 }
+
+TEST(DashboardReplay, TheRoundTripOfARunOverDdsComesFromItsStamps) {
+  std::string csv = kHeader;
+  for (int k = 0; k < 4; ++k) csv += std::to_string(k * 1e-3) + ",1,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0\n";
+  const auto dir = write_run(csv);
+  std::ofstream(dir / "report.json") << R"({"fault_unit_n": 50, "rate_hz": 1000, "cases": [{"name": "II_fault", "csv": "II_fault.csv"}]})";
+  std::filesystem::create_directories(dir / "stamps");
+  // Sample 2's command came after its budget (received 0); sample 3's truth carries its arrival.
+  std::ofstream(dir / "stamps" / "II_fault.csv") << "seq,sample_stamp_ns,command_received_ns,late_command_received_ns\n"
+                                                 << "0,1000000,1150000,0\n1,2000000,2120000,0\n2,3000000,0,0\n3,4000000,4100000,4500000\n";
+  const RecordedRun run(dir.string());
+  EXPECT_TRUE(run.has_round_trip());
+  const auto& s = run.cases().at("II_fault").samples;
+  EXPECT_DOUBLE_EQ(s[0][kRoundTripUs], 150);
+  EXPECT_DOUBLE_EQ(s[1][kRoundTripUs], 120);
+  EXPECT_TRUE(std::isnan(s[2][kRoundTripUs]));   // not at the plant within its budget
+  EXPECT_DOUBLE_EQ(s[3][kRoundTripUs], 1500);   // the late one (4.5 ms - 3 ms), longer than its own 100 us
+  std::ofstream(dir / "stamps" / "II_fault.csv") << "seq,sample_stamp_ns\n0,1\n";
+  try {
+    RecordedRun bad(dir.string());
+    FAIL() << "stamps without command_received_ns accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("command_received_ns"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("stamps/II_fault.csv"), std::string::npos) << e.what();
+  }
+}

@@ -1,5 +1,5 @@
-// OrderedOutbox: writes outside the node's lock, in order, one at a time, none left behind, and a
-// thread that finds another one writing does not wait for it.
+// OrderedOutbox: writes in push order, one at a time, none left behind; inline, a thread that
+// finds another one writing does not wait for it; on a writer thread, push never writes itself.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -14,48 +14,77 @@ namespace {
 
 using aftc::app::OrderedOutbox;
 
-TEST(OrderedOutbox, ManyThreadsEveryMessageOnceInPushOrder) {
-  std::pmr::unsynchronized_pool_resource pool;
-  std::mutex node_mutex;
-  OrderedOutbox<long> outbox(&pool);
-  long next = 0;  // the order of the pushes (under the node's lock)
-  std::vector<long> written;
-  std::atomic<int> writing{0};
-  std::atomic<bool> overlapped{false};
-  auto write = [&](long& v) {
-    if (writing.fetch_add(1) != 0) overlapped = true;
-    written.push_back(v);
-    if (v % 97 == 0) std::this_thread::sleep_for(std::chrono::microseconds(200));  // a slow write now and then
-    writing.fetch_sub(1);
-  };
+void push_from_threads(OrderedOutbox<long>& outbox, std::mutex& node_mutex, long& next, bool flush) {
   constexpr int kThreads = 4, kPerThread = 5000;
   std::vector<std::thread> threads;
   for (int t = 0; t < kThreads; ++t) {
     threads.emplace_back([&] {
       for (int i = 0; i < kPerThread; ++i) {
         {
-          std::lock_guard<std::mutex> lock(node_mutex);
-          outbox.push_locked(next++);
+          std::lock_guard<std::mutex> lock(node_mutex);  // the order of computation: the node's lock
+          outbox.push(next++);
         }
-        outbox.flush(node_mutex, write);
+        if (flush) outbox.flush();
       }
     });
   }
   for (auto& th : threads) th.join();
-  EXPECT_FALSE(overlapped) << "two threads wrote at once";
-  ASSERT_EQ(written.size(), static_cast<std::size_t>(kThreads * kPerThread)) << "a message was lost or written twice";
-  for (std::size_t i = 0; i < written.size(); ++i) ASSERT_EQ(written[i], static_cast<long>(i)) << "out of order at " << i;
 }
 
-TEST(OrderedOutbox, AThreadNeverWaitsForAnotherOnesWrite) {
-  std::pmr::unsynchronized_pool_resource pool;
+struct Recorder {
+  std::vector<long> written;
+  std::atomic<int> writing{0};
+  std::atomic<bool> overlapped{false};
+  std::atomic<long> count{0};
+  void write(long v) {
+    if (writing.fetch_add(1) != 0) overlapped = true;
+    written.push_back(v);
+    if (v % 97 == 0) std::this_thread::sleep_for(std::chrono::microseconds(200));  // a slow write now and then
+    writing.fetch_sub(1);
+    ++count;
+  }
+  void expect_all_in_order(std::size_t n) const {
+    EXPECT_FALSE(overlapped) << "two threads wrote at once";
+    ASSERT_EQ(written.size(), n) << "a message was lost or written twice";
+    for (std::size_t i = 0; i < written.size(); ++i) ASSERT_EQ(written[i], static_cast<long>(i)) << "out of order at " << i;
+  }
+};
+
+TEST(OrderedOutbox, InlineManyThreadsEveryMessageOnceInPushOrder) {
+  Recorder r;
+  OrderedOutbox<long> outbox([&](long& v) { r.write(v); });
   std::mutex node_mutex;
-  OrderedOutbox<int> outbox(&pool);
+  long next = 0;
+  push_from_threads(outbox, node_mutex, next, true);
+  r.expect_all_in_order(20000);
+}
+
+TEST(OrderedOutbox, WriterThreadEveryMessageOnceInPushOrderAndPushNeverWrites) {
+  Recorder r;
+  const std::thread::id caller = std::this_thread::get_id();
+  std::atomic<bool> written_by_pusher{false};
+  std::vector<std::thread::id> pushers;
+  std::thread::id writer_thread{};
+  OrderedOutbox<long> outbox([&](long& v) {
+    if (writer_thread == std::thread::id{}) writer_thread = std::this_thread::get_id();
+    if (std::this_thread::get_id() != writer_thread || std::this_thread::get_id() == caller) written_by_pusher = true;
+    r.write(v);
+  });
+  outbox.start_writer_thread();
+  std::mutex node_mutex;
+  long next = 0;
+  push_from_threads(outbox, node_mutex, next, true);  // flush() does nothing with a writer thread
+  for (int i = 0; i < 2000 && r.count.load() < 20000; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  EXPECT_FALSE(written_by_pusher) << "a write ran outside the writer thread";
+  r.expect_all_in_order(20000);
+}
+
+TEST(OrderedOutbox, InlineAThreadNeverWaitsForAnotherOnesWrite) {
   std::mutex gate_mutex;
   std::condition_variable gate_cv;
   bool release = false, first_in_write = false;
   std::vector<int> written;
-  auto write = [&](int& v) {
+  OrderedOutbox<int> outbox([&](int& v) {
     std::unique_lock<std::mutex> lock(gate_mutex);
     written.push_back(v);
     if (v == 1) {  // the first write blocks until released (a write waiting for the delivery thread)
@@ -63,23 +92,17 @@ TEST(OrderedOutbox, AThreadNeverWaitsForAnotherOnesWrite) {
       gate_cv.notify_all();
       gate_cv.wait(lock, [&] { return release; });
     }
-  };
-  {
-    std::lock_guard<std::mutex> lock(node_mutex);
-    outbox.push_locked(1);
-  }
-  std::thread blocked([&] { outbox.flush(node_mutex, write); });
+  });
+  outbox.push(1);
+  std::thread blocked([&] { outbox.flush(); });
   {
     std::unique_lock<std::mutex> lock(gate_mutex);
     gate_cv.wait(lock, [&] { return first_in_write; });
   }
   // Another thread (the delivery thread in a listener) queues and flushes: it returns at once,
   // its message left to the writing thread.
-  {
-    std::lock_guard<std::mutex> lock(node_mutex);
-    outbox.push_locked(2);
-  }
-  outbox.flush(node_mutex, write);
+  outbox.push(2);
+  outbox.flush();
   {
     std::lock_guard<std::mutex> lock(gate_mutex);
     EXPECT_EQ(written, std::vector<int>{1});
