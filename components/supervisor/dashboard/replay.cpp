@@ -55,6 +55,23 @@ double number(const std::vector<std::string>& cells, int col, const std::string&
   return v;
 }
 
+// The next data row of a CSV into `cells` (blank lines skipped). False at the end, and at a last
+// line cut short (a killed recorder), which is dropped; a short line elsewhere throws.
+bool next_row(std::istream& in, const std::vector<std::string>& header, const std::string& path, std::size_t& line_no,
+              std::vector<std::string>& cells) {
+  std::string line;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (line.empty()) continue;
+    cells = split(line);
+    if (cells.size() == header.size()) return true;
+    if (in.peek() == EOF) return false;
+    throw ConfigError(path, "line " + std::to_string(line_no), std::to_string(cells.size()) + " columns",
+                      "the header has " + std::to_string(header.size()));
+  }
+  return false;
+}
+
 bool is_fault_channel(std::size_t k) { return k == kFaultF || k == kFhatF || k == kFaultR || k == kFhatR; }
 
 }  // namespace
@@ -69,16 +86,8 @@ RecordedCase read_case_csv(const std::string& path, const std::string& name, dou
   RecordedCase rc;
   rc.name = name;
   std::size_t line_no = 1;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (line.empty()) continue;
-    const std::vector<std::string> cells = split(line);
-    if (cells.size() != header.size()) {
-      // The last line of a recording cut short (a killed recorder) is dropped, not an error.
-      if (in.peek() == EOF) break;
-      throw ConfigError(path, "line " + std::to_string(line_no), std::to_string(cells.size()) + " columns",
-                        "the header has " + std::to_string(header.size()));
-    }
+  std::vector<std::string> cells;
+  while (next_row(in, header, path, line_no, cells)) {
     rc.t.push_back(number(cells, cols.t, path, line_no, header));
     Sample s{};
     for (std::size_t k = 0; k < kChannelCount; ++k) {
@@ -108,15 +117,8 @@ void read_round_trip_csv(const std::string& path, double rate_hz, RecordedCase& 
   long long previous_stamp_ns = 0;
   unsigned long long previous_seq = 0;
   std::size_t line_no = 1;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (line.empty()) continue;
-    const std::vector<std::string> cells = split(line);
-    if (cells.size() != header.size()) {
-      if (in.peek() == EOF) break;  // cut short by a killed recorder
-      throw ConfigError(path, "line " + std::to_string(line_no), std::to_string(cells.size()) + " columns",
-                        "the header has " + std::to_string(header.size()));
-    }
+  std::vector<std::string> cells;
+  while (next_row(in, header, path, line_no, cells)) {
     const double seq_d = number(cells, at["seq"], path, line_no, header);
     if (!(seq_d >= 0 && seq_d < 1e9)) throw ConfigError(path, "line " + std::to_string(line_no) + ", column seq", cells[at["seq"]], "out of range");
     const auto seq = static_cast<unsigned long long>(seq_d);
