@@ -205,8 +205,8 @@ cat >> "$out.tmp" <<'TXT'
   period for a round trip of about the floor plus the computation), the plant is late on nearly
   every sample and re-anchors its schedule; the real-time factor then falls below 1.
 - Layouts: ecu and single take Fast DDS's intra-process path between the nodes of one process,
-  with asynchronous publication through one delivery thread (docs/architecture.md); their known
-  limit at rates they cannot keep is stated there.
+  with asynchronous publication through one delivery thread, and each node writes from a thread
+  of its own, never in a callback (docs/architecture.md).
 - Deadline misses are counted from the arrival stamps (gaps between commands at the plant longer
   than the deadline, docs/timing.md), not by Fast DDS 2.9.1's counter, which is not reliable
   under load; in lockstep they are not applicable. The round trip (sample published -> command at

@@ -206,6 +206,13 @@ void PlantNode::on_run_control(const aftc_msgs::RunControl& c) {
   }
 }
 
+bool PlantNode::queue_writes() const {
+  // In real time the plant's own loop thread publishes (never a callback, and no listener waits
+  // for the step lock it holds): it writes directly. In lockstep the command listener steps and
+  // publishes, in the delivery thread of a composed process: there the writer threads write.
+  return config_.writes_on_own_thread && lifecycle_.timing() != dds::Timing::Realtime;
+}
+
 void PlantNode::publish_sample() {
   const auto& y = run_.core->measurement();
   sample_.run_id(lifecycle_.run_id());
@@ -214,7 +221,7 @@ void PlantNode::publish_sample() {
   for (int i = 0; i < 4; ++i) sample_.y()[i] = y[i];
   sample_.u_applied_prev() = {u_held_[0], u_held_[1]};
   sample_.stamp_ns(dds::monotonic_ns());
-  if (config_.writes_on_own_thread) {
+  if (queue_writes()) {
     samples_out_.push(sample_);
   } else {
     sensor_writer_.write(sample_);
@@ -350,7 +357,7 @@ void PlantNode::publish_truth(unsigned long long k, const AppliedCommand& a, con
     truth_.last_arrival_ns(arrivals_.last_ns);
     arrivals_ = Arrivals{};
   }
-  if (config_.writes_on_own_thread) {
+  if (queue_writes()) {
     truth_out_.push(truth_);
   } else {
     truth_writer_.write(truth_);

@@ -202,6 +202,26 @@ def replay(url, case):
     expect(status == 404, f"replay: no controls (got {status})")
 
 
+def secured(url):
+    """A dashboard started with --security on a secured live system: it hears the secured
+    components (health, plots) and its inject reaches the plant."""
+    ev = []
+    for _ in range(10):  # secure matching takes up to seconds
+        ev = read_stream(url, None, 2.0)
+        health = [d for e, d, _ in ev if e == "health"]
+        comps = health[-1]["components"] if health else {}
+        if all(comps.get(n, {}).get("alive") for n in ("plant", "observer", "controller")) and \
+                any(e == "buckets" and d["rows"] for e, d, _ in ev):
+            break
+    else:
+        fail(f"secured: the dashboard does not hear all three components: {sorted(comps)}")
+    subjects = {n: comps[n]["security_subject"] for n in ("plant", "observer", "controller")}
+    expect(all(s.startswith(f"CN={n},") for n, s in subjects.items()), f"secured: health of the secured components ({subjects})")
+    expect(any(e == "buckets" and d["rows"] for e, d, _ in ev), "secured: the plots stream the plant's truth")
+    status, body = post(url, "/api/inject", {"actuator": "rear", "kind": "offset", "value": 120})
+    expect(status == 200 and "accepted by the plant" in body.get("message", ""), f"secured: an inject reaches the plant ({status} {body})")
+
+
 if __name__ == "__main__":
     mode = sys.argv[1]
     if mode == "live":
@@ -210,5 +230,7 @@ if __name__ == "__main__":
         read_only(sys.argv[2])
     elif mode == "replay":
         replay(sys.argv[2], sys.argv[3])
+    elif mode == "secured":
+        secured(sys.argv[2])
     else:
         fail(f"unknown mode {mode}")

@@ -6,7 +6,8 @@
 #    for bit, i.e. the unsecured run's (dds.lockstep_equals_sim);
 #  - on the live secured system: a participant without certificates or with another CA's cannot
 #    read sensor samples or inject a fault; a certified observer may not create a fault command
-#    writer; the certified supervisor can (positive controls show the probes do work).
+#    writer; the certified supervisor can (positive controls show the probes do work);
+#  - the dashboard with the supervisor's identity hears the secured system and injects.
 source "$(dirname "$0")/lib.sh"
 ROGUE="$BUILD/tests/aftc-test-rogue"
 QOS="$SRC/deploy/qos/aftc_qos.xml"
@@ -122,4 +123,8 @@ grep -q "not granted by the permissions of CN=observer" "$WORK/observer_inject.o
 supervisor "${SECURE[@]}" inject --kind offset --value 100 --id legit-1 > "$WORK/inject.out" 2>&1 \
   || { cat "$WORK/inject.out"; fail "the certified supervisor could not inject"; }
 [ "$(received)" = "$((before + 1))" ] || fail "the plant did not count the supervisor's fault command"
-echo "DDS Security: refusals, secured lockstep = unsecured, intruders kept out"
+# The dashboard with the supervisor's identity: it hears the secured system and its controls work.
+dashboard_bg secdash "${SECURE[@]}"
+/usr/bin/python3 "$SRC/tests/dds/dashboard_http.py" secured "$URL_secdash" || fail "the secured dashboard"
+stop_cleanly secdash INT
+echo "DDS Security: refusals, secured lockstep = unsecured, intruders kept out, the dashboard secured"
