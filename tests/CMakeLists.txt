@@ -184,8 +184,7 @@ set_tests_properties(deploy.deb PROPERTIES LABELS deploy TIMEOUT 300 SKIP_RETURN
 # separate build), bounded in time; crashes found are fixed and kept in tests/fuzz/regressions/.
 add_test(NAME fuzz.parsers_and_samples
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR} 30000)
-# RUN_SERIAL: its fuzzers take both cores. deploy/test.sh builds its clang targets beforehand at
-# nice 19 beside the other tests (idle cores only); the test waits for that build.
+# RUN_SERIAL: its clang build must not steal the cores from the real-time tests.
 set_tests_properties(fuzz.parsers_and_samples PROPERTIES LABELS fuzz TIMEOUT 900 RUN_SERIAL TRUE)
 
 # The shape of the source tree: layering of common/, file and function lengths, the words users

@@ -4,24 +4,13 @@
 # Usage: run_fuzz.sh SRC MAIN_BUILD [RUNS per parser target]   (exit 1 if a target crashes)
 # Bounded by a fixed number of runs with a fixed seed (deterministic: what passes here passes in
 # CI) and by a time cap; the sample target gets 20x the runs (it is much faster).
-# `run_fuzz.sh SRC MAIN_BUILD --build-only` only builds (deploy/test.sh starts it at nice 19 beside
-# the other tests, so the build takes idle cores); a later run waits for that build to end first.
 set -euo pipefail
 SRC="$1"; MAIN_BUILD="$2"; RUNS="${3:-30000}"
 BUILD="$MAIN_BUILD/fuzz"
 command -v clang++ > /dev/null || { echo "clang++ missing: apt-get install clang libclang-rt-14-dev"; exit 1; }
-if [ "$RUNS" = --build-only ]; then
-  echo $$ > "$MAIN_BUILD/fuzz.prebuild.pid"
-  trap 'rm -f "$MAIN_BUILD/fuzz.prebuild.pid"' EXIT
-else
-  pre="$(cat "$MAIN_BUILD/fuzz.prebuild.pid" 2>/dev/null || true)"
-  # never two builds in one tree (the pid checked to be that build, not a reused one)
-  while [ -n "$pre" ] && grep -qs run_fuzz "/proc/$pre/cmdline"; do sleep 1; done
-fi
 cmake -S "$SRC/tests/fuzz" -B "$BUILD" -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang -DCMAKE_BUILD_TYPE=RelWithDebInfo > "$BUILD.configure.log" 2>&1 \
   || { cat "$BUILD.configure.log"; exit 1; }
 cmake --build "$BUILD" -j "$(nproc)" > "$BUILD.build.log" 2>&1 || { tail -30 "$BUILD.build.log"; exit 1; }
-[ "$RUNS" != --build-only ] || exit 0
 work="$BUILD/corpus"; rm -rf "$work"; mkdir -p "$work"
 # fuzz_one TARGET: its seed corpus, then its bounded run (log in $BUILD/fuzz_TARGET.log).
 fuzz_one() {
