@@ -20,10 +20,11 @@ ControllerNode::ControllerNode(const ControllerNodeConfig& config, const LoopGai
       gate_(config.settings.estimate_stale_samples, config.settings.settle_samples) {
   if (config.writes_on_own_thread) commands_out_.start_writer_thread();  // before any listener runs
   const unsigned vid = config.vehicle_id;
+  command_.vehicle_id(vid);
   sensor_reader_ = std::make_unique<dds::Reader<aftc_msgs::SensorSample, aftc_msgs::SensorSamplePubSubType>>(
       p, dds::topic::kSensor, "periodic_reader",
       [this, vid](const aftc_msgs::SensorSample& s) {
-        if (s.vehicle_id() != vid) return;
+        if (s.vehicle_id() != vid || !constructed_.load(std::memory_order_acquire)) return;
         const long long received = dds::monotonic_ns();
         {
           std::lock_guard<std::mutex> lock(mutex_);
@@ -38,7 +39,7 @@ ControllerNode::ControllerNode(const ControllerNodeConfig& config, const LoopGai
   estimate_reader_ = std::make_unique<dds::Reader<aftc_msgs::FaultEstimate, aftc_msgs::FaultEstimatePubSubType>>(
       p, dds::topic::kEstimate, "periodic_reader",
       [this, vid](const aftc_msgs::FaultEstimate& e) {
-        if (e.vehicle_id() != vid) return;
+        if (e.vehicle_id() != vid || !constructed_.load(std::memory_order_acquire)) return;
         const long long received = dds::monotonic_ns();
         {
           std::lock_guard<std::mutex> lock(mutex_);
@@ -56,9 +57,9 @@ ControllerNode::ControllerNode(const ControllerNodeConfig& config, const LoopGai
       p, dds::topic::kModeCommand, "state_command_reader", config.vehicle_id, mutex_, cv_, mode_inbox_);
   run_reader_ = dds::latest_sample_reader<aftc_msgs::RunControl, aftc_msgs::RunControlPubSubType>(
       p, dds::topic::kRunControl, "state_command_reader", config.vehicle_id, mutex_, cv_, run_inbox_);
-  command_.vehicle_id(vid);
   spdlog::info("command deadline {:.1f} ms ({})", command_writer_.info().deadline_ms,
                command_writer_.info().deadline_derived ? "derived from the rate" : "from the profile");
+  constructed_.store(true, std::memory_order_release);  // the listeners act from now on
 }
 
 ControllerNode::~ControllerNode() {

@@ -93,6 +93,9 @@ class ControllerNode {
   std::unique_ptr<dds::Reader<aftc_msgs::RunControl, aftc_msgs::RunControlPubSubType>> run_reader_;
 
   const std::atomic<bool>* stop_ = nullptr;  ///< set by run()
+  // A reader can call its listener before the constructor has created the next one (a live
+  // plant streams at once): the listeners drop samples until the node is complete.
+  std::atomic<bool> constructed_{false};
   std::mutex mutex_;
   std::condition_variable cv_;
   // Sample/command buffers draw their nodes from this pool (guarded by mutex_, like them): after

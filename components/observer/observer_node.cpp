@@ -20,10 +20,11 @@ ObserverNode::ObserverNode(const ObserverNodeConfig& config, const LoopGains& de
       lifecycle_(app::RunLifecycle::Options{config.rate_hz}) {
   if (config.writes_on_own_thread) estimates_out_.start_writer_thread();  // before any listener runs
   const unsigned vid = config.vehicle_id;
+  estimate_.vehicle_id(vid);
   sensor_reader_ = std::make_unique<dds::Reader<aftc_msgs::SensorSample, aftc_msgs::SensorSamplePubSubType>>(
       p, dds::topic::kSensor, "periodic_reader",
       [this, vid](const aftc_msgs::SensorSample& s) {
-        if (s.vehicle_id() != vid) return;
+        if (s.vehicle_id() != vid || !constructed_.load(std::memory_order_acquire)) return;
         {
           std::lock_guard<std::mutex> lock(mutex_);
           on_sample_locked(s);
@@ -35,7 +36,7 @@ ObserverNode::ObserverNode(const ObserverNodeConfig& config, const LoopGains& de
   command_reader_ = std::make_unique<dds::Reader<aftc_msgs::ForceCommand, aftc_msgs::ForceCommandPubSubType>>(
       p, dds::topic::kCommand, "periodic_reader",
       [this, vid](const aftc_msgs::ForceCommand& c) {
-        if (c.vehicle_id() != vid) return;
+        if (c.vehicle_id() != vid || !constructed_.load(std::memory_order_acquire)) return;
         {
           std::lock_guard<std::mutex> lock(mutex_);
           if (c.run_id() != lifecycle_.run_id()) return;
@@ -49,9 +50,9 @@ ObserverNode::ObserverNode(const ObserverNodeConfig& config, const LoopGains& de
       config.rate_hz);
   run_reader_ = dds::latest_sample_reader<aftc_msgs::RunControl, aftc_msgs::RunControlPubSubType>(
       p, dds::topic::kRunControl, "state_command_reader", config.vehicle_id, mutex_, cv_, run_inbox_);
-  estimate_.vehicle_id(vid);
   spdlog::info("estimate deadline {:.1f} ms ({})", estimate_writer_.info().deadline_ms,
                estimate_writer_.info().deadline_derived ? "derived from the rate" : "from the profile");
+  constructed_.store(true, std::memory_order_release);  // the listeners act from now on
 }
 
 ObserverNode::~ObserverNode() {

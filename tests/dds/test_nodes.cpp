@@ -1,7 +1,8 @@
 // Tier 2: each of the three nodes in process on its own participant, driven over DDS by the
 // test (own domain and topic prefix): the plant answers run control in its health and steps in
 // lockstep with the commands it gets; the controller answers samples with the commands of the
-// pure core, bit for bit; the observer joins a run it sees on the samples without a prepare.
+// pure core, bit for bit; the observer joins a run it sees on the samples without a prepare;
+// nodes built while a live plant streams act only once complete.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -272,6 +273,50 @@ TEST(NodesInProcess, ControllerAnswersEachSampleWithThePureCoresCommand) {
   })) << "the controller's health does not show the run";
   stop = true;
   runner.join();
+}
+
+TEST(NodesInProcess, NodesBuiltWhileALivePlantStreamsActOnlyOnceComplete) {
+  // A reader's listener may run before the node's constructor has finished (here the node
+  // participant knows the feeder already, so a new reader matches at once): a node that acted
+  // then would use readers not yet created (the observer and the controller join the live run on
+  // its first sample), or answer with its vehicle id not yet set.
+  const DesignResult d = design(VehicleConfig{});
+  dds::Participant node_participant(options("livebuild", "nodes"));
+  dds::Participant feeder(options("livebuild", "feeder"));
+  dds::Writer<aftc_msgs::SensorSample, aftc_msgs::SensorSamplePubSubType> samples(feeder, dds::topic::kSensor,
+                                                                                 "periodic_writer", 1000);
+  std::atomic<int> commands{0}, foreign{0};
+  dds::Reader<aftc_msgs::ForceCommand, aftc_msgs::ForceCommandPubSubType> command_reader(
+      feeder, dds::topic::kCommand, "periodic_reader", [&](const aftc_msgs::ForceCommand& c) {
+        ++commands;
+        if (c.vehicle_id() != 1) ++foreign;
+      });
+  dds::Reader<aftc_msgs::FaultEstimate, aftc_msgs::FaultEstimatePubSubType> estimate_reader(
+      feeder, dds::topic::kEstimate, "periodic_reader", [&](const aftc_msgs::FaultEstimate& e) {
+        if (e.vehicle_id() != 1) ++foreign;
+      });
+  std::atomic<bool> streaming{true};
+  std::thread plant([&] {  // a live run at about 5 kHz
+    for (unsigned long long k = 0; streaming; ++k) {
+      aftc_msgs::SensorSample s;
+      s.vehicle_id(1);
+      s.run_id(4000000777u);
+      s.seq(k);
+      s.t_s(k * 1e-3);
+      s.stamp_ns(dds::monotonic_ns());
+      samples.write(s);
+      std::this_thread::sleep_for(200us);
+    }
+  });
+  for (int i = 0; i < 15; ++i) {
+    controller::ControllerNode controller(controller::ControllerNodeConfig{}, d, node_participant);
+    observer::ObserverNode observer(observer::ObserverNodeConfig{}, d, node_participant);
+    std::this_thread::sleep_for(20ms);
+  }
+  streaming = false;
+  plant.join();
+  EXPECT_GT(commands.load(), 0) << "the controllers never answered the live samples";
+  EXPECT_EQ(foreign.load(), 0) << "answers sent before the node had its vehicle id";
 }
 
 TEST(NodesInProcess, ObserverJoinsARunSeenOnItsSamplesWithoutAPrepare) {
