@@ -16,7 +16,8 @@
 //    the calling thread; a thread that finds another one writing leaves its samples to it
 //    (try-lock, it never waits) and that thread looks again after it is done;
 //  - on a writer thread of its own (start_writer_thread, aftc-node): push wakes the thread, which
-//    writes; flush() does nothing. One thread switch per sample, no write in any callback.
+//    writes; flush() does nothing. One thread switch per sample, no write in any callback. On
+//    destruction it writes what is still queued, then ends (destroy the outbox before its writer).
 #pragma once
 
 #include <condition_variable>
@@ -62,6 +63,10 @@ class OrderedOutbox {
     if (thread_.joinable()) queue_cv_.notify_one();
   }
 
+  /// Writes `m` now, in the calling thread, past the queue (for a node whose own loop thread
+  /// writes: never in a callback, never under its lock).
+  void write_now(Msg& m) noexcept { write_(m); }
+
   /// Inline: writes everything queued, in order; call it without the node's lock. With a writer
   /// thread: nothing to do.
   void flush() noexcept {
@@ -89,7 +94,7 @@ class OrderedOutbox {
     std::unique_lock<std::mutex> lock(queue_mutex_);
     for (;;) {
       queue_cv_.wait(lock, [&] { return stopping_ || !queue_.empty(); });
-      if (stopping_) return;
+      if (queue_.empty()) return;  // stopping, and everything queued is written
       out_ = queue_.front();
       queue_.pop_front();
       lock.unlock();

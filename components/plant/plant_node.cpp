@@ -206,6 +206,15 @@ void PlantNode::on_run_control(const aftc_msgs::RunControl& c) {
   }
 }
 
+template <class Msg>
+void PlantNode::send(app::OrderedOutbox<Msg>& out, Msg& m) {
+  if (queue_writes()) {
+    out.push(m);
+  } else {
+    out.write_now(m);
+  }
+}
+
 bool PlantNode::queue_writes() const {
   // In real time the plant's own loop thread publishes (never a callback, and no listener waits
   // for the step lock it holds): it writes directly. In lockstep the command listener steps and
@@ -221,11 +230,7 @@ void PlantNode::publish_sample() {
   for (int i = 0; i < 4; ++i) sample_.y()[i] = y[i];
   sample_.u_applied_prev() = {u_held_[0], u_held_[1]};
   sample_.stamp_ns(dds::monotonic_ns());
-  if (queue_writes()) {
-    samples_out_.push(sample_);
-  } else {
-    sensor_writer_.write(sample_);
-  }
+  send(samples_out_, sample_);
   std::lock_guard<std::mutex> lock(mutex_);
   deadlines_.output.arrived(sample_.stamp_ns());
 }
@@ -357,11 +362,7 @@ void PlantNode::publish_truth(unsigned long long k, const AppliedCommand& a, con
     truth_.last_arrival_ns(arrivals_.last_ns);
     arrivals_ = Arrivals{};
   }
-  if (queue_writes()) {
-    truth_out_.push(truth_);
-  } else {
-    truth_writer_.write(truth_);
-  }
+  send(truth_out_, truth_);
 }
 
 void PlantNode::autostart() {

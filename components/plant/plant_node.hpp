@@ -131,6 +131,9 @@ class PlantNode {
   /// The run held failed (its integration): the health says failed until the next prepare.
   /// Samples and truth go to the writer threads (needs step_mutex_): composed, and not real time.
   bool queue_writes() const;
+  /// Writes a sample or the truth where queue_writes() says: queued to `out`'s writer thread, or now.
+  template <class Msg>
+  void send(app::OrderedOutbox<Msg>& out, Msg& m);
   bool failed() const { return failure_.run_id != 0 && failure_.run_id == lifecycle_.run_id() && !lifecycle_.running(); }
   std::string health_detail(long long now_ns, unsigned long long foreign_commands, long long foreign_command_ns) const;
   void apply_fault(const aftc_msgs::FaultCommand& c);

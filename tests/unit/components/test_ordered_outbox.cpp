@@ -1,5 +1,6 @@
 // OrderedOutbox: writes in push order, one at a time, none left behind; inline, a thread that
-// finds another one writing does not wait for it; on a writer thread, push never writes itself.
+// finds another one writing does not wait for it; on a writer thread, push never writes itself,
+// and what is still queued when the outbox goes is written before it goes.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -111,6 +112,33 @@ TEST(OrderedOutbox, InlineAThreadNeverWaitsForAnotherOnesWrite) {
   gate_cv.notify_all();
   blocked.join();
   EXPECT_EQ(written, (std::vector<int>{1, 2})) << "the writing thread takes what was queued meanwhile";
+}
+
+TEST(OrderedOutbox, WriterThreadWritesWhatIsStillQueuedBeforeItGoes) {
+  std::vector<int> written;
+  std::mutex gate_mutex;
+  std::condition_variable gate_cv;
+  bool release = false;
+  std::thread releaser;
+  {
+    OrderedOutbox<int> outbox([&](int& v) {
+      std::unique_lock<std::mutex> lock(gate_mutex);
+      if (v == 0) gate_cv.wait(lock, [&] { return release; });  // the first write blocks meanwhile
+      written.push_back(v);
+    });
+    outbox.start_writer_thread();
+    for (int i = 0; i < 100; ++i) outbox.push(i);
+    releaser = std::thread([&] {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));  // the destructor is waiting by then
+      std::lock_guard<std::mutex> lock(gate_mutex);
+      release = true;
+      gate_cv.notify_all();
+    });
+  }  // 99 messages queued behind the blocked write when the outbox is destroyed
+  releaser.join();
+  std::vector<int> expected(100);
+  for (int i = 0; i < 100; ++i) expected[i] = i;
+  EXPECT_EQ(written, expected) << "messages queued at destruction were dropped";
 }
 
 }  // namespace
