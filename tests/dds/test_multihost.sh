@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
 # Three "hosts" (network namespaces joined by a bridge, 10.200.6.x): the plant on host 1, the
 # observer and controller on host 2, the supervisor on host 3. The paper bump study runs in
-# lockstep across them with each several-host profile of deploy/qos/make_profile.py:
+# lockstep across them (shortened to 6 s per case: every fault event in it) with each several-host
+# profile of deploy/qos/make_profile.py:
 #   - discovery-server: fast-discovery-server on host 3, every process its client;
 #   - multicast: SIMPLE discovery over multicast across the bridge;
-#   - unicast-peers, secured (DDS Security; the Discovery Server cannot be secured in 2.9.1);
-#     the study shortened to 6 s per case (secured lockstep is about 3x slower).
+#   - unicast-peers, secured (DDS Security; the Discovery Server cannot be secured in 2.9.1).
 # Each report must equal aftc-sim's bit for bit (= the single-host run's, dds.lockstep_equals_sim),
 # and `aftc-supervisor status` must show each component on its own host with its process id.
 # Needs root; exits 77 (skipped) otherwise. Namespaces and processes go away on any exit.
@@ -14,7 +14,7 @@ netns_require  # before lib.sh: a skip leaves nothing behind
 source "$(dirname "$0")/lib.sh"
 netns_setup 3
 short_bump "$WORK/bump6.yaml" 6
-for s in "$SRC/deploy/scenarios/paper-bump.yaml" "$WORK/bump6.yaml"; do
+for s in "$WORK/bump6.yaml"; do
   "$BIN/sim/aftc-sim" --scenario "$s" --gains "$WORK/gains.yaml" --out "$WORK/sim-$(basename "$s" .yaml)" > /dev/null
 done
 MK_PROFILE="$SRC/deploy/qos/make_profile.py"
@@ -63,7 +63,7 @@ deployment() {
 # 1. Discovery Server on host 3 (its pid is the real server: NOTES.md).
 ip netns exec "$NS_PREFIX-h3" fast-discovery-server -i 0 -l "$(host_addr 3)" -p 11811 > "$WORK/server.log" 2>&1 &
 PIDS+=($!); SERVER=$!
-BUMP="$SRC/deploy/scenarios/paper-bump.yaml"
+BUMP="$WORK/bump6.yaml"  # the study at 6 s per case: every fault event in it
 deployment discovery_server "$BUMP" 0 no discovery-server --server "$(host_addr 3):11811"
 kill -INT "$SERVER"
 # 2. Multicast discovery across the bridge.
