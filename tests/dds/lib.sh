@@ -19,6 +19,13 @@ cleanup() {
   for pid in "${PIDS[@]:-}"; do
     [ -n "$pid" ] || continue
     for _ in $(seq 50); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
+    if kill -0 "$pid" 2>/dev/null; then
+      # A process stuck after SIGTERM: its threads' stacks (where it hangs) before it is killed.
+      echo "---- still running 5 s after SIGTERM: pid $pid, $(tr '\0' ' ' < "/proc/$pid/cmdline" 2>/dev/null | cut -c1-200)"
+      if command -v gdb > /dev/null; then
+        timeout 30 gdb -p "$pid" -batch -ex "thread apply all bt" 2>/dev/null | grep -E '^Thread|^#' | head -n 300 || true
+      fi
+    fi
     kill -KILL "$pid" 2>/dev/null || true
   done
   # Safety net: any process of this test that escaped the list: its topic prefix is unique, and

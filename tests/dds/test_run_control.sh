@@ -50,7 +50,7 @@ done
 
 # The scenario's rate everywhere: 6 s at 500 Hz = 3000 samples.
 supervisor --gains "$WORK/gains.yaml" --wait 30 run "$SCEN" --timing lockstep --out "$WORK/run" > "$WORK/run.out" 2>&1 \
-  || fail "the 500 Hz run failed: $(tail -n 5 "$WORK/run.out")"
+  || fail "the 500 Hz run failed: $(grep -h "stalled" "$WORK/run.out") $(tail -n 5 "$WORK/run.out")"
 [ "$(json "$WORK/run/report.json" "j['transport']['cases'][0]['samples']")" = 3000 ] \
   || fail "expected 3000 samples at 500 Hz: $(json "$WORK/run/report.json" "j['transport']['cases'][0]")"
 grep -q "500 Hz" "$WORK/controller.log" || fail "the controller did not start at the scenario's 500 Hz"
