@@ -29,8 +29,13 @@
         <userTransports><transport_id>aftc_udp_loopback</transport_id></userTransports>
         <builtin>
           <discovery_config>
-            <!-- a dead participant is dropped after 1 s (default 20 s; NOTES.md) -->
-            <leaseDuration><sec>1</sec><nanosec>0</nanosec></leaseDuration>
+            <!-- a dead participant is dropped after 5 s (default 20 s). aftc detects a lost
+                 component by its health and samples, not by this lease. Not shorter: a process
+                 stalled for about the lease (a loaded machine, a debugger) is dropped by its peers
+                 while it still holds them, and Fast DDS 2.9.1 then never matches their endpoints
+                 again (measured: a controller frozen 1.1 s under load with a 1 s lease was never
+                 followed again by the plant; docs/architecture.md) -->
+            <leaseDuration><sec>5</sec><nanosec>0</nanosec></leaseDuration>
             <leaseAnnouncement><sec>0</sec><nanosec>250000000</nanosec></leaseAnnouncement>
           </discovery_config>
         </builtin>

@@ -25,7 +25,8 @@
         <userTransports><transport_id>aftc_udp</transport_id></userTransports>
         <builtin>
           <discovery_config>
-            <leaseDuration><sec>1</sec><nanosec>0</nanosec></leaseDuration>
+            <!-- 5 s: see aftc_qos.xml (a shorter lease can drop a stalled peer for good) -->
+            <leaseDuration><sec>5</sec><nanosec>0</nanosec></leaseDuration>
             <leaseAnnouncement><sec>0</sec><nanosec>250000000</nanosec></leaseAnnouncement>
           </discovery_config>
         </builtin>

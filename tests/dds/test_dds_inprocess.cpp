@@ -128,7 +128,7 @@ TEST(DdsInProcess, ProfilesGiveTheIntendedQos) {
   eprosima::fastdds::dds::DomainParticipantQos pq;
   ASSERT_EQ(p.get()->get_qos(pq), eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK);
   EXPECT_TRUE(pq.allocation().send_buffers.dynamic);
-  EXPECT_EQ(pq.wire_protocol().builtin.discovery_config.leaseDuration.seconds, 1);
+  EXPECT_EQ(pq.wire_protocol().builtin.discovery_config.leaseDuration.seconds, 5);
   EXPECT_FALSE(pq.transport().use_builtin_transports);  // loopback UDP only
 }
 

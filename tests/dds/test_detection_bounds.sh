@@ -6,7 +6,7 @@
 # how loaded the machine is (in wall time they stretch only when the plant itself falls behind).
 #   observer lost  : no command ever uses an estimate older than `estimate_stale_samples` periods (Controller I only,
 #                    estimate_valid = 0, uC = 0 from the first such sample on); frozen for 2.5 s
-#                    (longer than the lease), it re-aligns on the samples there and re-converges
+#                    (far beyond its reader's history), it re-aligns on the samples there and re-converges
 #   (the rules are checked on every sample by outages.py)
 #   observer back  : compensation resumes only after `settle_samples` consecutive fresh estimates, with an
 #                    estimate that has settled (|f_hat - f| < 10 % of the fault)
@@ -41,7 +41,8 @@ RUN_PID=$SUP_PID
 CSV="$WORK/run/II_outages.csv"
 until_t 2.0; kill -STOP "$PID_observer"
 sleep 2.5; kill -CONT "$PID_observer"  # wall time: the frozen observer does not advance the run
-# Frozen for longer than the participant lease (1 s) and the reader histories: the same process
+# Frozen for longer than the reader histories hold (16 samples; shorter than the 5 s participant
+# lease, so the participants stay matched): the same process
 # carries on (the samples it missed are lost; it restarts its estimate from the first one there).
 until_t 5.0; grep -q "estimates restart from zero" "$WORK/observer.log" || fail "the resumed observer did not re-align"
 until_t 7.0; kill -KILL "$PID_controller"
