@@ -132,6 +132,10 @@ int prepare_case(RunContext& ctx, const SimCase& c, unsigned run_id) {
                    std::string(ctx.link.health().at(comp).msg.refusal_reason()).c_str());
       control.action(static_cast<unsigned char>(dds::RunAction::Stop));  // the others prepared it: undo
       ctx.link.send(control);
+      if (!ctx.link.run_control_delivered(5.0)) {  // delivered before this process exits
+        std::fprintf(stderr, "aftc-supervisor: the undo of case %s was not acknowledged by every component within 5 s\n",
+                     c.name.c_str());
+      }
       return app::kExitUsage;
     }
     if (!answered) {
@@ -336,6 +340,9 @@ int finish_run(RunContext& ctx) {
   stop.vehicle_id(ctx.o.common.vehicle_id);
   stop.action(static_cast<unsigned char>(dds::RunAction::Stop));
   ctx.link.send(stop);
+  if (!ctx.link.run_control_delivered(5.0)) {
+    std::fprintf(stderr, "aftc-supervisor: the final stop was not acknowledged by every component within 5 s\n");
+  }
   auto report = make_report(ctx.s, ctx.design, ctx.results, seconds_since(ctx.t_start));
   report["transport"] = {{"timing", ctx.o.timing}, {"domain", ctx.o.common.domain}, {"lockstep_retries", ctx.retries},
                          {"cases", ctx.transport}};

@@ -58,6 +58,8 @@ class SupervisorLink {
   void send(aftc_msgs::FaultCommand& c) { fault_writer_->write(c); }
   void send(aftc_msgs::ModeCommand& m) { mode_writer_->write(m); }
   void send(aftc_msgs::RunControl& r) { run_writer_->write(r); }
+  /// Waits (at most timeout_s) until every component has the run controls sent: before exiting.
+  bool run_control_delivered(double timeout_s) { return run_writer_->wait_acknowledged(timeout_s); }
   int run_control_matched() const { return run_writer_->matched(); }
   int fault_matched() const { return fault_writer_->matched(); }
 

@@ -19,20 +19,17 @@ cases:
   - {name: II_stuck, controller: II, fault: true}
 YAML
 for c in observer controller plant; do start "$c" --scenario "$WORK/stuck.yaml" --gains "$WORK/gains.yaml"; done
+# `watch` runs through the whole run on one participant (a table every second): polling with
+# `status`, a new participant each time, can miss the isolation's 4 s on a loaded machine.
+supervisor_bg "$WORK/watch.log" watch
+WATCH_PID=$SUP_PID
 supervisor_bg "$WORK/supervisor.log" --gains "$WORK/gains.yaml" --wait 30 run "$WORK/stuck.yaml" --timing realtime --out "$WORK/run"
 RUN_PID=$SUP_PID
-# While the run goes on, poll the controller's isolation in `status` until it says stuck.
-seen=""
-for _ in $(seq 200); do
-  kill -0 "$RUN_PID" 2>/dev/null || break
-  supervisor status --json --wait 1 > "$WORK/status.json" 2>/dev/null || true
-  kind="$(json "$WORK/status.json" "j.get('components',{}).get('controller',{}).get('isolation',{}).get('rear',{}).get('kind','')" 2>/dev/null || true)"
-  if [ "$kind" = stuck ]; then seen=yes; supervisor status > "$WORK/status.txt" 2>/dev/null || true; break; fi
-  sleep 0.1
-done
-[ -n "$seen" ] || fail "status never showed the rear actuator isolated as stuck (last: $(cat "$WORK/status.json"))"
-grep -q "isolation front none, rear stuck [-0-9]* N" "$WORK/status.txt" || fail "status table lacks the isolation: $(cat "$WORK/status.txt")"
 wait $RUN_PID || { cat "$WORK/supervisor.log"; fail "the real-time run failed"; }
+kill -TERM "$WATCH_PID"; wait "$WATCH_PID" || fail "watch did not stop cleanly on SIGTERM"
+grep -q "isolation front none, rear stuck [-0-9]* N" "$WORK/watch.log" \
+  || fail "status never showed the rear actuator isolated as stuck: $(tail -n 20 "$WORK/watch.log")"
+grep -q "isolation front none, rear none" "$WORK/watch.log" || fail "status never showed the actuators without isolation"
 /usr/bin/python3 - "$WORK/run/report.json" <<'PY' || exit 1
 import json, sys
 r = json.load(open(sys.argv[1])); c = r["cases"][0]

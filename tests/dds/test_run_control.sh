@@ -75,7 +75,7 @@ set -e
 [ $rc -eq 2 ] || fail "a controller at 1000 Hz for a 500 Hz scenario: expected exit 2, got $rc: $(tail -n 5 "$WORK/mismatch.out")"
 grep -q "controller refused case II_fault: the run needs 500 Hz, this component runs at 1000 Hz (--rate, rate_hz)" "$WORK/mismatch.out" \
   || fail "the refusal does not name the controller and the rate: $(cat "$WORK/mismatch.out")"
-# The supervisor's Stop reaches the plant after the supervisor exits: wait for it, bounded (5 s).
+# The supervisor's Stop is acknowledged before it exits; the plant's loop logs it: bounded wait (5 s).
 undone=0
 for _ in $(seq 50); do grep -q "run .* stopped at sample 0" "$WORK/plant.log" && { undone=1; break; }; sleep 0.1; done
 [ $undone -eq 1 ] || fail "the supervisor did not undo the prepared case after the refusal (within 5 s)"

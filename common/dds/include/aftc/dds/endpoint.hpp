@@ -61,6 +61,12 @@ class Writer final : public eprosima::fastdds::dds::DataWriterListener {
   Writer& operator=(const Writer&) = delete;
 
   bool write(T& sample) noexcept { return writer_->write(&sample); }
+  /// Waits until every matched reader has acknowledged what was written (reliable topics), at
+  /// most `timeout_s`. False on timeout. Before a process exits: its last samples delivered.
+  bool wait_acknowledged(double timeout_s) noexcept {
+    return writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(static_cast<long double>(timeout_s))) ==
+           eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
+  }
   int matched() const noexcept { return matched_.load(); }
   unsigned long long deadline_missed() const noexcept { return deadline_missed_.load(); }
   const EndpointInfo& info() const noexcept { return info_; }
