@@ -340,13 +340,14 @@ int finish_run(RunContext& ctx) {
   stop.vehicle_id(ctx.o.common.vehicle_id);
   stop.action(static_cast<unsigned char>(dds::RunAction::Stop));
   ctx.link.send(stop);
-  if (!ctx.link.run_control_delivered(5.0)) {
-    std::fprintf(stderr, "aftc-supervisor: the final stop was not acknowledged by every component within 5 s\n");
-  }
   auto report = make_report(ctx.s, ctx.design, ctx.results, seconds_since(ctx.t_start));
   report["transport"] = {{"timing", ctx.o.timing}, {"domain", ctx.o.common.domain}, {"lockstep_retries", ctx.retries},
                          {"cases", ctx.transport}};
   write_run_files(ctx, std::move(report));
+  // The recording is on disk first; then the stop, delivered before this process exits.
+  if (!ctx.link.run_control_delivered(5.0)) {
+    std::fprintf(stderr, "aftc-supervisor: the final stop was not acknowledged by every component within 5 s\n");
+  }
   if (app::stop_requested()) {
     std::fprintf(stderr, "aftc-supervisor: interrupted; %zu case(s) written to %s\n", ctx.results.size(),
                  ctx.out_dir.c_str());
