@@ -128,12 +128,12 @@ class PlantNode {
   void wait_for_controls();
   void publish_sample();
   void publish_health();
-  /// The run held failed (its integration): the health says failed until the next prepare.
   /// Samples and truth go to the writer threads (needs step_mutex_): composed, and not real time.
   bool queue_writes() const;
   /// Writes a sample or the truth where queue_writes() says: queued to `out`'s writer thread, or now.
   template <class Msg>
   void send(app::OrderedOutbox<Msg>& out, Msg& m);
+  /// The run held failed (its integration): the health says failed until the next prepare.
   bool failed() const { return failure_.run_id != 0 && failure_.run_id == lifecycle_.run_id() && !lifecycle_.running(); }
   std::string health_detail(long long now_ns, unsigned long long foreign_commands, long long foreign_command_ns) const;
   void apply_fault(const aftc_msgs::FaultCommand& c);
@@ -145,8 +145,7 @@ class PlantNode {
   RealtimeSchedule schedule_;  ///< realtime: when samples are due; guarded by step_mutex_
   dds::Writer<aftc_msgs::SensorSample, aftc_msgs::SensorSamplePubSubType> sensor_writer_;
   dds::Writer<aftc_msgs::PlantTruth, aftc_msgs::PlantTruthPubSubType> truth_writer_;
-  // config_.writes_on_own_thread: samples and truth are written by threads of their own
-  // (ordered_outbox.hpp); else directly.
+  // Samples and truth: queued to writer threads of their own or written now (send, queue_writes).
   app::OrderedOutbox<aftc_msgs::SensorSample> samples_out_{[this](aftc_msgs::SensorSample& m) { sensor_writer_.write(m); }};
   app::OrderedOutbox<aftc_msgs::PlantTruth> truth_out_{[this](aftc_msgs::PlantTruth& m) { truth_writer_.write(m); }};
   dds::HealthPublisher health_;  ///< its message is guarded by step_mutex_

@@ -12,10 +12,8 @@
 // Exit codes: 0 ok, 1 failure (e.g. command rejected), 2 bad usage or input, 3 components not found in time.
 #include <unistd.h>
 
-#include <chrono>
 #include <iostream>
 #include <optional>
-#include <thread>
 
 #include "aftc/dds/convert.hpp"
 #include "aftc/sim/mat_recording.hpp"
@@ -80,8 +78,7 @@ int send_fault(const CliOptions& o, const std::string& kind, const char* id_pref
     return app::kExitFailure;
   }
   std::printf("fault command '%s' accepted by the plant: %s\n", e.id.c_str(), describe(e).c_str());
-  // Let DDS deliver our reliable sample to every reader before the participant goes away.
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  deliver_before_exit(link);  // to every reader, before the participant goes away
   return app::kExitOk;
 }
 
@@ -102,7 +99,7 @@ int cmd_mode(const CliOptions& o) {
     return app::kExitNotFound;
   }
   std::printf("controller now: %s, compensation %s\n", to_string(m.controller), to_string(m.compensation));
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  deliver_before_exit(link);
   return app::kExitOk;
 }
 

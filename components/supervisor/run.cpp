@@ -10,7 +10,6 @@
 #include <fstream>
 #include <iostream>
 #include <optional>
-#include <thread>
 
 #include "aftc/config/config_error.hpp"
 #include "aftc/dds/convert.hpp"
@@ -132,10 +131,7 @@ int prepare_case(RunContext& ctx, const SimCase& c, unsigned run_id) {
                    std::string(ctx.link.health().at(comp).msg.refusal_reason()).c_str());
       control.action(static_cast<unsigned char>(dds::RunAction::Stop));  // the others prepared it: undo
       ctx.link.send(control);
-      if (!ctx.link.run_control_delivered(5.0)) {  // delivered before this process exits
-        std::fprintf(stderr, "aftc-supervisor: the undo of case %s was not acknowledged by every component within 5 s\n",
-                     c.name.c_str());
-      }
+      deliver_before_exit(ctx.link);
       return app::kExitUsage;
     }
     if (!answered) {
@@ -344,10 +340,7 @@ int finish_run(RunContext& ctx) {
   report["transport"] = {{"timing", ctx.o.timing}, {"domain", ctx.o.common.domain}, {"lockstep_retries", ctx.retries},
                          {"cases", ctx.transport}};
   write_run_files(ctx, std::move(report));
-  // The recording is on disk first; then the stop, delivered before this process exits.
-  if (!ctx.link.run_control_delivered(5.0)) {
-    std::fprintf(stderr, "aftc-supervisor: the final stop was not acknowledged by every component within 5 s\n");
-  }
+  deliver_before_exit(ctx.link);  // the recording is on disk first; then the stop, delivered
   if (app::stop_requested()) {
     std::fprintf(stderr, "aftc-supervisor: interrupted; %zu case(s) written to %s\n", ctx.results.size(),
                  ctx.out_dir.c_str());
@@ -355,7 +348,6 @@ int finish_run(RunContext& ctx) {
   }
   print_tables(std::cout, ctx.s, ctx.results);
   std::cout << "\nrun directory " << ctx.out_dir << "\n";
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));
   return ctx.rc;
 }
 

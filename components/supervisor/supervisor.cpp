@@ -336,6 +336,13 @@ nlohmann::ordered_json status_json(const SupervisorLink& link, double alive_s) {
   return j;
 }
 
+void deliver_before_exit(SupervisorLink& link) {
+  constexpr double kTimeoutS = 5.0;
+  if (!link.delivered(kTimeoutS)) {
+    std::fprintf(stderr, "aftc-supervisor: a command sent was not acknowledged by every reader within %.0f s\n", kTimeoutS);
+  }
+}
+
 ModeOutcome send_mode(SupervisorLink& link, unsigned vehicle_id, const std::string& controller,
                       const std::string& compensation, const std::string& id, double timeout_s) {
   ModeOutcome m;

@@ -58,8 +58,12 @@ class SupervisorLink {
   void send(aftc_msgs::FaultCommand& c) { fault_writer_->write(c); }
   void send(aftc_msgs::ModeCommand& m) { mode_writer_->write(m); }
   void send(aftc_msgs::RunControl& r) { run_writer_->write(r); }
-  /// Waits (at most timeout_s) until every component has the run controls sent: before exiting.
-  bool run_control_delivered(double timeout_s) { return run_writer_->wait_acknowledged(timeout_s); }
+  /// Waits (at most timeout_s per topic) until every reader has acknowledged the fault, mode and
+  /// run commands sent: before the process exits. False if one has not.
+  bool delivered(double timeout_s) {
+    return fault_writer_->wait_acknowledged(timeout_s) && mode_writer_->wait_acknowledged(timeout_s) &&
+           run_writer_->wait_acknowledged(timeout_s);
+  }
   int run_control_matched() const { return run_writer_->matched(); }
   int fault_matched() const { return fault_writer_->matched(); }
 
@@ -122,6 +126,10 @@ struct ModeOutcome {
 /// timeout_s for its health to show that mode. Shared by `mode` and the dashboard.
 ModeOutcome send_mode(SupervisorLink& link, unsigned vehicle_id, const std::string& controller,
                       const std::string& compensation, const std::string& id, double timeout_s);
+
+/// Before a supervisor command exits: waits until what it sent is delivered (SupervisorLink::delivered,
+/// at most 5 s per topic), and says so on stderr if a reader did not acknowledge it.
+void deliver_before_exit(SupervisorLink& link);
 
 /// Statistics of a recorded run over DDS.
 struct TransportStats {
