@@ -25,21 +25,27 @@ struct Columns {
   int t = -1, late = -1, missing = -1;
 };
 
+// The index of column `name` of `header`, -1 if it has none; with `not_a` (what the file would
+// not be without it), a missing column throws naming it.
+int column(const std::vector<std::string>& header, const std::string& path, const std::string& name,
+           const char* not_a = nullptr) {
+  for (std::size_t i = 0; i < header.size(); ++i) {
+    if (header[i] == name) return static_cast<int>(i);
+  }
+  if (not_a) throw ConfigError(path, "header", "", "no column '" + name + "' (not " + not_a + ")");
+  return -1;
+}
+
 Columns find_columns(const std::vector<std::string>& header, const std::string& path) {
-  std::map<std::string, int> at;
-  for (std::size_t i = 0; i < header.size(); ++i) at[header[i]] = static_cast<int>(i);
-  auto need = [&](const std::string& name) {
-    const auto it = at.find(name);
-    if (it == at.end()) throw ConfigError(path, "header", "", "no column '" + name + "' (not a recording of aftc-sim or supervisor run)");
-    return it->second;
-  };
-  auto may = [&](const std::string& name) { const auto it = at.find(name); return it == at.end() ? -1 : it->second; };
+  const char* recording = "a recording of aftc-sim or supervisor run";
   Columns c;
-  c.t = need("t");
+  c.t = column(header, path, "t", recording);
   const auto& names = channel_names();
-  for (std::size_t k = 0; k < kChannelCount; ++k) c.channel[k] = k == kRoundTripUs ? may(names[k]) : need(names[k]);
-  c.late = may("command_late");
-  c.missing = may("command_missing");
+  for (std::size_t k = 0; k < kChannelCount; ++k) {
+    c.channel[k] = column(header, path, names[k], k == kRoundTripUs ? nullptr : recording);
+  }
+  c.late = column(header, path, "command_late");
+  c.missing = column(header, path, "command_missing");
   return c;
 }
 
@@ -108,23 +114,22 @@ void read_round_trip_csv(const std::string& path, double rate_hz, RecordedCase& 
   std::string line;
   if (!std::getline(in, line)) throw ConfigError(path, "header", "", "the file is empty");
   const std::vector<std::string> header = split(line);
-  std::map<std::string, int> at;
-  for (std::size_t i = 0; i < header.size(); ++i) at[header[i]] = static_cast<int>(i);
-  for (const char* name : {"seq", "sample_stamp_ns", "command_received_ns", "late_command_received_ns"}) {
-    if (!at.count(name)) throw ConfigError(path, "header", "", std::string("no column '") + name + "' (not the stamps of supervisor run)");
-  }
+  const char* stamps = "the stamps of supervisor run";
+  const int seq_col = column(header, path, "seq", stamps), stamp_col = column(header, path, "sample_stamp_ns", stamps),
+            received_col = column(header, path, "command_received_ns", stamps),
+            late_col = column(header, path, "late_command_received_ns", stamps);
   std::vector<double> trip_us;  // by seq
   long long previous_stamp_ns = 0;
   unsigned long long previous_seq = 0;
   std::size_t line_no = 1;
   std::vector<std::string> cells;
   while (next_row(in, header, path, line_no, cells)) {
-    const double seq_d = number(cells, at["seq"], path, line_no, header);
-    if (!(seq_d >= 0 && seq_d < 1e9)) throw ConfigError(path, "line " + std::to_string(line_no) + ", column seq", cells[at["seq"]], "out of range");
+    const double seq_d = number(cells, seq_col, path, line_no, header);
+    if (!(seq_d >= 0 && seq_d < 1e9)) throw ConfigError(path, "line " + std::to_string(line_no) + ", column seq", cells[seq_col], "out of range");
     const auto seq = static_cast<unsigned long long>(seq_d);
-    const auto stamp = static_cast<long long>(number(cells, at["sample_stamp_ns"], path, line_no, header));
-    const auto received = static_cast<long long>(number(cells, at["command_received_ns"], path, line_no, header));
-    const auto late = static_cast<long long>(number(cells, at["late_command_received_ns"], path, line_no, header));
+    const auto stamp = static_cast<long long>(number(cells, stamp_col, path, line_no, header));
+    const auto received = static_cast<long long>(number(cells, received_col, path, line_no, header));
+    const auto late = static_cast<long long>(number(cells, late_col, path, line_no, header));
     if (trip_us.size() <= seq) trip_us.resize(seq + 1, std::nan(""));
     if (received > 0 && stamp > 0) trip_us[seq] = (received - stamp) * 1e-3;
     if (late > 0 && previous_stamp_ns > 0 && previous_seq + 1 == seq) {
