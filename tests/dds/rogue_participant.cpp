@@ -61,7 +61,7 @@ int inject_fault(dds::Participant& p, const std::string& id, double seconds) {
   c.value(500.0);
   c.at_time_s(-1.0);
   writer->write(c);
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // let reliable delivery finish
+  if (!writer->wait_acknowledged(seconds)) std::printf("rogue: the fault command was not acknowledged within %.1f s\n", seconds);
   std::printf("rogue: fault command '%s' written, %d reader(s) matched\n", id.c_str(), writer->matched());
   return matched ? 0 : 10;
 }
@@ -83,7 +83,7 @@ int send_run_control(dds::Participant& p, const std::string& spec, double second
   c.rate_hz(std::strtod(spec.substr(comma + 1).c_str(), nullptr));
   c.case_name("rogue");
   writer.write(c);
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // let reliable delivery finish
+  if (!writer.wait_acknowledged(seconds)) std::printf("rogue: the run control was not acknowledged within %.1f s\n", seconds);
   std::printf("rogue: run control (duration %g s, rate %g Hz) written, %d reader(s) matched\n", c.duration_s(),
               c.rate_hz(), writer.matched());
   return matched ? 0 : 10;

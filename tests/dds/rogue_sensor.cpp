@@ -36,9 +36,16 @@ int rogue_main(int argc, char** argv) {
       });
   // Offer the same 3 ms deadline as the plant: a writer offering none would not match the readers.
   dds::Writer<aftc_msgs::SensorSample, aftc_msgs::SensorSamplePubSubType> writer(p, dds::topic::kSensor, "periodic_writer", 1000.0);
-  for (int i = 0; i < 500 && (seen < 100 || writer.matched() < 2); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  // Its readers: the rogue's own sample reader (same participant), the observer's, the controller's.
+  constexpr int kReaders = 3;
+  for (int i = 0; i < 500 && (seen < 100 || writer.matched() < kReaders); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
   if (seen < 100) {
     std::fprintf(stderr, "rogue: no samples from the plant\n");
+    return 3;
+  }
+  if (writer.matched() < kReaders) {
+    std::fprintf(stderr, "rogue: %d of the %d sensor readers (own, observer, controller) matched within 5 s\n",
+                 writer.matched(), kReaders);
     return 3;
   }
   aftc_msgs::SensorSample bad;
@@ -57,7 +64,13 @@ int rogue_main(int argc, char** argv) {
   bad = last;
   bad.seq(k > 20 ? k - 20 : 0);
   writer.write(bad);  // an old sequence number
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  // Matched on this side does not mean matched on the readers' side yet (discovery runs both
+  // ways): the samples count as delivered once every matched reader has acknowledged them.
+  if (!writer.wait_acknowledged(10.0)) {
+    std::fprintf(stderr, "rogue: the bad samples were not acknowledged by the %d matched readers within 10 s\n",
+                 writer.matched());
+    return 4;
+  }
   std::printf("rogue: 3 bad samples sent around sample %llu of run %u\n", k, bad.run_id());
   return 0;
 }
