@@ -14,6 +14,8 @@ const PLOTS = [
   { title: 'loop round trip, sample to command at the plant [µs]', series: ['round_trip_us'], labels: ['round trip'], roundTrip: true },
 ];
 let config = null, charts = [], rows = [], windowS = 10, source = null, redrawPending = false, rangeFromZoom = false;
+// replay: the newest case request (an older answer arriving later is dropped) and the case plotted
+let caseRequest = 0, shownCase = null;
 
 function api(path, options = {}) {
   options.headers = Object.assign({ 'Content-Type': 'application/json' }, options.headers || {});
@@ -167,9 +169,12 @@ function setupControls() {
 function loadCase(t0, t1, keepWindow) {
   const name = $('case').value;
   const q = `/api/case?name=${encodeURIComponent(name)}&points=1000` + (t1 > t0 ? `&t0=${t0}&t1=${t1}` : '');
+  const request = ++caseRequest;
   api(q).then((r) => {
+    if (request !== caseRequest) return;  // a newer case or zoom was asked for since
     if (r.status !== 200) return showResult(r);
     rows = r.body.rows;
+    shownCase = name;
     redraw(keepWindow ? [r.body.t0, r.body.t1] : null);
   });
 }

@@ -51,12 +51,26 @@ def replay(driver, url, case):
     ok("replay: the report's table")
     driver.execute_script(f"const s = document.getElementById('case'); s.value = '{case}'; s.dispatchEvent(new Event('change'));")
     wait(driver, 30, f"the plots show case {case}",
-         lambda d: d.execute_script("return rows.length > 100 && charts[0].numRows() === rows.length && rows[0][0] < 0.1;"))
+         lambda d: d.execute_script(f"return shownCase === '{case}' && rows.length > 100 && charts[0].numRows() === rows.length && rows[0][0] < 0.1;"))
     ok(f"replay: case {case} plotted ({driver.execute_script('return rows.length;')} buckets)")
     driver.execute_script("zoomTo(2, 3, null);")  # what a drag over a plot calls
     wait(driver, 30, "the zoom loads finer buckets of 2..3 s",
-         lambda d: d.execute_script("return rows.length > 100 && rows[0][0] >= 1.99 && rows[rows.length - 1][0] <= 3.01;"))
+         lambda d: d.execute_script(f"return shownCase === '{case}' && rows.length > 100 && rows[0][0] >= 1.99 && rows[rows.length - 1][0] <= 3.01;"))
     ok("replay: zoomed to 2..3 s with finer buckets")
+    # An answer that comes late does not replace a newer one: the whole case is asked for with
+    # its answer held back 1.5 s, then a zoom is asked for; the zoom stays once both are in.
+    driver.execute_script("""
+        const realFetch = window.fetch;
+        window.fetch = (path, options) => realFetch(path, options).then((r) =>
+          path.includes('&t0=') ? r : new Promise((done) => setTimeout(() => done(r), 1500)));
+        const s = document.getElementById('case'); s.dispatchEvent(new Event('change'));
+        zoomTo(1, 2, null);""")
+    wait(driver, 30, "the zoom to 1..2 s is plotted",
+         lambda d: d.execute_script("return rows.length > 100 && rows[0][0] >= 0.99 && rows[rows.length - 1][0] <= 2.01;"))
+    time.sleep(2.5)  # the held-back answer of the whole case has come in by now
+    if not driver.execute_script("return rows[0][0] >= 0.99 && rows[rows.length - 1][0] <= 2.01;"):
+        fail("a late answer (the whole case) replaced the newer zoom to 1..2 s")
+    ok("replay: a late answer does not replace the newer zoom")
 
 
 def main(url, status_cmd, controller_pid, screenshot):

@@ -10,14 +10,19 @@ start_live_system
 dashboard_bg dashboard
 status_cmd="$BIN/supervisor/aftc-supervisor --domain $DOMAIN --topic-prefix $PREFIX --log-level warn --wait 3 status --json"
 # chromium keeps its profile in HOME: a throwaway one per run
-HOME="$WORK/home" /usr/bin/python3 "$SRC/tests/dds/dashboard_browser.py" "$URL_dashboard" "$status_cmd" "$PID_controller" "$WORK/dashboard.png" \
-  || fail "browser checks"
+# browser FILE ARGS...: the browser checks, their output also in $WORK/FILE.log; fails with their first FAIL line
+browser() {
+  local log="$WORK/$1.log"; shift
+  HOME="$WORK/home" /usr/bin/python3 "$SRC/tests/dds/dashboard_browser.py" "$@" > "$log" 2>&1 && { cat "$log"; return 0; }
+  cat "$log"; fail "$(grep -m 1 '^FAIL' "$log" || echo "browser checks exited without a FAIL line")"
+}
+browser browser "$URL_dashboard" "$status_cmd" "$PID_controller" "$WORK/dashboard.png"
 [ -z "${AFTC_DASHBOARD_SCREENSHOT:-}" ] || cp "$WORK/dashboard.png" "$AFTC_DASHBOARD_SCREENSHOT"
 stop_cleanly dashboard INT
 # The replay of an aftc-sim run (the bump study shortened to 6 s per case).
 short_bump "$WORK/bump6.yaml" 6
 "$BIN/sim/aftc-sim" --scenario "$WORK/bump6.yaml" --gains "$WORK/gains.yaml" --out "$WORK/run" > "$WORK/sim.log"
 dashboard_bg replay --run "$WORK/run"
-HOME="$WORK/home" /usr/bin/python3 "$SRC/tests/dds/dashboard_browser.py" --replay "$URL_replay" II_fault || fail "browser replay checks"
+browser browser_replay --replay "$URL_replay" II_fault
 stop_cleanly replay TERM
 echo "dashboard browser checks passed"
