@@ -35,6 +35,8 @@ cleanup() {
   [ "$(type -t extra_cleanup)" != function ] || extra_cleanup || true
   if [ $rc -ne 0 ]; then
     echo "---- logs of $(basename "$0") (exit $rc)"; for f in "$WORK"/*.log; do [ -f "$f" ] && { echo "== $f"; tail -n 30 "$f"; }; done
+    # once more after the logs: an excerpt of a long output that keeps only its end still names it
+    echo "---- $(basename "$0") failed: ${FAILED_WITH:-exit $rc}"
   fi
   exit $rc
 }
@@ -51,7 +53,8 @@ start() {
   eval "PID_${name}=$!"
 }
 
-fail() { echo "FAIL: $*" >&2; exit 1; }
+FAILED_WITH=""
+fail() { FAILED_WITH="$*"; echo "FAIL: $*" >&2; exit 1; }
 
 # stop_cleanly NAME SIGNAL: sends SIGNAL (INT or TERM) to the component started as NAME, which must
 # exit 0 within 10 s and log "stopped cleanly".
