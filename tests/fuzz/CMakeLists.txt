@@ -17,7 +17,11 @@ foreach(area ${AFTC_AREAS})
 endforeach()
 add_library(aftc_fuzz_core STATIC ${AFTC_SOURCES})
 target_include_directories(aftc_fuzz_core PUBLIC ${AFTC_INCLUDES} PRIVATE ${DSDP_INCLUDE_DIR})
-target_compile_options(aftc_fuzz_core PUBLIC -fsanitize=fuzzer-no-link,address -g -O1)
+# Line tables are enough for ASan's stack traces and much cheaper to build than full -g; the
+# heavy headers are precompiled once (the build dominates the test's time).
+target_compile_options(aftc_fuzz_core PUBLIC -fsanitize=fuzzer-no-link,address -gline-tables-only -O1)
+target_precompile_headers(aftc_fuzz_core PRIVATE <Eigen/Dense> <yaml-cpp/yaml.h> <nlohmann/json.hpp>
+  <string> <vector> <map> <functional> <memory> <stdexcept>)
 target_link_libraries(aftc_fuzz_core PUBLIC Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json
   SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunlinsoldense_shared SUNDIALS::sunmatrixdense_shared
   ${SLICOT_LIBRARY} ${DSDP_LIBRARY} ${LAPACK_LIBRARIES} gfortran m)

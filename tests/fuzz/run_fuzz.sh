@@ -8,7 +8,7 @@ set -euo pipefail
 SRC="$1"; MAIN_BUILD="$2"; RUNS="${3:-30000}"
 BUILD="$MAIN_BUILD/fuzz"
 command -v clang++ > /dev/null || { echo "clang++ missing: apt-get install clang libclang-rt-14-dev"; exit 1; }
-cmake -S "$SRC/tests/fuzz" -B "$BUILD" -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang -DCMAKE_BUILD_TYPE=RelWithDebInfo > "$BUILD.configure.log" 2>&1 \
+cmake -S "$SRC/tests/fuzz" -B "$BUILD" -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang -DCMAKE_BUILD_TYPE=Release > "$BUILD.configure.log" 2>&1 \
   || { cat "$BUILD.configure.log"; exit 1; }
 cmake --build "$BUILD" -j "$(nproc)" > "$BUILD.build.log" 2>&1 || { tail -30 "$BUILD.build.log"; exit 1; }
 work="$BUILD/corpus"; rm -rf "$work"; mkdir -p "$work"
