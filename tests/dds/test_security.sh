@@ -2,8 +2,8 @@
 # DDS Security (deploy/security/make_security.sh, --security DIR):
 #  - tampered, expired (permissions or certificate), foreign-CA or missing security files are refused before any DDS traffic (exit 2,
 #    the message names the file and says what is wrong);
-#  - a secured lockstep run (the paper bump study, shortened to 6 s) equals aftc-sim's report bit
-#    for bit, i.e. the unsecured run's (dds.lockstep_equals_sim);
+#  - a secured lockstep run (the paper bump, 6 s, Controller I without fault and II with fault)
+#    equals aftc-sim's report bit for bit, i.e. the unsecured run's (dds.lockstep_equals_sim);
 #  - on the live secured system: a participant without certificates or with another CA's cannot
 #    read sensor samples or inject a fault; a certified observer may not create a fault command
 #    writer; the certified supervisor can (positive controls show the probes do work);
@@ -54,21 +54,26 @@ rm "$WORK/missing/observer/key.pem"
 expect_refused missing_key "observer/key.pem: missing" "${OBS[@]}" --security "$WORK/missing"
 expect_refused rogue_missing "key.pem: missing" "$ROGUE" read-sensor "$DOMAIN" "$PREFIX" "$QOS" 1 "$WORK/missing" observer
 
-# 2. Secured lockstep run = aftc-sim's report.
+# 2. Secured lockstep run = aftc-sim's report: Controller I without fault and II with fault (its
+# observer and compensation), 6 s each.
 short_bump "$WORK/bump6.yaml" 6
+cp "$WORK/bump6.yaml" "$WORK/secured.yaml"
+printf 'cases: [{controller: I, fault: false}, {controller: II, fault: true}]\n' >> "$WORK/secured.yaml"
 # Fast DDS 2.9.1: under heavy CPU load a secure match sometimes never completes (seen with load
 # average ~11 on 2 cores: a component never heard, or one data path dead). A failed secured run
 # is therefore run once more from fresh processes, and says so; a second failure fails the test.
+# Secure matching takes 0.04-4 s (docs/NOTES.md): the first attempt waits 20 s for the components,
+# the second 60 s.
 for attempt in 1 2; do
-  for c in observer controller plant; do start "$c" "${SECURE[@]}" --scenario "$WORK/bump6.yaml" --gains "$WORK/gains.yaml"; done
+  for c in observer controller plant; do start "$c" "${SECURE[@]}" --scenario "$WORK/secured.yaml" --gains "$WORK/gains.yaml"; done
   rc=0
-  supervisor "${SECURE[@]}" --gains "$WORK/gains.yaml" --wait 60 run "$WORK/bump6.yaml" --out "$WORK/secured" > "$WORK/supervisor.log" 2>&1 || rc=$?
+  supervisor "${SECURE[@]}" --gains "$WORK/gains.yaml" --wait $((attempt == 1 ? 20 : 60)) run "$WORK/secured.yaml" --out "$WORK/secured" > "$WORK/supervisor.log" 2>&1 || rc=$?
   [ "$rc" -eq 0 ] && break
   [ "$attempt" -eq 2 ] && { cat "$WORK/supervisor.log"; fail "secured supervisor run failed twice"; }
   echo "RETRY: secured run failed (exit $rc, load $(cut -d' ' -f1 /proc/loadavg)): $(grep -m1 'aftc-supervisor:' "$WORK/supervisor.log")"
   kill -TERM "$PID_observer" "$PID_controller" "$PID_plant"; wait "$PID_observer" "$PID_controller" "$PID_plant" || true
 done
-"$BIN/sim/aftc-sim" --scenario "$WORK/bump6.yaml" --gains "$WORK/gains.yaml" --out "$WORK/sim" > /dev/null
+"$BIN/sim/aftc-sim" --scenario "$WORK/secured.yaml" --gains "$WORK/gains.yaml" --out "$WORK/sim" > /dev/null
 /usr/bin/python3 "$SRC/tests/dds/compare_reports.py" "$WORK/sim/report.json" "$WORK/secured/report.json" 0 \
   || fail "the secured lockstep report differs from the unsecured one"
 grep -q "DDS Security on: identity 'plant'" "$WORK/plant.log" || fail "the plant did not run secured"
