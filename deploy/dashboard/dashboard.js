@@ -96,6 +96,7 @@ function connect() {
     let drop = 0;
     while (drop < rows.length && rows[drop][0] < last - windowS) drop++;
     if (drop) rows.splice(0, drop);
+    if (rows.length) $('clock').textContent = `t = ${last.toFixed(2)} s`;  // at once: the plots may wait for their redraw
     scheduleRedraw();
   });
   source.addEventListener('health', (ev) => showHealth(JSON.parse(ev.data)));

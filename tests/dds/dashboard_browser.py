@@ -107,12 +107,9 @@ def text_of(driver, element_id):
     return driver.execute_script(f"const e = document.getElementById('{element_id}'); return e ? e.textContent : null;")
 
 
-def clock(driver):
-    text = text_of(driver, "clock")  # "t = 12.34 s"
-    try:
-        return float(text.split()[2])
-    except (IndexError, ValueError):
-        return None
+def plotted_time(driver):
+    """The time of the newest point drawn in the first plot, None before the first redraw."""
+    return driver.execute_script("const g = charts[0]; const n = g ? g.numRows() : 0; return n ? g.getValue(n - 1, 0) : null;")
 
 
 def run(driver, url, status_cmd, controller_pid, screenshot):
@@ -120,12 +117,12 @@ def run(driver, url, status_cmd, controller_pid, screenshot):
     wait(driver, 20, "the health table shows plant, observer and controller alive",
          lambda d: all(row_class(d, n) == "alive" for n in ("plant", "observer", "controller")))
     ok("the page loads; plant, observer and controller alive")
-    t1 = wait(driver, 10, "the plots show a time", clock)
-    time.sleep(1.5)
-    t2 = clock(driver)
-    if not t2 or t2 <= t1 + 0.1:
-        fail(f"the plots do not advance: t = {t1} then {t2} s")
-    ok(f"the plots advance (t = {t1:.2f} -> {t2:.2f} s in 1.5 s; "
+    t1 = wait(driver, 10, "the plots show a time", plotted_time)
+    start = time.monotonic()
+    # Redraws come at most 10 times a second, less often when they are costly (a busy machine).
+    wait(driver, 10, f"the plots advance from t = {t1:.2f} s", lambda d: (plotted_time(d) or 0) > t1 + 0.1)
+    t2 = plotted_time(driver)
+    ok(f"the plots advance (t = {t1:.2f} -> {t2:.2f} s in {time.monotonic() - start:.1f} s; "
        f"{driver.execute_script('return redrawStats.count;')} redraws so far, the last took "
        f"{driver.execute_script('return redrawStats.lastMs;'):.1f} ms)")
     n_points = driver.execute_script("return charts[0].numRows();")

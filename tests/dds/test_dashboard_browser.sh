@@ -14,7 +14,10 @@ status_cmd="$BIN/supervisor/aftc-supervisor --domain $DOMAIN --topic-prefix $PRE
 browser() {
   local log="$WORK/$1.log"; shift
   HOME="$WORK/home" /usr/bin/python3 "$SRC/tests/dds/dashboard_browser.py" "$@" > "$log" 2>&1 && { cat "$log"; return 0; }
-  cat "$log"; fail "$(grep -m 1 '^FAIL' "$log" || echo "browser checks exited without a FAIL line")"
+  local first; first="$(grep -m 1 '^FAIL: ' "$log" || true)"
+  cat "$log"
+  [ -n "$first" ] || fail "browser checks exited without a FAIL line"
+  fail "${first#FAIL: }"
 }
 browser browser "$URL_dashboard" "$status_cmd" "$PID_controller" "$WORK/dashboard.png"
 [ -z "${AFTC_DASHBOARD_SCREENSHOT:-}" ] || cp "$WORK/dashboard.png" "$AFTC_DASHBOARD_SCREENSHOT"
