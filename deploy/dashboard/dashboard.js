@@ -58,6 +58,11 @@ function redraw(dateWindow) {
     }
     g.updateOptions(opts);
   }
+  showClock();
+}
+
+// The header's clock: the time of the newest row.
+function showClock() {
   if (rows.length) $('clock').textContent = `t = ${rows[rows.length - 1][0].toFixed(2)} s`;
 }
 
@@ -96,7 +101,7 @@ function connect() {
     let drop = 0;
     while (drop < rows.length && rows[drop][0] < last - windowS) drop++;
     if (drop) rows.splice(0, drop);
-    if (rows.length) $('clock').textContent = `t = ${last.toFixed(2)} s`;  // at once: the plots may wait for their redraw
+    showClock();  // at once: the plots may wait for their redraw
     scheduleRedraw();
   });
   source.addEventListener('health', (ev) => showHealth(JSON.parse(ev.data)));
