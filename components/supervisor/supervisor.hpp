@@ -61,8 +61,10 @@ class SupervisorLink {
   /// Waits (at most timeout_s per topic) until every reader has acknowledged the fault, mode and
   /// run commands sent: before the process exits. False if one has not.
   bool delivered(double timeout_s) {
-    return fault_writer_->wait_acknowledged(timeout_s) && mode_writer_->wait_acknowledged(timeout_s) &&
-           run_writer_->wait_acknowledged(timeout_s);
+    const bool fault = fault_writer_->wait_acknowledged(timeout_s);  // each one waited for, even after a timeout
+    const bool mode = mode_writer_->wait_acknowledged(timeout_s);
+    const bool run = run_writer_->wait_acknowledged(timeout_s);
+    return fault && mode && run;
   }
   int run_control_matched() const { return run_writer_->matched(); }
   int fault_matched() const { return fault_writer_->matched(); }
