@@ -1,10 +1,11 @@
-// Helpers of the configuration tests: temporary files unique to a test process, and the check
+// Helpers of the configuration tests: temporary files and directories unique to a test process, and the check
 // that a loader's ConfigError names the file, the field and the value.
 #pragma once
 
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <filesystem>
 #include <fstream>
 #include <string>
 
@@ -17,6 +18,13 @@ inline std::string write_temp(const std::string& name, const std::string& text) 
   const std::string path = testing::TempDir() + "/" + std::to_string(getpid()) + "_" + name;
   std::ofstream(path) << text;
   return path;
+}
+
+/// A directory unique to this test process (tests run in parallel processes), created if missing.
+inline std::filesystem::path temp_dir(const std::string& name) {
+  const std::filesystem::path dir = std::filesystem::path(testing::TempDir()) / (std::to_string(getpid()) + "_" + name);
+  std::filesystem::create_directories(dir);
+  return dir;
 }
 
 /// Expects `load` (a config loader) to throw a ConfigError whose message names the file, the

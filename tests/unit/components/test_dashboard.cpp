@@ -14,6 +14,7 @@
 #include "supervisor/dashboard/replay.hpp"
 #include "supervisor/dashboard/requests.hpp"
 #include "supervisor/fault_request.hpp"
+#include "../config_fixture.hpp"
 
 using namespace aftc;
 using namespace aftc::supervisor;
@@ -169,8 +170,7 @@ TEST(DashboardConfig, LoopbackByDefaultAndATokenForAnyOtherAddress) {
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("--token-file"), std::string::npos) << e.what();
   }
-  const auto dir = std::filesystem::temp_directory_path() / "aftc_dashboard_token";
-  std::filesystem::create_directories(dir);
+  const auto dir = test::temp_dir("aftc_dashboard_token");
   std::ofstream(dir / "short") << "abc\n";
   EXPECT_THROW(read_token((dir / "short").string()), ConfigError);
   std::ofstream(dir / "good") << "  0123456789abcdef0123  \nsecond line\n";
@@ -179,7 +179,7 @@ TEST(DashboardConfig, LoopbackByDefaultAndATokenForAnyOtherAddress) {
 
 namespace {
 std::filesystem::path write_run(const std::string& csv) {
-  const auto dir = std::filesystem::temp_directory_path() / "aftc_dashboard_run";
+  const auto dir = test::temp_dir("aftc_dashboard_run");  // tests run in parallel processes (ctest -j)
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   std::ofstream(dir / "report.json") << R"({"fault_unit_n": 50, "cases": [{"name": "II_fault", "csv": "II_fault.csv"}]})";

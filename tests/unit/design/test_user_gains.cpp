@@ -12,6 +12,7 @@
 #include "aftc/design/gains_file.hpp"
 #include "aftc/model/sampled_gains.hpp"
 #include "aftc/runtime/controller_core.hpp"
+#include "../config_fixture.hpp"
 #include "../design_fixture.hpp"
 
 namespace aftc {
@@ -20,7 +21,7 @@ namespace {
 using test::paper_design;
 
 std::string temp_path(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("aftc_user_gains_" + name)).string();
+  return (test::temp_dir("aftc_user_gains") / name).string();
 }
 
 std::string write(const std::string& name, const std::string& text) {
