@@ -29,6 +29,7 @@ aftc_area(design
   SOURCES design/src/hinf_norm.cpp design/src/controller_synthesis.cpp design/src/comfort_synthesis.cpp
           design/src/observer_synthesis.cpp design/src/observer_lmi.cpp design/src/design.cpp design/src/gains_file.cpp
           design/src/single_actuator.cpp design/src/matrix_yaml.cpp design/src/user_gains.cpp
+          design/src/anti_windup.cpp
   PUBLIC aftc_model
   PRIVATE nlohmann_json::nlohmann_json ${SLICOT_LIBRARY} ${DSDP_LIBRARY} ${LAPACK_LIBRARIES} gfortran m)
 target_include_directories(aftc_design PRIVATE ${DSDP_INCLUDE_DIR})

@@ -88,6 +88,18 @@ foreach(s loss-of-effectiveness stuck-rear iso-class-a ramp-then-stuck stuck-rea
   set_tests_properties(dds.lockstep_equals_sim_${s} PROPERTIES LABELS multiprocess TIMEOUT 300)
   math(EXPR AFTC_DDS_TEST_DOMAIN "${AFTC_DDS_TEST_DOMAIN} + 1")
 endforeach()
+# The real-actuator scenarios (their own vehicle files: the gains are designed for them): the
+# lagged actuator modelled by the observer, the comfort controller's anti-windup on a stuck one.
+foreach(pair "hydraulic-random:vehicle-hydraulic" "comfort-stuck-rear-bump:vehicle-comfort")
+  string(REPLACE ":" ";" pair "${pair}")
+  list(GET pair 0 s)
+  list(GET pair 1 v)
+  add_test(NAME dds.lockstep_equals_sim_${s}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dds/test_lockstep_equals_sim.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+            ${AFTC_DDS_TEST_DOMAIN} ${PROJECT_SOURCE_DIR}/deploy/config/${v}.yaml ${PROJECT_SOURCE_DIR}/deploy/scenarios/${s}.yaml)
+  set_tests_properties(dds.lockstep_equals_sim_${s} PROPERTIES LABELS multiprocess TIMEOUT 300)
+  math(EXPR AFTC_DDS_TEST_DOMAIN "${AFTC_DDS_TEST_DOMAIN} + 1")
+endforeach()
 
 # Process layouts (aftc-node, `launch --layout`): domains 170-179. The lockstep run equals aftc-sim
 # in each layout; a killed ECU process (observer and controller) puts the plant in the safe state.

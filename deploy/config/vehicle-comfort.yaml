@@ -16,6 +16,11 @@ vehicle:
   a: 1.2          # CG to front axle [m]
   b: 1.5          # CG to rear axle [m]
 
+actuator:                   # the paper's ideal actuator (vehicle-hydraulic.yaml: a lagged one)
+  time_constant_s: 0        # first-order lag tau [s]: F' = (u - F)/tau (0: ideal)
+  force_limit_n: 3000       # |u| <= this [N]: the controller never commands more
+  rate_limit_n_per_s: 0     # |du/dt| <= this [N/s] (0: none)
+
 design:
   fault_gain_n: 50.0        # M = 50 I: one fault unit is 50 N (MODEL.md)
   controller:

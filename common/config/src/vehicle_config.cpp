@@ -66,6 +66,14 @@ void validate(const VehicleConfig& c, const std::string& source) {
   require(std::isfinite(v.cf) && v.cf >= 0.0, source, "vehicle.cf", v.cf, "must be >= 0");
   require(std::isfinite(v.cr) && v.cr >= 0.0, source, "vehicle.cr", v.cr, "must be >= 0");
 
+  const ActuatorParams& act = c.actuator;
+  require(std::isfinite(act.time_constant_s) && act.time_constant_s >= 0 && act.time_constant_s <= 1.0, source,
+          "actuator.time_constant_s", act.time_constant_s, "must be in [0, 1] s (0: an ideal actuator)");
+  require(std::isfinite(act.force_limit_n) && act.force_limit_n > 0, source, "actuator.force_limit_n",
+          act.force_limit_n, "must be a finite number > 0");
+  require(std::isfinite(act.rate_limit_n_per_s) && act.rate_limit_n_per_s >= 0, source,
+          "actuator.rate_limit_n_per_s", act.rate_limit_n_per_s, "must be >= 0 (0: no rate limit)");
+
   const DesignConfig& d = c.design;
   require(std::isfinite(d.fault_gain_n) && d.fault_gain_n > 0, source, "design.fault_gain_n",
           d.fault_gain_n, "must be > 0 (newtons per fault unit)");
@@ -156,9 +164,17 @@ void read_controller_design(const YamlMap& k, ControllerDesignConfig& kc, bool r
                  gt0);
 }
 
+void read_actuator(const YamlMap& m, ActuatorParams& a, bool reject_unknown) {
+  if (reject_unknown) m.reject_unknown({"time_constant_s", "force_limit_n", "rate_limit_n_per_s"});
+  m.read("time_constant_s", a.time_constant_s, [](double v) { return v >= 0.0 && v <= 1.0; },
+         "must be in [0, 1] s (0: an ideal actuator)");
+  m.read("force_limit_n", a.force_limit_n, positive, "must be > 0");
+  m.read("rate_limit_n_per_s", a.rate_limit_n_per_s, non_negative, "must be >= 0 (0: no rate limit)");
+}
+
 VehicleConfig load_vehicle_config(const std::string& path) {
   const YamlMap root(load_yaml_file(path), path, "");
-  root.reject_unknown({"vehicle", "design"});
+  root.reject_unknown({"vehicle", "actuator", "design"});
   VehicleConfig c;
 
   const YamlMap v = root.map("vehicle");
@@ -177,6 +193,8 @@ VehicleConfig load_vehicle_config(const std::string& path) {
   v.read("cr", p.cr, non_negative, "must be >= 0");
   v.read("a", p.a, positive, gt0);
   v.read("b", p.b, positive, gt0);
+
+  read_actuator(root.map("actuator"), c.actuator, true);
 
   const YamlMap d = root.map("design");
   d.reject_unknown({"fault_gain_n", "controller", "observer"});

@@ -1,4 +1,6 @@
 #include "aftc/design/design.hpp"
+
+#include "aftc/design/anti_windup.hpp"
 #include "aftc/design/single_actuator.hpp"
 
 #include <cmath>
@@ -66,6 +68,7 @@ DesignResult design(const VehicleConfig& config) {
     r.sb10fd_calls = k.sb10fd_calls;
     synthesized_norm = k.closed_loop.norm;
   }
+  r.K_conditioning = design_anti_windup(r.K).Lc;
   // The backup controllers for one actuator alone (the other stuck): the paper's weighting.
   for (int i = 0; i < 2; ++i) {
     const HinfResult s = synthesize_single_actuator_controller(model, r.M, kc, i);

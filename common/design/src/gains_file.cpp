@@ -10,6 +10,7 @@
 #include <tuple>
 
 #include "aftc/config/config_error.hpp"
+#include "aftc/design/anti_windup.hpp"
 #include "aftc/config/yaml_fields.hpp"
 #include "matrix_yaml.hpp"
 #include "aftc/model/sampled_gains.hpp"
@@ -63,6 +64,10 @@ nlohmann::ordered_json to_json(const DesignResult& d, double rate_hz) {
   j["vehicle"] = {{"ms", v.ms},   {"muf", v.muf}, {"mur", v.mur}, {"Iy", v.Iy},
                   {"kf", v.kf},   {"kr", v.kr},   {"ktf", v.ktf}, {"ktr", v.ktr},
                   {"cf", v.cf},   {"cr", v.cr},   {"a", v.a},     {"b", v.b}};
+  const ActuatorParams& act = d.config.actuator;
+  j["actuator"] = {{"time_constant_s", act.time_constant_s},
+                   {"force_limit_n", act.force_limit_n},
+                   {"rate_limit_n_per_s", act.rate_limit_n_per_s}};
   j["design"] = {
       {"fault_gain_n", c.fault_gain_n},
       {"controller",
@@ -230,6 +235,8 @@ VehicleConfig read_design_config(const YamlMap& root) {
     if (!v.has(key)) v.fail(key, "", "missing");
     v.read(key, *ref);
   }
+  // Gains files without an actuator section were made for the ideal actuator (the defaults).
+  read_actuator(root.map("actuator"), c.actuator, false);
   const YamlMap d = root.map("design");
   d.read("fault_gain_n", c.design.fault_gain_n);
   read_controller_design(d.map("controller"), c.design.controller, false);
@@ -317,6 +324,7 @@ DesignResult read_gains_file(const std::string& path) {
   d.K.Cc = read_matrix(k, "Cc", kInputs, order);
   d.K.Dc = read_matrix(k, "Dc", kInputs, kMeasurements);
   read_discrete_controller(root, k, d);
+  if (order > 0) d.K_conditioning = design_anti_windup(d.K).Lc;
   const YamlMap o = root.map("observer");
   d.L = read_matrix(o, "L", kAugmentedStates, kMeasurements);
   d.M = read_matrix(o, "M", kInputs, kFaults);
@@ -354,6 +362,20 @@ DesignResult load_gains_for(const std::string& path, const VehicleConfig& expect
       w << values.second;
       throw ConfigError(path, std::string("vehicle.") + name, s.str(),
                         "gains were designed for a different vehicle (configuration has " + w.str() + ")");
+    }
+  }
+  if (d.config.actuator != expected.actuator) {
+    const ActuatorParams& a = d.config.actuator;
+    const ActuatorParams& w = expected.actuator;
+    const std::pair<const char*, std::pair<double, double>> act[] = {
+        {"time_constant_s", {a.time_constant_s, w.time_constant_s}},
+        {"force_limit_n", {a.force_limit_n, w.force_limit_n}},
+        {"rate_limit_n_per_s", {a.rate_limit_n_per_s, w.rate_limit_n_per_s}}};
+    for (const auto& [name, values] : act) {
+      if (values.first == values.second) continue;
+      throw ConfigError(path, std::string("actuator.") + name, std::to_string(values.first),
+                        "gains were designed for a different actuator (configuration has " +
+                            std::to_string(values.second) + ")");
     }
   }
   if (d.config.design.fault_gain_n != expected.design.fault_gain_n) {

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "aftc/config/config_error.hpp"
+#include "aftc/design/anti_windup.hpp"
 #include "aftc/config/yaml_fields.hpp"
 #include "aftc/model/sampled_gains.hpp"
 #include "matrix_yaml.hpp"
@@ -160,6 +161,13 @@ DesignResult user_design(const VehicleConfig& config, const UserController& K, c
   r.config.design.controller.method = ControllerMethod::User;
   r.M = config.design.fault_gain_n * Matrix::Identity(kInputs, kFaults);
   set_controller(r, K, files, rate_hz);
+  if (r.K.Ac.rows() > 0) {
+    try {
+      r.K_conditioning = design_anti_windup(r.K).Lc;
+    } catch (const DesignError& e) {
+      throw ConfigError(files.controller, "Ac, Cc", "", std::string("no anti-windup conditioning: ") + e.what());
+    }
+  }
   if (L) {
     r.L = *L;
     r.config.design.observer.method = ObserverMethod::User;

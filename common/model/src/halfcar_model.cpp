@@ -107,5 +107,22 @@ StateSpace observer_state_space(const AugmentedFaultModel& aug, const Matrix& L)
   return o;
 }
 
+StateSpace observer_state_space_with_actuator(const AugmentedFaultModel& aug, const Matrix& L, double tau_s) {
+  if (!(tau_s > 0)) return observer_state_space(aug, L);
+  const StateSpace o = observer_state_space(aug, L);
+  const Eigen::Index n = o.A.rows(), nu = aug.Bef.cols(), ny = aug.Ce.rows(), na = n + nu;
+  StateSpace a;
+  a.A = Matrix::Zero(na, na);
+  a.A.topLeftCorner(n, n) = o.A;
+  a.A.topRightCorner(n, nu) = aug.Bef;  // the modelled actuator force drives the observer
+  a.A.bottomRightCorner(nu, nu) = -Matrix::Identity(nu, nu) / tau_s;
+  a.B = Matrix::Zero(na, nu + ny);
+  a.B.topRightCorner(n, ny) = L;
+  a.B.bottomLeftCorner(nu, nu) = Matrix::Identity(nu, nu) / tau_s;
+  a.C = Matrix::Identity(na, na);
+  a.D = Matrix::Zero(na, nu + ny);
+  return a;
+}
+
 
 }  // namespace aftc

@@ -35,8 +35,10 @@ DiscreteStateSpace sampled_controller(const LoopGains& gains, double rate_hz) {
 DiscreteStateSpace sampled_observer(const LoopGains& gains, double rate_hz) {
   const double T = sample_time(rate_hz);
   const AugmentedFaultModel aug = build_augmented_fault_model(build_halfcar_model(gains.config.vehicle), gains.M);
-  DiscreteStateSpace d = discretize_zoh(observer_state_space(aug, gains.L), T);
-  d.C = aug.Ce;
+  DiscreteStateSpace d =
+      discretize_zoh(observer_state_space_with_actuator(aug, gains.L, gains.config.actuator.time_constant_s), T);
+  d.C = Matrix::Zero(aug.Ce.rows(), d.Ad.rows());
+  d.C.leftCols(aug.Ce.cols()) = aug.Ce;
   d.D = Matrix::Zero(aug.Ce.rows(), d.Bd.cols());
   return d;
 }

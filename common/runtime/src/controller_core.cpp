@@ -4,6 +4,9 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "aftc/model/discretize.hpp"
+#include "aftc/model/state_space.hpp"
+
 namespace aftc {
 
 const char* to_string(ControllerType c) {
@@ -144,6 +147,11 @@ void Reconfiguration::apply(const double* uN, const double* uC, double* u, doubl
       uC_used[i] = uC[i];
       continue;
     }
+    if (uC[i] == 0.0 && divisor_[i] == 1.0) {  // nothing to compensate, nothing rescaled: u is uN exactly
+      u[i] = uN[i];
+      uC_used[i] = 0.0;
+      continue;
+    }
     const double nominal = uN[i] + gate_[i] * uC[i];
     u[i] = r > 0 ? (1 - r) * nominal + r * (uN[i] / divisor_[i]) : nominal;
     uC_used[i] = u[i] - uN[i];
@@ -181,12 +189,31 @@ ControllerCore::ControllerCore(const LoopGains& design, double rate_hz, const Di
   C_ = k.C;
   D_ = k.D;
   M_ = design.M;
+  const ActuatorParams& act = design.config.actuator;
+  force_limit_n_ = act.force_limit_n;
+  rate_step_n_ = act.rate_limit_n_per_s / rate_hz;
+  if (design.K_conditioning.size() > 0) {
+    if (design.K_conditioning.rows() != design.K.Ac.rows() || design.K_conditioning.cols() != kInputs) {
+      throw std::invalid_argument("controller: the anti-windup gain must be n x 2");
+    }
+    // Gd = int_0^T exp(Ac s) ds Lc (the ZOH of the correction). The conditioned loop
+    // Ad - Gd C must be stable at this rate: the gain is halved until it is.
+    Matrix G = discretize_zoh(StateSpace{design.K.Ac, design.K_conditioning, design.K.Cc,
+                                         Matrix::Zero(kInputs, kInputs)}, 1.0 / rate_hz).Bd;
+    for (int halvings = 0; halvings < 30; ++halvings, G *= 0.5) {
+      if (eigenvalues(Ad_ - G * C_).cwiseAbs().maxCoeff() < 1.0) {
+        Gd_ = G;
+        break;
+      }
+    }
+  }
   xc_ = Eigen::VectorXd::Zero(n);
   xc_next_ = Eigen::VectorXd::Zero(n);
 }
 
 void ControllerCore::reset() noexcept {
   xc_.setZero();
+  limited_samples_ = {0, 0};
   switch_.reset();
   isolator_.reset();
   reconfiguration_.reset();
@@ -195,6 +222,28 @@ void ControllerCore::reset() noexcept {
   single_.reset();
   isolation_in_ = FaultIsolator::Sample{};
   has_last_command_ = false;
+}
+
+void ControllerCore::limit_command(ControllerOutput& out) noexcept {
+  for (int i = 0; i < kInputs; ++i) {
+    double u = std::clamp(out.u[i], -force_limit_n_, force_limit_n_);
+    if (rate_step_n_ > 0 && has_last_command_) u = std::clamp(u, last_u_[i] - rate_step_n_, last_u_[i] + rate_step_n_);
+    out.limited[i] = u != out.u[i];
+    if (out.limited[i]) {
+      ++limited_samples_[i];
+      out.u[i] = u;
+    }
+  }
+}
+
+void ControllerCore::condition(const std::array<double, kInputs>& u_unlimited, const ControllerOutput& out) noexcept {
+  if (Gd_.size() == 0) return;
+  bool active = false;
+  for (int i = 0; i < kInputs; ++i) {
+    condition_in_(i) = out.u[i] - u_unlimited[i];  // exactly zero while nothing is limited
+    active = active || condition_in_(i) != 0.0;
+  }
+  if (active) xc_next_.noalias() += Gd_ * condition_in_;
 }
 
 void ControllerCore::advance_command_response(const ControllerInput& in) noexcept {
@@ -219,7 +268,6 @@ Status ControllerCore::step(const ControllerInput& in, double t_s, ControllerOut
   uN.noalias() += D_ * y;
   xc_next_.noalias() = Ad_ * xc_;
   xc_next_.noalias() += Bd_ * y;
-  xc_.swap(xc_next_);
 
   const double magnitude = !in.estimate_valid ? 0.0
                            : switch_.uses_residual() ? in.residual_norm
@@ -269,9 +317,6 @@ Status ControllerCore::step(const ControllerInput& in, double t_s, ControllerOut
     reconfiguration_.apply(uN_arr, uC_arr, out.u.data(), out.uC.data());
     for (int i = 0; i < kInputs; ++i) out.reconfigured[i] = reconfiguration_.weight(i);
   }
-  last_u_ = out.u;
-  last_uN_ = out.uN;
-  has_last_command_ = true;
   for (int i = 0; i < kInputs; ++i) {
     isolation_in_.k[i] = 1.0;
     isolation_in_.w[i] = weight;
@@ -279,6 +324,13 @@ Status ControllerCore::step(const ControllerInput& in, double t_s, ControllerOut
       reconfiguration_.law(i, weight, isolation_in_.k[i], isolation_in_.w[i]);
     }
   }
+  const std::array<double, kInputs> u_unlimited = out.u;
+  limit_command(out);
+  if (switch_.type() != ControllerType::Passive) condition(u_unlimited, out);
+  xc_.swap(xc_next_);
+  last_u_ = out.u;
+  last_uN_ = out.uN;
+  has_last_command_ = true;
   out.compensation_on = switch_.requested();
   out.compensation_weight = weight;
   out.fault_detected = switch_.detected();

@@ -15,6 +15,16 @@ void validate_plant_config(const PlantConfig& c) {
   if (!(c.actuator_time_constant_s > 0 && std::isfinite(c.actuator_time_constant_s))) {
     throw InvalidSetting("actuator_time_constant_s", "must be > 0");
   }
+  if (!(c.actuator_rate_limit_n_per_s >= 0 && std::isfinite(c.actuator_rate_limit_n_per_s))) {
+    throw InvalidSetting("actuator_rate_limit_n_per_s", "must be >= 0 (0: none)");
+  }
+  if (c.actuator_rate_limit_n_per_s > 0 && !c.actuator_lag) {
+    throw InvalidSetting("actuator_rate_limit_n_per_s", "a rate limit needs the actuator lag (actuator_lag: true)");
+  }
+  if (c.integrator == PlantIntegrator::Exact && c.actuator_rate_limit_n_per_s > 0) {
+    throw InvalidSetting("integrator", "exact needs a linear plant, and a rate limit makes it nonlinear "
+                                       "(set actuator_rate_limit_n_per_s: 0 or integrator: cvode)");
+  }
   if (!(c.gravity_m_s2 > 0 && std::isfinite(c.gravity_m_s2))) throw InvalidSetting("gravity_m_s2", "must be > 0");
   for (double s : c.sensor_noise_std) {
     if (!(s >= 0 && std::isfinite(s))) throw InvalidSetting("sensor_noise_std", "must be >= 0");
@@ -93,9 +103,11 @@ void PlantCore::derivatives(double t, const double* z, const std::array<double, 
   auto sat = [&](double f) { return config_.saturation ? std::clamp(f, -limit, limit) : f; };
   std::array<double, 2> actuator{sat(u_cmd[0]), sat(u_cmd[1])};
   if (config_.actuator_lag) {
-    const double tau = config_.actuator_time_constant_s;
-    dz[kStates] = (actuator[0] - z[kStates]) / tau;
-    dz[kStates + 1] = (actuator[1] - z[kStates + 1]) / tau;
+    const double tau = config_.actuator_time_constant_s, rate = config_.actuator_rate_limit_n_per_s;
+    for (int a = 0; a < 2; ++a) {
+      const double slope = (actuator[a] - z[kStates + a]) / tau;
+      dz[kStates + a] = rate > 0 ? std::clamp(slope, -rate, rate) : slope;
+    }
     actuator = {z[kStates], z[kStates + 1]};
   }
   std::array<double, 2> force = faults_.applied(actuator, t);
@@ -142,7 +154,8 @@ void PlantCore::derivatives(double t, const double* z, const std::array<double, 
     truth->road_r = d[1];
     truth->u_cmd = u_cmd;
     truth->force = force;
-    truth->fault_n = {force[0] - u_cmd[0], force[1] - u_cmd[1]};
+    // The fault's own part: the force beyond what the healthy actuator (lag, limit) applies.
+    truth->fault_n = {force[0] - sat(actuator[0]), force[1] - sat(actuator[1])};
     truth->wheel_lifted_f = lifted[0];
     truth->wheel_lifted_r = lifted[1];
   }
@@ -175,7 +188,13 @@ int PlantCore::jacobian(double t, const double* z, double* J, void* self) noexce
     for (int a = 0; a < 2; ++a) {
       const double gain = plant->faults_.stuck(a) ? 0.0 : plant->faults_.effectiveness(a);
       for (int i = 0; i < kStates; ++i) J[i + (kStates + a) * n] = m.B(i, a) * gain;
-      J[(kStates + a) + (kStates + a) * n] = -1.0 / tau;
+      // Rate-limited (the slope clipped): the lag's slope does not depend on F there.
+      const double rate = plant->config_.actuator_rate_limit_n_per_s;
+      const std::array<double, 2> u = plant->command_at(z);
+      const double limit = plant->config_.force_limit_n;
+      const double target = plant->config_.saturation ? std::clamp(u[a], -limit, limit) : u[a];
+      const bool clipped = rate > 0 && std::abs((target - z[kStates + a]) / tau) > rate;
+      J[(kStates + a) + (kStates + a) * n] = clipped ? 0.0 : -1.0 / tau;
     }
   }
   return 0;

@@ -97,9 +97,15 @@ void read_faults(const YamlMap& f, Scenario& s) {
   }
 }
 
-void read_plant(const YamlMap& p, PlantConfig& c) {
+/// The plant section, over the vehicle's actuator: lag, time constant, force and rate limit come
+/// from the vehicle file's actuator section unless the plant section sets them (a mismatch study).
+void read_plant(const YamlMap& p, const ActuatorParams& actuator, PlantConfig& c) {
+  c.actuator_lag = actuator.time_constant_s > 0;
+  if (c.actuator_lag) c.actuator_time_constant_s = actuator.time_constant_s;
+  c.force_limit_n = actuator.force_limit_n;
+  c.actuator_rate_limit_n_per_s = c.actuator_lag ? actuator.rate_limit_n_per_s : 0.0;
   p.reject_unknown({"integrator", "rtol", "atol", "saturation", "force_limit_n", "actuator_lag", "actuator_time_constant_s",
-                    "tyre_liftoff", "sensor_noise", "sensor_noise_std", "sensor_noise_seed", "max_steps"});
+                    "actuator_rate_limit_n_per_s", "tyre_liftoff", "sensor_noise", "sensor_noise_std", "sensor_noise_seed", "max_steps"});
   std::string integrator = to_string(c.integrator);
   p.read("integrator", integrator, {"cvode", "exact"});
   c.integrator = integrator == "exact" ? PlantIntegrator::Exact : PlantIntegrator::Cvode;
@@ -112,6 +118,9 @@ void read_plant(const YamlMap& p, PlantConfig& c) {
   p.read("force_limit_n", c.force_limit_n, positive, "must be > 0");
   p.read("actuator_lag", c.actuator_lag);
   p.read("actuator_time_constant_s", c.actuator_time_constant_s, positive, "must be > 0");
+  if (!c.actuator_lag) c.actuator_rate_limit_n_per_s = 0.0;  // the vehicle's rate limit acts on its lag
+  p.read("actuator_rate_limit_n_per_s", c.actuator_rate_limit_n_per_s, [](double v) { return v >= 0; },
+         "must be >= 0 (0: none)");
   p.read("tyre_liftoff", c.tyre_liftoff);
   p.read("sensor_noise", c.sensor_noise);
   p.read_array("sensor_noise_std", c.sensor_noise_std.data(), 4, [](double v) { return v >= 0; }, "must be >= 0");
@@ -272,7 +281,7 @@ Scenario load_scenario(const std::string& path) {
   read_faults(root.map("fault"), s);
   read_diagnosis(root.map("diagnosis"), s.diagnosis);
   read_isolation(root.map("isolation"), s.isolation);
-  read_plant(root.map("plant"), s.plant);
+  read_plant(root.map("plant"), s.vehicle.actuator, s.plant);
   read_cases(root, s);
   check_plant_integrator(s);
   if (root.has("sweep")) s.sweep = read_sweep(root.map("sweep"), s);

@@ -44,9 +44,20 @@ ContinuousLoop::ContinuousLoop(const DesignResult& d, ControllerType type, bool 
   Dc_ = K.Dc;
   M_ = d.M;
   const AugmentedFaultModel aug = build_augmented_fault_model(build_halfcar_model(d.config.vehicle), d.M);
-  const StateSpace obs = observer_state_space(aug, d.L);
+  const StateSpace obs = observer_state_space_with_actuator(aug, d.L, d.config.actuator.time_constant_s);
+  obs_n_ = static_cast<int>(obs.A.rows());
   obs_A_ = obs.A;
   obs_B_ = obs.B;
+  force_limit_n_ = d.config.actuator.force_limit_n;
+  if (d.K_conditioning.rows() == n && d.K_conditioning.cols() == kInputs) Lc_ = d.K_conditioning;
+}
+
+void ContinuousLoop::command(const double* xf, const double* y, Eigen::Vector2d& unlimited,
+                             Eigen::Vector2d& limited) const noexcept {
+  Eigen::Vector2d uN, uC;
+  parts(xf, y, uN, uC);
+  unlimited = uN + uC;
+  for (int i = 0; i < kInputs; ++i) limited(i) = std::clamp(unlimited(i), -force_limit_n_, force_limit_n_);
 }
 
 void ContinuousLoop::parts(const double* xf, const double* y, Eigen::Vector2d& uN,
@@ -69,7 +80,7 @@ void ContinuousLoop::parts(const double* xf, const double* y, Eigen::Vector2d& u
     for (int i = 0; i < kInputs; ++i) {
       const double s = reconfiguration_->takeover(i);
       if (s <= 0) continue;
-      const Eigen::Map<const Eigen::Matrix<double, kSingleOrder, 1>> xs(xf + order_ + kAugmentedStates + i * kSingleOrder);
+      const Eigen::Map<const Eigen::Matrix<double, kSingleOrder, 1>> xs(xf + order_ + obs_n_ + i * kSingleOrder);
       const double u_single = (single_[i].Cc * xs + single_[i].Dc * single_input(i, y))(0, 0);
       uN(i) = (1 - s) * uN(i) + s * u_single;
     }
@@ -85,25 +96,35 @@ void ContinuousLoop::parts(const double* xf, const double* y, Eigen::Vector2d& u
 void ContinuousLoop::output(const double* xf, const double* y, double* u) const noexcept {
   Eigen::Vector2d uN, uC;
   parts(xf, y, uN, uC);
-  u[0] = uN(0) + uC(0);
-  u[1] = uN(1) + uC(1);
+  u[0] = std::clamp(uN(0) + uC(0), -force_limit_n_, force_limit_n_);
+  u[1] = std::clamp(uN(1) + uC(1), -force_limit_n_, force_limit_n_);
 }
 
 void ContinuousLoop::derivative(const double* xf, const double* y, const double* u, double* dxf) const noexcept {
   const Eigen::Map<const Eigen::VectorXd> xc(xf, order_);
-  const Eigen::Map<const Eigen::Matrix<double, kAugmentedStates, 1>> s_hat(xf + order_);
+  const Eigen::Map<const Eigen::VectorXd> s_hat(xf + order_, obs_n_);
   const Eigen::Map<const Eigen::Matrix<double, kMeasurements, 1>> yv(y);
   Eigen::Map<Eigen::VectorXd> dxc(dxf, order_);
-  Eigen::Map<Eigen::Matrix<double, kAugmentedStates, 1>> ds(dxf + order_);
+  Eigen::Map<Eigen::VectorXd> ds(dxf + order_, obs_n_);
   dxc.noalias() = Ac_ * xc;
   dxc.noalias() += Bc_ * yv;
+  if (Lc_.size() > 0 && type_ != ControllerType::Passive) {
+    // Anti-windup conditioning (anti_windup.hpp): Controller I's state follows the limited command.
+    Eigen::Vector2d unlimited, limited;
+    command(xf, y, unlimited, limited);
+    Eigen::Vector2d d;
+    for (int i = 0; i < kInputs; ++i) {
+      d(i) = limited(i) - unlimited(i);
+    }
+    if (d(0) != 0.0 || d(1) != 0.0) dxc.noalias() += Lc_ * d;
+  }
   Eigen::Matrix<double, kInputs + kMeasurements, 1> in;
   in << u[0], u[1], yv;
   ds.noalias() = obs_A_ * s_hat;
   ds.noalias() += obs_B_ * in;
   if (!takeover_) return;
   for (int i = 0; i < kInputs; ++i) {
-    const int at = order_ + kAugmentedStates + i * kSingleOrder;
+    const int at = order_ + obs_n_ + i * kSingleOrder;
     const Eigen::Map<const Eigen::Matrix<double, kSingleOrder, 1>> xs(xf + at);
     Eigen::Map<Eigen::Matrix<double, kSingleOrder, 1>> dxs(dxf + at);
     dxs.noalias() = single_[i].Ac * xs;
@@ -236,6 +257,8 @@ void run_continuous(const CaseSetup& c, CaseResult& result) {
   Reconfiguration reconfiguration(s.isolation, s.record_rate_hz);
   for (int i = 0; i < 2; ++i) reconfiguration.enable_takeover(i, takeover);
   if (s.isolation.enabled && c.sim_case.reconfigure) loop.set_reconfiguration(&reconfiguration);
+  const bool reconfigures =
+      s.isolation.enabled && c.sim_case.reconfigure && c.sim_case.controller == ControllerType::II;
   ObserverCore command_response(c.design, s.record_rate_hz), nominal_response(c.design, s.record_rate_hz);
   FaultIsolator::Sample iso_in;  // as in ControllerCore
   const Eigen::Matrix2d M = c.design.M;
@@ -251,7 +274,8 @@ void run_continuous(const CaseSetup& c, CaseResult& result) {
     const Eigen::Vector2d seen = -(M * Eigen::Vector2d(fu[0], fu[1])), x_seen = -(M * Eigen::Vector2d(fn[0], fn[1]));
     for (int i = 0; i < 2; ++i) iso_in = with_sample(iso_in, i, x_seen(i), seen(i) + g(i), g(i));
     isolator.step(iso_in, t);
-    reconfiguration.update(isolator.state(0), isolator.state(1));
+    // As ControllerCore: the reconfigured law only for Controller II with reconfiguration on.
+    if (reconfigures) reconfiguration.update(isolator.state(0), isolator.state(1));
     std::array<double, 2> stuck{};
     for (int i = 0; i < 2; ++i) {
       stuck[i] = isolated_stuck_force(isolator.state(i));
@@ -261,13 +285,15 @@ void run_continuous(const CaseSetup& c, CaseResult& result) {
     rec.y = plant.measurement();
     Eigen::Vector2d uN, uC;
     loop.parts(xf, rec.y.data(), uN, uC);
+    double u_cmd[2];
+    loop.output(xf, rec.y.data(), u_cmd);  // limited to the actuator's force
     ObserverOutput response;
-    (void)command_response.step({0, 0, 0, 0}, {uN(0) + uC(0), uN(1) + uC(1)}, response);
+    (void)command_response.step({0, 0, 0, 0}, {u_cmd[0], u_cmd[1]}, response);
     (void)nominal_response.step({0, 0, 0, 0}, {uN(0), uN(1)}, response);
     for (int i = 0; i < 2; ++i) {
       iso_in.k[i] = 1.0;
       iso_in.w[i] = weight;
-      if (s.isolation.enabled && c.sim_case.reconfigure && c.sim_case.controller == ControllerType::II) {
+      if (reconfigures) {
         reconfiguration.law(i, weight, iso_in.k[i], iso_in.w[i]);
       }
     }

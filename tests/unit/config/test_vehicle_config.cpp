@@ -59,6 +59,23 @@ TEST(VehicleConfig, BadValuesNameFileFieldAndValue) {
   expect_error("vehicle: [1, 2]\n", "vehicle", "[1, 2]");
 }
 
+TEST(VehicleConfig, TheActuatorSection) {
+  const VehicleConfig ideal = load_vehicle_config(std::string(AFTC_SOURCE_DIR) + "/deploy/config/vehicle.yaml");
+  EXPECT_EQ(ideal.actuator, ActuatorParams{});  // the paper's ideal actuator with a 3000 N limit
+  EXPECT_TRUE(ideal.actuator.ideal());
+  EXPECT_EQ(ideal.actuator.force_limit_n, 3000.0);
+  const VehicleConfig c = load_vehicle_config(write_temp(
+      "actuator.yaml", "actuator:\n  time_constant_s: 0.0167\n  force_limit_n: 2500\n  rate_limit_n_per_s: 1.0e5\n"));
+  EXPECT_EQ(c.actuator.time_constant_s, 0.0167);
+  EXPECT_EQ(c.actuator.force_limit_n, 2500.0);
+  EXPECT_EQ(c.actuator.rate_limit_n_per_s, 1e5);
+  expect_error("actuator:\n  time_constant_s: -0.01\n", "actuator.time_constant_s", "-0.01");
+  expect_error("actuator:\n  time_constant_s: 2\n", "actuator.time_constant_s", "2");
+  expect_error("actuator:\n  force_limit_n: 0\n", "actuator.force_limit_n", "0");
+  expect_error("actuator:\n  rate_limit_n_per_s: -1\n", "actuator.rate_limit_n_per_s", "-1");
+  expect_error("actuator:\n  lag_s: 0.01\n", "actuator.lag_s", "");
+}
+
 TEST(VehicleConfig, MalformedOrMissingFile) {
   expect_error("vehicle:\n  ms: [600\n", "<file>", "");
   EXPECT_THROW(load_vehicle_config("/nonexistent/vehicle.yaml"), ConfigError);

@@ -62,6 +62,25 @@ TEST(GainsFile, RefusesOtherVehicle) {
   EXPECT_THROW(load_gains_for(path, other_m), ConfigError);
 }
 
+TEST(GainsFile, KeepsTheActuatorAndRefusesAnother) {
+  DesignResult lagged = paper_design();
+  lagged.config.actuator.time_constant_s = 0.0167;
+  lagged.config.actuator.rate_limit_n_per_s = 2e5;
+  const std::string path = temp("gains_actuator.yaml");
+  write_gains_file(lagged, path);
+  VehicleConfig expected;
+  expected.actuator = lagged.config.actuator;
+  const DesignResult r = load_gains_for(path, expected);
+  EXPECT_EQ(r.config.actuator, lagged.config.actuator);
+  EXPECT_EQ(r.K_conditioning, paper_design().K_conditioning);  // made again from Controller I
+  try {
+    load_gains_for(path, VehicleConfig{});  // the ideal actuator
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.field(), "actuator.time_constant_s");
+  }
+}
+
 TEST(GainsFile, RefusesWrongDimensionsAndBadNumbers) {
   const std::string good = gains_to_string(paper_design(), "yaml");
   const std::string path = temp("gains_bad.yaml");

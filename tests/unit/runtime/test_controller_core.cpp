@@ -262,6 +262,8 @@ TEST(ControllerCore, BadSettingsNameTheField) {
   EXPECT_THROW(ControllerCore(paper_design(), 0.0, DiagnosisConfig{}), std::invalid_argument);
   DesignResult small = paper_design();
   small.K = Controller::zeros(4, 4, 2);
+  EXPECT_THROW(ControllerCore(small, 1000.0, DiagnosisConfig{}), std::invalid_argument);  // the 12-state conditioning
+  small.K_conditioning = Matrix();
   EXPECT_NO_THROW(ControllerCore(small, 1000.0, DiagnosisConfig{}));
   small.K.Bc = Matrix::Zero(4, 3);
   EXPECT_THROW(ControllerCore(small, 1000.0, DiagnosisConfig{}), std::invalid_argument);

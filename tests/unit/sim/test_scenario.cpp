@@ -46,6 +46,25 @@ TEST(Scenario, ShippedScenariosLoad) {
   EXPECT_EQ(bump.faults.size(), 3u);
 }
 
+TEST(Scenario, ThePlantTakesTheVehiclesActuatorUnlessItsSectionSetsOne) {
+  const std::string vehicle = write("lagged_vehicle.yaml",
+                                    "actuator: {time_constant_s: 0.02, force_limit_n: 2000, rate_limit_n_per_s: 50000}\n");
+  const Scenario s = load_scenario(write("lagged.yaml", "vehicle: " + vehicle + "\n" + kRoad));
+  EXPECT_TRUE(s.plant.actuator_lag);
+  EXPECT_EQ(s.plant.actuator_time_constant_s, 0.02);
+  EXPECT_EQ(s.plant.force_limit_n, 2000.0);
+  EXPECT_EQ(s.plant.actuator_rate_limit_n_per_s, 50000.0);
+  EXPECT_FALSE(s.plant.saturation);  // saturation stays the scenario's choice
+  // A mismatch study: the scenario's plant section overrides the vehicle's actuator.
+  const Scenario m = load_scenario(write("mismatch.yaml", "vehicle: " + vehicle + "\n" + kRoad +
+                                                              "plant: {actuator_lag: false}\n"));
+  EXPECT_FALSE(m.plant.actuator_lag);
+  EXPECT_EQ(m.plant.actuator_rate_limit_n_per_s, 0.0);
+  const Scenario ideal = load_scenario(write("ideal.yaml", kRoad));
+  EXPECT_FALSE(ideal.plant.actuator_lag);
+  expect_error(kRoad + "plant: {actuator_rate_limit_n_per_s: 1000}\n", "plant.actuator_rate_limit_n_per_s", "1000");
+}
+
 TEST(Scenario, PaperUnitsAreConvertedToNewtons) {
   const Scenario s = load_scenario(write("units.yaml", kRoad + "fault:\n  unit: paper\n  events:\n    - {t: 1, kind: ramp, value: 2}\n"));
   ASSERT_EQ(s.faults.size(), 1u);

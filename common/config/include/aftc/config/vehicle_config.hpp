@@ -116,12 +116,36 @@ struct DesignConfig {
   ObserverDesignConfig observer;
 };
 
+/// The actuators (both alike): a first-order lag from command to force, a force limit and a
+/// rate limit. Defaults are the paper's ideal actuator (no lag, no rate limit) with a 3000 N
+/// limit. The plant takes its actuator from here unless a scenario's plant section overrides it;
+/// the observer models the lag (observer_state_space_with_actuator) and the controller never
+/// commands beyond the limits (command_limiter.hpp).
+struct ActuatorParams {
+  double time_constant_s = 0.0;     ///< first-order lag tau [s]: F' = (u - F) / tau; 0 = ideal
+  double force_limit_n = 3000.0;    ///< |u| <= force_limit_n [N]; > 0
+  double rate_limit_n_per_s = 0.0;  ///< |du/dt| <= rate_limit_n_per_s [N/s]; 0 = none
+
+  bool ideal() const noexcept { return time_constant_s == 0.0; }
+  bool operator==(const ActuatorParams& o) const {
+    return time_constant_s == o.time_constant_s && force_limit_n == o.force_limit_n &&
+           rate_limit_n_per_s == o.rate_limit_n_per_s;
+  }
+  bool operator!=(const ActuatorParams& o) const { return !(*this == o); }
+};
+
 struct VehicleConfig {
   VehicleParams vehicle;
+  ActuatorParams actuator;
   DesignConfig design;
 };
 
 class YamlMap;
+/// Reads and checks an `actuator` section (time_constant_s, force_limit_n, rate_limit_n_per_s)
+/// into `a`; missing fields keep their values. `reject_unknown`: typos are errors.
+/// @throws ConfigError naming the file, field and value.
+void read_actuator(const YamlMap& m, ActuatorParams& a, bool reject_unknown);
+
 /// Reads design.controller (method, the paper's fields, and the `iso` map) from `k`; used by the
 /// vehicle config and the gains file loaders. `reject_unknown`: typos are errors.
 void read_controller_design(const YamlMap& k, ControllerDesignConfig& c, bool reject_unknown);

@@ -41,6 +41,9 @@ struct LoopGains {
   /// Given (rate_hz > 0) when Controller I was given in discrete time: the cores run exactly
   /// these matrices, and only at their rate (sampled_gains.hpp).
   DiscreteController K_discrete;
+  /// Anti-windup conditioning gain of Controller I (n x 2, anti_windup.hpp): the controller runs
+  /// as xc' = Ac xc + Bc y + Lc (a - u) with a the force really applied. Empty: no conditioning.
+  Matrix K_conditioning;
   Matrix L;              ///< observer gain 10x4 (augmented state of docs/MODEL.md)
   Matrix M;              ///< fault gain 2x2 (uC = -M f_hat) [N per fault unit]
   /// [i]: the controller for actuator i alone while the other one is stuck (12 states, inputs

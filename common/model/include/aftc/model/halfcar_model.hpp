@@ -57,6 +57,15 @@ AugmentedFaultModel build_augmented_fault_model(const HalfCarModel& model, const
 /// Preconditions: L is n x p (10 x 4) (not checked). Throws nothing.
 StateSpace observer_state_space(const AugmentedFaultModel& aug, const Matrix& L);
 
+/// The observer with the actuator's known lag F' = (u - F)/tau in front of it: inputs [u; y],
+/// states [s_hat (10); F_hat (2)] with
+///   s_hat' = (Aef - L Ce) s_hat + Bef F_hat + L y,   F_hat' = (u - F_hat) / tau.
+/// The estimation error obeys the same equation as without the lag (the modelled force is the
+/// plant's force when the lag is as declared), so L and the verified norm of Theorem 1 hold
+/// unchanged, and f_hat estimates the fault as the force applied beyond the lagged command.
+/// tau_s <= 0: observer_state_space(aug, L). Throws nothing.
+StateSpace observer_state_space_with_actuator(const AugmentedFaultModel& aug, const Matrix& L, double tau_s);
+
 /// Static deflections [zsf - zuf, zsr - zur] and tyre compressions for a constant road offset
 /// and constant actuator forces: the equilibrium x* solving A x* + B u + Bd d = 0.
 Vector static_equilibrium(const HalfCarModel& model, const Vector& u, const Vector& d);

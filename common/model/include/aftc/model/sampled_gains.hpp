@@ -4,7 +4,8 @@
 //
 //   controller: xc_{k+1} = Ad xc_k + Bd y_k,   u_k = C xc_k + D y_k          (C = Cc, D = Dc)
 //   observer:   s_{k+1}  = Ad s_k + Bd [u_k; y_k],   y_hat_k = C s_k (C = Ce, D = 0),
-//               f_hat_k = the last two states of s_k [fault units]
+//               f_hat_k = states 8, 9 of s_k [fault units] (with an actuator lag, states 10, 11
+//               are the modelled actuator forces [N])
 #pragma once
 
 #include "aftc/model/discretize.hpp"
@@ -22,7 +23,9 @@ DiscreteStateSpace sampled_controller(const Controller& K, double rate_hz);
 DiscreteStateSpace sampled_controller(const LoopGains& gains, double rate_hz);
 
 /// The observer of `gains` (L, M and the vehicle) sampled at rate_hz: inputs [uf, ur, y (4)],
-/// output the predicted measurement Ce s. Throws std::invalid_argument for a bad rate.
+/// output the predicted measurement Ce s. With an actuator lag (config.actuator) the observer
+/// runs behind the actuator's model: 12 states [s (10); F_hat (2)], C = [Ce, 0]
+/// (observer_state_space_with_actuator). Throws std::invalid_argument for a bad rate.
 DiscreteStateSpace sampled_observer(const LoopGains& gains, double rate_hz);
 
 }  // namespace aftc

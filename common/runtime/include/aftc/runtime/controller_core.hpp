@@ -23,8 +23,14 @@
 // the observer, f_hat(y, u) = f_hat(y, 0) + f_hat(0, u), and -M f_hat(0, u) is the command through
 // the fault-estimation filter T (DC gain 1); u_T + M f_hat is then T applied to the applied force.
 //   return: when i leaves stuck/rescale, u_i fades from the reconfigured to the nominal law
-//           over return_fade_s (bumpless; Controller I's state needs no reinitialization: it is
-//           driven by y only).
+//           over return_fade_s.
+// Actuator limits (the gains' actuator: force_limit_n, rate_limit_n_per_s): every command is
+// clipped to |u_i| <= force_limit_n and |u_i[k] - u_i[k-1]| <= rate_limit T; ControllerOutput
+// tells which were limited. Anti-windup by conditioning (anti_windup.hpp; Kothare et al. 1994):
+//   xc_{k+1} = Ad xc_k + Bd y_k + Gd (u_lim,k - u_k),
+// Gd the ZOH of the gains' Lc at the loop rate: Controller I's state follows the command the
+// actuator can apply instead of integrating what the limit took away. While nothing is limited
+// Controller I runs bit for bit as without it.
 #pragma once
 
 #include <array>
@@ -166,6 +172,8 @@ struct ControllerOutput {
   /// Weight of the single-actuator controller in each actuator's Controller I part [0, 1]
   /// (uN reports the blend: (1 - s) Controller I + s single-actuator controller).
   std::array<double, kInputs> takeover{};
+  /// The command was clipped to the actuator's force or rate limit this sample.
+  std::array<bool, kInputs> limited{};
 };
 
 class ControllerCore {
@@ -189,8 +197,16 @@ class ControllerCore {
   /// false: every fault compensated as additive (the paper's). Isolation is diagnosed either way.
   void set_reconfigure(bool on) noexcept { reconfigure_ = on && isolator_.config().enabled; }
   bool reconfigure() const noexcept { return reconfigure_; }
+  /// Samples whose command on actuator i was limited since the last reset.
+  long limited_samples(int i) const noexcept { return limited_samples_[i]; }
+  /// Controller I runs with anti-windup conditioning (the gains carry K_conditioning).
+  bool conditioned() const noexcept { return Gd_.size() > 0; }
 
  private:
+  /// Clips out.u to the force and rate limits; sets out.limited and counts.
+  void limit_command(ControllerOutput& out) noexcept;
+  /// Adds the conditioning term Gd (u_lim - u) to xc_next_ (see the file comment).
+  void condition(const std::array<double, kInputs>& u_unlimited, const ControllerOutput& out) noexcept;
   /// Steps the command-response copies with the command of the last period (see ControllerInput).
   void advance_command_response(const ControllerInput& in) noexcept;
   // Controller I of any order n (the built-in designs: 12), sampled at the loop rate.
@@ -200,6 +216,11 @@ class ControllerCore {
   Eigen::Matrix<double, kInputs, kMeasurements> D_;
   Eigen::VectorXd xc_, xc_next_;                     // n (allocated at construction only)
   Eigen::Matrix2d M_;
+  Matrix Gd_;                                        // n x 2 conditioning (empty: none)
+  Eigen::Vector2d condition_in_ = Eigen::Vector2d::Zero();
+  double force_limit_n_ = 3000.0;
+  double rate_step_n_ = 0.0;                         // rate limit x T [N per sample]; 0: none
+  std::array<long, kInputs> limited_samples_{};
   CompensationSwitch switch_;
   FaultIsolator isolator_;
   Reconfiguration reconfiguration_;

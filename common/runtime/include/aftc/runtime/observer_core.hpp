@@ -7,6 +7,9 @@
 //   outputs: f_hat_{k+1} = Cef s_hat_{k+1} [fault units; x M = N]: it depends on data up to k only,
 //   so the controller can use it at k+1 without waiting (the observer is off the critical path);
 //   residual r_k = y_k - Ce s_hat_k (innovation, before the update).
+// With an actuator lag in the gains (config.actuator.time_constant_s > 0) the observer is driven
+// by the modelled actuator force F_hat (F' = (u - F)/tau, discretized exactly together with the
+// observer: sampled_gains.hpp), so that the lag is not read as a fault.
 #pragma once
 
 #include <array>
@@ -43,12 +46,20 @@ class ObserverCore {
   /// Current estimate f_hat_k (before step k).
   std::array<double, kFaults> f_hat() const noexcept;
   double sample_time_s() const noexcept { return T_; }
+  /// The observer runs behind the actuator's lag model (gains with an actuator time constant).
+  bool models_actuator() const noexcept { return has_actuator_; }
 
  private:
   Eigen::Matrix<double, kAugmentedStates, kAugmentedStates> Ad_;
   Eigen::Matrix<double, kAugmentedStates, kInputs + kMeasurements> Bd_;
   Eigen::Matrix<double, kMeasurements, kAugmentedStates> Ce_;
   Eigen::Matrix<double, kAugmentedStates, 1> s_hat_;
+  // Actuator lag (has_actuator_): s_{k+1} += AdsF F_k, F_{k+1} = AdFF F_k + BdFu u_k.
+  bool has_actuator_ = false;
+  Eigen::Matrix<double, kAugmentedStates, kInputs> AdsF_ = Eigen::Matrix<double, kAugmentedStates, kInputs>::Zero();
+  Eigen::Matrix<double, kInputs, kInputs> AdFF_ = Eigen::Matrix<double, kInputs, kInputs>::Zero();
+  Eigen::Matrix<double, kInputs, kInputs> BdFu_ = Eigen::Matrix<double, kInputs, kInputs>::Zero();
+  Eigen::Matrix<double, kInputs, 1> F_hat_ = Eigen::Matrix<double, kInputs, 1>::Zero();
   double residual_scale_ = 1;
   double T_ = 0;
 };

@@ -9,7 +9,8 @@
 //
 // Optional realism (all off by default, so that the plant is exactly the paper's linear model):
 //   saturation   |applied force| <= force_limit_n (the actuator's physical limit)
-//   actuator lag F' = (sat(u_cmd) - F)/tau: the actuator force follows the command
+//   actuator lag F' = (sat(u_cmd) - F)/tau: the actuator force follows the command; with a rate
+//                limit r > 0, |F'| <= r (the lag's slope clipped)
 //   tyre lift-off the tyre cannot pull: dynamic tyre force ktf (zuf - zrf) <= static wheel load
 // Force path: u_cmd -> saturate -> [lag] -> fault (effectiveness, offset, stuck) -> saturate.
 //
@@ -53,6 +54,8 @@ struct PlantConfig {
   double force_limit_n = 3000.0;
   bool actuator_lag = false;
   double actuator_time_constant_s = 0.01;
+  /// |F'| <= this with the actuator lag [N/s]; 0: no rate limit (needs actuator_lag).
+  double actuator_rate_limit_n_per_s = 0.0;
   bool tyre_liftoff = false;
   double gravity_m_s2 = 9.81;
   bool sensor_noise = false;
@@ -79,7 +82,9 @@ struct PlantTruth {
   double road_f = 0, road_r = 0;     ///< road heights [m]
   std::array<double, 2> u_cmd{};     ///< commanded forces [N]
   std::array<double, 2> force{};     ///< applied actuator forces [N]
-  std::array<double, 2> fault_n{};   ///< equivalent additive fault: force - u_cmd [N]
+  /// Equivalent additive fault: force - the healthy actuator's force (the lagged, limited
+  /// command; u_cmd for the ideal actuator) [N]. The lag and the limit are no fault.
+  std::array<double, 2> fault_n{};
   bool wheel_lifted_f = false, wheel_lifted_r = false;
 };
 

@@ -82,7 +82,8 @@ class ContinuousLoop final : public ContinuousFeedback {
   /// with_takeover: the design's single-actuator controllers are integrated too (24 more states
   /// after Controller I's and the observer's), for isolation.stuck_response takeover.
   ContinuousLoop(const DesignResult& design, ControllerType type, bool with_takeover = false);
-  int states() const noexcept override { return order_ + kAugmentedStates + (takeover_ ? 2 * kSingleOrder : 0); }
+  /// [xc (n); observer (10, + 2 modelled actuator forces with an actuator lag); singles (takeover)].
+  int states() const noexcept override { return order_ + obs_n_ + (takeover_ ? 2 * kSingleOrder : 0); }
   /// Index in the feedback state of the estimate f_hat_i [fault units].
   int f_hat_index(int i) const noexcept { return order_ + kStates + i; }
   /// The stuck force per actuator [N] the single-actuator controllers take (0: not stuck).
@@ -96,14 +97,19 @@ class ContinuousLoop final : public ContinuousFeedback {
   void derivative(const double* xf, const double* y, const double* u, double* dxf) const noexcept override;
 
  private:
+  /// The command before and after the force limit.
+  void command(const double* xf, const double* y, Eigen::Vector2d& unlimited, Eigen::Vector2d& limited) const noexcept;
   int order_ = 0;  // n
   Matrix Ac_;      // n x n
   Matrix Bc_;      // n x 4
   Matrix Cc_;      // 2 x n
   Eigen::Matrix<double, kInputs, kMeasurements> Dc_;
   Eigen::Matrix<double, kInputs, kFaults> M_;
-  Eigen::Matrix<double, kAugmentedStates, kAugmentedStates> obs_A_;
-  Eigen::Matrix<double, kAugmentedStates, kInputs + kMeasurements> obs_B_;
+  int obs_n_ = kAugmentedStates;  // + 2 with an actuator lag
+  Matrix obs_A_;                  // obs_n_ x obs_n_
+  Matrix obs_B_;                  // obs_n_ x (2 + 4)
+  Matrix Lc_;                     // n x 2 anti-windup conditioning (empty: none)
+  double force_limit_n_ = 3000.0;
   ControllerType type_;
   double weight_ = 0.0;
   const Reconfiguration* reconfiguration_ = nullptr;

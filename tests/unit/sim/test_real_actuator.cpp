@@ -1,0 +1,154 @@
+// The actuator in the model: a declared lag is not read as a fault, no command beyond the
+// actuator's limits, and Controller I's anti-windup conditioning.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "aftc/design/anti_windup.hpp"
+#include "aftc/runtime/controller_core.hpp"
+#include "aftc/sim/simulation.hpp"
+#include "../design_fixture.hpp"
+
+using namespace aftc;
+using aftc::test::comfort_design;
+using aftc::test::paper_design;
+
+namespace {
+
+/// The paper's design with an actuator lag declared (the observer then models it).
+DesignResult with_actuator(const DesignResult& d, double tau_s, double limit_n = 3000.0, double rate_n_s = 0.0) {
+  DesignResult r = d;
+  r.config.actuator.time_constant_s = tau_s;
+  r.config.actuator.force_limit_n = limit_n;
+  r.config.actuator.rate_limit_n_per_s = rate_n_s;
+  return r;
+}
+
+/// Class C random road at 72 km/h, rear delayed, 4 s; the plant with the lag tau_s.
+Scenario lagged_random(double tau_s) {
+  Scenario s;
+  s.duration_s = 4.0;
+  s.road = aftc::test::class_c(72.0, true);
+  s.plant.actuator_lag = tau_s > 0;
+  if (tau_s > 0) s.plant.actuator_time_constant_s = tau_s;
+  return s;
+}
+
+double max_abs_f_hat(const CaseResult& r) {
+  double m = 0;
+  for (const SimRecord& s : r.records) m = std::max({m, std::abs(s.f_hat[0]), std::abs(s.f_hat[1])});
+  return m;
+}
+
+}  // namespace
+
+TEST(RealActuator, ADeclaredLagIsNotReadAsAFault) {
+  const Scenario s = lagged_random(0.0167);
+  const SimCase healthy{"II_free", ControllerType::II, false, CompensationMode::Auto};
+  // The lag in the plant only (the design's actuator ideal): the estimate reads it as a fault.
+  const CaseResult mismatch = run_case(s, paper_design(), healthy);
+  ASSERT_EQ(mismatch.status, 0);
+  const double misread = max_abs_f_hat(mismatch);
+  EXPECT_GT(misread, 0.5 * s.diagnosis.on_threshold);
+  // Declared in the design: the observer runs behind the actuator's model.
+  const DesignResult lagged = with_actuator(paper_design(), 0.0167);
+  for (TimeMode mode : {TimeMode::Sampled, TimeMode::Continuous}) {
+    Scenario m = s;
+    m.time_mode = mode;
+    const CaseResult declared = run_case(m, lagged, healthy);
+    ASSERT_EQ(declared.status, 0) << to_string(mode);
+    EXPECT_LT(max_abs_f_hat(declared), 0.5 * s.diagnosis.on_threshold) << to_string(mode);
+    EXPECT_LT(max_abs_f_hat(declared), 0.1 * misread) << to_string(mode);
+    EXPECT_EQ(declared.metrics.compensation_on_fraction, 0.0) << to_string(mode);
+    for (int i = 0; i < 2; ++i) EXPECT_EQ(declared.metrics.isolation[i].kind, IsolatedKind::None) << to_string(mode);
+  }
+}
+
+TEST(RealActuator, TheTrueFaultExcludesTheLag) {
+  // No fault: the plant's equivalent fault is zero although the force lags the command.
+  const CaseResult r = run_case(lagged_random(0.02), with_actuator(paper_design(), 0.02),
+                                SimCase{"I_free", ControllerType::I, false, CompensationMode::Auto});
+  ASSERT_EQ(r.status, 0);
+  double lag_gap = 0;
+  for (const SimRecord& s : r.records) {
+    EXPECT_EQ(s.f_true[0], 0.0);
+    EXPECT_EQ(s.f_true[1], 0.0);
+    lag_gap = std::max(lag_gap, std::abs(s.truth.force[1] - s.truth.u_cmd[1]));
+  }
+  EXPECT_GT(lag_gap, 1.0);  // the lag is really there
+}
+
+TEST(RealActuator, NoCommandBeyondTheForceAndRateLimits) {
+  const double limit = 400.0, rate = 20000.0, rate_hz = 1000.0;
+  ControllerCore core(with_actuator(paper_design(), 0.0, limit, rate), rate_hz, DiagnosisConfig{}, ControllerType::I);
+  ControllerInput in;
+  ControllerOutput out;
+  double last = 0;
+  long limited = 0;
+  for (int k = 0; k < 400; ++k) {
+    const double phase = 2 * M_PI * 2.0 * k / rate_hz;  // large, fast heave and deflections
+    in.y = {0.8 * std::sin(phase), 0.2 * std::cos(phase), 0.05 * std::sin(phase), -0.05 * std::sin(phase)};
+    ASSERT_TRUE(core.step(in, k / rate_hz, out));
+    for (int i = 0; i < 2; ++i) {
+      EXPECT_LE(std::abs(out.u[i]), limit);
+      if (i == 1) {
+        if (k > 0) EXPECT_LE(std::abs(out.u[i] - last), rate / rate_hz * (1 + 1e-12));
+        last = out.u[i];
+      }
+      limited += out.limited[i] ? 1 : 0;
+    }
+  }
+  EXPECT_GT(limited, 0);
+  EXPECT_EQ(limited, core.limited_samples(0) + core.limited_samples(1));
+  core.reset();
+  EXPECT_EQ(core.limited_samples(0) + core.limited_samples(1), 0);
+}
+
+TEST(RealActuator, ConditioningIsHurwitzAndSilentWithoutALimit) {
+  for (const DesignResult* d : {&paper_design(), &comfort_design()}) {
+    const AntiWindupGain g = design_anti_windup(d->K);
+    EXPECT_LT(g.spectral_abscissa, 0);
+    EXPECT_EQ(g.Lc.rows(), d->K.Ac.rows());
+    ASSERT_EQ(d->K_conditioning.rows(), d->K.Ac.rows());
+    // With nothing limited and nothing isolated, Controller I is bit for bit the unconditioned one.
+    DesignResult plain = *d;
+    plain.K_conditioning = Matrix();
+    ControllerCore a(*d, 1000.0, DiagnosisConfig{}, ControllerType::I), b(plain, 1000.0, DiagnosisConfig{}, ControllerType::I);
+    EXPECT_TRUE(a.conditioned());
+    EXPECT_FALSE(b.conditioned());
+    ControllerInput in;
+    ControllerOutput oa, ob;
+    for (int k = 0; k < 300; ++k) {
+      in.y = {0.05 * std::sin(0.01 * k), 0.01 * std::cos(0.02 * k), 0.002 * std::sin(0.03 * k), 0.001};
+      ASSERT_TRUE(a.step(in, k * 1e-3, oa));
+      ASSERT_TRUE(b.step(in, k * 1e-3, ob));
+      EXPECT_EQ(oa.u, ob.u);
+    }
+  }
+  EXPECT_THROW(design_anti_windup(Controller::zeros(0, 4, 2)), std::invalid_argument);
+}
+
+TEST(RealActuator, AStuckActuatorLeavesEveryCommandWithinTheLimit) {
+  // Comfort gains, rear actuator stuck in the middle of the paper bump until 6 s: every
+  // command stays within the force limit, the paper's Controller II (compensating the stuck gap
+  // through the stuck actuator) included, and the run stays finite.
+  Scenario s;
+  s.duration_s = 8.0;
+  s.road.type = "bump";
+  s.road.speed_m_s = 45.0 / 3.6;
+  s.road.bump_start_s = 1.0;
+  s.faults = {FaultEvent{1.2, Actuator::Rear, FaultKind::Stuck, 0, ""}, FaultEvent{6.0, Actuator::Rear, FaultKind::Clear, 0, ""}};
+  const double limit = comfort_design().config.actuator.force_limit_n;
+  for (const SimCase& c : {SimCase{"I_fault", ControllerType::I, true, CompensationMode::Auto},
+                           SimCase{"II_fault", ControllerType::II, true, CompensationMode::Auto},
+                           SimCase{"IIpaper_fault", ControllerType::II, true, CompensationMode::Auto, false}}) {
+    const CaseResult r = run_case(s, comfort_design(), c);
+    ASSERT_EQ(r.status, 0) << c.name;
+    double max_u = 0;
+    for (const SimRecord& k : r.records) max_u = std::max({max_u, std::abs(k.u[0]), std::abs(k.u[1])});
+    EXPECT_LE(max_u, limit) << c.name;
+    EXPECT_TRUE(std::isfinite(r.metrics.rms.at("zs_ddot"))) << c.name;
+    EXPECT_LT(r.metrics.peak.at("zs_ddot"), 10.0) << c.name << ": bounded (m/s^2)";
+  }
+}
