@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <mutex>
 #include <optional>
@@ -12,6 +13,8 @@
 #include <thread>
 #include <vector>
 
+#include "aftc/config/config_error.hpp"
+#include "aftc/design/gains_file.hpp"
 #include "aftc/sim/batch_summary.hpp"
 #include "aftc/sim/run_report.hpp"
 
@@ -27,6 +30,7 @@ struct RunSlot {
   std::vector<aftc::CaseResult> cases;
   std::atomic<int> remaining{0};
   std::atomic<long long> compute_ns{0};
+  std::size_t index = 0;  ///< in the whole study
   std::optional<nlohmann::ordered_json> report;  ///< set once written (complete runs only)
 };
 
@@ -35,7 +39,7 @@ struct Study {
   const BatchOptions& options;
   const std::atomic<bool>& stop;
   std::vector<aftc::SweepRun> runs;
-  std::vector<RunSlot> slots;
+  std::vector<RunSlot> slots;  ///< the runs of the shard
   std::size_t cases_per_run = 0;
   std::atomic<std::size_t> next{0}, done{0};
   std::atomic<bool> failed{false};
@@ -134,69 +138,161 @@ nlohmann::ordered_json sweep_json(const aftc::SweepConfig& s) {
   return j;
 }
 
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+/// The study's part this process ran, in run order.
+aftc::PartialSummary partial_summary(const aftc::Scenario& base, const aftc::SweepConfig& sweep, const Study& study) {
+  aftc::PartialSummary p;
+  p.study_id = study.options.study_id;
+  p.scenario = base.name;
+  p.runs = study.runs.size();
+  p.cases_per_run = study.cases_per_run;
+  p.sweep = sweep_json(sweep);
+  p.shard = study.options.sharded ? study.options.shard : aftc::Shard{};
+  for (const RunSlot& slot : study.slots) {
+    aftc::StudyRun r;
+    r.index = slot.index;
+    r.name = slot.run->name;
+    r.group = slot.run->group;
+    r.complete = slot.report.has_value();
+    if (r.complete) r.metrics = aftc::run_metrics(*slot.report);
+    p.entries.push_back(std::move(r));
+  }
+  return p;
+}
+
+/// summary.json and summary.txt (atomically), and the JSON or the table on stdout.
+void write_summary(const std::string& out_dir, const aftc::StudySummary& s, bool json) {
+  aftc::write_file_atomically(out_dir + "/summary.json", s.json.dump(2) + "\n");
+  aftc::write_file_atomically(out_dir + "/summary.txt", s.table);
+  if (json) {
+    std::cout << s.json.dump(2) << std::endl;
+  } else {
+    std::cout << s.table << "run directories and summary.json in " << out_dir << "\n";
+  }
+}
+
 }  // namespace
+
+std::string study_id(const aftc::Scenario& base, const aftc::SweepConfig& sweep, const aftc::DesignResult& design) {
+  std::string text = read_text(base.source_path);
+  text += "\n--vehicle--\n";
+  if (!base.vehicle_path.empty()) text += read_text(base.vehicle_path);
+  text += "\n--time mode--\n" + std::string(aftc::to_string(base.time_mode)) + "\n--sweep--\n" + sweep_json(sweep).dump() +
+          "\n--gains--\n" + aftc::gains_to_string(design, "json");
+  return aftc::fingerprint(text);
+}
+
+std::vector<std::string> run_names(const aftc::Scenario& base, const aftc::SweepConfig& sweep, const aftc::Shard& shard) {
+  const std::vector<aftc::SweepRun> runs = aftc::expand_sweep(base, sweep);
+  std::vector<std::string> names;
+  for (std::size_t i : aftc::shard_runs(runs.size(), shard)) names.push_back(runs[i].name);
+  return names;
+}
 
 int run_batch(const aftc::Scenario& base, const aftc::SweepConfig& sweep, const aftc::DesignResult& design,
               const BatchOptions& o, const std::atomic<bool>& stop) {
   Study study(design, o, stop);
   study.runs = aftc::expand_sweep(base, sweep);
   study.cases_per_run = base.cases.size();
-  study.slots = std::vector<RunSlot>(study.runs.size());
-  for (std::size_t i = 0; i < study.runs.size(); ++i) {
+  const std::vector<std::size_t> mine = aftc::shard_runs(study.runs.size(), o.sharded ? o.shard : aftc::Shard{});
+  study.slots = std::vector<RunSlot>(mine.size());
+  for (std::size_t i = 0; i < mine.size(); ++i) {
     RunSlot& slot = study.slots[i];
-    slot.run = &study.runs[i];
+    slot.index = mine[i];
+    slot.run = &study.runs[mine[i]];
     slot.cases.resize(study.cases_per_run);
     slot.remaining = static_cast<int>(study.cases_per_run);
     std::filesystem::create_directories(study.dir(slot));
   }
   const std::size_t total = study.slots.size() * study.cases_per_run;
-  const unsigned jobs = std::max(1u, std::min<unsigned>(o.jobs, static_cast<unsigned>(total)));
-  std::cerr << "aftc-sim: study of " << study.runs.size() << " run(s) x " << study.cases_per_run << " case(s), " << jobs
-            << " worker thread(s)\n";
+  const unsigned jobs = std::max(1u, std::min<unsigned>(o.jobs, static_cast<unsigned>(std::max<std::size_t>(1, total))));
+  std::cerr << "aftc-sim: study of " << study.runs.size() << " run(s) x " << study.cases_per_run << " case(s), ";
+  if (o.sharded) std::cerr << "shard " << aftc::to_string(o.shard) << ": " << study.slots.size() << " run(s), ";
+  std::cerr << jobs << " worker thread(s)\n";
   const auto t0 = Clock::now();
   std::vector<std::thread> workers;
   for (unsigned j = 0; j < jobs; ++j) workers.emplace_back([&study] { study.work(); });
-  show_progress(study, workers, total);
+  if (total > 0) show_progress(study, workers, total);
+  for (auto& w : workers) {
+    if (w.joinable()) w.join();
+  }
   const double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
   if (study.failed) {
     std::cerr << "aftc-sim: error: " << study.error << "\n";
     return 1;
   }
-  aftc::BatchSummary summary;
+  const aftc::PartialSummary part = partial_summary(base, sweep, study);
   std::size_t complete = 0;
-  for (const RunSlot& slot : study.slots) {
-    if (!slot.report) continue;
-    summary.add_run(slot.run->group, *slot.report);
-    ++complete;
-  }
-  nlohmann::ordered_json j;
-  j["scenario"] = base.name;
-  j["runs"] = study.runs.size();
-  j["complete_runs"] = complete;
-  j["sweep"] = sweep_json(sweep);
-  j["run_directories"] = nlohmann::ordered_json::array();
-  for (const RunSlot& slot : study.slots) {
-    if (slot.report) j["run_directories"].push_back(slot.run->name);
-  }
-  j["groups"] = summary.to_json()["groups"];
-  j["worker_threads"] = jobs;
-  j["elapsed_s"] = elapsed;
-  aftc::write_file_atomically(o.out_dir + "/summary.json", j.dump(2) + "\n");
-  std::ostringstream table;
-  table << "Study " << base.name << ": " << complete << " of " << study.runs.size() << " run(s) complete, "
-        << study.cases_per_run << " case(s) each, " << jobs << " worker thread(s), " << duration_text(elapsed) << "\n\n";
-  summary.print_table(table);
-  aftc::write_file_atomically(o.out_dir + "/summary.txt", table.str());
-  if (o.json) {
-    std::cout << j.dump(2) << std::endl;
+  for (const aftc::StudyRun& r : part.entries) complete += r.complete ? 1 : 0;
+  if (o.sharded) {
+    const std::string path = o.out_dir + "/" + aftc::kPartialSummaryFile;
+    aftc::write_file_atomically(path, to_json(part).dump(1) + "\n");
+    std::cout << "Shard " << aftc::to_string(o.shard) << " of study " << base.name << ": " << complete << " of "
+              << part.entries.size() << " run(s) complete; partial summary " << path << "\n";
   } else {
-    std::cout << table.str() << "run directories and summary.json in " << o.out_dir << "\n";
+    write_summary(o.out_dir, aftc::summarize(part), o.json);
   }
-  if (complete < study.runs.size()) {
-    std::cerr << "aftc-sim: interrupted; " << complete << " of " << study.runs.size() << " run(s) complete\n";
+  std::cerr << "aftc-sim: " << complete << " run(s) in " << duration_text(elapsed) << ", " << jobs << " worker thread(s)\n";
+  if (complete < part.entries.size()) {
+    std::cerr << "aftc-sim: interrupted; " << complete << " of " << part.entries.size() << " run(s) complete\n";
     return 130;
   }
   return study.failed_case ? 1 : 0;
+}
+
+int merge_study(const std::string& out_dir, const std::vector<std::string>& shard_dirs, bool json) {
+  namespace fs = std::filesystem;
+  std::vector<std::pair<std::string, aftc::PartialSummary>> shards;
+  std::vector<std::string> unreadable;
+  for (const std::string& dir : shard_dirs) {
+    const std::string path = dir + "/" + aftc::kPartialSummaryFile;
+    if (!fs::is_regular_file(path)) {
+      unreadable.push_back(dir + ": no " + aftc::kPartialSummaryFile + " (the shard did not finish, or this is not a shard's directory)");
+      continue;
+    }
+    try {
+      shards.emplace_back(dir, aftc::partial_from_json(nlohmann::ordered_json::parse(read_text(path)), path));
+    } catch (const nlohmann::json::exception& e) {
+      unreadable.push_back(path + ": not JSON: " + e.what());
+    } catch (const aftc::ConfigError& e) {
+      unreadable.push_back(e.what());
+    }
+  }
+  aftc::PartialSummary whole;
+  std::string problems;
+  for (const auto& u : unreadable) problems += u + "\n";
+  try {
+    whole = aftc::merge_shards(shards);
+  } catch (const aftc::MergeError& e) {
+    if (!shards.empty() || problems.empty()) problems += std::string(e.what()) + "\n";
+  }
+  if (!problems.empty()) {
+    std::cerr << "aftc-sim merge: error: the shards do not make one complete study:\n" << problems;
+    return 2;
+  }
+  try {
+    fs::create_directories(out_dir);
+    for (const auto& [dir, p] : shards) {
+      for (const aftc::StudyRun& r : p.entries) {
+        const fs::path link = fs::path(out_dir) / r.name;
+        if (fs::is_symlink(link)) fs::remove(link);
+        if (!fs::exists(link)) fs::create_directory_symlink(fs::absolute(fs::path(dir) / r.name), link);
+      }
+    }
+    write_summary(out_dir, aftc::summarize(whole), json);
+  } catch (const std::exception& e) {
+    std::cerr << "aftc-sim merge: error: " << out_dir << ": " << e.what() << "\n";
+    return 2;
+  }
+  std::cerr << "aftc-sim merge: " << shards.size() << " shard(s), " << whole.runs << " run(s) of study " << whole.study_id << "\n";
+  return 0;
 }
 
 }  // namespace aftc_sim

@@ -4,10 +4,14 @@
 //   aftc-sim --scenario deploy/scenarios/<name>.yaml [--out DIR] [--json] [--gains FILE]
 //            [--time-mode sampled|continuous] [--seed N] [--format csv|mat|both]
 //   aftc-sim --scenario S --seeds 1-100 [--jobs N] [--csv]     (a study; also a scenario's sweep:)
+//   aftc-sim --scenario S --seeds 1-100 --shard K/N --out DIR   (shard K of N of a study)
+//   aftc-sim merge --out DIR SHARD_DIR...                        (the shards' summary)
 //
 // --format: one CSV per case (default), one MAT file per run (DIR/run.mat, mat_recording.hpp) or both.
 // A study (batch.hpp) runs every run of the sweep in parallel and writes DIR/<run>/report.json
-// per run and DIR/summary.json, DIR/summary.txt: the statistics over the seeds.
+// per run and DIR/summary.json, DIR/summary.txt: the statistics over the seeds. A shard writes
+// DIR/partial-summary.json in place of the summary; merge combines the shards' into the summary
+// one host writes for the whole study, byte for byte (shard.hpp).
 //
 // Exit codes: 0 ok, 2 bad usage or input file, 1 design or simulation failure, 130 interrupted
 // (SIGINT/SIGTERM): the running cases stop at the next step, and what was simulated is written
@@ -40,7 +44,8 @@ struct SimOptions {
   std::string scenario_path, out_dir, gains_path, time_mode, seeds, format = "csv";
   long long seed = -1;
   unsigned jobs = 0;
-  bool json = false, csv = false;
+  bool json = false, csv = false, list_runs = false, sharded = false;
+  std::pair<std::size_t, std::size_t> shard{0, 1};  ///< --shard K/N
 };
 
 void install_signal_handlers() {
@@ -133,12 +138,33 @@ std::vector<std::uint64_t> seeds_option(const std::string& text) {
   }
 }
 
+/// --shard and --list-runs are for studies; --shard's K below N.
+void check_study_options(const aftc::Scenario& scenario, const SimOptions& o) {
+  const std::string option = o.sharded ? "--shard" : "--list-runs";
+  const std::string value = o.sharded ? std::to_string(o.shard.first) + "/" + std::to_string(o.shard.second) : "";
+  if (scenario.sweep.empty()) {
+    throw aftc::ConfigError(option, option.substr(2), value, "a study's option: give --seeds or a scenario with a sweep: section");
+  }
+  try {
+    (void)aftc::make_shard(o.shard.first, o.shard.second);
+  } catch (const aftc::InvalidSetting& e) {
+    throw aftc::ConfigError("--shard", "shard", value, e.reason());
+  }
+}
+
 /// A study (the scenario's sweep, or --seeds): every run in parallel, reports and the summary.
 int run_study(const aftc::Scenario& scenario, const aftc::DesignResult& design, const SimOptions& o) {
   try {
     const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-    return aftc_sim::run_batch(scenario, scenario.sweep, design, {o.out_dir, o.jobs > 0 ? o.jobs : cores, o.csv, o.json},
-                               g_stop);
+    aftc_sim::BatchOptions b;
+    b.out_dir = o.out_dir;
+    b.jobs = o.jobs > 0 ? o.jobs : cores;
+    b.csv = o.csv;
+    b.json = o.json;
+    b.sharded = o.sharded;
+    if (b.sharded) b.shard = aftc::make_shard(o.shard.first, o.shard.second);
+    b.study_id = aftc_sim::study_id(scenario, scenario.sweep, design);
+    return aftc_sim::run_batch(scenario, scenario.sweep, design, b, g_stop);
   } catch (const std::exception& e) {
     std::cerr << "aftc-sim: error: " << e.what() << "\n";
     return 1;
@@ -150,7 +176,7 @@ int run_study(const aftc::Scenario& scenario, const aftc::DesignResult& design, 
 int main(int argc, char** argv) {
   CLI::App app{"aftc-sim: single-process reference run of a scenario (plant, observer, controller cores)"};
   SimOptions o;
-  app.add_option("--scenario", o.scenario_path, "scenario YAML (deploy/scenarios/*.yaml)")->required()->check(CLI::ExistingFile);
+  app.add_option("--scenario", o.scenario_path, "scenario YAML (deploy/scenarios/*.yaml); required but for merge")->check(CLI::ExistingFile);
   app.add_option("--out", o.out_dir, "run directory (default: out/<scenario name>)");
   app.add_option("--gains", o.gains_path, "gains file from aftc-design (default: synthesize at start)")->check(CLI::ExistingFile);
   app.add_option("--time-mode", o.time_mode, "override the scenario's time mode")->check(CLI::IsMember({"sampled", "continuous"}));
@@ -161,13 +187,27 @@ int main(int argc, char** argv) {
   auto* seeds = app.add_option("--seeds", o.seeds, "a study over these seeds: 1-100, or 1,4,9-12 (replaces sweep.seeds)");
   app.add_option("--jobs", o.jobs, "a study's worker threads (default: every core)")->check(CLI::Range(1u, 1024u));
   app.add_flag("--csv", o.csv, "a study: write each case's CSV too (default: only the reports)");
+  auto* shard = app.add_option("--shard", o.shard, "a study: run only shard K of N (K = 0..N-1) and write its partial summary")
+                   ->delimiter('/')
+                   ->type_name("K/N");
+  app.add_flag("--list-runs", o.list_runs, "a study: print the names of its runs (of --shard's) and exit");
   seeds->excludes(app.get_option("--seed"));
+  shard->excludes(app.get_option("--seed"));
+  std::string merge_out;
+  std::vector<std::string> merge_dirs;
+  auto* merge = app.add_subcommand("merge", "combine the partial summaries of a study's shards into its summary");
+  merge->add_option("--out", merge_out, "directory of the merged summary (summary.json, summary.txt)")->required();
+  merge->add_option("shard_dirs", merge_dirs, "every shard's --out directory")->required();
+  merge->add_flag("--json", o.json, "print summary.json on stdout instead of the table");
   try {
     app.parse(argc, argv);
+    if (!merge->parsed() && o.scenario_path.empty()) throw CLI::RequiredError("--scenario");
+    o.sharded = shard->count() > 0;
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   install_signal_handlers();
+  if (merge->parsed()) return aftc_sim::merge_study(merge_out, merge_dirs, o.json);
 
   aftc::Scenario scenario;
   aftc::DesignResult design;
@@ -181,6 +221,12 @@ int main(int argc, char** argv) {
     }
     if (!o.seeds.empty()) scenario.sweep.seeds = seeds_option(o.seeds);
     if (!scenario.sweep.empty()) (void)aftc::expand_sweep(scenario, scenario.sweep);  // refuse a bad study now
+    if (o.sharded || o.list_runs) check_study_options(scenario, o);
+    if (o.list_runs) {
+      const aftc::Shard s = aftc::make_shard(o.shard.first, o.shard.second);
+      for (const std::string& name : aftc_sim::run_names(scenario, scenario.sweep, s)) std::cout << name << "\n";
+      return 0;
+    }
     design = o.gains_path.empty() ? aftc::design(scenario.vehicle) : aftc::load_gains_for(o.gains_path, scenario.vehicle);
     check_discrete_controller(design, scenario, o);
   } catch (const aftc::ConfigError& e) {

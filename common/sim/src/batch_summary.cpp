@@ -20,22 +20,46 @@ double student_t_975(std::size_t dof) {
          (3 * z7 + 19 * z5 + 17 * z3 - 15 * z) / (384 * v * v * v);
 }
 
-Statistics statistics(const std::vector<double>& v) {
+Accumulator Accumulator::of(double x) {
+  Accumulator a;
+  a.n = 1;
+  a.sum = a.min = a.max = x;
+  return a;
+}
+
+void Accumulator::combine(const Accumulator& b) {
+  if (b.n == 0) return;
+  if (n == 0) {
+    *this = b;
+    return;
+  }
+  const double na = static_cast<double>(n), nb = static_cast<double>(b.n);
+  const double d = b.sum / nb - sum / na;
+  m2 += b.m2 + d * d * (na * nb / (na + nb));
+  sum += b.sum;
+  n += b.n;
+  min = std::min(min, b.min);
+  max = std::max(max, b.max);
+}
+
+Statistics Accumulator::statistics() const {
   Statistics s;
-  s.n = v.size();
-  if (v.empty()) return s;
-  double sum = 0;
-  for (double x : v) sum += x;
-  s.mean = sum / v.size();
-  double ss = 0;
-  for (double x : v) ss += (x - s.mean) * (x - s.mean);
-  s.sd = v.size() > 1 ? std::sqrt(ss / (v.size() - 1)) : 0.0;
-  s.min = *std::min_element(v.begin(), v.end());
-  s.max = *std::max_element(v.begin(), v.end());
-  const double half = v.size() > 1 ? student_t_975(v.size() - 1) * s.sd / std::sqrt(static_cast<double>(v.size())) : 0.0;
+  s.n = n;
+  if (n == 0) return s;
+  s.mean = sum / static_cast<double>(n);
+  s.sd = n > 1 ? std::sqrt(m2 / static_cast<double>(n - 1)) : 0.0;
+  s.min = min;
+  s.max = max;
+  const double half = n > 1 ? student_t_975(n - 1) * s.sd / std::sqrt(static_cast<double>(n)) : 0.0;
   s.ci_low = s.mean - half;
   s.ci_high = s.mean + half;
   return s;
+}
+
+Statistics statistics(const std::vector<double>& v) {
+  Accumulator a;
+  for (double x : v) a.combine(Accumulator::of(x));
+  return a.statistics();
 }
 
 std::map<std::string, double> case_metrics(const nlohmann::ordered_json& c) {
@@ -55,16 +79,24 @@ std::map<std::string, double> case_metrics(const nlohmann::ordered_json& c) {
   return m;
 }
 
+RunMetrics run_metrics(const nlohmann::ordered_json& report) {
+  RunMetrics run;
+  for (const auto& c : report.at("cases")) run.emplace_back(c.at("name").get<std::string>(), case_metrics(c));
+  return run;
+}
+
 void BatchSummary::add_run(const std::string& group, const nlohmann::ordered_json& report) {
+  add(group, run_metrics(report));
+}
+
+void BatchSummary::add(const std::string& group, const RunMetrics& run) {
   if (!groups_.count(group)) order_.push_back(group);
   Group& g = groups_[group];
   ++g.runs;
-  for (const auto& c : report.at("cases")) {
-    const std::string name = c.at("name").get<std::string>();
+  for (const auto& [name, metrics] : run) {
     if (std::find(g.case_order.begin(), g.case_order.end(), name) == g.case_order.end()) g.case_order.push_back(name);
-    const auto metrics = case_metrics(c);
     if (metrics.empty()) ++g.failed_cases;
-    for (const auto& [k, v] : metrics) g.values[name][k].push_back(v);
+    for (const auto& [k, v] : metrics) g.values[name][k].combine(Accumulator::of(v));
   }
 }
 
@@ -77,7 +109,7 @@ nlohmann::ordered_json BatchSummary::to_json() const {
       nlohmann::ordered_json metrics = nlohmann::ordered_json::object();
       if (g.values.count(c)) {
         for (const auto& [k, v] : g.values.at(c)) {
-          const Statistics s = statistics(v);
+          const Statistics s = v.statistics();
           metrics[k] = {{"n", s.n}, {"mean", s.mean}, {"sd", s.sd}, {"min", s.min}, {"max", s.max},
                         {"ci95", {s.ci_low, s.ci_high}}};
         }
@@ -106,7 +138,7 @@ void BatchSummary::print_table(std::ostream& out) const {
       for (const char* k : shown) {
         const auto it = g.values.at(c).find(k);
         if (it == g.values.at(c).end()) continue;
-        const Statistics s = statistics(it->second);
+        const Statistics s = it->second.statistics();
         std::ostringstream ci;
         ci << std::setprecision(5) << "[" << s.ci_low << ", " << s.ci_high << "]";
         out << std::left << std::setw(width) << c << std::setw(24) << k << std::right << std::setw(6) << s.n
