@@ -190,7 +190,7 @@ int main(int argc, char** argv) {
   auto* shard = app.add_option("--shard", o.shard, "a study: run only shard K of N (K = 0..N-1) and write its partial summary")
                    ->delimiter('/')
                    ->type_name("K/N");
-  app.add_flag("--list-runs", o.list_runs, "a study: print the names of its runs (of --shard's) and exit");
+  app.add_flag("--list-runs", o.list_runs, "a study: check the inputs, print the names of its runs (of --shard's) and exit");
   seeds->excludes(app.get_option("--seed"));
   shard->excludes(app.get_option("--seed"));
   std::string merge_out;
@@ -222,13 +222,13 @@ int main(int argc, char** argv) {
     if (!o.seeds.empty()) scenario.sweep.seeds = seeds_option(o.seeds);
     if (!scenario.sweep.empty()) (void)aftc::expand_sweep(scenario, scenario.sweep);  // refuse a bad study now
     if (o.sharded || o.list_runs) check_study_options(scenario, o);
-    if (o.list_runs) {
+    design = o.gains_path.empty() ? aftc::design(scenario.vehicle) : aftc::load_gains_for(o.gains_path, scenario.vehicle);
+    check_discrete_controller(design, scenario, o);
+    if (o.list_runs) {  // after the checks of the gains: a campaign's submission validates everything
       const aftc::Shard s = aftc::make_shard(o.shard.first, o.shard.second);
       for (const std::string& name : aftc_sim::run_names(scenario, scenario.sweep, s)) std::cout << name << "\n";
       return 0;
     }
-    design = o.gains_path.empty() ? aftc::design(scenario.vehicle) : aftc::load_gains_for(o.gains_path, scenario.vehicle);
-    check_discrete_controller(design, scenario, o);
   } catch (const aftc::ConfigError& e) {
     std::cerr << "aftc-sim: error: " << e.what() << "\n";
     return 2;
