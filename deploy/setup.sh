@@ -16,6 +16,7 @@ packages=(
   clang libclang-rt-14-dev
   openssl libssl-dev iproute2 util-linux gdb
   libcpp-httplib-dev libjs-dygraphs chromium chromium-driver python3-selenium
+  slurm-wlm munge
 )
 missing=()
 for p in "${packages[@]}"; do

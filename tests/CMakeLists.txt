@@ -180,6 +180,12 @@ set_tests_properties(deploy.install PROPERTIES LABELS deploy TIMEOUT 300)
 add_test(NAME deploy.deb COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy/test_deb.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(deploy.deb PROPERTIES LABELS deploy TIMEOUT 300 SKIP_RETURN_CODE 77)
 
+# A campaign on a private one-node Slurm cluster (deploy/slurm/): 4 array tasks and the merge
+# equal the single-host study byte for byte; a task cancelled mid-run is named with its runs and
+# --resume re-runs only its shard. Root and slurm-wlm/munge only, skipped (77) otherwise.
+add_test(NAME deploy.slurm_campaign COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy/test_slurm_campaign.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(deploy.slurm_campaign PROPERTIES LABELS "deploy;slurm" TIMEOUT 240 SKIP_RETURN_CODE 77)
+
 # libFuzzer over the config/scenario/gains parsers and the sample handling (clang + ASan, a
 # separate build), bounded in time; crashes found are fixed and kept in tests/fuzz/regressions/.
 add_test(NAME fuzz.parsers_and_samples
