@@ -75,9 +75,10 @@ stop_components() { for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null || tru
     "$bin/sim/aftc-sim" --scenario "$work/study-$integrator.yaml" --gains "$work/gains.yaml" --seeds 1-100 \
       --out "$work/study-$integrator" > /dev/null 2>&1
     end=$(date +%s.%N)
-    /usr/bin/python3 - "$work/study-$integrator/summary.json" "$integrator" "$start" "$end" <<'PY'
+    /usr/bin/python3 - "$work/study-$integrator" "$integrator" "$start" "$end" <<'PY'
 import json, sys
-s = json.load(open(sys.argv[1]))
+s = json.load(open(sys.argv[1] + "/summary.json"))
+s.update(json.load(open(sys.argv[1] + "/timing.json")))  # worker_threads, elapsed_s
 wall = float(sys.argv[4]) - float(sys.argv[3])
 cases = s["runs"] * len(s["groups"][0]["cases"])
 print(f"paper-random, integrator {sys.argv[2]}: {s['complete_runs']} of {s['runs']} runs x {len(s['groups'][0]['cases'])} cases "

@@ -239,6 +239,9 @@ int run_batch(const aftc::Scenario& base, const aftc::SweepConfig& sweep, const 
   } else {
     write_summary(o.out_dir, aftc::summarize(part), o.json);
   }
+  // The timing apart from the summary, which depends on the runs' results alone.
+  aftc::write_file_atomically(o.out_dir + "/timing.json",
+                              nlohmann::ordered_json{{"worker_threads", jobs}, {"elapsed_s", elapsed}}.dump(2) + "\n");
   std::cerr << "aftc-sim: " << complete << " run(s) in " << duration_text(elapsed) << ", " << jobs << " worker thread(s)\n";
   if (complete < part.entries.size()) {
     std::cerr << "aftc-sim: interrupted; " << complete << " of " << part.entries.size() << " run(s) complete\n";

@@ -3,6 +3,9 @@
 #  - a study of 4 seeds (2 worker threads) gives each run's report.json and CSVs bit for bit as
 #    the 4 single runs (--seed N) do, and summary.json's statistics are those of the 4 reports;
 #  - progress on stderr as plain lines when it is not a terminal;
+#  - the study as 3 shards under xargs on one host, merged: summary.json and summary.txt equal the
+#    study's byte for byte; merge refuses a shard twice, a missing shard, a directory without a
+#    partial summary and a shard of another sweep, naming them (exit 2), and a bad --shard;
 #  - a bad study (empty range, unknown key, 10^7 runs, --seed with --seeds, --format mat) is refused, exit 2;
 #  - plant.integrator exact is refused with saturation and in time mode continuous, exit 2, and
 #    agrees with CVODE at tight tolerances within 1e-5 on every RMS.
@@ -61,6 +64,23 @@ for c in ("I_fault", "II_fault"):
         assert math.isclose(st["sd"], sd, rel_tol=1e-9) and st["min"] == min(v) and st["max"] == max(v)
         assert math.isclose(st["ci95"][0], m - half, rel_tol=1e-4) and math.isclose(st["ci95"][1], m + half, rel_tol=1e-4)
 PY
+
+# Shards on one host (xargs), merged: the study's summary byte for byte.
+seq 0 2 | xargs -P 2 -I{} "$SIM" --scenario short.yaml --gains gains.yaml --seeds 1-4 --shard {}/3 --jobs 1 --out shard{} \
+  > shards.out 2>&1 || fail "shards under xargs: $(cat shards.out)"
+"$SIM" merge --out merged shard2 shard0 shard1 > merge.out 2> merge.err || fail "merge: exit $?: $(cat merge.err)"
+for f in summary.json summary.txt; do cmp study/$f merged/$f || fail "merged $f differs from the study's"; done
+[ -L merged/seed-4 ] && [ -f merged/seed-4/report.json ] || fail "merged/seed-4 is not a link to shard 0's run"
+[ "$("$SIM" --scenario short.yaml --gains gains.yaml --seeds 1-4 --shard 0/3 --list-runs | tr '\n' ' ')" = "seed-1 seed-4 " ] \
+  || fail "shard 0/3 of 4 runs is not seed-1 and seed-4"
+"$SIM" --scenario short.yaml --gains gains.yaml --seeds 1-5 --shard 2/3 --jobs 1 --out other2 > /dev/null 2>&1 || fail "other shard"
+refused "a shard twice" "shard 1/3 given twice: shard1 and shard1" -- "$SIM" merge --out bad shard0 shard1 shard1 shard2
+refused "a missing shard" "missing shard(s) 2/3" -- "$SIM" merge --out bad shard0 shard1
+refused "not a shard" "study: no partial-summary.json" -- "$SIM" merge --out bad shard0 shard1 shard2 study
+refused "another sweep" "other2: a shard of another sweep" -- "$SIM" merge --out bad shard0 shard1 other2
+refused "--shard 3/3" "--shard" "numbered 0 to 2" -- "$SIM" --scenario short.yaml --gains gains.yaml --seeds 1-4 --shard 3/3 --out bad
+refused "--shard without a study" "--shard" "a study's option" -- "$SIM" --scenario short.yaml --gains gains.yaml --shard 0/2 --out bad
+refused "merge without shards" "shard_dirs" -- "$SIM" merge --out bad
 
 # Refusals.
 refused "empty range" "--seeds" "5-1" "empty" -- "$SIM" --scenario short.yaml --gains gains.yaml --seeds 5-1 --out bad
