@@ -270,6 +270,8 @@ void ControllerNode::publish_health_locked() {
   h.effectiveness() = command_.effectiveness();
   h.stuck_force() = command_.stuck_force();
   h.isolated_since_s() = command_.isolated_since_s();
+  h.limited_commands() = {static_cast<unsigned long long>(core_.limited_samples(0)),
+                          static_cast<unsigned long long>(core_.limited_samples(1))};
   health_.publish();
 }
 

@@ -171,6 +171,58 @@ int run_study(const aftc::Scenario& scenario, const aftc::DesignResult& design, 
   }
 }
 
+/// Loads the scenario (with the options' overrides) and the gains, checks a study's options;
+/// --list-runs prints the runs. Returns the exit code to end with, or -1 to go on.
+int load_inputs(const SimOptions& o, aftc::Scenario& scenario, aftc::DesignResult& design) {
+  try {
+    scenario = aftc::load_scenario(o.scenario_path);
+    if (!o.time_mode.empty()) scenario.time_mode = o.time_mode == "continuous" ? aftc::TimeMode::Continuous : aftc::TimeMode::Sampled;
+    aftc::check_plant_integrator(scenario);
+    if (o.seed >= 0) {
+      aftc::apply_seed(scenario, static_cast<std::uint64_t>(o.seed));
+      scenario.sweep = {};  // one run
+    }
+    if (!o.seeds.empty()) scenario.sweep.seeds = seeds_option(o.seeds);
+    if (!scenario.sweep.empty()) (void)aftc::expand_sweep(scenario, scenario.sweep);  // refuse a bad study now
+    if (o.sharded || o.list_runs) check_study_options(scenario, o);
+    design = o.gains_path.empty() ? aftc::design(scenario.vehicle) : aftc::load_gains_for(o.gains_path, scenario.vehicle);
+    check_discrete_controller(design, scenario, o);
+    if (o.list_runs) {  // after the checks of the gains: a campaign's submission validates everything
+      const aftc::Shard s = aftc::make_shard(o.shard.first, o.shard.second);
+      for (const std::string& name : aftc_sim::run_names(scenario, scenario.sweep, s)) std::cout << name << "\n";
+      return 0;
+    }
+    return -1;
+  } catch (const aftc::ConfigError& e) {
+    std::cerr << "aftc-sim: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "aftc-sim: design failed: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+/// One run of the scenario's cases: the recordings, report.json and the table. Exit code.
+int run_single(const aftc::Scenario& scenario, const aftc::DesignResult& design, const SimOptions& o) {
+  const auto t0 = std::chrono::steady_clock::now();
+  int rc = 0;
+  try {
+    const std::vector<aftc::CaseResult> results = run_cases(scenario, design, o, rc);
+    std::size_t partial = 0;
+    for (const auto& r : results) partial += r.interrupted ? 1 : 0;
+    if (partial > 0 || results.size() < scenario.cases.size()) {
+      std::cerr << "aftc-sim: interrupted; writing " << results.size() << " case(s) (" << partial
+                << " cut short) of " << scenario.cases.size() << "\n";
+      rc = 130;
+    }
+    write_outputs(o, scenario, design, results, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  } catch (const std::exception& e) {
+    std::cerr << "aftc-sim: error: " << e.what() << "\n";
+    return 1;
+  }
+  return rc;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -211,31 +263,7 @@ int main(int argc, char** argv) {
 
   aftc::Scenario scenario;
   aftc::DesignResult design;
-  try {
-    scenario = aftc::load_scenario(o.scenario_path);
-    if (!o.time_mode.empty()) scenario.time_mode = o.time_mode == "continuous" ? aftc::TimeMode::Continuous : aftc::TimeMode::Sampled;
-    aftc::check_plant_integrator(scenario);
-    if (o.seed >= 0) {
-      aftc::apply_seed(scenario, static_cast<std::uint64_t>(o.seed));
-      scenario.sweep = {};  // one run
-    }
-    if (!o.seeds.empty()) scenario.sweep.seeds = seeds_option(o.seeds);
-    if (!scenario.sweep.empty()) (void)aftc::expand_sweep(scenario, scenario.sweep);  // refuse a bad study now
-    if (o.sharded || o.list_runs) check_study_options(scenario, o);
-    design = o.gains_path.empty() ? aftc::design(scenario.vehicle) : aftc::load_gains_for(o.gains_path, scenario.vehicle);
-    check_discrete_controller(design, scenario, o);
-    if (o.list_runs) {  // after the checks of the gains: a campaign's submission validates everything
-      const aftc::Shard s = aftc::make_shard(o.shard.first, o.shard.second);
-      for (const std::string& name : aftc_sim::run_names(scenario, scenario.sweep, s)) std::cout << name << "\n";
-      return 0;
-    }
-  } catch (const aftc::ConfigError& e) {
-    std::cerr << "aftc-sim: error: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "aftc-sim: design failed: " << e.what() << "\n";
-    return 1;
-  }
+  if (const int rc = load_inputs(o, scenario, design); rc >= 0) return rc;
   if (!scenario.sweep.empty() && o.format != "csv") {
     std::cerr << "aftc-sim: error: --format " << o.format
               << ": a study writes each run's report.json (and with --csv its CSVs), not MAT files\n";
@@ -250,21 +278,5 @@ int main(int argc, char** argv) {
   }
 
   if (!scenario.sweep.empty()) return run_study(scenario, design, o);
-  const auto t0 = std::chrono::steady_clock::now();
-  int rc = 0;
-  try {
-    const std::vector<aftc::CaseResult> results = run_cases(scenario, design, o, rc);
-    std::size_t partial = 0;
-    for (const auto& r : results) partial += r.interrupted ? 1 : 0;
-    if (partial > 0 || results.size() < scenario.cases.size()) {
-      std::cerr << "aftc-sim: interrupted; writing " << results.size() << " case(s) (" << partial
-                << " cut short) of " << scenario.cases.size() << "\n";
-      rc = 130;
-    }
-    write_outputs(o, scenario, design, results, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-  } catch (const std::exception& e) {
-    std::cerr << "aftc-sim: error: " << e.what() << "\n";
-    return 1;
-  }
-  return rc;
+  return run_single(scenario, design, o);
 }

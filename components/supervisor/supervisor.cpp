@@ -164,6 +164,7 @@ SimRecord to_record(const aftc_msgs::PlantTruth& m, double fault_unit_n) {
   r.isolation = dds::isolation_of(m);
   r.reconfigured = {m.reconfigured()[0], m.reconfigured()[1]};
   r.command_seen = {m.command_seen()[0], m.command_seen()[1]};
+  r.limited = {m.limited()[0], m.limited()[1]};
   return r;
 }
 
@@ -194,7 +195,8 @@ const char* kind_name(unsigned char kind) {
   return kind <= 3 ? to_string(static_cast<IsolatedKind>(kind)) : "?";
 }
 
-/// "front none, rear stuck 88 N": the controller's isolation per actuator.
+/// "front none, rear stuck 88 N (12 limited)": the controller's isolation per actuator and the
+/// commands the actuator's limits clipped.
 std::string isolation_text(const aftc_msgs::ComponentHealth& h) {
   std::string text;
   for (int i = 0; i < 2; ++i) {
@@ -209,6 +211,10 @@ std::string isolation_text(const aftc_msgs::ComponentHealth& h) {
       std::snprintf(part, sizeof part, " %.0f N", h.stuck_force()[i]);
       text += part;
     }
+    if (h.limited_commands()[i] > 0) {
+      std::snprintf(part, sizeof part, " (%llu limited)", h.limited_commands()[i]);
+      text += part;
+    }
   }
   return text;
 }
@@ -219,7 +225,8 @@ nlohmann::ordered_json isolation_json(const aftc_msgs::ComponentHealth& h) {
     j[i == 0 ? "front" : "rear"] = {{"kind", kind_name(h.isolated_kind()[i])},
                                     {"effectiveness", h.effectiveness()[i]},
                                     {"stuck_force_n", h.stuck_force()[i]},
-                                    {"since_s", h.isolated_since_s()[i]}};
+                                    {"since_s", h.isolated_since_s()[i]},
+                                    {"limited_commands", h.limited_commands()[i]}};
   }
   return j;
 }

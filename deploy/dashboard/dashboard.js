@@ -114,6 +114,16 @@ function cell(text, cls) {
   return td;
 }
 
+/// "rear stuck -700 N, 12 commands limited": one actuator's isolated kind (its factor or stuck
+/// force) and how many of its commands the actuator's limits clipped.
+function isolationText(side, s) {
+  let t = `${side} ${s.kind}`;
+  if (s.kind === 'loss') t += ` ${s.effectiveness.toFixed(2)}`;
+  if (s.kind === 'stuck') t += ` ${s.stuck_force_n.toFixed(0)} N`;
+  if (s.limited_commands > 0) t += ` (${s.limited_commands} commands limited)`;
+  return t;
+}
+
 function showHealth(h) {
   const body = $('health').tBodies[0];
   body.innerHTML = '';
@@ -133,6 +143,7 @@ function showHealth(h) {
   if (p) parts.push(`fault ${p.fault_n[0].toFixed(1)} N / ${p.fault_n[1].toFixed(1)} N (front/rear)`);
   if (p && p.last_fault_command.id) parts.push(`last fault command '${p.last_fault_command.id}' ${p.last_fault_command.accepted ? 'accepted' : 'REJECTED: ' + p.last_fault_command.reason}`);
   if (k) parts.push(`controller ${['passive', 'I', 'II'][k.controller_type]}, compensation ${['auto', 'on', 'off'][k.compensation_mode]} (${k.compensation_on ? 'ON' : 'off'})`);
+  if (k && k.isolation) parts.push('isolation ' + ['front', 'rear'].map((side) => isolationText(side, k.isolation[side])).join(', '));
   $('vehicle').textContent = parts.join('; ');
 }
 

@@ -90,6 +90,7 @@ void copy_command(const aftc_msgs::ForceCommand& c, aftc_msgs::PlantTruth& m) {
   m.isolated_since_s() = c.isolated_since_s();
   m.reconfigured() = c.reconfigured();
   m.command_seen() = c.command_seen();
+  m.limited() = c.limited();
   m.command_stamp_ns(c.stamp_ns());
   m.ctrl_sample_received_ns(c.sample_received_ns());
   m.ctrl_estimate_received_ns(c.estimate_received_ns());
@@ -124,6 +125,7 @@ void to_message(const ControllerInput& in, const ControllerOutput& out, aftc_msg
     m.isolated_since_s()[i] = iso.since_s;
     m.reconfigured()[i] = out.reconfigured[i];
     m.command_seen()[i] = out.command_seen[i];
+    m.limited()[i] = out.limited[i];
   }
   m.compensation_weight(out.compensation_weight);
   m.compensation_on(out.compensation_on);

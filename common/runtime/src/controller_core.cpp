@@ -253,6 +253,37 @@ void ControllerCore::advance_command_response(const ControllerInput& in) noexcep
   (void)nominal_response_.step({0, 0, 0, 0}, last_uN_, response);
 }
 
+void ControllerCore::isolate(const Eigen::Vector2d& f_hat, double t_s, ControllerOutput& out) noexcept {
+  const Eigen::Vector2d g = M_ * f_hat;
+  const std::array<double, kFaults> fu = command_response_.f_hat(), fn = nominal_response_.f_hat();
+  const Eigen::Vector2d u_seen = -(M_ * Eigen::Vector2d(fu[0], fu[1]));
+  const Eigen::Vector2d x_seen = -(M_ * Eigen::Vector2d(fn[0], fn[1]));
+  for (int i = 0; i < kInputs; ++i) {
+    isolation_in_.x[i] = x_seen(i);
+    isolation_in_.a[i] = u_seen(i) + g(i);
+    isolation_in_.g[i] = g(i);
+  }
+  isolator_.step(isolation_in_, t_s);
+  out.command_seen = {u_seen(0), u_seen(1)};
+}
+
+void ControllerCore::reconfigure_command(const std::array<double, kInputs>& u_single, Eigen::Vector2d& uN_used,
+                                         const Eigen::Vector2d& uC, ControllerOutput& out) noexcept {
+  reconfiguration_.update(isolator_.state(0), isolator_.state(1));
+  for (int i = 0; i < kInputs; ++i) {
+    const double s = reconfiguration_.takeover(i);
+    out.takeover[i] = s;
+    if (s > 0) {
+      uN_used(i) = (1 - s) * uN_used(i) + s * u_single[i];
+      out.uN[i] = uN_used(i);
+      out.u[i] = uN_used(i) + uC(i);
+    }
+  }
+  const double uN_arr[2] = {uN_used(0), uN_used(1)}, uC_arr[2] = {uC(0), uC(1)};
+  reconfiguration_.apply(uN_arr, uC_arr, out.u.data(), out.uC.data());
+  for (int i = 0; i < kInputs; ++i) out.reconfigured[i] = reconfiguration_.weight(i);
+}
+
 Status ControllerCore::step(const ControllerInput& in, double t_s, ControllerOutput& out) noexcept {
   const Eigen::Map<const Eigen::Matrix<double, kMeasurements, 1>> y(in.y.data());
   const Eigen::Map<const Eigen::Matrix<double, kFaults, 1>> f_hat(in.f_hat.data());
@@ -275,19 +306,7 @@ Status ControllerCore::step(const ControllerInput& in, double t_s, ControllerOut
   const double weight = switch_.update(magnitude, in.estimate_valid);
   const Eigen::Vector2d uC = weight > 0 ? Eigen::Vector2d(-weight * (M_ * f_hat)) : Eigen::Vector2d::Zero();
   Eigen::Vector2d uN_used = switch_.type() == ControllerType::Passive ? Eigen::Vector2d::Zero() : uN;
-  if (in.estimate_valid) {
-    const Eigen::Vector2d g = M_ * f_hat;
-    const std::array<double, kFaults> fu = command_response_.f_hat(), fn = nominal_response_.f_hat();
-    const Eigen::Vector2d u_seen = -(M_ * Eigen::Vector2d(fu[0], fu[1]));
-    const Eigen::Vector2d x_seen = -(M_ * Eigen::Vector2d(fn[0], fn[1]));
-    for (int i = 0; i < kInputs; ++i) {
-      isolation_in_.x[i] = x_seen(i);
-      isolation_in_.a[i] = u_seen(i) + g(i);
-      isolation_in_.g[i] = g(i);
-    }
-    isolator_.step(isolation_in_, t_s);
-    out.command_seen = {u_seen(0), u_seen(1)};
-  }
+  if (in.estimate_valid) isolate(f_hat, t_s, out);
   for (int i = 0; i < kInputs; ++i) {
     out.uN[i] = uN_used(i);
     out.uC[i] = uC(i);
@@ -302,21 +321,7 @@ Status ControllerCore::step(const ControllerInput& in, double t_s, ControllerOut
     stuck[i] = isolated_stuck_force(isolator_.state(i));
   }
   single_.step(in.y, stuck, u_single);
-  if (switch_.type() == ControllerType::II && reconfigure_) {
-    reconfiguration_.update(isolator_.state(0), isolator_.state(1));
-    for (int i = 0; i < kInputs; ++i) {
-      const double s = reconfiguration_.takeover(i);
-      out.takeover[i] = s;
-      if (s > 0) {
-        uN_used(i) = (1 - s) * uN_used(i) + s * u_single[i];
-        out.uN[i] = uN_used(i);
-        out.u[i] = uN_used(i) + uC(i);
-      }
-    }
-    const double uN_arr[2] = {uN_used(0), uN_used(1)}, uC_arr[2] = {uC(0), uC(1)};
-    reconfiguration_.apply(uN_arr, uC_arr, out.u.data(), out.uC.data());
-    for (int i = 0; i < kInputs; ++i) out.reconfigured[i] = reconfiguration_.weight(i);
-  }
+  if (switch_.type() == ControllerType::II && reconfigure_) reconfigure_command(u_single, uN_used, uC, out);
   for (int i = 0; i < kInputs; ++i) {
     isolation_in_.k[i] = 1.0;
     isolation_in_.w[i] = weight;

@@ -65,6 +65,8 @@ const std::array<RecordColumn, kRecordColumnCount> kRecordColumns = {{
     real("stuck_hat_r", "N", [](const SimRecord& r) { return r.isolation[1].stuck_force_n; }),
     real("reconf_f", "1", [](const SimRecord& r) { return r.reconfigured[0]; }),
     real("reconf_r", "1", [](const SimRecord& r) { return r.reconfigured[1]; }),
+    flag("limited_f", [](const SimRecord& r) -> long long { return r.limited[0] ? 1 : 0; }),
+    flag("limited_r", [](const SimRecord& r) -> long long { return r.limited[1] ? 1 : 0; }),
     integer("stamp_ns", "ns", [](const SimRecord& r) { return r.stamp_ns; }),
 }};
 // clang-format on

@@ -86,6 +86,7 @@ void fill_csv_fields(CsvFields& f, const SimRecord& r) {
   f.add(static_cast<long long>(iso[1].kind));
   for (double v : {iso[0].effectiveness, iso[1].effectiveness, iso[0].stuck_force_n, iso[1].stuck_force_n}) f.add(v);
   f.add(r.reconfigured);
+  for (bool flag : r.limited) f.add(flag);
   f.add(r.stamp_ns);
 }
 
@@ -186,6 +187,7 @@ nlohmann::ordered_json make_report(const Scenario& s, const DesignResult& d, con
     e["compensation_on_fraction"] = c.metrics.compensation_on_fraction;
     e["reconfigure"] = c.sim_case.reconfigure && s.isolation.enabled;
     e["isolation"] = {{"front", isolation_json(c.metrics.isolation[0])}, {"rear", isolation_json(c.metrics.isolation[1])}};
+    e["limited_samples"] = {{"front", c.metrics.limited_samples[0]}, {"rear", c.metrics.limited_samples[1]}};
     e["integrator_steps"] = c.integrator_steps;
     e["csv"] = c.sim_case.name + ".csv";
     arr.push_back(e);

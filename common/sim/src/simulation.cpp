@@ -182,6 +182,9 @@ CaseMetrics compute_metrics(const std::vector<SimRecord>& r, double record_rate_
   }
   m.detection_delay_s = detection_delay_s(t, fmax, detected, 1e-9);
   m.compensation_on_fraction = r.empty() ? 0.0 : static_cast<double>(on) / r.size();
+  for (const SimRecord& s : r) {
+    for (int i = 0; i < 2; ++i) m.limited_samples[i] += s.limited[i] ? 1 : 0;
+  }
   return m;
 }
 
@@ -316,6 +319,7 @@ void run_continuous(const CaseSetup& c, CaseResult& result) {
     rec.isolation = {isolator.state(0), isolator.state(1)};
     rec.reconfigured = {reconfiguration.weight(0), reconfiguration.weight(1)};
     rec.command_seen = {seen(0), seen(1)};
+    rec.limited = {u_cmd[0] != uN(0) + uC(0), u_cmd[1] != uN(1) + uC(1)};
     result.records.push_back(rec);
   }
   result.integrator_steps = plant.integrator_steps();
@@ -339,6 +343,7 @@ SimRecord sampled_record(double t0, const PlantTruth& truth, const std::array<do
   rec.compensation_on = out.compensation_on;
   rec.isolation = out.isolation;
   rec.reconfigured = out.reconfigured;
+  rec.limited = out.limited;
   rec.command_seen = out.command_seen;
   return rec;
 }

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "aftc/design/anti_windup.hpp"
@@ -32,6 +33,16 @@ Scenario lagged_random(double tau_s) {
   s.road = aftc::test::class_c(72.0, true);
   s.plant.actuator_lag = tau_s > 0;
   if (tau_s > 0) s.plant.actuator_time_constant_s = tau_s;
+  return s;
+}
+
+/// The paper bump at 45 km/h starting at start_s, duration_s long.
+Scenario paper_bump(double duration_s, double start_s) {
+  Scenario s;
+  s.duration_s = duration_s;
+  s.road.type = "bump";
+  s.road.speed_m_s = 45.0 / 3.6;
+  s.road.bump_start_s = start_s;
   return s;
 }
 
@@ -105,6 +116,29 @@ TEST(RealActuator, NoCommandBeyondTheForceAndRateLimits) {
   EXPECT_EQ(core.limited_samples(0) + core.limited_samples(1), 0);
 }
 
+TEST(RealActuator, ARunCountsItsLimitedCommandsInBothTimeModes) {
+  // A 150 N actuator on the paper bump: the commands are limited, each record says so, the case
+  // counts them, and no applied command exceeds the limit.
+  Scenario s = paper_bump(3.0, 0.5);
+  const DesignResult weak = with_actuator(paper_design(), 0.0, 150.0);
+  for (TimeMode mode : {TimeMode::Sampled, TimeMode::Continuous}) {
+    s.time_mode = mode;
+    const CaseResult r = run_case(s, weak, SimCase{"I_free", ControllerType::I, false, CompensationMode::Auto});
+    ASSERT_EQ(r.status, 0) << to_string(mode);
+    std::array<long, 2> counted{};
+    for (const SimRecord& k : r.records) {
+      for (int i = 0; i < 2; ++i) {
+        EXPECT_LE(std::abs(k.u[i]), 150.0) << to_string(mode);
+        counted[i] += k.limited[i] ? 1 : 0;
+      }
+    }
+    EXPECT_GT(counted[0] + counted[1], 0) << to_string(mode);
+    EXPECT_EQ(r.metrics.limited_samples, counted) << to_string(mode);
+    const CaseResult free = run_case(s, paper_design(), SimCase{"I_free", ControllerType::I, false, CompensationMode::Auto});
+    EXPECT_EQ(free.metrics.limited_samples[0] + free.metrics.limited_samples[1], 0) << to_string(mode);
+  }
+}
+
 TEST(RealActuator, ConditioningIsHurwitzAndSilentWithoutALimit) {
   for (const DesignResult* d : {&paper_design(), &comfort_design()}) {
     const AntiWindupGain g = design_anti_windup(d->K);
@@ -133,11 +167,7 @@ TEST(RealActuator, AStuckActuatorLeavesEveryCommandWithinTheLimit) {
   // Comfort gains, rear actuator stuck in the middle of the paper bump until 6 s: every
   // command stays within the force limit, the paper's Controller II (compensating the stuck gap
   // through the stuck actuator) included, and the run stays finite.
-  Scenario s;
-  s.duration_s = 8.0;
-  s.road.type = "bump";
-  s.road.speed_m_s = 45.0 / 3.6;
-  s.road.bump_start_s = 1.0;
+  Scenario s = paper_bump(8.0, 1.0);
   s.faults = {FaultEvent{1.2, Actuator::Rear, FaultKind::Stuck, 0, ""}, FaultEvent{6.0, Actuator::Rear, FaultKind::Clear, 0, ""}};
   const double limit = comfort_design().config.actuator.force_limit_n;
   for (const SimCase& c : {SimCase{"I_fault", ControllerType::I, true, CompensationMode::Auto},

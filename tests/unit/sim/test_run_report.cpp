@@ -55,6 +55,7 @@ SimRecord sample_record() {
   r.isolation[1].kind = IsolatedKind::Stuck;
   r.isolation[1].stuck_force_n = 88.5;
   r.reconfigured = {0.0, 1.0};
+  r.limited = {false, true};
   r.estimate_valid = false;
   r.estimate_age = 7;
   r.command_late = true;
@@ -87,7 +88,7 @@ CaseResult made_up_case(const std::string& name, ControllerType type, bool fault
 TEST(RunReport, CsvLineHasAValueUnderEveryHeaderColumn) {
   const std::vector<std::string> header = split_fields(csv_header());
   const std::vector<std::string> values = split_fields(csv_line(sample_record()));
-  ASSERT_EQ(header.size(), 48u);
+  ASSERT_EQ(header.size(), 50u);
   ASSERT_EQ(values.size(), header.size());
   std::map<std::string, std::string> v;
   for (std::size_t i = 0; i < header.size(); ++i) v[header[i]] = values[i];
@@ -119,6 +120,8 @@ TEST(RunReport, CsvLineHasAValueUnderEveryHeaderColumn) {
   EXPECT_EQ(v["stuck_hat_f"], "0");
   EXPECT_EQ(v["stuck_hat_r"], "88.5");
   EXPECT_EQ(v["reconf_r"], "1");
+  EXPECT_EQ(v["limited_f"], "0");
+  EXPECT_EQ(v["limited_r"], "1");
   // The shortest text that reads back to the same double.
   SimRecord r;
   r.truth.zs_ddot = 1.0 / 3.0;

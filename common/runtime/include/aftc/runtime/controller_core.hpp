@@ -203,6 +203,11 @@ class ControllerCore {
   bool conditioned() const noexcept { return Gd_.size() > 0; }
 
  private:
+  /// Steps the isolator on this sample's estimate (valid) and the command-response copies.
+  void isolate(const Eigen::Vector2d& f_hat, double t_s, ControllerOutput& out) noexcept;
+  /// Controller II's reconfigured law: the takeover blend into uN_used, then the law per actuator.
+  void reconfigure_command(const std::array<double, kInputs>& u_single, Eigen::Vector2d& uN_used,
+                           const Eigen::Vector2d& uC, ControllerOutput& out) noexcept;
   /// Clips out.u to the force and rate limits; sets out.limited and counts.
   void limit_command(ControllerOutput& out) noexcept;
   /// Adds the conditioning term Gd (u_lim - u) to xc_next_ (see the file comment).

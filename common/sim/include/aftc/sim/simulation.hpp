@@ -28,6 +28,7 @@ struct SimRecord {
   std::array<IsolationState, 2> isolation{};  ///< per actuator (fault_isolation.hpp)
   std::array<double, 2> reconfigured{};       ///< weight of the reconfigured law per actuator
   std::array<double, 2> command_seen{};       ///< the command as the fault estimate sees it [N]
+  std::array<bool, 2> limited{};              ///< the command was clipped to the actuator's limits
   // How the command came about (a single-process run: always fresh, estimate of this sample).
   bool estimate_valid = true;   ///< the controller had a usable fault estimate
   long long estimate_age = 0;   ///< samples between this sample and the estimate used
@@ -57,6 +58,8 @@ struct CaseMetrics {
   double detection_delay_s = -1;      ///< < 0: not detected (or no fault)
   double compensation_on_fraction = 0;
   std::array<IsolationSummary, 2> isolation{};  ///< front, rear
+  /// Samples whose command was clipped to the actuator's force or rate limit (front, rear).
+  std::array<long, 2> limited_samples{};
 };
 
 struct CaseResult {
