@@ -20,7 +20,7 @@ seeds=()
 [ -z "$AFTC_SEEDS" ] || seeds=(--seeds "$AFTC_SEEDS")
 jobs="${SLURM_CPUS_PER_TASK:-$AFTC_CPUS_PER_TASK}"
 mkdir -p "$campaign/status"
-rm -f "$campaign/status/$k"
+rm -f "$campaign/status/$k" "$campaign/shards/$k/partial-summary.json"  # nothing stale from an earlier attempt
 echo "aftc-shard: shard $k/$AFTC_SHARDS on $(hostname), $jobs worker thread(s)"
 "$AFTC_SIM" --scenario "$AFTC_SCENARIO" "${seeds[@]}" --gains "$AFTC_GAINS" "${AFTC_SIM_OPTIONS[@]}" \
   --shard "$k/$AFTC_SHARDS" --jobs "$jobs" --out "$campaign/shards/$k" &

@@ -153,10 +153,12 @@ submit() {
   local indices="$1" array merge
   mkdir -p "$campaign/logs" "$campaign/status" "$campaign/shards"
   array="$(sbatch --parsable --array="$indices" --cpus-per-task="$AFTC_CPUS_PER_TASK" \
-             --output="$campaign/logs/shard-%a.out" "${sbatch_opts[@]}" "$here/aftc-shard.sbatch" "$campaign")"
+             --output="$campaign/logs/shard-%a.out" "${sbatch_opts[@]}" "$here/aftc-shard.sbatch" "$campaign")" \
+    || die "sbatch refused the array (above); nothing queued: fix the options, then $0 --campaign $campaign --resume"
   array="${array%%;*}"
   merge="$(sbatch --parsable --dependency="afterany:$array" --output="$campaign/logs/merge-%j.out" \
-             "${sbatch_opts[@]}" "$here/aftc-merge.sbatch" "$campaign")"
+             "${sbatch_opts[@]}" "$here/aftc-merge.sbatch" "$campaign")" \
+    || { scancel "$array"; die "sbatch refused the merge job (above); array $array cancelled: $0 --campaign $campaign --resume"; }
   merge="${merge%%;*}"
   echo "$array $merge $indices" >> "$jobs_file"
   echo "aftc campaign $campaign: array job $array (shards $indices of $AFTC_SHARDS, $AFTC_CPUS_PER_TASK core(s) each), merge job $merge"

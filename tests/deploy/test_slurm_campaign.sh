@@ -4,7 +4,8 @@
 #    summary.txt equal the single-host study's byte for byte;
 #  - a task cancelled mid-run (scancel, after its first run's report): the campaign reports that
 #    shard failed with exactly its runs that have no report, the merge job refuses the incomplete
-#    shard by name, and --resume resubmits only that shard; the result equals the single host's.
+#    shard by name, and --resume resubmits only that shard; the result equals the single host's;
+#  - sbatch refusing the array (unknown partition): exit 2, nothing queued, --resume submits all.
 # The cluster (munged, slurmctld, slurmd: own key, socket, ports and state in the build tree) is
 # stopped on any exit. Skipped (77), saying why, without root or without slurm-wlm and munge.
 #   test_slurm_campaign.sh BUILD SRC
@@ -95,6 +96,14 @@ grep -q "merged: " resume.out || fail "c2: not merged after --resume: $(cat resu
 same_summary c2 long
 "$SUBMIT" --campaign c2 --status > status.out 2>&1 || fail "c2: --status: $(cat status.out)"
 grep -q "4 of 4 shard(s) done" status.out || fail "c2: --status: $(cat status.out)"
+
+# sbatch refusing the array (an unknown partition): exit 2, nothing queued; --resume submits all shards.
+refused "an unknown partition" "sbatch refused the array" -- "$SUBMIT" --campaign c5 --scenario short.yaml --shards 4 \
+  --gains gains.yaml --sim "$SIM" -- --partition=no-such-partition
+[ -z "$(squeue -h -o %i)" ] || fail "c5: jobs queued although sbatch refused: $(squeue)"
+"$SUBMIT" --campaign c5 --resume > resume5.out 2>&1 || fail "c5: --resume: $(cat resume5.out)"
+grep -q "shards 0,1,2,3 of 4" resume5.out || fail "c5: --resume did not submit every shard: $(cat resume5.out)"
+same_summary c5 short
 
 # Refusals before anything is queued.
 refused "a campaign twice" "c1 is a campaign already" -- "$SUBMIT" --campaign c1 --scenario short.yaml --shards 4 --gains gains.yaml --sim "$SIM"
