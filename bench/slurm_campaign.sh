@@ -4,7 +4,9 @@
 # each) and the merge, wall time from submission to the merged summary, against aftc-sim
 # --seeds on every core. Both use the same gains file; the two summaries are compared byte for byte.
 #   bench/slurm_campaign.sh [BUILD] [RUNS] [SHARDS]      (root; default build, 2000, 20)
-# Prints one line per arm and Slurm's overhead in % of the --seeds wall time.
+# Prints one line per arm, Slurm's overhead in % of the --seeds wall time, and the cluster's own
+# schedule from its log (bench/slurm_schedule.py: cores idle between tasks, the merge's wait),
+# which a loaded machine changes far less than the wall times.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${1:-$here/build}"; runs="${2:-2000}"; shards="${3:-20}"
@@ -42,4 +44,6 @@ printf '  aftc-sim --seeds 1-%d (%d worker threads):            %8.1f s\n' "$run
 printf '  one-node Slurm, %d array tasks x 1 core + merge job:  %8.1f s  (submission to merged summary)\n' "$shards" "$t_slurm"
 printf '  Slurm overhead: %+.1f %% of the --seeds wall time; merged summary equal byte for byte: %s\n' \
   "$(echo "100 * ($t_slurm - $t_seeds) / $t_seeds" | bc -l)" "$same"
+printf '  the cluster'"'"'s schedule: %s\n' "$(python3 "$here/bench/slurm_schedule.py" "$work/cluster/log/slurmctld.log" "$cores")"
+printf '  load average at the end: %s\n' "$(cut -d' ' -f1-3 /proc/loadavg)"
 [ "$same" = yes ]
