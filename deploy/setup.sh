@@ -14,7 +14,7 @@ packages=(
   python3 python3-matplotlib
   octave octave-control
   clang libclang-rt-14-dev
-  openssl libssl-dev iproute2 util-linux gdb
+  openssl libssl-dev iproute2 util-linux gdb systemd
   libcpp-httplib-dev libjs-dygraphs chromium chromium-driver python3-selenium
   slurm-wlm munge
 )

@@ -185,7 +185,7 @@ set_tests_properties(deploy.tools PROPERTIES LABELS deploy TIMEOUT 120 SKIP_RETU
 # An installation (cmake --install, moved elsewhere) runs on its own files: design and a short
 # lockstep run over DDS (domain 140) from PREFIX/share/aftc, never from the source tree.
 add_test(NAME dds.bench_ping COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dds/test_bench_ping.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 141)
-set_tests_properties(dds.bench_ping PROPERTIES TIMEOUT 180)
+set_tests_properties(dds.bench_ping PROPERTIES LABELS multiprocess TIMEOUT 180)
 add_test(NAME deploy.install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy/test_install.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 140)
 set_tests_properties(deploy.install PROPERTIES LABELS deploy TIMEOUT 300)
 # cpack -G DEB: the package's files and Depends line; as root, apt-get install and remove of it.

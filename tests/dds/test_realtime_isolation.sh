@@ -26,10 +26,17 @@ WATCH_PID=$SUP_PID
 supervisor_bg "$WORK/supervisor.log" --gains "$WORK/gains.yaml" --wait 30 run "$WORK/stuck.yaml" --timing realtime --out "$WORK/run"
 RUN_PID=$SUP_PID
 wait $RUN_PID || { cat "$WORK/supervisor.log"; fail "the real-time run failed"; }
+# The release (the isolation is back to none from about 7.1 s): a line after the stuck one; a
+# line before the fault would not show it. The controller reports its last isolation after the
+# run, so watch (a table a second) shows it within a few seconds.
+released() {
+  sed -n '/isolation front none, rear stuck [-0-9]* N/,$p' "$WORK/watch.log" | grep -q "isolation front none, rear none"
+}
+for _ in $(seq 50); do released && break; sleep 0.1; done
 kill -TERM "$WATCH_PID"; wait "$WATCH_PID" || fail "watch did not stop cleanly on SIGTERM"
 grep -q "isolation front none, rear stuck [-0-9]* N" "$WORK/watch.log" \
   || fail "status never showed the rear actuator isolated as stuck: $(tail -n 20 "$WORK/watch.log")"
-grep -q "isolation front none, rear none" "$WORK/watch.log" || fail "status never showed the actuators without isolation"
+released || fail "status never showed the actuators without isolation after the stuck rear one: $(tail -n 20 "$WORK/watch.log")"
 /usr/bin/python3 - "$WORK/run/report.json" <<'PY' || exit 1
 import json, sys
 r = json.load(open(sys.argv[1])); c = r["cases"][0]

@@ -64,10 +64,10 @@ stray="$(grep -vE '^/usr/(bin/aftc-[a-z]+|share/aftc/.+|share/doc/aftc/.+)$' <<<
 echo "$(basename "$deb"): $(wc -l <<< "$files") files, Depends: $depends"
 
 if [ "$(id -u)" -ne 0 ] || ! command -v apt-get > /dev/null; then
-  echo "not root or no apt-get: apt-get install of the package not checked"; exit 0
+  echo "SKIP: not root or no apt-get: the package's apt-get install and remove are not checked"; exit 77
 fi
 if dpkg-query -W -f='${Status}' aftc 2> /dev/null | grep -q "install ok installed"; then
-  echo "aftc is installed on this machine already: apt-get install of the package not checked (left alone)"; exit 0
+  echo "SKIP: aftc is installed on this machine already (left alone): the package's apt-get install and remove are not checked"; exit 77
 fi
 remove() { DEBIAN_FRONTEND=noninteractive apt-get remove -y -q aftc > "$WORK/remove.log" 2>&1 || true; }
 trap remove EXIT
