@@ -4,10 +4,12 @@
 Runs aftc-sim (sampled, 1 kHz, seeded) for three fault kinds on two roads -- the paper's bump at
 45 km/h and class C at 20 km/h -- with four controllers: passive, Controller I, Controller II as
 in the paper (every fault compensated as additive) and Controller II reconfigured on the isolated
-fault kind, plus the fault-free Controller II as reference.
+fault kind, plus the fault-free Controller II as reference; for each variant of VARIANTS (the
+paper's and the comfort design, the hydraulic actuator's lag declared, the plant saturating at the
+actuator's force limit), each with gains designed by aftc-design for its vehicle file.
 
-  docs/fault_tolerance_table.py --sim build/components/sim/aftc-sim --gains gains.yaml \
-      [--out docs/fault_tolerance_table.md]
+  docs/fault_tolerance_table.py --sim build/components/sim/aftc-sim \
+      --design build/components/design/aftc-design [--out docs/fault_tolerance_table.md]
 """
 import argparse
 import datetime
@@ -35,6 +37,14 @@ FAULTS = {  # fault kind -> (unit, events)
     "stuck rear 1.6-8 s": ("newton", [{"t": 1.6, "actuator": "rear", "kind": "stuck"},
                                       {"t": 8.0, "actuator": "rear", "kind": "clear"}]),
 }
+CONFIG = os.path.join(HERE, "..", "deploy", "config")
+# (title, vehicle file, plant section of the scenario)
+VARIANTS = [
+    ("paper design, ideal actuator", "vehicle.yaml", None),
+    ("comfort design (iso_h2), ideal actuator", "vehicle-comfort.yaml", None),
+    ("paper design, hydraulic actuator (1/60 s lag declared: plant and observer)", "vehicle-hydraulic.yaml", None),
+    ("paper design, plant saturating at the 3000 N force limit", "vehicle.yaml", {"saturation": True}),
+]
 CASES = [
     {"name": "II_nofault", "controller": "II", "fault": False},
     {"name": "passive", "controller": "passive", "fault": True},
@@ -44,20 +54,28 @@ CASES = [
 ]
 
 
-def run(sim, gains, road, unit, events, work, isolation=None):
+def run(sim, gains, variant, road, unit, events, work, isolation=None):
+    _, vehicle, plant = variant
     scenario = {
-        "name": "table", "vehicle": os.path.abspath(os.path.join(HERE, "..", "deploy", "config", "vehicle.yaml")),
+        "name": "table", "vehicle": os.path.abspath(os.path.join(CONFIG, vehicle)),
         "duration_s": 10, "rate_hz": 1000, "seed": 17, "road": road,
         "fault": {"unit": unit, "events": events}, "cases": CASES,
     }
     if isolation:
         scenario["isolation"] = isolation
+    if plant:
+        scenario["plant"] = plant
     path = os.path.join(work, "table.yaml")
     with open(path, "w") as f:
         yaml.safe_dump(scenario, f, sort_keys=False)
     out = subprocess.run([sim, "--scenario", path, "--gains", gains, "--out", os.path.join(work, "run"), "--json"],
                          check=True, capture_output=True, text=True).stdout
     return {c["name"]: c for c in json.loads(out)["cases"]}
+
+
+def limited_text(case):
+    """Commands clipped to the actuator's limits, front / rear."""
+    return "%d / %d" % (case["limited_samples"]["front"], case["limited_samples"]["rear"])
 
 
 def isolation_text(case):
@@ -81,46 +99,56 @@ ALTERNATIVE = {"loss": ({"loss_response": "rescale"}, "II reconfigured, rescale 
                "stuck": ({"stuck_response": "takeover"}, "II reconfigured, single-actuator takeover")}
 
 
-def table(sim, gains):
-    lines = []
+def table(sim, gains, variant):
+    lines = ["\n## %s\n" % variant[0]]
     for road_name, road in ROADS.items():
         for fault_name, (unit, events) in FAULTS.items():
             kind = next((k for k in ALTERNATIVE if any(e["kind"] == k for e in events)), None)
             with tempfile.TemporaryDirectory() as work:
-                cases = run(sim, gains, road, unit, events, work)
+                cases = run(sim, gains, variant, road, unit, events, work)
                 if kind:
-                    cases["alternative"] = run(sim, gains, road, unit, events, work, ALTERNATIVE[kind][0])["II_reconfigured"]
+                    cases["alternative"] = run(sim, gains, variant, road, unit, events, work,
+                                               ALTERNATIVE[kind][0])["II_reconfigured"]
             ref = cases["II_nofault"]["rms"]
             lines.append("\n### %s, %s\n" % (road_name, fault_name))
-            lines.append("| controller | " + " | ".join(SIX) + " | u_r RMS / peak [N] | isolated (II reconfigured: acts on it) |")
-            lines.append("|---" * (len(SIX) + 3) + "|")
+            lines.append("| controller | " + " | ".join(SIX) +
+                         " | u_r RMS / peak [N] | limited f / r [samples] | isolated (II reconfigured: acts on it) |")
+            lines.append("|---" * (len(SIX) + 4) + "|")
             cells = ["%.4g" % ref[k] for k in SIX]
-            lines.append("| II fault-free | " + " | ".join(cells) + " | %.0f / %.0f | - |"
-                         % (ref["u_r"], cases["II_nofault"]["peak"]["u_r"]))
+            lines.append("| II fault-free | " + " | ".join(cells) + " | %.0f / %.0f | %s | - |"
+                         % (ref["u_r"], cases["II_nofault"]["peak"]["u_r"], limited_text(cases["II_nofault"])))
             rows = [("passive", "passive"), ("I", "I"), ("II_paper", "II (paper)"), ("II_reconfigured", "II reconfigured")]
             if kind:
                 rows.append(("alternative", ALTERNATIVE[kind][1]))
             for name, label in rows:
                 c = cases[name]
                 cells = ["%.4g (%+.1f %%)" % (c["rms"][k], 100 * (c["rms"][k] / ref[k] - 1)) for k in SIX]
-                lines.append("| %s | %s | %.0f / %.0f | %s |" % (label, " | ".join(cells), c["rms"]["u_r"],
-                                                                 c["peak"]["u_r"], isolation_text(c)))
+                lines.append("| %s | %s | %.0f / %.0f | %s | %s |" % (label, " | ".join(cells), c["rms"]["u_r"],
+                                                                      c["peak"]["u_r"], limited_text(c), isolation_text(c)))
     return "\n".join(lines)
 
 
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--sim", required=True)
-    p.add_argument("--gains", required=True)
+    p.add_argument("--design", required=True, help="aftc-design: the gains of each variant's vehicle file")
     p.add_argument("--out", default=os.path.join(HERE, "fault_tolerance_table.md"))
     p.add_argument("--results", default=os.path.join(HERE, "results.md"),
                    help="also replaces the table between the fault-table markers of this file")
     a = p.parse_args()
-    body = table(a.sim, a.gains)
+    parts = []
+    with tempfile.TemporaryDirectory() as work:
+        for variant in VARIANTS:
+            gains = os.path.join(work, variant[1] + ".gains.yaml")
+            if not os.path.exists(gains):
+                subprocess.run([a.design, "--config", os.path.join(CONFIG, variant[1]), "--out", gains],
+                               check=True, capture_output=True)
+            parts.append(table(a.sim, gains, variant))
+    body = "\n".join(parts)
     head = ("# Fault kind x controller\n\n"
             "Written by `docs/fault_tolerance_table.py` on %s, %s machine (2-core x86_64 Debian 12); "
-            "aftc-sim sampled at 1 kHz, seed 17, 10 s, paper design (deploy/config/vehicle.yaml); the "
-            "bump (100 mm x 5 m) is taken at 1.5 s. RMS of the six "
+            "aftc-sim sampled at 1 kHz, seed 17, 10 s, one section per design and actuator (the vehicle "
+            "files of deploy/config/); the bump (100 mm x 5 m) is taken at 1.5 s. RMS of the six "
             "indicators; in brackets the change against Controller II without fault. Isolation: the kind "
             "held longest per actuator, its estimate (median) and the delay from the fault's onset; the "
             "isolation runs in every case, only II reconfigured acts on it.\n"
