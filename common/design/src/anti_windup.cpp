@@ -56,10 +56,8 @@ AntiWindupGain design_anti_windup(const Controller& K, double max_speed_rad_s) {
     const double abscissa = poles.real().maxCoeff(), fastest = poles.cwiseAbs().maxCoeff();
     if (!(abscissa < 0) || !Lc.allFinite()) continue;
     if (found && fastest > cap) break;
-    if (!found || fastest <= cap) {
-      best = AntiWindupGain{Lc, fastest, abscissa, rho};
-      found = true;
-    }
+    best = AntiWindupGain{Lc, fastest, abscissa, rho};
+    found = true;
   }
   if (!found) throw DesignError("anti-windup: no conditioning gain makes Ac - Lc Cc stable (SLICOT SB02MD)");
   return best;

@@ -46,8 +46,6 @@ class ObserverCore {
   /// Current estimate f_hat_k (before step k).
   std::array<double, kFaults> f_hat() const noexcept;
   double sample_time_s() const noexcept { return T_; }
-  /// The observer runs behind the actuator's lag model (gains with an actuator time constant).
-  bool models_actuator() const noexcept { return has_actuator_; }
 
  private:
   Eigen::Matrix<double, kAugmentedStates, kAugmentedStates> Ad_;
