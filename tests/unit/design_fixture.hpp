@@ -29,6 +29,16 @@ inline const DesignResult& paper_design() {
   return d;
 }
 
+/// The paper's design of the same vehicle behind hydraulic actuators (a 1/60 s lag).
+inline const DesignResult& lagged_paper_design() {
+  static const DesignResult d = [] {
+    VehicleConfig c;
+    c.actuator.time_constant_s = 1.0 / 60;
+    return design(c);
+  }();
+  return d;
+}
+
 /// The ISO comfort design (design.controller.method iso_h2) of the same vehicle.
 inline const DesignResult& comfort_design() {
   static const DesignResult d = [] {

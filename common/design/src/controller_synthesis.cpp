@@ -72,7 +72,34 @@ GeneralizedPlant build_paper_generalized_plant(const HalfCarModel& model, const 
   P.C.block(nz, 0, ny, nx) = model.C1;
   P.D.block(nz, nw, ny, nv) = cfg.eps_reg * Matrix::Identity(ny, nv);
   P.check_dimensions("generalized plant");
-  return gp;
+  return with_actuator_lag(gp, model.actuator_time_constant_s);
+}
+
+GeneralizedPlant with_actuator_lag(const GeneralizedPlant& gp, double tau_s) {
+  if (!(tau_s > 0)) return gp;
+  const StateSpace& P = gp.P;
+  const Eigen::Index n = P.states(), nu = gp.control_inputs, na = n + nu, p = P.outputs();
+  const Eigen::Index m1 = gp.disturbance_inputs + gp.noise_inputs, iu = m1;
+  GeneralizedPlant a = gp;
+  StateSpace& Q = a.P;
+  Q.A = Matrix::Zero(na, na);
+  Q.A.topLeftCorner(n, n) = P.A;
+  Q.A.topRightCorner(n, nu) = P.B.middleCols(iu, nu);
+  Q.A.bottomRightCorner(nu, nu) = -Matrix::Identity(nu, nu) / tau_s;
+  Q.B = Matrix::Zero(na, P.inputs());
+  Q.B.topLeftCorner(n, m1) = P.B.leftCols(m1);
+  Q.B.block(n, iu, nu, nu) = Matrix::Identity(nu, nu) / tau_s;
+  Q.C = Matrix::Zero(p, na);
+  Q.C.leftCols(n) = P.C;
+  Q.D = P.D;
+  for (Eigen::Index r = 0; r < p; ++r) {
+    const bool effort_penalty = r < gp.performance_outputs && P.C.row(r).isZero(0.0);
+    if (effort_penalty) continue;
+    Q.C.block(r, n, 1, nu) = P.D.block(r, iu, 1, nu);
+    Q.D.block(r, iu, 1, nu).setZero();
+  }
+  Q.check_dimensions("generalized plant with actuator lag");
+  return a;
 }
 
 StateSpace close_loop(const GeneralizedPlant& gp, const Controller& K) {

@@ -27,11 +27,13 @@ Matrix fault_gain(const DesignConfig& d) {
   return d.fault_gain_n * Matrix::Identity(kInputs, kFaults);
 }
 
-/// Closed loop of the physical plant (8 states) with Controller I (u = K y, positive feedback).
+/// Closed loop of the physical plant (8 states, and the actuator's 2 with a lag) with
+/// Controller I (u = K y, positive feedback).
 Matrix plant_controller_loop(const HalfCarModel& m, const Controller& K) {
-  const Eigen::Index n = m.A.rows(), nk = K.Ac.rows();
+  const StateSpace p = vehicle_with_actuator(m);
+  const Eigen::Index n = p.A.rows(), nk = K.Ac.rows();
   Matrix A(n + nk, n + nk);
-  A << m.A + m.B * K.Dc * m.C1, m.B * K.Cc, K.Bc * m.C1, K.Ac;
+  A << p.A + p.B * K.Dc * p.C, p.B * K.Cc, K.Bc * p.C, K.Ac;
   return A;
 }
 }  // namespace
@@ -48,7 +50,7 @@ DesignResult design(const VehicleConfig& config) {
   DesignResult r;
   r.config = config;
   r.M = fault_gain(config.design);
-  const HalfCarModel model = build_halfcar_model(config.vehicle);
+  const HalfCarModel model = build_halfcar_model(config);
   const AugmentedFaultModel aug = build_augmented_fault_model(model, r.M);
 
   ControllerDesignConfig& kc = r.config.design.controller;
@@ -93,14 +95,12 @@ SampledFigures sampled_figures(const DesignResult& d, double rate_hz) {
     throw std::invalid_argument("sampled_figures: rate must be finite and > 0 Hz");
   }
   const double T = 1.0 / rate_hz;
-  const HalfCarModel model = build_halfcar_model(d.config.vehicle);
-  const DiscreteStateSpace plant = discretize_zoh(StateSpace{model.A, model.B, model.C1,
-                                                             Matrix::Zero(kMeasurements, kInputs)}, T);
+  const DiscreteStateSpace plant = discretize_zoh(vehicle_with_actuator(build_halfcar_model(d.config)), T);
   const DiscreteStateSpace k = sampled_controller(d, rate_hz);
-  const Eigen::Index n = model.A.rows(), nk = d.K.Ac.rows();
-  // x[k+1] = Ap x + Bp (Cc xc + Dc C1 x),  xc[k+1] = Ak xc + Bk C1 x
+  const Eigen::Index n = plant.Ad.rows(), nk = d.K.Ac.rows();
+  // x[k+1] = Ap x + Bp (Cc xc + Dc Cp x),  xc[k+1] = Ak xc + Bk Cp x (x with the actuator's states)
   Matrix loop(n + nk, n + nk);
-  loop << plant.Ad + plant.Bd * k.D * model.C1, plant.Bd * k.C, k.Bd * model.C1, k.Ad;
+  loop << plant.Ad + plant.Bd * k.D * plant.C, plant.Bd * k.C, k.Bd * plant.C, k.Ad;
   const DiscreteStateSpace obs = sampled_observer(d, rate_hz);
   SampledFigures f;
   f.rate_hz = rate_hz;
@@ -188,7 +188,7 @@ void verify_user_controller(DesignResult& r, const HalfCarModel& model) {
 }  // namespace
 
 void verify_design(DesignResult& r) {
-  const HalfCarModel model = build_halfcar_model(r.config.vehicle);
+  const HalfCarModel model = build_halfcar_model(r.config);
   const AugmentedFaultModel aug = build_augmented_fault_model(model, r.M);
   const ControllerDesignConfig& kc = r.config.design.controller;
   if (kc.method == ControllerMethod::User) {

@@ -283,7 +283,8 @@ void write_gains_file(const DesignResult& design, const std::string& path, doubl
 }
 
 namespace {
-/// The optional `single_actuator` section: front and/or rear, each 12 states, 5 inputs, 1 output.
+/// The optional `single_actuator` section: front and/or rear, each 12 states (14 behind an
+/// actuator lag), 5 inputs, 1 output.
 void read_single_actuator(const YamlMap& root, DesignResult& d) {
   if (!root.has("single_actuator")) return;
   const YamlMap s = root.map("single_actuator");
@@ -294,7 +295,7 @@ void read_single_actuator(const YamlMap& root, DesignResult& d) {
     const YamlMap k = s.map(name);
     k.read("gamma", d.single_actuator_gamma[i], [](double g) { return g > 0; }, "must be > 0");
     k.read("norm_verified", d.single_actuator_norm[i]);
-    constexpr int order = kStates + 4;
+    const int order = kStates + 4 + (d.config.actuator.time_constant_s > 0 ? kInputs : 0);
     d.single_actuator[i].Ac = read_matrix(k, "Ac", order, order);
     d.single_actuator[i].Bc = read_matrix(k, "Bc", order, kMeasurements + 1);
     d.single_actuator[i].Cc = read_matrix(k, "Cc", 1, order);

@@ -128,7 +128,7 @@ void set_controller(DesignResult& r, const UserController& u, const UserFiles& f
 
 /// Stability of both loops, continuous and sampled at rate_hz, refused with the figures.
 void check_stability(const DesignResult& r, const UserFiles& files, double rate_hz) {
-  const HalfCarModel model = build_halfcar_model(r.config.vehicle);
+  const HalfCarModel model = build_halfcar_model(r.config);
   const PoleSummary loop = vehicle_controller_loop_poles(model, r.K);
   const SampledFigures s = sampled_figures(r, rate_hz);
   const std::string figures = "(continuous: max Re(eig) = " + number(loop.max_real) + " rad/s; sampled at " +

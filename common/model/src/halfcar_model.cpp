@@ -107,6 +107,29 @@ StateSpace observer_state_space(const AugmentedFaultModel& aug, const Matrix& L)
   return o;
 }
 
+HalfCarModel build_halfcar_model(const VehicleConfig& c) {
+  HalfCarModel m = build_halfcar_model(c.vehicle);
+  m.actuator_time_constant_s = c.actuator.time_constant_s;
+  return m;
+}
+
+StateSpace vehicle_with_actuator(const HalfCarModel& model) {
+  const double tau = model.actuator_time_constant_s;
+  if (!(tau > 0)) return StateSpace{model.A, model.B, model.C1, Matrix::Zero(kMeasurements, kInputs)};
+  constexpr int n = kStates + kInputs;
+  StateSpace s;
+  s.A = Matrix::Zero(n, n);
+  s.A.topLeftCorner(kStates, kStates) = model.A;
+  s.A.topRightCorner(kStates, kInputs) = model.B;
+  s.A.bottomRightCorner(kInputs, kInputs) = -Matrix::Identity(kInputs, kInputs) / tau;
+  s.B = Matrix::Zero(n, kInputs);
+  s.B.bottomRows(kInputs) = Matrix::Identity(kInputs, kInputs) / tau;
+  s.C = Matrix::Zero(kMeasurements, n);
+  s.C.leftCols(kStates) = model.C1;
+  s.D = Matrix::Zero(kMeasurements, kInputs);
+  return s;
+}
+
 StateSpace observer_state_space_with_actuator(const AugmentedFaultModel& aug, const Matrix& L, double tau_s) {
   if (!(tau_s > 0)) return observer_state_space(aug, L);
   const StateSpace o = observer_state_space(aug, L);

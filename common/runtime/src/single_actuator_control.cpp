@@ -1,6 +1,7 @@
 #include "aftc/runtime/single_actuator_control.hpp"
 
 #include <stdexcept>
+#include <string>
 
 #include "aftc/model/sampled_gains.hpp"
 
@@ -8,18 +9,22 @@ namespace aftc {
 
 SingleActuatorControl::SingleActuatorControl(const LoopGains& gains, double rate_hz) {
   for (int i = 0; i < 2; ++i) {
-    x_[i].setZero();
-    x_next_[i].setZero();
-    Ad_[i].setZero();
-    Bd_[i].setZero();
-    C_[i].setZero();
+    x_[i].setZero(0);
+    x_next_[i].setZero(0);
+    Ad_[i].setZero(0, 0);
+    Bd_[i].setZero(0, kIn);
+    C_[i].setZero(1, 0);
     D_[i].setZero();
     fault_unit_n_[i] = gains.M.rows() == 2 ? gains.M(i, i) : 1.0;
     if (!gains.has_single_actuator(i)) continue;
     const Controller& K = gains.single_actuator[i];
-    if (K.Ac.rows() != kOrder || K.Bc.cols() != kIn || K.Cc.rows() != 1 || K.Dc.cols() != kIn) {
-      throw std::invalid_argument("single-actuator controller: must have 12 states, 5 inputs and 1 output");
+    const Eigen::Index n = K.Ac.rows();
+    if ((n != kOrder && n != kMaxOrder) || K.Bc.cols() != kIn || K.Cc.rows() != 1 || K.Dc.cols() != kIn) {
+      throw std::invalid_argument("single-actuator controller: must have 12 states (14 behind an actuator lag), "
+                                  "5 inputs and 1 output, not " + std::to_string(n) + " states");
     }
+    x_[i].setZero(n);
+    x_next_[i].setZero(n);
     const DiscreteStateSpace d = sampled_controller(K, rate_hz);
     Ad_[i] = d.Ad;
     Bd_[i] = d.Bd;

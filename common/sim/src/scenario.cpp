@@ -14,6 +14,13 @@ namespace aftc {
 
 const char* to_string(TimeMode m) { return m == TimeMode::Sampled ? "sampled" : "continuous"; }
 
+void take_vehicle_actuator(const ActuatorParams& actuator, PlantConfig& c) {
+  c.actuator_lag = actuator.time_constant_s > 0;
+  if (c.actuator_lag) c.actuator_time_constant_s = actuator.time_constant_s;
+  c.force_limit_n = actuator.force_limit_n;
+  c.actuator_rate_limit_n_per_s = c.actuator_lag ? actuator.rate_limit_n_per_s : 0.0;
+}
+
 namespace {
 
 std::string resolve(const std::string& scenario_path, const std::string& relative) {
@@ -100,10 +107,7 @@ void read_faults(const YamlMap& f, Scenario& s) {
 /// The plant section, over the vehicle's actuator: lag, time constant, force and rate limit come
 /// from the vehicle file's actuator section unless the plant section sets them (a mismatch study).
 void read_plant(const YamlMap& p, const ActuatorParams& actuator, PlantConfig& c) {
-  c.actuator_lag = actuator.time_constant_s > 0;
-  if (c.actuator_lag) c.actuator_time_constant_s = actuator.time_constant_s;
-  c.force_limit_n = actuator.force_limit_n;
-  c.actuator_rate_limit_n_per_s = c.actuator_lag ? actuator.rate_limit_n_per_s : 0.0;
+  take_vehicle_actuator(actuator, c);
   p.reject_unknown({"integrator", "rtol", "atol", "saturation", "force_limit_n", "actuator_lag", "actuator_time_constant_s",
                     "actuator_rate_limit_n_per_s", "tyre_liftoff", "sensor_noise", "sensor_noise_std", "sensor_noise_seed", "max_steps"});
   std::string integrator = to_string(c.integrator);

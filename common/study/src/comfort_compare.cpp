@@ -45,6 +45,7 @@ CompareRow evaluate_design(const CompareDesign& d, const CompareCase& c, const D
   s.duration_s = c.duration_s;
   s.road = c.road;
   s.road.wheelbase_m = design.config.vehicle.a + design.config.vehicle.b;
+  take_vehicle_actuator(design.config.actuator, s.plant);
   SimCase sc;
   sc.name = d.name;
   sc.controller = d.design ? ControllerType::I : ControllerType::Passive;
@@ -80,7 +81,8 @@ CompareRow evaluate_design(const CompareDesign& d, const CompareCase& c, const D
   row.defl_peak_vs_rattle = std::max(row.defl_peak[0], row.defl_peak[1]) / rattle_space_m;
   if (c.road.type == "random") {
     const StationaryFigures f =
-        stationary_figures(build_halfcar_model(design.config.vehicle), d.design ? &d.design->K : nullptr, random_road_spectrum(s.road));
+        stationary_figures(build_halfcar_model(design.config.vehicle), d.design ? &d.design->K : nullptr,
+                           random_road_spectrum(s.road), s.plant.actuator_lag ? s.plant.actuator_time_constant_s : 0.0);
     row.exact_wk_rms = f.wk_rms;
     row.exact_zs_ddot_rms = f.zs_ddot_rms;
     for (int k = 0; k < 2; ++k) {
@@ -97,21 +99,9 @@ namespace {
 /// discretized controller; 0 for the passive car's plant alone.
 double sampled_radius(const HalfCarModel& m, const Controller* K, double tau) {
   const double rate_hz = 1000.0, T = 1.0 / rate_hz;
-  const int na = tau > 0 ? kInputs : 0;
-  StateSpace plant;  // states [x, F], input u_cmd, output y
-  plant.A = Matrix::Zero(kStates + na, kStates + na);
-  plant.A.topLeftCorner(kStates, kStates) = m.A;
-  plant.B = Matrix::Zero(kStates + na, kInputs);
-  if (na) {
-    plant.A.block(0, kStates, kStates, na) = m.B;
-    plant.A.bottomRightCorner(na, na) = -Matrix::Identity(na, na) / tau;
-    plant.B.bottomRows(na) = Matrix::Identity(na, na) / tau;
-  } else {
-    plant.B.topRows(kStates) = m.B;
-  }
-  plant.C = Matrix::Zero(kMeasurements, kStates + na);
-  plant.C.leftCols(kStates) = m.C1;
-  plant.D = Matrix::Zero(kMeasurements, kInputs);
+  HalfCarModel behind_lag = m;
+  behind_lag.actuator_time_constant_s = tau;
+  const StateSpace plant = vehicle_with_actuator(behind_lag);  // states [x, F], input u_cmd, output y
   const DiscreteStateSpace p = discretize_zoh(plant, T);
   if (!K) return eigenvalues(p.Ad).cwiseAbs().maxCoeff();
   const DiscreteStateSpace k = sampled_controller(*K, rate_hz);
@@ -133,8 +123,9 @@ std::vector<RobustnessRow> robustness(const CompareDesign& d, const VehicleParam
     double ms_factor, tau;
   };
   std::vector<RobustnessRow> rows;
-  for (const Condition& cond : {Condition{"nominal", 1.0, 0.0}, Condition{"actuator_lag_10ms", 1.0, 0.01},
-                                Condition{"body_mass_plus_20pct", 1.2, 0.0}}) {
+  const double tau = d.design ? d.design->config.actuator.time_constant_s : 0.0;  // the design's actuator
+  for (const Condition& cond : {Condition{"nominal", 1.0, tau}, Condition{"actuator_lag_10ms", 1.0, tau + 0.01},
+                                Condition{"body_mass_plus_20pct", 1.2, tau}}) {
     VehicleParams p = vehicle;
     p.ms *= cond.ms_factor;
     const HalfCarModel m = build_halfcar_model(p);
@@ -167,7 +158,9 @@ std::vector<std::vector<double>> body_acceleration_response(const std::vector<Co
   for (const CompareDesign& d : designs) {
     std::vector<double> g;
     g.reserve(frequencies_hz.size());
-    for (double f : frequencies_hz) g.push_back(body_acceleration_gain(m, d.design ? &d.design->K : nullptr, f));
+    HalfCarModel behind_lag = m;  // the actuator the design assumes
+    behind_lag.actuator_time_constant_s = d.design ? d.design->config.actuator.time_constant_s : 0.0;
+    for (double f : frequencies_hz) g.push_back(body_acceleration_gain(behind_lag, d.design ? &d.design->K : nullptr, f));
     out.push_back(std::move(g));
   }
   return out;

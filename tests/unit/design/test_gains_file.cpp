@@ -63,22 +63,49 @@ TEST(GainsFile, RefusesOtherVehicle) {
 }
 
 TEST(GainsFile, KeepsTheActuatorAndRefusesAnother) {
-  DesignResult lagged = paper_design();
-  lagged.config.actuator.time_constant_s = 0.0167;
-  lagged.config.actuator.rate_limit_n_per_s = 2e5;
+  DesignResult limited = paper_design();
+  limited.config.actuator.rate_limit_n_per_s = 2e5;  // not part of the linear design
   const std::string path = temp("gains_actuator.yaml");
+  write_gains_file(limited, path);
+  VehicleConfig expected;
+  expected.actuator = limited.config.actuator;
+  const DesignResult r = load_gains_for(path, expected);
+  EXPECT_EQ(r.config.actuator, limited.config.actuator);
+  EXPECT_EQ(r.K_conditioning, paper_design().K_conditioning);  // made again from Controller I
+  try {
+    load_gains_for(path, VehicleConfig{});  // no rate limit
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.field(), "actuator.rate_limit_n_per_s");
+  }
+}
+
+TEST(GainsFile, DesignBehindALagRoundTripsAndIsRefusedForAnother) {
+  const DesignResult& lagged = test::lagged_paper_design();
+  const std::string path = temp("gains_lagged.yaml");
   write_gains_file(lagged, path);
   VehicleConfig expected;
   expected.actuator = lagged.config.actuator;
   const DesignResult r = load_gains_for(path, expected);
-  EXPECT_EQ(r.config.actuator, lagged.config.actuator);
-  EXPECT_EQ(r.K_conditioning, paper_design().K_conditioning);  // made again from Controller I
+  EXPECT_EQ(r.K.Ac, lagged.K.Ac);
+  EXPECT_EQ(r.single_actuator[1].Ac.rows(), kStates + 6);
+  EXPECT_EQ(r.single_actuator[1].Ac, lagged.single_actuator[1].Ac);
   try {
     load_gains_for(path, VehicleConfig{});  // the ideal actuator
     FAIL();
   } catch (const ConfigError& e) {
     EXPECT_EQ(e.field(), "actuator.time_constant_s");
   }
+  // A lagged design's file that claims the ideal actuator: its single-actuator controllers have
+  // the wrong order, and Controller I fails verification on the ideal plant.
+  std::string text = slurp(path);
+  const std::string key = "time_constant_s: ";
+  const auto at = text.find(key);
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at + key.size(), text.find('\n', at) - at - key.size(), "0");
+  const std::string forged = temp("gains_lagged_forged.yaml");
+  std::ofstream(forged) << text;
+  EXPECT_THROW(load_gains_for(forged, VehicleConfig{}), ConfigError);
 }
 
 TEST(GainsFile, RefusesWrongDimensionsAndBadNumbers) {

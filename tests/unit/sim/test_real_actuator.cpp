@@ -55,15 +55,17 @@ double max_abs_f_hat(const CaseResult& r) {
 }  // namespace
 
 TEST(RealActuator, ADeclaredLagIsNotReadAsAFault) {
-  const Scenario s = lagged_random(0.0167);
+  const Scenario s = lagged_random(1.0 / 60);
   const SimCase healthy{"II_free", ControllerType::II, false, CompensationMode::Auto};
   // The lag in the plant only (the design's actuator ideal): the estimate reads it as a fault.
   const CaseResult mismatch = run_case(s, paper_design(), healthy);
   ASSERT_EQ(mismatch.status, 0);
   const double misread = max_abs_f_hat(mismatch);
   EXPECT_GT(misread, 0.5 * s.diagnosis.on_threshold);
-  // Declared in the design: the observer runs behind the actuator's model.
-  const DesignResult lagged = with_actuator(paper_design(), 0.0167);
+  // Declared in the design: Controller I is designed behind the lag, and the observer runs behind
+  // the actuator's model.
+  const DesignResult& lagged = test::lagged_paper_design();
+  ASSERT_EQ(lagged.K.Ac.rows(), kStates + 6);
   for (TimeMode mode : {TimeMode::Sampled, TimeMode::Continuous}) {
     Scenario m = s;
     m.time_mode = mode;

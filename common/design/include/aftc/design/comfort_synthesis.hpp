@@ -2,7 +2,7 @@
 // (ISO 2631-1 Wk on zs'', pitch, deflection, tyre load and force penalties, the ISO 8608 road as
 // integrated white noise, realistic sensor noise), by H2 (LQG, SLICOT SB10HD) or H-infinity
 // (SB10FD in the verified bisection of controller_synthesis.hpp). The controller has the same
-// 12 states, inputs y and outputs u as the paper's Controller I: run-time components take it
+// 12 states (14 behind an actuator lag), inputs y and outputs u as the paper's Controller I: run-time components take it
 // from a gains file unchanged. Also the exact stationary random-road figures of a loop
 // (covariance from a Lyapunov equation, SLICOT SB03MD).
 #pragma once
@@ -58,7 +58,8 @@ double iso8608_velocity_intensity(double gq_m3, double speed_m_s);
 ///            v (4): sensor noise n_i/sqrt(2) v_i (one-sided density n_i);  u (2)]
 ///   outputs [z (8) = (W zs'', pitch_arm phi'') / comfort_ref, defl / deflection_ref,
 ///            tyre load / tyre_load_ref, u / force_ref;  y (4) = C1 xr + noise]
-/// States [xr (8), W = wk_design_weight (2), loads (2)]: 12, so the controller has 12 states.
+/// States [xr (8), W = wk_design_weight (2), loads (2)]: 12, so the controller has 12 states;
+/// behind the model's actuator lag (with_actuator_lag) 14.
 /// D11 = 0, D12 and D21 of full rank (the H2 and H-infinity problems are regular). Throws
 /// DesignError if the model is inconsistent (build_relative_model).
 GeneralizedPlant build_iso_generalized_plant(const HalfCarModel& model, const IsoDesignConfig& cfg);
@@ -158,8 +159,8 @@ StationaryFigures stationary_figures(const HalfCarModel& model, const Controller
                                      double actuator_tau_s = 0.0);
 
 /// |zs''/zr| [1/s^2] at frequency f [Hz] with the same road height on both wheels (no delay),
-/// controller K (nullptr: passive): |G(j 2 pi f)| of the plant-controller loop, G(s) = C (sI - A)^-1 B
-/// + D, by an LU solve (no Lyapunov equation, no covariance).
+/// controller K (nullptr: passive) behind the model's actuator lag (actuator_time_constant_s):
+/// |G(j 2 pi f)| of the plant-controller loop, G(s) = C (sI - A)^-1 B + D, by an LU solve (no Lyapunov equation, no covariance).
 /// Preconditions: K (if given) with 4 inputs and 2 outputs (not checked); frequency_hz finite and
 /// >= 0. Stability is not checked: an unstable loop gives its transfer function's value, which
 /// is no steady-state gain. Throws nothing.

@@ -13,7 +13,8 @@ namespace aftc {
 /// Generalised plant P for SB10FD, partitioned as
 ///   inputs  [w_n (4): Sw^-1-scaled (zrf, zrr, f~f, f~r);  v (4): fictitious sensor noise;  u (2)]
 ///   outputs [z~ (6) = Sz Wz z;  y (4) = C1 x + eps_reg v]
-/// with states [x (8), W1 states (2), W2 states (2)]: 12 states.
+/// with states [x (8), W1 states (2), W2 states (2)]: 12 states; with model.actuator_time_constant_s
+/// > 0 the plant is taken behind that lag (with_actuator_lag): 14 states, u the commanded force.
 ///   W1 = (s^2 + 314.2 s + 987)/(s^2 + 43.98 s + 987)      on zs''
 ///   W2 = (s^2 + 50.27 s + 25.72)/(s^2 + 7.037 s + 25.72)  on phi''
 struct GeneralizedPlant {
@@ -35,6 +36,13 @@ struct GeneralizedPlant {
 /// (StateSpace::check_dimensions).
 GeneralizedPlant build_paper_generalized_plant(const HalfCarModel& model, const Matrix& M,
                                                const ControllerDesignConfig& cfg);
+
+/// gp behind a first-order lag on each control input (the actuator the design assumes):
+///   F' = (u - F)/tau, appended as states after gp's; every output that gp fed from u is fed from
+///   F, except the performance rows independent of gp's state (C row zero: the force penalties,
+///   u or u plus an input disturbance), which keep weighting the command u, so D12 keeps its rank.
+/// tau_s <= 0 returns gp unchanged. Preconditions: D22 = 0 (not checked). Throws nothing.
+GeneralizedPlant with_actuator_lag(const GeneralizedPlant& gp, double tau_s);
 
 /// Lower LFT F_l(P, K) of the generalised plant with the controller (positive feedback u = K y,
 /// D22 = 0), inputs [w_n, v], outputs z~:

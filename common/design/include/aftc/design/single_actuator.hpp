@@ -28,13 +28,13 @@ GeneralizedPlant build_single_actuator_plant(const HalfCarModel& model, const Ma
 
 /// min gamma s.t. F_l(P_i, K_i) is internally stable and ||F_l(P_i, K_i)||_inf < gamma for
 /// P_i = build_single_actuator_plant(..., i), by the verified bisection of
-/// synthesize_hinf_controller (same gamma_backoff and bisection_rel_tol). K_i has 12 states,
-/// inputs [y (4); f~_j (fault units)] and one output, u_i [N].
+/// synthesize_hinf_controller (same gamma_backoff and bisection_rel_tol). K_i has 12 states (14
+/// behind an actuator lag), inputs [y (4); f~_j (fault units)] and one output, u_i [N].
 /// Throws DesignError as synthesize_hinf_controller, std::invalid_argument as above.
 HinfResult synthesize_single_actuator_controller(const HalfCarModel& model, const Matrix& M,
                                                  const ControllerDesignConfig& cfg, int working);
 
-/// Re-verifies a stored single-actuator controller: dimensions (12 states, 5 inputs, 1 output),
+/// Re-verifies a stored single-actuator controller: dimensions (12 or 14 states as P_i, 5 inputs, 1 output),
 /// F_l(P_i, K) stable and its AB13DD norm <= gamma (1e-9 relative), cross-checked by a
 /// frequency sweep. Returns the verified norm. Throws DesignError naming what failed.
 double verify_single_actuator_controller(const HalfCarModel& model, const Matrix& M,

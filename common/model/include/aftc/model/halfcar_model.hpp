@@ -33,10 +33,23 @@ struct HalfCarModel {
   /// Tyre dynamic loads F_t = Ct x + Dt d = [ktf (zuf - zrf), ktr (zur - zrr)]  [N].
   Matrix Ct;  // 2x8
   Matrix Dt;  // 2x2
+  /// The actuator lag the design assumes, F' = (u - F)/tau [s] (0 = ideal, F = u). The matrices
+  /// above are the vehicle's alone (u is the applied force); vehicle_with_actuator and the
+  /// design's generalised plants append one force state per actuator when it is > 0.
+  double actuator_time_constant_s = 0;
 };
 
-/// Builds the half-car matrices from validated parameters.
+/// Builds the half-car matrices from validated parameters (ideal actuator).
 HalfCarModel build_halfcar_model(const VehicleParams& p);
+
+/// The half-car with the actuator lag the design assumes (VehicleConfig::actuator's time
+/// constant; the force and rate limits are not part of the linear model).
+HalfCarModel build_halfcar_model(const VehicleConfig& c);
+
+/// The vehicle seen from the controller: input the commanded force u, output y = C1 x.
+///   tau = 0: x' = A x + B u.   tau > 0: states [x; F], x' = A x + B F, F' = (u - F)/tau.
+/// Road inputs are left out. Throws nothing.
+StateSpace vehicle_with_actuator(const HalfCarModel& model);
 
 /// Augmented fault model (eq. 9) for a two-component actuator offset f = xf with xf' = delta and
 /// fault gain M (Bf = B M, D2f = D2 M):

@@ -18,7 +18,7 @@ namespace aftc {
 class SingleActuatorControl {
  public:
   /// Throws std::invalid_argument for a bad rate or a controller of other dimensions than
-  /// 12 states, 5 inputs, 1 output.
+  /// 12 states (14 when designed behind an actuator lag), 5 inputs, 1 output.
   SingleActuatorControl(const LoopGains& gains, double rate_hz);
   void reset() noexcept;
   bool available(int i) const noexcept { return available_[i]; }
@@ -28,14 +28,20 @@ class SingleActuatorControl {
             std::array<double, 2>& u) noexcept;
 
  private:
-  static constexpr int kOrder = kStates + 4;
+  static constexpr int kOrder = kStates + 4;              // the paper's weighting: W1, W2
+  static constexpr int kMaxOrder = kOrder + kInputs;     // and the actuator lag's states
   static constexpr int kIn = kMeasurements + 1;
+  // Sized at construction within fixed storage: step() does not allocate.
+  using StateMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxOrder, kMaxOrder>;
+  using InputMatrix = Eigen::Matrix<double, Eigen::Dynamic, kIn, 0, kMaxOrder, kIn>;
+  using OutputRow = Eigen::Matrix<double, 1, Eigen::Dynamic, Eigen::RowMajor, 1, kMaxOrder>;
+  using StateVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxOrder, 1>;
   std::array<bool, 2> available_{false, false};
-  std::array<Eigen::Matrix<double, kOrder, kOrder>, 2> Ad_;
-  std::array<Eigen::Matrix<double, kOrder, kIn>, 2> Bd_;
-  std::array<Eigen::Matrix<double, 1, kOrder>, 2> C_;
+  std::array<StateMatrix, 2> Ad_;
+  std::array<InputMatrix, 2> Bd_;
+  std::array<OutputRow, 2> C_;
   std::array<Eigen::Matrix<double, 1, kIn>, 2> D_;
-  std::array<Eigen::Matrix<double, kOrder, 1>, 2> x_, x_next_;
+  std::array<StateVector, 2> x_, x_next_;
   std::array<double, 2> fault_unit_n_{1, 1};  // M_jj
 };
 

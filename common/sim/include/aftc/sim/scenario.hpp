@@ -61,6 +61,10 @@ struct Scenario {
   SweepConfig sweep;  ///< section sweep: (empty: a single run)
 };
 
+/// The plant's actuator set to the vehicle's: lag and time constant, force limit, and the rate
+/// limit (which acts on the lag: none without one). A scenario's plant section may then differ.
+void take_vehicle_actuator(const ActuatorParams& actuator, PlantConfig& plant);
+
 /// Loads and validates a scenario. Relative paths inside (vehicle config, road csv) are relative
 /// to the scenario file. Throws ConfigError.
 Scenario load_scenario(const std::string& path);

@@ -65,7 +65,8 @@ struct RobustnessRow {
   double wk_change = 0;  ///< wk_rms / passive_wk_rms - 1
   double tyre_change = 0, defl_change = 0;  ///< worst of front/rear, relative to passive
 };
-/// Conditions: nominal; first-order actuator lag of 10 ms; sprung mass +20% (ms only, Iy kept).
+/// Conditions: nominal (the actuator the design assumes); its first-order lag 10 ms longer;
+/// sprung mass +20% (ms only, Iy kept).
 std::vector<RobustnessRow> robustness(const CompareDesign& d, const VehicleParams& vehicle, double speed_m_s);
 
 /// |zs''/zr| [1/s^2] of every design at `frequencies_hz` (same road on both wheels); one vector
