@@ -35,7 +35,7 @@ aftc_area(design
 target_include_directories(aftc_design PRIVATE ${DSDP_INCLUDE_DIR})
 aftc_area(runtime
   SOURCES runtime/src/ode_integrator.cpp runtime/src/exact_integrator.cpp runtime/src/plant_core.cpp runtime/src/observer_core.cpp
-          runtime/src/controller_core.cpp runtime/src/fault_isolation.cpp runtime/src/single_actuator_control.cpp runtime/src/road.cpp runtime/src/fault_schedule.cpp
+          runtime/src/controller_core.cpp runtime/src/isolation_pipeline.cpp runtime/src/fault_isolation.cpp runtime/src/single_actuator_control.cpp runtime/src/road.cpp runtime/src/fault_schedule.cpp
   PUBLIC aftc_model
   PRIVATE SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunlinsoldense_shared SUNDIALS::sunmatrixdense_shared)
 aftc_area(sim

@@ -167,8 +167,7 @@ void Reconfiguration::law(int i, double compensation_weight, double& k, double& 
 
 ControllerCore::ControllerCore(const LoopGains& design, double rate_hz, const DiagnosisConfig& diagnosis,
                                ControllerType type, CompensationMode mode, const IsolationConfig& isolation)
-    : switch_(diagnosis, rate_hz, type, mode), isolator_(isolation, rate_hz), reconfiguration_(isolation, rate_hz),
-      command_response_(design, rate_hz), nominal_response_(design, rate_hz), single_(design, rate_hz),
+    : switch_(diagnosis, rate_hz, type, mode), isolation_(design, isolation, rate_hz), single_(design, rate_hz),
       reconfigure_(isolation.enabled) {
   const bool takeover = isolation.enabled && isolation.stuck_response == StuckResponse::Takeover;
   if (takeover && !(single_.available(0) && single_.available(1))) {
@@ -176,7 +175,7 @@ ControllerCore::ControllerCore(const LoopGains& design, double rate_hz, const Di
         "isolation.stuck_response takeover needs the single-actuator controllers in the gains (aftc-design writes "
         "them for its own designs; a gains file without the single_actuator section has none)");
   }
-  for (int i = 0; i < kInputs; ++i) reconfiguration_.enable_takeover(i, takeover);
+  for (int i = 0; i < kInputs; ++i) isolation_.enable_takeover(i, takeover);
   if (!(rate_hz > 0) || !std::isfinite(rate_hz)) throw std::invalid_argument("controller: rate must be > 0 Hz");
   const DiscreteStateSpace k = sampled_controller(design, rate_hz);
   const Eigen::Index n = k.Ad.rows();
@@ -215,12 +214,8 @@ void ControllerCore::reset() noexcept {
   xc_.setZero();
   limited_samples_ = {0, 0};
   switch_.reset();
-  isolator_.reset();
-  reconfiguration_.reset();
-  command_response_.reset();
-  nominal_response_.reset();
+  isolation_.reset();
   single_.reset();
-  isolation_in_ = FaultIsolator::Sample{};
   has_last_command_ = false;
 }
 
@@ -246,32 +241,11 @@ void ControllerCore::condition(const std::array<double, kInputs>& u_unlimited, c
   if (active) xc_next_.noalias() += Gd_ * condition_in_;
 }
 
-void ControllerCore::advance_command_response(const ControllerInput& in) noexcept {
-  if (!has_last_command_) return;
-  ObserverOutput response;  // inputs finite: computed from checked inputs, or checked above
-  (void)command_response_.step({0, 0, 0, 0}, in.u_applied_known ? in.u_applied_prev : last_u_, response);
-  (void)nominal_response_.step({0, 0, 0, 0}, last_uN_, response);
-}
-
-void ControllerCore::isolate(const Eigen::Vector2d& f_hat, double t_s, ControllerOutput& out) noexcept {
-  const Eigen::Vector2d g = M_ * f_hat;
-  const std::array<double, kFaults> fu = command_response_.f_hat(), fn = nominal_response_.f_hat();
-  const Eigen::Vector2d u_seen = -(M_ * Eigen::Vector2d(fu[0], fu[1]));
-  const Eigen::Vector2d x_seen = -(M_ * Eigen::Vector2d(fn[0], fn[1]));
-  for (int i = 0; i < kInputs; ++i) {
-    isolation_in_.x[i] = x_seen(i);
-    isolation_in_.a[i] = u_seen(i) + g(i);
-    isolation_in_.g[i] = g(i);
-  }
-  isolator_.step(isolation_in_, t_s);
-  out.command_seen = {u_seen(0), u_seen(1)};
-}
-
 void ControllerCore::reconfigure_command(const std::array<double, kInputs>& u_single, Eigen::Vector2d& uN_used,
                                          const Eigen::Vector2d& uC, ControllerOutput& out) noexcept {
-  reconfiguration_.update(isolator_.state(0), isolator_.state(1));
+  const Reconfiguration& reconfiguration = isolation_.reconfiguration();
   for (int i = 0; i < kInputs; ++i) {
-    const double s = reconfiguration_.takeover(i);
+    const double s = reconfiguration.takeover(i);
     out.takeover[i] = s;
     if (s > 0) {
       uN_used(i) = (1 - s) * uN_used(i) + s * u_single[i];
@@ -280,8 +254,8 @@ void ControllerCore::reconfigure_command(const std::array<double, kInputs>& u_si
     }
   }
   const double uN_arr[2] = {uN_used(0), uN_used(1)}, uC_arr[2] = {uC(0), uC(1)};
-  reconfiguration_.apply(uN_arr, uC_arr, out.u.data(), out.uC.data());
-  for (int i = 0; i < kInputs; ++i) out.reconfigured[i] = reconfiguration_.weight(i);
+  reconfiguration.apply(uN_arr, uC_arr, out.u.data(), out.uC.data());
+  for (int i = 0; i < kInputs; ++i) out.reconfigured[i] = reconfiguration.weight(i);
 }
 
 Status ControllerCore::step(const ControllerInput& in, double t_s, ControllerOutput& out) noexcept {
@@ -293,7 +267,7 @@ Status ControllerCore::step(const ControllerInput& in, double t_s, ControllerOut
   if (in.u_applied_known && !(std::isfinite(in.u_applied_prev[0]) && std::isfinite(in.u_applied_prev[1]))) {
     return Status::InvalidInput("applied command is not finite");
   }
-  advance_command_response(in);
+  if (has_last_command_) isolation_.advance(in.u_applied_known ? in.u_applied_prev : last_u_, last_uN_);
   Eigen::Vector2d uN;  // no temporaries: the real-time path does not allocate
   uN.noalias() = C_ * xc_;
   uN.noalias() += D_ * y;
@@ -306,29 +280,22 @@ Status ControllerCore::step(const ControllerInput& in, double t_s, ControllerOut
   const double weight = switch_.update(magnitude, in.estimate_valid);
   const Eigen::Vector2d uC = weight > 0 ? Eigen::Vector2d(-weight * (M_ * f_hat)) : Eigen::Vector2d::Zero();
   Eigen::Vector2d uN_used = switch_.type() == ControllerType::Passive ? Eigen::Vector2d::Zero() : uN;
-  if (in.estimate_valid) isolate(f_hat, t_s, out);
+  const bool reconfigures = switch_.type() == ControllerType::II && reconfigure_;
+  isolation_.isolate(in.f_hat, in.estimate_valid, t_s, reconfigures);
+  if (in.estimate_valid) out.command_seen = isolation_.command_seen();
   for (int i = 0; i < kInputs; ++i) {
     out.uN[i] = uN_used(i);
     out.uC[i] = uC(i);
     out.u[i] = uN_used(i) + uC(i);
-    out.isolation[i] = isolator_.state(i);
+    out.isolation[i] = isolation_.state(i);
     out.reconfigured[i] = 0;
     out.takeover[i] = 0;
   }
   // The single-actuator controllers follow y every sample; the other's stuck force is known once isolated.
-  std::array<double, kInputs> u_single{}, stuck{};
-  for (int i = 0; i < kInputs; ++i) {
-    stuck[i] = isolated_stuck_force(isolator_.state(i));
-  }
-  single_.step(in.y, stuck, u_single);
-  if (switch_.type() == ControllerType::II && reconfigure_) reconfigure_command(u_single, uN_used, uC, out);
-  for (int i = 0; i < kInputs; ++i) {
-    isolation_in_.k[i] = 1.0;
-    isolation_in_.w[i] = weight;
-    if (switch_.type() == ControllerType::II && reconfigure_) {
-      reconfiguration_.law(i, weight, isolation_in_.k[i], isolation_in_.w[i]);
-    }
-  }
+  std::array<double, kInputs> u_single{};
+  single_.step(in.y, isolation_.stuck_forces(), u_single);
+  if (reconfigures) reconfigure_command(u_single, uN_used, uC, out);
+  isolation_.set_law(weight, reconfigures);
   const std::array<double, kInputs> u_unlimited = out.u;
   limit_command(out);
   if (switch_.type() != ControllerType::Passive) condition(u_unlimited, out);

@@ -24,7 +24,13 @@ ContinuousLoop::ContinuousLoop(const DesignResult& d, ControllerType type, bool 
   if (takeover_ && !(d.has_single_actuator(0) && d.has_single_actuator(1))) {
     throw std::invalid_argument("continuous loop: the takeover needs both single-actuator controllers in the gains");
   }
-  if (takeover_) single_ = d.single_actuator;
+  if (takeover_) {
+    single_ = d.single_actuator;
+    single_order_ = static_cast<int>(single_[0].Ac.rows());
+    if (single_[1].Ac.rows() != single_order_) {
+      throw std::invalid_argument("continuous loop: the two single-actuator controllers must have the same order");
+    }
+  }
   const Controller& K = d.K;
   const Eigen::Index n = K.Ac.rows();
   if (K.Ac.cols() != n || K.Bc.rows() != n || K.Bc.cols() != kMeasurements || K.Cc.rows() != kInputs ||
@@ -80,8 +86,8 @@ void ContinuousLoop::parts(const double* xf, const double* y, Eigen::Vector2d& u
     for (int i = 0; i < kInputs; ++i) {
       const double s = reconfiguration_->takeover(i);
       if (s <= 0) continue;
-      const Eigen::Map<const Eigen::Matrix<double, kSingleOrder, 1>> xs(xf + order_ + obs_n_ + i * kSingleOrder);
-      const double u_single = (single_[i].Cc * xs + single_[i].Dc * single_input(i, y))(0, 0);
+      const Eigen::Map<const Eigen::VectorXd> xs(xf + order_ + obs_n_ + i * single_order_, single_order_);
+      const double u_single = single_[i].Cc.row(0).dot(xs) + single_[i].Dc.row(0).dot(single_input(i, y));
       uN(i) = (1 - s) * uN(i) + s * u_single;
     }
   }
@@ -124,9 +130,9 @@ void ContinuousLoop::derivative(const double* xf, const double* y, const double*
   ds.noalias() += obs_B_ * in;
   if (!takeover_) return;
   for (int i = 0; i < kInputs; ++i) {
-    const int at = order_ + obs_n_ + i * kSingleOrder;
-    const Eigen::Map<const Eigen::Matrix<double, kSingleOrder, 1>> xs(xf + at);
-    Eigen::Map<Eigen::Matrix<double, kSingleOrder, 1>> dxs(dxf + at);
+    const int at = order_ + obs_n_ + i * single_order_;
+    const Eigen::Map<const Eigen::VectorXd> xs(xf + at, single_order_);
+    Eigen::Map<Eigen::VectorXd> dxs(dxf + at, single_order_);
     dxs.noalias() = single_[i].Ac * xs;
     dxs.noalias() += single_[i].Bc * single_input(i, y);
   }
@@ -238,13 +244,6 @@ struct CaseSetup {
   }
 };
 
-FaultIsolator::Sample with_sample(FaultIsolator::Sample in, int i, double x, double a, double g) {
-  in.x[i] = x;
-  in.a[i] = a;
-  in.g[i] = g;
-  return in;
-}
-
 /// The plant, Controller I and the observer integrated together by CVODE, recorded every
 /// record period; the diagnosis is updated at the record rate.
 void run_continuous(const CaseSetup& c, CaseResult& result) {
@@ -255,51 +254,30 @@ void run_continuous(const CaseSetup& c, CaseResult& result) {
   ContinuousLoop loop(c.design, c.sim_case.controller, takeover);
   PlantCore plant(c.model, s.plant, c.road, c.faults, &loop);
   CompensationSwitch compensation(s.diagnosis, s.record_rate_hz, c.sim_case.controller, c.sim_case.compensation);
-  // Isolation and reconfiguration at the record rate, on the command of the last record.
-  FaultIsolator isolator(s.isolation, s.record_rate_hz);
-  Reconfiguration reconfiguration(s.isolation, s.record_rate_hz);
-  for (int i = 0; i < 2; ++i) reconfiguration.enable_takeover(i, takeover);
-  if (s.isolation.enabled && c.sim_case.reconfigure) loop.set_reconfiguration(&reconfiguration);
+  // Isolation and reconfiguration at the record rate, on the command of the last record: the
+  // pipeline of ControllerCore.
+  IsolationPipeline isolation(c.design, s.isolation, s.record_rate_hz);
+  for (int i = 0; i < 2; ++i) isolation.enable_takeover(i, takeover);
+  if (s.isolation.enabled && c.sim_case.reconfigure) loop.set_reconfiguration(&isolation.reconfiguration());
   const bool reconfigures =
       s.isolation.enabled && c.sim_case.reconfigure && c.sim_case.controller == ControllerType::II;
-  ObserverCore command_response(c.design, s.record_rate_hz), nominal_response(c.design, s.record_rate_hz);
-  FaultIsolator::Sample iso_in;  // as in ControllerCore
-  const Eigen::Matrix2d M = c.design.M;
   for (long k = 0; k < n_records && !c.stop_requested(result); ++k) {
     const double t = k * Tr;
     const double* xf = plant.feedback_state();
-    const double f_hat[2] = {xf[loop.f_hat_index(0)], xf[loop.f_hat_index(1)]};
+    const std::array<double, kFaults> f_hat{xf[loop.f_hat_index(0)], xf[loop.f_hat_index(1)]};
     // Continuous mode has no residual signal: the diagnosis always watches |f_hat|.
     const double weight = compensation.update(std::max(std::abs(f_hat[0]), std::abs(f_hat[1])), true);
     loop.set_compensation_weight(weight);
-    const Eigen::Vector2d g = M * Eigen::Vector2d(f_hat[0], f_hat[1]);
-    const std::array<double, 2> fu = command_response.f_hat(), fn = nominal_response.f_hat();
-    const Eigen::Vector2d seen = -(M * Eigen::Vector2d(fu[0], fu[1])), x_seen = -(M * Eigen::Vector2d(fn[0], fn[1]));
-    for (int i = 0; i < 2; ++i) iso_in = with_sample(iso_in, i, x_seen(i), seen(i) + g(i), g(i));
-    isolator.step(iso_in, t);
-    // As ControllerCore: the reconfigured law only for Controller II with reconfiguration on.
-    if (reconfigures) reconfiguration.update(isolator.state(0), isolator.state(1));
-    std::array<double, 2> stuck{};
-    for (int i = 0; i < 2; ++i) {
-      stuck[i] = isolated_stuck_force(isolator.state(i));
-    }
-    loop.set_stuck_force(stuck);
+    isolation.isolate(f_hat, true, t, reconfigures);  // the continuous estimate is always valid
+    loop.set_stuck_force(isolation.stuck_forces());
     SimRecord rec;
     rec.y = plant.measurement();
     Eigen::Vector2d uN, uC;
     loop.parts(xf, rec.y.data(), uN, uC);
     double u_cmd[2];
     loop.output(xf, rec.y.data(), u_cmd);  // limited to the actuator's force
-    ObserverOutput response;
-    (void)command_response.step({0, 0, 0, 0}, {u_cmd[0], u_cmd[1]}, response);
-    (void)nominal_response.step({0, 0, 0, 0}, {uN(0), uN(1)}, response);
-    for (int i = 0; i < 2; ++i) {
-      iso_in.k[i] = 1.0;
-      iso_in.w[i] = weight;
-      if (reconfigures) {
-        reconfiguration.law(i, weight, iso_in.k[i], iso_in.w[i]);
-      }
-    }
+    isolation.advance({u_cmd[0], u_cmd[1]}, {uN(0), uN(1)});
+    isolation.set_law(weight, reconfigures);
     const Status stepped = plant.step_continuous(t, t + Tr);
     if (!stepped) {
       result.status = report_code(stepped);
@@ -316,9 +294,9 @@ void run_continuous(const CaseSetup& c, CaseResult& result) {
     rec.f_hat = {f_hat[0], f_hat[1]};
     rec.detected = compensation.detected();
     rec.compensation_on = compensation.requested();
-    rec.isolation = {isolator.state(0), isolator.state(1)};
-    rec.reconfigured = {reconfiguration.weight(0), reconfiguration.weight(1)};
-    rec.command_seen = {seen(0), seen(1)};
+    rec.isolation = {isolation.state(0), isolation.state(1)};
+    rec.reconfigured = {isolation.reconfiguration().weight(0), isolation.reconfiguration().weight(1)};
+    rec.command_seen = isolation.command_seen();
     rec.limited = {u_cmd[0] != uN(0) + uC(0), u_cmd[1] != uN(1) + uC(1)};
     result.records.push_back(rec);
   }

@@ -148,6 +148,44 @@ class Reconfiguration {
   std::array<double, 2> takeover_{0, 0};
 };
 
+/// Controller II's isolation pipeline, the one every loop runs (ControllerCore and the continuous
+/// reference loop of aftc-sim): the commands seen through the fault-estimation filter, the
+/// isolator on them and on the estimate, the reconfiguration on the isolated kinds, and the law
+/// in force told back to the isolator. Per sample, in this order:
+///   advance(u_prev, uN_prev)            the last command (as applied) and its Controller I part
+///   isolate(f_hat, valid, t, reconfig)  isolator on a valid estimate; reconfiguration if reconfig
+///   (the command is formed: reconfiguration().apply, the takeover, the limits)
+///   set_law(weight, reconfig)           u = k uN - w M f_hat, for the isolator's next sample
+/// Pure; noexcept after construction; does not allocate.
+class IsolationPipeline {
+ public:
+  /// Throws std::invalid_argument / InvalidSetting as ObserverCore and FaultIsolator.
+  IsolationPipeline(const LoopGains& design, const IsolationConfig& config, double rate_hz);
+  void reset() noexcept;
+  void advance(const std::array<double, kInputs>& u_prev, const std::array<double, kInputs>& uN_prev) noexcept;
+  /// f_hat [fault units]; an invalid estimate is not isolated on (the states hold).
+  void isolate(const std::array<double, kFaults>& f_hat, bool estimate_valid, double t_s, bool reconfigures) noexcept;
+  void set_law(double compensation_weight, bool reconfigures) noexcept;
+  const IsolationState& state(int i) const noexcept { return isolator_.state(i); }
+  /// The stuck force each actuator holds as isolated [N] (0: not stuck).
+  std::array<double, kInputs> stuck_forces() const noexcept;
+  /// The total command as the fault estimate sees it [N] (for the record).
+  const std::array<double, kInputs>& command_seen() const noexcept { return command_seen_; }
+  const FaultIsolator& isolator() const noexcept { return isolator_; }
+  const Reconfiguration& reconfiguration() const noexcept { return reconfiguration_; }
+  void enable_takeover(int i, bool available) noexcept { reconfiguration_.enable_takeover(i, available); }
+
+ private:
+  Eigen::Matrix2d M_;
+  FaultIsolator isolator_;
+  Reconfiguration reconfiguration_;
+  // The observer's response to a command alone (y = 0): -M f_hat of it is that command as the
+  // fault estimate sees it (the same filter T). For the total command and for uN.
+  ObserverCore command_response_, nominal_response_;
+  FaultIsolator::Sample sample_;  // k, w of the law of the last sample
+  std::array<double, kInputs> command_seen_{};
+};
+
 struct ControllerInput {
   std::array<double, kMeasurements> y{};
   std::array<double, kFaults> f_hat{};
@@ -195,7 +233,7 @@ class ControllerCore {
   CompensationMode mode() const noexcept { return switch_.mode(); }
   /// Controller II reconfigures on the isolated kind (only if the isolation config enables it);
   /// false: every fault compensated as additive (the paper's). Isolation is diagnosed either way.
-  void set_reconfigure(bool on) noexcept { reconfigure_ = on && isolator_.config().enabled; }
+  void set_reconfigure(bool on) noexcept { reconfigure_ = on && isolation_.isolator().config().enabled; }
   bool reconfigure() const noexcept { return reconfigure_; }
   /// Samples whose command on actuator i was limited since the last reset.
   long limited_samples(int i) const noexcept { return limited_samples_[i]; }
@@ -203,8 +241,6 @@ class ControllerCore {
   bool conditioned() const noexcept { return Gd_.size() > 0; }
 
  private:
-  /// Steps the isolator on this sample's estimate (valid) and the command-response copies.
-  void isolate(const Eigen::Vector2d& f_hat, double t_s, ControllerOutput& out) noexcept;
   /// Controller II's reconfigured law: the takeover blend into uN_used, then the law per actuator.
   void reconfigure_command(const std::array<double, kInputs>& u_single, Eigen::Vector2d& uN_used,
                            const Eigen::Vector2d& uC, ControllerOutput& out) noexcept;
@@ -212,8 +248,6 @@ class ControllerCore {
   void limit_command(ControllerOutput& out) noexcept;
   /// Adds the conditioning term Gd (u_lim - u) to xc_next_ (see the file comment).
   void condition(const std::array<double, kInputs>& u_unlimited, const ControllerOutput& out) noexcept;
-  /// Steps the command-response copies with the command of the last period (see ControllerInput).
-  void advance_command_response(const ControllerInput& in) noexcept;
   // Controller I of any order n (the built-in designs: 12), sampled at the loop rate.
   Matrix Ad_;                                        // n x n
   Matrix Bd_;                                        // n x 4
@@ -227,13 +261,8 @@ class ControllerCore {
   double rate_step_n_ = 0.0;                         // rate limit x T [N per sample]; 0: none
   std::array<long, kInputs> limited_samples_{};
   CompensationSwitch switch_;
-  FaultIsolator isolator_;
-  Reconfiguration reconfiguration_;
-  // The observer's response to a command alone (y = 0): -M f_hat of it is that command as the
-  // fault estimate sees it (the same filter T). For the total command and for uN.
-  ObserverCore command_response_, nominal_response_;
+  IsolationPipeline isolation_;
   SingleActuatorControl single_;  // takes over the healthy actuator while the other is stuck
-  FaultIsolator::Sample isolation_in_;  // k, w of the law of the last sample
   bool reconfigure_ = true;
   bool has_last_command_ = false;                      // a command was computed since the reset
   std::array<double, kInputs> last_u_{}, last_uN_{};  // it, and its Controller I part

@@ -78,15 +78,15 @@ struct CaseResult {
 /// output() and derivative(), called from the CVODE right-hand side, do not allocate.
 class ContinuousLoop final : public ContinuousFeedback {
  public:
-  static constexpr int kSingleOrder = kStates + 4;  ///< order of the single-actuator controllers
   /// Throws std::invalid_argument unless Controller I is n x n, n x kMeasurements, kInputs x n,
   /// kInputs x kMeasurements, M is kInputs x kFaults and L kAugmentedStates x kMeasurements, or
   /// if Controller I was given in discrete time (it has no continuous form to run).
-  /// with_takeover: the design's single-actuator controllers are integrated too (24 more states
-  /// after Controller I's and the observer's), for isolation.stuck_response takeover.
+  /// with_takeover: the design's single-actuator controllers are integrated too (their 2 x 12
+  /// states, 2 x 14 behind an actuator lag, after Controller I's and the observer's), for
+  /// isolation.stuck_response takeover.
   ContinuousLoop(const DesignResult& design, ControllerType type, bool with_takeover = false);
   /// [xc (n); observer (10, + 2 modelled actuator forces with an actuator lag); singles (takeover)].
-  int states() const noexcept override { return order_ + obs_n_ + (takeover_ ? 2 * kSingleOrder : 0); }
+  int states() const noexcept override { return order_ + obs_n_ + (takeover_ ? 2 * single_order_ : 0); }
   /// Index in the feedback state of the estimate f_hat_i [fault units].
   int f_hat_index(int i) const noexcept { return order_ + kStates + i; }
   /// The stuck force per actuator [N] the single-actuator controllers take (0: not stuck).
@@ -103,6 +103,7 @@ class ContinuousLoop final : public ContinuousFeedback {
   /// The command before and after the force limit.
   void command(const double* xf, const double* y, Eigen::Vector2d& unlimited, Eigen::Vector2d& limited) const noexcept;
   int order_ = 0;  // n
+  int single_order_ = 0;  // order of each single-actuator controller (takeover only)
   Matrix Ac_;      // n x n
   Matrix Bc_;      // n x 4
   Matrix Cc_;      // 2 x n

@@ -1,0 +1,58 @@
+// Controller II's isolation pipeline (controller_core.hpp): one implementation for the sampled
+// core and the continuous reference loop.
+#include "aftc/runtime/controller_core.hpp"
+
+namespace aftc {
+
+IsolationPipeline::IsolationPipeline(const LoopGains& design, const IsolationConfig& config, double rate_hz)
+    : M_(design.M), isolator_(config, rate_hz), reconfiguration_(config, rate_hz),
+      command_response_(design, rate_hz), nominal_response_(design, rate_hz) {}
+
+void IsolationPipeline::reset() noexcept {
+  isolator_.reset();
+  reconfiguration_.reset();
+  command_response_.reset();
+  nominal_response_.reset();
+  sample_ = FaultIsolator::Sample{};
+  command_seen_ = {0, 0};
+}
+
+void IsolationPipeline::advance(const std::array<double, kInputs>& u_prev,
+                                const std::array<double, kInputs>& uN_prev) noexcept {
+  ObserverOutput response;  // inputs finite: checked by the caller (the command it computed)
+  (void)command_response_.step({0, 0, 0, 0}, u_prev, response);
+  (void)nominal_response_.step({0, 0, 0, 0}, uN_prev, response);
+}
+
+void IsolationPipeline::isolate(const std::array<double, kFaults>& f_hat, bool estimate_valid, double t_s,
+                                bool reconfigures) noexcept {
+  if (estimate_valid) {
+    const Eigen::Vector2d g = M_ * Eigen::Vector2d(f_hat[0], f_hat[1]);
+    const std::array<double, kFaults> fu = command_response_.f_hat(), fn = nominal_response_.f_hat();
+    const Eigen::Vector2d u_seen = -(M_ * Eigen::Vector2d(fu[0], fu[1]));
+    const Eigen::Vector2d x_seen = -(M_ * Eigen::Vector2d(fn[0], fn[1]));
+    for (int i = 0; i < kInputs; ++i) {
+      sample_.x[i] = x_seen(i);
+      sample_.a[i] = u_seen(i) + g(i);
+      sample_.g[i] = g(i);
+      command_seen_[i] = u_seen(i);
+    }
+    isolator_.step(sample_, t_s);
+  }
+  // The reconfigured law only for Controller II with reconfiguration on.
+  if (reconfigures) reconfiguration_.update(isolator_.state(0), isolator_.state(1));
+}
+
+void IsolationPipeline::set_law(double compensation_weight, bool reconfigures) noexcept {
+  for (int i = 0; i < kInputs; ++i) {
+    sample_.k[i] = 1.0;
+    sample_.w[i] = compensation_weight;
+    if (reconfigures) reconfiguration_.law(i, compensation_weight, sample_.k[i], sample_.w[i]);
+  }
+}
+
+std::array<double, kInputs> IsolationPipeline::stuck_forces() const noexcept {
+  return {isolated_stuck_force(isolator_.state(0)), isolated_stuck_force(isolator_.state(1))};
+}
+
+}  // namespace aftc
