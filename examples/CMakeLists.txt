@@ -1,11 +1,21 @@
 # Components written with another DDS implementation, from idl/aftc.idl and docs/interface.md
-# alone: built when that implementation is installed (deploy/setup.sh installs it).
+# alone: built when that implementation is installed (deploy/setup.sh installs it). Without it
+# their tests are still registered and report a skip naming what is missing (tests/CMakeLists.txt).
 find_package(CycloneDDS QUIET)
 find_package(cJSON QUIET)
 if(CycloneDDS_FOUND AND cJSON_FOUND)
   add_subdirectory(cyclone-controller)
   set(AFTC_HAVE_CYCLONE ON PARENT_SCOPE)
 else()
-  message(STATUS "Cyclone DDS or cJSON not found: examples/cyclone-controller is not built")
+  set(missing)
+  if(NOT CycloneDDS_FOUND)
+    list(APPEND missing "Cyclone DDS (cyclonedds-dev, cyclonedds-tools)")
+  endif()
+  if(NOT cJSON_FOUND)
+    list(APPEND missing "cJSON (libcjson-dev)")
+  endif()
+  list(JOIN missing " and " missing)
+  message(STATUS "${missing} not found: examples/cyclone-controller is not built, its tests report a skip")
   set(AFTC_HAVE_CYCLONE OFF PARENT_SCOPE)
+  set(AFTC_CYCLONE_MISSING "${missing}" PARENT_SCOPE)
 endif()

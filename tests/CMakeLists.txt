@@ -1,7 +1,11 @@
+# Every GoogleTest binary prints a skipped test's reason as its last line (skip_reasons.cpp).
+add_library(aftc_skip_reasons OBJECT skip_reasons.cpp)
+target_link_libraries(aftc_skip_reasons PUBLIC GTest::gtest)
+
 # Tier 1: pure unit tests (no DDS).
 file(GLOB_RECURSE AFTC_UNIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
 add_executable(aftc_unit_tests ${AFTC_UNIT_TEST_SOURCES})
-target_link_libraries(aftc_unit_tests PRIVATE aftc_study aftc_run_lifecycle aftc_dashboard_core aftc_composition spdlog::spdlog
+target_link_libraries(aftc_unit_tests PRIVATE aftc_skip_reasons aftc_study aftc_run_lifecycle aftc_dashboard_core aftc_composition spdlog::spdlog
                       GTest::gtest_main PkgConfig::MATIO)  # MATIO: reads the MAT recordings back
 # Pure parts of the components (no DDS), e.g. components/plant/realtime_schedule.hpp.
 target_include_directories(aftc_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/components)
@@ -23,7 +27,7 @@ set_tests_properties(cli.aftc_design_compare PROPERTIES LABELS cli TIMEOUT 300)
 
 # The paper's studies end to end (single process, no DDS): the claims of docs/results.md.
 add_executable(aftc_study_tests study/test_paper_study.cpp study/test_shipped_scenarios.cpp study/test_fault_tolerance.cpp)
-target_link_libraries(aftc_study_tests PRIVATE aftc_sim GTest::gtest_main)
+target_link_libraries(aftc_study_tests PRIVATE aftc_skip_reasons aftc_sim GTest::gtest_main)
 target_compile_definitions(aftc_study_tests PRIVATE AFTC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(aftc_study_tests PROPERTIES LABELS study DISCOVERY_TIMEOUT 60)
 
@@ -51,13 +55,13 @@ set_tests_properties(cli.random_road_analysis PROPERTIES LABELS cli TIMEOUT 120)
 
 # Tier 2: in-process DDS tests.
 add_executable(aftc_dds_tests dds/test_dds_inprocess.cpp dds/test_convert.cpp)
-target_link_libraries(aftc_dds_tests PRIVATE aftc_dds GTest::gtest_main)
+target_link_libraries(aftc_dds_tests PRIVATE aftc_skip_reasons aftc_dds GTest::gtest_main)
 target_compile_definitions(aftc_dds_tests PRIVATE AFTC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(aftc_dds_tests PROPERTIES LABELS dds DISCOVERY_TIMEOUT 60)
 # The nodes themselves, fed over DDS in process (the observer's lost-sample rules against the
 # pure core; run control, lockstep stepping, commands against the pure core, joining a run).
 add_executable(aftc_node_tests dds/test_observer_node.cpp dds/test_nodes.cpp)
-target_link_libraries(aftc_node_tests PRIVATE aftc_observer_node aftc_plant_node aftc_controller_node GTest::gtest_main)
+target_link_libraries(aftc_node_tests PRIVATE aftc_skip_reasons aftc_observer_node aftc_plant_node aftc_controller_node GTest::gtest_main)
 target_compile_definitions(aftc_node_tests PRIVATE AFTC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(aftc_node_tests PROPERTIES LABELS dds DISCOVERY_TIMEOUT 60)
 
@@ -139,8 +143,15 @@ add_test(NAME dds.lockstep_equals_sim_own_controller
 set_tests_properties(dds.lockstep_equals_sim_own_controller PROPERTIES LABELS multiprocess TIMEOUT 300)
 
 # Components of another DDS implementation (Cyclone DDS: examples/, docs/interface.md), when it
-# is installed: domains 150-159.
-if(AFTC_HAVE_CYCLONE)
+# is installed: domains 150-159. Without it the same tests report a skip (77) naming what is missing.
+set(AFTC_INTEROP_TESTS dds.cyclone_controller dds.interop_mismatches dds.cyclone_controller_own_controller)
+if(NOT AFTC_HAVE_CYCLONE)
+  foreach(t ${AFTC_INTEROP_TESTS})
+    add_test(NAME ${t} COMMAND sh -c "echo \"SKIP: $1 not installed (deploy/setup.sh installs it)\"; exit 77" sh
+             "${AFTC_CYCLONE_MISSING}")
+  endforeach()
+  set_tests_properties(${AFTC_INTEROP_TESTS} PROPERTIES LABELS "multiprocess;interop" SKIP_RETURN_CODE 77)
+else()
   find_package(CycloneDDS REQUIRED)
   idlc_generate(TARGET aftc_probe_types FILES ${CMAKE_CURRENT_SOURCE_DIR}/interop/probe_types.idl DEFAULT_EXTENSIBILITY final)
   add_executable(aftc-interop-probe interop/cyclone_probe.c)

@@ -20,3 +20,10 @@ class AllocationCounter {
 };
 
 }  // namespace aftc::test
+
+/// In a no-allocation test (gtest), before its allocation check: skips the test, naming why, when
+/// the counter sees only operator new (off glibc): a malloc in the checked code would go unseen.
+#define AFTC_SKIP_UNLESS_MALLOC_COUNTED()                                                            \
+  if (!::aftc::test::AllocationCounter::sees_malloc())                                               \
+  GTEST_SKIP() << "the allocation counter sees only operator new here (malloc is counted on glibc " \
+                  "only): a C allocation in the checked code would go unseen"

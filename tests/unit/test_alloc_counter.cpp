@@ -10,7 +10,7 @@ using namespace aftc;
 
 TEST(AllocationCounter, SeesCAllocationsAndEigenDynamicStorage) {
   // The instrument of the no-allocation tests: without it they could not fail.
-  if (!test::AllocationCounter::sees_malloc()) GTEST_SKIP() << "malloc is not counted on this C library";
+  AFTC_SKIP_UNLESS_MALLOC_COUNTED();
   void* volatile p = nullptr;
   long c_alloc = 0, eigen = 0;
   {

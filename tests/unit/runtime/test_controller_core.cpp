@@ -101,6 +101,7 @@ TEST(ControllerCore, RejectsNonFiniteInputWithoutChangingState) {
 }
 
 TEST(Cores, StepsDoNotAllocate) {
+  AFTC_SKIP_UNLESS_MALLOC_COUNTED();
   ObserverCore obs(paper_design(), 1000.0);
   ControllerCore ctrl(paper_design(), 1000.0, DiagnosisConfig{});
   ControllerInput in;

@@ -137,6 +137,7 @@ TEST(ExactIntegrator, RefusesANonlinearPlantOrContinuousFeedback) {
 }
 
 TEST(ExactIntegrator, StepDoesNotAllocate) {
+  AFTC_SKIP_UNLESS_MALLOC_COUNTED();
   RoadConfig rc;
   rc.type = "random";
   rc.speed_m_s = 19.0;

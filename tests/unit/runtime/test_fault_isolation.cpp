@@ -112,6 +112,7 @@ TEST(FaultIsolation, RejectsBadSettings) {
 }
 
 TEST(FaultIsolation, StepDoesNotAllocate) {
+  AFTC_SKIP_UNLESS_MALLOC_COUNTED();
   FaultIsolator iso(IsolationConfig{}, kRate);
   const aftc::test::AllocationCounter counter;
   FaultIsolator::Sample in;

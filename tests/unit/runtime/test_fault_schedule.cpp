@@ -216,6 +216,7 @@ TEST(FaultSchedule, AddInsertsInTimeOrderAndRejectsThePast) {
 }
 
 TEST(FaultSchedule, RealTimePathsDoNotAllocate) {
+  AFTC_SKIP_UNLESS_MALLOC_COUNTED();
   ActuatorFaults faults(paper_bump_fault());
   faults.reserve(16);
   FaultEvent command = event(4.0, Actuator::Rear, FaultKind::Loss, 0.8);

@@ -79,6 +79,7 @@ TEST(LatencyStats, ResetForgetsEverything) {
 }
 
 TEST(LatencyStats, RecordingAndSummarizingDoNotAllocate) {
+  AFTC_SKIP_UNLESS_MALLOC_COUNTED();
   LatencyStats s(4096);
   for (int i = 0; i < 100; ++i) s.record(i);
   long allocations = 0;

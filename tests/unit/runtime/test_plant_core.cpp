@@ -164,6 +164,7 @@ TEST(PlantCore, FaultsShapeTheAppliedForce) {
 }
 
 TEST(PlantCore, StepDoesNotAllocate) {
+  AFTC_SKIP_UNLESS_MALLOC_COUNTED();
   RoadConfig rc;
   rc.type = "random";
   rc.speed_m_s = 20.0;

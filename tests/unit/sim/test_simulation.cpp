@@ -36,7 +36,6 @@ TEST(ContinuousLoop, RightHandSideIsExactAndDoesNotAllocate) {
     }
     allocations = counter.count();
   }
-  EXPECT_EQ(allocations, 0);
   const Eigen::Map<const Vector> xc(xf.data(), 12), s_hat(xf.data() + 12, kAugmentedStates), yv(y.data(), 4);
   const Vector u_ref = d.K.Cc * xc + d.K.Dc * yv - 0.5 * d.M * s_hat.tail(2);
   EXPECT_NEAR(u[0], u_ref(0), 1e-9 * (1 + std::abs(u_ref(0))));
@@ -48,6 +47,8 @@ TEST(ContinuousLoop, RightHandSideIsExactAndDoesNotAllocate) {
   Vector dx_ref(22);
   dx_ref << d.K.Ac * xc + d.K.Bc * yv, obs.A * s_hat + obs.B * in;
   for (int i = 0; i < 22; ++i) EXPECT_NEAR(dxf[i], dx_ref(i), 1e-9 * (1 + std::abs(dx_ref(i)))) << i;
+  AFTC_SKIP_UNLESS_MALLOC_COUNTED();  // the exactness above is checked everywhere
+  EXPECT_EQ(allocations, 0);
   // Passive: no command at all.
   ContinuousLoop passive(d, ControllerType::Passive);
   passive.output(xf.data(), y.data(), u.data());
@@ -56,6 +57,7 @@ TEST(ContinuousLoop, RightHandSideIsExactAndDoesNotAllocate) {
 }
 
 TEST(ContinuousLoop, ContinuousPlantStepsDoNotAllocate) {
+  AFTC_SKIP_UNLESS_MALLOC_COUNTED();
   // A continuous-mode run step (plant + loop integrated together by CVODE) after the first.
   const DesignResult& d = paper_design();
   ContinuousLoop loop(d, ControllerType::II);
