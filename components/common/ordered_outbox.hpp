@@ -44,6 +44,7 @@ class OrderedOutbox {
       stopping_ = true;
     }
     queue_cv_.notify_all();
+    if (stopping_hook_) stopping_hook_();
     thread_.join();
   }
   OrderedOutbox(const OrderedOutbox&) = delete;
@@ -53,6 +54,10 @@ class OrderedOutbox {
   void start_writer_thread() {
     thread_ = std::thread([this] { writer_loop(); });
   }
+
+  /// Test seam (never set in aftc): run by the destructor once it has told the writer thread to
+  /// stop, before it waits for it (a test releases a blocked write there).
+  void set_stopping_hook_for_test(std::function<void()> hook) { stopping_hook_ = std::move(hook); }
 
   /// Queues a copy of `m` (any locks of the caller may be held: this lock is a leaf).
   void push(const Msg& m) {
@@ -113,6 +118,7 @@ class OrderedOutbox {
   std::mutex write_mutex_;  ///< inline: held by the one thread writing
   Msg out_{};               ///< the message being written (inline: under write_mutex_; else the writer thread's)
   std::thread thread_;
+  std::function<void()> stopping_hook_;
 };
 
 }  // namespace aftc::app

@@ -24,7 +24,7 @@ ControllerNode::ControllerNode(const ControllerNodeConfig& config, const LoopGai
   sensor_reader_ = std::make_unique<dds::Reader<aftc_msgs::SensorSample, aftc_msgs::SensorSamplePubSubType>>(
       p, dds::topic::kSensor, "periodic_reader",
       [this, vid](const aftc_msgs::SensorSample& s) {
-        if (s.vehicle_id() != vid || !constructed_.load(std::memory_order_acquire)) return;
+        if (s.vehicle_id() != vid || !app::node_complete(constructed_, config_.seam, s.seq())) return;
         const long long received = dds::monotonic_ns();
         {
           std::lock_guard<std::mutex> lock(mutex_);
@@ -36,6 +36,7 @@ ControllerNode::ControllerNode(const ControllerNodeConfig& config, const LoopGai
         flush_commands();
       },
       config.rate_hz);
+  if (config_.seam.incomplete) config_.seam.incomplete();
   estimate_reader_ = std::make_unique<dds::Reader<aftc_msgs::FaultEstimate, aftc_msgs::FaultEstimatePubSubType>>(
       p, dds::topic::kEstimate, "periodic_reader",
       [this, vid](const aftc_msgs::FaultEstimate& e) {

@@ -24,7 +24,7 @@ ObserverNode::ObserverNode(const ObserverNodeConfig& config, const LoopGains& de
   sensor_reader_ = std::make_unique<dds::Reader<aftc_msgs::SensorSample, aftc_msgs::SensorSamplePubSubType>>(
       p, dds::topic::kSensor, "periodic_reader",
       [this, vid](const aftc_msgs::SensorSample& s) {
-        if (s.vehicle_id() != vid || !constructed_.load(std::memory_order_acquire)) return;
+        if (s.vehicle_id() != vid || !app::node_complete(constructed_, config_.seam, s.seq())) return;
         {
           std::lock_guard<std::mutex> lock(mutex_);
           on_sample_locked(s);
@@ -33,6 +33,7 @@ ObserverNode::ObserverNode(const ObserverNodeConfig& config, const LoopGains& de
         flush_estimates();
       },
       config.rate_hz);
+  if (config_.seam.incomplete) config_.seam.incomplete();
   command_reader_ = std::make_unique<dds::Reader<aftc_msgs::ForceCommand, aftc_msgs::ForceCommandPubSubType>>(
       p, dds::topic::kCommand, "periodic_reader",
       [this, vid](const aftc_msgs::ForceCommand& c) {

@@ -17,6 +17,7 @@
 #include <mutex>
 #include <optional>
 
+#include "../common/construction_seam.hpp"
 #include "../common/ordered_outbox.hpp"
 #include "../common/plant_silence.hpp"
 #include "../common/rate_meter.hpp"
@@ -37,6 +38,7 @@ struct ObserverNodeConfig {
   /// Writes from a thread of its own, never in a DDS callback (set by aftc-node for a process of
   /// several nodes: there the delivery thread runs the listeners; ordered_outbox.hpp).
   bool writes_on_own_thread = false;
+  app::ConstructionSeam seam;  ///< tests only (construction_seam.hpp)
 };
 
 class ObserverNode {

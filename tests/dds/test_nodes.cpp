@@ -9,10 +9,12 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <map>
 #include <mutex>
 #include <optional>
 #include <thread>
+#include <vector>
 
 #include "aftc/design/design.hpp"
 #include "aftc/dds/convert.hpp"
@@ -275,47 +277,138 @@ TEST(NodesInProcess, ControllerAnswersEachSampleWithThePureCoresCommand) {
   runner.join();
 }
 
+/// Holds a node's constructor at its seam (construction_seam.hpp), right after its sensor reader
+/// exists, until `ready()` (the node's output is matched by the test) and then until 3 samples of
+/// the live stream reached the incomplete node; records the seqs it dropped.
+class HeldConstruction {
+ public:
+  explicit HeldConstruction(std::function<bool()> ready) : ready_(std::move(ready)) {}
+  app::ConstructionSeam seam() {
+    app::ConstructionSeam s;
+    s.sample_while_incomplete = [this](unsigned long long seq) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (counting_) dropped_.push_back(seq);
+    };
+    s.incomplete = [this] {
+      const bool ready = wait_for(ready_);
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        counting_ = true;
+      }
+      held_ = ready && wait_for([&] { return dropped().size() >= 3; });
+    };
+    return s;
+  }
+  bool held() const { return held_; }
+  std::vector<unsigned long long> dropped() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return dropped_;
+  }
+
+ private:
+  std::function<bool()> ready_;
+  mutable std::mutex mutex_;
+  bool counting_ = false;
+  std::vector<unsigned long long> dropped_;
+  std::atomic<bool> held_{false};
+};
+
+/// A live run's samples at about 1 kHz from a thread of its own, while it exists.
+class LivePlant {
+ public:
+  explicit LivePlant(dds::Participant& p) : samples_(p, dds::topic::kSensor, "periodic_writer", 1000) {
+    thread_ = std::thread([this] {
+      for (unsigned long long k = 0; streaming_; ++k) {
+        aftc_msgs::SensorSample s;
+        s.vehicle_id(1);
+        s.run_id(4000000777u);
+        s.seq(k);
+        s.t_s(k * 1e-3);
+        s.stamp_ns(dds::monotonic_ns());
+        samples_.write(s);
+        std::this_thread::sleep_for(1ms);
+      }
+    });
+  }
+  ~LivePlant() {
+    streaming_ = false;
+    thread_.join();
+  }
+
+ private:
+  dds::Writer<aftc_msgs::SensorSample, aftc_msgs::SensorSamplePubSubType> samples_;
+  std::atomic<bool> streaming_{true};
+  std::thread thread_;
+};
+
+/// A node's run() on a thread of its own, while it exists (declare it after the node).
+class NodeLoop {
+ public:
+  template <class Node>
+  explicit NodeLoop(Node& node) : thread_([this, &node] { node.run(stop_); }) {}
+  ~NodeLoop() {
+    stop_ = true;
+    thread_.join();
+  }
+
+ private:
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
+
+/// An answer comes for a sample after every one `dropped`.
+template <class T>
+bool answered_after(const Inbox<T>& inbox, const std::vector<unsigned long long>& dropped) {
+  const unsigned long long last = dropped.empty() ? 0 : dropped.back();
+  return wait_for([&] {
+    const auto m = inbox.latest();
+    return m && m->seq() > last;
+  });
+}
+
 TEST(NodesInProcess, NodesBuiltWhileALivePlantStreamsActOnlyOnceComplete) {
-  // A reader's listener may run before the node's constructor has finished (here the node
-  // participant knows the feeder already, so a new reader matches at once): a node that acted
-  // then would use readers not yet created (the observer and the controller join the live run on
-  // its first sample), or answer with its vehicle id not yet set.
+  // A reader's listener may run before the node's constructor has finished (a live plant streams
+  // at once): a node that acted then would use readers not yet created (the observer and the
+  // controller join the live run on its first sample), or answer with its vehicle id not yet set.
+  // The race is forced every run: each constructor is held at its seam while samples reach its
+  // sensor reader. None of those gets an answer; the samples after it do.
   const DesignResult d = design(VehicleConfig{});
   dds::Participant node_participant(options("livebuild", "nodes"));
   dds::Participant feeder(options("livebuild", "feeder"));
-  dds::Writer<aftc_msgs::SensorSample, aftc_msgs::SensorSamplePubSubType> samples(feeder, dds::topic::kSensor,
-                                                                                 "periodic_writer", 1000);
-  std::atomic<int> commands{0}, foreign{0};
+  std::atomic<int> foreign{0};
+  Inbox<aftc_msgs::ForceCommand> commands;
+  Inbox<aftc_msgs::FaultEstimate> estimates;
   dds::Reader<aftc_msgs::ForceCommand, aftc_msgs::ForceCommandPubSubType> command_reader(
       feeder, dds::topic::kCommand, "periodic_reader", [&](const aftc_msgs::ForceCommand& c) {
-        ++commands;
+        commands.put(c);
         if (c.vehicle_id() != 1) ++foreign;
       });
   dds::Reader<aftc_msgs::FaultEstimate, aftc_msgs::FaultEstimatePubSubType> estimate_reader(
       feeder, dds::topic::kEstimate, "periodic_reader", [&](const aftc_msgs::FaultEstimate& e) {
+        estimates.put(e);
         if (e.vehicle_id() != 1) ++foreign;
       });
-  std::atomic<bool> streaming{true};
-  std::thread plant([&] {  // a live run at about 5 kHz
-    for (unsigned long long k = 0; streaming; ++k) {
-      aftc_msgs::SensorSample s;
-      s.vehicle_id(1);
-      s.run_id(4000000777u);
-      s.seq(k);
-      s.t_s(k * 1e-3);
-      s.stamp_ns(dds::monotonic_ns());
-      samples.write(s);
-      std::this_thread::sleep_for(200us);
-    }
-  });
-  for (int i = 0; i < 15; ++i) {
-    controller::ControllerNode controller(controller::ControllerNodeConfig{}, d, node_participant);
-    observer::ObserverNode observer(observer::ObserverNodeConfig{}, d, node_participant);
-    std::this_thread::sleep_for(20ms);
+  const LivePlant plant(feeder);
+  HeldConstruction held_controller([&] { return command_reader.matched() > 0; });
+  controller::ControllerNodeConfig controller_config;
+  controller_config.seam = held_controller.seam();
+  controller::ControllerNode controller(controller_config, d, node_participant);
+  const NodeLoop controller_loop(controller);
+  HeldConstruction held_observer([&] { return estimate_reader.matched() > 0; });
+  observer::ObserverNodeConfig observer_config;  // its estimates answer the controller's commands
+  observer_config.seam = held_observer.seam();
+  observer::ObserverNode observer(observer_config, d, node_participant);
+  const NodeLoop observer_loop(observer);
+  ASSERT_TRUE(held_controller.held()) << "no sample reached the incomplete controller";
+  ASSERT_TRUE(held_observer.held()) << "no sample reached the incomplete observer";
+  EXPECT_TRUE(answered_after(commands, held_controller.dropped())) << "the controller never answered once complete";
+  EXPECT_TRUE(answered_after(estimates, held_observer.dropped())) << "the observer never answered once complete";
+  for (const auto seq : held_controller.dropped()) {
+    EXPECT_FALSE(commands.at(seq).has_value()) << "sample " << seq << " reached the incomplete controller and got a command";
   }
-  streaming = false;
-  plant.join();
-  EXPECT_GT(commands.load(), 0) << "the controllers never answered the live samples";
+  for (const auto seq : held_observer.dropped()) {
+    EXPECT_FALSE(estimates.at(seq).has_value()) << "sample " << seq << " reached the incomplete observer and got an estimate";
+  }
   EXPECT_EQ(foreign.load(), 0) << "answers sent before the node had its vehicle id";
 }
 

@@ -115,27 +115,34 @@ TEST(OrderedOutbox, InlineAThreadNeverWaitsForAnotherOnesWrite) {
 }
 
 TEST(OrderedOutbox, WriterThreadWritesWhatIsStillQueuedBeforeItGoes) {
+  // Forced every run: the first write blocks until the destructor has told the writer thread
+  // to stop (its stopping hook releases it), with 99 messages queued behind it.
   std::vector<int> written;
   std::mutex gate_mutex;
   std::condition_variable gate_cv;
-  bool release = false;
-  std::thread releaser;
+  bool release = false, first_in_write = false, released_by_destructor = false;
   {
     OrderedOutbox<int> outbox([&](int& v) {
       std::unique_lock<std::mutex> lock(gate_mutex);
-      if (v == 0) gate_cv.wait(lock, [&] { return release; });  // the first write blocks meanwhile
+      if (v == 0) {
+        first_in_write = true;
+        gate_cv.notify_all();
+        gate_cv.wait(lock, [&] { return release; });
+      }
       written.push_back(v);
     });
-    outbox.start_writer_thread();
-    for (int i = 0; i < 100; ++i) outbox.push(i);
-    releaser = std::thread([&] {
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));  // the destructor is waiting by then
+    outbox.set_stopping_hook_for_test([&] {
       std::lock_guard<std::mutex> lock(gate_mutex);
+      released_by_destructor = written.empty();  // the blocked write still holds everything
       release = true;
       gate_cv.notify_all();
     });
-  }  // 99 messages queued behind the blocked write when the outbox is destroyed
-  releaser.join();
+    outbox.start_writer_thread();
+    for (int i = 0; i < 100; ++i) outbox.push(i);
+    std::unique_lock<std::mutex> lock(gate_mutex);
+    gate_cv.wait(lock, [&] { return first_in_write; });
+  }  // destroyed with the write of 0 blocked and 1..99 queued
+  EXPECT_TRUE(released_by_destructor) << "the write was not blocked when the destructor stopped the writer thread";
   std::vector<int> expected(100);
   for (int i = 0; i < 100; ++i) expected[i] = i;
   EXPECT_EQ(written, expected) << "messages queued at destruction were dropped";
