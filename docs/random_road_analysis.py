@@ -15,7 +15,8 @@ a flat road). The script runs, with the shipped scenarios and one set of gains:
   - the random study's fault and the bump study's fault on a flat road (Controller I),
   - paper-bump without the fault (Controller I),
 and reports per seed: road-only and fault-only deflection RMS, the superposition error, the
-measured increases, Controller II's largest deviation from fault-free, and how the figures scale
+measured increases, Controller II's largest deviation from fault-free, the road's ISO 8608
+roughness measured on the profile it drove (against its class), and how the figures scale
 with the fault size: the fault scale x (equivalently M) at which Controller I's increase on the
 random road would reach +30 %, Controller II's deviation with a fault that large (a rerun), and
 what that fault force does on the bump (where the paper's Table 2 gives +41 % / +45 %).
@@ -35,6 +36,7 @@ import tempfile
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SIX = ["zs_ddot", "phi_ddot", "defl_f", "defl_r", "tire_load_f", "tire_load_r"]
 DEFL = ["defl_f", "defl_r"]
+N0_PER_M = 0.1  # ISO 8608's reference spatial frequency n0
 
 
 def fail(msg):
@@ -52,6 +54,26 @@ def load_csv(path, keys):
 
 def rms(x):
     return math.sqrt(sum(v * v for v in x) / len(x))
+
+
+def roughness_gq(t, q, speed_m_s):
+    """ISO 8608's roughness Gq(n0) [m^3] of a road profile q(t) driven at speed_m_s, from its
+    increments over one sample: where Gd(n) = Gq (n0/n)^2, E[(q(x + dx) - q(x))^2] =
+    2 pi^2 n0^2 Gq dx for dx far below the road's correlation length (1/(2 pi cutoff))."""
+    dx = speed_m_s * (t[1] - t[0])
+    mean_square = sum((b - a) ** 2 for a, b in zip(q, q[1:])) / (len(q) - 1)
+    return mean_square / (2 * math.pi ** 2 * N0_PER_M ** 2 * dx)
+
+
+def road_of(name):
+    """The speed [m/s] and ISO 8608 class of a shipped random-road scenario."""
+    path = os.path.join(ROOT, "deploy", "scenarios", name + ".yaml")
+    text = open(path).read()
+    speed = re.search(r"^  speed_kmh: ([0-9.]+)$", text, flags=re.M)
+    iso = re.search(r"^  iso_class: ([A-H])$", text, flags=re.M)
+    if not speed or not iso:
+        fail(path + ": expected 'speed_kmh:' and 'iso_class:' in its road")
+    return float(speed.group(1)) / 3.6, iso.group(1)
 
 
 def scenario_text(name, seed=None, flat=False, cases=(), fault_scale=1.0):
@@ -149,10 +171,13 @@ def main():
                      "| II: largest deviation | fault x for +30 % | II deviation at that x | bump defl. increase at that x |")
         lines.append("|---|---|---|---|---|---|---|---|---|")
         worst_sup = 0.0
+        speed_m_s, iso_class = road_of("paper-random")
+        roughness = []
         for seed in range(1, a.seeds + 1):
             cases = [("I", "false"), ("I", "true"), ("II", "false"), ("II", "true")]
             d, rep = run_sim(sim, gains, work, "random_%d" % seed, scenario_text("paper-random", seed=seed, cases=cases))
-            road = load_csv(os.path.join(d, "I_nofault.csv"), keys)
+            road = load_csv(os.path.join(d, "I_nofault.csv"), keys + ["t", "road_f"])
+            roughness.append(roughness_gq(road["t"], road["road_f"], speed_m_s))
             both = load_csv(os.path.join(d, "I_fault.csv"), keys)
             sup = max(max(abs(x - (y + z)) for x, y, z in zip(both[k], road[k], random_fault[k])) / max(abs(x) for x in both[k])
                       for k in keys)
@@ -174,6 +199,10 @@ def main():
         lines.append("")
         lines.append("Bump study at the paper's fault size (x = 1): deflection %+.1f %% / %+.1f %% (paper Table 2: "
                      "+41 %% / +45 %%); superposition error %.0e." % (100 * bump_inc[0], 100 * bump_inc[1], bump_sup))
+        lines.append("Road roughness of the profiles driven (front), ISO 8608 Gq(n0) [1e-6 m^3] from their increments "
+                     "over one sample, seeds 1..%d: %s (class %s: %d)." % (
+                         a.seeds, ", ".join("%.1f" % (1e6 * g) for g in roughness), iso_class,
+                         16 * 4 ** (ord(iso_class) - ord("A"))))
         lines.append("Superposition error: largest |both - (road only + fault only)| over the largest |both|, "
                      "on all six indicators (CVODE rtol 1e-6); worst on the random road %.0e." % worst_sup)
     text = "\n".join(lines) + "\n"
