@@ -301,6 +301,15 @@ void read_single_actuator(const YamlMap& root, DesignResult& d) {
     d.single_actuator[i].Dc = read_matrix(k, "Dc", 1, kMeasurements + 1);
   }
 }
+
+/// The controller's anti-windup conditioning gain; a controller that admits none is a bad file.
+Matrix conditioning_gain(const YamlMap& k, const Controller& K) {
+  try {
+    return design_anti_windup(K).Lc;
+  } catch (const DesignError& e) {
+    k.fail("Ac", "", std::string("with Cc admits no anti-windup conditioning gain (") + e.what() + ")");
+  }
+}
 }  // namespace
 
 DesignResult read_gains_file(const std::string& path) {
@@ -324,7 +333,7 @@ DesignResult read_gains_file(const std::string& path) {
   d.K.Cc = read_matrix(k, "Cc", kInputs, order);
   d.K.Dc = read_matrix(k, "Dc", kInputs, kMeasurements);
   read_discrete_controller(root, k, d);
-  if (order > 0) d.K_conditioning = design_anti_windup(d.K).Lc;
+  if (order > 0) d.K_conditioning = conditioning_gain(k, d.K);
   const YamlMap o = root.map("observer");
   d.L = read_matrix(o, "L", kAugmentedStates, kMeasurements);
   d.M = read_matrix(o, "M", kInputs, kFaults);

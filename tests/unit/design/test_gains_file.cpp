@@ -216,6 +216,8 @@ TEST(GainsFile, DamagedFilesNameTheField) {
   expect_field(edit([](auto& j) { j["controller"].erase("Dc"); }), "controller.Dc");
   expect_field(edit([](auto& j) { j["controller"]["Cc"][1].erase(0); }), "controller.Cc[1]");
   expect_field(edit([](auto& j) { j["controller"]["Bc"][2][3] = "x"; }), "controller.Bc[2][3]");
+  // found by fuzz_gains: a controller that admits no anti-windup conditioning gain
+  expect_field(edit([](auto& j) { j["controller"]["Ac"][2][7] = -1.2406155954135578e305; }), "controller.Ac");
   expect_field(edit([](auto& j) { j["observer"]["M"][0][0] = 49.0; }), "observer.M");
   expect_field(edit([](auto& j) { j["design"]["observer"]["method"] = "kalman"; }), "design.observer.method");
   expect_field("[1, 2]", "<root>");
