@@ -119,9 +119,7 @@ void ControllerNode::flush_commands() noexcept { commands_out_.flush(); }
 
 void ControllerNode::reject(unsigned long long seq, const char* reason) {
   ++rejected_inputs_;
-  if (rejected_inputs_ == 1 || rejected_inputs_ % 1000 == 0) {  // rate-limited: never flood the log
-    spdlog::warn("sample {} rejected: {} ({} rejected so far)", seq, reason, rejected_inputs_);
-  }
+  reject_log_.log(seq, reason);  // rate-limited per reason: never floods, names each rule once
 }
 
 void ControllerNode::set_estimate_stamps(const Arrived<aftc_msgs::FaultEstimate>& e) {
@@ -155,7 +153,8 @@ unsigned long long ControllerNode::choose_estimate(unsigned long long k, Control
   }
   in.estimate_valid = v.valid;
   if (v.change == EstimateGate::Change::Settled) {
-    spdlog::info("observer estimates settled ({} fresh samples): compensation allowed again", gate_.fresh_streak());
+    spdlog::info("observer estimates settled at sample {} ({} fresh samples): compensation allowed again", k,
+                 gate_.fresh_streak());
   } else if (v.change == EstimateGate::Change::Lost) {
     spdlog::warn("no fresh fault estimate at sample {}: observer lost, Controller I only", k);
   }
@@ -177,6 +176,10 @@ void ControllerNode::process_sample(const Arrived<aftc_msgs::SensorSample>& arri
     return;
   }
   last_output_ = out;
+  if (out.compensation_on != compensation_logged_) {  // each switch of compensation, with its sample
+    compensation_logged_ = out.compensation_on;
+    spdlog::info("compensation {} at sample {}", out.compensation_on ? "on" : "off", k);
+  }
   command_.run_id(s.run_id());
   command_.seq(k);
   command_.t_s(s.t_s());

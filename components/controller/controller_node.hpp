@@ -28,6 +28,7 @@
 #include "../common/ordered_outbox.hpp"
 #include "../common/plant_silence.hpp"
 #include "../common/rate_meter.hpp"
+#include "../common/reject_log.hpp"
 #include "../common/run_lifecycle.hpp"
 #include "../common/stream_deadlines.hpp"
 #include "aftc/config/component_settings.hpp"
@@ -85,6 +86,7 @@ class ControllerNode {
   ControllerNodeConfig config_;
   ControllerCore core_;
   app::PlantSilence plant_silence_;
+  app::RejectLog reject_log_;
   dds::Writer<aftc_msgs::ForceCommand, aftc_msgs::ForceCommandPubSubType> command_writer_;
   dds::HealthPublisher health_;
   std::unique_ptr<dds::Reader<aftc_msgs::SensorSample, aftc_msgs::SensorSamplePubSubType>> sensor_reader_;
@@ -111,6 +113,7 @@ class ControllerNode {
 
   app::RunLifecycle lifecycle_;
   long long last_sample_ns_ = 0;   ///< wall time of the last sample answered (0: none)
+  bool compensation_logged_ = false;  ///< compensation as last logged (a switch is logged)
   bool processed_in_run_ = false;  ///< a sample of the current run was answered (last_seq_ valid)
   EstimateGate gate_;  ///< realtime: observer lost / settled (estimate_gate.hpp)
   unsigned long long last_seq_ = 0;

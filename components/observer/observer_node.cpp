@@ -77,6 +77,7 @@ void ObserverNode::on_sample_locked(const aftc_msgs::SensorSample& s) {
   if (samples_.size() > 256) samples_.erase(samples_.begin());     // then lost_samples resolves it
   if (s.seq() < next_k_ || samples_.count(s.seq())) {
     ++rejected_inputs_;  // duplicated or out of order: the first one counts
+    reject_log_.log(s.seq(), "duplicated or out-of-order sequence number");
     return;
   }
   samples_[s.seq()] = s;
@@ -143,7 +144,8 @@ void ObserverNode::drain_locked() {
       // Rule: a rejected measurement is replaced by the observer's own prediction (no correction
       // from it), so that the observer keeps its time base.
       y = core_.predicted_measurement();
-      if (rejected_inputs_++ % 1000 == 0) spdlog::warn("sample {} rejected: {}", sample.seq(), checked.reason);
+      ++rejected_inputs_;
+      reject_log_.log(sample.seq(), checked.reason);
     }
     ObserverOutput out;
     if (!core_.step(y, u, out)) {

@@ -20,6 +20,7 @@
 #include "../common/ordered_outbox.hpp"
 #include "../common/plant_silence.hpp"
 #include "../common/rate_meter.hpp"
+#include "../common/reject_log.hpp"
 #include "../common/run_lifecycle.hpp"
 #include "../common/stream_deadlines.hpp"
 #include "aftc/config/component_settings.hpp"
@@ -73,6 +74,7 @@ class ObserverNode {
   ObserverCore core_;
   FaultDiagnosis diagnosis_;
   app::PlantSilence plant_silence_;
+  app::RejectLog reject_log_;
   dds::Writer<aftc_msgs::FaultEstimate, aftc_msgs::FaultEstimatePubSubType> estimate_writer_;
   dds::HealthPublisher health_;
   std::unique_ptr<dds::Reader<aftc_msgs::SensorSample, aftc_msgs::SensorSamplePubSubType>> sensor_reader_;

@@ -1,6 +1,9 @@
 // Test tool: a misbehaving sensor writer. It learns the current run and sample index from the
 // plant's samples, then publishes bad samples for the same vehicle: NaN, a deflection beyond the
-// physical travel, and a duplicate of an old sequence number.
+// physical travel, and a duplicate of an old sequence number. Each breaks one rule only: the
+// first two carry sequence numbers 50 and 51 samples ahead of the plant (new, in order, long
+// before the plant's own samples of those numbers arrive), the third one 20 behind (old, with
+// valid values). It prints the three sequence numbers.
 //   aftc-test-rogue-sensor DOMAIN TOPIC_PREFIX QOS_FILE
 #include <atomic>
 #include <chrono>
@@ -48,21 +51,23 @@ int rogue_main(int argc, char** argv) {
                  writer.matched(), kReaders);
     return 3;
   }
-  aftc_msgs::SensorSample bad;
-  {
+  aftc_msgs::SensorSample base;  // the plant's newest sample, copied once: the rogue's own reader
+  {                              // hears the bad samples too (same participant)
     std::lock_guard<std::mutex> lock(m);
-    bad = last;
+    base = last;
   }
-  const unsigned long long k = bad.seq();
-  bad.seq(k + 3);
+  const unsigned long long k = base.seq();
+  const unsigned long long nan_seq = k + 50, travel_seq = k + 51, old_seq = k > 20 ? k - 20 : 0;
+  aftc_msgs::SensorSample bad = base;
+  bad.seq(nan_seq);
   bad.y()[0] = std::nan("");
   writer.write(bad);  // not finite
-  bad = last;
-  bad.seq(k + 6);
+  bad = base;
+  bad.seq(travel_seq);
   bad.y()[2] = 1.0;
   writer.write(bad);  // a 1 m deflection
-  bad = last;
-  bad.seq(k > 20 ? k - 20 : 0);
+  bad = base;
+  bad.seq(old_seq);
   writer.write(bad);  // an old sequence number
   // Matched on this side does not mean matched on the readers' side yet (discovery runs both
   // ways): the samples count as delivered once every matched reader has acknowledged them.
@@ -71,7 +76,8 @@ int rogue_main(int argc, char** argv) {
                  writer.matched());
     return 4;
   }
-  std::printf("rogue: 3 bad samples sent around sample %llu of run %u\n", k, bad.run_id());
+  std::printf("rogue: 3 bad samples sent around sample %llu of run %u: nan %llu travel %llu old %llu\n", k, bad.run_id(),
+              nan_seq, travel_seq, old_seq);
   return 0;
 }
 }  // namespace aftc
