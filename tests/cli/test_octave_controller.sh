@@ -8,7 +8,7 @@ BUILD="$1"; SRC="$2"
 command -v octave > /dev/null || { echo "octave not installed: skipped"; exit 77; }
 octave --no-gui --quiet --eval "pkg load control" > /dev/null 2>&1 || { echo "octave-control not installed: skipped"; exit 77; }
 W="$BUILD/tests/cli_octave_controller"; rm -rf "$W"; mkdir -p "$W"; cd "$W"
-fail() { echo "FAIL: $*" >&2; exit 1; }
+. "$SRC/tests/cli/cli_lib.sh"  # fail
 octave --no-gui --quiet --eval "addpath('$SRC/docs'); own_gains_example" > octave.log 2>&1 || { cat octave.log; fail "the example script failed"; }
 grep -q "^time: continuous" K.yaml || fail "K.yaml is not continuous"
 grep -q "^rate_hz: 1000$" Kd.yaml || fail "Kd.yaml does not say rate_hz: 1000"

@@ -84,12 +84,70 @@ supervisor_bg() {
 "$BIN/design/aftc-design" ${VEHICLE:+--config "$VEHICLE"} ${CONTROLLER_ARG:+--controller-file "$CONTROLLER_ARG"} \
   --out "$WORK/gains.yaml" > /dev/null
 
+# short_scenario NAME FILE SECONDS [SED_EXPR...]: the shipped scenario deploy/scenarios/NAME.yaml
+# shortened to SECONDS per case (its vehicle path made absolute, and each SED_EXPR applied, e.g.
+# 's/^seed: 1$/seed: 7/') into FILE; fails unless the duration was changed.
+short_scenario() {
+  local name="$1" out="$2" secs="$3" exprs=(); shift 3
+  for e in "$@"; do exprs+=(-e "$e"); done
+  sed -e "s/^duration_s: [0-9.]*\$/duration_s: $secs/" -e "s|^vehicle: \.\./config/|vehicle: $SRC/deploy/config/|" \
+    "${exprs[@]}" "$SRC/deploy/scenarios/$name.yaml" > "$out"
+  grep -q "^duration_s: $secs\$" "$out" || fail "could not shorten the scenario $name to $secs s"
+}
 # short_bump FILE SECONDS: the paper bump study shortened to SECONDS per case (all fault events
 # of the study happen before 6 s), for the slower secured runs.
-short_bump() {
-  sed -e "s/^duration_s: 10\$/duration_s: $2/" -e "s|^vehicle: \.\./config/|vehicle: $SRC/deploy/config/|" \
-    "$SRC/deploy/scenarios/paper-bump.yaml" > "$1"
-  grep -q "^duration_s: $2\$" "$1" || fail "could not shorten the bump scenario"
+short_bump() { short_scenario paper-bump "$1" "$2"; }
+
+# same_csv_but_stamps A B: the recordings A and B are equal in every column but the last one
+# (stamp_ns: the wall time of a DDS run's samples, 0 in aftc-sim), which must be stamp_ns in A.
+same_csv_but_stamps() {
+  [ "$(head -n 1 "$1" | rev | cut -d, -f1 | rev)" = stamp_ns ] || fail "$1: stamp_ns is not the last column"
+  cmp -s <(sed 's/,[^,]*$//' "$1") <(sed 's/,[^,]*$//' "$2")
+}
+
+# expect_refused [--exit N] NAME PATTERN CMD...: CMD exits N (default 2: bad input) and its output
+# (stdout and stderr, left in $WORK/NAME.log) matches PATTERN (grep -E): a refusal that says why.
+expect_refused() {
+  local want=2 rc=0
+  [ "$1" != --exit ] || { want="$2"; shift 2; }
+  local name="$1" pattern="$2"; shift 2
+  "$@" > "$WORK/$name.log" 2>&1 || rc=$?
+  [ "$rc" -eq "$want" ] || fail "$name: exit $rc, expected $want: $(tail -n 3 "$WORK/$name.log")"
+  grep -Eq -- "$pattern" "$WORK/$name.log" || fail "$name: no '$pattern' in: $(tail -n 3 "$WORK/$name.log")"
+  echo "refused as expected ($name): $(grep -Em1 -- "$pattern" "$WORK/$name.log")"
+}
+
+# stop_loop: SIGTERM to the observer, controller and plant started here, and waits for them
+# (returns non-zero if one did not exit 0).
+stop_loop() {
+  kill -TERM "$PID_observer" "$PID_controller" "$PID_plant" 2>/dev/null || true
+  wait "$PID_observer" "$PID_controller" "$PID_plant"
+}
+
+# with_secured_retry WHAT LOG FN ARGS...: a secured run. FN ARGS starts the components and runs
+# (ATTEMPT is 1, then 2: e.g. for longer waits) and returns the run's exit code. Fast DDS 2.9.1:
+# under heavy CPU load a secure match sometimes never completes (seen with load average ~11 on 2
+# cores: a component never heard, or one data path dead), so a failed run is run once more from
+# fresh processes (stop_loop), and says so in a RETRY line. Every secured run is recorded in
+# $BUILD/tests/secured_runs.log (one line: date, script, WHAT, retries); the test fails when more
+# than 1 of the last 10 recorded runs of this script needed a retry (a retry must stay rare), or
+# when the second attempt fails too. Returns FN's last exit code.
+with_secured_retry() {
+  local what="$1" log="$2" rc=0 ledger="$BUILD/tests/secured_runs.log" me; shift 2
+  me="$(basename "$0" .sh)"
+  ATTEMPT=1; "$@" || rc=$?
+  if [ "$rc" -ne 0 ]; then
+    echo "RETRY: $what failed (exit $rc, load $(cut -d' ' -f1 /proc/loadavg)): $(grep -m1 'aftc-supervisor:' "$log" || true)"
+    stop_loop || true
+    ATTEMPT=2; rc=0; "$@" || rc=$?
+  fi
+  echo "$(date -u +%FT%TZ) $me $what retries=$((ATTEMPT - 1))" >> "$ledger"
+  local runs retried window
+  runs=$(grep -c " $me " "$ledger" || true); window=$((runs < 10 ? runs : 10))
+  retried=$(grep " $me " "$ledger" | tail -n 10 | grep -c 'retries=1' || true)
+  echo "secured runs of $me: $runs recorded in $ledger, $retried of the last $window needed a retry"
+  [ "$rc" -eq 0 ] || return "$rc"
+  [ "$retried" -le 1 ] || fail "$what: $retried of the last $window secured runs needed a retry (at most 1 in 10 is rare)"
 }
 
 # start_live_system: observer, controller and a plant running the paper bump road live
@@ -100,6 +158,25 @@ start_live_system() {
   start controller --scenario "$SCEN" --gains "$WORK/gains.yaml"
   start plant --scenario "$SCEN" --autostart
   await_status "$WORK/up.json" --json || fail "components not up within 30 s"
+}
+
+# start_random_road_run FILE NAME: a recorded real-time run, 8 s at 1 kHz of the C-class random
+# road at 20 km/h (road input from t = 0), one case II_live (Controller II, no fault), written into
+# FILE; starts observer, controller and plant with it and the supervisor recording it into
+# $WORK/run in the background (RUN_PID, log $WORK/supervisor.log).
+start_random_road_run() {
+  cat > "$1" <<YAML
+name: $2
+vehicle: $SRC/deploy/config/vehicle.yaml
+duration_s: 8
+rate_hz: 1000
+road: {type: random, speed_kmh: 20, iso_class: C}
+cases:
+  - {name: II_live, controller: II, fault: false}
+YAML
+  for c in observer controller plant; do start "$c" --scenario "$1" --gains "$WORK/gains.yaml"; done
+  supervisor_bg "$WORK/supervisor.log" --gains "$WORK/gains.yaml" --wait 30 run "$1" --timing realtime --out "$WORK/run"
+  RUN_PID=$SUP_PID
 }
 
 # launch_layout LAYOUT LOG ARGS... [-- LAUNCH_ARGS...]: `supervisor ARGS launch --layout LAYOUT
@@ -131,14 +208,9 @@ launch_layout() {
 # Bound: 5 periods (5 ms) in the plant; the health that says so is published at 10 Hz, and the
 # status query itself takes a discovery round (slow on a loaded machine): allow 8 s to observe it.
 await_plant_safe_state() {
-  local out="$1" what="$2" deadline=$((SECONDS + 8)) state=""
-  while [ $SECONDS -lt $deadline ]; do
-    supervisor status --json > "$out" 2>/dev/null || true
-    state=$(json "$out" "j['components']['plant']['state']")
-    [ "$state" = degraded ] && break
-  done
-  [ "$state" = degraded ] || fail "plant did not enter the safe state after $what (state '$state')"
-  json "$out" "j['components']['plant']['detail']" | grep -q "zero force" || fail "safe state not explained"
+  wait_status "comp('plant')['state'] == 'degraded'" 8 "$1" \
+    || fail "plant did not enter the safe state after $2 (state '$(status_get "$1" "comp('plant')['state']")')"
+  status_get "$1" "comp('plant')['detail']" | grep -q "zero force" || fail "safe state not explained"
 }
 
 # until_t T: waits until the recording $CSV of the run whose supervisor is $RUN_PID has reached
@@ -157,14 +229,36 @@ until_t() {
 # await_state COMPONENT STATE FILE: bounded wait (10 s) until status shows COMPONENT in STATE
 # (e.g. a live run under way: the controller joins it at its first sample); status left in FILE.
 await_state() {
-  local comp="$1" want="$2" out="$3" state=""
-  for _ in $(seq 20); do
-    supervisor status --json > "$out" 2>/dev/null || true
-    state=$(json "$out" "j['components']['$comp']['state']")
-    [ "$state" = "$want" ] && return 0
-    sleep 0.5
+  wait_status "comp('$1')['state'] == '$2'" 10 "$3" || fail "$1 not $2 within 10 s (state '$(status_get "$3" "comp('$1')['state']")')"
+}
+
+# wait_status EXPR TIMEOUT [FILE]: polls `status --json` (status_query: a script may redefine it,
+# e.g. to add --security DIR or to query from another host) into FILE (default
+# $WORK/status.json) until the python expression EXPR holds on it (j: the status; comp(NAME):
+# j['components'][NAME]), for at most TIMEOUT s. A status that missed a component (each query
+# waits at most 2 s) counts as "not yet", never as an error. Returns 1 on timeout, with the last
+# status in FILE. The one poll loop of the scripts: use it for every wait on the health.
+status_query() { supervisor --wait 2 status --json; }
+wait_status() {
+  local expr="$1" deadline=$((SECONDS + $2)) out="${3:-$WORK/status.json}"
+  while :; do
+    status_query > "$out" 2>/dev/null || true
+    [ "$(status_get "$out" "bool($expr)")" = True ] && return 0
+    [ $SECONDS -lt $deadline ] || return 1
+    sleep 0.1
   done
-  fail "$comp not $want within 10 s (state '$state')"
+}
+# status_get FILE EXPR: EXPR (as in wait_status) on the status in FILE; "<missing>" when the file
+# or a component or field in EXPR is missing.
+status_get() {
+  /usr/bin/python3 -c '
+import json, sys
+try:
+    j = json.load(open(sys.argv[1]))
+    comp = lambda name: j["components"][name]
+    print(eval(sys.argv[2]))
+except (OSError, ValueError, KeyError, IndexError, TypeError):
+    print("<missing>")' "$1" "$2"
 }
 
 # await_status FILE [STATUS ARGS...]: `status` into FILE until it sees all three components,

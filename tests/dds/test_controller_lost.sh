@@ -8,12 +8,6 @@ sleep 1
 kill -KILL "$PID_controller"
 await_plant_safe_state "$WORK/lost.json" "the controller was killed"
 start controller --scenario "$SCEN" --gains "$WORK/gains.yaml"
-deadline=$((SECONDS + 20)); state=""
-while [ $SECONDS -lt $deadline ]; do
-  supervisor status --json > "$WORK/back.json" 2>/dev/null || true
-  state=$(json "$WORK/back.json" "j['components']['plant']['state']")
-  [ "$state" = running ] && break
-  sleep 0.2
-done
-[ "$state" = running ] || fail "plant did not follow the restarted controller (state '$state')"
+wait_status "comp('plant')['state'] == 'running'" 20 "$WORK/back.json" \
+  || fail "plant did not follow the restarted controller (state '$(status_get "$WORK/back.json" "comp('plant')['state']")')"
 echo "controller lost: safe state entered and left"

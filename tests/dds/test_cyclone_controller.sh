@@ -14,11 +14,7 @@ G="$WORK/gains.json"
 "$BIN/design/aftc-design" ${CONTROLLER_ARG:+--controller-file "$CONTROLLER_ARG"} --out "$G" > /dev/null
 # A gains file without its sampled section is refused naming file, field and value.
 /usr/bin/python3 -c "import json,sys; j=json.load(open(sys.argv[1])); del j['sampled']['controller']['Bd']; json.dump(j, open(sys.argv[2], 'w'))" "$G" "$WORK/no_bd.json"
-set +e
-"$CYC" --gains "$WORK/no_bd.json" > "$WORK/no_bd.txt" 2>&1; rc=$?
-set -e
-[ "$rc" -eq 2 ] || fail "a gains file without sampled.controller.Bd: exit $rc, not 2"
-grep -q "no_bd.json: field 'sampled.controller.Bd': missing matrix" "$WORK/no_bd.txt" || fail "error does not name file and field: $(cat "$WORK/no_bd.txt")"
+expect_refused no_bd "no_bd.json: field 'sampled.controller.Bd': missing matrix" "$CYC" --gains "$WORK/no_bd.json"
 
 "$CYC" --domain "$DOMAIN" --topic-prefix "$PREFIX" --gains "$G" > "$WORK/cyclone.log" 2>&1 &
 PID_cyclone=$!; PIDS+=($PID_cyclone)
@@ -42,17 +38,9 @@ supervisor --gains "$G" --wait 30 run "$SCEN" --out "$WORK/dds" > "$WORK/supervi
 supervisor mode --controller I --compensation off > "$WORK/mode.txt" || fail "mode failed: $(cat "$WORK/mode.txt")"
 grep -q "controller now: I, compensation off" "$WORK/mode.txt" || fail "mode not confirmed: $(cat "$WORK/mode.txt")"
 # A run at another rate than its gains': refused, with the reason in its health.
-set +e
-supervisor --gains "$G" --rate 500 --wait 10 run "$SCEN" --out "$WORK/dds500" > "$WORK/run500.txt" 2>&1; rc=$?
-set -e
-[ "$rc" -eq 2 ] || fail "a 500 Hz run: exit $rc, not 2: $(cat "$WORK/run500.txt")"
-reason=""
-for _ in $(seq 50); do
-  supervisor status --json > "$WORK/refused.json" || true
-  reason="$(json "$WORK/refused.json" "j['components']['controller']['refused_run']['reason']" 2>/dev/null || true)"
-  [ -z "$reason" ] || break; sleep 0.1
-done
-echo "$reason" | grep -q "the run needs 500 Hz, this component runs at 1000 Hz" \
+expect_refused run500 "the run needs 500 Hz, this component runs at 1000 Hz" \
+  supervisor --gains "$G" --rate 500 --wait 10 run "$SCEN" --out "$WORK/dds500"
+wait_status "'the run needs 500 Hz, this component runs at 1000 Hz' in comp('controller')['refused_run']['reason']" 10 "$WORK/refused.json" \
   || fail "the controller's health does not give the reason: $(cat "$WORK/refused.json")"
 stop_cleanly cyclone INT
 echo "the Cyclone DDS controller gives aftc-sim's report within 1e-9 and shows in the supervisor's status"

@@ -6,27 +6,19 @@
 # run directory (report, cases, zoom, 404); a clean stop on SIGINT and SIGTERM.
 source "$(dirname "$0")/lib.sh"
 PY="$SRC/tests/dds/dashboard_http.py"
-set +e
-supervisor dashboard --listen 0.0.0.0:0 > "$WORK/open.txt" 2>&1; rc=$?
-[ $rc -eq 2 ] || fail "a non-loopback address without a token should exit 2 (got $rc)"
-grep -q -- "--token-file" "$WORK/open.txt" || fail "the refusal does not name --token-file: $(cat "$WORK/open.txt")"
-supervisor dashboard --listen 127.0.0.1:99999 > "$WORK/port.txt" 2>&1; [ $? -eq 2 ] || fail "port 99999 should exit 2"
-grep -q -- "--listen" "$WORK/port.txt" || fail "the refusal does not name --listen"
+expect_refused open "--token-file" supervisor dashboard --listen 0.0.0.0:0
+expect_refused port "--listen" supervisor dashboard --listen 127.0.0.1:99999
 echo short > "$WORK/short.token"
-supervisor dashboard --token-file "$WORK/short.token" > "$WORK/short.txt" 2>&1; [ $? -eq 2 ] || fail "a short token should exit 2"
-grep -q "short.token" "$WORK/short.txt" || fail "the refusal does not name the token file: $(cat "$WORK/short.txt")"
-supervisor dashboard --run "$WORK/none" > "$WORK/norun.txt" 2>&1; [ $? -eq 2 ] || fail "a missing run directory should exit 2"
+expect_refused short_token "short.token" supervisor dashboard --token-file "$WORK/short.token"
+expect_refused no_run "--run.*not a directory" supervisor dashboard --run "$WORK/none"
 mkdir -p "$WORK/badrun"; echo '{"cases": []}' > "$WORK/badrun/report.json"
-supervisor dashboard --run "$WORK/badrun" --listen 127.0.0.1:0 > "$WORK/badrun.txt" 2>&1; [ $? -eq 2 ] || fail "an empty report should exit 2"
-grep -q "cases" "$WORK/badrun.txt" || fail "the refusal does not name the field: $(cat "$WORK/badrun.txt")"
-set -e
+expect_refused bad_run "cases" supervisor dashboard --run "$WORK/badrun" --listen 127.0.0.1:0
 
 start_live_system
 head -c 24 /dev/urandom | base64 | tr -d '/+=' > "$WORK/token"
 dashboard_bg dash --token-file "$WORK/token"
 /usr/bin/python3 "$PY" live "$URL_dash" "$(cat "$WORK/token")" 4096 || fail "live checks"
-supervisor status --json > "$WORK/after.json"
-[ "$(json "$WORK/after.json" "j['components']['plant']['last_fault_command']['id']")" = "http-clear" ] \
+wait_status "comp('plant')['last_fault_command']['id'] == 'http-clear'" 10 "$WORK/after.json" \
   || fail "status does not show the dashboard's last fault command"
 dashboard_bg ro --read-only
 /usr/bin/python3 "$PY" read-only "$URL_ro" || fail "read-only checks"

@@ -36,12 +36,7 @@ scenario "$WORK/rt.yaml" 8 "{name: II_rt, controller: II, fault: false}"
 for c in observer controller plant; do start "$c" --scenario "$WORK/rt.yaml" --gains "$WORK/gains.yaml"; done
 supervisor_bg "$WORK/rt.log" --gains "$WORK/gains.yaml" --wait 30 run "$WORK/rt.yaml" --timing realtime --out "$WORK/rt"
 # The gaps, once the run is under way (the plant's health shows it stepping).
-for _ in $(seq 300); do
-  supervisor --wait 1 status --json > "$WORK/s.json" 2>/dev/null || true
-  seq=$(json "$WORK/s.json" "j['components'].get('plant', {}).get('seq', 0)" 2>/dev/null || echo 0)
-  [ "${seq:-0}" -gt 1500 ] && break; sleep 0.1
-done
-[ "${seq:-0}" -gt 1500 ] || fail "the real-time run did not get under way"
+wait_status "comp('plant')['seq'] > 1500" 60 "$WORK/s.json" || fail "the real-time run did not get under way: $(cat "$WORK/s.json")"
 kill -STOP "$PID_controller"; sleep 0.3; kill -CONT "$PID_controller"
 sleep 1.5
 kill -STOP "$PID_controller"; sleep 0.2; kill -CONT "$PID_controller"

@@ -10,14 +10,8 @@ for c in plant controller; do await_state "$c" running "$WORK/running.json"; don
 kill -KILL "$PID_OF_controller"
 await_plant_safe_state "$WORK/lost.json" "the ECU process was killed"
 # Both nodes of the ECU process are gone (no health, or stale), the plant's process is not.
-deadline=$((SECONDS + 8)); gone=""
-while [ $SECONDS -lt $deadline ]; do
-  supervisor status --json > "$WORK/gone.json" 2>/dev/null || true
-  gone=$(json "$WORK/gone.json" "sum(not j['components'].get(c, {}).get('alive', False) for c in ('observer', 'controller')) + int(j['components'].get('plant', {}).get('alive', False))")
-  [ "$gone" = 3 ] && break
-  sleep 0.2
-done
-[ "$gone" = 3 ] || fail "status does not show observer and controller lost with the plant alive ($(cat "$WORK/gone.json"))"
+wait_status "not any(j['components'].get(c, {}).get('alive', False) for c in ('observer', 'controller')) and comp('plant')['alive']" 8 "$WORK/gone.json" \
+  || fail "status does not show observer and controller lost with the plant alive ($(cat "$WORK/gone.json"))"
 kill -0 "$PID_OF_plant" || fail "the plant's process died with the ECU"
 grep -q "aftc-node observer,controller (pid $PID_OF_controller) exited (signal 9)" "$WORK/launch.log" \
   || fail "launch did not see the ECU process die"

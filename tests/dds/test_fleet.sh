@@ -5,11 +5,9 @@
 # controller and supervisor, both lockstep runs at once. Each report and recording equals its
 # own aftc-sim run bit for bit; each vehicle's components saw only their own vehicle.
 source "$(dirname "$0")/lib.sh"
-sed -e 's/^duration_s: 10$/duration_s: 6/' -e "s|^vehicle: \.\./config/|vehicle: $SRC/deploy/config/|" \
-  "$SRC/deploy/scenarios/paper-bump.yaml" > "$WORK/v1.yaml"
-sed -e 's/^duration_s: 10$/duration_s: 6/' -e 's/^seed: 1$/seed: 7/' -e "s|^vehicle: \.\./config/|vehicle: $SRC/deploy/config/|" \
-  "$SRC/deploy/scenarios/paper-random.yaml" > "$WORK/v2.yaml"
-grep -q '^seed: 7$' "$WORK/v2.yaml" && grep -q '^duration_s: 6$' "$WORK/v1.yaml" || fail "could not write the scenarios"
+short_bump "$WORK/v1.yaml" 6
+short_scenario paper-random "$WORK/v2.yaml" 6 's/^seed: 1$/seed: 7/'
+grep -q '^seed: 7$' "$WORK/v2.yaml" || fail "could not give vehicle 2 its own seed"
 for v in 1 2; do
   for c in observer controller plant; do
     "$BIN/$c/aftc-$c" "${COMMON[@]}" --vehicle-id "$v" --scenario "$WORK/v$v.yaml" --gains "$WORK/gains.yaml" \
@@ -42,7 +40,7 @@ for v in 1 2; do
   n=0
   for f in "$WORK/sim$v"/*.csv; do
     c="$(basename "$f")"; n=$((n + 1))
-    cmp -s <(sed 's/,[^,]*$//' "$WORK/dds$v/$c") <(sed 's/,[^,]*$//' "$f") || fail "vehicle $v: $c differs from aftc-sim's"
+    same_csv_but_stamps "$WORK/dds$v/$c" "$f" || fail "vehicle $v: $c differs from aftc-sim's"
   done
   [ "$n" -eq 6 ] || fail "vehicle $v: $n cases instead of 6"
   # No component took the other vehicle's input for its own: nothing rejected (a duplicated or

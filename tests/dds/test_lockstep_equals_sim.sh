@@ -34,9 +34,7 @@ for f in "$WORK"/sim/*.csv; do
   c="$(basename "$f" .csv)"; cases=$((cases + 1))
   [ -f "$WORK/dds/$c.csv" ] || fail "$c.csv missing from the DDS run"
   [ "$(wc -l < "$WORK/dds/$c.csv")" -eq "$(wc -l < "$f")" ] || fail "$c.csv incomplete"
-  # Every column but the last (stamp_ns: the wall time of the DDS run's samples, 0 in aftc-sim).
-  [ "$(head -n 1 "$WORK/dds/$c.csv" | rev | cut -d, -f1 | rev)" = stamp_ns ] || fail "$c.csv: stamp_ns is not the last column"
-  cmp -s <(sed 's/,[^,]*$//' "$WORK/dds/$c.csv") <(sed 's/,[^,]*$//' "$WORK/sim/$c.csv") || fail "$c.csv differs from aftc-sim's"
+  same_csv_but_stamps "$WORK/dds/$c.csv" "$WORK/sim/$c.csv" || fail "$c.csv differs from aftc-sim's"
   awk -F, 'NR > 1 && $NF <= 0 { exit 1 }' "$WORK/dds/$c.csv" || fail "$c.csv: a sample without its wall stamp"
 done
 [ "$cases" -gt 0 ] || fail "aftc-sim wrote no case"

@@ -8,6 +8,9 @@
 #   - unicast-peers, secured (DDS Security; the Discovery Server cannot be secured in 2.9.1).
 # Each report must equal aftc-sim's bit for bit (= the single-host run's, dds.lockstep_equals_sim),
 # and `aftc-supervisor status` must show each component on its own host with its process id.
+# The secured run is run once more from fresh processes if it fails (Fast DDS 2.9.1 secure
+# matching under heavy load), with a RETRY line; the test fails when more than 1 of this script's
+# last 10 runs recorded in BUILD/tests/secured_runs.log needed a retry (with_secured_retry, lib.sh).
 # Needs root; exits 77 (skipped) otherwise. Namespaces and processes go away on any exit.
 source "$(dirname "$0")/netns.sh"
 netns_require  # before lib.sh: a skip leaves nothing behind
@@ -20,6 +23,24 @@ done
 MK_PROFILE="$SRC/deploy/qos/make_profile.py"
 "$SRC/deploy/security/make_security.sh" --topic-prefix "${PREFIX}_*" --domains "$DOMAIN-$((DOMAIN + 2))" "$WORK/sec" > /dev/null
 
+# status from the supervisor's host (wait_status in lib.sh)
+status_query() { run_on 3 "$BIN/supervisor/aftc-supervisor" "${COMMON[@]}" --wait 2 status --json; }
+
+# deploy_run NAME SCENARIO: the components on their hosts and a lockstep run of SCENARIO from
+# host 3 (COMMON set by deployment); returns the run's exit code.
+deploy_run() {
+  local name="$1" scen="$2"
+  on_host 2; start observer --scenario "$scen" --gains "$WORK/gains.yaml"
+  on_host 2; start controller --scenario "$scen" --gains "$WORK/gains.yaml"
+  on_host 1; start plant --scenario "$scen"
+  # in the background and waited for: a signal to this script then tears down at once ($! is
+  # the supervisor itself: the prefix execs)
+  on_host 3; "${RUN_PREFIX[@]}" "$BIN/supervisor/aftc-supervisor" "${COMMON[@]}" --gains "$WORK/gains.yaml" --wait 60 \
+    run "$scen" --out "$WORK/$name" > "$WORK/supervisor-$name.log" 2>&1 &
+  PIDS+=($!); RUN_PREFIX=()
+  wait $!
+}
+
 # deployment NAME SCENARIO DOMAIN_OFFSET SECURITY(yes|no) PROFILE-ARGS...
 deployment() {
   local name="$1" SCEN="$2" offset="$3" secured="$4"; shift 4
@@ -27,27 +48,17 @@ deployment() {
   "$MK_PROFILE" "$@" -o "$qos"
   [ "$secured" = yes ] && extra=(--security "$WORK/sec")
   COMMON=(--domain "$((DOMAIN + offset))" --topic-prefix "${PREFIX}_$name" --log-level info --qos "$qos" "${extra[@]}")
-  on_host 2; start observer --scenario "$SCEN" --gains "$WORK/gains.yaml"
-  on_host 2; start controller --scenario "$SCEN" --gains "$WORK/gains.yaml"
-  on_host 1; start plant --scenario "$SCEN"
-  local t0=$SECONDS
-  # in the background and waited for: a signal to this script then tears down at once ($! is
-  # the supervisor itself: the prefix execs)
-  on_host 3; "${RUN_PREFIX[@]}" "$BIN/supervisor/aftc-supervisor" "${COMMON[@]}" --gains "$WORK/gains.yaml" --wait 60 \
-    run "$SCEN" --out "$WORK/$name" > "$WORK/supervisor-$name.log" 2>&1 &
-  PIDS+=($!); RUN_PREFIX=()
-  local rc=0; wait $! || rc=$?
-  if [ "$rc" -ne 0 ] && [ "$secured" = yes ] && [ "${RETRIED:-no}" = no ]; then
-    # Fast DDS 2.9.1 secure matching can fail under heavy load (test_security.sh): once more.
-    echo "RETRY: $name failed (exit $rc, load $(cut -d' ' -f1 /proc/loadavg)): $(grep -m1 'aftc-supervisor:' "$WORK/supervisor-$name.log")"
-    kill -TERM "$PID_observer" "$PID_controller" "$PID_plant"; wait "$PID_observer" "$PID_controller" "$PID_plant" || true
-    RETRIED=yes; deployment "$name" "$SCEN" "$offset" "$secured" "$@"; return
+  local t0=$SECONDS rc=0
+  if [ "$secured" = yes ]; then
+    with_secured_retry "$name" "$WORK/supervisor-$name.log" deploy_run "$name" "$SCEN" || rc=$?
+  else
+    deploy_run "$name" "$SCEN" || rc=$?
   fi
   [ "$rc" -eq 0 ] || { tail -n 30 "$WORK/supervisor-$name.log"; fail "$name: the run across hosts failed"; }
   /usr/bin/python3 "$SRC/tests/dds/compare_reports.py" "$WORK/sim-$(basename "$SCEN" .yaml)/report.json" "$WORK/$name/report.json" 0 \
     || fail "$name: the report across hosts differs from the single-host one"
-  run_on 3 "$BIN/supervisor/aftc-supervisor" "${COMMON[@]}" --wait 10 status --json \
-    > "$WORK/status-$name.json" 2> /dev/null || true
+  wait_status "all(comp(n)['host'] for n in ('plant', 'observer', 'controller'))" 30 "$WORK/status-$name.json" \
+    || fail "$name: status from host 3 did not see all three components: $(cat "$WORK/status-$name.json")"
   local c host pid
   for c in plant:1 observer:2 controller:2; do
     host="$(json "$WORK/status-$name.json" "j['components']['${c%%:*}']['host']")"
@@ -56,8 +67,7 @@ deployment() {
     eval "[ \"\$pid\" = \"\$PID_${c%%:*}\" ]" || fail "$name: status shows the ${c%%:*} with pid $pid"
   done
   echo "$name: lockstep across 3 hosts equals the single-host report ($((SECONDS - t0)) s); status: plant on aftc-h1, observer and controller on aftc-h2"
-  kill -TERM "$PID_observer" "$PID_controller" "$PID_plant"
-  wait "$PID_observer" "$PID_controller" "$PID_plant" || fail "$name: a component did not stop cleanly"
+  stop_loop || fail "$name: a component did not stop cleanly"
 }
 
 # 1. Discovery Server on host 3 (its pid is the real server: NOTES.md).

@@ -6,21 +6,14 @@
 source "$(dirname "$0")/lib.sh"
 SCEN="$SRC/deploy/scenarios/paper-bump.yaml"
 NODE="$BIN/node/aftc-node"
-expect2() {  # expect2 MESSAGE ARGS...: aftc-node ARGS exits 2 and says MESSAGE
-  local msg="$1" rc=0; shift
-  "$NODE" "${COMMON[@]}" "$@" > "$WORK/bad.log" 2>&1 || rc=$?
-  [ "$rc" -eq 2 ] || fail "aftc-node $* exited $rc, not 2: $(tail -n 2 "$WORK/bad.log")"
-  grep -qF -- "$msg" "$WORK/bad.log" || fail "aftc-node $*: no '$msg' in: $(tail -n 2 "$WORK/bad.log")"
-}
+expect2() { local msg="$1"; shift; expect_refused node_args "$msg" "$NODE" "${COMMON[@]}" "$@"; }  # MESSAGE ARGS...
 expect2 "'gearbox' is not one of plant, observer, controller" --components observer,gearbox
 expect2 "'observer' is named twice" --components observer,controller,observer
 expect2 "--autostart" --components observer,controller --autostart
 expect2 "applies to the controller" --components plant,observer --scenario "$SCEN" --compensation off
 expect2 "--components is required" --scenario "$SCEN"
 expect2 "the plant needs a scenario" --components plant,observer,controller --gains "$WORK/gains.yaml"
-rc=0; supervisor --scenario "$SCEN" launch --layout pairs > "$WORK/badlayout.log" 2>&1 || rc=$?
-[ "$rc" -eq 2 ] || fail "launch --layout pairs exited $rc, not 2"
-grep -q "pairs" "$WORK/badlayout.log" || fail "launch --layout pairs: the value is not named"
+expect_refused badlayout "pairs" supervisor --scenario "$SCEN" launch --layout pairs
 
 # A live system in one process: all three report from the same pid, the loop runs at 1 kHz.
 for sig in INT TERM; do

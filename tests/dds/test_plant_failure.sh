@@ -20,7 +20,7 @@ for c in I_nofault II_nofault; do
   [ "$sim_status" = "failed (-1)" ] || fail "aftc-sim case $c: status '$sim_status'"
   [ "$dds_status" = "$sim_status" ] || fail "case $c over DDS: status '$dds_status', aftc-sim '$sim_status'"
   [ "$(wc -l < "$WORK/dds/$c.csv")" -eq 501 ] || fail "$c.csv: $(wc -l < "$WORK/dds/$c.csv") lines, expected 501 (500 samples before the failure)"
-  cmp -s <(sed 's/,[^,]*$//' "$WORK/dds/$c.csv") <(sed 's/,[^,]*$//' "$WORK/sim/$c.csv") || fail "$c.csv differs from aftc-sim's"
+  same_csv_but_stamps "$WORK/dds/$c.csv" "$WORK/sim/$c.csv" || fail "$c.csv differs from aftc-sim's"
 done
 supervisor --wait 10 status --json > "$WORK/status.json" || fail "status failed"
 [ "$(json "$WORK/status.json" "j['components']['plant']['state']")" = failed ] || { cat "$WORK/status.json"; fail "plant not shown failed"; }

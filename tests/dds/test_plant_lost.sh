@@ -1,40 +1,52 @@
 #!/usr/bin/env bash
 # Plant lost (SIGKILL) in a live real-time system: observer and controller stop acting (they act
-# only on samples) and say so in their health within a bound (10 periods and >= 100 ms, seen
-# through the 10 Hz health); when a plant comes back they join its run and the loop is whole
-# again (the plant follows the controller's commands: not in the safe state).
+# only on samples) and say so in their health within a bound: no sample for 10 periods and at
+# least 100 ms (here 100 ms), checked at the 10 Hz health. Measured from their logs: the silence
+# each reports when it declares the plant lost is at least 100 ms (never earlier), and its log
+# stamp is at most 500 ms after the kill (100 ms of silence + one 100 ms health period + 300 ms
+# for scheduling on a loaded 2-core machine). When a plant comes back they join its run and the
+# loop is whole again (the plant follows the controller's commands: not in the safe state).
 source "$(dirname "$0")/lib.sh"
 start_live_system
-# wait_states EXPR TIMEOUT_S: polls `status --json` until the python expression (on j) holds.
-wait_states() {
-  local deadline=$((SECONDS + $2))
-  while [ $SECONDS -lt $deadline ]; do
-    supervisor --wait 1 status --json > "$WORK/s.json" 2>/dev/null || true
-    [ "$(json "$WORK/s.json" "bool($1)" 2>/dev/null)" = True ] && return 0
-    sleep 0.1
-  done
-  return 1
-}
-C="j['components']"
-wait_states "$C['plant']['state'] == 'running' and $C['controller']['state'] == 'running' and $C['observer']['state'] == 'running'" 20 \
+wait_status "all(comp(n)['state'] == 'running' for n in ('plant', 'controller', 'observer'))" 20 "$WORK/s.json" \
   || fail "the live system did not run: $(cat "$WORK/s.json")"
-run_before=$(json "$WORK/s.json" "$C['plant']['run_id']")
+run_before=$(status_get "$WORK/s.json" "comp('plant')['run_id']")
+lines_o=$(wc -l < "$WORK/observer.log"); lines_c=$(wc -l < "$WORK/controller.log")
 kill -KILL "$PID_plant"
-t_kill=$SECONDS
-wait_states "all($C[n]['state'] == 'degraded' and 'no samples from the plant' in $C[n]['detail'] for n in ('observer', 'controller'))" 10 \
+t_kill=$(date +%s.%N)
+wait_status "all(comp(n)['state'] == 'degraded' and 'no samples from the plant' in comp(n)['detail'] for n in ('observer', 'controller'))" 10 "$WORK/s.json" \
   || fail "observer and controller did not report the lost plant: $(cat "$WORK/s.json")"
-echo "plant lost: reported by observer and controller within $((SECONDS - t_kill)) s of the kill (query included)"
-seq_c=$(json "$WORK/s.json" "$C['controller']['seq']"); seq_o=$(json "$WORK/s.json" "$C['observer']['seq']")
+# The detection bound, from each log's first "no samples from the plant for S s" after the kill.
+for n in observer controller; do
+  eval "skip=\$lines_${n:0:1}"
+  line=$(awk -v skip="$skip" 'NR > skip && /no samples from the plant for/ { print; exit }' "$WORK/$n.log")
+  [ -n "$line" ] || fail "$n logged no lost plant"
+  /usr/bin/python3 - "$line" "$t_kill" "$n" <<'PY' || fail "$n: the lost plant was not detected within its bound: $line"
+import re, sys, time
+line, t_kill, name = sys.argv[1], float(sys.argv[2]), sys.argv[3]
+m = re.match(r"\[(\d+):(\d+):(\d+\.\d+)\].*no samples from the plant for ([0-9.]+) s", line)
+hh, mm, ss, silent = int(m[1]), int(m[2]), float(m[3]), float(m[4])
+lt = time.localtime(t_kill)  # the log stamps: local time of day, to the millisecond
+kill_of_day = lt.tm_hour * 3600 + lt.tm_min * 60 + lt.tm_sec + t_kill % 1
+delay = (hh * 3600 + mm * 60 + ss - kill_of_day) % 86400
+print(f"{name}: plant lost declared after {silent:.3f} s of silence, logged {delay * 1e3:.0f} ms after the kill")
+assert silent >= 0.100, f"declared after {silent} s of silence: earlier than 10 periods and 100 ms"
+assert delay <= 0.500, f"logged {delay:.3f} s after the kill: later than 500 ms"
+PY
+done
+seq_c=$(status_get "$WORK/s.json" "comp('controller')['seq']"); seq_o=$(status_get "$WORK/s.json" "comp('observer')['seq']")
 sleep 1
-supervisor --wait 1 status --json > "$WORK/s2.json" || true  # exit 3: the plant is missing
-[ "$(json "$WORK/s2.json" "$C['controller']['seq']")" = "$seq_c" ] || fail "the controller kept acting without samples"
-[ "$(json "$WORK/s2.json" "$C['observer']['seq']")" = "$seq_o" ] || fail "the observer kept acting without samples"
+wait_status "'seq' in comp('controller') and 'seq' in comp('observer')" 10 "$WORK/s2.json" \
+  || fail "no status of observer and controller: $(cat "$WORK/s2.json")"
+[ "$(status_get "$WORK/s2.json" "comp('controller')['seq']")" = "$seq_c" ] || fail "the controller kept acting without samples"
+[ "$(status_get "$WORK/s2.json" "comp('observer')['seq']")" = "$seq_o" ] || fail "the observer kept acting without samples"
 start plant --scenario "$SCEN" --autostart
-wait_states "$C['plant']['run_id'] != $run_before and all($C[n]['state'] == 'running' and $C[n]['run_id'] == $C['plant']['run_id'] for n in ('plant', 'observer', 'controller'))" 30 \
+wait_status "comp('plant')['run_id'] != $run_before and all(comp(n)['state'] == 'running' and comp(n)['run_id'] == comp('plant')['run_id'] for n in ('plant', 'observer', 'controller'))" 30 "$WORK/s.json" \
   || fail "observer and controller did not rejoin the restarted plant: $(cat "$WORK/s.json")"
-s1=$(json "$WORK/s.json" "$C['plant']['seq']")
+s1=$(status_get "$WORK/s.json" "comp('plant')['seq']")
 sleep 1
-supervisor --wait 1 status --json > "$WORK/s3.json"
-[ "$(json "$WORK/s3.json" "$C['plant']['state']")" = running ] || fail "the restarted plant is not followed: $(json "$WORK/s3.json" "$C['plant']['detail']")"
-[ "$(json "$WORK/s3.json" "$C['controller']['seq'] > $s1")" = True ] || fail "the controller does not answer the new plant"
+wait_status "comp('controller')['seq'] > $s1 and 'state' in comp('plant')" 10 "$WORK/s3.json" \
+  || fail "the controller does not answer the new plant: $(cat "$WORK/s3.json")"
+[ "$(status_get "$WORK/s3.json" "comp('plant')['state']")" = running ] \
+  || fail "the restarted plant is not followed: $(status_get "$WORK/s3.json" "comp('plant')['detail']")"
 echo "plant back: observer and controller joined its run"

@@ -37,7 +37,7 @@ kill -TERM "$WATCH_PID"; wait "$WATCH_PID" || fail "watch did not stop cleanly o
 grep -q "isolation front none, rear stuck [-0-9]* N" "$WORK/watch.log" \
   || fail "status never showed the rear actuator isolated as stuck: $(tail -n 20 "$WORK/watch.log")"
 released || fail "status never showed the actuators without isolation after the stuck rear one: $(tail -n 20 "$WORK/watch.log")"
-/usr/bin/python3 - "$WORK/run/report.json" <<'PY' || exit 1
+/usr/bin/python3 - "$WORK/run/report.json" <<'PY' || fail "the isolation run's report does not show the stuck rear actuator handled"
 import json, sys
 r = json.load(open(sys.argv[1])); c = r["cases"][0]
 iso = c["isolation"]["rear"]

@@ -14,16 +14,21 @@ for c in observer controller plant; do start "$c" --scenario "$WORK/two.yaml" --
 "$BIN/supervisor/aftc-supervisor" "${COMMON[@]}" --gains "$WORK/gains.yaml" --wait 30 run "$WORK/two.yaml" \
   --timing realtime --out "$WORK/run" > "$WORK/supervisor.log" 2>&1 &
 SUP=$!; PIDS+=($SUP)
-# Kill it while it records the second case (the first one has finished by then)...
-for _ in $(seq 200); do [ -f "$WORK/run/II_nofault.csv" ] && break; sleep 0.05; done
-[ -f "$WORK/run/II_nofault.csv" ] || fail "the second case never started"
-# ...once 500 samples of it are on disk (polled, bounded): those must survive the kill.
-for _ in $(seq 600); do [ "$(wc -l < "$WORK/run/II_nofault.csv")" -gt 501 ] && break; sleep 0.05; done
-[ "$(wc -l < "$WORK/run/II_nofault.csv")" -gt 501 ] || fail "the second case recorded fewer than 500 samples in 30 s"
+# Kill it while it records the second case (the first one has finished by then), once 500
+# samples of it are on disk: those must survive the kill. Waited for as long as the supervisor
+# runs (discovery, prepare and the 3 s first case take what a loaded machine needs), bounded 120 s.
+CSV2="$WORK/run/II_nofault.csv"
+deadline=$((SECONDS + 120))
+until [ -f "$CSV2" ] && [ "$(wc -l < "$CSV2")" -gt 501 ]; do
+  kill -0 "$SUP" 2>/dev/null || fail "the supervisor ended before 500 samples of the second case were on disk: $(tail -n 3 "$WORK/supervisor.log")"
+  [ $SECONDS -lt $deadline ] || fail "500 samples of the second case not on disk within 120 s ($( [ -f "$CSV2" ] && wc -l < "$CSV2" || echo no file))"
+  sleep 0.05
+done
+kill -0 "$SUP" 2>/dev/null || fail "the run ended before it could be killed (500 samples of its last case seen too late)"
 kill -KILL "$SUP"; wait "$SUP" 2>/dev/null || true
 [ "$(json "$WORK/run/report.json" "len(j['cases'])")" = 1 ] || fail "report.json does not hold the finished case"
 [ "$(json "$WORK/run/report.json" "j['cases'][0]['samples']")" = 3000 ] || fail "finished case incomplete"
-/usr/bin/python3 - "$WORK/run/II_nofault.csv" <<'PY' || exit 1
+/usr/bin/python3 - "$CSV2" <<'PY' || fail "the recording of the killed case is not a valid prefix"
 import sys
 lines = open(sys.argv[1]).read().split("\n")
 header = lines[0].split(",")

@@ -12,10 +12,9 @@ source "$(dirname "$0")/lib.sh"
 ROGUE="$BUILD/tests/aftc-test-rogue"
 QOS="$SRC/deploy/qos/aftc_qos.xml"
 SCEN="$WORK/bump500.yaml"
-sed -e 's/^duration_s: 10$/duration_s: 6/' -e 's/^rate_hz: 1000$/rate_hz: 500/' \
-    -e "s|^vehicle: \.\./config/|vehicle: $SRC/deploy/config/|" "$SRC/deploy/scenarios/paper-bump.yaml" > "$SCEN"
+short_scenario paper-bump "$SCEN" 6 's/^rate_hz: 1000$/rate_hz: 500/'
 printf 'cases: [{controller: II, fault: true}]\n' >> "$SCEN"
-grep -q '^rate_hz: 500$' "$SCEN" && grep -q '^duration_s: 6$' "$SCEN" || fail "could not write the 500 Hz scenario"
+grep -q '^rate_hz: 500$' "$SCEN" || fail "could not write the 500 Hz scenario"
 for c in observer controller plant; do start "$c" --scenario "$SCEN" --gains "$WORK/gains.yaml"; done
 await_status "$WORK/up.json" --json || fail "components not up"
 for c in plant observer controller; do
@@ -25,19 +24,8 @@ done
 # refused_by COMPONENT TEXT: waits (bounded) until the component's health reports run 99 refused
 # with TEXT in the reason.
 refused_by() {
-  for _ in $(seq 50); do
-    supervisor --wait 5 status --json > "$WORK/refused.json" 2>/dev/null || true
-    /usr/bin/python3 - "$WORK/refused.json" "$1" "$2" <<'PY' && return 0
-import json, sys
-try:
-    r = json.load(open(sys.argv[1]))["components"][sys.argv[2]]["refused_run"]
-except Exception:
-    sys.exit(1)
-sys.exit(0 if r["run_id"] == 99 and sys.argv[3] in r["reason"] else 1)
-PY
-    sleep 0.1
-  done
-  fail "$1 did not report run 99 refused with '$2': $(cat "$WORK/refused.json")"
+  wait_status "comp('$1')['refused_run']['run_id'] == 99 and '$2' in comp('$1')['refused_run']['reason']" 30 "$WORK/refused.json" \
+    || fail "$1 did not report run 99 refused with '$2': $(cat "$WORK/refused.json")"
 }
 
 "$ROGUE" run-control=inf,500 "$DOMAIN" "$PREFIX" "$QOS" 10 > "$WORK/rogue_inf.out" 2>&1 || fail "rogue: $(cat "$WORK/rogue_inf.out")"
@@ -55,11 +43,9 @@ supervisor --gains "$WORK/gains.yaml" --wait 30 run "$SCEN" --timing lockstep --
   || fail "expected 3000 samples at 500 Hz: $(json "$WORK/run/report.json" "j['transport']['cases'][0]")"
 grep -q "500 Hz" "$WORK/controller.log" || fail "the controller did not start at the scenario's 500 Hz"
 # An accepted run clears the refusal in the health.
-supervisor --wait 5 status --json > "$WORK/after.json"
-[ "$(json "$WORK/after.json" "j['components']['plant']['refused_run']['run_id']")" = 0 ] || fail "the refusal outlived an accepted run"
+wait_status "comp('plant')['refused_run']['run_id'] == 0" 10 "$WORK/after.json" || fail "the refusal outlived an accepted run"
 # --rate overrides a scenario's rate_hz (here the shipped 1 kHz, no record_rate_hz written).
-sed -e 's/^duration_s: 10$/duration_s: 6/' -e "s|^vehicle: \.\./config/|vehicle: $SRC/deploy/config/|" \
-    "$SRC/deploy/scenarios/paper-bump.yaml" > "$WORK/bump1k.yaml"
+short_bump "$WORK/bump1k.yaml" 6
 printf 'cases: [{controller: II, fault: true}]\n' >> "$WORK/bump1k.yaml"
 supervisor --gains "$WORK/gains.yaml" --rate 500 --wait 30 run "$WORK/bump1k.yaml" --timing lockstep --out "$WORK/run_rate" \
   > "$WORK/run_rate.out" 2>&1 || fail "supervisor run --rate 500 failed: $(tail -n 5 "$WORK/run_rate.out")"
@@ -68,13 +54,8 @@ supervisor --gains "$WORK/gains.yaml" --rate 500 --wait 30 run "$WORK/bump1k.yam
 # A controller at another rate than the scenario's: refused at prepare, supervisor exits 2.
 kill -TERM "$PID_controller"; wait "$PID_controller" 2>/dev/null || true
 start controller --scenario "$SCEN" --gains "$WORK/gains.yaml" --rate 1000
-set +e
-supervisor --gains "$WORK/gains.yaml" --wait 30 run "$SCEN" --timing lockstep --out "$WORK/run_mismatch" > "$WORK/mismatch.out" 2>&1
-rc=$?
-set -e
-[ $rc -eq 2 ] || fail "a controller at 1000 Hz for a 500 Hz scenario: expected exit 2, got $rc: $(tail -n 5 "$WORK/mismatch.out")"
-grep -q "controller refused case II_fault: the run needs 500 Hz, this component runs at 1000 Hz (--rate, rate_hz)" "$WORK/mismatch.out" \
-  || fail "the refusal does not name the controller and the rate: $(cat "$WORK/mismatch.out")"
+expect_refused mismatch "controller refused case II_fault: the run needs 500 Hz, this component runs at 1000 Hz \(--rate, rate_hz\)" \
+  supervisor --gains "$WORK/gains.yaml" --wait 30 run "$SCEN" --timing lockstep --out "$WORK/run_mismatch"
 # The supervisor's Stop is acknowledged before it exits; the plant's loop logs it: bounded wait (5 s).
 undone=0
 for _ in $(seq 50); do grep -q "run .* stopped at sample 0" "$WORK/plant.log" && { undone=1; break; }; sleep 0.1; done

@@ -8,6 +8,10 @@
 #    read sensor samples or inject a fault; a certified observer may not create a fault command
 #    writer; the certified supervisor can (positive controls show the probes do work);
 #  - the dashboard with the supervisor's identity hears the secured system and injects.
+# A secured run whose secure match never completes (Fast DDS 2.9.1 under heavy load) is run once
+# more from fresh processes, with a RETRY line; every secured run is counted in
+# BUILD/tests/secured_runs.log, and the test fails when more than 1 of this script's last 10
+# recorded runs needed a retry (with_secured_retry in lib.sh).
 source "$(dirname "$0")/lib.sh"
 ROGUE="$BUILD/tests/aftc-test-rogue"
 QOS="$SRC/deploy/qos/aftc_qos.xml"
@@ -16,14 +20,6 @@ MK="$SRC/deploy/security/make_security.sh"
 "$MK" --topic-prefix "$PREFIX" --domains "$DOMAIN-$DOMAIN" --deployment "$PREFIX" "$SEC" > /dev/null
 SECURE=(--security "$SEC")
 
-# expect_refused NAME PATTERN CMD...: CMD exits 2 and its stderr contains PATTERN.
-expect_refused() {
-  local name="$1" pattern="$2" rc=0; shift 2
-  "$@" > "$WORK/$name.out" 2> "$WORK/$name.err" || rc=$?
-  [ "$rc" -eq 2 ] || { cat "$WORK/$name.err"; fail "$name: exit $rc, expected 2"; }
-  grep -q -- "$pattern" "$WORK/$name.err" || { cat "$WORK/$name.err"; fail "$name: no '$pattern' in the error"; }
-  echo "refused as expected ($name): $(grep -m1 -- "$pattern" "$WORK/$name.err")"
-}
 variant() { rm -rf "$WORK/$1"; cp -r "$SEC" "$WORK/$1"; }
 OBS=("$BIN/observer/aftc-observer" "${COMMON[@]}" --gains "$WORK/gains.yaml")
 
@@ -59,20 +55,15 @@ expect_refused rogue_missing "key.pem: missing" "$ROGUE" read-sensor "$DOMAIN" "
 short_bump "$WORK/bump6.yaml" 6
 cp "$WORK/bump6.yaml" "$WORK/secured.yaml"
 printf 'cases: [{controller: I, fault: false}, {controller: II, fault: true}]\n' >> "$WORK/secured.yaml"
-# Fast DDS 2.9.1: under heavy CPU load a secure match sometimes never completes (seen with load
-# average ~11 on 2 cores: a component never heard, or one data path dead). A failed secured run
-# is therefore run once more from fresh processes, and says so; a second failure fails the test.
 # Secure matching takes 0.04-4 s (docs/NOTES.md): the first attempt waits 20 s for the components,
-# the second 60 s.
-for attempt in 1 2; do
+# a second one (with_secured_retry in lib.sh: fresh processes, counted) 60 s.
+secured_run() {
   for c in observer controller plant; do start "$c" "${SECURE[@]}" --scenario "$WORK/secured.yaml" --gains "$WORK/gains.yaml"; done
-  rc=0
-  supervisor "${SECURE[@]}" --gains "$WORK/gains.yaml" --wait $((attempt == 1 ? 20 : 60)) run "$WORK/secured.yaml" --out "$WORK/secured" > "$WORK/supervisor.log" 2>&1 || rc=$?
-  [ "$rc" -eq 0 ] && break
-  [ "$attempt" -eq 2 ] && { cat "$WORK/supervisor.log"; fail "secured supervisor run failed twice"; }
-  echo "RETRY: secured run failed (exit $rc, load $(cut -d' ' -f1 /proc/loadavg)): $(grep -m1 'aftc-supervisor:' "$WORK/supervisor.log")"
-  kill -TERM "$PID_observer" "$PID_controller" "$PID_plant"; wait "$PID_observer" "$PID_controller" "$PID_plant" || true
-done
+  supervisor "${SECURE[@]}" --gains "$WORK/gains.yaml" --wait $((ATTEMPT == 1 ? 20 : 60)) run "$WORK/secured.yaml" \
+    --out "$WORK/secured" > "$WORK/supervisor.log" 2>&1
+}
+with_secured_retry "secured lockstep run" "$WORK/supervisor.log" secured_run \
+  || { cat "$WORK/supervisor.log"; fail "secured supervisor run failed twice"; }
 "$BIN/sim/aftc-sim" --scenario "$WORK/secured.yaml" --gains "$WORK/gains.yaml" --out "$WORK/sim" > /dev/null
 /usr/bin/python3 "$SRC/tests/dds/compare_reports.py" "$WORK/sim/report.json" "$WORK/secured/report.json" 0 \
   || fail "the secured lockstep report differs from the unsecured one"
@@ -80,8 +71,7 @@ grep -q "DDS Security on: identity 'plant'" "$WORK/plant.log" || fail "the plant
 [ "$(json "$WORK/secured/report.json" "j['transport']['cases'][0]['samples']")" = 6000 ] || fail "secured run incomplete"
 
 # 3. The live secured system, and intruders.
-kill -TERM "$PID_observer" "$PID_controller" "$PID_plant"
-wait "$PID_observer" "$PID_controller" "$PID_plant" || fail "a component did not stop cleanly"
+stop_loop || fail "a component did not stop cleanly"
 start observer "${SECURE[@]}" --scenario "$WORK/bump6.yaml" --gains "$WORK/gains.yaml"
 start controller "${SECURE[@]}" --scenario "$WORK/bump6.yaml" --gains "$WORK/gains.yaml"
 start plant "${SECURE[@]}" --scenario "$WORK/bump6.yaml" --autostart
@@ -95,13 +85,11 @@ done
   || { cat "$WORK/control.out"; fail "a certified reader could not read sensor samples (the probe is broken)"; }
 # The plant's count of fault commands, from a fresh secured status query: its secure matching
 # takes up to seconds (longer than one query waits under load), so the query is repeated (bounded).
+status_query() { supervisor "${SECURE[@]}" --wait 2 status --json; }
 received() {
-  local v
-  for _ in $(seq 10); do
-    supervisor "${SECURE[@]}" status --json > "$WORK/st.json" 2>/dev/null || true
-    v=$(json "$WORK/st.json" "j['components']['plant']['fault_commands_received']" 2>/dev/null) && { echo "$v"; return 0; }
-  done
-  fail "10 secured status queries did not hear the plant: $(cat "$WORK/st.json")"
+  wait_status "'fault_commands_received' in comp('plant')" 30 "$WORK/st.json" \
+    || fail "secured status queries did not hear the plant in 30 s: $(cat "$WORK/st.json")"
+  status_get "$WORK/st.json" "comp('plant')['fault_commands_received']"
 }
 before="$(received)"
 # The intruders, in parallel, each given 8 s (longer than the control needed to match).
@@ -127,7 +115,8 @@ grep -q "not granted by the permissions of CN=observer" "$WORK/observer_inject.o
 # Positive control: the supervisor's identity injects, and the plant accepts.
 supervisor "${SECURE[@]}" inject --kind offset --value 100 --id legit-1 > "$WORK/inject.out" 2>&1 \
   || { cat "$WORK/inject.out"; fail "the certified supervisor could not inject"; }
-[ "$(received)" = "$((before + 1))" ] || fail "the plant did not count the supervisor's fault command"
+wait_status "comp('plant')['fault_commands_received'] == $((before + 1))" 30 "$WORK/st.json" \
+  || fail "the plant did not count the supervisor's fault command: $(status_get "$WORK/st.json" "comp('plant')['fault_commands_received']")"
 # The dashboard with the supervisor's identity: it hears the secured system and its controls work.
 dashboard_bg secdash "${SECURE[@]}"
 /usr/bin/python3 "$SRC/tests/dds/dashboard_http.py" secured "$URL_secdash" || fail "the secured dashboard"

@@ -7,21 +7,13 @@ for c in observer controller; do start "$c" --scenario "$SCEN" --gains "$WORK/ga
 start plant --scenario "$SCEN" --autostart
 await_status "$WORK/before.json" --json || { cat "$WORK/before.json"; fail "components not up"; }
 sleep 1
-supervisor status --json > "$WORK/before.json"
-BEFORE=$(json "$WORK/before.json" "j['components']['controller']['deadline_missed_reader']")
+wait_status "'deadline_missed_reader' in comp('controller')" 10 "$WORK/before.json" || fail "no status of the controller"
+BEFORE=$(status_get "$WORK/before.json" "comp('controller')['deadline_missed_reader']")
 kill -STOP "$PID_plant"
 # While the plant is frozen the controller has nothing to act on and says so.
-deadline=$((SECONDS + 6)); seen=""
-while [ $SECONDS -lt $deadline ]; do
-  supervisor status --json > "$WORK/frozen.json" 2>/dev/null || true
-  seen=$(json "$WORK/frozen.json" "j['components']['controller']['detail']")
-  case "$seen" in *"no samples from the plant"*) break;; esac
-done
+seen=0; wait_status "'no samples from the plant' in comp('controller')['detail']" 6 "$WORK/frozen.json" || seen=$?
 kill -CONT "$PID_plant"
-case "$seen" in *"no samples from the plant"*) ;; *) fail "controller did not report the silent plant (detail '$seen')";; esac
-sleep 1.5
-supervisor status --json > "$WORK/after.json" || fail "status after SIGCONT failed"
-AFTER=$(json "$WORK/after.json" "j['components']['controller']['deadline_missed_reader']")
-echo "controller sensor deadline misses: before $BEFORE, after $AFTER"
-[ "$AFTER" -gt "$BEFORE" ] || fail "stopping the plant produced no counted deadline miss"
-[ "$(json "$WORK/after.json" "j['components']['plant']['alive']")" = True ] || fail "plant not alive after SIGCONT"
+[ "$seen" -eq 0 ] || fail "controller did not report the silent plant (detail '$(status_get "$WORK/frozen.json" "comp('controller')['detail']")')"
+wait_status "comp('controller')['deadline_missed_reader'] > $BEFORE and comp('plant')['alive']" 10 "$WORK/after.json" \
+  || fail "stopping the plant produced no counted deadline miss, or the plant is not alive after SIGCONT: $(cat "$WORK/after.json")"
+echo "controller sensor deadline misses: before $BEFORE, after $(status_get "$WORK/after.json" "comp('controller')['deadline_missed_reader']")"

@@ -14,11 +14,7 @@ SCEN="$SRC/deploy/scenarios/paper-bump.yaml"
 start plant --scenario "$SCEN"
 start observer --scenario "$SCEN" --gains "$WORK/gains.yaml"
 # Both up (status exits 3 without a controller, and lists what it found).
-for _ in $(seq 30); do
-  supervisor --wait 1 status --json > "$WORK/up.json" 2>/dev/null || true
-  [ "$(json "$WORK/up.json" "sorted(j['components'])" 2>/dev/null)" = "['observer', 'plant']" ] && break
-done
-[ "$(json "$WORK/up.json" "sorted(j['components'])")" = "['observer', 'plant']" ] || fail "plant and observer not up"
+wait_status "sorted(j['components']) == ['observer', 'plant']" 30 "$WORK/up.json" || fail "plant and observer not up: $(cat "$WORK/up.json")"
 expect() {
   local case="$1" want="$2" got
   got="$("$PROBE" "$case" "$DOMAIN" "$PREFIX" 3)" || fail "probe $case failed"
