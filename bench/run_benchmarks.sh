@@ -49,6 +49,9 @@ stop_components() { for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null || tru
   echo "Measured $(date -u +%Y-%m-%d) by \`bench/run_benchmarks.sh\` on: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs),"
   echo "$(free -g | awk '/Mem:/{print $2}') GiB, $(uname -sr), Fast DDS 2.9.1 (UDP loopback, no shared memory)."
   echo "A shared $(nproc)-core machine: maxima are scheduling noise; percentiles are the figures to read."
+  echo "Other scripts write the sections named after them below; \`bench/stress_multiprocess.sh\` runs the"
+  echo "multi-process test tier (\`ctest -L multiprocess\`) ROUNDS times, default 10, beside \`stress-ng --cpu 1\`"
+  echo "and reports the rounds passed (pass/fail, not figures)."
   echo
   echo "## Design (aftc-design, both syntheses and verification)"
   echo '```'
