@@ -212,7 +212,7 @@ std::string isolation_text(const aftc_msgs::ComponentHealth& h) {
       text += part;
     }
     if (h.limited_commands()[i] > 0) {
-      std::snprintf(part, sizeof part, " (%llu limited)", h.limited_commands()[i]);
+      std::snprintf(part, sizeof part, " (%llu limited)", static_cast<unsigned long long>(h.limited_commands()[i]));
       text += part;
     }
   }

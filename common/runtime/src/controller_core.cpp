@@ -158,13 +158,6 @@ void Reconfiguration::apply(const double* uN, const double* uC, double* u, doubl
   }
 }
 
-void Reconfiguration::law(int i, double compensation_weight, double& k, double& w) const noexcept {
-  const double r = weight_[i];
-  const double gated = gate_[i] * compensation_weight;
-  k = (1 - r) + r / divisor_[i];
-  w = (1 - r) * gated;
-}
-
 ControllerCore::ControllerCore(const LoopGains& design, double rate_hz, const DiagnosisConfig& diagnosis,
                                ControllerType type, CompensationMode mode, const IsolationConfig& isolation)
     : switch_(diagnosis, rate_hz, type, mode), isolation_(design, isolation, rate_hz), single_(design, rate_hz),
@@ -295,7 +288,6 @@ Status ControllerCore::step(const ControllerInput& in, double t_s, ControllerOut
   std::array<double, kInputs> u_single{};
   single_.step(in.y, isolation_.stuck_forces(), u_single);
   if (reconfigures) reconfigure_command(u_single, uN_used, uC, out);
-  isolation_.set_law(weight, reconfigures);
   const std::array<double, kInputs> u_unlimited = out.u;
   limit_command(out);
   if (switch_.type() != ControllerType::Passive) condition(u_unlimited, out);

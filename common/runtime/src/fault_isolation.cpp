@@ -68,7 +68,7 @@ void FaultIsolator::reset() noexcept {
   }
 }
 
-IsolatedKind FaultIsolator::candidate(int i, const Sample& in, double& value) const noexcept {
+IsolatedKind FaultIsolator::candidate(int i, double& value) const noexcept {
   const IsolatedKind current = state_[i].kind;
   const double n = n_;
   const std::array<double, kSums>& S = sums_[i];
@@ -93,8 +93,11 @@ IsolatedKind FaultIsolator::candidate(int i, const Sample& in, double& value) co
     value = current == IsolatedKind::Stuck ? state_[i].stuck_force_n : state_[i].effectiveness;
     return holds_value || current == IsolatedKind::Additive ? current : IsolatedKind::Additive;
   }
-  const double e_a = cxa / cxx;
-  const double c0 = (sa - e_a * sx) / n;
+  // The applied force against the command as seen (c = a - g), with Controller I's part x as the
+  // instrument (see the header): e_a = <x~, a~> / <x~, c~>.
+  const double cxc = cxa - cxg;
+  const double e_a = std::abs(cxc) > 1e-12 * cxx ? cxa / cxc : 0.0;
+  const double c0 = (sa - e_a * (sa - sg)) / n;
   if (e_a < config_.stuck_max_eff && sigma_a < config_.stuck_ratio * sigma_x && std::abs(c0) > config_.active_threshold_n) {
     value = sa / n;
     return IsolatedKind::Stuck;
@@ -103,11 +106,13 @@ IsolatedKind FaultIsolator::candidate(int i, const Sample& in, double& value) co
     value = state_[i].stuck_force_n;
     return current;
   }
-  const double slope = cxg / cxx;
   const double r2 = cgg > 0 ? cxg * cxg / (cxx * cgg) : 0.0;
-  const double denom = in.k[i] - in.w[i] * slope;
-  const double eff = std::abs(denom) > 1e-3 ? std::clamp(1.0 + slope / denom, 0.0, 1.0) : 0.0;
-  if (eff < config_.loss_max_eff && r2 > config_.loss_min_r2) {
+  const double eff = std::clamp(e_a, 0.0, 1.0);
+  // A loss applies a fraction of the command and adds nothing the command does not explain: an
+  // offset that steps within the window correlates with x by chance, but its intercept c0 carries
+  // the offset, most of the fault's rms.
+  const bool explained = std::abs(c0) < std::max(config_.active_threshold_n, 0.5 * rms_g);
+  if (eff < config_.loss_max_eff && r2 > config_.loss_min_r2 && explained) {
     value = eff;
     return IsolatedKind::Loss;
   }
@@ -155,7 +160,7 @@ void FaultIsolator::step(const Sample& in, double t_s) noexcept {
   if (count_ < n_) return;  // judge full windows only
   for (int i = 0; i < 2; ++i) {
     double value = 0;
-    const IsolatedKind cand = candidate(i, in, value);
+    const IsolatedKind cand = candidate(i, value);
     IsolationState& s = state_[i];
     if (cand == s.kind) {
       pending_count_[i] = 0;

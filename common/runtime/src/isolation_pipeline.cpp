@@ -43,14 +43,6 @@ void IsolationPipeline::isolate(const std::array<double, kFaults>& f_hat, bool e
   if (reconfigures) reconfiguration_.update(isolator_.state(0), isolator_.state(1));
 }
 
-void IsolationPipeline::set_law(double compensation_weight, bool reconfigures) noexcept {
-  for (int i = 0; i < kInputs; ++i) {
-    sample_.k[i] = 1.0;
-    sample_.w[i] = compensation_weight;
-    if (reconfigures) reconfiguration_.law(i, compensation_weight, sample_.k[i], sample_.w[i]);
-  }
-}
-
 std::array<double, kInputs> IsolationPipeline::stuck_forces() const noexcept {
   return {isolated_stuck_force(isolator_.state(0)), isolated_stuck_force(isolator_.state(1))};
 }

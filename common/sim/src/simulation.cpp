@@ -277,7 +277,6 @@ void run_continuous(const CaseSetup& c, CaseResult& result) {
     double u_cmd[2];
     loop.output(xf, rec.y.data(), u_cmd);  // limited to the actuator's force
     isolation.advance({u_cmd[0], u_cmd[1]}, {uN(0), uN(1)});
-    isolation.set_law(weight, reconfigures);
     const Status stepped = plant.step_continuous(t, t + Tr);
     if (!stepped) {
       result.status = report_code(stepped);

@@ -61,9 +61,9 @@ TEST(FaultIsolation, LossEstimatesTheEffectiveness) {
   }
 }
 
-TEST(FaultIsolation, CompensatedLossIsFoundFromTheLaw) {
-  // u = uN - M f_hat (w = 1): a loss eff gives u = uN / eff, M f_hat = (eff - 1) / eff uN and
-  // an applied force equal to uN.
+TEST(FaultIsolation, CompensatedLossIsFoundWhateverTheLaw) {
+  // u = uN - M f_hat (the compensation): a loss eff gives u = uN / eff, M f_hat = (eff - 1) / eff uN
+  // and an applied force equal to uN; the isolator is not told the law.
   const double eff = 0.5;
   FaultIsolator iso(IsolationConfig{}, kRate);
   for (long k = 0; k < 3000; ++k) {
@@ -72,7 +72,6 @@ TEST(FaultIsolation, CompensatedLossIsFoundFromTheLaw) {
     in.x = {uN, uN};
     in.a = {uN, uN};
     in.g = {0.0, (eff - 1) / eff * uN};
-    in.w = {1.0, 1.0};
     iso.step(in, t);
   }
   EXPECT_EQ(iso.state(1).kind, IsolatedKind::Loss);

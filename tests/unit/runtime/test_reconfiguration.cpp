@@ -58,7 +58,9 @@ TEST(Reconfiguration, StuckStopsItsCompensationAtOnceAndReturnsBumplessly) {
     r.update(kind(IsolatedKind::None), kind(IsolatedKind::None));
     r.apply(uN, uC, u, used);
     EXPECT_LE(std::abs(u[1] - last), max_step) << k;
-    if (k < std::lround(c.settle_s * kRate) - 1) EXPECT_NEAR(u[1], uN[1], 1e-12) << k;
+    if (k < std::lround(c.settle_s * kRate) - 1) {
+      EXPECT_NEAR(u[1], uN[1], 1e-12) << k;
+    }
     last = u[1];
   }
   EXPECT_EQ(u[1], uN[1] + uC[1]);  // back to Controller II
@@ -77,8 +79,4 @@ TEST(Reconfiguration, RescaleDividesByTheBoundedFactor) {
   r.apply(uN, uC, u, used);
   EXPECT_DOUBLE_EQ(u[0], 20.0);  // 10 / 0.5
   EXPECT_DOUBLE_EQ(u[1], 50.0);  // 10 / 0.2
-  double k = 0, w = 0;
-  r.law(0, 1.0, k, w);
-  EXPECT_DOUBLE_EQ(k, 2.0);
-  EXPECT_DOUBLE_EQ(w, 0.0);
 }

@@ -26,7 +26,9 @@ Scenario faulty(FaultKind kind, Actuator where, double value, bool bump) {
   } else {
     s.road = test::class_c(20.0, false);
   }
-  s.faults = {FaultEvent{1.2, where, kind, value, ""}};
+  // On the bump, halfway over it: a stuck actuator then holds a force (stuck at 0 N it would be
+  // a total loss).
+  s.faults = {FaultEvent{bump ? 1.7 : 1.2, where, kind, value, ""}};
   return s;
 }
 
@@ -40,7 +42,7 @@ long expect_replay_matches(const Scenario& s, const CaseResult& r, const std::st
   for (std::size_t k = 0; k < r.records.size(); ++k) {
     const SimRecord& rec = r.records[k];
     if (k > 0) pipeline.advance(r.records[k - 1].u, r.records[k - 1].uN);
-    const double weight = compensation.update(std::max(std::abs(rec.f_hat[0]), std::abs(rec.f_hat[1])), true);
+    (void)compensation.update(std::max(std::abs(rec.f_hat[0]), std::abs(rec.f_hat[1])), true);
     pipeline.isolate(rec.f_hat, true, rec.t, reconfigures);
     for (int i = 0; i < 2; ++i) {
       const IsolationState& got = pipeline.state(i);
@@ -55,7 +57,6 @@ long expect_replay_matches(const Scenario& s, const CaseResult& r, const std::st
       isolated += got.kind != IsolatedKind::None ? 1 : 0;
     }
     EXPECT_EQ(compensation.requested(), rec.compensation_on) << what << " t = " << rec.t;
-    pipeline.set_law(weight, reconfigures);
   }
   return isolated;
 }

@@ -106,7 +106,9 @@ TEST(RealActuator, NoCommandBeyondTheForceAndRateLimits) {
     for (int i = 0; i < 2; ++i) {
       EXPECT_LE(std::abs(out.u[i]), limit);
       if (i == 1) {
-        if (k > 0) EXPECT_LE(std::abs(out.u[i] - last), rate / rate_hz * (1 + 1e-12));
+        if (k > 0) {
+          EXPECT_LE(std::abs(out.u[i] - last), rate / rate_hz * (1 + 1e-12));
+        }
         last = out.u[i];
       }
       limited += out.limited[i] ? 1 : 0;

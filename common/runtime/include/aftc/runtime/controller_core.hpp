@@ -132,8 +132,6 @@ class Reconfiguration {
   /// Weight [0, 1] of the single-actuator controller's command in actuator i's Controller I
   /// part: 1 while the other actuator is stuck, faded in and out over return_fade_s.
   double takeover(int i) const noexcept { return takeover_[i]; }
-  /// The law on i as u_i = k uN_i - w (M f_hat)_i, for Controller II's compensation weight.
-  void law(int i, double compensation_weight, double& k, double& w) const noexcept;
 
  private:
   IsolationConfig config_;
@@ -150,12 +148,11 @@ class Reconfiguration {
 
 /// Controller II's isolation pipeline, the one every loop runs (ControllerCore and the continuous
 /// reference loop of aftc-sim): the commands seen through the fault-estimation filter, the
-/// isolator on them and on the estimate, the reconfiguration on the isolated kinds, and the law
-/// in force told back to the isolator. Per sample, in this order:
+/// isolator on them and on the estimate, and the reconfiguration on the isolated kinds. Per
+/// sample, in this order:
 ///   advance(u_prev, uN_prev)            the last command (as applied) and its Controller I part
 ///   isolate(f_hat, valid, t, reconfig)  isolator on a valid estimate; reconfiguration if reconfig
-///   (the command is formed: reconfiguration().apply, the takeover, the limits)
-///   set_law(weight, reconfig)           u = k uN - w M f_hat, for the isolator's next sample
+///   (then the command is formed: reconfiguration().apply, the takeover, the limits)
 /// Pure; noexcept after construction; does not allocate.
 class IsolationPipeline {
  public:
@@ -165,7 +162,6 @@ class IsolationPipeline {
   void advance(const std::array<double, kInputs>& u_prev, const std::array<double, kInputs>& uN_prev) noexcept;
   /// f_hat [fault units]; an invalid estimate is not isolated on (the states hold).
   void isolate(const std::array<double, kFaults>& f_hat, bool estimate_valid, double t_s, bool reconfigures) noexcept;
-  void set_law(double compensation_weight, bool reconfigures) noexcept;
   const IsolationState& state(int i) const noexcept { return isolator_.state(i); }
   /// The stuck force each actuator holds as isolated [N] (0: not stuck).
   std::array<double, kInputs> stuck_forces() const noexcept;
@@ -182,7 +178,7 @@ class IsolationPipeline {
   // The observer's response to a command alone (y = 0): -M f_hat of it is that command as the
   // fault estimate sees it (the same filter T). For the total command and for uN.
   ObserverCore command_response_, nominal_response_;
-  FaultIsolator::Sample sample_;  // k, w of the law of the last sample
+  FaultIsolator::Sample sample_;
   std::array<double, kInputs> command_seen_{};
 };
 

@@ -8,24 +8,26 @@
 //   x = T uN_i                Controller I's part of the command (independent of f_hat)
 //   a = T u_i + g             the applied force (u_i the total command)
 // The raw command cannot be used: f_hat follows a fault only within the estimation bandwidth
-// (a few rad/s), so u + M f_hat carries the command's fast part whatever the fault. And x, not
-// the total command, is the regressor: the compensation -M f_hat makes the total command
-// correlated with any fault.
+// (a few rad/s), so u + M f_hat carries the command's fast part whatever the fault. The command
+// as seen, c = a - g = T u, is what the actuator was told; a loss applies a = eff c, exactly and at
+// every frequency, whatever law formed u. c itself cannot be the regressor: the compensation
+// -M f_hat makes it correlated with any fault. x (Controller I's part, which no fault drives) is
+// the instrument: e_a = <x~, a~> / <x~, c~> estimates eff without bias under Controller I, II, the
+// reconfigured laws and their switching, and an additive fault (uncorrelated with x) gives 1.
 // Over a sliding window of N = window_s * rate samples, x, a and g are detrended (least squares
 // fit of c0 + c1 tau removed), so that a ramping offset like the paper's fault is absorbed.
 // On the detrended parts:
-//   sigma_x = rms(x~) (excitation), sigma_a = rms(a~), e_a = <x~, a~> / <x~, x~>,
-//   c0 = mean(a) - e_a mean(x) (the applied force not explained by the command),
-//   s = <x~, g~> / <x~, x~>, r2 = <x~, g~>^2 / (<x~, x~> <g~, g~>),
-//   eff from s and the law in force, u = k uN - w M f_hat (k, w given per sample): a loss
-//   g = (eff - 1) u gives s = (eff - 1) k / (1 + w (eff - 1)), so eff = 1 + s / (k - w s).
+//   sigma_x = rms(x~) (excitation), sigma_a = rms(a~), e_a = <x~, a~> / <x~, c~>,
+//   c0 = mean(a) - e_a mean(c) (the applied force not explained by the command),
+//   r2 = <x~, g~>^2 / (<x~, x~> <g~, g~>) (the command explains the estimate), eff = e_a in [0, 1].
 // Candidate per sample:
 //   |mean g| and rms(g) below active_threshold_n             -> none
 //   sigma_x < min_excitation_n                                -> hold the current kind
 //   e_a < stuck_max_eff, sigma_a < stuck_ratio sigma_x and |c0| > active_threshold_n
 //                                                             -> stuck, force = mean(a)
 //   stuck now and e_a <= recover_min_eff                      -> stuck (hold)
-//   eff < loss_max_eff and r2 > loss_min_r2                   -> loss, factor = eff in [0, 1]
+//   eff < loss_max_eff, r2 > loss_min_r2 and |c0| < active_threshold_n
+//                                                             -> loss, factor = eff in [0, 1]
 //   otherwise                                                 -> additive
 // A candidate becomes the isolated kind after confirm_s of consecutive samples with that
 // candidate (to none from additive/loss: after release_s). Isolation delay: the window must
@@ -60,15 +62,15 @@ const char* to_string(StuckResponse r);
 struct IsolationConfig {
   bool enabled = true;              ///< false: every fault is treated as additive (Controller II)
   double window_s = 0.5;            ///< sliding window [s]
-  double confirm_s = 0.05;          ///< a candidate must persist this long [s]
+  double confirm_s = 0.15;          ///< a candidate must persist this long [s]
   double release_s = 0.5;           ///< back to none after this long without a fault [s]
   double active_threshold_n = 12.5; ///< [N] (0.25 fault units of 50 N, the diagnosis threshold)
   double min_excitation_n = 3.0;    ///< [N] sigma_x needed to judge
   double stuck_ratio = 0.5;         ///< sigma_a / sigma_x below this (and the rest): stuck
-  double stuck_max_eff = 0.2;       ///< e_a below this (and the rest): stuck
+  double stuck_max_eff = 0.1;       ///< e_a below this (and the rest): stuck
   double loss_max_eff = 0.9;        ///< eff below this: loss
-  double loss_min_r2 = 0.8;         ///< loss only if the command explains the estimate (r2)
-  double recover_min_eff = 0.8;     ///< stuck -> following again when eff above this
+  double loss_min_r2 = 0.1;         ///< loss only if the command explains the estimate (r2)
+  double recover_min_eff = 0.2;     ///< stuck -> following again when e_a above this
   LossResponse loss_response = LossResponse::Compensate;
   StuckResponse stuck_response = StuckResponse::ControllerI;
   double min_effectiveness = 0.2;   ///< rescaling never divides by less
@@ -95,11 +97,9 @@ class FaultIsolator {
   /// @throws InvalidSetting for a bad config, std::invalid_argument for a bad rate.
   FaultIsolator(const IsolationConfig& config, double rate_hz);
   void reset() noexcept;
-  /// One sample per actuator (see the file comment): x = T uN, a = T u + M f_hat, g = M f_hat
-  /// [N]; k, w: the law u = k uN - w M f_hat in force over the window.
+  /// One sample per actuator (see the file comment): x = T uN, a = T u + M f_hat, g = M f_hat [N].
   struct Sample {
     std::array<double, 2> x{}, a{}, g{};
-    std::array<double, 2> k{1, 1}, w{0, 0};
   };
   void step(const Sample& in, double t_s) noexcept;
   const IsolationState& state(int actuator) const noexcept { return state_[actuator]; }
@@ -107,7 +107,7 @@ class FaultIsolator {
   int window_samples() const noexcept { return n_; }
 
  private:
-  IsolatedKind candidate(int i, const Sample& in, double& value) const noexcept;
+  IsolatedKind candidate(int i, double& value) const noexcept;
   /// The window's sums of actuator i, from its ring in chronological order.
   void resum(int i) noexcept;
   /// Running sums over the window (updated per sample, summed afresh once per window so that
