@@ -42,7 +42,7 @@ CONFIG = os.path.join(HERE, "..", "deploy", "config")
 VARIANTS = [
     ("paper design, ideal actuator", "vehicle.yaml", None),
     ("comfort design (iso_h2), ideal actuator", "vehicle-comfort.yaml", None),
-    ("paper design, hydraulic actuator (1/60 s lag declared: plant and observer)", "vehicle-hydraulic.yaml", None),
+    ("paper design, hydraulic actuator (1/60 s lag declared: plant, observer and Controller I)", "vehicle-hydraulic.yaml", None),
     ("paper design, plant saturating at the 3000 N force limit", "vehicle.yaml", {"saturation": True}),
 ]
 CASES = [
