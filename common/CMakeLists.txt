@@ -26,7 +26,7 @@ aftc_area(model
           model/src/iso2631.cpp
   PUBLIC aftc_config Eigen3::Eigen)
 aftc_area(design
-  SOURCES design/src/hinf_norm.cpp design/src/controller_synthesis.cpp design/src/comfort_synthesis.cpp
+  SOURCES design/src/hinf_norm.cpp design/src/controller_synthesis.cpp design/src/comfort_synthesis.cpp design/src/body_acceleration_gain.cpp
           design/src/observer_synthesis.cpp design/src/observer_lmi.cpp design/src/design.cpp design/src/gains_file.cpp
           design/src/single_actuator.cpp design/src/matrix_yaml.cpp design/src/user_gains.cpp
           design/src/anti_windup.cpp

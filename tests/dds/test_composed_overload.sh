@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The composed layouts at a rate they cannot keep (5 kHz real time on 2 cores): many commands
-# come late (asserted: at least 10 % of them, else the overload was not reached and the test
-# fails), but every node answers and stops cleanly on SIGTERM. (A node that wrote while
+# come late (asserted: at least 1 % of them, else the overload was not reached and the test
+# fails; 5.2 % measured for the ecu layout on an idle 2-core machine, 0.2 % at 100 Hz), but
+# every node answers and stops cleanly on SIGTERM. (A node that wrote while
 # holding its own lock deadlocked here, in the ecu layout within seconds: the participant's
 # delivery thread waited in a listener for that lock while the write, its asynchronous history
 # full, waited for the delivery thread.) The run must be complete, its report written.
@@ -26,8 +27,8 @@ for layout in ecu single; do
   samples=$(json "$WORK/$layout/report.json" "j['transport']['cases'][0]['samples']")
   late=$(json "$WORK/$layout/report.json" "j['transport']['cases'][0]['late_commands']")
   [ "$samples" = $((5 * RATE)) ] || fail "layout $layout: $samples samples recorded, not $((5 * RATE))"
-  [ $((late * 10)) -ge "$samples" ] \
-    || fail "layout $layout at $RATE Hz: $late late commands of $samples, under 10 %: the overload this test is about was not reached"
+  [ $((late * 100)) -ge "$samples" ] \
+    || fail "layout $layout at $RATE Hz: $late late commands of $samples, under 1 %: the overload this test is about was not reached"
   stop_cleanly node TERM
   [ "$layout" = single ] || stop_cleanly plant TERM
   echo "layout $layout at $RATE Hz: $samples samples, $late late commands; every process stopped cleanly"
