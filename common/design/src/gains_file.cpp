@@ -86,6 +86,7 @@ nlohmann::ordered_json to_json(const DesignResult& d, double rate_hz) {
   }
   j["controller"].update({{"Ac", matrix_json(d.K.Ac)}, {"Bc", matrix_json(d.K.Bc)},
                           {"Cc", matrix_json(d.K.Cc)}, {"Dc", matrix_json(d.K.Dc)}});
+  if (d.K_conditioning.size() > 0) j["controller"]["Lc"] = matrix_json(d.K_conditioning);
   j["observer"] = {{"L", matrix_json(d.L)}, {"M", matrix_json(d.M)}};
   for (int i = 0; i < 2; ++i) {
     if (!d.has_single_actuator(i)) continue;
@@ -303,9 +304,18 @@ void read_single_actuator(const YamlMap& root, DesignResult& d) {
   }
 }
 
-/// The controller's anti-windup conditioning gain; a controller that admits none is a bad file.
+/// The controller's anti-windup conditioning gain: the stored one (Ac - Lc Cc must be Hurwitz),
+/// or, in a file without it, designed anew; a controller that admits none is a bad file (named
+/// as its Ac), a stored gain that fails where one exists is a bad Lc.
 Matrix conditioning_gain(const YamlMap& k, const Controller& K) {
   try {
+    if (k.has("Lc")) {
+      const Matrix Lc = read_matrix(k, "Lc", K.Ac.rows(), kInputs);
+      const double abscissa = spectral_abscissa(K.Ac - Lc * K.Cc);
+      if (abscissa < 0) return Lc;
+      (void)design_anti_windup(K);  // throws when Ac admits none
+      k.fail("Lc", "", "Ac - Lc Cc is not Hurwitz (max Re(eig) = " + std::to_string(abscissa) + " rad/s)");
+    }
     return design_anti_windup(K).Lc;
   } catch (const DesignError& e) {
     k.fail("Ac", "", std::string("with Cc admits no anti-windup conditioning gain (") + e.what() + ")");

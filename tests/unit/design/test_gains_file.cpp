@@ -259,3 +259,42 @@ TEST(GainsFile, DamagedFilesNameTheField) {
     EXPECT_EQ(e.file(), nowhere);
   }
 }
+
+TEST(GainsFile, TheAntiWindupGainIsStoredAndChecked) {
+  const std::string path = temp("gains_lc.yaml");
+  write_gains_file(paper_design(), path);
+  const std::string good = slurp(path);
+  ASSERT_NE(good.find("\n  Lc:"), std::string::npos);
+  EXPECT_EQ(load_gains_for(path, VehicleConfig{}).K_conditioning, paper_design().K_conditioning);
+  // Without it (a file written before it was stored) it is designed anew, to the same gain.
+  {
+    std::string text = good;
+    const auto at = text.find("\n  Lc:");
+    const auto end = text.find("\n  ", at + 6);
+    const auto next_key = text.find_first_not_of(' ', end + 1);
+    ASSERT_NE(next_key, std::string::npos);
+    // Drop the Lc block: its rows are indented deeper than the controller's keys.
+    std::size_t stop = at + 1;
+    while (true) {
+      stop = text.find('\n', stop);
+      if (stop == std::string::npos || text.compare(stop + 1, 4, "    ") != 0) break;
+      ++stop;
+    }
+    text.erase(at, stop - at);
+    ASSERT_EQ(text.find("\n  Lc:"), std::string::npos);
+    const std::string without = temp("gains_without_lc.yaml");
+    std::ofstream(without) << text;
+    EXPECT_EQ(load_gains_for(without, VehicleConfig{}).K_conditioning, paper_design().K_conditioning);
+  }
+  // A gain that leaves Ac - Lc Cc unstable is refused, naming the field.
+  DesignResult bad = paper_design();
+  bad.K_conditioning = -100.0 * bad.K.Cc.transpose();
+  const std::string tampered = temp("gains_bad_lc.yaml");
+  write_gains_file(bad, tampered);
+  try {
+    load_gains_for(tampered, VehicleConfig{});
+    FAIL() << "an unstable conditioning gain was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.field(), "controller.Lc") << e.what();
+  }
+}
