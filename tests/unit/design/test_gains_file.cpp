@@ -266,7 +266,7 @@ TEST(GainsFile, TheAntiWindupGainIsStoredAndChecked) {
   const std::string good = slurp(path);
   ASSERT_NE(good.find("\n  Lc:"), std::string::npos);
   EXPECT_EQ(load_gains_for(path, VehicleConfig{}).K_conditioning, paper_design().K_conditioning);
-  // Without it (a file written before it was stored) it is designed anew, to the same gain.
+  // A file without it gets one designed on reading: the same gain.
   {
     std::string text = good;
     const auto at = text.find("\n  Lc:");
