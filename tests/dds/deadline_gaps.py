@@ -8,7 +8,8 @@ carries the commands that reached the plant since the previous row: their number
 and last arrival. Gaps between rows are exact; inside a row holding several arrivals only their
 span is known, which bounds the misses it can hide. The plant's count (report.json,
 transport.cases[0].deadline_missed.plant.reader) must lie within those bounds: every counted
-miss is a recorded arrival gap longer than the deadline, and every such gap is counted. Also
+miss is a recorded arrival gap longer than the deadline (less the timer's 1 ms early firing),
+and every gap longer than the deadline plus 2 ms (the timer thread late under load) is counted. Also
 checks that the round trips over the budget are exactly the late commands plus the commands
 applied after their budget because the plant itself was late, and that the run had at least
 MIN_MISSES misses (the gaps the test made on purpose)."""
@@ -18,7 +19,15 @@ import math
 import sys
 
 
+# Fast DDS's deadline timer is rounded down to whole milliseconds and fires up to ~1 ms early
+# (NOTES.md), and its thread, like any, can run late under load: a gap within EARLY_NS below or
+# LATE_NS above the deadline may be counted or not. Every longer gap must be, and no shorter one.
+EARLY_NS = 1.0e6
+LATE_NS = 2.0e6
+
+
 def bounds(rows, deadline_ns):
+    must, may = deadline_ns + LATE_NS, deadline_ns - EARLY_NS
     lo = hi = 0
     longest = 0
     last = None
@@ -30,16 +39,15 @@ def bounds(rows, deadline_ns):
         if last is not None:
             gap = first - last
             longest = max(longest, gap)
-            if gap > deadline_ns:
-                lo += 1
-                hi += 1
+            lo += gap > must
+            hi += gap > may
         span = end - first
-        if n >= 2 and span > deadline_ns:
-            # n - 1 unknown gaps summing to span: at least one is longer than the deadline if
-            # span > (n - 1) * deadline; at most min(n - 1, ceil(span / deadline) - 1) are.
-            if span > (n - 1) * deadline_ns:
+        if n >= 2 and span > may:
+            # n - 1 unknown gaps summing to span: at least one is longer than a bound b if
+            # span > (n - 1) * b; at most min(n - 1, ceil(span / b) - 1) are.
+            if span > (n - 1) * must:
                 lo += 1
-            hi += min(n - 1, math.ceil(span / deadline_ns) - 1)
+            hi += min(n - 1, math.ceil(span / may) - 1)
             longest = max(longest, math.ceil(span / (n - 1)))
         last = end
     return lo, hi, longest

@@ -2,7 +2,8 @@
 # Deadline monitoring a user can trust. Lockstep: the counts are reported as not applicable (a
 # step has no real-time deadline). Real time at 1 kHz with two deliberate gaps (the controller
 # frozen by SIGSTOP for 0.3 s and 0.2 s): the plant's counted command deadline misses equal the
-# arrival gaps longer than the deadline in the recorded stamps (tests/dds/deadline_gaps.py), at
+# arrival gaps longer than the deadline in the recorded stamps (tests/dds/deadline_gaps.py: a gap
+# within 1 ms below or 2 ms above the deadline may go either way), at
 # least the two made on purpose; its late commands are exactly the round trips over the budget.
 source "$(dirname "$0")/lib.sh"
 scenario() {  # FILE DURATION CASES
