@@ -114,7 +114,8 @@ def main():
                 for scenario in ROADS:
                     lines.append("| " + " | ".join(row(a.sim, design, base, tau, scenario, work)) + " |")
                     print(lines[-1], flush=True)
-    stamp = f"Measured {datetime.date.today()} on {platform.node()} ({os.cpu_count()} cores), aftc-sim sampled 1 kHz, seed of each scenario."
+    stamp = (f"Measured {datetime.date.today()} on a {os.cpu_count()}-core {platform.machine()} machine "
+             f"({platform.system()}), aftc-sim sampled 1 kHz, seed of each scenario.")
     text = stamp + "\n\n" + "\n".join(lines) + "\n"
     if a.out:
         with open(a.out, "w") as f:
