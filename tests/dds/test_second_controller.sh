@@ -15,12 +15,16 @@ wait_status "comp('plant')['state'] == 'running' and comp('controller')['state']
 SECOND=$!; PIDS+=($SECOND)
 wait_status "'second controller refused' in comp('plant')['detail']" 15 "$WORK/s.json" \
   || fail "second controller not detected (plant: '$(status_get "$WORK/s.json" "comp('plant')['detail']")')"
+refused_at=$(status_get "$WORK/s.json" "comp('plant')['seq']")  # the plant's sample when it reported the refusal
 [ "$(status_get "$WORK/s.json" "comp('plant')['rejected_inputs'] > 0")" = True ] || fail "refused commands not counted"
 [ "$(status_get "$WORK/s.json" "comp('plant')['state']")" = running ] || fail "plant left its controller"
 kill -0 "$RUN_PID" 2>/dev/null || fail "the run ended before the second controller was refused: nothing recorded to check"
 wait "$RUN_PID" || { cat "$WORK/supervisor.log"; fail "the recorded run failed"; }
-joined=$(grep -o 'joined run [0-9]* at sample [0-9]*' "$WORK/controller2.log" | head -n 1 | awk '{print $NF}')
-[ -n "$joined" ] || fail "the second controller never joined the run: $(tail -n 5 "$WORK/controller2.log")"
+joined=$( (grep -o 'joined run [0-9]* at sample [0-9]*' "$WORK/controller2.log" || true) | head -n 1 | awk '{print $NF}')
+# Up while the run control is still announced, it prepares the run instead of joining it (no
+# sample logged): it publishes from the sample where the plant reported the refusal, at the latest.
+if [ -z "$joined" ] && grep -q "run [0-9]* 'II_live' prepared" "$WORK/controller2.log"; then joined="$refused_at"; fi
+[[ "$joined" =~ ^[0-9]+$ ]] || fail "the second controller never joined the run: $(tail -n 5 "$WORK/controller2.log")"
 kill -TERM "$SECOND"; wait "$SECOND" 2>/dev/null || true
 /usr/bin/python3 - "$WORK/run/II_live.csv" "$joined" <<'PY' || fail "the recording mixes the two command streams"
 import csv, sys
