@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <optional>
 
 #include "aftc/design/design.hpp"
 #include "aftc/sim/simulation.hpp"
@@ -63,10 +64,10 @@ double largest_force_step(const std::vector<SimRecord>& r, int i, double t0, dou
 }
 
 
-/// Stuck rear: isolated, no wind-up (the rear command stays near Controller I's: RMS 45.7 N
-/// against Controller I's 39.4 N and 1470 N without isolation; the compensation acts on the stuck
-/// actuator until it is isolated, confirm_s after the window shows it), and every indicator
-/// within `tolerance` of Controller I's with the same fault.
+/// Stuck rear: isolated; while isolated stuck the rear command holds the estimated stuck force,
+/// with the probe and Controller I's fast part only (RMS deviation measured 19 N against 83 N for
+/// Controller I's own command, which has no such hold); every indicator within `tolerance` of
+/// Controller I's with the same fault.
 void check_stuck_rear(double tolerance) {
   const CaseResult& one = run("stuck-rear", "I_fault");
   const CaseResult& two = run("stuck-rear", "II_fault");
@@ -79,17 +80,59 @@ void check_stuck_rear(double tolerance) {
   for (const auto& k : kSix) {
     EXPECT_LE(two.metrics.rms.at(k), (1 + tolerance) * one.metrics.rms.at(k)) << k << ": II reconfigured vs I, rear stuck";
   }
-  EXPECT_LE(two.metrics.rms.at("u_r"), 1.25 * one.metrics.rms.at("u_r"));
+  double sum = 0;
+  long held = 0;
+  for (const SimRecord& r : two.records) {
+    if (r.isolation[1].kind != IsolatedKind::Stuck) continue;
+    sum += std::pow(r.u[1] - r.isolation[1].stuck_force_n, 2);
+    ++held;
+  }
+  ASSERT_GT(held, 4000);  // [samples] of the 6 s stuck
+  EXPECT_LE(std::sqrt(sum / held), scenario("stuck-rear").isolation.stuck_probe_n);
   EXPECT_LE(two.metrics.peak.at("u_r"), scenario("stuck-rear").plant.force_limit_n);
 }
 
 }  // namespace
 
-// The reconfigured Controller II no worse than Controller I with the same fault, +1 % on each
-// indicator. Measured: phi'' +0.44 % (before the isolation, 0.74 s after the fault, Controller II
-// compensates, and the front estimate, disturbed by the rear gap, moves the front force), the
-// others within +0.13 %.
-TEST(FaultTolerance, StuckRearIsIsolatedWithoutWindUpAndWithinOnePercentOfControllerI) { check_stuck_rear(0.01); }
+// The reconfigured Controller II against Controller I with the same fault, on each indicator.
+// Measured: phi'' +4.4 %, the others below Controller I's. Two costs: before the isolation, 0.74 s
+// after the fault, Controller II compensates, and the front estimate, disturbed by the rear gap,
+// moves the front force; after the release the rear holds the stuck force until the isolator sees
+// it follow again (0.4-0.7 s), where Controller I's command applies at once with a step of 42 % of
+// the fault-free range.
+TEST(FaultTolerance, StuckRearIsIsolatedAndHeldWithinFivePercentOfControllerI) { check_stuck_rear(0.05); }
+
+// The release of a stuck actuator under the reconfigured Controller II: the largest one-sample step
+// of its applied force in the second after the release, at most 10 % of its fault-free range, on
+// a random road and in the middle of a bump, with the paper's and the comfort design. Measured
+// (aftc-sim, the same runs): 3.8 %, 3.4 %, 4.3 %, 1.8 %, 7.6 %; Controller I's own release 29-292 %.
+TEST(FaultTolerance, StuckReleaseStepsAtMostTenPercentOfTheFaultFreeRange) {
+  for (const std::string name : {"stuck-rear", "stuck-front", "stuck-rear-bump", "comfort-stuck-rear-bump", "ramp-then-stuck"}) {
+    Scenario s = scenario(name);
+    const DesignResult d = design(s.vehicle);
+    double t_release = -1;
+    int side = -1;
+    for (const FaultEvent& e : s.faults) {
+      if (e.kind == FaultKind::Stuck) side = e.actuator == Actuator::Front ? 0 : 1;
+      if (e.kind == FaultKind::Clear) t_release = e.time_s;
+    }
+    ASSERT_GE(side, 0) << name;
+    std::optional<CaseResult> two, ref;
+    for (const SimCase& c : s.cases) {
+      if (c.name == "II_fault") two = run_case(s, d, c);
+      if (c.name == "II_nofault") ref = run_case(s, d, c);
+    }
+    ASSERT_TRUE(two && ref) << name;
+    double lo = 0, hi = 0;
+    for (const SimRecord& r : ref->records) {
+      lo = std::min(lo, r.truth.force[side]);
+      hi = std::max(hi, r.truth.force[side]);
+    }
+    ASSERT_GT(t_release, 0) << name << ": released";
+    EXPECT_LE(largest_force_step(two->records, side, t_release, t_release + 1.0), 0.1 * (hi - lo)) << name;
+    EXPECT_LE(std::max(two->metrics.peak.at("u_f"), two->metrics.peak.at("u_r")), s.plant.force_limit_n) << name;
+  }
+}
 
 TEST(FaultTolerance, StuckRearReleaseAddsNoStepBeyondTheFaultFreeRange) {
   const CaseResult& two = run("stuck-rear", "II_fault");

@@ -103,6 +103,8 @@ Reconfiguration::Reconfiguration(const IsolationConfig& config, double rate_hz) 
   validate_isolation_config(config);
   return_per_step_ = config.return_fade_s > 0 ? 1.0 / (config.return_fade_s * rate_hz) : 1.0;
   settle_samples_ = std::lround(config.settle_s * rate_hz);
+  hold_alpha_ = 1.0 / (config.stuck_hold_s * rate_hz + 1.0);
+  probe_phase_step_ = 2 * M_PI * config.stuck_probe_hz / rate_hz;
 }
 
 void Reconfiguration::reset() noexcept {
@@ -112,9 +114,15 @@ void Reconfiguration::reset() noexcept {
   weight_ = {0, 0};
   divisor_ = {1, 1};
   takeover_ = {0, 0};
+  hold_ = {false, false};
+  hold_force_ = {0, 0};
+  lowpass_ = {0, 0};
+  probe_samples_ = {0, 0};
+  probe_ = {0, 0};
 }
 
-void Reconfiguration::update(const IsolationState& front, const IsolationState& rear) noexcept {
+void Reconfiguration::update(const IsolationState& front, const IsolationState& rear,
+                              const std::array<double, 2>& uN_prev) noexcept {
   const IsolationState* st[2] = {&front, &rear};
   const bool any_stuck = front.kind == IsolatedKind::Stuck || rear.kind == IsolatedKind::Stuck;
   for (int i = 0; i < 2; ++i) {
@@ -126,13 +134,25 @@ void Reconfiguration::update(const IsolationState& front, const IsolationState& 
     was_stuck_[i] = is_stuck;
     const bool off = is_stuck || ((any_stuck || settle_[i] > 0) && k == IsolatedKind::None);
     if (settle_[i] > 0) --settle_[i];
+    // The stuck hold: from the sample it is isolated stuck, the command holds the stuck force
+    // plus Controller I's fast part (its low-pass starts at the last uN: no jump), so that the
+    // release steps by that fast part only and the isolator still sees the command move.
+    lowpass_[i] = is_stuck && !hold_[i] ? uN_prev[i] : lowpass_[i] + hold_alpha_ * (uN_prev[i] - lowpass_[i]);
+    if (is_stuck) {
+      if (!hold_[i]) probe_samples_[i] = 0;
+      hold_[i] = true;
+      hold_force_[i] = st[i]->stuck_force_n;
+    }
     gate_[i] = off ? std::max(0.0, gate_[i] - return_per_step_) : std::min(1.0, gate_[i] + return_per_step_);
     if (k == IsolatedKind::Stuck || rescale) {
       weight_[i] = 1.0;
       divisor_[i] = rescale ? std::max(config_.min_effectiveness, st[i]->effectiveness) : 1.0;
+      if (rescale) hold_[i] = false;
     } else if (weight_[i] > 0) {
       weight_[i] = std::max(0.0, weight_[i] - return_per_step_);  // bumpless return
     }
+    if (weight_[i] == 0) hold_[i] = false;
+    probe_[i] = hold_[i] ? config_.stuck_probe_n * std::sin(probe_phase_step_ * static_cast<double>(++probe_samples_[i])) : 0.0;
     const bool other_stuck = st[1 - i]->kind == IsolatedKind::Stuck;
     takeover_[i] = other_stuck && takeover_available_[i] ? std::min(1.0, takeover_[i] + return_per_step_)
                                                          : std::max(0.0, takeover_[i] - return_per_step_);
@@ -147,13 +167,14 @@ void Reconfiguration::apply(const double* uN, const double* uC, double* u, doubl
       uC_used[i] = uC[i];
       continue;
     }
-    if (uC[i] == 0.0 && divisor_[i] == 1.0) {  // nothing to compensate, nothing rescaled: u is uN exactly
+    if (uC[i] == 0.0 && divisor_[i] == 1.0 && !hold_[i]) {  // nothing to compensate, rescale or hold: u is uN
       u[i] = uN[i];
       uC_used[i] = 0.0;
       continue;
     }
     const double nominal = uN[i] + gate_[i] * uC[i];
-    u[i] = r > 0 ? (1 - r) * nominal + r * (uN[i] / divisor_[i]) : nominal;
+    const double law = hold_[i] ? hold_force_[i] + uN[i] - lowpass_[i] + probe_[i] : uN[i] / divisor_[i];
+    u[i] = r > 0 ? (1 - r) * nominal + r * law : nominal;
     uC_used[i] = u[i] - uN[i];
   }
 }

@@ -40,6 +40,9 @@ void validate_isolation_config(const IsolationConfig& c) {
   }
   if (!(c.return_fade_s >= 0) || c.return_fade_s > 10) throw InvalidSetting("return_fade_s", "must be in [0, 10] s");
   if (!(c.settle_s >= 0) || c.settle_s > 10) throw InvalidSetting("settle_s", "must be in [0, 10] s");
+  if (!(c.stuck_hold_s > 0) || c.stuck_hold_s > 10) throw InvalidSetting("stuck_hold_s", "must be in (0, 10] s");
+  if (!(c.stuck_probe_n >= 0) || c.stuck_probe_n > 1000) throw InvalidSetting("stuck_probe_n", "must be in [0, 1000] N");
+  if (!(c.stuck_probe_hz > 0) || c.stuck_probe_hz > 100) throw InvalidSetting("stuck_probe_hz", "must be in (0, 100] Hz");
 }
 
 FaultIsolator::FaultIsolator(const IsolationConfig& config, double rate_hz) : config_(config) {
@@ -78,7 +81,10 @@ IsolatedKind FaultIsolator::candidate(int i, double& value) const noexcept {
   const double stx = S[kJX] - 0.5 * (n - 1) * sx, sta = S[kJA] - 0.5 * (n - 1) * sa, stg = S[kJG] - 0.5 * (n - 1) * sg;
   value = 0;
   const double mean_g = sg / n, rms_g = std::sqrt(sgg / n);
-  if (std::abs(mean_g) < config_.active_threshold_n && rms_g < config_.active_threshold_n) return IsolatedKind::None;
+  // A stuck actuator whose command follows its stuck force shows no fault: it stays stuck until
+  // it follows the command again (e_a below).
+  const bool quiet = std::abs(mean_g) < config_.active_threshold_n && rms_g < config_.active_threshold_n;
+  if (quiet && current != IsolatedKind::Stuck) return IsolatedKind::None;
   // Centred and detrended second moments: <p~, q~> = sum p q - sum p sum q / n - b_p b_q stt.
   const double stt = n * (n * n - 1) / 12.0;  // sum of tau^2
   const double bx = stx / stt, ba = sta / stt, bg = stg / stt;
@@ -98,14 +104,16 @@ IsolatedKind FaultIsolator::candidate(int i, double& value) const noexcept {
   const double cxc = cxa - cxg;
   const double e_a = std::abs(cxc) > 1e-12 * cxx ? cxa / cxc : 0.0;
   const double c0 = (sa - e_a * (sa - sg)) / n;
-  if (e_a < config_.stuck_max_eff && sigma_a < config_.stuck_ratio * sigma_x && std::abs(c0) > config_.active_threshold_n) {
+  if (!quiet && e_a < config_.stuck_max_eff && sigma_a < config_.stuck_ratio * sigma_x &&
+      std::abs(c0) > config_.active_threshold_n) {
     value = sa / n;
     return IsolatedKind::Stuck;
   }
   if (current == IsolatedKind::Stuck && !(e_a > config_.recover_min_eff)) {
-    value = state_[i].stuck_force_n;
+    value = quiet ? sa / n : state_[i].stuck_force_n;
     return current;
   }
+  if (quiet) return IsolatedKind::None;
   const double r2 = cgg > 0 ? cxg * cxg / (cxx * cgg) : 0.0;
   const double eff = std::clamp(e_a, 0.0, 1.0);
   // A loss applies a fraction of the command and adds nothing the command does not explain: an

@@ -15,13 +15,17 @@ void IsolationPipeline::reset() noexcept {
   nominal_response_.reset();
   sample_ = FaultIsolator::Sample{};
   command_seen_ = {0, 0};
+  uN_prev_ = {0, 0};
 }
 
 void IsolationPipeline::advance(const std::array<double, kInputs>& u_prev,
                                 const std::array<double, kInputs>& uN_prev) noexcept {
   ObserverOutput response;  // inputs finite: checked by the caller (the command it computed)
   (void)command_response_.step({0, 0, 0, 0}, u_prev, response);
-  (void)nominal_response_.step({0, 0, 0, 0}, uN_prev, response);
+  // The instrument: Controller I's part, with the probe a held actuator was given.
+  const std::array<double, kInputs> instrument{uN_prev[0] + reconfiguration_.probe(0), uN_prev[1] + reconfiguration_.probe(1)};
+  (void)nominal_response_.step({0, 0, 0, 0}, instrument, response);
+  uN_prev_ = uN_prev;
 }
 
 void IsolationPipeline::isolate(const std::array<double, kFaults>& f_hat, bool estimate_valid, double t_s,
@@ -40,7 +44,7 @@ void IsolationPipeline::isolate(const std::array<double, kFaults>& f_hat, bool e
     isolator_.step(sample_, t_s);
   }
   // The reconfigured law only for Controller II with reconfiguration on.
-  if (reconfigures) reconfiguration_.update(isolator_.state(0), isolator_.state(1));
+  if (reconfigures) reconfiguration_.update(isolator_.state(0), isolator_.state(1), uN_prev_);
 }
 
 std::array<double, kInputs> IsolationPipeline::stuck_forces() const noexcept {

@@ -97,6 +97,33 @@ TEST(FaultIsolation, StuckThenFreedReturnsToNone) {
   EXPECT_GT(iso.state(1).since_s, 2.0);
 }
 
+TEST(FaultIsolation, HeldStuckStaysStuckUntilItFollowsTheCommandAgain) {
+  // Stuck at 88 N from 1 s; once isolated (1.8 s) the command holds 88 N plus a probe (the
+  // reconfiguration's stuck hold), so the fault estimate shows almost nothing (|g| <= 10 N, under
+  // active_threshold_n). Stuck holds; freed at 4 s the actuator follows the probe and the isolator
+  // lets it go.
+  IsolationConfig c;
+  c.stuck_probe_n = 10;
+  for (const double freed_at : {4.0, 99.0}) {
+    FaultIsolator iso(c, kRate);
+    for (long k = 0; k < 6000; ++k) {
+      const double t = k / kRate, uN = command(t);
+      const bool held = t >= 1.8;
+      const double probe = c.stuck_probe_n * std::sin(2 * M_PI * c.stuck_probe_hz * t);
+      const double u = held ? 88.0 + probe : uN;
+      const double a = t < 1.0 || t >= freed_at ? u : 88.0;
+      FaultIsolator::Sample in;
+      in.x = {uN, held ? uN + probe : uN};  // the instrument: Controller I's part and the probe
+      in.a = {uN, a};
+      in.g = {0.0, a - u};
+      iso.step(in, t);
+      if (t >= 1.8 && t < freed_at) ASSERT_EQ(iso.state(1).kind, IsolatedKind::Stuck) << "t = " << t;
+    }
+    EXPECT_EQ(iso.state(1).kind, freed_at < 6.0 ? IsolatedKind::None : IsolatedKind::Stuck) << freed_at;
+    EXPECT_EQ(iso.state(0).kind, IsolatedKind::None);
+  }
+}
+
 TEST(FaultIsolation, RejectsBadSettings) {
   IsolationConfig c;
   c.window_s = 0;

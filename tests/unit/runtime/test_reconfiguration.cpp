@@ -1,6 +1,7 @@
 // Reconfiguration of Controller II on the isolated fault kinds: additive and loss leave Controller
-// II bit for bit, stuck switches the compensation of that actuator off at once, the healthy one
-// fades out, and the return after a release is bumpless (settle, then fade).
+// II bit for bit, stuck switches the compensation of that actuator off at once and holds its
+// stuck force (with the probe), the healthy one fades out, and the return after a release is
+// bumpless (fade, settle, then the compensation fades in).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -27,7 +28,7 @@ TEST(Reconfiguration, AdditiveAndLossLeaveControllerIIBitForBit) {
   Reconfiguration r(IsolationConfig{}, kRate);
   const double uN[2] = {0.1 + 0.2, -7.3}, uC[2] = {3.3, 1e-17};
   for (IsolatedKind k : {IsolatedKind::None, IsolatedKind::Additive, IsolatedKind::Loss}) {
-    r.update(kind(k), kind(k));
+    r.update(kind(k), kind(k), {0, 0});
     double u[2], used[2];
     r.apply(uN, uC, u, used);
     for (int i = 0; i < 2; ++i) {
@@ -37,29 +38,54 @@ TEST(Reconfiguration, AdditiveAndLossLeaveControllerIIBitForBit) {
   }
 }
 
-TEST(Reconfiguration, StuckStopsItsCompensationAtOnceAndReturnsBumplessly) {
+TEST(Reconfiguration, StuckHoldsItsForceWithTheProbeAndReturnsBumplessly) {
   IsolationConfig c;
   Reconfiguration r(c, kRate);
   const double uN[2] = {20, 30}, uC[2] = {-500, 40};
+  const std::array<double, 2> uN_prev{20, 30};
+  const double held = kind(IsolatedKind::Stuck).stuck_force_n;
   double u[2], used[2];
-  r.update(kind(IsolatedKind::None), kind(IsolatedKind::Stuck));
+  r.update(kind(IsolatedKind::None), kind(IsolatedKind::Stuck), uN_prev);
   r.apply(uN, uC, u, used);
-  EXPECT_EQ(u[1], uN[1]);  // the stuck actuator: Controller I's command, no compensation
-  EXPECT_EQ(used[1], 0.0);
-  EXPECT_LT(std::abs(u[0] - uN[0]), std::abs(uC[0]));  // the healthy one fades out
-  for (int k = 0; k < 1000; ++k) r.update(kind(IsolatedKind::None), kind(IsolatedKind::Stuck));
+  // The stuck actuator: its stuck force (Controller I's part has no fast part here), the probe,
+  // no compensation; the healthy one's compensation fades out.
+  EXPECT_NEAR(u[1], held + r.probe(1), 1e-12);
+  EXPECT_NEAR(used[1], u[1] - uN[1], 1e-12);
+  EXPECT_LT(std::abs(u[0] - uN[0]), std::abs(uC[0]));
+  EXPECT_EQ(r.probe(0), 0.0);
+  // The probe: a sine of stuck_probe_n at stuck_probe_hz.
+  double peak = 0;
+  for (int k = 0; k < std::lround(kRate / c.stuck_probe_hz); ++k) {
+    r.update(kind(IsolatedKind::None), kind(IsolatedKind::Stuck), uN_prev);
+    r.apply(uN, uC, u, used);
+    EXPECT_NEAR(u[1], held + r.probe(1), 1e-12) << k;
+    peak = std::max(peak, std::abs(r.probe(1)));
+  }
+  EXPECT_NEAR(peak, c.stuck_probe_n, 1e-3 * c.stuck_probe_n);
+  // Controller I's fast part passes: uN steps by 10 N, the command at once by 10 N, then the
+  // step decays with stuck_hold_s (the low-pass catches up).
+  const double uN_up[2] = {20, 40};
+  r.update(kind(IsolatedKind::None), kind(IsolatedKind::Stuck), {20, 40});
+  r.apply(uN_up, uC, u, used);
+  EXPECT_NEAR(u[1] - r.probe(1), held + 10 * (1 - 1 / (c.stuck_hold_s * kRate + 1)), 1e-9);
+  for (int k = 0; k < 1000; ++k) r.update(kind(IsolatedKind::None), kind(IsolatedKind::Stuck), uN_prev);
   r.apply(uN, uC, u, used);
   EXPECT_EQ(u[0], uN[0]);
-  // Released: no compensation on the rear for settle_s, then it fades in; never a step larger
-  // than uC / (return_fade_s * rate) per sample.
-  double last = uN[1];
-  const double max_step = std::abs(uC[1]) / (c.return_fade_s * kRate) + 1e-9;
-  for (int k = 0; k < std::lround((c.settle_s + c.return_fade_s) * kRate) + 5; ++k) {
-    r.update(kind(IsolatedKind::None), kind(IsolatedKind::None));
+  EXPECT_NEAR(u[1] - r.probe(1), held, 1e-9);
+  // Released: the command fades from the held force to Controller I's part over return_fade_s,
+  // never a larger step than that fade's and the probe's per sample; no compensation on the
+  // rear for settle_s, then it fades in.
+  double last = u[1];
+  const long fade = std::lround(c.return_fade_s * kRate), settle = std::lround(c.settle_s * kRate);
+  const double max_step = (std::abs(held - uN[1]) + c.stuck_probe_n) / fade +
+                          2 * M_PI * c.stuck_probe_n * c.stuck_probe_hz / kRate + 1e-9;
+  for (long k = 0; k < settle + fade + 5; ++k) {
+    r.update(kind(IsolatedKind::None), kind(IsolatedKind::None), uN_prev);
     r.apply(uN, uC, u, used);
     EXPECT_LE(std::abs(u[1] - last), max_step) << k;
-    if (k < std::lround(c.settle_s * kRate) - 1) {
+    if (k >= fade && k < settle - 1) {
       EXPECT_NEAR(u[1], uN[1], 1e-12) << k;
+      EXPECT_EQ(r.probe(1), 0.0) << k;
     }
     last = u[1];
   }
@@ -73,7 +99,7 @@ TEST(Reconfiguration, RescaleDividesByTheBoundedFactor) {
   Reconfiguration r(c, kRate);
   IsolationState low = kind(IsolatedKind::Loss);
   low.effectiveness = 0.05;  // below min_effectiveness = 0.2
-  r.update(kind(IsolatedKind::Loss), low);
+  r.update(kind(IsolatedKind::Loss), low, {0, 0});
   const double uN[2] = {10, 10}, uC[2] = {5, 5};
   double u[2], used[2];
   r.apply(uN, uC, u, used);

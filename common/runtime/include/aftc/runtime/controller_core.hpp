@@ -13,9 +13,11 @@
 // Reconfiguration (Controller II, isolation enabled; fault_isolation.hpp tells the kind):
 //   additive, or loss with loss_response compensate: as above (the paper's Controller II)
 //   loss, rescale: u_i = uN_i / max(eff_hat, min_effectiveness), no compensation on i
-//   stuck:  no compensation on i (its command is not wound up by M f_hat: u_i = uN_i, so the
-//           observer's estimate, fed the command, stays u_i + M f_hat_i = the stuck force and
-//           shows when the actuator follows again); while an actuator is stuck the other one is
+//   stuck:  no compensation on i; its command holds the isolated stuck force F_i:
+//           u_i = F_i + (uN_i - lowpass(uN_i)) + p_i, Controller I's fast part (low-pass time
+//           constant stuck_hold_s) and a probe p_i = stuck_probe_n sin(2 pi stuck_probe_hz t),
+//           which is also in the isolator's instrument: a release moves the force by these only,
+//           and the isolator sees the freed actuator follow them; while an actuator is stuck the other one is
 //           compensated only if its own isolation shows a fault, and after a release the freed
 //           one only after settle_s (its estimate still holds the stuck gap as it decays);
 //           compensation fades in and out over return_fade_s
@@ -121,8 +123,10 @@ class Reconfiguration {
  public:
   Reconfiguration(const IsolationConfig& config, double rate_hz);
   void reset() noexcept;
-  /// One sample: the isolation states after this sample.
-  void update(const IsolationState& front, const IsolationState& rear) noexcept;
+  /// One sample: the isolation states after this sample and Controller I's part of the last
+  /// command [N] (the stuck hold's low-pass follows it).
+  void update(const IsolationState& front, const IsolationState& rear,
+              const std::array<double, 2>& uN_prev) noexcept;
   /// From the two parts of Controller II, the command u and the compensation part actually used
   /// (uC_used = u - uN where the law differs from Controller II, else uC bit for bit).
   void apply(const double* uN, const double* uC, double* u, double* uC_used) const noexcept;
@@ -132,6 +136,8 @@ class Reconfiguration {
   /// Weight [0, 1] of the single-actuator controller's command in actuator i's Controller I
   /// part: 1 while the other actuator is stuck, faded in and out over return_fade_s.
   double takeover(int i) const noexcept { return takeover_[i]; }
+  /// The probe added to actuator i's command this sample [N] (0 unless it holds a stuck force).
+  double probe(int i) const noexcept { return probe_[i]; }
 
  private:
   IsolationConfig config_;
@@ -142,6 +148,14 @@ class Reconfiguration {
   long settle_samples_ = 1;
   std::array<double, 2> weight_{};            // weight of the reconfigured law on i
   std::array<double, 2> divisor_{1, 1};       // reconfigured law: uN_i / divisor_i
+  // The stuck hold (reconfigured law while stuck): hold_force_i + uN_i - lowpass_i.
+  double hold_alpha_ = 1.0;                   // low-pass step T / (stuck_hold_s + T)
+  std::array<bool, 2> hold_{false, false};
+  std::array<double, 2> hold_force_{0, 0};    // the stuck force as last isolated [N]
+  std::array<double, 2> lowpass_{0, 0};       // Controller I's part, low-passed [N]
+  double probe_phase_step_ = 0;               // 2 pi stuck_probe_hz T
+  std::array<long, 2> probe_samples_{0, 0};   // samples since the hold began
+  std::array<double, 2> probe_{0, 0};
   std::array<bool, 2> takeover_available_{false, false};
   std::array<double, 2> takeover_{0, 0};
 };
@@ -180,6 +194,7 @@ class IsolationPipeline {
   ObserverCore command_response_, nominal_response_;
   FaultIsolator::Sample sample_;
   std::array<double, kInputs> command_seen_{};
+  std::array<double, kInputs> uN_prev_{};  // Controller I's part of the last command [N]
 };
 
 struct ControllerInput {

@@ -21,11 +21,14 @@
 //   c0 = mean(a) - e_a mean(c) (the applied force not explained by the command),
 //   r2 = <x~, g~>^2 / (<x~, x~> <g~, g~>) (the command explains the estimate), eff = e_a in [0, 1].
 // Candidate per sample:
-//   |mean g| and rms(g) below active_threshold_n             -> none
+//   |mean g| and rms(g) below active_threshold_n             -> none (unless stuck now: a
+//                                                                command that holds the stuck
+//                                                                force shows no fault)
 //   sigma_x < min_excitation_n                                -> hold the current kind
 //   e_a < stuck_max_eff, sigma_a < stuck_ratio sigma_x and |c0| > active_threshold_n
 //                                                             -> stuck, force = mean(a)
 //   stuck now and e_a <= recover_min_eff                      -> stuck (hold)
+//   stuck now, |mean g| and rms(g) below active_threshold_n   -> none
 //   eff < loss_max_eff, r2 > loss_min_r2 and |c0| < active_threshold_n
 //                                                             -> loss, factor = eff in [0, 1]
 //   otherwise                                                 -> additive
@@ -75,6 +78,13 @@ struct IsolationConfig {
   StuckResponse stuck_response = StuckResponse::ControllerI;
   double min_effectiveness = 0.2;   ///< rescaling never divides by less
   double return_fade_s = 0.2;       ///< fade back to the nominal controller after a recovery [s]
+  /// While stuck, the command holds the stuck force plus Controller I's part less its low-pass
+  /// of this time constant [s]: the release steps by that fast part only.
+  double stuck_hold_s = 0.05;
+  /// ... and a probe of this amplitude [N] at stuck_probe_hz, so that a release shows even on a
+  /// smooth road (it is also in the isolator's instrument; 0: none).
+  double stuck_probe_n = 25.0;
+  double stuck_probe_hz = 1.0;
   double settle_s = 0.5;            ///< after a release, no compensation on it for this long [s]
 };
 /// @throws InvalidSetting naming the field and the rule broken.
