@@ -28,7 +28,8 @@ aftc_area(model
 aftc_area(design
   SOURCES design/src/hinf_norm.cpp design/src/controller_synthesis.cpp design/src/comfort_synthesis.cpp design/src/body_acceleration_gain.cpp
           design/src/observer_synthesis.cpp design/src/observer_lmi.cpp design/src/design.cpp design/src/gains_file.cpp
-          design/src/single_actuator.cpp design/src/matrix_yaml.cpp design/src/user_gains.cpp
+          design/src/single_actuator.cpp design/src/single_actuator_comfort.cpp design/src/matrix_yaml.cpp
+          design/src/user_gains.cpp
           design/src/anti_windup.cpp
   PUBLIC aftc_model
   PRIVATE nlohmann_json::nlohmann_json ${SLICOT_LIBRARY} ${DSDP_LIBRARY} ${LAPACK_LIBRARIES} gfortran m)

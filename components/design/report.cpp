@@ -100,9 +100,12 @@ void print_report(const aftc::DesignResult& d, const aftc::SampledFigures& s, co
               d.observer_poles.min_modulus, d.observer_poles.max_modulus);
   for (int i = 0; i < 2; ++i) {
     if (!d.has_single_actuator(i)) continue;
-    std::printf("%s  %s actuator alone (the other stuck, its force a known input): gamma %.4f, verified %.6f\n",
-                i == 0 ? "\nSingle-actuator controllers (weighted H-inf, SB10FD, AB13DD)\n" : "",
-                i == 0 ? "front" : "rear ", d.single_actuator_gamma[i], d.single_actuator_norm[i]);
+    const char* title = d.single_actuator_comfort
+                            ? "\nSingle-actuator controllers (comfort objective: ISO plant, H2, SB10HD)\n"
+                            : "\nSingle-actuator controllers (weighted H-inf, SB10FD, AB13DD)\n";
+    std::printf("%s  %s actuator alone (the other stuck, its force a known input): %s %.4f, verified %.6f\n",
+                i == 0 ? title : "", i == 0 ? "front" : "rear ", d.single_actuator_comfort ? "H2 cost" : "gamma",
+                d.single_actuator_gamma[i], d.single_actuator_norm[i]);
   }
   std::printf("\nSampled at %.1f Hz (exact ZOH): controller loop spectral radius %.9f, observer %.9f\n",
               s.rate_hz, s.controller_loop_spectral_radius, s.observer_spectral_radius);

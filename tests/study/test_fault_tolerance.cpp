@@ -105,7 +105,7 @@ TEST(FaultTolerance, StuckRearIsIsolatedAndHeldWithinFivePercentOfControllerI) {
 // The release of a stuck actuator under the reconfigured Controller II: the largest one-sample step
 // of its applied force in the second after the release, at most 10 % of its fault-free range, on
 // a random road and in the middle of a bump, with the paper's and the comfort design. Measured
-// (aftc-sim, the same runs): 3.8 %, 3.4 %, 4.3 %, 1.8 %, 7.6 %; Controller I's own release 29-292 %.
+// (aftc-sim, the same runs): 3.8 %, 3.4 %, 4.3 %, 1.9 %, 7.6 %; Controller I's own release 29-292 %.
 TEST(FaultTolerance, StuckReleaseStepsAtMostTenPercentOfTheFaultFreeRange) {
   for (const std::string name : {"stuck-rear", "stuck-front", "stuck-rear-bump", "comfort-stuck-rear-bump", "ramp-then-stuck"}) {
     Scenario s = scenario(name);

@@ -92,6 +92,10 @@ void validate(const VehicleConfig& c, const std::string& source) {
           "design.controller.gamma_backoff", k.gamma_backoff, "must be in (1, 10]");
   require(std::isfinite(k.bisection_rel_tol) && k.bisection_rel_tol >= 1e-12 && k.bisection_rel_tol <= 1e-2,
           source, "design.controller.bisection_rel_tol", k.bisection_rel_tol, "must be in [1e-12, 1e-2]");
+  require(std::isfinite(k.single_actuator_pitch_weight) && k.single_actuator_pitch_weight > 0, source,
+          "design.controller.single_actuator_pitch_weight", k.single_actuator_pitch_weight, "must be > 0");
+  require(std::isfinite(k.single_actuator_force_ref_n) && k.single_actuator_force_ref_n > 0, source,
+          "design.controller.single_actuator_force_ref_n", k.single_actuator_force_ref_n, "must be > 0");
   const IsoDesignConfig& iso = k.iso;
   const std::pair<std::string, double> iso_positives[] = {
       {"comfort_ref_m_s2", iso.comfort_ref_m_s2}, {"force_ref_n", iso.force_ref_n},
@@ -123,7 +127,10 @@ void validate(const VehicleConfig& c, const std::string& source) {
 
 void read_controller_design(const YamlMap& k, ControllerDesignConfig& kc, bool reject_unknown) {
   const std::string gt0 = "must be > 0";
-  if (reject_unknown) k.reject_unknown({"method", "Sz", "Sw", "eps_reg", "gamma_backoff", "bisection_rel_tol", "iso"});
+  if (reject_unknown) {
+    k.reject_unknown({"method", "Sz", "Sw", "eps_reg", "gamma_backoff", "bisection_rel_tol", "iso",
+                      "single_actuator_pitch_weight", "single_actuator_force_ref_n"});
+  }
   std::string method = to_string(kc.method);
   // A user's controller is only recorded in gains files (read with reject_unknown false).
   if (reject_unknown) {
@@ -139,6 +146,8 @@ void read_controller_design(const YamlMap& k, ControllerDesignConfig& kc, bool r
   k.read("eps_reg", kc.eps_reg);
   k.read("gamma_backoff", kc.gamma_backoff);
   k.read("bisection_rel_tol", kc.bisection_rel_tol);
+  k.read("single_actuator_pitch_weight", kc.single_actuator_pitch_weight, positive, gt0);
+  k.read("single_actuator_force_ref_n", kc.single_actuator_force_ref_n, positive, gt0);
   const YamlMap iso = k.map("iso");
   if (reject_unknown) {
     iso.reject_unknown({"comfort_ref_m_s2", "pitch_arm_m", "force_ref_n", "deflection_ref_m", "tyre_load_ref_n",

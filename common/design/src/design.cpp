@@ -71,12 +71,13 @@ DesignResult design(const VehicleConfig& config) {
     synthesized_norm = k.closed_loop.norm;
   }
   r.K_conditioning = design_anti_windup(r.K).Lc;
-  // The backup controllers for one actuator alone (the other stuck): the paper's weighting.
+  // The backup controllers for one actuator alone (the other stuck): the comfort objective on
+  // the one-actuator ISO plant, the stuck force measured (both designs).
+  r.single_actuator_comfort = true;
   for (int i = 0; i < 2; ++i) {
-    const HinfResult s = synthesize_single_actuator_controller(model, r.M, kc, i);
+    const H2Result s = synthesize_iso_single_actuator_controller(model, r.M, kc, i);
     r.single_actuator[i] = s.K;
-    r.single_actuator_gamma[i] = s.gamma;
-    r.sb10fd_calls += s.sb10fd_calls;
+    r.single_actuator_gamma[i] = s.cost;
   }
   const ObserverResult o = synthesize_observer(aug, config.design.observer);
   r.L = o.L;
@@ -203,8 +204,10 @@ void verify_design(DesignResult& r) {
   verify_observer(r, aug);
   for (int i = 0; i < 2; ++i) {
     if (!r.has_single_actuator(i)) continue;
-    r.single_actuator_norm[i] = verify_single_actuator_controller(model, r.M, kc, i, r.single_actuator[i],
-                                                                  r.single_actuator_gamma[i]);
+    r.single_actuator_norm[i] =
+        r.single_actuator_comfort
+            ? verify_iso_single_actuator_controller(model, r.M, kc, i, r.single_actuator[i], r.single_actuator_gamma[i])
+            : verify_single_actuator_controller(model, r.M, kc, i, r.single_actuator[i], r.single_actuator_gamma[i]);
   }
 }
 

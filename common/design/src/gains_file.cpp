@@ -75,6 +75,8 @@ nlohmann::ordered_json to_json(const DesignResult& d, double rate_hz) {
         {"Sz", c.controller.Sz}, {"Sw", c.controller.Sw}, {"eps_reg", c.controller.eps_reg},
         {"gamma_backoff", c.controller.gamma_backoff},
         {"bisection_rel_tol", c.controller.bisection_rel_tol},
+        {"single_actuator_pitch_weight", c.controller.single_actuator_pitch_weight},
+        {"single_actuator_force_ref_n", c.controller.single_actuator_force_ref_n},
         {"iso", iso_json(c.controller.iso)}}},
       {"observer",
        {{"method", to_string(c.observer.method)}, {"beta", c.observer.beta},
@@ -91,9 +93,13 @@ nlohmann::ordered_json to_json(const DesignResult& d, double rate_hz) {
   for (int i = 0; i < 2; ++i) {
     if (!d.has_single_actuator(i)) continue;
     const Controller& k = d.single_actuator[i];
-    j["single_actuator"][i == 0 ? "front" : "rear"] = {
-        {"gamma", d.single_actuator_gamma[i]}, {"norm_verified", d.single_actuator_norm[i]},
-        {"Ac", matrix_json(k.Ac)}, {"Bc", matrix_json(k.Bc)}, {"Cc", matrix_json(k.Cc)}, {"Dc", matrix_json(k.Dc)}};
+    nlohmann::ordered_json& s = j["single_actuator"][i == 0 ? "front" : "rear"];
+    if (d.single_actuator_comfort) {
+      s = {{"method", "iso_h2"}, {"h2_cost", d.single_actuator_gamma[i]}, {"h2_cost_verified", d.single_actuator_norm[i]}};
+    } else {
+      s = {{"method", "paper_hinf"}, {"gamma", d.single_actuator_gamma[i]}, {"norm_verified", d.single_actuator_norm[i]}};
+    }
+    s.update({{"Ac", matrix_json(k.Ac)}, {"Bc", matrix_json(k.Bc)}, {"Cc", matrix_json(k.Cc)}, {"Dc", matrix_json(k.Dc)}});
   }
   j["sampled"] = sampled_json(d, rate_hz);
   j["verified"] = {{"gamma_opt", d.gamma_opt},
@@ -294,8 +300,22 @@ void read_single_actuator(const YamlMap& root, DesignResult& d) {
     const char* name = i == 0 ? "front" : "rear";
     if (!s.has(name)) continue;
     const YamlMap k = s.map(name);
-    k.read("gamma", d.single_actuator_gamma[i], [](double g) { return g > 0; }, "must be > 0");
-    k.read("norm_verified", d.single_actuator_norm[i]);
+    // method iso_h2 (the comfort objective; what aftc-design writes) or paper_hinf (files
+    // without the key: the paper's weighting). Both sides of a file share one method.
+    std::string method = "paper_hinf";
+    k.read("method", method, {"iso_h2", "paper_hinf"});
+    const bool comfort = method == "iso_h2";
+    if (i == 1 && s.has("front") && comfort != d.single_actuator_comfort) {
+      k.fail("method", method, "must be the front's (" + std::string(d.single_actuator_comfort ? "iso_h2" : "paper_hinf") + ")");
+    }
+    d.single_actuator_comfort = comfort;
+    if (comfort) {
+      k.read("h2_cost", d.single_actuator_gamma[i], [](double g) { return g > 0; }, "must be > 0");
+      k.read("h2_cost_verified", d.single_actuator_norm[i]);
+    } else {
+      k.read("gamma", d.single_actuator_gamma[i], [](double g) { return g > 0; }, "must be > 0");
+      k.read("norm_verified", d.single_actuator_norm[i]);
+    }
     const int order = kStates + 4 + (d.config.actuator.time_constant_s > 0 ? kInputs : 0);
     d.single_actuator[i].Ac = read_matrix(k, "Ac", order, order);
     d.single_actuator[i].Bc = read_matrix(k, "Bc", order, kMeasurements + 1);

@@ -58,11 +58,7 @@ HinfResult synthesize_single_actuator_controller(const HalfCarModel& model, cons
   }
 }
 
-double verify_single_actuator_controller(const HalfCarModel& model, const Matrix& M,
-                                         const ControllerDesignConfig& cfg, int working, const Controller& K,
-                                         double gamma) {
-  const std::string name = std::string(working == 0 ? "front" : "rear") + "-only controller";
-  const GeneralizedPlant gp = build_single_actuator_plant(model, M, cfg, working);
+StateSpace stable_single_actuator_loop(const GeneralizedPlant& gp, const Controller& K, const std::string& name) {
   const Eigen::Index n = gp.P.states();
   if (K.Ac.rows() != n || K.Ac.cols() != n || K.Bc.rows() != n || K.Bc.cols() != gp.measurements ||
       K.Cc.rows() != 1 || K.Cc.cols() != n || K.Dc.rows() != 1 || K.Dc.cols() != gp.measurements) {
@@ -75,6 +71,14 @@ double verify_single_actuator_controller(const HalfCarModel& model, const Matrix
     throw DesignError("verification: " + name + " closed loop is unstable (max Re(eig) = " +
                       std::to_string(abscissa) + ")");
   }
+  return cl;
+}
+
+double verify_single_actuator_controller(const HalfCarModel& model, const Matrix& M,
+                                         const ControllerDesignConfig& cfg, int working, const Controller& K,
+                                         double gamma) {
+  const std::string name = std::string(working == 0 ? "front" : "rear") + "-only controller";
+  const StateSpace cl = stable_single_actuator_loop(build_single_actuator_plant(model, M, cfg, working), K, name);
   const double norm = hinf_norm_ab13dd(cl).norm;
   if (!(norm <= gamma * (1 + 1e-9))) {
     throw DesignError("verification: " + name + " closed-loop norm " + std::to_string(norm) +

@@ -183,7 +183,7 @@ ControllerCore::ControllerCore(const LoopGains& design, double rate_hz, const Di
                                ControllerType type, CompensationMode mode, const IsolationConfig& isolation)
     : switch_(diagnosis, rate_hz, type, mode), isolation_(design, isolation, rate_hz), single_(design, rate_hz),
       reconfigure_(isolation.enabled) {
-  const bool takeover = isolation.enabled && isolation.stuck_response == StuckResponse::Takeover;
+  const bool takeover = takes_over(isolation, design);
   if (takeover && !(single_.available(0) && single_.available(1))) {
     throw std::invalid_argument(
         "isolation.stuck_response takeover needs the single-actuator controllers in the gains (aftc-design writes "

@@ -17,7 +17,7 @@ const char* to_string(IsolatedKind k) {
 }
 
 const char* to_string(StuckResponse r) {
-  return r == StuckResponse::Takeover ? "takeover" : "controller_i";
+  return r == StuckResponse::Takeover ? "takeover" : r == StuckResponse::Auto ? "auto" : "controller_i";
 }
 
 const char* to_string(LossResponse r) { return r == LossResponse::Rescale ? "rescale" : "compensate"; }

@@ -4,6 +4,18 @@
 
 namespace aftc {
 
+bool takes_over(const IsolationConfig& isolation, const LoopGains& design) noexcept {
+  if (!isolation.enabled) return false;
+  switch (isolation.stuck_response) {
+    case StuckResponse::Takeover: return true;
+    case StuckResponse::ControllerI: return false;
+    case StuckResponse::Auto: break;
+  }
+  return design.single_actuator_comfort && design.has_single_actuator(0) && design.has_single_actuator(1) &&
+         design.config.design.controller.method != ControllerMethod::PaperHinf &&
+         design.config.design.controller.method != ControllerMethod::User;
+}
+
 IsolationPipeline::IsolationPipeline(const LoopGains& design, const IsolationConfig& config, double rate_hz)
     : M_(design.M), isolator_(config, rate_hz), reconfiguration_(config, rate_hz),
       command_response_(design, rate_hz), nominal_response_(design, rate_hz) {}

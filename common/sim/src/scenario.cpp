@@ -194,8 +194,10 @@ void read_isolation(const YamlMap& d, IsolationConfig& c) {
   d.read("loss_response", response, {"compensate", "rescale"});
   c.loss_response = response == "rescale" ? LossResponse::Rescale : LossResponse::Compensate;
   std::string stuck = to_string(c.stuck_response);
-  d.read("stuck_response", stuck, {"controller_i", "takeover"});
-  c.stuck_response = stuck == "takeover" ? StuckResponse::Takeover : StuckResponse::ControllerI;
+  d.read("stuck_response", stuck, {"auto", "controller_i", "takeover"});
+  c.stuck_response = stuck == "takeover" ? StuckResponse::Takeover
+                     : stuck == "auto"   ? StuckResponse::Auto
+                                         : StuckResponse::ControllerI;
   try {
     validate_isolation_config(c);
   } catch (const InvalidSetting& invalid) {

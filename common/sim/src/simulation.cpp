@@ -250,7 +250,7 @@ void run_continuous(const CaseSetup& c, CaseResult& result) {
   const Scenario& s = c.scenario;
   const double Tr = 1.0 / s.record_rate_hz;
   const long n_records = std::lround(s.duration_s * s.record_rate_hz);
-  const bool takeover = s.isolation.enabled && c.sim_case.reconfigure && s.isolation.stuck_response == StuckResponse::Takeover;
+  const bool takeover = c.sim_case.reconfigure && takes_over(s.isolation, c.design);
   ContinuousLoop loop(c.design, c.sim_case.controller, takeover);
   PlantCore plant(c.model, s.plant, c.road, c.faults, &loop);
   CompensationSwitch compensation(s.diagnosis, s.record_rate_hz, c.sim_case.controller, c.sim_case.compensation);

@@ -1,5 +1,6 @@
-// The single-actuator controllers: the generalised plant for one actuator (the other stuck, its
-// force measured), their synthesis and verification, and their storage in the gains file.
+// The single-actuator controllers: the generalised plants for one actuator (the other stuck, its
+// force measured: the comfort objective's ISO plant, which aftc-design uses, and the paper's),
+// their synthesis and verification, and their storage in the gains file.
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -40,35 +41,72 @@ TEST(SingleActuator, PlantHasOneInputAndTheStuckForceAsAMeasurement) {
   EXPECT_THROW(build_single_actuator_plant(model, fault_gain(), v.design.controller, 2), std::invalid_argument);
 }
 
-TEST(SingleActuator, DesignStoresTwoVerifiedControllers) {
+TEST(SingleActuator, IsoPlantHasOneInputAndTheStuckForceAsAMeasurement) {
+  const VehicleConfig v;
+  const HalfCarModel model = build_halfcar_model(v.vehicle);
+  const GeneralizedPlant iso = build_iso_generalized_plant(model, v.design.controller.iso);
+  for (int working = 0; working < 2; ++working) {
+    const GeneralizedPlant gp = build_iso_single_actuator_plant(model, fault_gain(), v.design.controller, working);
+    EXPECT_EQ(gp.control_inputs, 1);
+    EXPECT_EQ(gp.measurements, 5);
+    EXPECT_EQ(gp.performance_outputs, iso.performance_outputs - 1);
+    EXPECT_EQ(gp.P.states(), iso.P.states());
+    const int m1 = iso.disturbance_inputs + iso.noise_inputs;
+    EXPECT_EQ((gp.P.B.col(m1 + 1) - iso.P.B.col(m1 + working)).norm(), 0.0);
+    // The fifth measurement: the stuck actuator's slow load (the force it holds) in fault units.
+    const int stuck = 1 - working;
+    const Matrix C2 = gp.P.C.bottomRows(5);
+    EXPECT_DOUBLE_EQ(C2(4, kStates + 2 + stuck), 1.0 / fault_gain()(stuck, stuck));
+    EXPECT_EQ(C2.row(4).norm(), std::abs(C2(4, kStates + 2 + stuck)));
+    const Matrix D21 = gp.P.D.bottomLeftCorner(5, m1 + 1);
+    EXPECT_EQ(Eigen::FullPivLU<Matrix>(D21).rank(), 5);  // SB10HD: D21 full row rank
+    // No force penalty for the stuck actuator's command, the working one's kept (D12 full rank).
+    EXPECT_GT(gp.P.D.topRightCorner(gp.performance_outputs, 1).norm(), 0.0);
+  }
+  EXPECT_THROW(build_iso_single_actuator_plant(model, fault_gain(), v.design.controller, 2), std::invalid_argument);
+}
+
+TEST(SingleActuator, DesignStoresTwoVerifiedComfortControllers) {
   const DesignResult& d = test::paper_design();
   const HalfCarModel model = build_halfcar_model(d.config.vehicle);
+  const ControllerDesignConfig& kc = d.config.design.controller;
+  ASSERT_TRUE(d.single_actuator_comfort);
   for (int i = 0; i < 2; ++i) {
     ASSERT_TRUE(d.has_single_actuator(i));
     EXPECT_EQ(d.single_actuator[i].Ac.rows(), 12);
     EXPECT_EQ(d.single_actuator[i].Bc.cols(), 5);
     EXPECT_EQ(d.single_actuator[i].Cc.rows(), 1);
-    EXPECT_GT(d.single_actuator_gamma[i], 0);
-    EXPECT_LE(d.single_actuator_norm[i], d.single_actuator_gamma[i]);
-    const GeneralizedPlant gp = build_single_actuator_plant(model, d.M, d.config.design.controller, i);
+    EXPECT_GT(d.single_actuator_gamma[i], 0);  // the H2 cost as synthesized
+    EXPECT_NEAR(d.single_actuator_norm[i], d.single_actuator_gamma[i], 1e-6 * d.single_actuator_gamma[i]);
+    const GeneralizedPlant gp = build_iso_single_actuator_plant(model, d.M, kc, i);
     EXPECT_LT(spectral_abscissa(close_loop(gp, d.single_actuator[i]).A), 0);
+    // The optimum: the same controller with its output 10 % stronger costs more.
+    Controller stronger = d.single_actuator[i];
+    stronger.Cc *= 1.1;
+    EXPECT_GT(h2_norm(close_loop(gp, stronger)), d.single_actuator_norm[i]) << i;
   }
+  Controller unstable = d.single_actuator[1];
+  unstable.Ac += 100.0 * Matrix::Identity(12, 12);
+  EXPECT_THROW(verify_iso_single_actuator_controller(model, d.M, kc, 1, unstable, d.single_actuator_gamma[1]), DesignError);
+  EXPECT_THROW(verify_iso_single_actuator_controller(model, d.M, kc, 1, d.single_actuator[1], 0.5 * d.single_actuator_gamma[1]),
+               DesignError);
 }
 
-TEST(SingleActuator, VerificationRefusesUnstableOrMisshapenControllers) {
+TEST(SingleActuator, PaperWeightedVerificationRefusesUnstableOrMisshapenControllers) {
   const DesignResult& d = test::paper_design();
   const HalfCarModel model = build_halfcar_model(d.config.vehicle);
   const ControllerDesignConfig& kc = d.config.design.controller;
-  Controller unstable = d.single_actuator[1];
+  const HinfResult k = synthesize_single_actuator_controller(model, d.M, kc, 1);
+  EXPECT_LE(verify_single_actuator_controller(model, d.M, kc, 1, k.K, k.gamma), k.gamma);
+  Controller unstable = k.K;
   unstable.Ac += 100.0 * Matrix::Identity(12, 12);
-  EXPECT_THROW(verify_single_actuator_controller(model, d.M, kc, 1, unstable, d.single_actuator_gamma[1]), DesignError);
-  Controller narrow = d.single_actuator[1];
+  EXPECT_THROW(verify_single_actuator_controller(model, d.M, kc, 1, unstable, k.gamma), DesignError);
+  Controller narrow = k.K;
   narrow.Bc = narrow.Bc.leftCols(4).eval();
   narrow.Dc = narrow.Dc.leftCols(4).eval();
-  EXPECT_THROW(verify_single_actuator_controller(model, d.M, kc, 1, narrow, d.single_actuator_gamma[1]), DesignError);
+  EXPECT_THROW(verify_single_actuator_controller(model, d.M, kc, 1, narrow, k.gamma), DesignError);
   // A bound below the verified norm is refused.
-  EXPECT_THROW(verify_single_actuator_controller(model, d.M, kc, 1, d.single_actuator[1], 0.5 * d.single_actuator_norm[1]),
-               DesignError);
+  EXPECT_THROW(verify_single_actuator_controller(model, d.M, kc, 1, k.K, 0.5 * k.gamma), DesignError);
 }
 
 TEST(SingleActuator, GainsFileRoundTripAndTamperedControllerRefused) {
@@ -90,7 +128,7 @@ TEST(SingleActuator, GainsFileRoundTripAndTamperedControllerRefused) {
     load_gains_for(path, d.config);
     FAIL() << "a gains file with an unstable single-actuator controller was accepted";
   } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("front-only controller closed loop is unstable"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("front-only comfort controller closed loop is unstable"), std::string::npos) << e.what();
   }
   std::remove(path.c_str());
 }

@@ -98,6 +98,12 @@ struct ControllerDesignConfig {
   double gamma_backoff = 1.05;
   /// Relative width at which the gamma bisection stops; in [1e-12, 1e-2].
   double bisection_rel_tol = 1e-6;
+  /// The single-actuator controllers (one actuator stuck): the comfort objective of `iso` with
+  /// the pitch weighted this many times more (pitch_arm_m x it; > 0) and the force penalty at
+  /// this reference [N] (> 0): one actuator moves heave and pitch together, and with the ISO
+  /// weights alone it buys heave with pitch.
+  double single_actuator_pitch_weight = 3.0;
+  double single_actuator_force_ref_n = 300.0;
 };
 
 /// Observer (Theorem 1): augmented robust H-infinity fault observer.

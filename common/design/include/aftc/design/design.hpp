@@ -49,7 +49,9 @@ struct DesignResult : LoopGains {
   double passive_h2_cost = 0;  ///< K = 0, the same disturbances
   /// Read from a gains file: the loop rate of its sampled matrices [Hz] (0: not from a file).
   double sampled_rate_hz = 0;
-  /// The single-actuator controllers (LoopGains::single_actuator): gamma and verified norm.
+  /// The single-actuator controllers (LoopGains::single_actuator): for the comfort objective
+  /// (LoopGains::single_actuator_comfort, what design() makes: the ISO plant's H2 synthesis) the
+  /// H2 cost as synthesized and as verified; else (the paper's weighting) gamma and the verified norm.
   std::array<double, 2> single_actuator_gamma{};
   std::array<double, 2> single_actuator_norm{};
 };

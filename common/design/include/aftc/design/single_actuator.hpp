@@ -1,12 +1,15 @@
 // Controllers for one actuator alone, for the time the other one is stuck (fault isolation,
-// aftc/runtime/fault_isolation.hpp): the same weighted H-infinity synthesis and verification as
-// Controller I (controller_synthesis.hpp), on the paper's generalised plant with one control
-// input and the stuck force as a known (measured) disturbance.
+// aftc/runtime/fault_isolation.hpp), with the stuck force as a known (measured) input: for the
+// comfort objective (the ISO plant and H2 synthesis of comfort_synthesis.hpp, what aftc-design
+// stores), or the paper's weighted H-infinity synthesis and verification of Controller I
+// (controller_synthesis.hpp).
 #pragma once
 
 #include <array>
+#include <string>
 
 #include "aftc/config/vehicle_config.hpp"
+#include "aftc/design/comfort_synthesis.hpp"
 #include "aftc/design/controller_synthesis.hpp"
 #include "aftc/model/gains.hpp"
 #include "aftc/model/halfcar_model.hpp"
@@ -40,5 +43,37 @@ HinfResult synthesize_single_actuator_controller(const HalfCarModel& model, cons
 double verify_single_actuator_controller(const HalfCarModel& model, const Matrix& M,
                                          const ControllerDesignConfig& cfg, int working, const Controller& K,
                                          double gamma);
+
+/// The closed loop F_l(gp, K) of a single-actuator controller, checked: K of gp's states, gp's
+/// measurements as inputs and one output, and the loop stable. Throws DesignError naming `name`
+/// and what failed.
+StateSpace stable_single_actuator_loop(const GeneralizedPlant& gp, const Controller& K, const std::string& name);
+
+/// The ISO comfort plant (build_iso_generalized_plant with cfg.iso, its pitch_arm_m times
+/// cfg.single_actuator_pitch_weight and its force_ref_n cfg.single_actuator_force_ref_n, behind
+/// the model's actuator lag) for actuator `working` alone (0 front, 1 rear), the other one, j, stuck:
+///   inputs  [w (5) as the ISO plant's; v (5): its 4 sensor noises and one more; u_working (1)]
+///   outputs [z (7): the ISO plant's without the force penalty of u_j; y (5)]
+/// where y_1..4 are the ISO plant's and the fifth measurement is the stuck force in fault units,
+/// x_l,j / M_jj + eps_reg v_5: the ISO plant's slow load on actuator j, a force added to it,
+/// stands for the force the stuck actuator holds (its command is not applied, so it is no
+/// control input), which the isolation estimates. 12 states (14 behind a lag).
+/// Throws std::invalid_argument for `working` not 0 or 1 or M not 2 x 2 with M_jj != 0, and what
+/// build_iso_generalized_plant throws.
+GeneralizedPlant build_iso_single_actuator_plant(const HalfCarModel& model, const Matrix& M,
+                                                 const ControllerDesignConfig& cfg, int working);
+
+/// The H2-optimal controller of build_iso_single_actuator_plant (synthesize_h2_controller,
+/// SB10HD): min ||F_l(P_i, K_i)||_2 over stabilising K_i; inputs [y (4); f~_j (fault units)], one
+/// output u_i [N]. Throws DesignError (naming the actuator) as synthesize_h2_controller.
+H2Result synthesize_iso_single_actuator_controller(const HalfCarModel& model, const Matrix& M,
+                                                   const ControllerDesignConfig& cfg, int working);
+
+/// Re-verifies a stored comfort single-actuator controller: dimensions, F_l(P_i, K) stable, its
+/// H2 cost equal to `cost` (1e-6 relative) and not above the optimum recomputed by SB10HD.
+/// Returns the verified cost. Throws DesignError naming what failed.
+double verify_iso_single_actuator_controller(const HalfCarModel& model, const Matrix& M,
+                                             const ControllerDesignConfig& cfg, int working, const Controller& K,
+                                             double cost);
 
 }  // namespace aftc

@@ -50,6 +50,9 @@ struct LoopGains {
   /// [y (4); the stuck force in fault units], output u_i [N]); Ac empty: none (Controller I's
   /// part on the healthy actuator stays).
   std::array<Controller, 2> single_actuator;
+  /// They were designed for the comfort objective (the ISO plant's H2 synthesis); false: for
+  /// the paper's weighting (gains files that do not say).
+  bool single_actuator_comfort = false;
   bool has_single_actuator(int i) const { return single_actuator[i].Ac.rows() > 0; }
 };
 

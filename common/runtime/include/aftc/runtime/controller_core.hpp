@@ -168,6 +168,11 @@ class Reconfiguration {
 ///   isolate(f_hat, valid, t, reconfig)  isolator on a valid estimate; reconfiguration if reconfig
 ///   (then the command is formed: reconfiguration().apply, the takeover, the limits)
 /// Pure; noexcept after construction; does not allocate.
+/// Whether the healthy actuator takes the design's single-actuator controller while the other
+/// is stuck: isolation enabled and stuck_response takeover, or auto with both single-actuator
+/// controllers designed for the comfort objective under a comfort Controller I.
+bool takes_over(const IsolationConfig& isolation, const LoopGains& design) noexcept;
+
 class IsolationPipeline {
  public:
   /// Throws std::invalid_argument / InvalidSetting as ObserverCore and FaultIsolator.

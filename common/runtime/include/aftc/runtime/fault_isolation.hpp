@@ -58,8 +58,10 @@ const char* to_string(LossResponse r);
 
 /// What drives the healthy actuator while the other is stuck: Controller I's part for it (as
 /// without the fault), or the single-actuator controller of the design (single_actuator.hpp),
-/// which takes over with the stuck force as a known input.
-enum class StuckResponse { ControllerI, Takeover };
+/// which takes over with the stuck force as a known input; auto: the takeover where it was
+/// measured better, that is for a comfort design (Controller I iso_h2 or iso_hinf) whose
+/// single-actuator controllers were designed for the comfort objective (takes_over()).
+enum class StuckResponse { Auto, ControllerI, Takeover };
 const char* to_string(StuckResponse r);
 
 struct IsolationConfig {
@@ -75,7 +77,7 @@ struct IsolationConfig {
   double loss_min_r2 = 0.1;         ///< loss only if the command explains the estimate (r2)
   double recover_min_eff = 0.2;     ///< stuck -> following again when e_a above this
   LossResponse loss_response = LossResponse::Compensate;
-  StuckResponse stuck_response = StuckResponse::ControllerI;
+  StuckResponse stuck_response = StuckResponse::Auto;
   double min_effectiveness = 0.2;   ///< rescaling never divides by less
   double return_fade_s = 0.2;       ///< fade back to the nominal controller after a recovery [s]
   /// While stuck, the command holds the stuck force plus Controller I's part less its low-pass
