@@ -16,19 +16,20 @@ Controller II, and reports per case:
 
   bench/bumpless_release.py --sim build/components/sim/aftc-sim \
       --design build/components/design/aftc-design [--results docs/results.md]
-With --results the table replaces the section bumpless-release of that file (bench/write_section.py).
+With --results the table replaces the section bumpless-release of that file .
 """
 import argparse
 import csv
 import datetime
-import json
 import os
 import platform
 import subprocess
-import sys
 import tempfile
 
 import yaml
+
+from sim_cases import run_cases
+from write_section import write_section
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 CONFIG = os.path.join(HERE, "..", "deploy", "config")
@@ -81,7 +82,7 @@ def peak_command(path):
     return max(max(abs(float(r["u_f"])), abs(float(r["u_r"]))) for r in csv.DictReader(open(path)))
 
 
-def run(sim, gains, vehicle, road, side, t_stuck, t_free, saturating, work, mode=None, isolation=None):
+def run(sim, gains, vehicle, road, side, t_stuck, t_free, saturating, work):
     scenario = {
         "name": "release", "vehicle": vehicle, "duration_s": 10, "rate_hz": 1000, "seed": 17, "road": road,
         "fault": {"unit": "newton", "events": [{"t": t_stuck, "actuator": side, "kind": "stuck"},
@@ -90,17 +91,7 @@ def run(sim, gains, vehicle, road, side, t_stuck, t_free, saturating, work, mode
     }
     if saturating:
         scenario["plant"] = {"saturation": True}
-    if mode:
-        scenario["time_mode"] = mode
-    if isolation:
-        scenario["isolation"] = isolation
-    path = os.path.join(work, "release.yaml")
-    with open(path, "w") as f:
-        yaml.safe_dump(scenario, f, sort_keys=False)
-    out_dir = os.path.join(work, "run")
-    out = subprocess.run([sim, "--scenario", path, "--gains", gains, "--out", out_dir, "--json"],
-                         check=True, capture_output=True, text=True).stdout
-    return {c["name"]: c for c in json.loads(out)["cases"]}, out_dir
+    return run_cases(sim, scenario, gains, work)
 
 
 def rows_for(sim, gains, vehicle, variant, work):
@@ -144,8 +135,7 @@ def main():
                 lines += rows_for(a.sim, gains, vehicle, variant, work)
     text = "\n".join(lines) + "\n"
     if a.results:
-        subprocess.run([sys.executable, os.path.join(HERE, "write_section.py"), a.results, "bumpless-release",
-                        "bench/bumpless_release.py"], input=text, text=True, check=True)
+        write_section(a.results, "bumpless-release", "bench/bumpless_release.py", text)
     print(text, end="")
 
 

@@ -9,18 +9,17 @@ with the same fault: Wk-weighted zs'' RMS and the six indicators (RMS over the r
 
   bench/takeover.py --sim build/components/sim/aftc-sim \\
       --design build/components/design/aftc-design [--results docs/results.md]
-With --results the table replaces the section takeover of that file (bench/write_section.py).
+With --results the table replaces the section takeover of that file.
 """
 import argparse
 import datetime
-import json
 import os
 import platform
 import subprocess
-import sys
 import tempfile
 
-import yaml
+from sim_cases import run_cases
+from write_section import write_section
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 CONFIG = os.path.join(HERE, "..", "deploy", "config")
@@ -36,12 +35,7 @@ def run(sim, gains, vehicle, speed, side, response, work):
         "isolation": {"stuck_response": response},
         "cases": [{"name": "I", "controller": "I", "fault": True}, {"name": "II", "controller": "II", "fault": True}],
     }
-    path = os.path.join(work, "takeover.yaml")
-    with open(path, "w") as f:
-        yaml.safe_dump(scenario, f, sort_keys=False)
-    out = subprocess.run([sim, "--scenario", path, "--gains", gains, "--out", os.path.join(work, "run"), "--json"],
-                         check=True, capture_output=True, text=True).stdout
-    return {c["name"]: c for c in json.loads(out)["cases"]}
+    return run_cases(sim, scenario, gains, work)[0]
 
 
 def change(case, ref):
@@ -75,8 +69,7 @@ def main():
                             design, side, speed, response, " | ".join(change(cases["II"], cases["I"]))))
     text = "\n".join(lines) + "\n"
     if a.results:
-        subprocess.run([sys.executable, os.path.join(HERE, "write_section.py"), a.results, "takeover",
-                        "bench/takeover.py"], input=text, text=True, check=True)
+        write_section(a.results, "takeover", "bench/takeover.py", text)
     print(text, end="")
 
 

@@ -8,10 +8,9 @@ import re
 import sys
 
 
-def main():
-    path, name, script = sys.argv[1:4]
-    body = sys.stdin.read().strip("\n")
-    block = f"<!-- {name}:begin ({script}) -->\n{body}\n<!-- {name}:end -->"
+def write_section(path, name, script, body):
+    """Replaces (or appends) the section NAME of the markdown file PATH with BODY."""
+    block = f"<!-- {name}:begin ({script}) -->\n{body.strip(chr(10))}\n<!-- {name}:end -->"
     try:
         text = open(path).read()
     except FileNotFoundError:
@@ -23,8 +22,12 @@ def main():
         text = text.rstrip("\n") + "\n\n" + block + "\n"
     with open(path, "w") as f:
         f.write(text)
-    return 0
 
+
+def main():
+    path, name, script = sys.argv[1:4]
+    write_section(path, name, script, sys.stdin.read())
+    return 0
 
 if __name__ == "__main__":
     sys.exit(main())

@@ -105,7 +105,7 @@ void print_report(const aftc::DesignResult& d, const aftc::SampledFigures& s, co
                             : "\nSingle-actuator controllers (weighted H-inf, SB10FD, AB13DD)\n";
     std::printf("%s  %s actuator alone (the other stuck, its force a known input): %s %.4f, verified %.6f\n",
                 i == 0 ? title : "", i == 0 ? "front" : "rear ", d.single_actuator_comfort ? "H2 cost" : "gamma",
-                d.single_actuator_gamma[i], d.single_actuator_norm[i]);
+                d.single_actuator_synthesized[i], d.single_actuator_verified[i]);
   }
   std::printf("\nSampled at %.1f Hz (exact ZOH): controller loop spectral radius %.9f, observer %.9f\n",
               s.rate_hz, s.controller_loop_spectral_radius, s.observer_spectral_radius);

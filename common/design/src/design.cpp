@@ -77,7 +77,7 @@ DesignResult design(const VehicleConfig& config) {
   for (int i = 0; i < 2; ++i) {
     const H2Result s = synthesize_iso_single_actuator_controller(model, r.M, kc, i);
     r.single_actuator[i] = s.K;
-    r.single_actuator_gamma[i] = s.cost;
+    r.single_actuator_synthesized[i] = s.cost;
   }
   const ObserverResult o = synthesize_observer(aug, config.design.observer);
   r.L = o.L;
@@ -204,10 +204,10 @@ void verify_design(DesignResult& r) {
   verify_observer(r, aug);
   for (int i = 0; i < 2; ++i) {
     if (!r.has_single_actuator(i)) continue;
-    r.single_actuator_norm[i] =
+    r.single_actuator_verified[i] =
         r.single_actuator_comfort
-            ? verify_iso_single_actuator_controller(model, r.M, kc, i, r.single_actuator[i], r.single_actuator_gamma[i])
-            : verify_single_actuator_controller(model, r.M, kc, i, r.single_actuator[i], r.single_actuator_gamma[i]);
+            ? verify_iso_single_actuator_controller(model, r.M, kc, i, r.single_actuator[i], r.single_actuator_synthesized[i])
+            : verify_single_actuator_controller(model, r.M, kc, i, r.single_actuator[i], r.single_actuator_synthesized[i]);
   }
 }
 

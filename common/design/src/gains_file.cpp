@@ -95,9 +95,9 @@ nlohmann::ordered_json to_json(const DesignResult& d, double rate_hz) {
     const Controller& k = d.single_actuator[i];
     nlohmann::ordered_json& s = j["single_actuator"][i == 0 ? "front" : "rear"];
     if (d.single_actuator_comfort) {
-      s = {{"method", "iso_h2"}, {"h2_cost", d.single_actuator_gamma[i]}, {"h2_cost_verified", d.single_actuator_norm[i]}};
+      s = {{"method", "iso_h2"}, {"h2_cost", d.single_actuator_synthesized[i]}, {"h2_cost_verified", d.single_actuator_verified[i]}};
     } else {
-      s = {{"method", "paper_hinf"}, {"gamma", d.single_actuator_gamma[i]}, {"norm_verified", d.single_actuator_norm[i]}};
+      s = {{"method", "paper_hinf"}, {"gamma", d.single_actuator_synthesized[i]}, {"norm_verified", d.single_actuator_verified[i]}};
     }
     s.update({{"Ac", matrix_json(k.Ac)}, {"Bc", matrix_json(k.Bc)}, {"Cc", matrix_json(k.Cc)}, {"Dc", matrix_json(k.Dc)}});
   }
@@ -310,11 +310,11 @@ void read_single_actuator(const YamlMap& root, DesignResult& d) {
     }
     d.single_actuator_comfort = comfort;
     if (comfort) {
-      k.read("h2_cost", d.single_actuator_gamma[i], [](double g) { return g > 0; }, "must be > 0");
-      k.read("h2_cost_verified", d.single_actuator_norm[i]);
+      k.read("h2_cost", d.single_actuator_synthesized[i], [](double g) { return g > 0; }, "must be > 0");
+      k.read("h2_cost_verified", d.single_actuator_verified[i]);
     } else {
-      k.read("gamma", d.single_actuator_gamma[i], [](double g) { return g > 0; }, "must be > 0");
-      k.read("norm_verified", d.single_actuator_norm[i]);
+      k.read("gamma", d.single_actuator_synthesized[i], [](double g) { return g > 0; }, "must be > 0");
+      k.read("norm_verified", d.single_actuator_verified[i]);
     }
     const int order = kStates + 4 + (d.config.actuator.time_constant_s > 0 ? kInputs : 0);
     d.single_actuator[i].Ac = read_matrix(k, "Ac", order, order);

@@ -9,14 +9,14 @@
 
 namespace aftc {
 
-GeneralizedPlant build_single_actuator_plant(const HalfCarModel& model, const Matrix& M,
-                                             const ControllerDesignConfig& cfg, int working) {
+GeneralizedPlant one_actuator_plant(const GeneralizedPlant& full, int working, int dropped_row) {
   if (working != 0 && working != 1) throw std::invalid_argument("single-actuator plant: actuator must be 0 or 1");
-  const GeneralizedPlant paper = build_paper_generalized_plant(model, M, cfg);
-  const int stuck = 1 - working;
-  const int nw = paper.disturbance_inputs, nv = paper.noise_inputs, nz = paper.performance_outputs;
-  const int ny = paper.measurements;
-  const StateSpace& P = paper.P;
+  const int nw = full.disturbance_inputs, nv = full.noise_inputs, nz = full.performance_outputs;
+  const int ny = full.measurements;
+  if (dropped_row < 0 || dropped_row >= nz || full.control_inputs != kInputs) {
+    throw std::invalid_argument("single-actuator plant: the dropped row must be a performance output of a two-input plant");
+  }
+  const StateSpace& P = full.P;
   const Eigen::Index n = P.states();
   GeneralizedPlant gp;
   gp.disturbance_inputs = nw;
@@ -32,19 +32,27 @@ GeneralizedPlant build_single_actuator_plant(const HalfCarModel& model, const Ma
   gp.P.B.col(m - 1) = P.B.col(nw + nv + working);
   gp.P.C = Matrix::Zero(p, n);
   gp.P.D = Matrix::Zero(p, m);
-  // Rows kept from the paper's: every performance output but the stuck actuator's command
-  // (row 4 + stuck: u_f, u_r are the last two), then the four measurements.
   int row = 0;
   for (int r = 0; r < nz + ny; ++r) {
-    if (r == nz - 2 + stuck) continue;
+    if (r == dropped_row) continue;
     gp.P.C.row(row) = P.C.row(r);
     gp.P.D.block(row, 0, 1, nw + nv) = P.D.block(r, 0, 1, nw + nv);
     gp.P.D(row, m - 1) = P.D(r, nw + nv + working);
     ++row;
   }
+  return gp;
+}
+
+GeneralizedPlant build_single_actuator_plant(const HalfCarModel& model, const Matrix& M,
+                                             const ControllerDesignConfig& cfg, int working) {
+  const GeneralizedPlant paper = build_paper_generalized_plant(model, M, cfg);
+  const int stuck = 1 - working;
+  // Every performance output but the stuck actuator's command (u_f, u_r are the last two).
+  GeneralizedPlant gp = one_actuator_plant(paper, working, paper.performance_outputs - 2 + stuck);
   // The fifth measurement: the stuck force in fault units, f~_j = Sw_f,j w_n,2+j, plus noise.
-  gp.P.D(row, 2 + stuck) = cfg.Sw[2 + stuck];
-  gp.P.D(row, nw + nv) = cfg.eps_reg;
+  const Eigen::Index last = gp.P.outputs() - 1, noise = paper.disturbance_inputs + paper.noise_inputs;
+  gp.P.D(last, 2 + stuck) = cfg.Sw[2 + stuck];
+  gp.P.D(last, noise) = cfg.eps_reg;
   gp.P.check_dimensions("single-actuator generalized plant");
   return gp;
 }

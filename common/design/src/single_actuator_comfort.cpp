@@ -22,35 +22,13 @@ GeneralizedPlant build_iso_single_actuator_plant(const HalfCarModel& model, cons
   weights.force_ref_n = cfg.single_actuator_force_ref_n;
   const GeneralizedPlant iso = build_iso_generalized_plant(model, weights);
   const int stuck = 1 - working;
-  const int nd = iso.disturbance_inputs, nv = iso.noise_inputs, nz = iso.performance_outputs;
-  const int ny = iso.measurements;
-  const StateSpace& P = iso.P;
-  const Eigen::Index n = P.states();
-  GeneralizedPlant gp;
-  gp.disturbance_inputs = nd;
-  gp.noise_inputs = nv + 1;
-  gp.control_inputs = 1;
-  gp.performance_outputs = nz - 1;
-  gp.measurements = ny + 1;
-  const int m = gp.disturbance_inputs + gp.noise_inputs + gp.control_inputs;
-  gp.P.A = P.A;
-  gp.P.B = Matrix::Zero(n, m);
-  gp.P.B.leftCols(nd + nv) = P.B.leftCols(nd + nv);
-  gp.P.B.col(m - 1) = P.B.col(nd + nv + working);
-  gp.P.C = Matrix::Zero(gp.performance_outputs + gp.measurements, n);
-  gp.P.D = Matrix::Zero(gp.performance_outputs + gp.measurements, m);
-  int row = 0;
-  for (int r = 0; r < nz + ny; ++r) {
-    if (r == kIsoForceF + stuck) continue;  // the stuck actuator's command is no control input
-    gp.P.C.row(row) = P.C.row(r);
-    gp.P.D.block(row, 0, 1, nd + nv) = P.D.block(r, 0, 1, nd + nv);
-    gp.P.D(row, m - 1) = P.D(r, nd + nv + working);
-    ++row;
-  }
+  // Every output but the stuck actuator's force penalty: its command is no control input.
+  GeneralizedPlant gp = one_actuator_plant(iso, working, kIsoForceF + stuck);
   // The fifth measurement: the stuck force in fault units. The ISO plant's slow load on the stuck
   // actuator (state kStates + 2 + stuck, added to its force) stands for the force it holds.
-  gp.P.C(row, kStates + 2 + stuck) = 1.0 / M(stuck, stuck);
-  gp.P.D(row, nd + nv) = cfg.eps_reg;
+  const Eigen::Index last = gp.P.outputs() - 1, noise = iso.disturbance_inputs + iso.noise_inputs;
+  gp.P.C(last, kStates + 2 + stuck) = 1.0 / M(stuck, stuck);
+  gp.P.D(last, noise) = cfg.eps_reg;
   gp.P.check_dimensions("single-actuator ISO generalized plant");
   return gp;
 }

@@ -137,12 +137,14 @@ void Reconfiguration::update(const IsolationState& front, const IsolationState& 
     // The stuck hold: from the sample it is isolated stuck, the command holds the stuck force
     // plus Controller I's fast part (its low-pass starts at the last uN: no jump), so that the
     // release steps by that fast part only and the isolator still sees the command move.
-    lowpass_[i] = is_stuck && !hold_[i] ? uN_prev[i] : lowpass_[i] + hold_alpha_ * (uN_prev[i] - lowpass_[i]);
-    if (is_stuck) {
-      if (!hold_[i]) probe_samples_[i] = 0;
+    if (is_stuck && !hold_[i]) {
       hold_[i] = true;
-      hold_force_[i] = st[i]->stuck_force_n;
+      lowpass_[i] = uN_prev[i];
+      probe_samples_[i] = 0;
+    } else if (hold_[i]) {
+      lowpass_[i] += hold_alpha_ * (uN_prev[i] - lowpass_[i]);
     }
+    if (is_stuck) hold_force_[i] = st[i]->stuck_force_n;
     gate_[i] = off ? std::max(0.0, gate_[i] - return_per_step_) : std::min(1.0, gate_[i] + return_per_step_);
     if (k == IsolatedKind::Stuck || rescale) {
       weight_[i] = 1.0;

@@ -94,7 +94,7 @@ TEST(ActuatorLagDesign, PaperDesignIsMadeAndVerifiedBehindTheLag) {
   EXPECT_NEAR(hinf_norm_ab13dd(close_loop(lagged, d.K)).norm, d.hinf_norm_verified, 1e-9 * d.hinf_norm_verified);
   for (int i = 0; i < 2; ++i) {
     EXPECT_EQ(d.single_actuator[i].Ac.rows(), kStates + 6) << i;
-    EXPECT_NEAR(d.single_actuator_norm[i], d.single_actuator_gamma[i], 1e-6 * d.single_actuator_gamma[i]) << i;
+    EXPECT_NEAR(d.single_actuator_verified[i], d.single_actuator_synthesized[i], 1e-6 * d.single_actuator_synthesized[i]) << i;
   }
   EXPECT_LT(sampled_figures(d, 1000.0).controller_loop_spectral_radius, 1.0);
 }

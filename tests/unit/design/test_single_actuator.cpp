@@ -76,19 +76,19 @@ TEST(SingleActuator, DesignStoresTwoVerifiedComfortControllers) {
     EXPECT_EQ(d.single_actuator[i].Ac.rows(), 12);
     EXPECT_EQ(d.single_actuator[i].Bc.cols(), 5);
     EXPECT_EQ(d.single_actuator[i].Cc.rows(), 1);
-    EXPECT_GT(d.single_actuator_gamma[i], 0);  // the H2 cost as synthesized
-    EXPECT_NEAR(d.single_actuator_norm[i], d.single_actuator_gamma[i], 1e-6 * d.single_actuator_gamma[i]);
+    EXPECT_GT(d.single_actuator_synthesized[i], 0);  // the H2 cost as synthesized
+    EXPECT_NEAR(d.single_actuator_verified[i], d.single_actuator_synthesized[i], 1e-6 * d.single_actuator_synthesized[i]);
     const GeneralizedPlant gp = build_iso_single_actuator_plant(model, d.M, kc, i);
     EXPECT_LT(spectral_abscissa(close_loop(gp, d.single_actuator[i]).A), 0);
     // The optimum: the same controller with its output 10 % stronger costs more.
     Controller stronger = d.single_actuator[i];
     stronger.Cc *= 1.1;
-    EXPECT_GT(h2_norm(close_loop(gp, stronger)), d.single_actuator_norm[i]) << i;
+    EXPECT_GT(h2_norm(close_loop(gp, stronger)), d.single_actuator_verified[i]) << i;
   }
   Controller unstable = d.single_actuator[1];
   unstable.Ac += 100.0 * Matrix::Identity(12, 12);
-  EXPECT_THROW(verify_iso_single_actuator_controller(model, d.M, kc, 1, unstable, d.single_actuator_gamma[1]), DesignError);
-  EXPECT_THROW(verify_iso_single_actuator_controller(model, d.M, kc, 1, d.single_actuator[1], 0.5 * d.single_actuator_gamma[1]),
+  EXPECT_THROW(verify_iso_single_actuator_controller(model, d.M, kc, 1, unstable, d.single_actuator_synthesized[1]), DesignError);
+  EXPECT_THROW(verify_iso_single_actuator_controller(model, d.M, kc, 1, d.single_actuator[1], 0.5 * d.single_actuator_synthesized[1]),
                DesignError);
 }
 
@@ -118,7 +118,7 @@ TEST(SingleActuator, GainsFileRoundTripAndTamperedControllerRefused) {
     ASSERT_TRUE(back.has_single_actuator(i));
     EXPECT_EQ((back.single_actuator[i].Ac - d.single_actuator[i].Ac).norm(), 0.0);
     EXPECT_EQ((back.single_actuator[i].Dc - d.single_actuator[i].Dc).norm(), 0.0);
-    EXPECT_EQ(back.single_actuator_gamma[i], d.single_actuator_gamma[i]);
+    EXPECT_EQ(back.single_actuator_synthesized[i], d.single_actuator_synthesized[i]);
   }
   // Made unstable in the file: the load verifies it and names the section.
   DesignResult tampered = d;

@@ -49,11 +49,12 @@ struct DesignResult : LoopGains {
   double passive_h2_cost = 0;  ///< K = 0, the same disturbances
   /// Read from a gains file: the loop rate of its sampled matrices [Hz] (0: not from a file).
   double sampled_rate_hz = 0;
-  /// The single-actuator controllers (LoopGains::single_actuator): for the comfort objective
-  /// (LoopGains::single_actuator_comfort, what design() makes: the ISO plant's H2 synthesis) the
-  /// H2 cost as synthesized and as verified; else (the paper's weighting) gamma and the verified norm.
-  std::array<double, 2> single_actuator_gamma{};
-  std::array<double, 2> single_actuator_norm{};
+  /// The single-actuator controllers (LoopGains::single_actuator), as synthesized and as
+  /// verified: for the comfort objective (LoopGains::single_actuator_comfort, what design()
+  /// makes: the ISO plant's H2 synthesis) the H2 cost both; else (the paper's weighting) the bound
+  /// gamma and the verified H-infinity norm.
+  std::array<double, 2> single_actuator_synthesized{};
+  std::array<double, 2> single_actuator_verified{};
 };
 
 /// Synthesizes Controller I (by config.design.controller.method) and the observer for `config`

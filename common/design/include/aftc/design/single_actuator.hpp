@@ -44,6 +44,13 @@ double verify_single_actuator_controller(const HalfCarModel& model, const Matrix
                                          const ControllerDesignConfig& cfg, int working, const Controller& K,
                                          double gamma);
 
+/// A two-input generalised plant reduced to actuator `working` (0 front, 1 rear): its control
+/// column, every output but the performance output `dropped_row` (the other actuator's force
+/// penalty), one more noise input (last of v) and one more measurement row (last, zero: the
+/// caller makes it the stuck force). Throws std::invalid_argument for `working` not 0 or 1, a
+/// row that is no performance output, or a plant without two control inputs.
+GeneralizedPlant one_actuator_plant(const GeneralizedPlant& full, int working, int dropped_row);
+
 /// The closed loop F_l(gp, K) of a single-actuator controller, checked: K of gp's states, gp's
 /// measurements as inputs and one output, and the loop stable. Throws DesignError naming `name`
 /// and what failed.

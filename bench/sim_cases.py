@@ -1,0 +1,21 @@
+"""aftc-sim on a scenario written from a dict: the cases of its report.json, by name.
+
+Used by the benchmark scripts of bench/ that build their scenarios in code.
+"""
+import json
+import os
+import subprocess
+
+import yaml
+
+
+def run_cases(sim, scenario, gains, work):
+    """Writes SCENARIO (a dict) into WORK, runs SIM on it with GAINS and returns
+    ({case name: report case}, run directory). Raises CalledProcessError if aftc-sim fails."""
+    path = os.path.join(work, scenario["name"] + ".yaml")
+    with open(path, "w") as f:
+        yaml.safe_dump(scenario, f, sort_keys=False)
+    out_dir = os.path.join(work, "run")
+    out = subprocess.run([sim, "--scenario", path, "--gains", gains, "--out", out_dir, "--json"],
+                         check=True, capture_output=True, text=True).stdout
+    return {c["name"]: c for c in json.loads(out)["cases"]}, out_dir
