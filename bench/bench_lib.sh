@@ -60,3 +60,16 @@ cpu_ticks() {
 machine() {
   echo "$(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs), $(uname -sr), Fast DDS 2.9.1 (UDP loopback)"
 }
+
+# write_results_section MARKER TEXT: puts TEXT (which begins with "<!-- MARKER:begin" and ends with
+# "<!-- MARKER:end -->") into bench/RESULTS.md in place of the section with that marker, or at its end
+write_results_section() {
+  /usr/bin/python3 - "$here/bench/RESULTS.md" "$1" "$2" <<'PY'
+import re, sys
+path, marker, section = sys.argv[1], sys.argv[2], sys.argv[3]
+text = open(path).read()
+pattern = re.compile(r"<!-- %s:begin.*?<!-- %s:end -->" % (re.escape(marker), re.escape(marker)), re.S)
+text = pattern.sub(lambda _: section, text) if pattern.search(text) else text.rstrip("\n") + "\n\n" + section + "\n"
+open(path, "w").write(text)
+PY
+}

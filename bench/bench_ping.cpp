@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "../components/common/process.hpp"
+#include "../components/common/runner.hpp"
 #include "aftc/dds/endpoint.hpp"
 #include "aftc/dds/topics.hpp"
 
@@ -181,7 +182,7 @@ int ping_main(int argc, char** argv) {
   if (const int rc = app::parse(cli, argc, argv); rc >= 0) return rc;
   app::setup_logging("bench-ping", common.log_level);
   app::install_signal_handlers();
-  app::apply_realtime_priority(common.rt_priority);
+  app::apply_thread_priority(common.rt_priority);
   if (label.empty()) label = mode + (rate_hz > 0 ? " paced " + std::to_string(static_cast<int>(rate_hz)) + " Hz" : " flat out");
   return app::run_guarded([&] {
     dds::Participant participant(app::participant_options(common, "bench_" + mode));

@@ -17,7 +17,7 @@ packages=(
   openssl libssl-dev iproute2 util-linux gdb systemd
   libcpp-httplib-dev libjs-dygraphs chromium chromium-driver python3-selenium
   slurm-wlm munge
-  stress-ng
+  stress-ng rt-tests
 )
 missing=()
 for p in "${packages[@]}"; do

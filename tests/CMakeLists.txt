@@ -61,7 +61,7 @@ target_compile_definitions(aftc_dds_tests PRIVATE AFTC_SOURCE_DIR="${PROJECT_SOU
 gtest_discover_tests(aftc_dds_tests PROPERTIES LABELS dds DISCOVERY_TIMEOUT 60)
 # The nodes themselves, fed over DDS in process (the observer's lost-sample rules against the
 # pure core; run control, lockstep stepping, commands against the pure core, joining a run).
-add_executable(aftc_node_tests dds/test_observer_node.cpp dds/test_nodes.cpp)
+add_executable(aftc_node_tests dds/test_observer_node.cpp dds/test_nodes.cpp dds/test_runner.cpp)
 target_link_libraries(aftc_node_tests PRIVATE aftc_skip_reasons aftc_observer_node aftc_plant_node aftc_controller_node GTest::gtest_main)
 target_compile_definitions(aftc_node_tests PRIVATE AFTC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(aftc_node_tests PROPERTIES LABELS dds DISCOVERY_TIMEOUT 60)

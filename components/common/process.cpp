@@ -7,8 +7,6 @@
 #include <csignal>
 #include <cstring>
 #include <functional>
-#include <sched.h>
-#include <sys/mman.h>
 #include <memory>
 #include <thread>
 
@@ -59,7 +57,7 @@ void add_common_options(CLI::App& app, CommonOptions& o) {
       ->check(CLI::ExistingFile);
   app.add_option("--rate", o.rate_hz, "loop rate [Hz] (default: the scenario's rate_hz, else 1000)")
       ->check(CLI::Range(10.0, 100000.0));
-  app.add_option("--rt-priority", o.rt_priority, "SCHED_FIFO priority 1-99 for this process (0: normal scheduling)")
+  app.add_option("--rt-priority", o.rt_priority, "SCHED_FIFO priority 1-99 of the loop thread (0: normal scheduling)")
       ->check(CLI::Range(0, 99));
   app.add_option("--security", o.security_dir,
                  "run secured (DDS Security) with the files in DIR (deploy/security/make_security.sh)")
@@ -152,18 +150,6 @@ DesignResult load_design(const CommonOptions& o, const VehicleConfig& vehicle) {
   spdlog::info("design synthesized in {:.3f} s (gamma {:.4f}, observer norm {:.4f})", elapsed_s, d.gamma,
                d.observer_norm_verified);
   return d;
-}
-
-void apply_realtime_priority(int priority) {
-  if (priority <= 0) return;
-  sched_param p{};
-  p.sched_priority = priority;
-  if (sched_setscheduler(0, SCHED_FIFO, &p) != 0) {
-    spdlog::warn("--rt-priority {}: SCHED_FIFO refused ({}); running with normal scheduling", priority, std::strerror(errno));
-    return;
-  }
-  if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0) spdlog::warn("mlockall failed ({})", std::strerror(errno));
-  spdlog::info("running with SCHED_FIFO priority {}", priority);
 }
 
 int parse(CLI::App& app, int argc, char** argv) {

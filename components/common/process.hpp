@@ -42,14 +42,10 @@ struct CommonOptions {
   std::string settings;       ///< component settings YAML (default: built-in, = deploy/config/components.yaml)
   double rate_hz = 0;         ///< --rate [Hz]; 0 (not given): the scenario's rate_hz, else 1000 (loop_rate_hz)
   std::string log_level = "info";
-  int rt_priority = 0;        ///< > 0: SCHED_FIFO priority for the whole process (needs root/CAP_SYS_NICE)
+  int rt_priority = 0;        ///< > 0: SCHED_FIFO priority of the loop thread (needs root/CAP_SYS_NICE; runner.hpp)
   std::string security_dir;   ///< DDS Security files (deploy/security/make_security.sh); empty: unsecured
   std::string security_identity;  ///< whose certificate/permissions in security_dir (default: the component)
 };
-
-/// Applies --rt-priority before any thread is created (DDS threads inherit it) and locks memory.
-/// Logs a warning and carries on without it if the system refuses.
-void apply_realtime_priority(int priority);
 
 /// Adds --domain --vehicle-id --qos --topic-prefix --config --gains --scenario --settings --rate --log-level
 /// --rt-priority --security --security-identity.

@@ -10,64 +10,73 @@
 
 namespace aftc::controller {
 
-ControllerNode::ControllerNode(const ControllerNodeConfig& config, const LoopGains& design, dds::Participant& p)
+ControllerNode::ControllerNode(const ControllerNodeConfig& config, const LoopGains& design, dds::Participant& p,
+                               const app::LocalLinks& links)
     : config_(config),
       core_(design, config.rate_hz, config.diagnosis, config.type, config.mode, config.isolation),
       plant_silence_(config.rate_hz),
       command_writer_(p, dds::topic::kCommand, "periodic_writer", config.rate_hz),
       health_(p, config.vehicle_id, "controller"),
+      links_(links),
       lifecycle_(app::RunLifecycle::Options{config.rate_hz}),
       gate_(config.settings.estimate_stale_samples, config.settings.settle_samples) {
-  if (config.writes_on_own_thread) commands_out_.start_writer_thread();  // before any listener runs
-  const unsigned vid = config.vehicle_id;
-  command_.vehicle_id(vid);
-  sensor_reader_ = std::make_unique<dds::Reader<aftc_msgs::SensorSample, aftc_msgs::SensorSamplePubSubType>>(
-      p, dds::topic::kSensor, "periodic_reader",
-      [this, vid](const aftc_msgs::SensorSample& s) {
-        if (s.vehicle_id() != vid || !app::node_complete(constructed_, config_.seam, s.seq())) return;
-        const long long received = dds::monotonic_ns();
-        {
-          std::lock_guard<std::mutex> lock(mutex_);
-          if (samples_.size() > 256) samples_.pop_front();
-          samples_.push_back({s, received});
-          drain_locked();  // process in the listener: the shortest path from sample to command
-          cv_.notify_all();
-        }
-        flush_commands();
-      },
-      config.rate_hz);
-  if (config_.seam.incomplete) config_.seam.incomplete();
-  estimate_reader_ = std::make_unique<dds::Reader<aftc_msgs::FaultEstimate, aftc_msgs::FaultEstimatePubSubType>>(
-      p, dds::topic::kEstimate, "periodic_reader",
-      [this, vid](const aftc_msgs::FaultEstimate& e) {
-        if (e.vehicle_id() != vid || !constructed_.load(std::memory_order_acquire)) return;
-        const long long received = dds::monotonic_ns();
-        {
-          std::lock_guard<std::mutex> lock(mutex_);
-          if (e.run_id() != lifecycle_.run_id()) return;
-          if (estimates_.size() > 256) estimates_.erase(estimates_.begin());
-          estimates_[e.seq()] = {e, received};
-          if (!latest_estimate_ || e.seq() >= latest_estimate_->msg.seq()) latest_estimate_ = Arrived<aftc_msgs::FaultEstimate>{e, received};
-          drain_locked();
-          cv_.notify_all();
-        }
-        flush_commands();
-      },
-      config.rate_hz);
-  mode_reader_ = dds::latest_sample_reader<aftc_msgs::ModeCommand, aftc_msgs::ModeCommandPubSubType>(
-      p, dds::topic::kModeCommand, "state_command_reader", config.vehicle_id, mutex_, cv_, mode_inbox_);
-  run_reader_ = dds::latest_sample_reader<aftc_msgs::RunControl, aftc_msgs::RunControlPubSubType>(
-      p, dds::topic::kRunControl, "state_command_reader", config.vehicle_id, mutex_, cv_, run_inbox_);
+  using dds::Polled;
+  command_.vehicle_id(config.vehicle_id);
+  sensor_reader_ = app::loop_input<aftc_msgs::SensorSample, aftc_msgs::SensorSamplePubSubType>(
+      links_.sensor, p, dds::topic::kSensor, config.rate_hz,
+      [this](const aftc_msgs::SensorSample& s, long long now) { on_sample(s, now); });
+  // Handed over: the stream of the same loop rate as the commands.
+  sensor_deadline_ms_ = (sensor_reader_ ? sensor_reader_->info() : command_writer_.info()).deadline_ms;
+  estimate_reader_ = app::loop_input<aftc_msgs::FaultEstimate, aftc_msgs::FaultEstimatePubSubType>(
+      links_.estimate, p, dds::topic::kEstimate, config.rate_hz,
+      [this](const aftc_msgs::FaultEstimate& e, long long now) { on_estimate(e, now); });
+  mode_reader_ = std::make_unique<dds::Reader<aftc_msgs::ModeCommand, aftc_msgs::ModeCommandPubSubType>>(
+      Polled{}, p, dds::topic::kModeCommand, "state_command_reader");
+  run_reader_ = std::make_unique<dds::Reader<aftc_msgs::RunControl, aftc_msgs::RunControlPubSubType>>(
+      Polled{}, p, dds::topic::kRunControl, "state_command_reader");
   spdlog::info("command deadline {:.1f} ms ({})", command_writer_.info().deadline_ms,
                command_writer_.info().deadline_derived ? "derived from the rate" : "from the profile");
-  constructed_.store(true, std::memory_order_release);  // the listeners act from now on
 }
 
-ControllerNode::~ControllerNode() {
-  sensor_reader_.reset();
-  estimate_reader_.reset();
-  mode_reader_.reset();
-  run_reader_.reset();
+void ControllerNode::attach(app::Runner& runner) {
+  rate_.restart(dds::monotonic_ns());
+  if (sensor_reader_) runner.watch(*sensor_reader_);
+  if (estimate_reader_) runner.watch(*estimate_reader_);
+  runner.watch(*mode_reader_);
+  runner.watch(*run_reader_);
+  runner.add(*this);
+}
+
+void ControllerNode::on_sample(const aftc_msgs::SensorSample& s, long long received_ns) {
+  if (s.vehicle_id() != config_.vehicle_id) return;  // another vehicle on the same domain
+  if (samples_.size() > 256) samples_.pop_front();
+  samples_.push_back({s, received_ns});
+}
+
+void ControllerNode::on_estimate(const aftc_msgs::FaultEstimate& e, long long received_ns) {
+  if (e.vehicle_id() != config_.vehicle_id || e.run_id() != lifecycle_.run_id()) return;
+  if (estimates_.size() > 256) estimates_.erase(estimates_.begin());
+  estimates_[e.seq()] = {e, received_ns};
+  if (!latest_estimate_ || e.seq() >= latest_estimate_->msg.seq()) latest_estimate_ = Arrived<aftc_msgs::FaultEstimate>{e, received_ns};
+}
+
+bool ControllerNode::take_inputs(long long now_ns) {
+  std::size_t n = 0;
+  const unsigned vid = config_.vehicle_id;
+  // The latest control of each kind for this vehicle (command-like topics), before the data.
+  std::optional<aftc_msgs::RunControl> control;
+  std::optional<aftc_msgs::ModeCommand> mode;
+  n += run_reader_->take([&](const aftc_msgs::RunControl& c, const auto&) { if (c.vehicle_id() == vid) control = c; }, run_in_);
+  n += mode_reader_->take([&](const aftc_msgs::ModeCommand& m, const auto&) { if (m.vehicle_id() == vid) mode = m; }, mode_in_);
+  if (mode) on_mode(*mode);
+  if (control) on_run_control(*control);
+  if (estimate_reader_) {
+    n += estimate_reader_->take([&](const aftc_msgs::FaultEstimate& e, const auto&) { on_estimate(e, now_ns); }, estimate_in_);
+  }
+  if (sensor_reader_) {
+    n += sensor_reader_->take([&](const aftc_msgs::SensorSample& s, const auto&) { on_sample(s, now_ns); }, sample_in_);
+  }
+  return n > 0;
 }
 
 void ControllerNode::reset_for_run(unsigned run_id) {
@@ -82,7 +91,8 @@ void ControllerNode::reset_for_run(unsigned run_id) {
   latency_us_.reset();
 }
 
-void ControllerNode::drain_locked() {
+bool ControllerNode::drain() {
+  bool answered = false;
   while (!samples_.empty()) {
     const Arrived<aftc_msgs::SensorSample> arrived = samples_.front();
     const aftc_msgs::SensorSample& s = arrived.msg;
@@ -96,7 +106,7 @@ void ControllerNode::drain_locked() {
       lifecycle_.joined(s.run_id());
       reset_for_run(s.run_id());
       run_samples_ = 0;  // a live run: until stopped
-      deadlines_.arm(sensor_reader_->info().deadline_ms, command_writer_.info().deadline_ms);
+      deadlines_.arm(sensor_deadline_ms_, command_writer_.info().deadline_ms);
       spdlog::info("joined run {} at sample {} (realtime)", s.run_id(), s.seq());
     }
     if (processed_in_run_ && s.seq() <= last_seq_) {
@@ -109,14 +119,14 @@ void ControllerNode::drain_locked() {
       reject(s.seq(), checked.reason);
       continue;
     }
-    if (lifecycle_.timing() == dds::Timing::Lockstep && s.seq() > 0 && !estimates_.count(s.seq())) return;  // wait for f_hat_k
+    if (lifecycle_.timing() == dds::Timing::Lockstep && s.seq() > 0 && !estimates_.count(s.seq())) break;  // wait for f_hat_k
     samples_.pop_front();
     deadlines_.input.arrived(arrived.received_ns);
     process_sample(arrived);
+    answered = true;
   }
+  return answered;
 }
-
-void ControllerNode::flush_commands() noexcept { commands_out_.flush(); }
 
 void ControllerNode::reject(unsigned long long seq, const char* reason) {
   ++rejected_inputs_;
@@ -192,7 +202,8 @@ void ControllerNode::process_sample(const Arrived<aftc_msgs::SensorSample>& arri
   command_.compensation_mode(dds::to_wire(core_.mode()));
   command_.reconfigure(core_.reconfigure());
   command_.stamp_ns(dds::monotonic_ns());
-  commands_out_.push(command_);  // written once the lock is released (flush_commands)
+  command_writer_.write(command_);
+  if (links_.command) links_.command->deliver(command_, command_.stamp_ns());
   deadlines_.output.arrived(command_.stamp_ns());
   if (run_samples_ > 0 && k + 1 >= run_samples_) deadlines_.disarm();  // the run's last sample: its streams end here
   latency_us_.record((command_.stamp_ns() - s.stamp_ns()) * 1e-3);
@@ -203,7 +214,7 @@ void ControllerNode::process_sample(const Arrived<aftc_msgs::SensorSample>& arri
   rate_.count();
 }
 
-void ControllerNode::on_mode_locked(const aftc_msgs::ModeCommand& mode) {
+void ControllerNode::on_mode(const aftc_msgs::ModeCommand& mode) {
   ControllerType t;
   CompensationMode m;
   if (dds::from_wire(mode.controller_type(), t) && dds::from_wire(mode.compensation_mode(), m)) {
@@ -216,7 +227,7 @@ void ControllerNode::on_mode_locked(const aftc_msgs::ModeCommand& mode) {
   }
 }
 
-void ControllerNode::on_run_control_locked(const aftc_msgs::RunControl& c) {
+void ControllerNode::on_run_control(const aftc_msgs::RunControl& c) {
   const app::RunDecision d = app::decide_run_control(lifecycle_, c);
   if (d.stop) deadlines_.disarm();  // the samples end with the run: no deadline after it
   if (!d.prepare) return;  // refused (it carries on as it was), a Stop, or the run it holds
@@ -236,13 +247,13 @@ void ControllerNode::on_run_control_locked(const aftc_msgs::RunControl& c) {
 void ControllerNode::arm_deadlines(dds::Timing timing, double duration_s) {
   run_samples_ = duration_s > 0 ? static_cast<unsigned long long>(std::llround(duration_s * config_.rate_hz)) : 0;
   if (timing == dds::Timing::Realtime) {
-    deadlines_.arm(sensor_reader_->info().deadline_ms, command_writer_.info().deadline_ms);
+    deadlines_.arm(sensor_deadline_ms_, command_writer_.info().deadline_ms);
   } else {
     deadlines_.not_applicable();  // a lockstep step has no deadline
   }
 }
 
-void ControllerNode::publish_health_locked() {
+void ControllerNode::publish_health() {
   const long long now = dds::monotonic_ns();
   const bool holds = lifecycle_.holds_run();
   // Plant lost (or a run ended): no sample for 10 periods and at least 100 ms.
@@ -279,27 +290,21 @@ void ControllerNode::publish_health_locked() {
   health_.publish();
 }
 
-int ControllerNode::run(const std::atomic<bool>& stop) {
-  stop_ = &stop;
-  rate_.restart(dds::monotonic_ns());
-  while (!stop_->load()) {
-    std::unique_lock<std::mutex> lock(mutex_);
-    cv_.wait_for(lock, std::chrono::milliseconds(20), [&] { return run_inbox_ || mode_inbox_; });
-    std::optional<aftc_msgs::RunControl> control;
-    std::optional<aftc_msgs::ModeCommand> mode;
-    control.swap(run_inbox_);
-    mode.swap(mode_inbox_);
-    if (mode) on_mode_locked(*mode);
-    if (control) on_run_control_locked(*control);
-    drain_locked();
-    if (health_.due()) publish_health_locked();
-    lock.unlock();
-    flush_commands();
-  }
+app::PollResult ControllerNode::poll(long long now_ns) noexcept {
+  app::PollResult r;
+  r.progressed = take_inputs(now_ns);
+  r.progressed = drain() || r.progressed;
+  if (health_.due()) publish_health();
+  r.next_ns = health_.next_due_ns();
+  return r;
+}
+
+void ControllerNode::stopping() noexcept {
   health_.publish_state(dds::HealthState::Stopping, "stopping");
   spdlog::info("stopped cleanly ({} commands, {} rejected inputs, {} stale estimates)", processed_, rejected_inputs_,
                stale_estimates_);
-  return app::kExitOk;
 }
+
+int ControllerNode::run(const std::atomic<bool>& stop) { return app::run_alone(*this, stop); }
 
 }  // namespace aftc::controller

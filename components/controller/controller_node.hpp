@@ -17,20 +17,18 @@
 #pragma once
 
 #include <atomic>
-#include <condition_variable>
 #include <deque>
 #include <map>
 #include <memory>
 #include <memory_resource>
-#include <mutex>
 #include <optional>
 
-#include "../common/construction_seam.hpp"
-#include "../common/ordered_outbox.hpp"
+#include "../common/local_topic.hpp"
 #include "../common/plant_silence.hpp"
 #include "../common/rate_meter.hpp"
 #include "../common/reject_log.hpp"
 #include "../common/run_lifecycle.hpp"
+#include "../common/runner.hpp"
 #include "../common/stream_deadlines.hpp"
 #include "aftc/config/component_settings.hpp"
 #include "aftc/dds/health.hpp"
@@ -48,18 +46,21 @@ struct ControllerNodeConfig {
   ControllerType type = ControllerType::II;
   CompensationMode mode = CompensationMode::Auto;
   ControllerSettings settings;     ///< estimate staleness and settling (deploy/config/components.yaml)
-  /// Writes from a thread of its own, never in a DDS callback (set by aftc-node for a process of
-  /// several nodes: there the delivery thread runs the listeners; ordered_outbox.hpp).
-  bool writes_on_own_thread = false;
-  app::ConstructionSeam seam;  ///< tests only (construction_seam.hpp)
 };
 
-class ControllerNode {
+/// Single-threaded: driven by a runner (runner.hpp), which calls poll() in its thread.
+class ControllerNode final : public app::RunnerClient {
  public:
-  ControllerNode(const ControllerNodeConfig& config, const LoopGains& design, dds::Participant& p);
-  ~ControllerNode();
-  /// Runs until `stop` is set (the process passes app::stop_flag()). Returns the exit code.
+  /// `links`: the loop topics handed over by other nodes of this process (local_topic.hpp).
+  ControllerNode(const ControllerNodeConfig& config, const LoopGains& design, dds::Participant& p,
+                 const app::LocalLinks& links = {});
+  /// Its readers' conditions on the runner's WaitSet, and itself as a client.
+  void attach(app::Runner& runner);
+  /// Runs on a runner of its own until `stop` is set (the process passes app::stop_flag()).
+  /// Returns the exit code.
   int run(const std::atomic<bool>& stop);
+  app::PollResult poll(long long now_ns) noexcept override;
+  void stopping() noexcept override;
 
  private:
   /// An input as it reached the controller: when its listener had it (CLOCK_MONOTONIC ns).
@@ -68,10 +69,14 @@ class ControllerNode {
     T msg;
     long long received_ns = 0;
   };
-  // All of these need mutex_ held. The listeners call drain_locked() themselves.
   /// The node's state for a run the lifecycle now holds (prepared or joined).
   void reset_for_run(unsigned run_id);
-  void drain_locked();
+  void on_sample(const aftc_msgs::SensorSample& s, long long received_ns);
+  void on_estimate(const aftc_msgs::FaultEstimate& e, long long received_ns);
+  /// Takes what the readers hold (in order: controls, estimates, samples); true if anything.
+  bool take_inputs(long long now_ns);
+  /// Answers every sample whose inputs are complete; true if any.
+  bool drain();
   void process_sample(const Arrived<aftc_msgs::SensorSample>& s);
   /// The estimate for sample k into `in`; returns the sample index of the estimate used.
   unsigned long long choose_estimate(unsigned long long k, ControllerInput& in);
@@ -79,11 +84,9 @@ class ControllerNode {
   void set_estimate_stamps(const Arrived<aftc_msgs::FaultEstimate>& e);
   /// Deadline monitoring for the run prepared: real time only, until its last sample.
   void arm_deadlines(dds::Timing timing, double duration_s);
-  void on_mode_locked(const aftc_msgs::ModeCommand& mode);
-  void on_run_control_locked(const aftc_msgs::RunControl& c);
-  void publish_health_locked();
-  /// Writes the commands made under the lock, in order; called without it (ordered_outbox.hpp).
-  void flush_commands() noexcept;
+  void on_mode(const aftc_msgs::ModeCommand& mode);
+  void on_run_control(const aftc_msgs::RunControl& c);
+  void publish_health();
 
   ControllerNodeConfig config_;
   ControllerCore core_;
@@ -91,27 +94,25 @@ class ControllerNode {
   app::RejectLog reject_log_;
   dds::Writer<aftc_msgs::ForceCommand, aftc_msgs::ForceCommandPubSubType> command_writer_;
   dds::HealthPublisher health_;
+  // Null where the topic comes from a node of this process (links_).
   std::unique_ptr<dds::Reader<aftc_msgs::SensorSample, aftc_msgs::SensorSamplePubSubType>> sensor_reader_;
   std::unique_ptr<dds::Reader<aftc_msgs::FaultEstimate, aftc_msgs::FaultEstimatePubSubType>> estimate_reader_;
   std::unique_ptr<dds::Reader<aftc_msgs::ModeCommand, aftc_msgs::ModeCommandPubSubType>> mode_reader_;
   std::unique_ptr<dds::Reader<aftc_msgs::RunControl, aftc_msgs::RunControlPubSubType>> run_reader_;
+  app::LocalLinks links_;
+  double sensor_deadline_ms_ = 0;  ///< of the sensor stream (its reader's, or the rate's when handed over)
 
-  const std::atomic<bool>* stop_ = nullptr;  ///< set by run()
-  // A reader can call its listener before the constructor has created the next one (a live
-  // plant streams at once): the listeners drop samples until the node is complete.
-  std::atomic<bool> constructed_{false};
-  std::mutex mutex_;
-  std::condition_variable cv_;
-  // Sample/command buffers draw their nodes from this pool (guarded by mutex_, like them): after
-  // the first periods every insert reuses a freed node, so the listeners do not allocate.
+  // Sample/estimate buffers draw their nodes from this pool: after the first periods every insert
+  // reuses a freed node, so the loop does not allocate.
   std::pmr::unsynchronized_pool_resource pool_;
   std::pmr::deque<Arrived<aftc_msgs::SensorSample>> samples_{&pool_};
   std::pmr::map<unsigned long long, Arrived<aftc_msgs::FaultEstimate>> estimates_{&pool_};  // current run, by seq
-  /// Commands made, not yet written (ordered_outbox.hpp)
-  app::OrderedOutbox<aftc_msgs::ForceCommand> commands_out_{[this](aftc_msgs::ForceCommand& m) { command_writer_.write(m); }};
   std::optional<Arrived<aftc_msgs::FaultEstimate>> latest_estimate_;
-  std::optional<aftc_msgs::ModeCommand> mode_inbox_;
-  std::optional<aftc_msgs::RunControl> run_inbox_;
+  // Scratch of the polled readers (take)
+  aftc_msgs::SensorSample sample_in_;
+  aftc_msgs::FaultEstimate estimate_in_;
+  aftc_msgs::ModeCommand mode_in_;
+  aftc_msgs::RunControl run_in_;
 
   app::RunLifecycle lifecycle_;
   long long last_sample_ns_ = 0;   ///< wall time of the last sample answered (0: none)

@@ -4,6 +4,7 @@
 #include <spdlog/spdlog.h>
 
 #include "../common/process.hpp"
+#include "../common/runner.hpp"
 #include "controller_node.hpp"
 #include "controller_options.hpp"
 
@@ -23,7 +24,6 @@ int component_main(int argc, char** argv) {
   if (const int rc = app::parse(cli, argc, argv); rc >= 0) return rc;
   app::setup_logging("controller", common.log_level);
   app::install_signal_handlers();
-  app::apply_realtime_priority(common.rt_priority);
   return app::run_guarded([&] {
     const controller::ControllerNodeConfig config = controller::controller_node_config(common, options);
     const DesignResult design = app::load_design(common, app::vehicle_config(common));
@@ -31,6 +31,7 @@ int component_main(int argc, char** argv) {
     controller::ControllerNode node(config, design, participant);
     spdlog::info("controller up: domain {}, vehicle {}, {} Hz, controller {}, compensation {}", common.domain,
                  common.vehicle_id, config.rate_hz, options.type, options.mode);
+    app::apply_thread_priority(common.rt_priority);  // the loop thread only: the DDS threads exist already
     return node.run(app::stop_flag());
   });
 }

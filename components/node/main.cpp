@@ -3,21 +3,16 @@
 //   aftc-node --components observer,controller [common options] [--controller T] [--compensation M]
 //   aftc-node --components plant,observer,controller --scenario S [--autostart ...]
 //
-// Threads: each node keeps its own run(stop) loop on a thread of its own. Those loops only do a
-// node's housekeeping (run control, health at 10 Hz, the plant's real-time pacing by absolute
-// deadlines); the loop's data path runs in the DDS callbacks, so it is the same in every layout.
-// Intra-process delivery calls a reader's callback in the writer's thread, and the nodes answer
-// inside their callbacks (plant -> controller -> plant ...): the loop writers whose topic has a
-// reader in this process take the profile periodic_writer_composed (asynchronous publication,
-// one delivery thread for the participant) instead of periodic_writer, so that a write never
-// runs the next node's step inside it. That delivery thread then runs the listeners, and the
-// nodes write from threads of their own, never in a callback (ordered_outbox.hpp).
+// Threads: one runner thread drives every node of the process (../common/runner.hpp). A message
+// between them is handed over in that thread (local_topic.hpp: plant step -> observer ->
+// controller -> plant, no thread switch, no DDS hop) and is also written on DDS for every reader
+// outside the process (supervisor, dashboard, other hosts); the nodes have no DDS reader on a
+// topic that another node of the process writes. --rt-priority applies to the runner thread,
+// not to Fast DDS's threads (docs/architecture.md, the execution model).
 #include <spdlog/spdlog.h>
 
 #include <memory>
 #include <optional>
-#include <thread>
-#include <vector>
 
 #include "../common/process.hpp"
 #include "../controller/controller_options.hpp"
@@ -34,8 +29,6 @@ int main(int argc, char** argv) { return aftc::component_main(argc, argv); }
 
 namespace aftc {
 namespace {
-
-constexpr const char* kComposedProfile = "periodic_writer_composed";
 
 struct NodeOptions {
   std::vector<std::string> components;
@@ -63,45 +56,40 @@ dds::ParticipantOptions node_participant_options(const app::CommonOptions& commo
   }
   dds::ParticipantOptions p = app::participant_options(common, identity.empty() ? "node" : identity);
   p.name = "aftc-node " + c.name();
-  // Every loop topic with a reader in this process is written asynchronously (see the top of
-  // this file): a callback then only queues what it writes, so no write waits for another
-  // node's lock while holding its own.
-  if (c.plant && (c.controller || c.observer)) p.writer_profiles[dds::topic::kSensor] = kComposedProfile;
-  if (c.controller && (c.plant || c.observer)) p.writer_profiles[dds::topic::kCommand] = kComposedProfile;
-  if (c.observer && c.controller) p.writer_profiles[dds::topic::kEstimate] = kComposedProfile;
   return p;
 }
 
+/// The loop topics handed over between the nodes of this process: a topic is linked when this
+/// process both writes and reads it.
+struct Links {
+  app::LocalTopic<aftc_msgs::SensorSample> sensor;
+  app::LocalTopic<aftc_msgs::ForceCommand> command;
+  app::LocalTopic<aftc_msgs::FaultEstimate> estimate;
+
+  app::LocalLinks for_composition(const node::Composition& c) {
+    app::LocalLinks l;
+    if (c.plant && (c.observer || c.controller)) l.sensor = &sensor;
+    if (c.controller && (c.plant || c.observer)) l.command = &command;
+    if (c.observer && c.controller) l.estimate = &estimate;
+    return l;
+  }
+};
+
 /// The nodes of one process, created in the composition's order (observer, controller, plant),
-/// each running its run(stop) loop on its own thread; destroyed in reverse order.
+/// driven by one runner; destroyed in reverse order.
 struct Nodes {
   std::unique_ptr<observer::ObserverNode> observer;
   std::unique_ptr<controller::ControllerNode> controller;
   std::unique_ptr<plant::PlantNode> plant;
 
-  int run_all() {
-    std::vector<std::function<int()>> loops;
-    const auto& stop = app::stop_flag();
-    if (observer) loops.emplace_back([&] { return observer->run(stop); });
-    if (controller) loops.emplace_back([&] { return controller->run(stop); });
-    if (plant) loops.emplace_back([&] { return plant->run(stop); });
-    std::vector<int> codes(loops.size(), app::kExitOk);
-    std::vector<std::thread> threads;
-    for (std::size_t i = 0; i < loops.size(); ++i) {
-      threads.emplace_back([&, i] {
-        try {
-          codes[i] = loops[i]();
-        } catch (const std::exception& e) {  // a node that cannot go on stops the others too
-          spdlog::error("a node stopped: {}", e.what());
-          codes[i] = app::kExitFailure;
-          app::request_stop();
-        }
-      });
-    }
-    for (auto& t : threads) t.join();
-    int rc = app::kExitOk;
-    for (const int c : codes) rc = std::max(rc, c);
-    return rc;
+  int run_all(int rt_priority) {
+    app::Runner runner(app::stop_flag());
+    // The plant first: in real time its sample starts each period, and the others answer it.
+    if (plant) plant->attach(runner);
+    if (controller) controller->attach(runner);
+    if (observer) observer->attach(runner);
+    app::apply_thread_priority(rt_priority);  // this thread only: the DDS threads exist already
+    return runner.run();
   }
   ~Nodes() {
     plant.reset();
@@ -118,24 +106,20 @@ int run_nodes(const app::CommonOptions& common, const NodeOptions& o, const node
   if (c.plant) plant_config = plant::plant_node_config(common, o.plant);
   if (c.observer) observer_config = observer::observer_node_config(common);
   if (c.controller) controller_config = controller::controller_node_config(common, o.controller);
-  // Several nodes: the participant's delivery thread runs their listeners, where no write may
-  // happen (it could wait for a writer that waits for the delivery thread): each node writes
-  // from threads of its own.
-  const bool composed = static_cast<int>(c.plant) + static_cast<int>(c.observer) + static_cast<int>(c.controller) > 1;
-  if (plant_config) plant_config->writes_on_own_thread = composed;
-  if (observer_config) observer_config->writes_on_own_thread = composed;
-  if (controller_config) controller_config->writes_on_own_thread = composed;
   std::optional<DesignResult> design;
   if (c.observer || c.controller) design = app::load_design(common, app::vehicle_config(common));
   dds::Participant participant(node_participant_options(common, c));
+  Links links;
+  const app::LocalLinks linked = links.for_composition(c);
   Nodes nodes;
-  if (observer_config) nodes.observer = std::make_unique<observer::ObserverNode>(*observer_config, *design, participant);
+  if (observer_config) nodes.observer = std::make_unique<observer::ObserverNode>(*observer_config, *design, participant, linked);
   if (controller_config) {
-    nodes.controller = std::make_unique<controller::ControllerNode>(*controller_config, *design, participant);
+    nodes.controller = std::make_unique<controller::ControllerNode>(*controller_config, *design, participant, linked);
   }
-  if (plant_config) nodes.plant = std::make_unique<plant::PlantNode>(*plant_config, participant);
-  spdlog::info("nodes up: {} in one process, domain {}, vehicle {}", c.name(), common.domain, common.vehicle_id);
-  return nodes.run_all();
+  if (plant_config) nodes.plant = std::make_unique<plant::PlantNode>(*plant_config, participant, linked);
+  spdlog::info("nodes up: {} in one process on one runner thread, domain {}, vehicle {}", c.name(), common.domain,
+               common.vehicle_id);
+  return nodes.run_all(common.rt_priority);
 }
 
 }  // namespace
@@ -160,7 +144,6 @@ int component_main(int argc, char** argv) {
   if (rc != app::kExitOk) return rc;
   app::setup_logging(composition->name(), common.log_level);
   app::install_signal_handlers();
-  app::apply_realtime_priority(common.rt_priority);
   return app::run_guarded([&] { return run_nodes(common, o, *composition); });
 }
 

@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include "../common/process.hpp"
+#include "../common/runner.hpp"
 #include "observer_node.hpp"
 #include "observer_options.hpp"
 
@@ -20,13 +21,13 @@ int component_main(int argc, char** argv) {
   if (const int rc = app::parse(cli, argc, argv); rc >= 0) return rc;
   app::setup_logging("observer", common.log_level);
   app::install_signal_handlers();
-  app::apply_realtime_priority(common.rt_priority);
   return app::run_guarded([&] {
     const observer::ObserverNodeConfig config = observer::observer_node_config(common);
     const DesignResult design = app::load_design(common, app::vehicle_config(common));
     dds::Participant participant(app::participant_options(common, "observer"));
     observer::ObserverNode node(config, design, participant);
     spdlog::info("observer up: domain {}, vehicle {}, {} Hz", common.domain, common.vehicle_id, config.rate_hz);
+    app::apply_thread_priority(common.rt_priority);  // the loop thread only: the DDS threads exist already
     return node.run(app::stop_flag());
   });
 }

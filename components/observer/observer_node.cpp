@@ -10,60 +10,65 @@
 
 namespace aftc::observer {
 
-ObserverNode::ObserverNode(const ObserverNodeConfig& config, const LoopGains& design, dds::Participant& p)
+ObserverNode::ObserverNode(const ObserverNodeConfig& config, const LoopGains& design, dds::Participant& p,
+                           const app::LocalLinks& links)
     : config_(config),
       core_(design, config.rate_hz),
       diagnosis_(config.diagnosis, config.rate_hz),
       plant_silence_(config.rate_hz),
       estimate_writer_(p, dds::topic::kEstimate, "periodic_writer", config.rate_hz),
       health_(p, config.vehicle_id, "observer"),
+      links_(links),
       lifecycle_(app::RunLifecycle::Options{config.rate_hz}) {
-  if (config.writes_on_own_thread) estimates_out_.start_writer_thread();  // before any listener runs
-  const unsigned vid = config.vehicle_id;
-  estimate_.vehicle_id(vid);
-  sensor_reader_ = std::make_unique<dds::Reader<aftc_msgs::SensorSample, aftc_msgs::SensorSamplePubSubType>>(
-      p, dds::topic::kSensor, "periodic_reader",
-      [this, vid](const aftc_msgs::SensorSample& s) {
-        if (s.vehicle_id() != vid || !app::node_complete(constructed_, config_.seam, s.seq())) return;
-        {
-          std::lock_guard<std::mutex> lock(mutex_);
-          on_sample_locked(s);
-          cv_.notify_all();
-        }
-        flush_estimates();
-      },
-      config.rate_hz);
-  if (config_.seam.incomplete) config_.seam.incomplete();
-  command_reader_ = std::make_unique<dds::Reader<aftc_msgs::ForceCommand, aftc_msgs::ForceCommandPubSubType>>(
-      p, dds::topic::kCommand, "periodic_reader",
-      [this, vid](const aftc_msgs::ForceCommand& c) {
-        if (c.vehicle_id() != vid || !constructed_.load(std::memory_order_acquire)) return;
-        {
-          std::lock_guard<std::mutex> lock(mutex_);
-          if (c.run_id() != lifecycle_.run_id()) return;
-          if (commands_.size() > 256) commands_.erase(commands_.begin());
-          commands_[c.seq()] = c;
-          drain_locked();
-          cv_.notify_all();
-        }
-        flush_estimates();
-      },
-      config.rate_hz);
-  run_reader_ = dds::latest_sample_reader<aftc_msgs::RunControl, aftc_msgs::RunControlPubSubType>(
-      p, dds::topic::kRunControl, "state_command_reader", config.vehicle_id, mutex_, cv_, run_inbox_);
+  using dds::Polled;
+  estimate_.vehicle_id(config.vehicle_id);
+  sensor_reader_ = app::loop_input<aftc_msgs::SensorSample, aftc_msgs::SensorSamplePubSubType>(
+      links_.sensor, p, dds::topic::kSensor, config.rate_hz,
+      [this](const aftc_msgs::SensorSample& s, long long now) { on_sample(s, now); });
+  // Handed over: the stream of the same loop rate as the estimates.
+  sensor_deadline_ms_ = (sensor_reader_ ? sensor_reader_->info() : estimate_writer_.info()).deadline_ms;
+  command_reader_ = app::loop_input<aftc_msgs::ForceCommand, aftc_msgs::ForceCommandPubSubType>(
+      links_.command, p, dds::topic::kCommand, config.rate_hz,
+      [this](const aftc_msgs::ForceCommand& c, long long) { on_command(c); });
+  run_reader_ = std::make_unique<dds::Reader<aftc_msgs::RunControl, aftc_msgs::RunControlPubSubType>>(
+      Polled{}, p, dds::topic::kRunControl, "state_command_reader");
   spdlog::info("estimate deadline {:.1f} ms ({})", estimate_writer_.info().deadline_ms,
                estimate_writer_.info().deadline_derived ? "derived from the rate" : "from the profile");
-  constructed_.store(true, std::memory_order_release);  // the listeners act from now on
 }
 
-ObserverNode::~ObserverNode() {
-  sensor_reader_.reset();
-  command_reader_.reset();
-  run_reader_.reset();
+void ObserverNode::attach(app::Runner& runner) {
+  rate_.restart(dds::monotonic_ns());
+  if (sensor_reader_) runner.watch(*sensor_reader_);
+  if (command_reader_) runner.watch(*command_reader_);
+  runner.watch(*run_reader_);
+  runner.add(*this);
 }
 
-void ObserverNode::on_sample_locked(const aftc_msgs::SensorSample& s) {
-  const app::SampleRun run = lifecycle_.sample_run(s.run_id(), dds::monotonic_ns());
+void ObserverNode::on_command(const aftc_msgs::ForceCommand& c) {
+  if (c.vehicle_id() != config_.vehicle_id || c.run_id() != lifecycle_.run_id()) return;
+  if (commands_.size() > 256) commands_.erase(commands_.begin());
+  commands_[c.seq()] = c;
+}
+
+bool ObserverNode::take_inputs(long long now_ns) {
+  std::size_t n = 0;
+  std::optional<aftc_msgs::RunControl> control;  // the latest for this vehicle
+  n += run_reader_->take([&](const aftc_msgs::RunControl& c, const auto&) { if (c.vehicle_id() == config_.vehicle_id) control = c; }, run_in_);
+  const bool controlled = control && on_run_control(*control);
+  if (command_reader_) n += command_reader_->take([&](const aftc_msgs::ForceCommand& c, const auto&) { on_command(c); }, command_in_);
+  if (sensor_reader_) {
+    n += sensor_reader_->take([&](const aftc_msgs::SensorSample& s, const auto&) { on_sample(s, now_ns); }, sample_in_);
+  }
+  if (!controlled && other_run_seen()) {
+    reset_for_run(latest_sample_run_, RunEntry::Joined);  // start from the next sample that arrives (state zero there)
+    spdlog::info("joined run {} (realtime)", lifecycle_.run_id());
+  }
+  return n > 0;
+}
+
+void ObserverNode::on_sample(const aftc_msgs::SensorSample& s, long long received_ns) {
+  if (s.vehicle_id() != config_.vehicle_id) return;  // another vehicle on the same domain
+  const app::SampleRun run = lifecycle_.sample_run(s.run_id(), received_ns);
   if (run != app::SampleRun::Current) {
     // Another run: joined by the loop, unless it is a straggler of the run just left.
     if (run == app::SampleRun::Other) {
@@ -73,7 +78,7 @@ void ObserverNode::on_sample_locked(const aftc_msgs::SensorSample& s) {
     return;
   }
   if (next_k_ == kUnaligned) next_k_ = s.seq();  // joined a running run: start here
-  deadlines_.input.arrived(dds::monotonic_ns());
+  deadlines_.input.arrived(received_ns);
   samples_.erase(samples_.begin(), samples_.lower_bound(next_k_));  // nothing older is needed
   if (samples_.size() > 256) samples_.erase(samples_.begin());     // then lost_samples resolves it
   if (s.seq() < next_k_ || samples_.count(s.seq())) {
@@ -82,7 +87,6 @@ void ObserverNode::on_sample_locked(const aftc_msgs::SensorSample& s) {
     return;
   }
   samples_[s.seq()] = s;
-  drain_locked();
 }
 
 void ObserverNode::reset_for_run(unsigned run_id, RunEntry entry, dds::Timing timing) {
@@ -98,7 +102,7 @@ void ObserverNode::reset_for_run(unsigned run_id, RunEntry entry, dds::Timing ti
   sample_run_seen_ = false;
   run_samples_ = 0;  // joined: a live run, until stopped
   if (timing == dds::Timing::Realtime) {
-    deadlines_.arm(sensor_reader_->info().deadline_ms, estimate_writer_.info().deadline_ms);
+    deadlines_.arm(sensor_deadline_ms_, estimate_writer_.info().deadline_ms);
   } else {
     deadlines_.not_applicable();  // a lockstep step has no deadline
   }
@@ -109,11 +113,12 @@ void ObserverNode::reset_for_run(unsigned run_id, RunEntry entry, dds::Timing ti
   commands_.clear();
 }
 
-void ObserverNode::drain_locked() {
+bool ObserverNode::drain() {
+  bool estimated = false;
   while (lifecycle_.holds_run() && next_k_ != kUnaligned) {
     auto s = samples_.find(next_k_);
     if (s == samples_.end()) {
-      if (!resolve_lost_samples_locked()) return;
+      if (!resolve_lost_samples()) break;
       continue;
     }
     auto c = commands_.find(next_k_);
@@ -123,7 +128,7 @@ void ObserverNode::drain_locked() {
     } else if (samples_.upper_bound(next_k_ + 1) != samples_.end()) {
       ++held_commands_;  // realtime: command k never came (a sample two or more ahead is here): the plant held u_{k-1}
     } else {
-      return;  // wait for command k
+      break;  // wait for command k
     }
     const aftc_msgs::SensorSample sample = s->second;
     inputs_ns_ = dds::monotonic_ns();  // sample and command k are here: the estimate k+1 begins
@@ -158,11 +163,13 @@ void ObserverNode::drain_locked() {
     u_used_ = u;
     have_u_used_ = true;
     const bool detected = diagnosis_.update(std::max(std::abs(out.f_hat[0]), std::abs(out.f_hat[1])));
-    publish_estimate_locked(sample, out, detected);
+    publish_estimate(sample, out, detected);
+    estimated = true;
   }
+  return estimated;
 }
 
-void ObserverNode::publish_estimate_locked(const aftc_msgs::SensorSample& sample, const ObserverOutput& out, bool detected) {
+void ObserverNode::publish_estimate(const aftc_msgs::SensorSample& sample, const ObserverOutput& out, bool detected) {
   estimate_.run_id(sample.run_id());
   estimate_.seq(sample.seq() + 1);
   estimate_.t_s(sample.t_s() + core_.sample_time_s());
@@ -170,7 +177,8 @@ void ObserverNode::publish_estimate_locked(const aftc_msgs::SensorSample& sample
   estimate_.detected(detected);
   estimate_.inputs_ns(inputs_ns_);
   estimate_.stamp_ns(dds::monotonic_ns());
-  estimates_out_.push(estimate_);  // written once the lock is released (flush_estimates)
+  estimate_writer_.write(estimate_);
+  if (links_.estimate) links_.estimate->deliver(estimate_, estimate_.stamp_ns());
   deadlines_.output.arrived(estimate_.stamp_ns());
   if (run_samples_ > 0 && sample.seq() + 1 >= run_samples_) deadlines_.disarm();  // the run's last sample
   last_sample_ns_ = dds::monotonic_ns();
@@ -178,9 +186,7 @@ void ObserverNode::publish_estimate_locked(const aftc_msgs::SensorSample& sample
   rate_.count();
 }
 
-void ObserverNode::flush_estimates() noexcept { estimates_out_.flush(); }
-
-bool ObserverNode::resolve_lost_samples_locked() {
+bool ObserverNode::resolve_lost_samples() {
   // The plant publishes in order on a reliable topic: when samples 3 or more ahead of the one
   // awaited are here, the awaited ones are lost (the observer was frozen or starved for longer
   // than the reader history holds). Without this the observer would wait for them forever.
@@ -213,7 +219,7 @@ bool ObserverNode::resolve_lost_samples_locked() {
   return true;
 }
 
-bool ObserverNode::on_run_control_locked(const aftc_msgs::RunControl& c) {
+bool ObserverNode::on_run_control(const aftc_msgs::RunControl& c) {
   const app::RunDecision d = app::decide_run_control(lifecycle_, c);
   if (d.refused) return false;  // it carries on as it was
   if (d.stop) deadlines_.disarm();  // the samples end with the run: no deadline after it
@@ -225,11 +231,11 @@ bool ObserverNode::on_run_control_locked(const aftc_msgs::RunControl& c) {
   return true;  // a Stop changes nothing here: the observer acts only on samples
 }
 
-bool ObserverNode::other_run_seen_locked() const {
+bool ObserverNode::other_run_seen() const {
   return sample_run_seen_ && (!lifecycle_.holds_run() || latest_sample_run_ != lifecycle_.run_id());
 }
 
-void ObserverNode::publish_health_locked() {
+void ObserverNode::publish_health() {
   const long long now = dds::monotonic_ns();
   const bool holds = lifecycle_.holds_run();
   const bool plant_silent = holds && plant_silence_.update(now, last_sample_ns_,
@@ -253,28 +259,21 @@ void ObserverNode::publish_health_locked() {
   health_.publish();
 }
 
-int ObserverNode::run(const std::atomic<bool>& stop) {
-  stop_ = &stop;
-  rate_.restart(dds::monotonic_ns());
-  while (!stop_->load()) {
-    std::unique_lock<std::mutex> lock(mutex_);
-    cv_.wait_for(lock, std::chrono::milliseconds(20), [&] { return run_inbox_ || other_run_seen_locked(); });
-    std::optional<aftc_msgs::RunControl> control;
-    control.swap(run_inbox_);
-    const bool controlled = control && on_run_control_locked(*control);
-    if (!controlled && other_run_seen_locked()) {
-      reset_for_run(latest_sample_run_, RunEntry::Joined);  // start from the next sample that arrives (state zero there)
-      spdlog::info("joined run {} (realtime)", lifecycle_.run_id());
-    }
-    drain_locked();
-    if (health_.due()) publish_health_locked();
-    lock.unlock();
-    flush_estimates();
-  }
+app::PollResult ObserverNode::poll(long long now_ns) noexcept {
+  app::PollResult r;
+  r.progressed = take_inputs(now_ns);
+  r.progressed = drain() || r.progressed;
+  if (health_.due()) publish_health();
+  r.next_ns = health_.next_due_ns();
+  return r;
+}
+
+void ObserverNode::stopping() noexcept {
   health_.publish_state(dds::HealthState::Stopping, "stopping");
   spdlog::info("stopped cleanly ({} estimates, {} held commands, {} input corrections, {} rejected inputs, {} lost samples)",
                processed_, held_commands_, corrections_, rejected_inputs_, lost_samples_);
-  return app::kExitOk;
 }
+
+int ObserverNode::run(const std::atomic<bool>& stop) { return app::run_alone(*this, stop); }
 
 }  // namespace aftc::observer

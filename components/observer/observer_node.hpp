@@ -10,19 +10,17 @@
 #pragma once
 
 #include <atomic>
-#include <condition_variable>
 #include <map>
 #include <memory>
 #include <memory_resource>
-#include <mutex>
 #include <optional>
 
-#include "../common/construction_seam.hpp"
-#include "../common/ordered_outbox.hpp"
+#include "../common/local_topic.hpp"
 #include "../common/plant_silence.hpp"
 #include "../common/rate_meter.hpp"
 #include "../common/reject_log.hpp"
 #include "../common/run_lifecycle.hpp"
+#include "../common/runner.hpp"
 #include "../common/stream_deadlines.hpp"
 #include "aftc/config/component_settings.hpp"
 #include "aftc/dds/health.hpp"
@@ -36,39 +34,42 @@ struct ObserverNodeConfig {
   double rate_hz = 1000.0;
   DiagnosisConfig diagnosis;  ///< for the `detected` flag of the estimates
   ObserverSettings settings;  ///< lost-sample bridging (deploy/config/components.yaml)
-  /// Writes from a thread of its own, never in a DDS callback (set by aftc-node for a process of
-  /// several nodes: there the delivery thread runs the listeners; ordered_outbox.hpp).
-  bool writes_on_own_thread = false;
-  app::ConstructionSeam seam;  ///< tests only (construction_seam.hpp)
 };
 
-class ObserverNode {
+/// Single-threaded: driven by a runner (runner.hpp), which calls poll() in its thread.
+class ObserverNode final : public app::RunnerClient {
  public:
-  ObserverNode(const ObserverNodeConfig& config, const LoopGains& design, dds::Participant& p);
-  ~ObserverNode();
-  /// Runs until `stop` is set (the process passes app::stop_flag()). Returns the exit code.
+  /// `links`: the loop topics handed over by other nodes of this process (local_topic.hpp).
+  ObserverNode(const ObserverNodeConfig& config, const LoopGains& design, dds::Participant& p,
+               const app::LocalLinks& links = {});
+  /// Its readers' conditions on the runner's WaitSet, and itself as a client.
+  void attach(app::Runner& runner);
+  /// Runs on a runner of its own until `stop` is set (the process passes app::stop_flag()).
+  /// Returns the exit code.
   int run(const std::atomic<bool>& stop);
+  app::PollResult poll(long long now_ns) noexcept override;
+  void stopping() noexcept override;
 
  private:
   /// How the observer comes to a run: prepared by a run control (the run begins at sample 0),
   /// or joined on its samples (aligned to the next sample that arrives).
   enum class RunEntry { Prepared, Joined };
-  // All of these need mutex_ held.
   void reset_for_run(unsigned run_id, RunEntry entry, dds::Timing timing = dds::Timing::Realtime);
   /// The lifecycle's decision on a run control, acted on. False if it was refused.
-  bool on_run_control_locked(const aftc_msgs::RunControl& c);
+  bool on_run_control(const aftc_msgs::RunControl& c);
   /// Samples of a run other than the one held (or of one while none is held) arrived.
-  bool other_run_seen_locked() const;
-  void on_sample_locked(const aftc_msgs::SensorSample& s);
-  void drain_locked();  // processes every sample whose command is there
-  void publish_estimate_locked(const aftc_msgs::SensorSample& sample, const ObserverOutput& out, bool detected);
-  void publish_health_locked();
-  /// Writes the estimates made under the lock, in order; called without it (ordered_outbox.hpp).
-  void flush_estimates() noexcept;
+  bool other_run_seen() const;
+  void on_sample(const aftc_msgs::SensorSample& s, long long received_ns);
+  void on_command(const aftc_msgs::ForceCommand& c);
+  /// Takes what the readers hold (controls, then commands and samples); true if anything.
+  bool take_inputs(long long now_ns);
+  bool drain();  // processes every sample whose command is there; true if any
+  void publish_estimate(const aftc_msgs::SensorSample& sample, const ObserverOutput& out, bool detected);
+  void publish_health();
   /// Samples that will never come (lost while frozen): bridged by prediction when at most
-  /// settings.max_bridged_samples, else the estimate restarts at the first sample here. Needs mutex_.
+  /// settings.max_bridged_samples, else the estimate restarts at the first sample here.
   /// Returns false when nothing is lost (yet).
-  bool resolve_lost_samples_locked();
+  bool resolve_lost_samples();
   static constexpr unsigned long long kUnaligned = ~0ULL;
   static constexpr long long kBridgedStamp = -1;  ///< marks a bridged (lost) sample
 
@@ -79,24 +80,22 @@ class ObserverNode {
   app::RejectLog reject_log_;
   dds::Writer<aftc_msgs::FaultEstimate, aftc_msgs::FaultEstimatePubSubType> estimate_writer_;
   dds::HealthPublisher health_;
+  // Null where the topic comes from a node of this process (links_).
   std::unique_ptr<dds::Reader<aftc_msgs::SensorSample, aftc_msgs::SensorSamplePubSubType>> sensor_reader_;
   std::unique_ptr<dds::Reader<aftc_msgs::ForceCommand, aftc_msgs::ForceCommandPubSubType>> command_reader_;
   std::unique_ptr<dds::Reader<aftc_msgs::RunControl, aftc_msgs::RunControlPubSubType>> run_reader_;
+  app::LocalLinks links_;
+  double sensor_deadline_ms_ = 0;  ///< of the sensor stream (its reader's, or the rate's when handed over)
 
-  const std::atomic<bool>* stop_ = nullptr;  ///< set by run()
-  // A reader can call its listener before the constructor has created the next one (a live
-  // plant streams at once): the listeners drop samples until the node is complete.
-  std::atomic<bool> constructed_{false};
-  std::mutex mutex_;
-  std::condition_variable cv_;
-  // Sample/command buffers draw their nodes from this pool (guarded by mutex_, like them): after
-  // the first periods every insert reuses a freed node, so the listeners do not allocate.
+  // Sample/command buffers draw their nodes from this pool: after the first periods every insert
+  // reuses a freed node, so the loop does not allocate.
   std::pmr::unsynchronized_pool_resource pool_;
   std::pmr::map<unsigned long long, aftc_msgs::SensorSample> samples_{&pool_};   // by seq
   std::pmr::map<unsigned long long, aftc_msgs::ForceCommand> commands_{&pool_};  // by seq
-  /// Estimates made, not yet written (ordered_outbox.hpp)
-  app::OrderedOutbox<aftc_msgs::FaultEstimate> estimates_out_{[this](aftc_msgs::FaultEstimate& m) { estimate_writer_.write(m); }};
-  std::optional<aftc_msgs::RunControl> run_inbox_;
+  // Scratch of the polled readers (take)
+  aftc_msgs::SensorSample sample_in_;
+  aftc_msgs::ForceCommand command_in_;
+  aftc_msgs::RunControl run_in_;
   app::RunLifecycle lifecycle_;
   unsigned latest_sample_run_ = 0;  ///< the run of the latest sample of another run (to join)
   bool sample_run_seen_ = false;

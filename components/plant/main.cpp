@@ -4,6 +4,7 @@
 #include <spdlog/spdlog.h>
 
 #include "../common/process.hpp"
+#include "../common/runner.hpp"
 #include "plant_node.hpp"
 #include "plant_options.hpp"
 
@@ -23,13 +24,13 @@ int component_main(int argc, char** argv) {
   if (const int rc = app::parse(cli, argc, argv); rc >= 0) return rc;
   app::setup_logging("plant", common.log_level);
   app::install_signal_handlers();
-  app::apply_realtime_priority(common.rt_priority);
   return app::run_guarded([&] {
     const plant::PlantNodeConfig config = plant::plant_node_config(common, options);
     dds::Participant participant(app::participant_options(common, "plant"));
     plant::PlantNode node(config, participant);
     spdlog::info("plant up: domain {}, vehicle {}, {} Hz, scenario {}", common.domain, common.vehicle_id,
                  config.rate_hz, config.scenario.name);
+    app::apply_thread_priority(common.rt_priority);  // the loop thread only: the DDS threads exist already
     return node.run(app::stop_flag());
   });
 }

@@ -1,19 +1,16 @@
 // aftc-plant: the commands as they reach the plant — one controller per vehicle, the lockstep
-// step in the listener, the real-time wait with its budget, and the arrival stamps that the
-// round trip, the late commands and the deadline monitoring are counted from.
-#include <chrono>
+// step, the real-time budget, and the arrival stamps that the round trip, the late commands and
+// the deadline monitoring are counted from.
 #include <spdlog/spdlog.h>
 
 #include "plant_node.hpp"
 
 namespace aftc::plant {
 
-bool PlantNode::accept_writer(const eprosima::fastrtps::rtps::InstanceHandle_t& writer) {
+bool PlantNode::accept_writer(const eprosima::fastrtps::rtps::InstanceHandle_t& writer, long long now) {
   // One controller per vehicle: the plant follows the first command writer it hears and refuses
   // any other while the first one is alive (silent for less than 0.5 s) — two command streams
   // are never mixed. The refusal is counted and shown in the health.
-  std::lock_guard<std::mutex> lock(writer_mutex_);
-  const long long now = dds::monotonic_ns();
   if (!controller_writer_set_ || now - controller_writer_seen_ns_ > 500000000LL) {
     if (controller_writer_set_ && controller_writer_ != writer) spdlog::info("following a new controller");
     controller_writer_ = writer;
@@ -28,43 +25,53 @@ bool PlantNode::accept_writer(const eprosima::fastrtps::rtps::InstanceHandle_t& 
   return false;
 }
 
-void PlantNode::on_command(const aftc_msgs::ForceCommand& c) {
-  // Lockstep: the listener steps the plant. Real time: it never waits for the plant's step (only
-  // for the inbox lock), and stamps the arrival under that lock, the one the plant's wait checks
-  // the budget under: a command stamped within its budget is always found within it.
-  if (lockstep_.load(std::memory_order_acquire) && step_lockstep(c, dds::monotonic_ns())) return;
-  std::lock_guard<std::mutex> lock(mutex_);
-  const long long received = dds::monotonic_ns();
+void PlantNode::on_command(const aftc_msgs::ForceCommand& c, long long received_ns) {
+  // Stamped when taken (or handed over): a command stamped within its budget is found within it.
   if (c.run_id() != commands_run_) return;
-  note_arrival_locked(c, received);
+  note_arrival(c, received_ns);
   if (commands_.size() > 64) commands_.erase(commands_.begin());
-  commands_[c.seq()] = ArrivedCommand{c, received};
-  cv_.notify_all();
+  commands_[c.seq()] = ArrivedCommand{c, received_ns};
 }
 
-bool PlantNode::step_lockstep(const aftc_msgs::ForceCommand& c, long long received_ns) {
-  // Lockstep: step right here in the listener, the shortest path from command k to sample k+1.
-  std::lock_guard<std::mutex> step_lock(step_mutex_);
-  if (!(lifecycle_.running() && run_.core && lifecycle_.timing() == dds::Timing::Lockstep &&
-        c.run_id() == lifecycle_.run_id() && c.seq() == run_.k)) {
+bool PlantNode::truth_backlog_ok() {
+  // Lockstep runs as fast as the loop can, faster than a recorder may take the truth: every
+  // kTruthCheck truths the plant goes on only once the recorder has acknowledged all it was sent
+  // (the writer keeps the last 4000), so the recording sets the pace and never loses a step. The
+  // wait is short; the step is tried again at the next poll (the runner's other work goes on).
+  if (truths_unchecked_ < kTruthCheck) return true;
+  if (!truth_writer_.wait_acknowledged(0.002)) {
+    ++truth_waits_;
     return false;
   }
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    note_arrival_locked(c, received_ns);
-  }
-  stamps_ = StepStamps{received_ns, 0, 0, 0, 0};
-  // Sample k+1 before truth k: the truth goes to the recorder only, the sample is on the loop's
-  // critical path.
-  if (advance_locked(&c, false)) {
-    const aftc_msgs::SensorSample sample_k = sample_;
-    if (lifecycle_.running()) publish_sample();
-    publish_truth(pending_truth_.k, pending_truth_.applied, &c, sample_k);
-  }
+  truths_unchecked_ = 0;
   return true;
 }
 
-void PlantNode::note_arrival_locked(const aftc_msgs::ForceCommand& c, long long received_ns) {
+bool PlantNode::step_lockstep() {
+  // Lockstep: step k as soon as command k is here, the shortest path from command k to sample k+1.
+  bool stepped = false;
+  while (lifecycle_.running() && run_.core && lifecycle_.timing() == dds::Timing::Lockstep) {
+    auto it = commands_.find(run_.k);
+    if (it == commands_.end()) break;
+    if (!truth_backlog_ok()) {
+      truth_deferred_ = true;
+      break;
+    }
+    const ArrivedCommand arrived = it->second;
+    commands_.erase(commands_.begin(), std::next(it));
+    stamps_ = StepStamps{arrived.received_ns, 0, 0, 0, 0};
+    stepped = true;
+    // Sample k+1 before truth k: the truth goes to the recorder only, the sample is on the loop's
+    // critical path.
+    if (!advance(&arrived.command, false)) break;
+    const aftc_msgs::SensorSample sample_k = sample_;
+    if (lifecycle_.running()) publish_sample();
+    publish_truth(pending_truth_.k, pending_truth_.applied, &arrived.command, sample_k);
+  }
+  return stepped;
+}
+
+void PlantNode::note_arrival(const aftc_msgs::ForceCommand& c, long long received_ns) {
   deadlines_.input.arrived(received_ns);
   ++arrivals_.count;
   if (arrivals_.first_ns == 0) arrivals_.first_ns = received_ns;
@@ -73,44 +80,27 @@ void PlantNode::note_arrival_locked(const aftc_msgs::ForceCommand& c, long long 
   if (c.seq() == late_seq_ && late_received_ns_ == 0) late_received_ns_ = received_ns;
 }
 
-void PlantNode::end_monitoring() {
-  lockstep_.store(false, std::memory_order_release);
-  std::lock_guard<std::mutex> lock(mutex_);
-  deadlines_.disarm();
-}
+void PlantNode::end_monitoring() { deadlines_.disarm(); }
 
-bool PlantNode::wait_command(unsigned long long k, long long deadline_ns, ArrivedCommand& out) {
-  std::unique_lock<std::mutex> lock(mutex_);
-  while (true) {
-    auto it = commands_.find(k);
-    if (it != commands_.end()) {
-      out = it->second;
-      commands_.erase(commands_.begin(), std::next(it));
-      return true;
-    }
-    if (stop_->load() || run_inbox_ || !fault_inbox_.empty()) return false;
-    const long long now = dds::monotonic_ns();
-    if (deadline_ns > 0 && now >= deadline_ns) return false;
-    const long long wait_ns = deadline_ns > 0 ? deadline_ns - now : 20000000LL;
-    cv_.wait_for(lock, std::chrono::nanoseconds(wait_ns));
-  }
-}
-
-const aftc_msgs::ForceCommand* PlantNode::take_command(unsigned long long k, bool got, const ArrivedCommand& arrived) {
-  // Late means: not at the plant when it looked at the end of the budget. The listener stamps
-  // every arrival under the lock the wait checks, so a command stamped within its budget is
+const aftc_msgs::ForceCommand* PlantNode::take_command(unsigned long long k) {
+  // Late means: not at the plant when it looked at the end of the budget. Every command is
+  // stamped when it is taken, before the plant looks, so a command stamped within its budget is
   // always found. One found with a stamp after the budget came while the plant itself was late
   // (its thread woke up after the budget's end): it applies, and it is the plant's own miss, not
   // the controller's — the recording shows it (command_received_ns > command_deadline_ns). So
   // the round trips over the budget are exactly the late commands plus those (docs/timing.md).
-  std::lock_guard<std::mutex> lock(mutex_);
-  stamps_.received_ns = got ? arrived.received_ns : 0;
+  auto it = commands_.find(k);
+  const bool got = it != commands_.end();
+  stamps_.received_ns = got ? it->second.received_ns : 0;
   stamps_.late_prev_received_ns = k > 0 && late_seq_ == k - 1 ? late_received_ns_ : 0;
   if (!got) {
     late_seq_ = k;
-    late_received_ns_ = 0;  // the listener stamps it if it comes
+    late_received_ns_ = 0;  // stamped if it comes
+    return nullptr;
   }
-  return got ? &arrived.command : nullptr;
+  taken_ = it->second.command;
+  commands_.erase(commands_.begin(), std::next(it));
+  return &taken_;
 }
 
 }  // namespace aftc::plant

@@ -1,6 +1,5 @@
 // aftc-plant: its health (ComponentHealth at 10 Hz): state, detail and counters of the run held.
 #include <cstdio>
-#include <mutex>
 #include <string>
 
 #include "../common/process.hpp"
@@ -29,16 +28,10 @@ std::string PlantNode::health_detail(long long now, unsigned long long foreign_c
 
 void PlantNode::publish_health() {
   if (!health_.due()) return;
-  std::lock_guard<std::mutex> step_lock(step_mutex_);
   const long long now = dds::monotonic_ns();
   if (const auto rate = rate_.close(now)) measured_rate_hz_ = *rate;
-  unsigned long long foreign_commands;
-  long long foreign_command_ns;
-  {
-    std::lock_guard<std::mutex> lock(writer_mutex_);
-    foreign_commands = foreign_commands_;
-    foreign_command_ns = foreign_command_ns_;
-  }
+  const unsigned long long foreign_commands = foreign_commands_;
+  const long long foreign_command_ns = foreign_command_ns_;
   using dds::HealthState;
   const HealthState state = failed()                    ? HealthState::Failed
                             : !lifecycle_.running()    ? HealthState::Ready
@@ -53,17 +46,14 @@ void PlantNode::publish_health() {
   h.rejected_inputs(rejected_inputs_ + foreign_commands + clamped_commands_);
   h.late_samples(schedule_.late_publications());
   h.schedule_overruns(schedule_.overruns());
-  {
-    // Deadline misses from the arrival stamps (stream_deadlines.hpp); the latency is the round
-    // trip, sample published -> command at the plant, of every command of the run.
-    std::lock_guard<std::mutex> lock(mutex_);
-    deadlines_.report(now, h);
-    const auto lat = round_trip_us_.summary();
-    h.latency_p50_us(lat.p50);
-    h.latency_p99_us(lat.p99);
-    h.latency_p999_us(lat.p999);
-    h.latency_max_us(lat.max);
-  }
+  // Deadline misses from the arrival stamps (stream_deadlines.hpp); the latency is the round
+  // trip, sample published -> command at the plant, of every command of the run.
+  deadlines_.report(now, h);
+  const auto lat = round_trip_us_.summary();
+  h.latency_p50_us(lat.p50);
+  h.latency_p99_us(lat.p99);
+  h.latency_p999_us(lat.p999);
+  h.latency_max_us(lat.max);
   h.fault_commands_received(fault_commands_received_);
   if (run_.core) h.fault_n() = {run_.core->truth().fault_n[0], run_.core->truth().fault_n[1]};
   h.failed_run_id(failure_.run_id);

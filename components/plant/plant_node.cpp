@@ -4,7 +4,6 @@
 #include <spdlog/spdlog.h>
 
 #include <cstdio>
-#include <time.h>
 
 #include <cmath>
 
@@ -15,17 +14,10 @@
 namespace aftc::plant {
 
 namespace {
-void sleep_until_ns(long long t_ns) {
-  timespec ts{};
-  ts.tv_sec = t_ns / 1000000000LL;
-  ts.tv_nsec = t_ns % 1000000000LL;
-  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
-  }
-}
 bool finite2(const std::array<double, 2>& v) { return std::isfinite(v[0]) && std::isfinite(v[1]); }
 }  // namespace
 
-PlantNode::PlantNode(const PlantNodeConfig& config, dds::Participant& p)
+PlantNode::PlantNode(const PlantNodeConfig& config, dds::Participant& p, const app::LocalLinks& links)
     : config_(config),
       model_(build_halfcar_model(config.scenario.vehicle.vehicle)),
       period_s_(1.0 / config.rate_hz),
@@ -33,44 +25,33 @@ PlantNode::PlantNode(const PlantNodeConfig& config, dds::Participant& p)
       sensor_writer_(p, dds::topic::kSensor, "periodic_writer", config.rate_hz),
       truth_writer_(p, dds::topic::kTruth, "truth_writer", 0),
       health_(p, config.vehicle_id, "plant"),
+      links_(links),
+      autostart_pending_(config.autostart),
       lifecycle_(app::RunLifecycle::Options{config.rate_hz}),
       safe_state_(config.settings.safe_state_periods) {
-  if (config.writes_on_own_thread) {  // before any listener runs
-    samples_out_.start_writer_thread();
-    truth_out_.start_writer_thread();
-  }
-  command_reader_ = std::make_unique<dds::Reader<aftc_msgs::ForceCommand, aftc_msgs::ForceCommandPubSubType>>(
-      p, dds::topic::kCommand, "periodic_reader",
-      [this](const aftc_msgs::ForceCommand& c, const eprosima::fastdds::dds::SampleInfo& info) {
-        if (c.vehicle_id() != config_.vehicle_id) return;  // another vehicle on the same domain
-        if (!accept_writer(info.publication_handle)) return;
-        on_command(c);
-      },
-      config.rate_hz);
+  using dds::Polled;
+  // Handed over from the controller of this process: no second one can be heard.
+  command_reader_ = app::loop_input<aftc_msgs::ForceCommand, aftc_msgs::ForceCommandPubSubType>(
+      links_.command, p, dds::topic::kCommand, config.rate_hz, [this](const aftc_msgs::ForceCommand& c, long long now) {
+        if (c.vehicle_id() == config_.vehicle_id) on_command(c, now);
+      });
+  // Handed over: the stream of the same loop rate as the samples.
+  command_deadline_ms_ = (command_reader_ ? command_reader_->info() : sensor_writer_.info()).deadline_ms;
   fault_reader_ = std::make_unique<dds::Reader<aftc_msgs::FaultCommand, aftc_msgs::FaultCommandPubSubType>>(
-      p, dds::topic::kFaultCommand, "fault_command_reader",
-      [this](const aftc_msgs::FaultCommand& c) { on_fault_command(c); });
-  run_reader_ = dds::latest_sample_reader<aftc_msgs::RunControl, aftc_msgs::RunControlPubSubType>(
-      p, dds::topic::kRunControl, "state_command_reader", config_.vehicle_id, mutex_, cv_, run_inbox_);
+      Polled{}, p, dds::topic::kFaultCommand, "fault_command_reader");
+  run_reader_ = std::make_unique<dds::Reader<aftc_msgs::RunControl, aftc_msgs::RunControlPubSubType>>(
+      Polled{}, p, dds::topic::kRunControl, "state_command_reader");
   spdlog::info("sensor deadline {:.1f} ms ({}), command deadline {:.1f} ms", sensor_writer_.info().deadline_ms,
-               sensor_writer_.info().deadline_derived ? "derived from the rate" : "from the profile",
-               command_reader_->info().deadline_ms);
+               sensor_writer_.info().deadline_derived ? "derived from the rate" : "from the profile", command_deadline_ms_);
   sample_.vehicle_id(config.vehicle_id);
   truth_.vehicle_id(config.vehicle_id);
 }
 
-PlantNode::~PlantNode() {
-  // Readers first: no callback may run into a half-destroyed node.
-  command_reader_.reset();
-  fault_reader_.reset();
-  run_reader_.reset();
-}
-
-void PlantNode::on_fault_command(const aftc_msgs::FaultCommand& c) {
-  if (c.vehicle_id() != config_.vehicle_id) return;
-  std::lock_guard<std::mutex> lock(mutex_);
-  fault_inbox_.push_back(c);
-  cv_.notify_all();
+void PlantNode::attach(app::Runner& runner) {
+  if (command_reader_) runner.watch(*command_reader_);
+  runner.watch(*fault_reader_);
+  runner.watch(*run_reader_);
+  runner.add(*this);
 }
 
 void PlantNode::prepare(unsigned run_id, dds::Timing timing, double duration_s, const std::string& name) {
@@ -80,16 +61,13 @@ void PlantNode::prepare(unsigned run_id, dds::Timing timing, double duration_s, 
   auto new_road = std::make_unique<RoadProfile>(road, road_duration);
   std::vector<FaultEvent> faults = pending_faults_[run_id];
   auto core = std::make_unique<PlantCore>(model_, config_.scenario.plant, *new_road, faults);
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    commands_run_ = run_id;
-    commands_.clear();
-    round_trip_us_.reset();
-    late_seq_ = ~0ULL;
-    late_received_ns_ = 0;
-    arrivals_ = Arrivals{};
-    deadlines_.not_applicable();  // armed when a real-time run starts
-  }
+  commands_run_ = run_id;
+  commands_.clear();
+  round_trip_us_.reset();
+  late_seq_ = ~0ULL;
+  late_received_ns_ = 0;
+  arrivals_ = Arrivals{};
+  deadlines_.not_applicable();  // armed when a real-time run starts
   run_.core = std::move(core);
   run_.road = std::move(new_road);
   run_.duration_s = duration_s;
@@ -116,14 +94,10 @@ bool PlantNode::try_prepare(unsigned run_id, dds::Timing timing, double duration
 
 void PlantNode::start_run(long long now_ns) {
   lifecycle_.started();
-  lockstep_.store(lifecycle_.timing() == dds::Timing::Lockstep, std::memory_order_release);
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (lifecycle_.timing() == dds::Timing::Realtime) {
-      deadlines_.arm(command_reader_->info().deadline_ms, sensor_writer_.info().deadline_ms);
-    } else {
-      deadlines_.not_applicable();
-    }
+  if (lifecycle_.timing() == dds::Timing::Realtime) {
+    deadlines_.arm(command_deadline_ms_, sensor_writer_.info().deadline_ms);
+  } else {
+    deadlines_.not_applicable();
   }
   schedule_.start(run_.k, now_ns);
   rate_.restart(now_ns);
@@ -170,19 +144,24 @@ void PlantNode::apply_fault(const aftc_msgs::FaultCommand& c) {
   }
 }
 
-void PlantNode::handle_controls() {
-  std::deque<aftc_msgs::FaultCommand> faults;
-  std::optional<aftc_msgs::RunControl> control;
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    faults.swap(fault_inbox_);
-    control.swap(run_inbox_);
-  }
+bool PlantNode::take_inputs(long long now_ns) {
+  std::size_t n = 0;
+  const unsigned vid = config_.vehicle_id;
   // Faults before the run control: faults for run R are stored as pending and picked up by
   // prepare(R); faults for the running run are added directly.
-  std::lock_guard<std::mutex> step_lock(step_mutex_);
-  for (const auto& f : faults) apply_fault(f);
+  n += fault_reader_->take([&](const aftc_msgs::FaultCommand& c, const auto&) { if (c.vehicle_id() == vid) apply_fault(c); }, fault_in_);
+  std::optional<aftc_msgs::RunControl> control;  // the latest for this vehicle
+  n += run_reader_->take([&](const aftc_msgs::RunControl& c, const auto&) { if (c.vehicle_id() == vid) control = c; }, run_in_);
   if (control) on_run_control(*control);
+  if (command_reader_) {
+    n += command_reader_->take(
+        [&](const aftc_msgs::ForceCommand& c, const eprosima::fastdds::dds::SampleInfo& info) {
+          if (c.vehicle_id() != vid) return;  // another vehicle on the same domain
+          if (accept_writer(info.publication_handle, now_ns)) on_command(c, now_ns);
+        },
+        command_in_);
+  }
+  return n > 0;
 }
 
 void PlantNode::on_run_control(const aftc_msgs::RunControl& c) {
@@ -206,22 +185,6 @@ void PlantNode::on_run_control(const aftc_msgs::RunControl& c) {
   }
 }
 
-template <class Msg>
-void PlantNode::send(app::OrderedOutbox<Msg>& out, Msg& m) {
-  if (queue_writes()) {
-    out.push(m);
-  } else {
-    out.write_now(m);
-  }
-}
-
-bool PlantNode::queue_writes() const {
-  // In real time the plant's own loop thread publishes (never a callback, and no listener waits
-  // for the step lock it holds): it writes directly. In lockstep the command listener steps and
-  // publishes, in the delivery thread of a composed process: there the writer threads write.
-  return config_.writes_on_own_thread && lifecycle_.timing() != dds::Timing::Realtime;
-}
-
 void PlantNode::publish_sample() {
   const auto& y = run_.core->measurement();
   sample_.run_id(lifecycle_.run_id());
@@ -230,44 +193,41 @@ void PlantNode::publish_sample() {
   for (int i = 0; i < 4; ++i) sample_.y()[i] = y[i];
   sample_.u_applied_prev() = {u_held_[0], u_held_[1]};
   sample_.stamp_ns(dds::monotonic_ns());
-  send(samples_out_, sample_);
-  std::lock_guard<std::mutex> lock(mutex_);
+  sensor_writer_.write(sample_);
   deadlines_.output.arrived(sample_.stamp_ns());
+  if (lifecycle_.timing() == dds::Timing::Realtime) {
+    phase_ = Phase::AwaitCommand;
+    budget_ns_ = schedule_.command_deadline_ns(run_.k, sample_.stamp_ns());
+  }
+  if (links_.sensor) links_.sensor->deliver(sample_, sample_.stamp_ns());
 }
 
-void PlantNode::step_once_realtime() {
-  unsigned long long k;
-  long long budget_ns;
-  {
-    std::lock_guard<std::mutex> step_lock(step_mutex_);
-    if (!lifecycle_.running() || !run_.core) return;
-    k = run_.k;
-    budget_ns = schedule_.command_deadline_ns(k, sample_.stamp_ns());  // sample k: the last published
-  }
-  ArrivedCommand arrived;
-  bool got = false;
-  while (!(got = wait_command(k, budget_ns, arrived)) && dds::monotonic_ns() < budget_ns && !stop_->load()) {
-    handle_controls();  // a control message woke us up
-    std::lock_guard<std::mutex> step_lock(step_mutex_);
-    if (!lifecycle_.running() || run_.k != k) return;
-  }
-  long long next_tick_ns;
-  {
-    std::lock_guard<std::mutex> step_lock(step_mutex_);
-    if (!lifecycle_.running() || run_.k != k) return;
-    stamps_.deadline_ns = budget_ns;
-    advance_locked(take_command(k, got, arrived));
-    if (!lifecycle_.running()) return;
+bool PlantNode::step_realtime(long long now_ns, long long& next_ns) {
+  if (phase_ == Phase::AwaitCommand) {
+    const unsigned long long k = run_.k;
+    if (commands_.find(k) == commands_.end() && now_ns < budget_ns_) {
+      next_ns = budget_ns_;
+      return false;
+    }
+    stamps_.deadline_ns = budget_ns_;
+    advance(take_command(k));
+    if (!lifecycle_.running()) return true;
     const unsigned long long overruns = schedule_.overruns();
-    next_tick_ns = schedule_.publish_at_ns(run_.k, dds::monotonic_ns());
+    tick_ns_ = schedule_.publish_at_ns(run_.k, dds::monotonic_ns());
+    phase_ = Phase::AwaitTick;
     if (schedule_.overruns() != overruns && (overruns < 10 || overruns % 100 == 0)) {
       spdlog::warn("plant more than {} periods behind its schedule at sample {}: schedule re-anchored ({} so far)",
                    config_.settings.max_lag_periods, run_.k, schedule_.overruns());
     }
+    now_ns = dds::monotonic_ns();
   }
-  sleep_until_ns(next_tick_ns);
-  std::lock_guard<std::mutex> step_lock(step_mutex_);
-  if (lifecycle_.running()) publish_sample();
+  if (now_ns < tick_ns_) {
+    next_ns = tick_ns_;
+    return true;
+  }
+  publish_sample();  // sample k is due: the budget of command k runs from now
+  next_ns = budget_ns_;
+  return true;
 }
 
 PlantNode::AppliedCommand PlantNode::applied_command(const aftc_msgs::ForceCommand* cmd) {
@@ -305,7 +265,7 @@ PlantNode::AppliedCommand PlantNode::applied_command(const aftc_msgs::ForceComma
   return a;
 }
 
-bool PlantNode::advance_locked(const aftc_msgs::ForceCommand* cmd, bool truth_now) {
+bool PlantNode::advance(const aftc_msgs::ForceCommand* cmd, bool truth_now) {
   const unsigned long long k = run_.k;
   const AppliedCommand a = applied_command(cmd);
   u_held_ = a.u;
@@ -355,52 +315,52 @@ void PlantNode::publish_truth(unsigned long long k, const AppliedCommand& a, con
   truth_.late_command_received_ns(stamps_.late_prev_received_ns);
   truth_.step_start_ns(stamps_.start_ns);
   truth_.step_end_ns(stamps_.end_ns);
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    truth_.command_arrivals(arrivals_.count);
-    truth_.first_arrival_ns(arrivals_.first_ns);
-    truth_.last_arrival_ns(arrivals_.last_ns);
-    arrivals_ = Arrivals{};
-  }
-  send(truth_out_, truth_);
+  truth_.command_arrivals(arrivals_.count);
+  truth_.first_arrival_ns(arrivals_.first_ns);
+  truth_.last_arrival_ns(arrivals_.last_ns);
+  arrivals_ = Arrivals{};
+  truth_writer_.write(truth_);
+  ++truths_unchecked_;
 }
 
 void PlantNode::autostart() {
   const auto since_epoch = std::chrono::system_clock::now().time_since_epoch();
   const long long epoch_ms = std::chrono::duration_cast<std::chrono::milliseconds>(since_epoch).count();
-  std::lock_guard<std::mutex> step_lock(step_mutex_);
   prepare(app::RunLifecycle::live_run_id(epoch_ms), config_.autostart_timing, config_.autostart_duration_s, "autostart");
   start_run(dds::monotonic_ns());
 }
 
-bool PlantNode::realtime_running() {
-  std::lock_guard<std::mutex> step_lock(step_mutex_);
+bool PlantNode::realtime_running() const {
   return lifecycle_.running() && run_.core && lifecycle_.timing() == dds::Timing::Realtime;
 }
 
-void PlantNode::wait_for_controls() {
-  std::unique_lock<std::mutex> lock(mutex_);
-  cv_.wait_for(lock, std::chrono::milliseconds(20), [&] { return run_inbox_ || !fault_inbox_.empty(); });
+app::PollResult PlantNode::poll(long long now_ns) noexcept {
+  app::PollResult r;
+  if (autostart_pending_) {
+    autostart_pending_ = false;
+    autostart();
+    r.progressed = true;
+  }
+  r.progressed = take_inputs(now_ns) || r.progressed;
+  long long step_ns = 0;
+  if (realtime_running()) {
+    r.progressed = step_realtime(now_ns, step_ns) || r.progressed;
+  } else {
+    truth_deferred_ = false;
+    r.progressed = step_lockstep() || r.progressed;
+    if (truth_deferred_) step_ns = now_ns + 1000000;  // the recorder catches up: look again in 1 ms
+  }
+  publish_health();
+  r.next_ns = health_.next_due_ns();
+  if (step_ns > 0) r.next_ns = std::min(r.next_ns, step_ns);
+  return r;
 }
 
-int PlantNode::run(const std::atomic<bool>& stop) {
-  stop_ = &stop;
-  if (config_.autostart) autostart();
-  while (!stop_->load()) {
-    handle_controls();
-    if (realtime_running()) {
-      step_once_realtime();
-    } else {
-      wait_for_controls();
-    }
-    publish_health();
-  }
-  {
-    std::lock_guard<std::mutex> step_lock(step_mutex_);
-    health_.publish_state(dds::HealthState::Stopping, "stopping");
-  }
+void PlantNode::stopping() noexcept {
+  health_.publish_state(dds::HealthState::Stopping, "stopping");
   spdlog::info("stopped cleanly ({} late commands, {} rejected inputs)", late_commands_, rejected_inputs_);
-  return app::kExitOk;
 }
+
+int PlantNode::run(const std::atomic<bool>& stop) { return app::run_alone(*this, stop); }
 
 }  // namespace aftc::plant

@@ -12,6 +12,9 @@
 //             re-anchors its schedule (realtime_schedule.hpp), without blaming the controller.
 //             lockstep: step k waits for command k (deterministic). One controller per vehicle:
 //             commands from a second writer are refused while the first is alive.
+// Threading : single-threaded, driven by a runner (../common/runner.hpp): poll() takes the
+//             inputs, steps, publishes; in real time it asks to be polled again at the next
+//             sample's due time or at the end of the command's budget.
 // Runs      : run control as for every node (../common/run_lifecycle.hpp); a Stop ends the run,
 //             --autostart starts a live run at once (road repeating unless a duration is given).
 //             An integration that fails ends the run: actuators at zero force, health `failed`
@@ -19,18 +22,16 @@
 #pragma once
 
 #include <atomic>
-#include <condition_variable>
-#include <deque>
 #include <map>
 #include <memory>
 #include <memory_resource>
-#include <mutex>
 #include <optional>
 #include <set>
 
-#include "../common/ordered_outbox.hpp"
+#include "../common/local_topic.hpp"
 #include "../common/rate_meter.hpp"
 #include "../common/run_lifecycle.hpp"
+#include "../common/runner.hpp"
 #include "../common/stream_deadlines.hpp"
 #include "aftc/config/component_settings.hpp"
 #include "aftc/dds/endpoint.hpp"
@@ -53,17 +54,19 @@ struct PlantNodeConfig {
   bool autostart = false;          ///< start a live run at once (no supervisor needed), road repeating
   double autostart_duration_s = 0; ///< <= 0: until stopped
   PlantSettings settings;          ///< budget, safe state, lag (deploy/config/components.yaml)
-  /// Writes samples and truth from threads of their own, never in a DDS callback (set by
-  /// aftc-node for a process of several nodes: there the delivery thread runs the listeners).
-  bool writes_on_own_thread = false;
 };
 
-class PlantNode {
+class PlantNode final : public app::RunnerClient {
  public:
-  PlantNode(const PlantNodeConfig& config, dds::Participant& participant);
-  ~PlantNode();
-  /// Runs until `stop` is set (the process passes app::stop_flag()). Returns the exit code.
+  /// `links`: the loop topics handed over by other nodes of this process (local_topic.hpp).
+  PlantNode(const PlantNodeConfig& config, dds::Participant& participant, const app::LocalLinks& links = {});
+  /// Its readers' conditions on the runner's WaitSet, and itself as a client.
+  void attach(app::Runner& runner);
+  /// Runs on a runner of its own until `stop` is set (the process passes app::stop_flag()).
+  /// Returns the exit code.
   int run(const std::atomic<bool>& stop);
+  app::PollResult poll(long long now_ns) noexcept override;
+  void stopping() noexcept override;
 
  private:
   /// The run held (its id, timing and whether it steps are the lifecycle's).
@@ -74,7 +77,7 @@ class PlantNode {
     std::unique_ptr<PlantCore> core;
     unsigned long long k = 0;
   };
-  /// A command as it reached the plant: when its listener had it (CLOCK_MONOTONIC ns).
+  /// A command as it reached the plant: when it was taken (CLOCK_MONOTONIC ns).
   struct ArrivedCommand {
     aftc_msgs::ForceCommand command;
     long long received_ns = 0;
@@ -93,46 +96,45 @@ class PlantNode {
     bool missing = false;  ///< safe state: zero force
   };
 
-  void on_command(const aftc_msgs::ForceCommand& c);
-  /// Lockstep: command k steps the plant at once, in the listener. False: not a lockstep step.
-  bool step_lockstep(const aftc_msgs::ForceCommand& c, long long received_ns);
+  /// A command of this vehicle (its writer checked) reached the plant at `received_ns`.
+  void on_command(const aftc_msgs::ForceCommand& c, long long received_ns);
+  /// Takes what the readers hold: faults, then the latest run control, then commands. True if anything.
+  bool take_inputs(long long now_ns);
+  /// Lockstep: steps while command k of the run is here and the recorder keeps up. True if it stepped.
+  bool step_lockstep();
+  /// Lockstep: false while the recorder has not acknowledged the truth sent (checked every kTruthCheck).
+  bool truth_backlog_ok();
+  static constexpr unsigned long kTruthCheck = 1000;
+  /// Real time: the step whose budget ended or whose command came, and the sample due; sets
+  /// `next_ns` to when it must look again. True if it did anything.
+  bool step_realtime(long long now_ns, long long& next_ns);
   /// A command of the run reached the plant at `received_ns`: the deadline monitor, the round
-  /// trip (sample published -> command here), a late arrival. Needs mutex_.
-  void note_arrival_locked(const aftc_msgs::ForceCommand& c, long long received_ns);
-  /// The run stopped stepping: deadline monitoring ends with it. Needs step_mutex_.
+  /// trip (sample published -> command here), a late arrival.
+  void note_arrival(const aftc_msgs::ForceCommand& c, long long received_ns);
+  /// The run stopped stepping: deadline monitoring ends with it.
   void end_monitoring();
-  bool accept_writer(const eprosima::fastrtps::rtps::InstanceHandle_t& writer);
-  void on_fault_command(const aftc_msgs::FaultCommand& c);
-  void handle_controls();
-  void on_run_control(const aftc_msgs::RunControl& c);  // needs step_mutex_
+  bool accept_writer(const eprosima::fastrtps::rtps::InstanceHandle_t& writer, long long now_ns);
+  void on_run_control(const aftc_msgs::RunControl& c);
   void prepare(unsigned run_id, dds::Timing timing, double duration_s, const std::string& name);
-  /// prepare(), or on failure a refusal in the health (the plant stays as it was). Needs step_mutex_.
+  /// prepare(), or on failure a refusal in the health (the plant stays as it was).
   bool try_prepare(unsigned run_id, dds::Timing timing, double duration_s, const std::string& name);
-  /// Begins stepping the run held at `now_ns` and publishes its first sample. Needs step_mutex_.
+  /// Begins stepping the run held at `now_ns` and publishes its first sample.
   void start_run(long long now_ns);
   void autostart();
-  bool realtime_running();
-  void step_once_realtime();
+  bool realtime_running() const;
   /// One plant step with command k (nullptr: none came, the held one applies); publishes
   /// truth k unless `truth_now` is false (then the caller publishes pending_truth_ after the next
   /// sample: lockstep, the sample first on the critical path). False: the integration failed.
-  /// Needs step_mutex_.
-  bool advance_locked(const aftc_msgs::ForceCommand* cmd, bool truth_now = true);
+  bool advance(const aftc_msgs::ForceCommand* cmd, bool truth_now = true);
   AppliedCommand applied_command(const aftc_msgs::ForceCommand* cmd);
   /// Truth k: step k made with `a` (command `cmd`), sample k as published.
   void publish_truth(unsigned long long k, const AppliedCommand& a, const aftc_msgs::ForceCommand* cmd,
                      const aftc_msgs::SensorSample& sample_k);
-  bool wait_command(unsigned long long k, long long deadline_ns, ArrivedCommand& out);
-  /// Realtime: the command for step k as waited for (nullptr: late, the held one applies); sets stamps_.
-  const aftc_msgs::ForceCommand* take_command(unsigned long long k, bool got, const ArrivedCommand& arrived);
-  void wait_for_controls();
+  /// Realtime: the command for step k if it came (nullptr: late, the held one applies); sets stamps_.
+  const aftc_msgs::ForceCommand* take_command(unsigned long long k);
+  /// Publishes sample run_.k; in real time the budget of command k runs from now.
   void publish_sample();
   void publish_health();
-  /// Samples and truth go to the writer threads (needs step_mutex_): composed, and not real time.
-  bool queue_writes() const;
-  /// Writes a sample or the truth where queue_writes() says: queued to `out`'s writer thread, or now.
-  template <class Msg>
-  void send(app::OrderedOutbox<Msg>& out, Msg& m);
   /// The run held failed (its integration): the health says failed until the next prepare.
   bool failed() const { return failure_.run_id != 0 && failure_.run_id == lifecycle_.run_id() && !lifecycle_.running(); }
   std::string health_detail(long long now_ns, unsigned long long foreign_commands, long long foreign_command_ns) const;
@@ -142,45 +144,51 @@ class PlantNode {
   PlantNodeConfig config_;
   HalfCarModel model_;
   double period_s_;
-  RealtimeSchedule schedule_;  ///< realtime: when samples are due; guarded by step_mutex_
+  RealtimeSchedule schedule_;  ///< realtime: when samples are due
   dds::Writer<aftc_msgs::SensorSample, aftc_msgs::SensorSamplePubSubType> sensor_writer_;
   dds::Writer<aftc_msgs::PlantTruth, aftc_msgs::PlantTruthPubSubType> truth_writer_;
-  // Samples and truth: queued to writer threads of their own or written now (send, queue_writes).
-  app::OrderedOutbox<aftc_msgs::SensorSample> samples_out_{[this](aftc_msgs::SensorSample& m) { sensor_writer_.write(m); }};
-  app::OrderedOutbox<aftc_msgs::PlantTruth> truth_out_{[this](aftc_msgs::PlantTruth& m) { truth_writer_.write(m); }};
-  dds::HealthPublisher health_;  ///< its message is guarded by step_mutex_
+  dds::HealthPublisher health_;
+  /// Null where the commands come from a controller of this process (links_).
   std::unique_ptr<dds::Reader<aftc_msgs::ForceCommand, aftc_msgs::ForceCommandPubSubType>> command_reader_;
   std::unique_ptr<dds::Reader<aftc_msgs::FaultCommand, aftc_msgs::FaultCommandPubSubType>> fault_reader_;
   std::unique_ptr<dds::Reader<aftc_msgs::RunControl, aftc_msgs::RunControlPubSubType>> run_reader_;
+  app::LocalLinks links_;
+  double command_deadline_ms_ = 0;  ///< of the command stream (its reader's, or the rate's when handed over)
+  bool autostart_pending_ = false;  ///< --autostart: the first poll starts the live run
 
-  std::mutex step_mutex_;  ///< guards the lifecycle, run_ and the plant core (loop thread and command listener)
-  const std::atomic<bool>* stop_ = nullptr;  ///< set by run()
-  std::mutex mutex_;       ///< guards the inboxes below
-  std::condition_variable cv_;
-  // Sample/command buffers draw their nodes from this pool (guarded by mutex_, like them): after
-  // the first periods every insert reuses a freed node, so the listeners do not allocate.
+  // Command buffers draw their nodes from this pool: after the first periods every insert reuses
+  // a freed node, so the loop does not allocate.
   std::pmr::unsynchronized_pool_resource pool_;
   std::pmr::map<unsigned long long, ArrivedCommand> commands_{&pool_};  // by seq, run commands_run_ only
   unsigned commands_run_ = 0;
-  app::StreamDeadlines deadlines_;  ///< commands in, samples out (guarded by mutex_)
-  LatencyStats round_trip_us_;      ///< sample published -> command reached the plant, every command of the run (mutex_)
-  unsigned long long late_seq_ = ~0ULL;  ///< the last command that missed its budget (mutex_)
+  app::StreamDeadlines deadlines_;  ///< commands in, samples out
+  LatencyStats round_trip_us_;      ///< sample published -> command reached the plant, every command of the run
+  unsigned long long late_seq_ = ~0ULL;  ///< the last command that missed its budget
   long long late_received_ns_ = 0;       ///< when it came after all (0: not yet)
-  StepStamps stamps_;                    ///< guarded by step_mutex_
+  StepStamps stamps_;
   struct PendingTruth {
     unsigned long long k = 0;
     AppliedCommand applied;
   };
-  PendingTruth pending_truth_;           ///< the step just made (step_mutex_)
-  std::atomic<bool> lockstep_{false};    ///< a lockstep run is stepping: the command listener steps it
-  /// Commands of the run that reached the plant since the last truth (mutex_): truth k carries them.
+  PendingTruth pending_truth_;           ///< the step just made
+  unsigned long truths_unchecked_ = 0;   ///< truths written since the recorder last had them all
+  unsigned long long truth_waits_ = 0;   ///< lockstep steps deferred for the recorder
+  bool truth_deferred_ = false;          ///< the last lockstep poll deferred a step (poll again soon)
+  /// Real time: waiting for command run_.k until budget_ns_, or for the due time tick_ns_ of sample run_.k.
+  enum class Phase { AwaitCommand, AwaitTick };
+  Phase phase_ = Phase::AwaitCommand;
+  long long budget_ns_ = 0, tick_ns_ = 0;
+  /// Commands of the run that reached the plant since the last truth: truth k carries them.
   struct Arrivals {
     unsigned long count = 0;
     long long first_ns = 0, last_ns = 0;
   };
   Arrivals arrivals_;
-  std::deque<aftc_msgs::FaultCommand> fault_inbox_;
-  std::optional<aftc_msgs::RunControl> run_inbox_;
+  // Scratch of the polled readers (take)
+  aftc_msgs::ForceCommand command_in_;
+  aftc_msgs::ForceCommand taken_;  ///< real time: the command of the step being made
+  aftc_msgs::FaultCommand fault_in_;
+  aftc_msgs::RunControl run_in_;
 
   app::RunLifecycle lifecycle_;
   Run run_;
@@ -202,7 +210,6 @@ class PlantNode {
   unsigned long long late_commands_ = 0, rejected_inputs_ = 0;
   unsigned long long clamped_commands_ = 0;  ///< commands beyond the command limit (clamped)
   SafeStateRule safe_state_;  ///< actuators at zero force while the controller is silent (safe_state.hpp)
-  std::mutex writer_mutex_;  ///< guards the controller-writer lock below
   eprosima::fastrtps::rtps::InstanceHandle_t controller_writer_;
   bool controller_writer_set_ = false;
   long long controller_writer_seen_ns_ = 0;

@@ -186,6 +186,9 @@ int dispatch(const Subcommands& sc, const CliOptions& o) {
 
 }  // namespace
 
+/// The loop threads' SCHED_FIFO priority under launch unless --rt-priority says otherwise.
+constexpr int kLaunchRtPriority = 50;
+
 int supervisor_main(int argc, char** argv) {
   CLI::App cli{"aftc-supervisor: inject faults, switch modes, watch health, run scenarios over DDS"};
   CliOptions o;
@@ -196,6 +199,9 @@ int supervisor_main(int argc, char** argv) {
   cli.fallthrough();  // common options may also follow the subcommand
   const Subcommands sc = add_subcommands(cli, o);
   if (const int rc = app::parse(cli, argc, argv); rc >= 0) return rc;
+  // launch runs the loop in real time by default: SCHED_FIFO where the system permits it (each
+  // component warns and falls back to normal scheduling where it does not); --rt-priority 0: normal.
+  if (sc.launch->parsed() && cli.count("--rt-priority") == 0) o.common.rt_priority = kLaunchRtPriority;
   app::setup_logging("supervisor", o.common.log_level);
   app::install_signal_handlers();
   return app::run_guarded([&] { return dispatch(sc, o); });

@@ -4,8 +4,9 @@
      value it fills in is the deadline of periodic topics, derived from the loop rate, and only
      where a profile leaves it unset (each process logs the deadlines it uses). -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
-  <!-- Samples between nodes of one process (aftc-node) go straight from writer to reader, without
-       the transport (FULL, the Fast DDS default, written out here; OFF sends them over the transport). -->
+  <!-- Samples to a reader of the same participant go straight from writer to reader, without the
+       transport (FULL, the Fast DDS default, written out here; OFF sends them over the transport).
+       Between the nodes of one aftc-node process the runner hands samples over itself. -->
   <library_settings>
     <intraprocess_delivery>FULL</intraprocess_delivery>
   </library_settings>
@@ -51,25 +52,11 @@
       </qos>
       <times><heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod></times>
     </data_writer>
-    <!-- a process that runs several nodes (aftc-node): intra-process delivery runs the reader's
-         callback inside write(), and the nodes answer inside their callbacks, so the loop
-         (plant, controller, plant ...) would run inside one write, one stack frame deeper per
-         step, and two threads would take the nodes' locks in opposite orders. The writers of
-         sensor, command and estimate whose topic has a reader in the same process take this
-         profile instead of periodic_writer: write() queues the sample and one thread of the
-         participant delivers it. -->
-    <data_writer profile_name="periodic_writer_composed">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos></topic>
-      <qos>
-        <reliability><kind>RELIABLE</kind></reliability>
-        <durability><kind>VOLATILE</kind></durability>
-        <publishMode><kind>ASYNCHRONOUS</kind></publishMode>
-      </qos>
-      <times><heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod></times>
-    </data_writer>
-    <!-- plant truth for recording: deep history (4 s at 1 kHz) so that a busy recorder loses nothing -->
+    <!-- plant truth for recording: deep history (4 s at 1 kHz) so that a busy recorder loses nothing;
+         the limits say so too (Fast DDS's default, 400 samples a vehicle, would cut the depth to 400) -->
     <data_writer profile_name="truth_writer">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>4000</depth></historyQos></topic>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>4000</depth></historyQos>
+        <resourceLimitsQos><max_samples>4000</max_samples><max_instances>1</max_instances><max_samples_per_instance>4000</max_samples_per_instance></resourceLimitsQos></topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
@@ -113,8 +100,11 @@
         <durability><kind>VOLATILE</kind></durability>
       </qos>
     </data_reader>
+    <!-- the recorder's truth: 4000 samples kept per vehicle (Fast DDS's default limit, 400 a vehicle,
+         would cut the depth: a recorder 400 samples behind a lockstep plant lost steps) -->
     <data_reader profile_name="truth_reader">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>4000</depth></historyQos></topic>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>4000</depth></historyQos>
+        <resourceLimitsQos><max_samples>65536</max_samples><max_instances>16</max_instances><max_samples_per_instance>4000</max_samples_per_instance></resourceLimitsQos></topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>

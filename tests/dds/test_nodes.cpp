@@ -2,7 +2,7 @@
 // test (own domain and topic prefix): the plant answers run control in its health and steps in
 // lockstep with the commands it gets; the controller answers samples with the commands of the
 // pure core, bit for bit; the observer joins a run it sees on the samples without a prepare;
-// nodes built while a live plant streams act only once complete.
+// nodes built while a live plant streams act only in their runner.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -277,42 +277,6 @@ TEST(NodesInProcess, ControllerAnswersEachSampleWithThePureCoresCommand) {
   runner.join();
 }
 
-/// Holds a node's constructor at its seam (construction_seam.hpp), right after its sensor reader
-/// exists, until `ready()` (the node's output is matched by the test) and then until 3 samples of
-/// the live stream reached the incomplete node; records the seqs it dropped.
-class HeldConstruction {
- public:
-  explicit HeldConstruction(std::function<bool()> ready) : ready_(std::move(ready)) {}
-  app::ConstructionSeam seam() {
-    app::ConstructionSeam s;
-    s.sample_while_incomplete = [this](unsigned long long seq) {
-      std::lock_guard<std::mutex> lock(mutex_);
-      if (counting_) dropped_.push_back(seq);
-    };
-    s.incomplete = [this] {
-      const bool ready = wait_for(ready_);
-      {
-        std::lock_guard<std::mutex> lock(mutex_);
-        counting_ = true;
-      }
-      held_ = ready && wait_for([&] { return dropped().size() >= 3; });
-    };
-    return s;
-  }
-  bool held() const { return held_; }
-  std::vector<unsigned long long> dropped() const {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return dropped_;
-  }
-
- private:
-  std::function<bool()> ready_;
-  mutable std::mutex mutex_;
-  bool counting_ = false;
-  std::vector<unsigned long long> dropped_;
-  std::atomic<bool> held_{false};
-};
-
 /// A live run's samples at about 1 kHz from a thread of its own, while it exists.
 class LivePlant {
  public:
@@ -356,22 +320,10 @@ class NodeLoop {
   std::thread thread_;
 };
 
-/// An answer comes for a sample after every one `dropped`.
-template <class T>
-bool answered_after(const Inbox<T>& inbox, const std::vector<unsigned long long>& dropped) {
-  const unsigned long long last = dropped.empty() ? 0 : dropped.back();
-  return wait_for([&] {
-    const auto m = inbox.latest();
-    return m && m->seq() > last;
-  });
-}
-
-TEST(NodesInProcess, NodesBuiltWhileALivePlantStreamsActOnlyOnceComplete) {
-  // A reader's listener may run before the node's constructor has finished (a live plant streams
-  // at once): a node that acted then would use readers not yet created (the observer and the
-  // controller join the live run on its first sample), or answer with its vehicle id not yet set.
-  // The race is forced every run: each constructor is held at its seam while samples reach its
-  // sensor reader. None of those gets an answer; the samples after it do.
+TEST(NodesInProcess, NodesBuiltWhileALivePlantStreamsActOnlyInTheirRunner) {
+  // A live plant streams at once, so samples reach a node's readers while it is being built and
+  // before its runner runs. A node acts only in its runner (no listener logic): nothing may be
+  // answered before the runner starts, and once it runs every answer carries the node's vehicle id.
   const DesignResult d = design(VehicleConfig{});
   dds::Participant node_participant(options("livebuild", "nodes"));
   dds::Participant feeder(options("livebuild", "feeder"));
@@ -389,27 +341,20 @@ TEST(NodesInProcess, NodesBuiltWhileALivePlantStreamsActOnlyOnceComplete) {
         if (e.vehicle_id() != 1) ++foreign;
       });
   const LivePlant plant(feeder);
-  HeldConstruction held_controller([&] { return command_reader.matched() > 0; });
-  controller::ControllerNodeConfig controller_config;
-  controller_config.seam = held_controller.seam();
-  controller::ControllerNode controller(controller_config, d, node_participant);
+  controller::ControllerNode controller(controller::ControllerNodeConfig{}, d, node_participant);
+  observer::ObserverNode observer(observer::ObserverNodeConfig{}, d, node_participant);
+  ASSERT_TRUE(wait_for([&] { return command_reader.matched() > 0 && estimate_reader.matched() > 0; }));
+  std::this_thread::sleep_for(100ms);  // about 100 samples reach the readers of nodes not running
+  EXPECT_FALSE(commands.latest().has_value()) << "the controller answered before its runner ran";
+  EXPECT_FALSE(estimates.latest().has_value()) << "the observer answered before its runner ran";
+  const long long started_ns = dds::monotonic_ns();
   const NodeLoop controller_loop(controller);
-  HeldConstruction held_observer([&] { return estimate_reader.matched() > 0; });
-  observer::ObserverNodeConfig observer_config;  // its estimates answer the controller's commands
-  observer_config.seam = held_observer.seam();
-  observer::ObserverNode observer(observer_config, d, node_participant);
   const NodeLoop observer_loop(observer);
-  ASSERT_TRUE(held_controller.held()) << "no sample reached the incomplete controller";
-  ASSERT_TRUE(held_observer.held()) << "no sample reached the incomplete observer";
-  EXPECT_TRUE(answered_after(commands, held_controller.dropped())) << "the controller never answered once complete";
-  EXPECT_TRUE(answered_after(estimates, held_observer.dropped())) << "the observer never answered once complete";
-  for (const auto seq : held_controller.dropped()) {
-    EXPECT_FALSE(commands.at(seq).has_value()) << "sample " << seq << " reached the incomplete controller and got a command";
-  }
-  for (const auto seq : held_observer.dropped()) {
-    EXPECT_FALSE(estimates.at(seq).has_value()) << "sample " << seq << " reached the incomplete observer and got an estimate";
-  }
-  EXPECT_EQ(foreign.load(), 0) << "answers sent before the node had its vehicle id";
+  ASSERT_TRUE(wait_for([&] { const auto c = commands.latest(); return c && c->stamp_ns() > started_ns; }))
+      << "the controller never answered once running";
+  ASSERT_TRUE(wait_for([&] { const auto e = estimates.latest(); return e && e->stamp_ns() > started_ns; }))
+      << "the observer never answered once running";
+  EXPECT_EQ(foreign.load(), 0) << "answers without the node's vehicle id";
 }
 
 TEST(NodesInProcess, ObserverJoinsARunSeenOnItsSamplesWithoutAPrepare) {

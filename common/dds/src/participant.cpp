@@ -85,11 +85,6 @@ Topic* Participant::topic(const std::string& name, TypeSupport type) {
   return t;
 }
 
-std::string Participant::writer_profile(const std::string& topic, const std::string& profile) const {
-  const auto mapped = options_.writer_profiles.find(topic);
-  return mapped == options_.writer_profiles.end() ? profile : mapped->second;
-}
-
 DataWriterQos Participant::writer_qos(const std::string& profile) const {
   DataWriterQos qos;
   if (publisher_->get_datawriter_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK) {

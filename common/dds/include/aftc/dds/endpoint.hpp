@@ -1,8 +1,10 @@
 // Typed DataWriter/DataReader wrappers. Listeners are attached to the endpoints themselves with
 // an explicit status mask (NOTES.md: participant-level listeners crash on writer deadlines) and
-// are noexcept; received samples are handed to a callback.
+// are noexcept. A reader either hands each received sample to a callback (tools: supervisor,
+// dashboard, tests) or is polled (the nodes: its listener only wakes their runner, runner.hpp).
 #pragma once
 
+#include <fastdds/dds/core/condition/GuardCondition.hpp>
 #include <fastdds/dds/core/status/StatusMask.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
@@ -10,10 +12,7 @@
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <atomic>
-#include <condition_variable>
 #include <memory>
-#include <mutex>
-#include <optional>
 #include <functional>
 #include <type_traits>
 #include <string>
@@ -39,11 +38,9 @@ template <class T, class PubSubType>
 class Writer final : public eprosima::fastdds::dds::DataWriterListener {
  public:
   /// rate_hz > 0: periodic topic, deadline derived from it if the profile has none.
-  /// The profile is the participant's for this topic (Participant::writer_profile).
-  Writer(Participant& p, const std::string& topic, const std::string& requested_profile, double rate_hz = 0) {
+  Writer(Participant& p, const std::string& topic, const std::string& profile, double rate_hz = 0) {
     using namespace eprosima::fastdds::dds;
     auto* t = p.topic(topic, TypeSupport(new PubSubType()));
-    const std::string profile = p.writer_profile(topic, requested_profile);
     DataWriterQos qos = p.writer_qos(profile);
     info_ = apply_deadline(qos.deadline(), rate_hz, topic, profile);
     writer_ = p.publisher()->create_datawriter(
@@ -100,6 +97,9 @@ class Writer final : public eprosima::fastdds::dds::DataWriterListener {
   template <class, class> friend class Reader;
 };
 
+/// Tag of a polled reader (Reader's constructor).
+struct Polled {};
+
 template <class T, class PubSubType>
 class Reader final : public eprosima::fastdds::dds::DataReaderListener {
  public:
@@ -111,19 +111,26 @@ class Reader final : public eprosima::fastdds::dds::DataReaderListener {
   Reader(Participant& p, const std::string& topic, const std::string& profile, F&& callback, double rate_hz = 0)
       : callback_(adapt(std::forward<F>(callback))), participant_(&p) {
     using namespace eprosima::fastdds::dds;
-    auto* t = p.topic(topic, TypeSupport(new PubSubType()));
-    DataReaderQos qos = p.reader_qos(profile);
-    info_ = Writer<T, PubSubType>::apply_deadline(qos.deadline(), rate_hz, topic, profile);
-    reader_ = p.subscriber()->create_datareader(
-        t, qos, this,
-        StatusMask::data_available() << StatusMask::requested_deadline_missed() << StatusMask::subscription_matched()
-                                     << StatusMask::liveliness_changed());
-    if (!reader_) throw DdsError("cannot create a reader on '" + topic + "' with profile '" + profile + "'" + refusal_hint(p));
-    subscriber_ = p.subscriber();
-    p.count_unmatched_reader(+1);
+    create(p, topic, profile, rate_hz,
+           StatusMask::data_available() << StatusMask::requested_deadline_missed() << StatusMask::subscription_matched()
+                                        << StatusMask::liveliness_changed());
+  }
+  /// A polled reader: its listener only counts matches and deadline misses and, when a sample
+  /// arrives, triggers the guard condition given to wake_on_data (a runner's); the samples wait in
+  /// the reader until its owner takes them (take). A guard rather than the reader's own status
+  /// condition: the runner resets it before it takes, so a sample that arrives while it takes
+  /// triggers it again (Fast DDS resets the data-available status inside take, which can swallow
+  /// the wake-up of a sample arriving at that moment).
+  Reader(Polled, Participant& p, const std::string& topic, const std::string& profile, double rate_hz = 0)
+      : participant_(&p), polled_(true) {
+    using namespace eprosima::fastdds::dds;
+    create(p, topic, profile, rate_hz,
+           StatusMask::data_available() << StatusMask::requested_deadline_missed() << StatusMask::subscription_matched()
+                                        << StatusMask::liveliness_changed());
   }
   ~Reader() override {
     if (reader_) {
+      wake_.store(nullptr);
       reader_->set_listener(nullptr);
       subscriber_->delete_datareader(reader_);
       if (matched_.load() == 0) participant_->count_unmatched_reader(-1);
@@ -138,20 +145,16 @@ class Reader final : public eprosima::fastdds::dds::DataReaderListener {
   const EndpointInfo& info() const noexcept { return info_; }
 
   void on_data_available(eprosima::fastdds::dds::DataReader* r) noexcept override {
+    if (polled_) {  // a wake-up, nothing else
+      if (auto* guard = wake_.load(std::memory_order_acquire)) guard->set_trigger_value(true);
+      return;
+    }
     T sample;
     eprosima::fastdds::dds::SampleInfo info;
     while (r->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
       ++received_;
-      try {
-        callback_(sample, info);
-      } catch (const std::exception& e) {
-        ++callback_errors_;
-        participant_->report_callback_error(e.what());
-      } catch (...) {
-        ++callback_errors_;
-        participant_->report_callback_error("unknown exception");
-      }
+      handle(callback_, sample, info);
     }
   }
   void on_subscription_matched(eprosima::fastdds::dds::DataReader*,
@@ -166,7 +169,52 @@ class Reader final : public eprosima::fastdds::dds::DataReaderListener {
   }
   unsigned long long callback_errors() const noexcept { return callback_errors_.load(); }
 
+  /// Polled reader: takes every valid sample it holds, calling f(sample, info) for each, in the
+  /// caller's thread. Returns how many. Allocates nothing once `scratch` has its size.
+  template <class F>
+  std::size_t take(F&& f, T& scratch) noexcept {
+    eprosima::fastdds::dds::SampleInfo info;
+    std::size_t n = 0;
+    while (reader_->take_next_sample(&scratch, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      ++received_;
+      ++n;
+      handle(f, scratch, info);
+    }
+    return n;
+  }
+  /// Polled reader: `guard` is triggered when a sample arrives (null: none); it must outlive the
+  /// reader or be reset to null first.
+  void wake_on_data(eprosima::fastdds::dds::GuardCondition* guard) noexcept {
+    wake_.store(guard, std::memory_order_release);
+    if (guard && reader_->get_unread_count() > 0) guard->set_trigger_value(true);  // arrived before
+  }
+
  private:
+  /// Runs f(sample, info); a sample whose handling fails (e.g. no memory) is dropped, counted and reported.
+  template <class F>
+  void handle(F& f, const T& sample, const eprosima::fastdds::dds::SampleInfo& info) noexcept {
+    try {
+      f(sample, info);
+    } catch (const std::exception& e) {
+      ++callback_errors_;
+      participant_->report_callback_error(e.what());
+    } catch (...) {
+      ++callback_errors_;
+      participant_->report_callback_error("unknown exception");
+    }
+  }
+  void create(Participant& p, const std::string& topic, const std::string& profile, double rate_hz,
+              const eprosima::fastdds::dds::StatusMask& mask) {
+    using namespace eprosima::fastdds::dds;
+    auto* t = p.topic(topic, TypeSupport(new PubSubType()));
+    DataReaderQos qos = p.reader_qos(profile);
+    info_ = Writer<T, PubSubType>::apply_deadline(qos.deadline(), rate_hz, topic, profile);
+    reader_ = p.subscriber()->create_datareader(t, qos, this, mask);
+    if (!reader_) throw DdsError("cannot create a reader on '" + topic + "' with profile '" + profile + "'" + refusal_hint(p));
+    subscriber_ = p.subscriber();
+    p.count_unmatched_reader(+1);
+  }
   template <class F>
   static Callback adapt(F&& f) {
     if constexpr (std::is_invocable_v<F&, const T&, const eprosima::fastdds::dds::SampleInfo&>) {
@@ -178,6 +226,8 @@ class Reader final : public eprosima::fastdds::dds::DataReaderListener {
   using ReturnCode_t = eprosima::fastrtps::types::ReturnCode_t;
   Callback callback_;
   Participant* participant_;
+  bool polled_ = false;
+  std::atomic<eprosima::fastdds::dds::GuardCondition*> wake_{nullptr};
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
   eprosima::fastdds::dds::DataReader* reader_ = nullptr;
   std::atomic<int> matched_{0};
@@ -186,20 +236,5 @@ class Reader final : public eprosima::fastdds::dds::DataReaderListener {
   std::atomic<unsigned long long> callback_errors_{0};
   EndpointInfo info_;
 };
-
-/// A reader that keeps the latest sample for `vehicle_id` in `slot` (written under `mutex`, then
-/// `cv` is notified): the inbox of command-like topics (mode, run control) of the nodes.
-template <class T, class PubSubType>
-std::unique_ptr<Reader<T, PubSubType>> latest_sample_reader(Participant& p, const std::string& topic,
-                                                             const std::string& profile, unsigned vehicle_id,
-                                                             std::mutex& mutex, std::condition_variable& cv,
-                                                             std::optional<T>& slot) {
-  return std::make_unique<Reader<T, PubSubType>>(p, topic, profile, [&mutex, &cv, &slot, vehicle_id](const T& sample) {
-    if (sample.vehicle_id() != vehicle_id) return;
-    std::lock_guard<std::mutex> lock(mutex);
-    slot = sample;
-    cv.notify_all();
-  });
-}
 
 }  // namespace aftc::dds

@@ -22,6 +22,8 @@ class HealthPublisher {
   aftc_msgs::ComponentHealth& message() noexcept { return msg_; }
   /// True when a health message is due (the caller then fills it and calls publish()).
   bool due() const noexcept { return monotonic_ns() - last_ns_ >= period_ns_; }
+  /// When the next message is due (CLOCK_MONOTONIC ns): a runner's wake-up time.
+  long long next_due_ns() const noexcept { return last_ns_ + period_ns_; }
   void publish() noexcept {
     last_ns_ = monotonic_ns();
     msg_.unmatched_readers(static_cast<uint32_t>(participant_->unmatched_readers()));

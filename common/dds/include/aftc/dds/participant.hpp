@@ -36,11 +36,6 @@ struct ParticipantOptions {
   /// counted (Participant::callback_errors) and reported through this, e.g. to a log. Must not
   /// throw (it is called inside noexcept listeners; an exception from it is swallowed).
   std::function<void(const char* what)> on_callback_error;
-  /// The writer profile of a topic (its name without the prefix) in place of the one its writer
-  /// asks for (writer_profile): a process that runs several nodes (aftc-node) takes
-  /// "periodic_writer_composed" for the topics that close a loop inside it. Each must exist in
-  /// the XML file (no fallback).
-  std::map<std::string, std::string> writer_profiles;
 };
 
 /// Raised when DDS entities cannot be created (bad profile, bad domain, ...).
@@ -84,8 +79,6 @@ class Participant {
   /// The topic "<prefix>/<name>" of the given type, created once and shared.
   eprosima::fastdds::dds::Topic* topic(const std::string& name, eprosima::fastdds::dds::TypeSupport type);
 
-  /// The writer profile for `topic`: options().writer_profiles' entry for it, else `profile`.
-  std::string writer_profile(const std::string& topic, const std::string& profile) const;
   /// QoS of a data_writer / data_reader profile of the XML file; throws DdsError if unknown.
   eprosima::fastdds::dds::DataWriterQos writer_qos(const std::string& profile) const;
   eprosima::fastdds::dds::DataReaderQos reader_qos(const std::string& profile) const;
