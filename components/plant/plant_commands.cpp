@@ -36,10 +36,10 @@ void PlantNode::on_command(const aftc_msgs::ForceCommand& c, long long received_
 bool PlantNode::truth_backlog_ok() {
   // Lockstep runs as fast as the loop can, faster than a recorder may take the truth: every
   // kTruthCheck truths the plant goes on only once the recorder has acknowledged all it was sent
-  // (the writer keeps the last 4000), so the recording sets the pace and never loses a step. The
-  // wait is short; the step is tried again at the next poll (the runner's other work goes on).
+  // (the writer keeps 128 batches, 4096 steps), so the recording never loses a step. The wait is
+  // short; the step is tried again at the next poll (the runner's other work goes on).
   if (truths_unchecked_ < kTruthCheck) return true;
-  if (!truth_writer_.wait_acknowledged(0.002)) {
+  if (!truth_batch_writer_.wait_acknowledged(0.002)) {
     ++truth_waits_;
     return false;
   }
@@ -67,6 +67,7 @@ bool PlantNode::step_lockstep() {
     const aftc_msgs::SensorSample sample_k = sample_;
     if (lifecycle_.running()) publish_sample();
     publish_truth(pending_truth_.k, pending_truth_.applied, &arrived.command, sample_k);
+    if (!lifecycle_.running()) flush_truth();  // the run's last step
   }
   return stepped;
 }

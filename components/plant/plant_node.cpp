@@ -24,6 +24,7 @@ PlantNode::PlantNode(const PlantNodeConfig& config, dds::Participant& p, const a
       schedule_(period_s_, config.settings.command_budget_fraction, config.settings.max_lag_periods),
       sensor_writer_(p, dds::topic::kSensor, "periodic_writer", config.rate_hz),
       truth_writer_(p, dds::topic::kTruth, "truth_writer", 0),
+      truth_batch_writer_(p, dds::topic::kTruthBatch, "truth_batch_writer", 0),
       health_(p, config.vehicle_id, "plant"),
       links_(links),
       autostart_pending_(config.autostart),
@@ -45,6 +46,8 @@ PlantNode::PlantNode(const PlantNodeConfig& config, dds::Participant& p, const a
                sensor_writer_.info().deadline_derived ? "derived from the rate" : "from the profile", command_deadline_ms_);
   sample_.vehicle_id(config.vehicle_id);
   truth_.vehicle_id(config.vehicle_id);
+  batch_.vehicle_id(config.vehicle_id);
+  batch_.truths().reserve(dds::text::kTruthBatch);
 }
 
 void PlantNode::attach(app::Runner& runner) {
@@ -55,6 +58,7 @@ void PlantNode::attach(app::Runner& runner) {
 }
 
 void PlantNode::prepare(unsigned run_id, dds::Timing timing, double duration_s, const std::string& name) {
+  flush_truth();  // the last steps of the run held go to the recorder first
   RoadConfig road = config_.scenario.road;
   const double road_duration = duration_s > 0 ? duration_s : config_.scenario.duration_s;
   road.repeat = duration_s <= 0;  // a run without an end drives the scenario's road again and again
@@ -203,6 +207,7 @@ void PlantNode::publish_sample() {
 }
 
 bool PlantNode::step_realtime(long long now_ns, long long& next_ns) {
+  bool stepped = false;
   if (phase_ == Phase::AwaitCommand) {
     const unsigned long long k = run_.k;
     if (commands_.find(k) == commands_.end() && now_ns < budget_ns_) {
@@ -211,6 +216,7 @@ bool PlantNode::step_realtime(long long now_ns, long long& next_ns) {
     }
     stamps_.deadline_ns = budget_ns_;
     advance(take_command(k));
+    stepped = true;
     if (!lifecycle_.running()) return true;
     const unsigned long long overruns = schedule_.overruns();
     tick_ns_ = schedule_.publish_at_ns(run_.k, dds::monotonic_ns());
@@ -223,7 +229,7 @@ bool PlantNode::step_realtime(long long now_ns, long long& next_ns) {
   }
   if (now_ns < tick_ns_) {
     next_ns = tick_ns_;
-    return true;
+    return stepped;
   }
   publish_sample();  // sample k is due: the budget of command k runs from now
   next_ns = budget_ns_;
@@ -319,8 +325,23 @@ void PlantNode::publish_truth(unsigned long long k, const AppliedCommand& a, con
   truth_.first_arrival_ns(arrivals_.first_ns);
   truth_.last_arrival_ns(arrivals_.last_ns);
   arrivals_ = Arrivals{};
-  truth_writer_.write(truth_);
-  ++truths_unchecked_;
+  if (lifecycle_.timing() != dds::Timing::Lockstep) {
+    truth_writer_.write(truth_);
+    return;
+  }
+  if (batch_.truths().empty()) {
+    batch_.run_id(truth_.run_id());
+    batch_first_ns_ = dds::monotonic_ns();
+  }
+  batch_.truths().push_back(truth_);
+  if (batch_.truths().size() >= dds::text::kTruthBatch) flush_truth();
+}
+
+void PlantNode::flush_truth() {
+  if (batch_.truths().empty()) return;
+  truth_batch_writer_.write(batch_);
+  truths_unchecked_ += batch_.truths().size();
+  batch_.truths().clear();
 }
 
 void PlantNode::autostart() {
@@ -349,6 +370,13 @@ app::PollResult PlantNode::poll(long long now_ns) noexcept {
     truth_deferred_ = false;
     r.progressed = step_lockstep() || r.progressed;
     if (truth_deferred_) step_ns = now_ns + 1000000;  // the recorder catches up: look again in 1 ms
+    if (!batch_.truths().empty()) {  // a loop slower than a batch (or stalled): the recorder gets what there is
+      if (!lifecycle_.running() || now_ns - batch_first_ns_ >= kTruthBatchWaitNs) {
+        flush_truth();
+      } else {
+        step_ns = step_ns > 0 ? std::min(step_ns, batch_first_ns_ + kTruthBatchWaitNs) : batch_first_ns_ + kTruthBatchWaitNs;
+      }
+    }
   }
   publish_health();
   r.next_ns = health_.next_due_ns();

@@ -25,12 +25,22 @@ SupervisorLink::SupervisorLink(dds::Participant& p, unsigned vehicle_id, const L
         cv_.notify_all();
       });
   if (options.record_truth) {
+    // Real time: one truth a step; lockstep: batches of them (the plant's truth_batch).
     truth_reader_ = std::make_unique<dds::Reader<aftc_msgs::PlantTruth, aftc_msgs::PlantTruthPubSubType>>(
         p, dds::topic::kTruth, "truth_reader", [this](const aftc_msgs::PlantTruth& t) {
           if (t.vehicle_id() != vehicle_id_) return;
           std::lock_guard<std::mutex> lock(mutex_);
           if (!recording_ || t.run_id() != recording_run_) return;
           truth_[t.seq()] = t;
+          last_progress_ns_ = dds::monotonic_ns();
+          cv_.notify_all();
+        });
+    truth_batch_reader_ = std::make_unique<dds::Reader<aftc_msgs::PlantTruthBatch, aftc_msgs::PlantTruthBatchPubSubType>>(
+        p, dds::topic::kTruthBatch, "truth_batch_reader", [this](const aftc_msgs::PlantTruthBatch& b) {
+          if (b.vehicle_id() != vehicle_id_) return;
+          std::lock_guard<std::mutex> lock(mutex_);
+          if (!recording_ || b.run_id() != recording_run_) return;
+          for (const auto& t : b.truths()) truth_[t.seq()] = t;
           last_progress_ns_ = dds::monotonic_ns();
           cv_.notify_all();
         });
@@ -59,6 +69,7 @@ void SupervisorLink::republish_fault_state() {
 SupervisorLink::~SupervisorLink() {
   health_reader_.reset();
   truth_reader_.reset();
+  truth_batch_reader_.reset();
   fault_reader_.reset();
 }
 

@@ -54,6 +54,16 @@
       </qos>
       <times><heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod></times>
     </data_writer>
+    <!-- lockstep truth for recording, 32 steps a message: 128 messages (4096 steps) kept -->
+    <data_writer profile_name="truth_batch_writer">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>128</depth></historyQos>
+        <resourceLimitsQos><max_samples>128</max_samples><max_instances>1</max_instances><max_samples_per_instance>128</max_samples_per_instance></resourceLimitsQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod></times>
+    </data_writer>
     <!-- fault commands: a restarted plant receives the last 64 events (the current fault state) -->
     <data_writer profile_name="fault_command_writer">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos></topic>
@@ -96,6 +106,14 @@
     <data_reader profile_name="truth_reader">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>4000</depth></historyQos>
         <resourceLimitsQos><max_samples>65536</max_samples><max_instances>16</max_instances><max_samples_per_instance>4000</max_samples_per_instance></resourceLimitsQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_reader>
+    <data_reader profile_name="truth_batch_reader">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>128</depth></historyQos>
+        <resourceLimitsQos><max_samples>2048</max_samples><max_instances>16</max_instances><max_samples_per_instance>128</max_samples_per_instance></resourceLimitsQos></topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>

@@ -121,8 +121,11 @@ TEST(NodesInProcess, PlantAnswersRunControlAndStepsInLockstepWithTheCommands) {
   Inbox<aftc_msgs::ComponentHealth> health;
   dds::Reader<aftc_msgs::SensorSample, aftc_msgs::SensorSamplePubSubType> sample_reader(
       feeder, dds::topic::kSensor, "periodic_reader", [&](const aftc_msgs::SensorSample& s) { samples.put(s); });
-  dds::Reader<aftc_msgs::PlantTruth, aftc_msgs::PlantTruthPubSubType> truth_reader(
-      feeder, dds::topic::kTruth, "truth_reader", [&](const aftc_msgs::PlantTruth& t) { truth.put(t); });
+  // Lockstep: the truth comes in batches (at the latest 20 ms after its step).
+  dds::Reader<aftc_msgs::PlantTruthBatch, aftc_msgs::PlantTruthBatchPubSubType> truth_reader(
+      feeder, dds::topic::kTruthBatch, "truth_batch_reader", [&](const aftc_msgs::PlantTruthBatch& b) {
+        for (const auto& t : b.truths()) truth.put(t);
+      });
   HealthReader health_reader(feeder, dds::topic::kHealth, "health_reader",
                              [&](const aftc_msgs::ComponentHealth& h) { health.put(h); });
   ControlWriter control(feeder, dds::topic::kRunControl, "state_command_writer");

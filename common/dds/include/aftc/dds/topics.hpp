@@ -2,7 +2,8 @@
 //
 //   topic            type             writer       readers                       QoS profile
 //   sensor           SensorSample     plant        controller, observer          periodic
-//   truth            PlantTruth       plant        supervisor                    truth
+//   truth            PlantTruth       plant        supervisor, dashboard         truth (real time)
+//   truth_batch      PlantTruthBatch  plant        supervisor                    truth_batch (lockstep)
 //   command          ForceCommand     controller   plant, observer, supervisor   periodic
 //   estimate         FaultEstimate    observer     controller, supervisor        periodic
 //   fault_command    FaultCommand     supervisor   plant                         fault_command
@@ -22,6 +23,7 @@ namespace aftc::dds {
 namespace topic {
 inline const std::string kSensor = "sensor";
 inline const std::string kTruth = "truth";
+inline const std::string kTruthBatch = "truth_batch";
 inline const std::string kCommand = "command";
 inline const std::string kEstimate = "estimate";
 inline const std::string kFaultCommand = "fault_command";
@@ -42,6 +44,7 @@ constexpr std::size_t kSecuritySubject = aftc_msgs::SECURITY_SUBJECT_MAX_LEN;
 constexpr std::size_t kHealthDetail = aftc_msgs::DETAIL_MAX_LEN - 1;
 constexpr std::size_t kFaultReason = aftc_msgs::FAULT_REASON_MAX_LEN - 1;
 constexpr std::size_t kRefusalReason = aftc_msgs::REFUSAL_REASON_MAX_LEN - 1;
+constexpr std::size_t kTruthBatch = aftc_msgs::TRUTH_BATCH_MAX_LEN;  ///< truths a PlantTruthBatch holds
 }  // namespace text
 
 /// The first `max_chars` characters of `s`.
