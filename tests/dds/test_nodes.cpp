@@ -23,6 +23,7 @@
 #include "controller_node.hpp"
 #include "observer_node.hpp"
 #include "plant_node.hpp"
+#include "runner.hpp"
 
 using namespace std::chrono_literals;
 
@@ -358,6 +359,30 @@ TEST(NodesInProcess, NodesBuiltWhileALivePlantStreamsActOnlyInTheirRunner) {
   ASSERT_TRUE(wait_for([&] { const auto e = estimates.latest(); return e && e->stamp_ns() > started_ns; }))
       << "the observer never answered once running";
   EXPECT_EQ(foreign.load(), 0) << "answers without the node's vehicle id";
+}
+
+TEST(NodesInProcess, ARealTimePlantSleepsBetweenItsTicks) {
+  // A live real-time plant without a controller: its runner wakes for each tick and each budget's
+  // end (and its health), a few polls a period; a runner that polled while waiting for the next
+  // tick would make hundreds of thousands a second.
+  dds::Participant p(options("rtplant", "plant"));
+  plant::PlantNodeConfig config;
+  config.scenario.road.type = "bump";
+  config.autostart = true;
+  plant::PlantNode node(config, p);
+  std::atomic<bool> stop{false};
+  app::Runner runner(stop);
+  node.attach(runner);
+  const long long started = dds::monotonic_ns();
+  std::thread loop([&] { runner.run(); });
+  std::this_thread::sleep_for(500ms);
+  const unsigned long long polls = runner.polls();
+  const double elapsed_ms = (dds::monotonic_ns() - started) * 1e-6;
+  stop = true;
+  runner.wake();
+  loop.join();
+  EXPECT_GT(polls, elapsed_ms) << "the plant was not polled every period";
+  EXPECT_LT(polls, 10 * elapsed_ms) << polls << " polls in " << elapsed_ms << " ms: the runner spins";
 }
 
 TEST(NodesInProcess, ObserverJoinsARunSeenOnItsSamplesWithoutAPrepare) {
