@@ -74,7 +74,7 @@ section="$work/section.md"
   echo "Measured $(date -u +%Y-%m-%d) on $(nproc) cores ($(uname -m), $(. /etc/os-release && echo "$PRETTY_NAME")) by"
   echo "\`bench/run_dashboard_benchmark.sh\`, normal scheduling, one host over loopback. \"2 clients\": \`aftc-supervisor"
   echo "dashboard\` running with two event streams open (10 s window, 25 pushes/s each, read by curl); its"
-  echo "truth reader is best effort (profile dashboard_truth_reader). Its CPU share is measured over the run."
+  echo "truth reader is best effort (profile dashboard_truth_batch_reader). Its CPU share is measured over the run."
   echo "Load average when it started: $(cut -d' ' -f1-3 /proc/loadavg)."
   echo
   echo "| setup | samples | late commands | sensor-to-command p50 | p99 | max | dashboard |"

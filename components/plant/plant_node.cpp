@@ -23,7 +23,6 @@ PlantNode::PlantNode(const PlantNodeConfig& config, dds::Participant& p, const a
       period_s_(1.0 / config.rate_hz),
       schedule_(period_s_, config.settings.command_budget_fraction, config.settings.max_lag_periods),
       sensor_writer_(p, dds::topic::kSensor, "periodic_writer", config.rate_hz),
-      truth_writer_(p, dds::topic::kTruth, "truth_writer", 0),
       truth_batch_writer_(p, dds::topic::kTruthBatch, "truth_batch_writer", 0),
       health_(p, config.vehicle_id, "plant"),
       links_(links),
@@ -325,10 +324,6 @@ void PlantNode::publish_truth(unsigned long long k, const AppliedCommand& a, con
   truth_.first_arrival_ns(arrivals_.first_ns);
   truth_.last_arrival_ns(arrivals_.last_ns);
   arrivals_ = Arrivals{};
-  if (lifecycle_.timing() != dds::Timing::Lockstep) {
-    truth_writer_.write(truth_);
-    return;
-  }
   if (batch_.truths().empty()) {
     batch_.run_id(truth_.run_id());
     batch_first_ns_ = dds::monotonic_ns();
@@ -370,12 +365,13 @@ app::PollResult PlantNode::poll(long long now_ns) noexcept {
     truth_deferred_ = false;
     r.progressed = step_lockstep() || r.progressed;
     if (truth_deferred_) step_ns = now_ns + 1000000;  // the recorder catches up: look again in 1 ms
-    if (!batch_.truths().empty()) {  // a loop slower than a batch (or stalled): the recorder gets what there is
-      if (!lifecycle_.running() || now_ns - batch_first_ns_ >= kTruthBatchWaitNs) {
-        flush_truth();
-      } else {
-        step_ns = step_ns > 0 ? std::min(step_ns, batch_first_ns_ + kTruthBatchWaitNs) : batch_first_ns_ + kTruthBatchWaitNs;
-      }
+  }
+  if (!batch_.truths().empty()) {  // a batch not full: the recorder gets it at the latest after the wait
+    const long long wait_ns = lifecycle_.timing() == dds::Timing::Lockstep ? kTruthBatchWaitNs : kRealtimeTruthWaitNs;
+    if (!lifecycle_.running() || now_ns - batch_first_ns_ >= wait_ns) {
+      flush_truth();
+    } else {
+      step_ns = step_ns > 0 ? std::min(step_ns, batch_first_ns_ + wait_ns) : batch_first_ns_ + wait_ns;
     }
   }
   publish_health();

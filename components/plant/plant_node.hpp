@@ -3,8 +3,9 @@
 // Topics in : command (ForceCommand, u [N], per sample), fault_command (FaultCommand, reliable
 //             transient-local), run_control (RunControl)
 // Topics out: sensor (SensorSample, y = [zs' m/s, phi' rad/s, defl_f m, defl_r m], one per loop
-//             period), truth (PlantTruth, one per period, real time) or truth_batch
-//             (PlantTruthBatch, 32 steps a message, lockstep), health (ComponentHealth, 10 Hz)
+//             period), truth_batch (PlantTruthBatch: the truth of every step, 32 steps a message,
+//             written at the latest 10 ms (real time) or 20 ms (lockstep) after its first step),
+//             health (ComponentHealth, 10 Hz)
 // Rates     : the loop rate (default 1 kHz). realtime: paced by CLOCK_MONOTONIC with absolute
 //             deadlines; a command that has not arrived within the budget (0.8 T from the sample's
 //             publication) is counted late and the previous one is held; after 5 periods without
@@ -106,10 +107,12 @@ class PlantNode final : public app::RunnerClient {
   /// Lockstep: false while the recorder has not acknowledged the truth sent (checked every kTruthCheck).
   bool truth_backlog_ok();
   static constexpr unsigned long kTruthCheck = 1024;
-  /// Lockstep: writes the truths batched so far (none: nothing).
+  /// Writes the truths batched so far (none: nothing).
   void flush_truth();
-  /// Lockstep: a batch waits at most this long for more steps (a slow or stalled loop) [ns].
+  /// A batch waits at most this long for more steps [ns]: lockstep (a slow or stalled loop), real
+  /// time (10 steps at 1 kHz: the recorder and the dashboard get the truth 10 ms late at most).
   static constexpr long long kTruthBatchWaitNs = 20000000;
+  static constexpr long long kRealtimeTruthWaitNs = 10000000;
   /// Real time: the step whose budget ended or whose command came, and the sample due; sets
   /// `next_ns` to when it must look again. True if it did anything.
   bool step_realtime(long long now_ns, long long& next_ns);
@@ -151,9 +154,8 @@ class PlantNode final : public app::RunnerClient {
   double period_s_;
   RealtimeSchedule schedule_;  ///< realtime: when samples are due
   dds::Writer<aftc_msgs::SensorSample, aftc_msgs::SensorSamplePubSubType> sensor_writer_;
-  dds::Writer<aftc_msgs::PlantTruth, aftc_msgs::PlantTruthPubSubType> truth_writer_;
   dds::Writer<aftc_msgs::PlantTruthBatch, aftc_msgs::PlantTruthBatchPubSubType> truth_batch_writer_;
-  aftc_msgs::PlantTruthBatch batch_;  ///< lockstep: the truths not written yet (one run)
+  aftc_msgs::PlantTruthBatch batch_;  ///< the truths not written yet (one run)
   long long batch_first_ns_ = 0;      ///< when its first truth was made
   dds::HealthPublisher health_;
   /// Null where the commands come from a controller of this process (links_).

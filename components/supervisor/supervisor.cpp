@@ -25,16 +25,7 @@ SupervisorLink::SupervisorLink(dds::Participant& p, unsigned vehicle_id, const L
         cv_.notify_all();
       });
   if (options.record_truth) {
-    // Real time: one truth a step; lockstep: batches of them (the plant's truth_batch).
-    truth_reader_ = std::make_unique<dds::Reader<aftc_msgs::PlantTruth, aftc_msgs::PlantTruthPubSubType>>(
-        p, dds::topic::kTruth, "truth_reader", [this](const aftc_msgs::PlantTruth& t) {
-          if (t.vehicle_id() != vehicle_id_) return;
-          std::lock_guard<std::mutex> lock(mutex_);
-          if (!recording_ || t.run_id() != recording_run_) return;
-          truth_[t.seq()] = t;
-          last_progress_ns_ = dds::monotonic_ns();
-          cv_.notify_all();
-        });
+    // The truth of every step, in batches (the plant's truth_batch).
     truth_batch_reader_ = std::make_unique<dds::Reader<aftc_msgs::PlantTruthBatch, aftc_msgs::PlantTruthBatchPubSubType>>(
         p, dds::topic::kTruthBatch, "truth_batch_reader", [this](const aftc_msgs::PlantTruthBatch& b) {
           if (b.vehicle_id() != vehicle_id_) return;
@@ -68,7 +59,6 @@ void SupervisorLink::republish_fault_state() {
 
 SupervisorLink::~SupervisorLink() {
   health_reader_.reset();
-  truth_reader_.reset();
   truth_batch_reader_.reset();
   fault_reader_.reset();
 }
@@ -147,7 +137,7 @@ std::map<unsigned long long, aftc_msgs::PlantTruth> SupervisorLink::take_truth()
 }
 
 unsigned long long SupervisorLink::truth_deadline_missed() const {
-  return truth_reader_ ? truth_reader_->deadline_missed() : 0;
+  return truth_batch_reader_ ? truth_batch_reader_->deadline_missed() : 0;
 }
 
 SimRecord to_record(const aftc_msgs::PlantTruth& m, double fault_unit_n) {

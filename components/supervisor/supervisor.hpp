@@ -1,8 +1,8 @@
 // aftc-supervisor: the operator's CLI and monitor.
 //
-// Topics in : health (ComponentHealth of every component), truth (PlantTruth, with the command
-//             it applied; in lockstep truth_batch, PlantTruthBatch, 32 steps a message) while
-//             recording a run, fault_command (to keep the fault state)
+// Topics in : health (ComponentHealth of every component), truth_batch (PlantTruthBatch: the
+//             truth of every step with the command it applied, in batches) while recording a
+//             run, fault_command (to keep the fault state)
 // Topics out: fault_command (FaultCommand), mode_command (ModeCommand), run_control (RunControl)
 // Units     : as in the messages: forces N, fault estimates in fault units (x M = N), times s,
 //             latencies us; recorded CSVs in SI units (README, "CSV columns").
@@ -106,7 +106,6 @@ class SupervisorLink {
   std::unique_ptr<dds::Writer<aftc_msgs::ModeCommand, aftc_msgs::ModeCommandPubSubType>> mode_writer_;
   std::unique_ptr<dds::Writer<aftc_msgs::RunControl, aftc_msgs::RunControlPubSubType>> run_writer_;
   std::unique_ptr<dds::Reader<aftc_msgs::ComponentHealth, aftc_msgs::ComponentHealthPubSubType>> health_reader_;
-  std::unique_ptr<dds::Reader<aftc_msgs::PlantTruth, aftc_msgs::PlantTruthPubSubType>> truth_reader_;
   std::unique_ptr<dds::Reader<aftc_msgs::PlantTruthBatch, aftc_msgs::PlantTruthBatchPubSubType>> truth_batch_reader_;
   std::unique_ptr<dds::Reader<aftc_msgs::FaultCommand, aftc_msgs::FaultCommandPubSubType>> fault_reader_;
 };

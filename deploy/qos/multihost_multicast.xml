@@ -43,21 +43,13 @@
       </qos>
       <times><heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod></times>
     </data_writer>
-    <!-- plant truth for recording: deep history (4 s at 1 kHz) so that a busy recorder loses nothing;
-         the limits say so too (Fast DDS's default, 400 samples a vehicle, would cut the depth to 400) -->
-    <data_writer profile_name="truth_writer">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>4000</depth></historyQos>
-        <resourceLimitsQos><max_samples>4000</max_samples><max_instances>1</max_instances><max_samples_per_instance>4000</max_samples_per_instance></resourceLimitsQos></topic>
-      <qos>
-        <reliability><kind>RELIABLE</kind></reliability>
-        <durability><kind>VOLATILE</kind></durability>
-      </qos>
-      <times><heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod></times>
-    </data_writer>
-    <!-- lockstep truth for recording, 32 steps a message: 128 messages (4096 steps) kept -->
+    <!-- plant truth for recording, in batches (up to 32 steps a message; about 10 at 1 kHz in real
+         time, 32 in lockstep): 256 batches kept, 2.5 s of real time, so that a busy recorder loses
+         nothing. The limits say so too (Fast DDS's default, 400 samples a vehicle, would cut the depth
+         where a history is deeper). A lockstep plant waits for the recorder. -->
     <data_writer profile_name="truth_batch_writer">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>128</depth></historyQos>
-        <resourceLimitsQos><max_samples>128</max_samples><max_instances>1</max_instances><max_samples_per_instance>128</max_samples_per_instance></resourceLimitsQos></topic>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>256</depth></historyQos>
+        <resourceLimitsQos><max_samples>256</max_samples><max_instances>1</max_instances><max_samples_per_instance>256</max_samples_per_instance></resourceLimitsQos></topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
@@ -101,28 +93,18 @@
         <durability><kind>VOLATILE</kind></durability>
       </qos>
     </data_reader>
-    <!-- the recorder's truth: 4000 samples kept per vehicle (Fast DDS's default limit, 400 a vehicle,
-         would cut the depth: a recorder 400 samples behind a lockstep plant lost steps) -->
-    <data_reader profile_name="truth_reader">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>4000</depth></historyQos>
-        <resourceLimitsQos><max_samples>65536</max_samples><max_instances>16</max_instances><max_samples_per_instance>4000</max_samples_per_instance></resourceLimitsQos></topic>
-      <qos>
-        <reliability><kind>RELIABLE</kind></reliability>
-        <durability><kind>VOLATILE</kind></durability>
-      </qos>
-    </data_reader>
     <data_reader profile_name="truth_batch_reader">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>128</depth></historyQos>
-        <resourceLimitsQos><max_samples>2048</max_samples><max_instances>16</max_instances><max_samples_per_instance>128</max_samples_per_instance></resourceLimitsQos></topic>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>256</depth></historyQos>
+        <resourceLimitsQos><max_samples>4096</max_samples><max_instances>16</max_instances><max_samples_per_instance>256</max_samples_per_instance></resourceLimitsQos></topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
       </qos>
     </data_reader>
     <!-- the dashboard's view of the truth: best effort, shallow. The plant's writer never resends or
-         waits for it, and the dashboard takes only the newest samples it plots -->
-    <data_reader profile_name="dashboard_truth_reader">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos></topic>
+         waits for it, and the dashboard takes only the newest batches it plots -->
+    <data_reader profile_name="dashboard_truth_batch_reader">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos></topic>
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>

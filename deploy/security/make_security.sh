@@ -46,23 +46,24 @@ command -v openssl > /dev/null || { echo "make_security.sh: openssl is missing (
 # The components and the topics each may publish / subscribe (and nothing else: default DENY).
 # Only the supervisor publishes fault and mode commands and run control; only the plant sensor
 # samples and truth; only the controller force commands; the observer estimates. An aftc-node
-# process of several nodes (ecu: observer and controller; single: all three) has their union.
+# process of several nodes (ecu: observer and controller; single: all three) publishes their
+# union and subscribes only what comes from outside it (its nodes hand the rest over in-process).
 components=(plant observer controller supervisor ecu single)
 declare -A publish=(
-  [plant]="sensor truth health"
+  [plant]="sensor truth_batch health"
   [observer]="estimate health"
   [controller]="command health"
   [supervisor]="fault_command mode_command run_control health"
   [ecu]="estimate command health"
-  [single]="sensor truth estimate command health"
+  [single]="sensor truth_batch estimate command health"
 )
 declare -A subscribe=(
   [plant]="command fault_command run_control"
   [observer]="sensor command run_control"
   [controller]="sensor estimate mode_command run_control"
-  [supervisor]="health truth fault_command"
-  [ecu]="sensor command estimate mode_command run_control"
-  [single]="sensor command estimate fault_command mode_command run_control"
+  [supervisor]="health truth_batch fault_command"
+  [ecu]="sensor mode_command run_control"
+  [single]="fault_command mode_command run_control"
 )
 
 sign() {  # sign XML P7S: S/MIME signature by the permissions CA (what Fast DDS verifies)

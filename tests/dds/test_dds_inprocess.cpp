@@ -112,21 +112,19 @@ TEST(DdsInProcess, ProfilesGiveTheIntendedQos) {
   EXPECT_EQ(state.history().depth, 1);
   const DataReaderQos health = p.reader_qos("health_reader");
   EXPECT_EQ(health.deadline().period.to_ns(), 500000000LL);
-  // The recorder's truth keeps its depth: the resource limits per vehicle are not Fast DDS's
-  // default 400, which cut a 4000-deep history to 400 and lost steps of a fast lockstep run.
-  for (const char* profile : {"truth_writer", "truth_reader"}) {
-    const auto limits = std::string(profile) == "truth_writer" ? p.writer_qos(profile).resource_limits()
-                                                                : p.reader_qos(profile).resource_limits();
-    EXPECT_GE(limits.max_samples_per_instance, 4000) << profile;
-  }
-  EXPECT_EQ(p.reader_qos("truth_reader").history().depth, 4000);
-  EXPECT_EQ(p.writer_qos("truth_batch_writer").history().depth, 128);  // 128 batches of 32 steps
-  EXPECT_GE(p.writer_qos("truth_batch_writer").resource_limits().max_samples_per_instance, 128);
-  EXPECT_GE(p.reader_qos("truth_batch_reader").resource_limits().max_samples_per_instance, 128);
+  // The recorder's truth keeps its depth, 256 batches: the resource limits per vehicle are not
+  // Fast DDS's default 400 samples, which cut a deeper history to 400 and lost steps of a fast
+  // lockstep run.
+  const DataWriterQos truth = p.writer_qos("truth_batch_writer");
+  EXPECT_EQ(truth.history().depth, 256);
+  EXPECT_GE(truth.resource_limits().max_samples_per_instance, truth.history().depth);
+  const DataReaderQos recorder = p.reader_qos("truth_batch_reader");
+  EXPECT_EQ(recorder.history().depth, 256);
+  EXPECT_GE(recorder.resource_limits().max_samples_per_instance, recorder.history().depth);
   // The dashboard's truth reader: best effort, so that the plant's writer never resends to it.
-  const DataReaderQos dashboard = p.reader_qos("dashboard_truth_reader");
+  const DataReaderQos dashboard = p.reader_qos("dashboard_truth_batch_reader");
   EXPECT_EQ(dashboard.reliability().kind, BEST_EFFORT_RELIABILITY_QOS);
-  EXPECT_EQ(dashboard.history().depth, 64);
+  EXPECT_EQ(dashboard.history().depth, 16);
   // Derived deadlines: 3 periods, never below 3 ms (2.9.1 rounds timers to whole ms).
   EXPECT_EQ(dds::derived_deadline(1000.0).to_ns(), 3000000LL);
   EXPECT_EQ(dds::derived_deadline(5000.0).to_ns(), 3000000LL);

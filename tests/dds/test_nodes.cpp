@@ -122,7 +122,7 @@ TEST(NodesInProcess, PlantAnswersRunControlAndStepsInLockstepWithTheCommands) {
   Inbox<aftc_msgs::ComponentHealth> health;
   dds::Reader<aftc_msgs::SensorSample, aftc_msgs::SensorSamplePubSubType> sample_reader(
       feeder, dds::topic::kSensor, "periodic_reader", [&](const aftc_msgs::SensorSample& s) { samples.put(s); });
-  // Lockstep: the truth comes in batches (at the latest 20 ms after its step).
+  // The truth comes in batches (in lockstep at the latest 20 ms after its step).
   dds::Reader<aftc_msgs::PlantTruthBatch, aftc_msgs::PlantTruthBatchPubSubType> truth_reader(
       feeder, dds::topic::kTruthBatch, "truth_batch_reader", [&](const aftc_msgs::PlantTruthBatch& b) {
         for (const auto& t : b.truths()) truth.put(t);

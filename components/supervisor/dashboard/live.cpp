@@ -46,8 +46,10 @@ LiveSystem::LiveSystem(dds::Participant& p, unsigned vehicle_id, double fault_un
       link_(p, vehicle_id),
       fine_(kWindows[0].bucket_s, keep_for(kWindows[0])),
       coarse_(kWindows[1].bucket_s, keep_for(kWindows[1])) {
-  truth_reader_ = std::make_unique<dds::Reader<aftc_msgs::PlantTruth, aftc_msgs::PlantTruthPubSubType>>(
-      p, dds::topic::kTruth, "dashboard_truth_reader", [this](const aftc_msgs::PlantTruth& t) { on_truth(t); });
+  truth_reader_ = std::make_unique<dds::Reader<aftc_msgs::PlantTruthBatch, aftc_msgs::PlantTruthBatchPubSubType>>(
+      p, dds::topic::kTruthBatch, "dashboard_truth_batch_reader", [this](const aftc_msgs::PlantTruthBatch& b) {
+        for (const auto& t : b.truths()) on_truth(t);
+      });
 }
 
 LiveSystem::~LiveSystem() { truth_reader_.reset(); }

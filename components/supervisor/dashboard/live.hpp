@@ -1,8 +1,9 @@
 // The dashboard's DDS side: what the page shows of a live system and the controls it sends.
 //
-// Topics in : truth (PlantTruth, 1 kHz) through a best-effort reader of its own profile
-//             (dashboard_truth_reader: the plant's writer never waits or resends for it), decimated
-//             at once into plot buckets; health (as every supervisor reads it)
+// Topics in : truth_batch (PlantTruthBatch: every step's truth, 1 kHz, about 10 a message)
+//             through a best-effort reader of its own profile (dashboard_truth_batch_reader: the
+//             plant's writer never waits or resends for it), decimated at once into plot buckets;
+//             health (as every supervisor reads it)
 // Topics out: fault_command, mode_command (the supervisor's writers)
 #pragma once
 
@@ -62,7 +63,7 @@ class LiveSystem {
   unsigned long long previous_seq_ = 0;
   long long previous_sample_stamp_ns_ = 0;
   std::mutex command_mutex_;  // one control request at a time: each waits for its own acknowledgement
-  std::unique_ptr<dds::Reader<aftc_msgs::PlantTruth, aftc_msgs::PlantTruthPubSubType>> truth_reader_;
+  std::unique_ptr<dds::Reader<aftc_msgs::PlantTruthBatch, aftc_msgs::PlantTruthBatchPubSubType>> truth_reader_;
 };
 
 }  // namespace aftc::supervisor::dashboard

@@ -2,8 +2,7 @@
 //
 //   topic            type             writer       readers                       QoS profile
 //   sensor           SensorSample     plant        controller, observer          periodic
-//   truth            PlantTruth       plant        supervisor, dashboard         truth (real time)
-//   truth_batch      PlantTruthBatch  plant        supervisor                    truth_batch (lockstep)
+//   truth_batch      PlantTruthBatch  plant        supervisor, dashboard         truth_batch
 //   command          ForceCommand     controller   plant, observer, supervisor   periodic
 //   estimate         FaultEstimate    observer     controller, supervisor        periodic
 //   fault_command    FaultCommand     supervisor   plant                         fault_command
@@ -22,7 +21,6 @@ namespace aftc::dds {
 
 namespace topic {
 inline const std::string kSensor = "sensor";
-inline const std::string kTruth = "truth";
 inline const std::string kTruthBatch = "truth_batch";
 inline const std::string kCommand = "command";
 inline const std::string kEstimate = "estimate";
