@@ -95,15 +95,19 @@ if part stall; then
   echo "rate_hz: 1000"
   echo "road: {type: random, speed_kmh: 20, iso_class: C}"
   echo "cases:"
-  for i in $(seq "$stall_cases"); do printf '  - {name: c%03d, controller: II, fault: false}\n' "$i"; done
+  for i in $(seq "$stall_cases"); do printf '  - {name: c%04d, controller: II, fault: false}\n' "$i"; done
 } > "$work/stall.yaml"
 load_before="$(cut -d' ' -f1-3 /proc/loadavg)"
-nice -n 19 bash -c 'while :; do :; done' & load_pids+=($!)  # one busy core on top of whatever else runs
+if command -v stress-ng > /dev/null; then  # one loaded core on top of whatever else runs
+  stress-ng --cpu 1 --quiet > /dev/null 2>&1 & load_pids+=($!); stall_load="stress-ng --cpu 1"
+else
+  nice -n 19 bash -c 'while :; do :; done' & load_pids+=($!); stall_load="one busy loop (nice 19)"
+fi
 start_vehicle "$layout" 1 "$work/stall.yaml" 1000
 supervisor run "$work/stall.yaml" --out "$work/stall" > "$work/stall.log" 2>&1 || true
 stop_all
 for p in "${load_pids[@]}"; do kill "$p" 2>/dev/null || true; done; load_pids=()
-/usr/bin/python3 "$here/bench/timing_tables.py" stall "$work/stall/report.json" "$work/stall.log" "$layout" "$(machine)" "$load_before" \
+STALL_LOAD="$stall_load" /usr/bin/python3 "$here/bench/timing_tables.py" stall "$work/stall/report.json" "$work/stall.log" "$layout" "$(machine)" "$load_before" \
   | /usr/bin/python3 "$here/bench/write_section.py" "$results" "stall$suffix" bench/timing_benchmarks.sh
 fi
 echo "lockstep step ${lockstep_step_us} us; real-time round trip p50 ${rt_round_trip_p50_us} us, p99 ${rt_round_trip_p99_us} us"

@@ -8,6 +8,7 @@
   roundtrip ROWS LAYOUT MACHINE        the round-trip section from the rows
   stall REPORT LOG LAYOUT MACHINE LOAD the stall-check section
 """
+import os
 import datetime
 import json
 import re
@@ -161,7 +162,7 @@ def cmd_stall(report, log, layout, machine, load):
     print(f"## Lockstep stall check ({layout} layout)")
     print()
     print(f"Measured {today()} by `bench/timing_benchmarks.sh --layout {layout}` on: {machine}; load average")
-    print(f"{load} when it started, plus one busy loop (nice 19) during the run.")
+    print(f"{load} when it started, plus {os.environ.get('STALL_LOAD', 'one busy loop (nice 19)')} during the run.")
     print(f"{len(cs)} lockstep cases of 1 s (1000 steps each, random road, Controller II), {steps} steps in {wall:.1f} s")
     if step:
         print(f"(step p50 {step['p50']:.0f} us, p99 {step['p99']:.0f} us, longest step {step['max'] / 1000:.1f} ms).")

@@ -172,7 +172,8 @@ endif()
 # domain (domains 190-199).
 add_test(NAME dds.deadline_crosscheck COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dds/test_deadline_crosscheck.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 190)
 add_test(NAME dds.fleet COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dds/test_fleet.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 191)
-set_tests_properties(dds.deadline_crosscheck dds.fleet PROPERTIES LABELS multiprocess TIMEOUT 300)
+add_test(NAME dds.fleet_node COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dds/test_fleet_node.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 192)
+set_tests_properties(dds.deadline_crosscheck dds.fleet dds.fleet_node PROPERTIES LABELS multiprocess TIMEOUT 300)
 
 # Several hosts and DDS Security: domains 100-129.
 add_test(NAME dds.security COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dds/test_security.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 100)

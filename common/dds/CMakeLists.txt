@@ -26,7 +26,7 @@ target_include_directories(aftc_dds_wire INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/i
 find_package(OpenSSL QUIET)
 aftc_require(OpenSSL_FOUND "OpenSSL" libssl-dev)
 
-add_library(aftc_dds src/participant.cpp src/security.cpp src/topics.cpp src/convert.cpp ${AFTC_GEN_SOURCES})
+add_library(aftc_dds src/participant.cpp src/security.cpp src/topics.cpp src/convert.cpp src/vehicle_filter.cpp ${AFTC_GEN_SOURCES})
 target_include_directories(aftc_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include ${AFTC_GEN_DIR})
 target_link_libraries(aftc_dds PUBLIC aftc_dds_wire aftc_runtime fastrtps fastcdr PRIVATE OpenSSL::Crypto)
 # Generated code: keep our warnings for our files only.

@@ -40,17 +40,18 @@ struct LocalLinks {
   LocalTopic<aftc_msgs::FaultEstimate>* estimate = nullptr;
 };
 
-/// A node's loop input `topic`: handed over by `local` when given (then `sink(message, now_ns)`
-/// stores what arrives, and there is no reader: null is returned), else a polled DDS reader with
-/// the profile periodic_reader at the loop rate.
+/// A node's loop input `topic` for vehicle `vehicle_id`: handed over by `local` when given (then
+/// `sink(message, now_ns)` stores what arrives, and there is no reader: null is returned), else a
+/// polled DDS reader of that vehicle's samples only (content filter) with the profile
+/// periodic_reader at the loop rate.
 template <class T, class PubSubType, class Sink>
 std::unique_ptr<dds::Reader<T, PubSubType>> loop_input(LocalTopic<T>* local, dds::Participant& p, const std::string& topic,
-                                                       double rate_hz, Sink sink) {
+                                                       double rate_hz, unsigned vehicle_id, Sink sink) {
   if (local) {
     local->subscribe(std::move(sink));
     return nullptr;
   }
-  return std::make_unique<dds::Reader<T, PubSubType>>(dds::Polled{}, p, topic, "periodic_reader", rate_hz);
+  return std::make_unique<dds::Reader<T, PubSubType>>(dds::Polled{}, p, topic, "periodic_reader", rate_hz, vehicle_id);
 }
 
 }  // namespace aftc::app

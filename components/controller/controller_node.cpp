@@ -23,17 +23,17 @@ ControllerNode::ControllerNode(const ControllerNodeConfig& config, const LoopGai
   using dds::Polled;
   command_.vehicle_id(config.vehicle_id);
   sensor_reader_ = app::loop_input<aftc_msgs::SensorSample, aftc_msgs::SensorSamplePubSubType>(
-      links_.sensor, p, dds::topic::kSensor, config.rate_hz,
+      links_.sensor, p, dds::topic::kSensor, config.rate_hz, config.vehicle_id,
       [this](const aftc_msgs::SensorSample& s, long long now) { on_sample(s, now); });
   // Handed over: the stream of the same loop rate as the commands.
   sensor_deadline_ms_ = (sensor_reader_ ? sensor_reader_->info() : command_writer_.info()).deadline_ms;
   estimate_reader_ = app::loop_input<aftc_msgs::FaultEstimate, aftc_msgs::FaultEstimatePubSubType>(
-      links_.estimate, p, dds::topic::kEstimate, config.rate_hz,
+      links_.estimate, p, dds::topic::kEstimate, config.rate_hz, config.vehicle_id,
       [this](const aftc_msgs::FaultEstimate& e, long long now) { on_estimate(e, now); });
   mode_reader_ = std::make_unique<dds::Reader<aftc_msgs::ModeCommand, aftc_msgs::ModeCommandPubSubType>>(
-      Polled{}, p, dds::topic::kModeCommand, "state_command_reader");
+      Polled{}, p, dds::topic::kModeCommand, "state_command_reader", 0, config.vehicle_id);
   run_reader_ = std::make_unique<dds::Reader<aftc_msgs::RunControl, aftc_msgs::RunControlPubSubType>>(
-      Polled{}, p, dds::topic::kRunControl, "state_command_reader");
+      Polled{}, p, dds::topic::kRunControl, "state_command_reader", 0, config.vehicle_id);
   spdlog::info("command deadline {:.1f} ms ({})", command_writer_.info().deadline_ms,
                command_writer_.info().deadline_derived ? "derived from the rate" : "from the profile");
 }

@@ -1,5 +1,8 @@
 #include "composition.hpp"
 
+#include <set>
+#include <sstream>
+
 #include "aftc/config/config_error.hpp"
 
 namespace aftc::node {
@@ -18,6 +21,30 @@ std::string Composition::default_identity() const {
   if (count == 3) return "single";
   if (observer && controller) return "ecu";
   return "";
+}
+
+std::vector<unsigned> parse_vehicles(const std::string& list) {
+  const auto bad = [&](const std::string& why) { return ConfigError("--vehicles", "--vehicles", list, why); };
+  std::set<unsigned> ids;
+  std::stringstream in(list);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    unsigned first = 0, last = 0;
+    char dash = 0, extra = 0;
+    std::istringstream part(item);
+    if (!(part >> first)) throw bad("'" + item + "' is not a vehicle id or a range A-B");
+    last = first;
+    if (part >> dash && (dash != '-' || !(part >> last))) throw bad("'" + item + "' is not a vehicle id or a range A-B");
+    if (part >> extra) throw bad("'" + item + "' is not a vehicle id or a range A-B");
+    if (last < first) throw bad("the range '" + item + "' is empty");
+    if (last - first >= 256) throw bad("more than 256 vehicles");
+    for (unsigned v = first; v <= last; ++v) {
+      if (!ids.insert(v).second) throw bad("vehicle " + std::to_string(v) + " is named twice");
+    }
+  }
+  if (ids.empty()) throw bad("name at least one vehicle");
+  if (ids.size() > 256) throw bad("more than 256 vehicles");
+  return {ids.begin(), ids.end()};
 }
 
 Composition parse_composition(const std::vector<std::string>& names) {

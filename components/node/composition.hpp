@@ -19,6 +19,11 @@ struct Composition {
   std::string default_identity() const;
 };
 
+/// Parses the list given to --vehicles: ids and ranges, comma-separated ("1-8", "1,3,5-6"), each
+/// id once, at most 256 vehicles (the loop readers keep 256 instances); throws ConfigError naming
+/// --vehicles and the value otherwise. Ascending.
+std::vector<unsigned> parse_vehicles(const std::string& list);
+
 /// Parses the list given to --components (names plant, observer, controller); throws ConfigError
 /// naming --components and the value for an unknown or repeated name or an empty list.
 Composition parse_composition(const std::vector<std::string>& names);

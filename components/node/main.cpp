@@ -2,6 +2,8 @@
 // participant; samples between them take Fast DDS's intra-process path (no transport).
 //   aftc-node --components observer,controller [common options] [--controller T] [--compensation M]
 //   aftc-node --components plant,observer,controller --scenario S [--autostart ...]
+//   aftc-node --components plant,observer,controller --vehicles 1-8 --scenario S   (a fleet: each
+//             vehicle its own nodes, all on the one runner thread)
 //
 // Threads: one runner thread drives every node of the process (../common/runner.hpp). A message
 // between them is handed over in that thread (local_topic.hpp: plant step -> observer ->
@@ -32,6 +34,7 @@ namespace {
 
 struct NodeOptions {
   std::vector<std::string> components;
+  std::string vehicles;  ///< --vehicles LIST (empty: the one of --vehicle-id)
   plant::PlantOptions plant;
   controller::ControllerOptions controller;
 };
@@ -75,51 +78,59 @@ struct Links {
   }
 };
 
-/// The nodes of one process, created in the composition's order (observer, controller, plant),
-/// driven by one runner; destroyed in reverse order.
-struct Nodes {
+/// One vehicle's nodes in this process and the topics they hand over, created in the
+/// composition's order (observer, controller, plant); destroyed in reverse order.
+struct VehicleNodes {
+  Links links;
   std::unique_ptr<observer::ObserverNode> observer;
   std::unique_ptr<controller::ControllerNode> controller;
   std::unique_ptr<plant::PlantNode> plant;
 
-  int run_all(int rt_priority) {
-    app::Runner runner(app::stop_flag());
-    // The plant first: in real time its sample starts each period, and the others answer it.
+  /// The plant first: in real time its sample starts each period, and the others answer it.
+  void attach(app::Runner& runner) {
     if (plant) plant->attach(runner);
     if (controller) controller->attach(runner);
     if (observer) observer->attach(runner);
-    app::apply_thread_priority(rt_priority);  // this thread only: the DDS threads exist already
-    return runner.run();
   }
-  ~Nodes() {
+  ~VehicleNodes() {
     plant.reset();
     controller.reset();
     observer.reset();
   }
 };
 
+/// The nodes of `vehicle` (the configurations are checked before any DDS entity exists).
+std::unique_ptr<VehicleNodes> make_vehicle(app::CommonOptions common, unsigned vehicle, const NodeOptions& o,
+                                           const node::Composition& c, const DesignResult* design, dds::Participant& p) {
+  common.vehicle_id = vehicle;
+  auto v = std::make_unique<VehicleNodes>();
+  const app::LocalLinks linked = v->links.for_composition(c);
+  if (c.observer) v->observer = std::make_unique<observer::ObserverNode>(observer::observer_node_config(common), *design, p, linked);
+  if (c.controller) {
+    v->controller = std::make_unique<controller::ControllerNode>(controller::controller_node_config(common, o.controller),
+                                                                 *design, p, linked);
+  }
+  if (c.plant) v->plant = std::make_unique<plant::PlantNode>(plant::plant_node_config(common, o.plant), p, linked);
+  return v;
+}
+
 int run_nodes(const app::CommonOptions& common, const NodeOptions& o, const node::Composition& c) {
   // Every configuration first (errors exit 2 before any DDS entity exists), the gains once.
-  std::optional<plant::PlantNodeConfig> plant_config;
-  std::optional<observer::ObserverNodeConfig> observer_config;
-  std::optional<controller::ControllerNodeConfig> controller_config;
-  if (c.plant) plant_config = plant::plant_node_config(common, o.plant);
-  if (c.observer) observer_config = observer::observer_node_config(common);
-  if (c.controller) controller_config = controller::controller_node_config(common, o.controller);
+  if (c.plant) plant::plant_node_config(common, o.plant);
+  if (c.observer) observer::observer_node_config(common);
+  if (c.controller) controller::controller_node_config(common, o.controller);
+  const std::vector<unsigned> vehicles = o.vehicles.empty() ? std::vector<unsigned>{common.vehicle_id} : node::parse_vehicles(o.vehicles);
   std::optional<DesignResult> design;
   if (c.observer || c.controller) design = app::load_design(common, app::vehicle_config(common));
   dds::Participant participant(node_participant_options(common, c));
-  Links links;
-  const app::LocalLinks linked = links.for_composition(c);
-  Nodes nodes;
-  if (observer_config) nodes.observer = std::make_unique<observer::ObserverNode>(*observer_config, *design, participant, linked);
-  if (controller_config) {
-    nodes.controller = std::make_unique<controller::ControllerNode>(*controller_config, *design, participant, linked);
-  }
-  if (plant_config) nodes.plant = std::make_unique<plant::PlantNode>(*plant_config, participant, linked);
-  spdlog::info("nodes up: {} in one process on one runner thread, domain {}, vehicle {}", c.name(), common.domain,
-               common.vehicle_id);
-  return nodes.run_all(common.rt_priority);
+  std::vector<std::unique_ptr<VehicleNodes>> fleet;
+  for (const unsigned v : vehicles) fleet.push_back(make_vehicle(common, v, o, c, design ? &*design : nullptr, participant));
+  app::Runner runner(app::stop_flag());
+  for (auto& v : fleet) v->attach(runner);
+  spdlog::info("nodes up: {} in one process on one runner thread, domain {}, vehicle{} {}", c.name(), common.domain,
+               vehicles.size() > 1 ? "s" : "", vehicles.size() > 1 ? o.vehicles : std::to_string(vehicles.front()));
+  app::apply_thread_priority(common.rt_priority);  // this thread only: the DDS threads exist already
+  return runner.run();  // the runner goes first, then the nodes, then the participant
 }
 
 }  // namespace
@@ -132,6 +143,10 @@ int component_main(int argc, char** argv) {
   cli.add_option("--components", o.components, "the nodes to run, e.g. observer,controller (plant, observer, controller)")
       ->required()
       ->delimiter(',');
+  cli.add_option("--vehicles", o.vehicles,
+                 "run these vehicles' nodes, e.g. 1-8 or 1,3,5 (one set of the nodes per vehicle, one runner thread; "
+                 "default: the one of --vehicle-id)")
+      ->excludes("--vehicle-id");
   plant::add_plant_options(cli, o.plant);
   controller::add_controller_options(cli, o.controller);
   if (const int rc = app::parse(cli, argc, argv); rc >= 0) return rc;

@@ -23,15 +23,15 @@ ObserverNode::ObserverNode(const ObserverNodeConfig& config, const LoopGains& de
   using dds::Polled;
   estimate_.vehicle_id(config.vehicle_id);
   sensor_reader_ = app::loop_input<aftc_msgs::SensorSample, aftc_msgs::SensorSamplePubSubType>(
-      links_.sensor, p, dds::topic::kSensor, config.rate_hz,
+      links_.sensor, p, dds::topic::kSensor, config.rate_hz, config.vehicle_id,
       [this](const aftc_msgs::SensorSample& s, long long now) { on_sample(s, now); });
   // Handed over: the stream of the same loop rate as the estimates.
   sensor_deadline_ms_ = (sensor_reader_ ? sensor_reader_->info() : estimate_writer_.info()).deadline_ms;
   command_reader_ = app::loop_input<aftc_msgs::ForceCommand, aftc_msgs::ForceCommandPubSubType>(
-      links_.command, p, dds::topic::kCommand, config.rate_hz,
+      links_.command, p, dds::topic::kCommand, config.rate_hz, config.vehicle_id,
       [this](const aftc_msgs::ForceCommand& c, long long) { on_command(c); });
   run_reader_ = std::make_unique<dds::Reader<aftc_msgs::RunControl, aftc_msgs::RunControlPubSubType>>(
-      Polled{}, p, dds::topic::kRunControl, "state_command_reader");
+      Polled{}, p, dds::topic::kRunControl, "state_command_reader", 0, config.vehicle_id);
   spdlog::info("estimate deadline {:.1f} ms ({})", estimate_writer_.info().deadline_ms,
                estimate_writer_.info().deadline_derived ? "derived from the rate" : "from the profile");
 }

@@ -32,15 +32,15 @@ PlantNode::PlantNode(const PlantNodeConfig& config, dds::Participant& p, const a
   using dds::Polled;
   // Handed over from the controller of this process: no second one can be heard.
   command_reader_ = app::loop_input<aftc_msgs::ForceCommand, aftc_msgs::ForceCommandPubSubType>(
-      links_.command, p, dds::topic::kCommand, config.rate_hz, [this](const aftc_msgs::ForceCommand& c, long long now) {
+      links_.command, p, dds::topic::kCommand, config.rate_hz, config.vehicle_id, [this](const aftc_msgs::ForceCommand& c, long long now) {
         if (c.vehicle_id() == config_.vehicle_id) on_command(c, now);
       });
   // Handed over: the stream of the same loop rate as the samples.
   command_deadline_ms_ = (command_reader_ ? command_reader_->info() : sensor_writer_.info()).deadline_ms;
   fault_reader_ = std::make_unique<dds::Reader<aftc_msgs::FaultCommand, aftc_msgs::FaultCommandPubSubType>>(
-      Polled{}, p, dds::topic::kFaultCommand, "fault_command_reader");
+      Polled{}, p, dds::topic::kFaultCommand, "fault_command_reader", 0, config.vehicle_id);
   run_reader_ = std::make_unique<dds::Reader<aftc_msgs::RunControl, aftc_msgs::RunControlPubSubType>>(
-      Polled{}, p, dds::topic::kRunControl, "state_command_reader");
+      Polled{}, p, dds::topic::kRunControl, "state_command_reader", 0, config.vehicle_id);
   spdlog::info("sensor deadline {:.1f} ms ({}), command deadline {:.1f} ms", sensor_writer_.info().deadline_ms,
                sensor_writer_.info().deadline_derived ? "derived from the rate" : "from the profile", command_deadline_ms_);
   sample_.vehicle_id(config.vehicle_id);

@@ -128,11 +128,14 @@ void reap_and_restart(Child& ch, bool restart) {
 void stop_children(std::vector<Child>& children) {
   spdlog::info("stopping the components");
   for (auto& ch : children) if (ch.pid > 0) kill(ch.pid, SIGTERM);
-  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  const auto start = std::chrono::steady_clock::now();
+  const auto end = start + std::chrono::seconds(5);
   for (auto& ch : children) {
     while (ch.pid > 0) {
       int status = 0;
       if (waitpid(ch.pid, &status, WNOHANG) == ch.pid) {
+        const auto ms = std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() - start);
+        spdlog::info("{} stopped {} ms after SIGTERM", ch.name, ms.count());
         ch.pid = -1;
       } else if (std::chrono::steady_clock::now() > end) {
         spdlog::warn("{} did not stop in time: killing it", ch.name);

@@ -34,7 +34,8 @@ SupervisorLink::SupervisorLink(dds::Participant& p, unsigned vehicle_id, const L
           for (const auto& t : b.truths()) truth_[t.seq()] = t;
           last_progress_ns_ = dds::monotonic_ns();
           cv_.notify_all();
-        });
+        },
+        0, vehicle_id_);
   }
   if (options.keep_fault_state) {
     fault_reader_ = std::make_unique<dds::Reader<aftc_msgs::FaultCommand, aftc_msgs::FaultCommandPubSubType>>(

@@ -60,6 +60,9 @@ Participant::Participant(const ParticipantOptions& o) : options_(o) {
                    " with profile '" + o.participant_profile + "'" +
                    (o.security_dir.empty() ? "" : " and the security files of '" + o.security_identity + "' in " + o.security_dir));
   }
+  if (participant_->register_content_filter_factory(kVehicleFilterClass, &vehicle_filters_) != ReturnCode_t::RETCODE_OK) {
+    throw DdsError("cannot register the vehicle content filter");
+  }
   publisher_ = participant_->create_publisher(PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(SUBSCRIBER_QOS_DEFAULT);
   if (!publisher_ || !subscriber_) throw DdsError("cannot create DDS publisher/subscriber");
@@ -83,6 +86,19 @@ Topic* Participant::topic(const std::string& name, TypeSupport type) {
   if (!t) throw DdsError("cannot create topic '" + full + "'");
   topics_[full] = t;
   return t;
+}
+
+TopicDescription* Participant::vehicle_topic(const std::string& name, TypeSupport type, unsigned vehicle_id) {
+  Topic* related = topic(name, type);
+  std::lock_guard<std::mutex> lock(mutex_);
+  const std::string full = options_.topic_prefix + "/" + name + "/vehicle_" + std::to_string(vehicle_id);
+  auto it = filtered_.find(full);
+  if (it != filtered_.end()) return it->second;
+  ContentFilteredTopic* f = participant_->create_contentfilteredtopic(full, related, "vehicle_id = %0",
+                                                                     {std::to_string(vehicle_id)}, kVehicleFilterClass);
+  if (!f) throw DdsError("cannot create the filtered topic '" + full + "'");
+  filtered_[full] = f;
+  return f;
 }
 
 DataWriterQos Participant::writer_qos(const std::string& profile) const {

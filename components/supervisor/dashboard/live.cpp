@@ -49,7 +49,8 @@ LiveSystem::LiveSystem(dds::Participant& p, unsigned vehicle_id, double fault_un
   truth_reader_ = std::make_unique<dds::Reader<aftc_msgs::PlantTruthBatch, aftc_msgs::PlantTruthBatchPubSubType>>(
       p, dds::topic::kTruthBatch, "dashboard_truth_batch_reader", [this](const aftc_msgs::PlantTruthBatch& b) {
         for (const auto& t : b.truths()) on_truth(t);
-      });
+      },
+      0, vehicle_id);
 }
 
 LiveSystem::~LiveSystem() { truth_reader_.reset(); }

@@ -34,5 +34,21 @@ TEST(Composition, RefusesUnknownRepeatedAndEmptyListsNamingTheValue) {
   EXPECT_THROW(parse_composition({}), ConfigError);
 }
 
+TEST(Composition, VehiclesAreIdsAndRangesEachOnce) {
+  EXPECT_EQ(parse_vehicles("3"), (std::vector<unsigned>{3}));
+  EXPECT_EQ(parse_vehicles("1-4"), (std::vector<unsigned>{1, 2, 3, 4}));
+  EXPECT_EQ(parse_vehicles("7,1-2,5"), (std::vector<unsigned>{1, 2, 5, 7}));
+  EXPECT_EQ(parse_vehicles("1-256").size(), 256u);
+  for (const char* bad : {"", "x", "1-", "4-2", "1,1", "1-3,2", "1-257", "1-2-3", "2 3"}) {
+    try {
+      parse_vehicles(bad);
+      FAIL() << "'" << bad << "' was accepted";
+    } catch (const ConfigError& e) {
+      EXPECT_EQ(e.field(), "--vehicles") << bad;
+      EXPECT_EQ(e.value(), bad);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace aftc::node

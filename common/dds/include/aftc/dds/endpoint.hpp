@@ -14,6 +14,7 @@
 #include <atomic>
 #include <memory>
 #include <functional>
+#include <optional>
 #include <type_traits>
 #include <string>
 
@@ -106,14 +107,17 @@ class Reader final : public eprosima::fastdds::dds::DataReaderListener {
   /// Receives each valid sample with its SampleInfo (publication handle = which writer sent it).
   using Callback = std::function<void(const T&, const eprosima::fastdds::dds::SampleInfo&)>;
 
-  /// `callback` takes (const T&) or (const T&, const SampleInfo&).
+  /// `callback` takes (const T&) or (const T&, const SampleInfo&). `vehicle`: only that
+  /// vehicle's samples, through a content filter (Participant::vehicle_topic).
   template <class F>
-  Reader(Participant& p, const std::string& topic, const std::string& profile, F&& callback, double rate_hz = 0)
+  Reader(Participant& p, const std::string& topic, const std::string& profile, F&& callback, double rate_hz = 0,
+         std::optional<unsigned> vehicle = std::nullopt)
       : callback_(adapt(std::forward<F>(callback))), participant_(&p) {
     using namespace eprosima::fastdds::dds;
     create(p, topic, profile, rate_hz,
            StatusMask::data_available() << StatusMask::requested_deadline_missed() << StatusMask::subscription_matched()
-                                        << StatusMask::liveliness_changed());
+                                        << StatusMask::liveliness_changed(),
+           vehicle);
   }
   /// A polled reader: its listener only counts matches and deadline misses and, when a sample
   /// arrives, triggers the guard condition given to wake_on_data (a runner's); the samples wait in
@@ -121,12 +125,15 @@ class Reader final : public eprosima::fastdds::dds::DataReaderListener {
   /// condition: the runner resets it before it takes, so a sample that arrives while it takes
   /// triggers it again (Fast DDS resets the data-available status inside take, which can swallow
   /// the wake-up of a sample arriving at that moment).
-  Reader(Polled, Participant& p, const std::string& topic, const std::string& profile, double rate_hz = 0)
+  /// `vehicle`: only that vehicle's samples, through a content filter (Participant::vehicle_topic).
+  Reader(Polled, Participant& p, const std::string& topic, const std::string& profile, double rate_hz = 0,
+         std::optional<unsigned> vehicle = std::nullopt)
       : participant_(&p), polled_(true) {
     using namespace eprosima::fastdds::dds;
     create(p, topic, profile, rate_hz,
            StatusMask::data_available() << StatusMask::requested_deadline_missed() << StatusMask::subscription_matched()
-                                        << StatusMask::liveliness_changed());
+                                        << StatusMask::liveliness_changed(),
+           vehicle);
   }
   ~Reader() override {
     if (reader_) {
@@ -205,9 +212,10 @@ class Reader final : public eprosima::fastdds::dds::DataReaderListener {
     }
   }
   void create(Participant& p, const std::string& topic, const std::string& profile, double rate_hz,
-              const eprosima::fastdds::dds::StatusMask& mask) {
+              const eprosima::fastdds::dds::StatusMask& mask, std::optional<unsigned> vehicle = std::nullopt) {
     using namespace eprosima::fastdds::dds;
-    auto* t = p.topic(topic, TypeSupport(new PubSubType()));
+    TopicDescription* t = vehicle ? p.vehicle_topic(topic, TypeSupport(new PubSubType()), *vehicle)
+                                  : static_cast<TopicDescription*>(p.topic(topic, TypeSupport(new PubSubType())));
     DataReaderQos qos = p.reader_qos(profile);
     info_ = Writer<T, PubSubType>::apply_deadline(qos.deadline(), rate_hz, topic, profile);
     reader_ = p.subscriber()->create_datareader(t, qos, this, mask);

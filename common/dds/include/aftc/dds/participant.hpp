@@ -9,6 +9,7 @@
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+#include <fastdds/dds/topic/ContentFilteredTopic.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <atomic>
@@ -19,6 +20,7 @@
 #include <string>
 
 #include "aftc/config/config_error.hpp"
+#include "aftc/dds/vehicle_filter.hpp"
 
 namespace aftc::dds {
 
@@ -78,6 +80,11 @@ class Participant {
 
   /// The topic "<prefix>/<name>" of the given type, created once and shared.
   eprosima::fastdds::dds::Topic* topic(const std::string& name, eprosima::fastdds::dds::TypeSupport type);
+  /// That topic seen through the filter "vehicle_id = <vehicle_id>" (a content-filtered topic,
+  /// created once): a reader on it gets only that vehicle's samples, filtered by the writer where
+  /// Fast DDS can (a writer that knows the reader's filter does not send it the others).
+  eprosima::fastdds::dds::TopicDescription* vehicle_topic(const std::string& name, eprosima::fastdds::dds::TypeSupport type,
+                                                          unsigned vehicle_id);
 
   /// QoS of a data_writer / data_reader profile of the XML file; throws DdsError if unknown.
   eprosima::fastdds::dds::DataWriterQos writer_qos(const std::string& profile) const;
@@ -89,11 +96,13 @@ class Participant {
   std::atomic<int> unmatched_readers_{0};
   std::atomic<unsigned long long> callback_errors_{0};
   std::function<void(const char*)> on_callback_error_;
+  VehicleFilterFactory vehicle_filters_;  ///< registered with the participant; outlives it
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
   std::mutex mutex_;
   std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
+  std::map<std::string, eprosima::fastdds::dds::TopicDescription*> filtered_;
 };
 
 /// Deadline for a periodic topic at a loop rate, used only when the XML profile leaves the
