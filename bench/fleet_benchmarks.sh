@@ -2,15 +2,19 @@
 # Several vehicles on one domain (vehicle ids 1..N, one loop each): the scaling table for
 # N = 1, 2, 4, 8 in lockstep and real time — steps/s per vehicle, late commands, CPU per vehicle.
 # Not a test (numbers, not pass/fail); writes the fleet section of bench/RESULTS.md.
-# Usage: bench/fleet_benchmarks.sh [--layout separate|ecu|single] [--sizes "1 2 4 8"] [build-dir]
+# Layout node: one aftc-node runs the whole fleet (--vehicles 1-N: each vehicle's plant, observer
+# and controller on its one runner thread); its CPU is shared out evenly among the vehicles.
+# --rt-priority N: the components' loop threads at SCHED_FIFO N (default 0: normal scheduling).
+# Usage: bench/fleet_benchmarks.sh [--layout separate|ecu|single|node] [--sizes "1 2 4 8"] [--rt-priority N] [build-dir]
 # (about 4 minutes with the defaults)
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-layout=separate; sizes="1 2 4 8"; build="$here/build"
+layout=separate; sizes="1 2 4 8"; build="$here/build"; rt_priority=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --layout) layout="$2"; shift 2 ;;
     --sizes) sizes="$2"; shift 2 ;;
+    --rt-priority) rt_priority="$2"; shift 2 ;;
     *) build="$1"; shift ;;
   esac
 done
@@ -23,6 +27,7 @@ cleanup() { stop_all; rm -rf "$work"; }
 trap cleanup EXIT
 results="$here/bench/RESULTS.md"
 suffix=""; [ "$layout" = separate ] || suffix="-$layout"
+[ "$rt_priority" = 0 ] || suffix+="-fifo"
 "$bin/design/aftc-design" --out "$work/gains.yaml" > /dev/null
 random_road_scenario "$work/fleet.yaml" bench-fleet 1000 5
 rows="$work/fleet.rows"; : > "$rows"
@@ -31,7 +36,14 @@ load_before="$(cut -d' ' -f1-3 /proc/loadavg)"
 for timing in lockstep realtime; do
   for n in $sizes; do
     vehicle_pids=()
-    for v in $(seq "$n"); do start_vehicle "$layout" "$v" "$work/fleet.yaml" 1000; done
+    if [ "$layout" = node ]; then
+      "$bin/node/aftc-node" --components plant,observer,controller --vehicles "1-$n" --domain "$domain" \
+        --scenario "$work/fleet.yaml" --rate 1000 --gains "$work/gains.yaml" --rt-priority "$rt_priority" --log-level warn \
+        > "$work/node$n.log" 2>&1 &
+      pids+=($!); for v in $(seq "$n"); do vehicle_pids[$v]=$!; done
+    else
+      for v in $(seq "$n"); do start_vehicle "$layout" "$v" "$work/fleet.yaml" 1000 --rt-priority "$rt_priority"; done
+    fi
     # every vehicle's components up before the clock starts
     for v in $(seq "$n"); do
       "$bin/supervisor/aftc-supervisor" --domain "$domain" --vehicle-id "$v" --log-level warn --wait 60 status > /dev/null 2>&1 || true
@@ -48,7 +60,8 @@ for timing in lockstep realtime; do
     for p in "${sups[@]}"; do wait "$p" || true; done
     t1=$(date +%s.%N)
     cpu=""
-    for v in $(seq "$n"); do cpu+="$(( $(cpu_ticks ${vehicle_pids[$v]}) - ${before[$v]} )) "; done
+    share=1; [ "$layout" = node ] && share="$n"  # one process for the fleet: its CPU shared out
+    for v in $(seq "$n"); do cpu+="$(( ($(cpu_ticks ${vehicle_pids[$v]}) - ${before[$v]}) / share )) "; done
     stop_all
     reports=(); for v in $(seq "$n"); do reports+=("$work/$timing$n-$v/report.json"); done
     # why a vehicle's run did not complete: its supervisor's first error line
@@ -58,7 +71,7 @@ for timing in lockstep realtime; do
     /usr/bin/python3 "$here/bench/fleet_table.py" row "$timing" "$n" "$t0" "$t1" "$tck" "$cpu" "${reports[@]}" >> "$rows"
   done
 done
-/usr/bin/python3 "$here/bench/fleet_table.py" table "$rows" "$layout" "$(machine)" "$load_before" "$(cut -d' ' -f1-3 /proc/loadavg)" \
+FLEET_RT_PRIORITY="$rt_priority" /usr/bin/python3 "$here/bench/fleet_table.py" table "$rows" "$layout" "$(machine)" "$load_before" "$(cut -d' ' -f1-3 /proc/loadavg)" \
   | /usr/bin/python3 "$here/bench/write_section.py" "$results" "fleet$suffix" bench/fleet_benchmarks.sh
 { echo "Runs of the fleet table above that did not complete:"; [ -f "$work/failures" ] && sed 's/^/- /' "$work/failures" || echo "- none"; } \
   | /usr/bin/python3 "$here/bench/write_section.py" "$results" "fleet$suffix-failures" bench/fleet_benchmarks.sh

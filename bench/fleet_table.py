@@ -6,6 +6,7 @@
 """
 import datetime
 import json
+import os
 import statistics
 import sys
 
@@ -33,9 +34,15 @@ def table(rows_file, layout, machine, load_before, load_after):
     day = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d")
     print(f"## Several vehicles on one domain ({layout} layout)")
     print()
-    print(f"Measured {day} by `bench/fleet_benchmarks.sh --layout {layout}` on: {machine}.")
+    prio = os.environ.get("FLEET_RT_PRIORITY", "0")
+    print(f"Measured {day} by `bench/fleet_benchmarks.sh --layout {layout}` on: {machine}; loop threads at "
+          + ("normal scheduling." if prio == "0" else f"SCHED_FIFO {prio}."))
     print(f"Load average {load_before} before, {load_after} after (other work shares the cores). N vehicles")
-    print("(ids 1..N), each with its own plant, observer, controller and supervisor, all started together;")
+    if layout == "node":
+        print("(ids 1..N), all their plants, observers and controllers in one aftc-node (--vehicles 1-N, one runner")
+        print("thread), each vehicle its own supervisor, all started together;")
+    else:
+        print("(ids 1..N), each with its own plant, observer, controller and supervisor, all started together;")
     print("one case of 5 s of the random road at 1 kHz, Controller II. Steps/s per vehicle: median (slowest);")
     print("in real time 1000 is the schedule kept. CPU per vehicle: the cores its components used during")
     print("the run (user + system time over the wall time of the whole fleet's run).")
@@ -49,6 +56,17 @@ def table(rows_file, layout, machine, load_before, load_after):
         cores = r["cores"]
         print(f"| {r['n']} | {r['timing']} | {r['done']} of {r['n']} | {sps} | {late} | "
               f"{statistics.mean(cores):.2f} cores | {sum(cores):.2f} cores |")
+    lock = {r["n"]: r for r in rows if r["timing"] == "lockstep" and r["steps_per_s"]}
+    if 1 in lock and len(lock) > 1:
+        n = max(lock)
+        one, fleet = lock[1], lock[n]
+        one_sps, one_cores = statistics.median(one["steps_per_s"]), max(1e-9, sum(one["cores"]))
+        usable = min(float(n), (os.cpu_count() or 1) / one_cores)  # vehicles' worth of cores the fleet can use
+        total = sum(fleet["steps_per_s"])
+        print()
+        print(f"Lockstep throughput of {n} vehicles: {total:.0f} steps/s in total, {100 * total / (one_sps * usable):.0f} % of one "
+              f"vehicle's {one_sps:.0f} steps/s times the {usable:.2f} vehicles' worth of cores the fleet can use "
+              f"({os.cpu_count()} cores over one vehicle's {one_cores:.2f}).")
 
 
 def main():
