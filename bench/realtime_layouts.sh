@@ -5,7 +5,7 @@
 # `aftc-supervisor run`) with `--rt-priority 50`: late commands against cyclictest's share of
 # wake-ups later than the command budget (800 us), and the CPU the vehicle's processes used per
 # second of run. Then the single layout with normal scheduling for 60 s: late commands and entries
-# into the safe state. Writes the section "Real time per layout and the platform's limit" of
+# into the safe state; and the single layout at 5 kHz (SCHED_FIFO 50, 10 s). Writes the section "Real time per layout and the platform's limit" of
 # bench/RESULTS.md (marker realtime-layouts). Needs root (SCHED_FIFO) and cyclictest.
 # Usage: bench/realtime_layouts.sh [build-dir]   (about 3 minutes)
 set -euo pipefail
@@ -23,17 +23,19 @@ source "$here/bench/bench_lib.sh"
 "$bin/design/aftc-design" --out "$work/gains.yaml" > /dev/null
 hz="$(getconf CLK_TCK)"
 
-# cyclictest_late OUT: cyclictest for 10 s at 1 kHz, FIFO 50; prints "late_share_percent p99_us max_us"
+# cyclictest_late OUT [PERIOD_US]: cyclictest for 10 s at the period (default 1000 us), FIFO 50;
+# prints "late_share_percent p99_us max_us", late: later than the command budget (0.8 periods)
 cyclictest_late() {
-  cyclictest -q -m -p 50 -i 1000 -l 10000 -t 1 -h 4000 > "$1" 2>&1
-  /usr/bin/python3 - "$1" <<'PY'
+  local period="${2:-1000}"
+  cyclictest -q -m -p 50 -i "$period" -l $((10000000 / period)) -t 1 -h 4000 > "$1" 2>&1
+  /usr/bin/python3 - "$1" "$period" <<'PY'
 import re, sys
-total = late = 0; p99 = None; hist = []
+total = late = 0; p99 = None; hist = []; budget = 0.8 * int(sys.argv[2])
 for line in open(sys.argv[1]):
     m = re.match(r"^(\d{6})\s+(\d+)", line)
     if m:
         us, n = int(m.group(1)), int(m.group(2)); hist.append((us, n)); total += n
-        if us >= 800: late += n
+        if us >= budget: late += n
     m = re.match(r"# Histogram Overflows:\s+(\d+)", line)
     if m: late += int(m.group(1)); total += int(m.group(1))
     m = re.match(r"# Max Latencies:\s+(\d+)", line)
@@ -46,11 +48,12 @@ print(f"{100 * late / max(total, 1):.3f} {p99} {mx}")
 PY
 }
 
-# loop_run LAYOUT PRIORITY DURATION_S NAME: one real-time run; prints "late_percent cpu_cores safe_state_entries samples"
+# loop_run LAYOUT PRIORITY DURATION_S NAME [RATE_HZ]: one real-time run; prints
+# "late_percent cpu_cores safe_state_entries samples"
 loop_run() {
-  local layout="$1" prio="$2" dur="$3" name="$4"
-  random_road_scenario "$work/$name.yaml" "$name" 1000 "$dur"
-  start_vehicle "$layout" 1 "$work/$name.yaml" 1000 --rt-priority "$prio"
+  local layout="$1" prio="$2" dur="$3" name="$4" rate="${5:-1000}"
+  random_road_scenario "$work/$name.yaml" "$name" "$rate" "$dur"
+  start_vehicle "$layout" 1 "$work/$name.yaml" "$rate" --rt-priority "$prio"
   local t0 c0
   "$bin/supervisor/aftc-supervisor" --domain "$domain" --gains "$work/gains.yaml" --log-level warn --wait 60 \
     status > /dev/null 2>&1 || true
@@ -78,8 +81,11 @@ done
 read -r ct_late ct_p99 ct_max < <(cyclictest_late "$work/cyclic_normal.txt")
 read -r late cpu entries samples < <(loop_run single 0 60 normal_single)
 normal_row="$ct_late|$late|$cpu|$entries|$samples"
+read -r ct_late ct_p99 ct_max < <(cyclictest_late "$work/cyclic_5k.txt" 200)
+read -r late cpu entries samples < <(loop_run single 50 10 fast_single 5000)
+fast_row="$ct_late|$late|$cpu|$entries|$samples"
 
-section="$(/usr/bin/python3 - "$(machine)" "$normal_row" "${rows[@]}" <<'PY'
+section="$(/usr/bin/python3 - "$(machine)" "$normal_row" "$fast_row" "${rows[@]}" <<'PY'
 import datetime, sys
 goal_cpu = {"separate": 0.25, "ecu": 0.25, "single": 0.08}
 print("<!-- realtime-layouts:begin (bench/realtime_layouts.sh) -->")
@@ -94,7 +100,7 @@ print("CPU <= 0.08 cores (single), <= 0.25 (separate).")
 print()
 print("| layout | cyclictest > 800 us | cyclictest p99 / max | late commands | late goal | CPU (cores) | CPU goal | safe-state entries |")
 print("|---|---|---|---|---|---|---|---|")
-for row in sys.argv[3:]:
+for row in sys.argv[4:]:
     layout, ct, p99, mx, late, cpu, entries, samples = row.split("|")
     bound = max(1.5 * float(ct), 0.02)
     cg = goal_cpu[layout]
@@ -105,6 +111,11 @@ print()
 print(f"Normal scheduling, single layout, 60 s: late commands {float(late):.3f} % of {samples} (goal <= 0.5 %: "
       f"{'met' if float(late) <= 0.5 else 'missed'}), safe-state entries {entries} (goal 0: {'met' if entries == '0' else 'missed'}), "
       f"CPU {float(cpu):.3f} cores; cyclictest (FIFO 50) before it: {float(ct):.3f} % of wake-ups later than 800 us.")
+ct, late, cpu, entries, samples = sys.argv[3].split("|")
+print()
+print(f"5 kHz, single layout, SCHED_FIFO 50, 10 s: late commands {float(late):.3f} % of {samples} (goal <= 1 %: "
+      f"{'met' if float(late) <= 1 else 'missed'}), safe-state entries {entries}, CPU {float(cpu):.3f} cores; cyclictest at 200 us "
+      f"before it: {float(ct):.3f} % of wake-ups later than the 160 us budget.")
 print("<!-- realtime-layouts:end -->")
 PY
 )"

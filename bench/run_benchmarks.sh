@@ -208,9 +208,8 @@ cat >> "$out.tmp" <<'TXT'
   are the next column. Where a rate is more than the loop's round trip allows (5 kHz: a 200 us
   period for a round trip of about the floor plus the computation), the plant is late on nearly
   every sample and re-anchors its schedule; the real-time factor then falls below 1.
-- Layouts: ecu and single take Fast DDS's intra-process path between the nodes of one process,
-  with asynchronous publication through one delivery thread, and each node writes from a thread
-  of its own, never in a callback (docs/architecture.md).
+- Layouts: each process runs its nodes on one runner thread; in ecu and single the nodes of one
+  process hand their messages over in that thread (docs/architecture.md, the execution model).
 - Deadline misses are counted from the arrival stamps (gaps between commands at the plant longer
   than the deadline, docs/timing.md), not by Fast DDS 2.9.1's counter, which is not reliable
   under load; in lockstep they are not applicable. The round trip (sample published -> command at

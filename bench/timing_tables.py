@@ -15,17 +15,17 @@ import re
 import sys
 
 STAGES = [
-    ("sample_to_controller", "sample k: plant publishes -> controller's listener has it"),
+    ("sample_to_controller", "sample k: plant publishes -> controller's runner takes it"),
     ("estimate_wait", "controller waits for estimate k (it travels in parallel)"),
     ("controller_compute", "controller computes and publishes command k"),
-    ("command_to_plant", "command k: controller publishes -> plant's listener has it"),
-    ("plant_wakeup", "plant's listener has it -> integration begins"),
+    ("command_to_plant", "command k: controller publishes -> plant's runner takes it"),
+    ("plant_wakeup", "plant's runner takes it -> integration begins"),
     ("plant_integrate", "plant integrates step k (CVODE)"),
     ("plant_publish", "integration done -> sample k+1 stamped (truth k follows)"),
 ]
 PARALLEL = [
     ("observer_compute", "observer: inputs k-1 there -> estimate k published"),
-    ("estimate_to_controller", "estimate k: observer publishes -> controller's listener has it"),
+    ("estimate_to_controller", "estimate k: observer publishes -> controller's runner takes it"),
 ]
 
 
@@ -115,7 +115,7 @@ def cmd_roundtrip(rows_file, layout, machine):
     print()
     print(f"Measured {today()} by `bench/timing_benchmarks.sh --layout {layout}` on: {machine} (when it started).")
     print("10 s of the paper's random road, Controller II. Round trip: the plant publishes sample k -> command k")
-    print("reaches the plant's listener (every command that came, late ones too); applied: -> the plant begins the")
+    print("reaches the plant's runner (every command that came, late ones too); applied: -> the plant begins the")
     print("step with it. Sensor-to-command: the controller's side only (sample published -> command published);")
     print("way back: command published -> at the plant. Late: the plant held the previous command; over budget:")
     print("round trips longer than the budget (80 % of a period) or commands that never came. Deadline misses:")
@@ -141,10 +141,10 @@ def cmd_roundtrip(rows_file, layout, machine):
     print("budget. The round trips over the budget are the late commands plus those that came after the budget")
     print("while the plant itself was late to look (applied: the plant's miss); a command never seen counts in both. The")
     print("controller's sensor-to-command figure is only the way there: the way back (the controller's write,")
-    print("the transport and the plant's listener) costs about as much again, so a sensor-to-command p99.9 within")
+    print("the transport and the plant's runner) costs about as much again, so a sensor-to-command p99.9 within")
     print("the budget still leaves the round trip's tail above it — the late fraction is the share of round trips")
-    print("beyond the budget, not of sensor-to-command figures. The plant's own wake-up (listener -> its loop")
-    print("thread) comes on top in \"applied\" but does not make a command late (the listener's stamp decides).")
+    print("beyond the budget, not of sensor-to-command figures. The plant's own wait (its runner takes the")
+    print("command -> its step begins) comes on top in \"applied\" but does not make a command late (the stamp decides).")
 
 
 def cmd_stall(report, log, layout, machine, load):
