@@ -285,3 +285,31 @@ dashboard_bg() {
   [ -n "$url" ] || fail "dashboard $name printed no address: $(tail -n 5 "$WORK/$name.log")"
   eval "URL_${name}=$url"
 }
+
+# vehicle_equals_sim V [ONE_PROCESS]: vehicle V of a fleet test ($WORK/vV.yaml run into $WORK/ddsV)
+# equals its own aftc-sim run bit for bit (report and all 6 CSVs), and none of its components took
+# another vehicle's input (nothing rejected); ONE_PROCESS=1: all three report the same pid.
+vehicle_equals_sim() {
+  local v="$1" one="${2:-0}" n=0 f c
+  "$BIN/sim/aftc-sim" --scenario "$WORK/v$v.yaml" --gains "$WORK/gains.yaml" --out "$WORK/sim$v" > /dev/null
+  /usr/bin/python3 "$SRC/tests/dds/compare_reports.py" "$WORK/sim$v/report.json" "$WORK/dds$v/report.json" 0 \
+    || fail "vehicle $v: the report differs from its aftc-sim run"
+  for f in "$WORK/sim$v"/*.csv; do
+    c="$(basename "$f")"; n=$((n + 1))
+    same_csv_but_stamps "$WORK/dds$v/$c" "$f" || fail "vehicle $v: $c differs from aftc-sim's"
+  done
+  [ "$n" -eq 6 ] || fail "vehicle $v: $n cases instead of 6"
+  supervisor --vehicle-id "$v" --wait 5 status --json > "$WORK/status$v.json" || fail "vehicle $v: status failed"
+  /usr/bin/python3 - "$WORK/status$v.json" "$v" "$one" <<'PY' || fail "vehicle $v: a component saw foreign input (or not one process)"
+import json, sys
+j = json.load(open(sys.argv[1]))
+assert j["vehicle_id"] == int(sys.argv[2]), j["vehicle_id"]
+if sys.argv[3] == "1":
+    pids = {j["components"][n]["pid"] for n in ("plant", "observer", "controller")}
+    assert len(pids) == 1, pids
+for name in ("plant", "observer", "controller"):
+    c = j["components"][name]
+    assert c["rejected_inputs"] == 0, (name, c["rejected_inputs"], c["detail"])
+PY
+}
+

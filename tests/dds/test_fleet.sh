@@ -33,28 +33,9 @@ overlap = min(a1, b1) - max(a0, b0)
 print(f"vehicles ran {overlap * 1e-9:.1f} s at the same time")
 sys.exit(0 if overlap > 1e9 else 1)
 PY
-for v in 1 2; do
-  "$BIN/sim/aftc-sim" --scenario "$WORK/v$v.yaml" --gains "$WORK/gains.yaml" --out "$WORK/sim$v" > /dev/null
-  /usr/bin/python3 "$SRC/tests/dds/compare_reports.py" "$WORK/sim$v/report.json" "$WORK/dds$v/report.json" 0 \
-    || fail "vehicle $v: the report differs from its aftc-sim run"
-  n=0
-  for f in "$WORK/sim$v"/*.csv; do
-    c="$(basename "$f")"; n=$((n + 1))
-    same_csv_but_stamps "$WORK/dds$v/$c" "$f" || fail "vehicle $v: $c differs from aftc-sim's"
-  done
-  [ "$n" -eq 6 ] || fail "vehicle $v: $n cases instead of 6"
-  # No component took the other vehicle's input for its own: nothing rejected (a duplicated or
-  # out-of-order sample, a second controller), and each shows its own vehicle's last run.
-  supervisor --vehicle-id "$v" --wait 5 status --json > "$WORK/status$v.json" || fail "vehicle $v: status failed"
-  /usr/bin/python3 - "$WORK/status$v.json" "$v" <<'PY' || fail "vehicle $v: a component saw foreign input"
-import json, sys
-j = json.load(open(sys.argv[1]))
-assert j["vehicle_id"] == int(sys.argv[2]), j["vehicle_id"]
-for name in ("plant", "observer", "controller"):
-    c = j["components"][name]
-    assert c["rejected_inputs"] == 0, (name, c["rejected_inputs"], c["detail"])
-PY
-done
+# Each equals its own aftc-sim run; no component took the other vehicle's input for its own:
+# nothing rejected (a duplicated or out-of-order sample, a second controller).
+for v in 1 2; do vehicle_equals_sim "$v"; done
 # The two studies really differ (crosstalk would not go unnoticed).
 for f in "$WORK"/sim1/*.csv; do
   cmp -s "$f" "$WORK/sim2/$(basename "$f")" && fail "the two vehicles' case $(basename "$f") is the same"
