@@ -99,32 +99,45 @@ struct VehicleNodes {
   }
 };
 
-/// The nodes of `vehicle` (the configurations are checked before any DDS entity exists).
-std::unique_ptr<VehicleNodes> make_vehicle(app::CommonOptions common, unsigned vehicle, const NodeOptions& o,
-                                           const node::Composition& c, const DesignResult* design, dds::Participant& p) {
-  common.vehicle_id = vehicle;
+/// The configurations of the composition's nodes, read and checked once (errors exit 2 before any
+/// DDS entity exists); each vehicle gets a copy with its own id.
+struct NodeConfigs {
+  std::optional<plant::PlantNodeConfig> plant;
+  std::optional<observer::ObserverNodeConfig> observer;
+  std::optional<controller::ControllerNodeConfig> controller;
+};
+
+/// The nodes of `vehicle`.
+std::unique_ptr<VehicleNodes> make_vehicle(NodeConfigs configs, unsigned vehicle, const node::Composition& c,
+                                           const DesignResult* design, dds::Participant& p) {
   auto v = std::make_unique<VehicleNodes>();
   const app::LocalLinks linked = v->links.for_composition(c);
-  if (c.observer) v->observer = std::make_unique<observer::ObserverNode>(observer::observer_node_config(common), *design, p, linked);
-  if (c.controller) {
-    v->controller = std::make_unique<controller::ControllerNode>(controller::controller_node_config(common, o.controller),
-                                                                 *design, p, linked);
+  if (configs.observer) {
+    configs.observer->vehicle_id = vehicle;
+    v->observer = std::make_unique<observer::ObserverNode>(*configs.observer, *design, p, linked);
   }
-  if (c.plant) v->plant = std::make_unique<plant::PlantNode>(plant::plant_node_config(common, o.plant), p, linked);
+  if (configs.controller) {
+    configs.controller->vehicle_id = vehicle;
+    v->controller = std::make_unique<controller::ControllerNode>(*configs.controller, *design, p, linked);
+  }
+  if (configs.plant) {
+    configs.plant->vehicle_id = vehicle;
+    v->plant = std::make_unique<plant::PlantNode>(*configs.plant, p, linked);
+  }
   return v;
 }
 
 int run_nodes(const app::CommonOptions& common, const NodeOptions& o, const node::Composition& c) {
-  // Every configuration first (errors exit 2 before any DDS entity exists), the gains once.
-  if (c.plant) plant::plant_node_config(common, o.plant);
-  if (c.observer) observer::observer_node_config(common);
-  if (c.controller) controller::controller_node_config(common, o.controller);
+  NodeConfigs configs;
+  if (c.plant) configs.plant = plant::plant_node_config(common, o.plant);
+  if (c.observer) configs.observer = observer::observer_node_config(common);
+  if (c.controller) configs.controller = controller::controller_node_config(common, o.controller);
   const std::vector<unsigned> vehicles = o.vehicles.empty() ? std::vector<unsigned>{common.vehicle_id} : node::parse_vehicles(o.vehicles);
-  std::optional<DesignResult> design;
+  std::optional<DesignResult> design;  // the gains once, for every vehicle
   if (c.observer || c.controller) design = app::load_design(common, app::vehicle_config(common));
   dds::Participant participant(node_participant_options(common, c));
   std::vector<std::unique_ptr<VehicleNodes>> fleet;
-  for (const unsigned v : vehicles) fleet.push_back(make_vehicle(common, v, o, c, design ? &*design : nullptr, participant));
+  for (const unsigned v : vehicles) fleet.push_back(make_vehicle(configs, v, c, design ? &*design : nullptr, participant));
   app::Runner runner(app::stop_flag());
   for (auto& v : fleet) v->attach(runner);
   spdlog::info("nodes up: {} in one process on one runner thread, domain {}, vehicle{} {}", c.name(), common.domain,

@@ -313,3 +313,19 @@ for name in ("plant", "observer", "controller"):
 PY
 }
 
+# record_vehicles V...: one supervisor per vehicle V records $WORK/vV.yaml into $WORK/ddsV, all at
+# once; fails naming the vehicle whose run failed.
+record_vehicles() {
+  local v sups=()
+  for v in "$@"; do
+    "$BIN/supervisor/aftc-supervisor" "${COMMON[@]}" --vehicle-id "$v" --gains "$WORK/gains.yaml" --wait 30 \
+      run "$WORK/v$v.yaml" --out "$WORK/dds$v" > "$WORK/supervisor$v.log" 2>&1 &
+    sups+=($!); PIDS+=($!)
+  done
+  local i=0
+  for v in "$@"; do
+    wait "${sups[$i]}" || { cat "$WORK/supervisor$v.log"; fail "vehicle $v: supervisor run failed"; }
+    i=$((i + 1))
+  done
+}
+

@@ -15,13 +15,7 @@ for v in 1 2; do
     PIDS+=($!)
   done
 done
-sups=()
-for v in 1 2; do
-  "$BIN/supervisor/aftc-supervisor" "${COMMON[@]}" --vehicle-id "$v" --gains "$WORK/gains.yaml" --wait 30 \
-    run "$WORK/v$v.yaml" --out "$WORK/dds$v" > "$WORK/supervisor$v.log" 2>&1 &
-  sups+=($!); PIDS+=($!)
-done
-for v in 1 2; do wait "${sups[$((v - 1))]}" || { cat "$WORK/supervisor$v.log"; fail "vehicle $v: supervisor run failed"; }; done
+record_vehicles 1 2
 # Both ran at the same time: their first cases overlap in wall time.
 /usr/bin/python3 - "$WORK/dds1/stamps" "$WORK/dds2/stamps" <<'PY' || fail "the two vehicles did not run at the same time"
 import csv, glob, sys

@@ -11,13 +11,7 @@ sed -e 's/kind: ramp, value: 5}/kind: ramp, value: 10}/' -e 's/kind: ramp, value
   "$WORK/v1.yaml" > "$WORK/v2.yaml"
 grep -q 'value: 10}' "$WORK/v2.yaml" || fail "could not give vehicle 2 its own fault"
 start node --components plant,observer,controller --vehicles 1-2 --scenario "$WORK/v1.yaml" --gains "$WORK/gains.yaml"
-sups=()
-for v in 1 2; do
-  "$BIN/supervisor/aftc-supervisor" "${COMMON[@]}" --vehicle-id "$v" --gains "$WORK/gains.yaml" --wait 30 \
-    run "$WORK/v$v.yaml" --out "$WORK/dds$v" > "$WORK/supervisor$v.log" 2>&1 &
-  sups+=($!); PIDS+=($!)
-done
-for v in 1 2; do wait "${sups[$((v - 1))]}" || { cat "$WORK/supervisor$v.log"; fail "vehicle $v: supervisor run failed"; }; done
+record_vehicles 1 2
 for v in 1 2; do vehicle_equals_sim "$v" 1; done
 cmp -s "$WORK/sim1/II_fault.csv" "$WORK/sim2/II_fault.csv" && fail "the two vehicles' faulty case is the same"
 stop_cleanly node TERM
