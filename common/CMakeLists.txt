@@ -30,13 +30,13 @@ aftc_area(design
           design/src/observer_synthesis.cpp design/src/observer_lmi.cpp design/src/design.cpp design/src/gains_file.cpp
           design/src/single_actuator.cpp design/src/single_actuator_comfort.cpp design/src/matrix_yaml.cpp
           design/src/user_gains.cpp
-          design/src/anti_windup.cpp
+          design/src/anti_windup.cpp design/src/riccati.cpp design/src/wheelbase_preview.cpp design/src/gains_preview.cpp
   PUBLIC aftc_model
   PRIVATE nlohmann_json::nlohmann_json ${SLICOT_LIBRARY} ${DSDP_LIBRARY} ${LAPACK_LIBRARIES} gfortran m)
 target_include_directories(aftc_design PRIVATE ${DSDP_INCLUDE_DIR})
 aftc_area(runtime
   SOURCES runtime/src/ode_integrator.cpp runtime/src/exact_integrator.cpp runtime/src/plant_core.cpp runtime/src/observer_core.cpp
-          runtime/src/controller_core.cpp runtime/src/isolation_pipeline.cpp runtime/src/fault_isolation.cpp runtime/src/single_actuator_control.cpp runtime/src/road.cpp runtime/src/fault_schedule.cpp
+          runtime/src/controller_core.cpp runtime/src/isolation_pipeline.cpp runtime/src/fault_isolation.cpp runtime/src/single_actuator_control.cpp runtime/src/wheelbase_preview.cpp runtime/src/wheelbase_delay.cpp runtime/src/road.cpp runtime/src/fault_schedule.cpp
   PUBLIC aftc_model
   PRIVATE SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunlinsoldense_shared SUNDIALS::sunmatrixdense_shared)
 aftc_area(sim

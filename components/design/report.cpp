@@ -73,6 +73,21 @@ void print_user_report(const aftc::DesignResult& d) {
               d.passive_h2_cost);
 }
 
+void print_preview_report(const aftc::DesignResult& d) {
+  if (!d.preview.given()) return;
+  const aftc::PreviewGains& p = d.preview;
+  const aftc::PoleSummary poles = aftc::summarize_poles(p.estimator_A);
+  std::printf("\nWheelbase preview (LQ preview of the ISO plant; front road by a Kalman filter on y)\n");
+  std::printf("  H2 cost with the rear road known %.2f s ahead  %.6f   (without %.6f)\n", p.horizon_s,
+              d.preview_h2_cost, d.h2_cost);
+  std::printf("  road estimator: delay %.2f ms, gain %.4f (0.5-10 Hz); poles Re in [%.4g, %.4g] rad/s\n",
+              1e3 * p.estimator_delay_s, p.estimator_gain, poles.min_real, poles.max_real);
+  for (const aftc::PreviewLoopCheck& c : d.preview_loops) {
+    std::printf("  sampled loop at %.0f Hz, %.1f km/h (line %d samples): spectral radius %.9f\n", aftc::kPreviewCheckRateHz,
+                3.6 * c.speed_m_s, c.delay_samples, c.spectral_radius);
+  }
+}
+
 }  // namespace
 
 void print_report(const aftc::DesignResult& d, const aftc::SampledFigures& s, const std::string& source,
@@ -107,6 +122,7 @@ void print_report(const aftc::DesignResult& d, const aftc::SampledFigures& s, co
                 i == 0 ? title : "", i == 0 ? "front" : "rear ", d.single_actuator_comfort ? "H2 cost" : "gamma",
                 d.single_actuator_synthesized[i], d.single_actuator_verified[i]);
   }
+  print_preview_report(d);
   std::printf("\nSampled at %.1f Hz (exact ZOH): controller loop spectral radius %.9f, observer %.9f\n",
               s.rate_hz, s.controller_loop_spectral_radius, s.observer_spectral_radius);
   std::printf("Closed loop stable: %s\n", d.closed_loop_stable ? "yes" : "NO");

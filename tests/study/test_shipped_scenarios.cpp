@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "aftc/config/config_error.hpp"
 #include "aftc/design/design.hpp"
 #include "aftc/sim/simulation.hpp"
 
@@ -42,6 +43,15 @@ TEST_P(ShippedScenario, EveryCaseRunsToTheEndInBothTimeModes) {
   const DesignResult& d = design_for(s);
   for (TimeMode mode : {TimeMode::Sampled, TimeMode::Continuous}) {
     s.time_mode = mode;
+    if (mode == TimeMode::Continuous && d.preview.given()) {
+      // The wheelbase preview runs in the sampled loop only: a continuous run of it is refused,
+      // and runs without it.
+      const auto previewed = std::find_if(s.cases.begin(), s.cases.end(), [](const SimCase& c) {
+        return c.preview && c.controller != ControllerType::Passive;
+      });
+      if (previewed != s.cases.end()) EXPECT_THROW(run_case(s, d, *previewed), InvalidSetting) << s.name;
+      s.preview.enabled = false;
+    }
     for (const SimCase& c : s.cases) {
       const CaseResult r = run_case(s, d, c);
       EXPECT_EQ(r.status, 0) << s.name << ", " << to_string(mode) << ", " << c.name << ": ended at t = "

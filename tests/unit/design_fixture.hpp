@@ -49,4 +49,16 @@ inline const DesignResult& comfort_design() {
   return d;
 }
 
+/// The comfort design with the wheelbase preview (deploy/config/vehicle-preview.yaml's design).
+inline VehicleConfig preview_config() {
+  VehicleConfig c;
+  c.design.controller.method = ControllerMethod::IsoH2;
+  c.design.preview.enabled = true;
+  return c;
+}
+inline const DesignResult& preview_design() {
+  static const DesignResult d = design(preview_config());
+  return d;
+}
+
 }  // namespace aftc::test

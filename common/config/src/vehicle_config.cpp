@@ -117,6 +117,13 @@ void validate(const VehicleConfig& c, const std::string& source) {
   }
   require(std::isfinite(iso.pitch_arm_m) && iso.pitch_arm_m >= 0.0, source, "design.controller.iso.pitch_arm_m",
           iso.pitch_arm_m, "must be >= 0");
+  const PreviewDesignConfig& pv = d.preview;
+  require(!pv.enabled || k.method == ControllerMethod::IsoH2, source, "design.preview.enabled", 1.0,
+          "needs design.controller.method iso_h2 (the preview extends the observer-based H2 controller)");
+  require(std::isfinite(pv.road_corner_hz) && pv.road_corner_hz > 0, source, "design.preview.road_corner_hz",
+          pv.road_corner_hz, "must be > 0");
+  require(std::isfinite(pv.horizon_s) && pv.horizon_s > 0 && pv.horizon_s <= 5, source, "design.preview.horizon_s",
+          pv.horizon_s, "must be in (0, 5] s");
   const ObserverDesignConfig& o = d.observer;
   require(std::isfinite(o.beta) && o.beta > 0, source, "design.observer.beta", o.beta, "must be > 0");
   require(std::isfinite(o.eps_obs) && o.eps_obs > 0, source, "design.observer.eps_obs", o.eps_obs,
@@ -173,6 +180,13 @@ void read_controller_design(const YamlMap& k, ControllerDesignConfig& kc, bool r
                  gt0);
 }
 
+void read_preview_design(const YamlMap& m, PreviewDesignConfig& p, bool reject_unknown) {
+  if (reject_unknown) m.reject_unknown({"enabled", "road_corner_hz", "horizon_s"});
+  m.read("enabled", p.enabled);
+  m.read("road_corner_hz", p.road_corner_hz, positive, "must be > 0");
+  m.read("horizon_s", p.horizon_s, [](double v) { return v > 0 && v <= 5; }, "must be in (0, 5] s");
+}
+
 void read_actuator(const YamlMap& m, ActuatorParams& a, bool reject_unknown) {
   if (reject_unknown) m.reject_unknown({"time_constant_s", "force_limit_n", "rate_limit_n_per_s"});
   m.read("time_constant_s", a.time_constant_s, [](double v) { return v >= 0.0 && v <= 1.0; },
@@ -206,10 +220,11 @@ VehicleConfig load_vehicle_config(const std::string& path) {
   read_actuator(root.map("actuator"), c.actuator, true);
 
   const YamlMap d = root.map("design");
-  d.reject_unknown({"fault_gain_n", "controller", "observer"});
+  d.reject_unknown({"fault_gain_n", "controller", "observer", "preview"});
   d.read("fault_gain_n", c.design.fault_gain_n, positive, gt0);
 
   read_controller_design(d.map("controller"), c.design.controller, true);
+  read_preview_design(d.map("preview"), c.design.preview, true);
 
   const YamlMap o = d.map("observer");
   o.reject_unknown({"method", "beta", "eps_obs", "lmi_gain_weight"});

@@ -79,6 +79,7 @@ DesignResult design(const VehicleConfig& config) {
     r.single_actuator[i] = s.K;
     r.single_actuator_synthesized[i] = s.cost;
   }
+  if (config.design.preview.enabled) r.preview = design_wheelbase_preview(model, r.config, r.K);
   const ObserverResult o = synthesize_observer(aug, config.design.observer);
   r.L = o.L;
   r.observer_method = o.method;
@@ -114,6 +115,31 @@ namespace {
 
 void verify_hinf_controller(DesignResult& r, const HalfCarModel& model, const GeneralizedPlant& gp);
 void verify_observer(DesignResult& r, const AugmentedFaultModel& aug);
+
+bool same_matrix(const Matrix& a, const Matrix& b) {
+  return a.rows() == b.rows() && a.cols() == b.cols() && (a - b).norm() <= 1e-6 * std::max(1e-300, b.norm());
+}
+
+/// The stored preview against the one redesigned from the stored configuration and Controller I,
+/// and its sampled loops' stability.
+void verify_preview(DesignResult& r, const HalfCarModel& model) {
+  if (r.config.design.controller.method != ControllerMethod::IsoH2) {
+    throw DesignError("verification: a wheelbase preview needs the comfort Controller I (method iso_h2)");
+  }
+  const PreviewGains p = design_wheelbase_preview(model, r.config, r.K);
+  const PreviewGains& s = r.preview;
+  if (!same_matrix(s.estimator_A, p.estimator_A) || !same_matrix(s.estimator_B, p.estimator_B) ||
+      !same_matrix(s.estimator_C, p.estimator_C) || !same_matrix(s.road_output, p.road_output) ||
+      !same_matrix(s.kernel_A, p.kernel_A) || !same_matrix(s.kernel_in, p.kernel_in) ||
+      !same_matrix(s.kernel_out, p.kernel_out) || !same_matrix(s.known_input, p.known_input) ||
+      s.horizon_s != p.horizon_s || s.wheelbase_m != p.wheelbase_m ||
+      std::abs(s.estimator_delay_s - p.estimator_delay_s) > 1e-9 || std::abs(s.estimator_gain - p.estimator_gain) > 1e-9) {
+    throw DesignError("verification: the stored wheelbase preview is not the one designed for its configuration");
+  }
+  r.preview_h2_cost = perfect_preview_h2_cost(build_iso_generalized_plant(model, r.config.design.controller.iso), s, r.h2_cost);
+  const auto& v = r.config.design.controller.iso.constraint_speeds_m_s;
+  r.preview_loops = verify_preview_loop(r, kPreviewCheckRateHz, {v[0], std::sqrt(v[0] * v[1]), v[1]});
+}
 
 /// F_l(gp, K) of the stored gains; sets closed_loop_stable and throws DesignError if unstable.
 StateSpace stable_design_loop(DesignResult& r, const GeneralizedPlant& gp) {
@@ -202,6 +228,7 @@ void verify_design(DesignResult& r) {
                                          : build_iso_generalized_plant(model, kc.iso));
   }
   verify_observer(r, aug);
+  if (r.preview.given()) verify_preview(r, model);
   for (int i = 0; i < 2; ++i) {
     if (!r.has_single_actuator(i)) continue;
     r.single_actuator_verified[i] =

@@ -12,6 +12,7 @@
 #include "aftc/config/config_error.hpp"
 #include "aftc/design/anti_windup.hpp"
 #include "aftc/config/yaml_fields.hpp"
+#include "gains_preview.hpp"
 #include "matrix_yaml.hpp"
 #include "aftc/model/sampled_gains.hpp"
 
@@ -80,7 +81,8 @@ nlohmann::ordered_json to_json(const DesignResult& d, double rate_hz) {
         {"iso", iso_json(c.controller.iso)}}},
       {"observer",
        {{"method", to_string(c.observer.method)}, {"beta", c.observer.beta},
-        {"eps_obs", c.observer.eps_obs}, {"lmi_gain_weight", c.observer.lmi_gain_weight}}}};
+        {"eps_obs", c.observer.eps_obs}, {"lmi_gain_weight", c.observer.lmi_gain_weight}}},
+      {"preview", preview_config_json(c.preview)}};
   j["controller"] = {{"order", d.K.Ac.rows()}};
   if (d.K_discrete.given()) {  // given in discrete time: sampled.controller is it, Ac..Dc its continuous equivalent
     j["controller"]["time"] = "discrete";
@@ -101,6 +103,7 @@ nlohmann::ordered_json to_json(const DesignResult& d, double rate_hz) {
     }
     s.update({{"Ac", matrix_json(k.Ac)}, {"Bc", matrix_json(k.Bc)}, {"Cc", matrix_json(k.Cc)}, {"Dc", matrix_json(k.Dc)}});
   }
+  if (d.preview.given()) j["preview"] = preview_json(d);
   j["sampled"] = sampled_json(d, rate_hz);
   j["verified"] = {{"gamma_opt", d.gamma_opt},
                    {"gamma", d.gamma},
@@ -256,6 +259,7 @@ VehicleConfig read_design_config(const YamlMap& root) {
   o.read("beta", c.design.observer.beta);
   o.read("eps_obs", c.design.observer.eps_obs);
   o.read("lmi_gain_weight", c.design.observer.lmi_gain_weight);
+  read_preview_design(d.map("preview"), c.design.preview, false);
   validate(c, root.file());
   return c;
 }
@@ -380,6 +384,7 @@ DesignResult read_gains_file(const std::string& path) {
     o.fail("M", yaml_text(o.node()["M"]), "does not equal design.fault_gain_n * I");
   }
   read_single_actuator(root, d);
+  read_preview(root, d);
   d.sampled_rate_hz = read_sampled(root, d);
   return d;
 }

@@ -43,4 +43,31 @@ DiscreteStateSpace sampled_observer(const LoopGains& gains, double rate_hz) {
   return d;
 }
 
+int preview_delay_samples(const PreviewGains& p, double speed_m_s, double rate_hz) noexcept {
+  if (!(speed_m_s > 0) || !std::isfinite(speed_m_s)) return 0;
+  return std::max(0, static_cast<int>(std::lround((p.wheelbase_m / speed_m_s - p.estimator_delay_s) * rate_hz)));
+}
+
+SampledPreview sampled_preview(const LoopGains& gains, double rate_hz) {
+  const double T = sample_time(rate_hz);
+  const PreviewGains& p = gains.preview;
+  if (!p.given()) throw std::invalid_argument("sampled preview: the gains have no wheelbase preview");
+  SampledPreview s;
+  s.estimator = discretize_zoh(StateSpace{p.estimator_A, p.estimator_B, p.estimator_C,
+                                          Matrix::Zero(p.estimator_C.rows(), p.estimator_B.cols())}, T);
+  s.road_output = p.road_output;
+  const DiscreteStateSpace kernel = discretize_zoh(
+      StateSpace{p.kernel_A, p.kernel_in, p.kernel_out, Matrix::Zero(p.kernel_out.rows(), 1)}, T);
+  const long taps = std::lround(p.horizon_s * rate_hz) + 1;
+  s.taps = Matrix(p.kernel_out.rows(), taps);
+  Matrix w = kernel.Bd;  // Phi^j W
+  for (long j = 0; j < taps; ++j) {
+    s.taps.col(j) = p.kernel_out * w;
+    w = kernel.Ad * w;
+  }
+  s.known = discretize_zoh(StateSpace{gains.K.Ac, p.known_input, Matrix::Zero(1, gains.K.Ac.rows()),
+                                      Matrix::Zero(1, p.known_input.cols())}, T).Bd;
+  return s;
+}
+
 }  // namespace aftc

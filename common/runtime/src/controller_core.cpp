@@ -182,9 +182,11 @@ void Reconfiguration::apply(const double* uN, const double* uC, double* u, doubl
 }
 
 ControllerCore::ControllerCore(const LoopGains& design, double rate_hz, const DiagnosisConfig& diagnosis,
-                               ControllerType type, CompensationMode mode, const IsolationConfig& isolation)
+                               ControllerType type, CompensationMode mode, const IsolationConfig& isolation,
+                               const PreviewConfig& preview)
     : switch_(diagnosis, rate_hz, type, mode), isolation_(design, isolation, rate_hz), single_(design, rate_hz),
       reconfigure_(isolation.enabled) {
+  if (design.preview.given()) preview_.emplace(design, preview, rate_hz);
   const bool takeover = takes_over(isolation, design);
   if (takeover && !(single_.available(0) && single_.available(1))) {
     throw std::invalid_argument(
@@ -232,7 +234,35 @@ void ControllerCore::reset() noexcept {
   switch_.reset();
   isolation_.reset();
   single_.reset();
+  if (preview_) preview_->reset();
+  last_y_ = {};
+  last_f_hat_ = {};
   has_last_command_ = false;
+}
+
+void ControllerCore::apply_preview(const ControllerInput& in, Eigen::Vector2d& uN, ControllerOutput& out) noexcept {
+  if (!preview_) return;
+  PreviewState allowed = PreviewState::Active;
+  if (switch_.type() == ControllerType::Passive) allowed = PreviewState::Passive;
+  if (!in.estimate_valid) allowed = PreviewState::NoEstimate;
+  for (int i = 0; i < kInputs; ++i) {
+    if (isolation_.state(i).kind == IsolatedKind::Stuck) allowed = PreviewState::Stuck;
+  }
+  // The force applied over the last period: the command and the fault the observer estimates.
+  std::array<double, kInputs> force = in.u_applied_known ? in.u_applied_prev : last_u_;
+  for (int i = 0; i < kInputs; ++i) force[i] += M_(i, i) * last_f_hat_[i];
+  preview_->step(force, last_y_, has_last_command_, in.y, allowed);
+  last_y_ = in.y;
+  last_f_hat_ = in.estimate_valid ? in.f_hat : std::array<double, kFaults>{};
+  const Eigen::Vector2d& up = preview_->command();
+  uN += up;
+  if (preview_->weight() > 0) xc_next_.noalias() += preview_->known() * preview_->known_input();
+  out.preview = {up(0), up(1)};
+  out.preview_weight = preview_->weight();
+  out.preview_confidence = preview_->confidence();
+  out.preview_state = preview_->state();
+  out.road_height_front = preview_->front_road_height();
+  out.preview_speed_measured = preview_->measured_speed();
 }
 
 void ControllerCore::limit_command(ControllerOutput& out) noexcept {
@@ -295,9 +325,10 @@ Status ControllerCore::step(const ControllerInput& in, double t_s, ControllerOut
                                                      : f_hat.cwiseAbs().maxCoeff();
   const double weight = switch_.update(magnitude, in.estimate_valid);
   const Eigen::Vector2d uC = weight > 0 ? Eigen::Vector2d(-weight * (M_ * f_hat)) : Eigen::Vector2d::Zero();
-  Eigen::Vector2d uN_used = switch_.type() == ControllerType::Passive ? Eigen::Vector2d::Zero() : uN;
   const bool reconfigures = switch_.type() == ControllerType::II && reconfigure_;
   isolation_.isolate(in.f_hat, in.estimate_valid, t_s, reconfigures);
+  apply_preview(in, uN, out);
+  Eigen::Vector2d uN_used = switch_.type() == ControllerType::Passive ? Eigen::Vector2d::Zero() : uN;
   if (in.estimate_valid) out.command_seen = isolation_.command_seen();
   for (int i = 0; i < kInputs; ++i) {
     out.uN[i] = uN_used(i);

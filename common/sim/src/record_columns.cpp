@@ -68,6 +68,13 @@ const std::array<RecordColumn, kRecordColumnCount> kRecordColumns = {{
     flag("limited_f", [](const SimRecord& r) -> long long { return r.limited[0] ? 1 : 0; }),
     flag("limited_r", [](const SimRecord& r) -> long long { return r.limited[1] ? 1 : 0; }),
     integer("stamp_ns", "ns", [](const SimRecord& r) { return r.stamp_ns; }),
+    real("preview_f", "N", [](const SimRecord& r) { return r.preview[0]; }),
+    real("preview_r", "N", [](const SimRecord& r) { return r.preview[1]; }),
+    real("preview_weight", "1", [](const SimRecord& r) { return r.preview_weight; }),
+    real("preview_confidence", "1", [](const SimRecord& r) { return r.preview_confidence; }),
+    integer("preview_state", "code", [](const SimRecord& r) -> long long { return static_cast<int>(r.preview_state); }),
+    real("road_est_f", "m", [](const SimRecord& r) { return r.road_height_front; }),
+    real("speed_measured", "m/s", [](const SimRecord& r) { return r.speed_measured; }),
 }};
 // clang-format on
 

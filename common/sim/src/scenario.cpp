@@ -206,6 +206,31 @@ void read_isolation(const YamlMap& d, IsolationConfig& c) {
   }
 }
 
+void read_preview(const YamlMap& d, Scenario& s) {
+  d.reject_unknown({"enabled", "speed_error", "speed_uncertainty", "min_speed_m_s", "innovation_ref", "confidence_threshold",
+                    "confidence_release", "window_s", "fade_in_s", "fade_out_s", "track_delay", "search_range",
+                    "delay_window_s", "min_correlation", "tracked_uncertainty"});
+  PreviewConfig& c = s.preview;
+  d.read("enabled", c.enabled);
+  d.read("track_delay", c.track_delay);
+  d.read("speed_error", s.preview_speed_error, [](double v) { return v > -0.9 && v < 10; }, "must be in (-0.9, 10)");
+  for (auto [key, value] : {std::pair<const char*, double*>{"min_speed_m_s", &c.min_speed_m_s},
+                            {"speed_uncertainty", &c.speed_uncertainty},
+                            {"innovation_ref", &c.innovation_ref}, {"confidence_threshold", &c.confidence_threshold},
+                            {"confidence_release", &c.confidence_release}, {"window_s", &c.window_s},
+                            {"fade_in_s", &c.fade_in_s}, {"fade_out_s", &c.fade_out_s},
+                            {"search_range", &c.search_range}, {"delay_window_s", &c.delay_window_s},
+                            {"min_correlation", &c.min_correlation}, {"tracked_uncertainty", &c.tracked_uncertainty}}) {
+    d.read(key, *value);
+  }
+  try {
+    validate_preview_config(c);
+  } catch (const InvalidSetting& invalid) {
+    const std::string& key = invalid.field();
+    d.fail(key, d.has(key) ? yaml_text(d.node()[key]) : "(default)", invalid.reason());
+  }
+}
+
 void read_cases(const YamlMap& root, Scenario& s) {
   if (!root.has("cases")) {  // default: the paper's six cases
     for (ControllerType c : {ControllerType::Passive, ControllerType::I, ControllerType::II}) {
@@ -220,7 +245,7 @@ void read_cases(const YamlMap& root, Scenario& s) {
   std::set<std::string> names;
   for (std::size_t i = 0; i < cases.size(); ++i) {
     const YamlMap c(cases[i], root.file(), "cases[" + std::to_string(i) + "]");
-    c.reject_unknown({"name", "controller", "fault", "compensation", "reconfigure"});
+    c.reject_unknown({"name", "controller", "fault", "compensation", "reconfigure", "preview"});
     SimCase sc;
     std::string controller = "II", compensation = "auto";
     c.read("controller", controller);
@@ -233,6 +258,7 @@ void read_cases(const YamlMap& root, Scenario& s) {
     if (!mode) c.fail("compensation", compensation, "must be auto, on or off");
     sc.compensation = *mode;
     c.read("reconfigure", sc.reconfigure);
+    c.read("preview", sc.preview);
     sc.name = std::string(to_string(sc.controller)) + (sc.fault ? "_fault" : "_nofault");
     c.read("name", sc.name);
     if (!names.insert(sc.name).second) c.fail("name", sc.name, "duplicate case name");
@@ -242,18 +268,30 @@ void read_cases(const YamlMap& root, Scenario& s) {
 
 }  // namespace
 
+PreviewConfig preview_for_run(const Scenario& s) {
+  PreviewConfig c = s.preview;
+  c.speed_m_s = s.road.speed_m_s * (1 + s.preview_speed_error);
+  return c;
+}
+
 void check_plant_integrator(const Scenario& s) {
   if (s.plant.integrator == PlantIntegrator::Exact && s.time_mode == TimeMode::Continuous) {
     throw ConfigError(s.source_path, "plant.integrator", "exact",
                       "the exact integrator runs the sampled loop only; time mode continuous integrates the "
                       "controller with the plant and needs integrator cvode");
   }
+  if (s.time_mode == TimeMode::Continuous && s.vehicle.design.preview.enabled && s.preview.enabled) {
+    throw ConfigError(s.source_path, "time_mode", "continuous",
+                      "the vehicle's wheelbase preview runs in the sampled loop only (time_mode sampled, or "
+                      "preview.enabled false)");
+  }
 }
 
 Scenario load_scenario(const std::string& path) {
   const YamlMap root(load_yaml_file(path), path, "");
   root.reject_unknown({"name", "description", "vehicle", "duration_s", "rate_hz", "record_rate_hz", "time_mode",
-                       "seed", "road", "fault", "diagnosis", "isolation", "plant", "cases", "paper_reference", "sweep"});
+                       "seed", "road", "fault", "diagnosis", "isolation", "plant", "preview", "cases", "paper_reference",
+                       "sweep"});
   Scenario s;
   s.source_path = path;
   s.name = std::filesystem::path(path).stem().string();
@@ -291,6 +329,7 @@ Scenario load_scenario(const std::string& path) {
   read_diagnosis(root.map("diagnosis"), s.diagnosis);
   read_isolation(root.map("isolation"), s.isolation);
   read_plant(root.map("plant"), s.vehicle.actuator, s.plant);
+  read_preview(root.map("preview"), s);
   read_cases(root, s);
   check_plant_integrator(s);
   if (root.has("sweep")) s.sweep = read_sweep(root.map("sweep"), s);

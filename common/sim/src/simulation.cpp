@@ -322,6 +322,12 @@ SimRecord sampled_record(double t0, const PlantTruth& truth, const std::array<do
   rec.reconfigured = out.reconfigured;
   rec.limited = out.limited;
   rec.command_seen = out.command_seen;
+  rec.preview = out.preview;
+  rec.preview_weight = out.preview_weight;
+  rec.preview_confidence = out.preview_confidence;
+  rec.preview_state = out.preview_state;
+  rec.road_height_front = out.road_height_front;
+  rec.speed_measured = out.preview_speed_measured;
   return rec;
 }
 
@@ -334,8 +340,10 @@ void run_sampled(const CaseSetup& c, CaseResult& result) {
   ObserverCore observer(c.design, s.rate_hz);
   IsolationConfig isolation = s.isolation;
   isolation.enabled = s.isolation.enabled && c.sim_case.reconfigure;
+  PreviewConfig preview = preview_for_run(s);
+  preview.enabled = preview.enabled && c.sim_case.preview;
   ControllerCore controller(c.design, s.rate_hz, s.diagnosis, c.sim_case.controller, c.sim_case.compensation,
-                            isolation);
+                            isolation, preview);
   const double T = 1.0 / s.rate_hz;
   // Loop steps per record, or plant sub-steps per loop step when recording faster.
   const long loop_per_record = std::max(1L, std::lround(s.record_rate_hz >= s.rate_hz ? 1.0 : s.rate_hz / s.record_rate_hz));
@@ -397,6 +405,9 @@ CaseResult run_case(const Scenario& s, const DesignResult& design, const SimCase
                         stop};
   result.records.reserve(std::lround(s.duration_s * s.record_rate_hz));
   if (s.time_mode == TimeMode::Continuous) {
+    if (design.preview.given() && s.preview.enabled && sim_case.preview && sim_case.controller != ControllerType::Passive) {
+      throw InvalidSetting("time_mode", "continuous does not run the wheelbase preview (sampled loop only)");
+    }
     run_continuous(setup, result);
   } else {
     run_sampled(setup, result);

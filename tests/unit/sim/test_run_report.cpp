@@ -61,6 +61,11 @@ SimRecord sample_record() {
   r.command_late = true;
   r.command_missing = false;
   r.stamp_ns = 123456789012345LL;
+  r.preview = {12.5, -40.0};
+  r.preview_weight = 0.25;
+  r.preview_state = PreviewState::NotDelayed;
+  r.road_height_front = 0.0125;
+  r.speed_measured = 19.5;
   return r;
 }
 
@@ -88,7 +93,7 @@ CaseResult made_up_case(const std::string& name, ControllerType type, bool fault
 TEST(RunReport, CsvLineHasAValueUnderEveryHeaderColumn) {
   const std::vector<std::string> header = split_fields(csv_header());
   const std::vector<std::string> values = split_fields(csv_line(sample_record()));
-  ASSERT_EQ(header.size(), 50u);
+  ASSERT_EQ(header.size(), 57u);
   ASSERT_EQ(values.size(), header.size());
   std::map<std::string, std::string> v;
   for (std::size_t i = 0; i < header.size(); ++i) v[header[i]] = values[i];
@@ -122,6 +127,11 @@ TEST(RunReport, CsvLineHasAValueUnderEveryHeaderColumn) {
   EXPECT_EQ(v["reconf_r"], "1");
   EXPECT_EQ(v["limited_f"], "0");
   EXPECT_EQ(v["limited_r"], "1");
+  EXPECT_EQ(v["preview_r"], "-40");
+  EXPECT_EQ(v["preview_weight"], "0.25");
+  EXPECT_EQ(v["preview_state"], "7");
+  EXPECT_EQ(v["road_est_f"], "0.0125");
+  EXPECT_EQ(v["speed_measured"], "19.5");
   // The shortest text that reads back to the same double.
   SimRecord r;
   r.truth.zs_ddot = 1.0 / 3.0;

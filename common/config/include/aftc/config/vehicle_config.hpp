@@ -116,10 +116,25 @@ struct ObserverDesignConfig {
   double lmi_gain_weight = 1.0;
 };
 
+/// Wheelbase preview (beyond the paper; aftc/design/wheelbase_preview.hpp): the front road is
+/// estimated from y, delayed by (a + b)/v and fed forward to the rear. Needs the comfort design
+/// (method iso_h2), whose Controller I is the observer-based H2 controller the preview extends.
+struct PreviewDesignConfig {
+  bool enabled = false;
+  /// Each wheel's road height in the estimator: the design road (ISO 8608 iso.road_gq_m3 at
+  /// iso.road_speed_m_s), white road velocity through a first-order low pass at this corner [Hz]
+  /// (road.hpp's random road: cutoff_per_m x v, 0.22 Hz at 20 m/s).
+  double road_corner_hz = 0.2;
+  /// The longest preview used [s]: the feed-forward kernel is cut there (it decays with the
+  /// closed loop's modes; at speeds with less preview, the wheelbase's time is used).
+  double horizon_s = 0.6;
+};
+
 struct DesignConfig {
   double fault_gain_n = 50.0;  ///< M = fault_gain_n * I: newtons per fault unit
   ControllerDesignConfig controller;
   ObserverDesignConfig observer;
+  PreviewDesignConfig preview;
 };
 
 /// The actuators (both alike): a first-order lag from command to force, a force limit and a
@@ -155,6 +170,10 @@ void read_actuator(const YamlMap& m, ActuatorParams& a, bool reject_unknown);
 /// Reads design.controller (method, the paper's fields, and the `iso` map) from `k`; used by the
 /// vehicle config and the gains file loaders. `reject_unknown`: typos are errors.
 void read_controller_design(const YamlMap& k, ControllerDesignConfig& c, bool reject_unknown);
+
+/// Reads and checks a `design.preview` section into `p`; missing fields keep their values.
+/// @throws ConfigError naming the file, field and value.
+void read_preview_design(const YamlMap& m, PreviewDesignConfig& p, bool reject_unknown);
 
 /// Loads and validates a vehicle/design YAML file. Missing fields keep their defaults; unknown
 /// fields, non-numeric values and out-of-range values throw ConfigError naming file, field, value.

@@ -6,6 +6,7 @@
 #include "aftc/design/controller_synthesis.hpp"
 #include "aftc/model/halfcar_model.hpp"
 #include "aftc/design/observer_synthesis.hpp"
+#include "aftc/design/wheelbase_preview.hpp"
 #include "aftc/config/vehicle_config.hpp"
 
 namespace aftc {
@@ -55,7 +56,15 @@ struct DesignResult : LoopGains {
   /// gamma and the verified H-infinity norm.
   std::array<double, 2> single_actuator_synthesized{};
   std::array<double, 2> single_actuator_verified{};
+  /// The wheelbase preview's sampled loops (LoopGains::preview given), at kPreviewCheckRateHz and
+  /// the speeds of design.controller.iso.constraint_speeds_m_s and their geometric mean.
+  std::vector<PreviewLoopCheck> preview_loops;
+  /// The H2 cost with the rear road known over the horizon (perfect_preview_h2_cost; 0: no preview).
+  double preview_h2_cost = 0;
 };
+
+/// The loop rate the preview's stability is verified at [Hz] (the components' default).
+constexpr double kPreviewCheckRateHz = 1000.0;
 
 /// Synthesizes Controller I (by config.design.controller.method) and the observer for `config`
 /// and verifies both (stability; H-infinity methods: AB13DD norms cross-checked by frequency
@@ -76,7 +85,9 @@ SampledFigures sampled_figures(const DesignResult& design, double rate_hz);
 
 /// Re-verifies stored gains against the model of `result.config` (used on gains files): checks
 /// closed-loop stability, recomputes the norms, and throws DesignError if a norm exceeds its
-/// bound (gamma, beta), or, for iso_h2, if the H2 cost exceeds the recomputed optimum for the
+/// bound (gamma, beta), if a stored wheelbase preview differs from the one redesigned for the
+/// stored configuration and Controller I (1e-6 relative) or one of its sampled loops is not
+/// stable, or, for iso_h2, if the H2 cost exceeds the recomputed optimum for the
 /// stored configuration by more than 1e-6 relative or the variance bounds are not met.
 void verify_design(DesignResult& result);
 

@@ -32,6 +32,26 @@ struct DiscreteController {
   bool given() const noexcept { return rate_hz > 0; }
 };
 
+/// Wheelbase preview (beyond the paper; aftc/design/wheelbase_preview.hpp): the front road
+/// estimated from y and the applied force, delayed by the wheelbase at the vehicle's speed, and
+/// fed forward to Controller I as the rear wheel's known road. Continuous-time matrices; the
+/// controller core samples them at its rate (aftc/runtime/wheelbase_preview.hpp).
+///   estimator:  xe' = estimator_A xe + estimator_B [force (2) N; y (4)],
+///               predicted y = estimator_C xe,  road heights [zrf; zrr] = road_output xe [m]
+///   preview:    u_p(t) = int_0^h kernel_out exp(kernel_A s) kernel_in zrr'(t + s) ds  [N]
+///   Controller I's state is told what the preview adds: xc' += known_input [u_p; zrr'(t)]
+struct PreviewGains {
+  Matrix estimator_A, estimator_B, estimator_C, road_output;
+  Matrix kernel_A, kernel_in, kernel_out, known_input;
+  double horizon_s = 0;      ///< the longest preview used, h [s]
+  /// The estimate is about estimator_gain x the front road estimator_delay_s ago (the least-squares
+  /// fit of its response over 0.5-10 Hz): the delay line is read that much later and divided by it.
+  double estimator_delay_s = 0;
+  double estimator_gain = 1;
+  double wheelbase_m = 0;    ///< a + b: the rear wheel meets the front's road (a + b)/v later
+  bool given() const noexcept { return estimator_A.rows() > 0; }
+};
+
 /// Everything the plant, observer and controller cores take from a design.
 struct LoopGains {
   VehicleConfig config;  ///< the vehicle (and design settings) the gains were made for
@@ -54,6 +74,8 @@ struct LoopGains {
   /// the paper's weighting (gains files that do not say).
   bool single_actuator_comfort = false;
   bool has_single_actuator(int i) const { return single_actuator[i].Ac.rows() > 0; }
+  /// The wheelbase preview (empty unless the design asked for it: design.preview).
+  PreviewGains preview;
 };
 
 }  // namespace aftc

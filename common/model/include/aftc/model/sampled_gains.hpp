@@ -28,4 +28,25 @@ DiscreteStateSpace sampled_controller(const LoopGains& gains, double rate_hz);
 /// (observer_state_space_with_actuator). Throws std::invalid_argument for a bad rate.
 DiscreteStateSpace sampled_observer(const LoopGains& gains, double rate_hz);
 
+
+/// The wheelbase preview of `gains` (LoopGains::preview) sampled at rate_hz:
+///   estimator  xe[k+1] = estimator.Ad xe[k] + estimator.Bd [force[k]; y[k]] (ZOH),
+///              predicted y = estimator.C xe, road heights [front; rear] = road_output xe [m];
+///   taps       u_p[k] = sum_j taps.col(j) zrr'[k + j], j = 0 .. horizon_s rate_hz: the exact
+///              preview integral of a rear road velocity held over each sample,
+///              taps.col(j) = kernel_out Phi^j int_0^T exp(kernel_A s) ds kernel_in, Phi = exp(kernel_A T);
+///   known      Controller I's state xc[k+1] += known [u_p[k]; zrr'[k]]: the ZOH of known_input
+///              through Controller I's Ac.
+struct SampledPreview {
+  DiscreteStateSpace estimator;
+  Matrix road_output;  // 2 x ne: front, rear road height
+  Matrix taps;         // 2 x (horizon samples + 1)
+  Matrix known;        // n x 3
+};
+/// Throws std::invalid_argument for a bad rate or gains without a preview.
+SampledPreview sampled_preview(const LoopGains& gains, double rate_hz);
+/// The delay line's length N at speed v [m/s]: round(((a + b) / v - estimator_delay_s) rate_hz),
+/// the samples between the front estimate and the rear wheel meeting that road. 0 for v <= 0.
+int preview_delay_samples(const PreviewGains& preview, double speed_m_s, double rate_hz) noexcept;
+
 }  // namespace aftc

@@ -47,6 +47,7 @@
 #include "aftc/runtime/observer_core.hpp"
 #include "aftc/runtime/single_actuator_control.hpp"
 #include "aftc/runtime/status.hpp"
+#include "aftc/runtime/wheelbase_preview.hpp"
 #include "aftc/model/sampled_gains.hpp"
 
 namespace aftc {
@@ -228,6 +229,14 @@ struct ControllerOutput {
   std::array<double, kInputs> takeover{};
   /// The command was clipped to the actuator's force or rate limit this sample.
   std::array<bool, kInputs> limited{};
+  /// The wheelbase preview (wheelbase_preview.hpp): its part of uN [N], its weight and
+  /// confidence, and why it is withheld (Off: the gains have none, or it is disabled).
+  std::array<double, kInputs> preview{};
+  double preview_weight = 0;
+  double preview_confidence = 0;
+  PreviewState preview_state = PreviewState::Off;
+  double road_height_front = 0;  ///< the estimator's front road height [m]
+  double preview_speed_measured = 0;  ///< the speed the measured wheelbase delay shows [m/s] (0: none)
 };
 
 class ControllerCore {
@@ -236,7 +245,7 @@ class ControllerCore {
   /// that do not fit (n x n, n x 4, 2 x n, 2 x 4), or for a discrete Controller I at another rate.
   ControllerCore(const LoopGains& design, double rate_hz, const DiagnosisConfig& diagnosis,
                  ControllerType type = ControllerType::II, CompensationMode mode = CompensationMode::Auto,
-                 const IsolationConfig& isolation = IsolationConfig{});
+                 const IsolationConfig& isolation = IsolationConfig{}, const PreviewConfig& preview = PreviewConfig{});
 
   void reset() noexcept;
   /// Computes u_k and advances the controller state. Returns InvalidInput (output untouched,
@@ -255,6 +264,16 @@ class ControllerCore {
   long limited_samples(int i) const noexcept { return limited_samples_[i]; }
   /// Controller I runs with anti-windup conditioning (the gains carry K_conditioning).
   bool conditioned() const noexcept { return Gd_.size() > 0; }
+  /// The gains carry a wheelbase preview (it runs while enabled and allowed).
+  bool has_preview() const noexcept { return preview_.has_value(); }
+  /// The speed the preview believes [m/s] (live; <= 0 or non-finite: unknown, withheld).
+  void set_speed(double speed_m_s) noexcept {
+    if (preview_) preview_->set_speed(speed_m_s);
+  }
+  void set_preview(bool on) noexcept {
+    if (preview_) preview_->set_enabled(on);
+  }
+  const WheelbasePreview* preview() const noexcept { return preview_ ? &*preview_ : nullptr; }
 
  private:
   /// Controller II's reconfigured law: the takeover blend into uN_used, then the law per actuator.
@@ -262,6 +281,9 @@ class ControllerCore {
                            const Eigen::Vector2d& uC, ControllerOutput& out) noexcept;
   /// Clips out.u to the force and rate limits; sets out.limited and counts.
   void limit_command(ControllerOutput& out) noexcept;
+  /// The preview's sample: its gate from the loop's state, and its part added to uN and to
+  /// Controller I's next state.
+  void apply_preview(const ControllerInput& in, Eigen::Vector2d& uN, ControllerOutput& out) noexcept;
   /// Adds the conditioning term Gd (u_lim - u) to xc_next_ (see the file comment).
   void condition(const std::array<double, kInputs>& u_unlimited, const ControllerOutput& out) noexcept;
   // Controller I of any order n (the built-in designs: 12), sampled at the loop rate.
@@ -279,6 +301,9 @@ class ControllerCore {
   CompensationSwitch switch_;
   IsolationPipeline isolation_;
   SingleActuatorControl single_;  // takes over the healthy actuator while the other is stuck
+  std::optional<WheelbasePreview> preview_;  // the gains' wheelbase preview (none: nullopt)
+  std::array<double, kMeasurements> last_y_{};
+  std::array<double, kFaults> last_f_hat_{};  // the last valid estimate's (0 if none) [fault units]
   bool reconfigure_ = true;
   bool has_last_command_ = false;                      // a command was computed since the reset
   std::array<double, kInputs> last_u_{}, last_uN_{};  // it, and its Controller I part

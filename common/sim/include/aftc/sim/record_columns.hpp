@@ -24,7 +24,7 @@ struct RecordColumn {
   long long (*integer)(const SimRecord&);
 };
 
-constexpr std::size_t kRecordColumnCount = 50;
+constexpr std::size_t kRecordColumnCount = 57;
 /// Every recorded column, in CSV order (docs/operations.md, "Recordings").
 extern const std::array<RecordColumn, kRecordColumnCount> kRecordColumns;
 

@@ -23,6 +23,9 @@ struct SimCase {
   /// Controller II reconfigures on the isolated fault kind (if the scenario's isolation is
   /// enabled); false: every fault compensated as additive (the paper's Controller II).
   bool reconfigure = true;
+  /// Controller I runs the gains' wheelbase preview (if they have one and the scenario's
+  /// preview is enabled); false: the same controller without it.
+  bool preview = true;
 };
 
 enum class TimeMode { Sampled, Continuous };
@@ -54,6 +57,11 @@ struct Scenario {
   DiagnosisConfig diagnosis;
   IsolationConfig isolation;  ///< section isolation: (fault_isolation.hpp)
   PlantConfig plant;
+  /// Section preview: the wheelbase preview at run time (wheelbase_preview.hpp). Its speed_m_s
+  /// is set per run: the road's speed times (1 + preview_speed_error).
+  PreviewConfig preview;
+  /// Relative error of the speed the controller believes (e.g. 0.1: it believes 10% faster).
+  double preview_speed_error = 0;
   std::vector<SimCase> cases;
   /// Optional numbers reported by the paper, keyed "<case name>.<indicator>" (e.g.
   /// "I_fault.zs_ddot") or "fault_rms_true"/"fault_rms_estimate", shown beside ours.
@@ -71,7 +79,11 @@ Scenario load_scenario(const std::string& path);
 
 const char* to_string(TimeMode m);
 
-/// Time mode and plant integrator fit together (integrator exact: time mode sampled only).
+/// The preview's run-time settings of a scenario for its road's speed (preview_speed_error applied).
+PreviewConfig preview_for_run(const Scenario& s);
+
+/// Time mode and plant integrator fit together (integrator exact: time mode sampled only), and
+/// time mode continuous is not asked to run a vehicle's wheelbase preview (sampled loop only).
 /// load_scenario checks it; call it again after changing the time mode.
 /// @throws ConfigError naming the scenario file and plant.integrator.
 void check_plant_integrator(const Scenario& s);

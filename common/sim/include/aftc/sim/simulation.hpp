@@ -29,6 +29,13 @@ struct SimRecord {
   std::array<double, 2> reconfigured{};       ///< weight of the reconfigured law per actuator
   std::array<double, 2> command_seen{};       ///< the command as the fault estimate sees it [N]
   std::array<bool, 2> limited{};              ///< the command was clipped to the actuator's limits
+  // The wheelbase preview (ControllerOutput's fields): its part of uN [N], weight, confidence, state.
+  std::array<double, 2> preview{};
+  double preview_weight = 0;
+  double preview_confidence = 0;
+  PreviewState preview_state = PreviewState::Off;
+  double road_height_front = 0;             ///< the estimator's front road height [m]
+  double speed_measured = 0;                ///< the speed the measured wheelbase delay shows [m/s] (0: none)
   // How the command came about (a single-process run: always fresh, estimate of this sample).
   bool estimate_valid = true;   ///< the controller had a usable fault estimate
   long long estimate_age = 0;   ///< samples between this sample and the estimate used
@@ -124,7 +131,8 @@ class ContinuousLoop final : public ContinuousFeedback {
   Eigen::Matrix<double, kMeasurements + 1, 1> single_input(int i, const double* y) const noexcept;
 };
 
-/// Runs one case. @throws InvalidSetting on inconsistent rates (check_rates), std::invalid_argument
+/// Runs one case. @throws InvalidSetting on inconsistent rates (check_rates) or a continuous run
+/// asked for the wheelbase preview, std::invalid_argument
 /// or ConfigError from building the road and the cores. If `stop` is
 /// given it is read (relaxed) at every loop step: once true, the case ends there with
 /// interrupted = true, its records and metrics covering the time simulated.
