@@ -27,7 +27,7 @@ set_tests_properties(cli.aftc_design_compare PROPERTIES LABELS cli TIMEOUT 300)
 
 # The paper's studies end to end (single process, no DDS): the claims of docs/results.md.
 add_executable(aftc_study_tests study/test_paper_study.cpp study/test_shipped_scenarios.cpp study/test_fault_tolerance.cpp
-               study/test_isolation.cpp study/test_takeover.cpp)
+               study/test_isolation.cpp study/test_takeover.cpp study/test_preview.cpp)
 target_link_libraries(aftc_study_tests PRIVATE aftc_skip_reasons aftc_sim GTest::gtest_main)
 target_compile_definitions(aftc_study_tests PRIVATE AFTC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(aftc_study_tests PROPERTIES LABELS study DISCOVERY_TIMEOUT 60)

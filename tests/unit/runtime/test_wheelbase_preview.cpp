@@ -103,3 +103,31 @@ TEST(WheelbasePreviewCore, PreviewsTheRearWithoutAllocating) {
   EXPECT_EQ(out.preview_state, PreviewState::Active);
   EXPECT_GT(largest, 1.0);  // the rear is previewed [N]
 }
+
+// Measurements the estimator's model cannot explain (a front deflection of 5 cm that moves
+// neither body nor wheel: a sensor gone wrong) lower the confidence below its threshold and the
+// preview is withheld; when they are consistent again it returns.
+TEST(WheelbasePreviewCore, InconsistentMeasurementsWithholdItUntilTheyAreConsistentAgain) {
+  PreviewConfig pc;
+  pc.speed_m_s = 20.0;
+  ControllerCore c(test::preview_design(), 1000.0, DiagnosisConfig{}, ControllerType::I, CompensationMode::Auto,
+                   IsolationConfig{}, pc);
+  ControllerInput in;
+  ControllerOutput out;
+  int k = 0;
+  const auto run = [&](int samples) {
+    for (int i = 0; i < samples; ++i, ++k) ASSERT_TRUE(c.step(in, k * 1e-3, out));
+  };
+  run(500);
+  EXPECT_EQ(out.preview_state, PreviewState::Active);
+  EXPECT_GT(out.preview_confidence, 0.99);
+  in.y[2] = 0.05;
+  run(200);
+  EXPECT_EQ(out.preview_state, PreviewState::LowConfidence);
+  EXPECT_LT(out.preview_confidence, pc.confidence_threshold);
+  EXPECT_EQ(out.preview_weight, 0.0);
+  in.y[2] = 0.0;
+  run(3000);
+  EXPECT_GT(out.preview_confidence, pc.confidence_release);
+  EXPECT_EQ(out.preview_state, PreviewState::Active);
+}

@@ -1,29 +1,34 @@
 // The wheelbase preview at run time (beyond the paper; the design: aftc/design/wheelbase_preview.hpp):
-// the front road velocity estimated every sample, held in a delay line, and fed forward to
+// the front road height estimated every sample, held in a delay line, and fed forward to
 // Controller I when the rear wheel is about to meet it. Pure; time injected; noexcept and
 // allocation-free after construction.
 //
 //   per sample k (rate 1/T), before Controller I's command:
-//     advance(force[k-1], y[k-1])   estimator xe[k] = Ad xe[k-1] + Bd [force; y]  (force: the
-//                                   command applied plus M f_hat, the observer's fault) [N]
-//     z[k] = road_output xe[k]      front road height estimate [m], pushed into the line
-//     N = round(((a + b) / v - delay) / T)   the wheelbase in samples at the believed speed v [m/s],
-//                                   less the estimator's delay (PreviewGains::estimator_delay_s)
-//     W = round(speed_uncertainty N)  the delay's uncertainty in samples
-//     d_j = (z[k - N + j + 1 + W] - z[k - N + j - W]) / ((2W + 1) g T)   the rear road velocity over
-//                                   sample j ahead, averaged over +- W samples (the expected rear
-//                                   road when the delay lies anywhere in N +- W; g: estimator_gain)
-//     u_p[k] = w sum_{j=0..min(N - 1 - W, H)} taps_j d_j   [N], H = horizon_s / T
+//     xe[k] = Ad xe[k-1] + Bd [force[k-1]; y[k-1]]   the estimator (force: the command applied
+//                                   plus M f_hat, the observer's fault) [N]
+//     z[k] = road_output xe[k]      front (and rear) road height estimates [m]; the front's into the line
+//     N                             the line's length: the delay the rear road estimate shows
+//                                   behind the front's (wheelbase_delay.hpp) once measured, else
+//                                   ((a + b) / v) / T at the believed speed v; less the estimator's
+//                                   delay (PreviewGains::estimator_delay_s)
+//     W                             the delay's uncertainty: tracked_uncertainty N once measured,
+//                                   else speed_uncertainty N
+//     d_j                           the rear road velocity over sample j ahead: the front heights'
+//                                   differences a wheelbase earlier, averaged twice over +- W
+//                                   samples (a triangle of +- 2W: the rear road expected when the
+//                                   delay lies anywhere in N +- W), divided by estimator_gain
+//     u_p[k] = w sum_{j=0..min(N - 1 - 2W, H)} taps_j d_j   [N], H = horizon_s / T
 //     Controller I's state is told w u_p[k] and the rear road velocity w d_0
-// w in [0, 1] fades in over fade_in_s and out over fade_out_s. The preview is withheld (w -> 0) while: the speed is
-// unknown or below min_speed_m_s, the confidence is below the threshold, an actuator is stuck,
+// w in [0, 1] fades in over fade_in_s and out over fade_out_s. The preview is withheld (w -> 0)
+// while: the speed is unknown or below min_speed_m_s, the rear road repeats the front's at the
+// same time (no wheelbase track), the confidence is below its threshold, an actuator is stuck,
 // the fault estimate is not valid, or Controller I is not running (passive).
 // Confidence: c = 1 / (1 + eta / innovation_ref) in (0, 1], eta the innovation's energy
 //   eta = lowpass_{window_s}( (1/4) sum_i (e_i / s_i)^2 ),  e = y[k] - C xe[k],
-// s_i the design's sensor noise density n_i times sqrt(rate / 2) (the noise RMS in the loop's
-// band): 1 while the estimator's model explains the measurements, falling when an unmodelled
-// force (an impact on the bump stops, a fault the observer has not caught) disturbs it. It is
-// withheld below confidence_threshold and again allowed above confidence_release (hysteresis).
+// s_i the design's sensor noise density n_i times sqrt(rate / 2) (that noise's RMS in the loop's
+// band): near 1 while the estimator's model explains the measurements, falling when something
+// it does not model (a sensor, a vehicle unlike the design's) disturbs it. It is withheld below
+// confidence_threshold and again allowed above confidence_release (hysteresis).
 #pragma once
 
 #include <Eigen/Core>
@@ -52,7 +57,10 @@ struct PreviewConfig {
   double delay_window_s = 2.0;
   double min_correlation = 0.5;
   double tracked_uncertainty = 0.01;
-  double innovation_ref = 25.0;      ///< eta at which the confidence is 1/2
+  /// eta at which the confidence is 1/2: 4, the innovation twice the design's sensor noise (the
+  /// Kalman filter's own model gives eta about 1 with sensors that noisy; aftc's plant, 0.05-3
+  /// with its sensor noise, an unmodelled 60 ms actuator lag or tyre lift-off on a 150 mm impact).
+  double innovation_ref = 4.0;
   double confidence_threshold = 0.5; ///< withheld below
   double confidence_release = 0.6;   ///< allowed again above (>= threshold)
   double window_s = 0.2;             ///< time constant of the innovation energy [s]
