@@ -95,7 +95,8 @@ foreach(s loss-of-effectiveness stuck-rear iso-class-a ramp-then-stuck stuck-rea
 endforeach()
 # The real-actuator scenarios (their own vehicle files: the gains are designed for them): the
 # lagged actuator modelled by the observer, the comfort controller's anti-windup on a stuck one.
-foreach(pair "hydraulic-random:vehicle-hydraulic" "comfort-stuck-rear-bump:vehicle-comfort")
+foreach(pair "hydraulic-random:vehicle-hydraulic" "comfort-stuck-rear-bump:vehicle-comfort" "preview-random:vehicle-preview"
+             "preview-stuck-front:vehicle-preview")
   string(REPLACE ":" ";" pair "${pair}")
   list(GET pair 0 s)
   list(GET pair 1 v)
@@ -105,6 +106,13 @@ foreach(pair "hydraulic-random:vehicle-hydraulic" "comfort-stuck-rear-bump:vehic
   set_tests_properties(dds.lockstep_equals_sim_${s} PROPERTIES LABELS multiprocess TIMEOUT 300)
   math(EXPR AFTC_DDS_TEST_DOMAIN "${AFTC_DDS_TEST_DOMAIN} + 1")
 endforeach()
+
+# The wheelbase preview live over DDS: its status, the believed speed and on/off by mode commands.
+add_test(NAME dds.preview_live
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dds/test_preview_live.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+          ${AFTC_DDS_TEST_DOMAIN} ${PROJECT_SOURCE_DIR}/deploy/config/vehicle-preview.yaml)
+set_tests_properties(dds.preview_live PROPERTIES LABELS multiprocess TIMEOUT 300)
+math(EXPR AFTC_DDS_TEST_DOMAIN "${AFTC_DDS_TEST_DOMAIN} + 1")
 
 # Process layouts (aftc-node, `launch --layout`): domains 170-179. The lockstep run equals aftc-sim
 # in each layout; a killed ECU process (observer and controller) puts the plant in the safe state.

@@ -13,7 +13,7 @@ namespace aftc::controller {
 ControllerNode::ControllerNode(const ControllerNodeConfig& config, const LoopGains& design, dds::Participant& p,
                                const app::LocalLinks& links)
     : config_(config),
-      core_(design, config.rate_hz, config.diagnosis, config.type, config.mode, config.isolation),
+      core_(design, config.rate_hz, config.diagnosis, config.type, config.mode, config.isolation, config.preview),
       plant_silence_(config.rate_hz),
       command_writer_(p, dds::topic::kCommand, "periodic_writer", config.rate_hz),
       health_(p, config.vehicle_id, "controller"),
@@ -221,9 +221,24 @@ void ControllerNode::on_mode(const aftc_msgs::ModeCommand& mode) {
     core_.set_type(t);
     core_.set_mode(m);
     spdlog::info("mode '{}': controller {}, compensation {}", std::string(mode.id()), to_string(t), to_string(m));
+    apply_preview_mode(mode);
   } else {
     ++rejected_inputs_;
     spdlog::warn("mode command '{}' rejected: unknown controller/compensation value", std::string(mode.id()));
+  }
+}
+
+void ControllerNode::apply_preview_mode(const aftc_msgs::ModeCommand& mode) {
+  if (mode.speed_m_s() > 0 && std::isfinite(mode.speed_m_s())) {
+    core_.set_speed(mode.speed_m_s());
+    spdlog::info("mode '{}': the preview believes {:.2f} m/s", std::string(mode.id()), mode.speed_m_s());
+  }
+  if (mode.preview() == 1 || mode.preview() == 2) {
+    core_.set_preview(mode.preview() == 1);
+    spdlog::info("mode '{}': preview {}", std::string(mode.id()), mode.preview() == 1 ? "on" : "off");
+  }
+  if ((mode.speed_m_s() > 0 || mode.preview() != 0) && !core_.has_preview()) {
+    spdlog::warn("mode '{}': these gains have no wheelbase preview (speed and preview ignored)", std::string(mode.id()));
   }
 }
 
@@ -236,6 +251,7 @@ void ControllerNode::on_run_control(const aftc_msgs::RunControl& c) {
   if (dds::from_wire(c.controller_type(), t)) core_.set_type(t);
   if (dds::from_wire(c.compensation_mode(), m)) core_.set_mode(m);
   core_.set_reconfigure(c.reconfigure());
+  core_.set_preview(c.preview() && config_.preview.enabled);
   lifecycle_.prepared(c.run_id(), dds::timing_of(c.timing()), dds::monotonic_ns());
   reset_for_run(c.run_id());
   arm_deadlines(dds::timing_of(c.timing()), c.duration_s());
@@ -282,6 +298,10 @@ void ControllerNode::publish_health() {
   h.controller_type(dds::to_wire(core_.type()));
   h.compensation_mode(dds::to_wire(core_.mode()));
   h.isolated_kind() = command_.isolated_kind();
+  h.preview_state(command_.preview_state());
+  h.preview_confidence(command_.preview_confidence());
+  h.speed_believed(core_.preview() ? core_.preview()->speed() : 0.0);
+  h.speed_measured(command_.speed_measured());
   h.effectiveness() = command_.effectiveness();
   h.stuck_force() = command_.stuck_force();
   h.isolated_since_s() = command_.isolated_since_s();

@@ -4,7 +4,8 @@
 // Inputs are checked (aftc/input_checks.hpp): a sample that is not finite, physically impossible,
 // duplicated or out of order is rejected, counted in the health and gets no command.
 // Topics in : sensor (SensorSample, y per period), estimate (FaultEstimate, f_hat_k [fault
-//             units]), mode_command (ModeCommand), run_control (RunControl)
+//             units]), mode_command (ModeCommand: controller, compensation, and the speed [m/s]
+//             the wheelbase preview believes), run_control (RunControl)
 // Topics out: command (ForceCommand, u = uN + uC [N], one per sample, seq = the sample's),
 //             health (ComponentHealth, 10 Hz: sample -> command latency)
 // Rates     : driven by the samples (the loop rate). lockstep: command k waits for estimate k;
@@ -46,6 +47,9 @@ struct ControllerNodeConfig {
   ControllerType type = ControllerType::II;
   CompensationMode mode = CompensationMode::Auto;
   ControllerSettings settings;     ///< estimate staleness and settling (deploy/config/components.yaml)
+  /// The wheelbase preview at run time (the scenario's section preview, its speed the road's);
+  /// live: ModeCommand speed_m_s and preview.
+  PreviewConfig preview;
 };
 
 /// Single-threaded: driven by a runner (runner.hpp), which calls poll() in its thread.
@@ -85,6 +89,8 @@ class ControllerNode final : public app::RunnerClient {
   /// Deadline monitoring for the run prepared: real time only, until its last sample.
   void arm_deadlines(dds::Timing timing, double duration_s);
   void on_mode(const aftc_msgs::ModeCommand& mode);
+  /// The believed speed and preview on/off of a mode command (0: unchanged).
+  void apply_preview_mode(const aftc_msgs::ModeCommand& mode);
   void on_run_control(const aftc_msgs::RunControl& c);
   void publish_health();
 

@@ -19,6 +19,7 @@ ControllerNodeConfig controller_node_config(const app::CommonOptions& common, co
   if (scenario) {
     config.diagnosis = scenario->diagnosis;
     config.isolation = scenario->isolation;
+    config.preview = preview_for_run(*scenario);
   }
   config.rate_hz = app::loop_rate_hz(common, scenario ? &*scenario : nullptr);
   config.settings = app::component_settings(common).controller;

@@ -21,6 +21,8 @@ struct CliOptions {
   double value = 0, at = -1;
   // mode
   std::string controller, compensation;
+  double speed_kmh = 0;     ///< the speed the wheelbase preview believes [km/h] (0: unchanged)
+  std::string preview;      ///< on | off ("": unchanged)
   // run
   std::string run_scenario, out_dir, timing = "lockstep", format = "csv";
   // launch

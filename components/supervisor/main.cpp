@@ -7,6 +7,7 @@
 //                                            [--value V] [--unit newton|paper] [--at T] [--id ID]
 //   aftc-supervisor [common options] clear [--actuator both]
 //   aftc-supervisor [common options] mode [--controller passive|I|II] [--compensation auto|on|off]
+//                                         [--speed-kmh V] [--preview on|off]
 //   aftc-supervisor [common options] status | watch [--count N]
 //   aftc-supervisor [common options] dashboard [--listen HOST:PORT] [--token-file F] [--read-only] [--run DIR]
 // Exit codes: 0 ok, 1 failure (e.g. command rejected), 2 bad usage or input, 3 components not found in time.
@@ -93,12 +94,17 @@ int cmd_mode(const CliOptions& o) {
   SupervisorLink link(p, o.common.vehicle_id);
   if (const auto missing = link.wait_alive({"controller"}, o.wait_s); !missing.empty()) return not_found(missing, o.wait_s);
   // --controller and --compensation are checked by CLI11 (IsMember).
-  const ModeOutcome m = send_mode(link, o.common.vehicle_id, o.controller, o.compensation, make_id("mode"), o.timeout_s);
+  const PreviewRequest preview{o.speed_kmh / 3.6, o.preview == "on" ? 1 : o.preview == "off" ? 2 : 0};
+  const ModeOutcome m =
+      send_mode(link, o.common.vehicle_id, o.controller, o.compensation, make_id("mode"), o.timeout_s, preview);
   if (!m.taken) {
     std::fprintf(stderr, "aftc-supervisor: the controller did not take the mode within %.1f s\n", o.timeout_s);
     return app::kExitNotFound;
   }
-  std::printf("controller now: %s, compensation %s\n", to_string(m.controller), to_string(m.compensation));
+  std::printf("controller now: %s, compensation %s", to_string(m.controller), to_string(m.compensation));
+  if (preview.speed_m_s > 0) std::printf(", the preview believes %.1f km/h", o.speed_kmh);
+  if (preview.preview != 0) std::printf(", preview %s", o.preview.c_str());
+  std::printf("\n");
   deliver_before_exit(link);
   return app::kExitOk;
 }
@@ -165,6 +171,9 @@ Subcommands add_subcommands(CLI::App& cli, CliOptions& o) {
   sc.mode = cli.add_subcommand("mode", "switch the controller and compensation mode");
   sc.mode->add_option("--controller", o.controller, "passive | I | II")->check(CLI::IsMember({"passive", "I", "II"}));
   sc.mode->add_option("--compensation", o.compensation, "auto | on | off")->check(CLI::IsMember({"auto", "on", "off"}));
+  sc.mode->add_option("--speed-kmh", o.speed_kmh, "the vehicle speed the wheelbase preview believes [km/h]")
+      ->check(CLI::Range(0.1, 400.0));
+  sc.mode->add_option("--preview", o.preview, "the wheelbase preview: on | off")->check(CLI::IsMember({"on", "off"}));
   sc.status = cli.add_subcommand("status", "one table: components, health, fault, estimate, compensation");
   sc.status->add_flag("--json", o.json, "print JSON instead of the table");
   sc.watch = cli.add_subcommand("watch", "the status table, live");

@@ -114,6 +114,7 @@ aftc_msgs::RunControl run_control_for(const RunContext& ctx, const SimCase& c, u
   r.compensation_mode(dds::to_wire(c.compensation));
   r.rate_hz(ctx.s.rate_hz);
   r.reconfigure(c.reconfigure);
+  r.preview(c.preview);
   return r;
 }
 

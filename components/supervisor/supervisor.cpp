@@ -167,6 +167,12 @@ SimRecord to_record(const aftc_msgs::PlantTruth& m, double fault_unit_n) {
   r.reconfigured = {m.reconfigured()[0], m.reconfigured()[1]};
   r.command_seen = {m.command_seen()[0], m.command_seen()[1]};
   r.limited = {m.limited()[0], m.limited()[1]};
+  r.preview = {m.preview()[0], m.preview()[1]};
+  r.preview_weight = m.preview_weight();
+  r.preview_confidence = m.preview_confidence();
+  r.preview_state = m.preview_state() <= 7 ? static_cast<PreviewState>(m.preview_state()) : PreviewState::Off;
+  r.road_height_front = m.road_estimate();
+  r.speed_measured = m.speed_measured();
   return r;
 }
 
@@ -219,6 +225,28 @@ std::string isolation_text(const aftc_msgs::ComponentHealth& h) {
     }
   }
   return text;
+}
+
+const char* preview_name(unsigned char state) {
+  return state <= 7 ? to_string(static_cast<PreviewState>(state)) : "?";
+}
+
+/// "preview active, confidence 0.99, 72.0 km/h (measured 71.8)": the wheelbase preview's state.
+std::string preview_text(const aftc_msgs::ComponentHealth& h) {
+  char text[128];
+  std::snprintf(text, sizeof text, "preview %s, confidence %.2f, %.1f km/h", preview_name(h.preview_state()),
+                h.preview_confidence(), 3.6 * h.speed_believed());
+  std::string out = text;
+  if (h.speed_measured() > 0) {
+    std::snprintf(text, sizeof text, " (measured %.1f)", 3.6 * h.speed_measured());
+    out += text;
+  }
+  return out;
+}
+
+nlohmann::ordered_json preview_json(const aftc_msgs::ComponentHealth& h) {
+  return {{"state", preview_name(h.preview_state())}, {"confidence", h.preview_confidence()},
+          {"speed_believed_m_s", h.speed_believed()}, {"speed_measured_m_s", h.speed_measured()}};
 }
 
 nlohmann::ordered_json isolation_json(const aftc_msgs::ComponentHealth& h) {
@@ -294,6 +322,7 @@ std::string status_table(const SupervisorLink& link, double alive_s) {
     dds::from_wire(ctl->second.msg.compensation_mode(), m);
     out << "; controller " << to_string(t) << ", compensation " << to_string(m) << " ("
         << (ctl->second.msg.compensation_on() ? "ON" : "off") << "), isolation " << isolation_text(ctl->second.msg);
+    if (ctl->second.msg.preview_state() != 0 || ctl->second.msg.speed_believed() > 0) out << "; " << preview_text(ctl->second.msg);
   }
   out << "\n";
   return out.str();
@@ -340,7 +369,10 @@ nlohmann::ordered_json status_json(const SupervisorLink& link, double alive_s) {
         {"compensation_mode", h.compensation_mode()},
         {"refused_run", {{"run_id", h.refused_run_id()}, {"reason", std::string(h.refusal_reason())}}},
         {"failed_run", {{"run_id", h.failed_run_id()}, {"code", h.failure_code()}, {"t_s", h.failure_t_s()}}}};
-    if (name == "controller") j["components"][name]["isolation"] = isolation_json(h);
+    if (name == "controller") {
+      j["components"][name]["isolation"] = isolation_json(h);
+      j["components"][name]["preview"] = preview_json(h);
+    }
   }
   return j;
 }
@@ -353,7 +385,8 @@ void deliver_before_exit(SupervisorLink& link) {
 }
 
 ModeOutcome send_mode(SupervisorLink& link, unsigned vehicle_id, const std::string& controller,
-                      const std::string& compensation, const std::string& id, double timeout_s) {
+                      const std::string& compensation, const std::string& id, double timeout_s,
+                      const PreviewRequest& preview) {
   ModeOutcome m;
   const auto current = link.health().at("controller").msg;
   dds::from_wire(current.controller_type(), m.controller);
@@ -365,9 +398,12 @@ ModeOutcome send_mode(SupervisorLink& link, unsigned vehicle_id, const std::stri
   cmd.id(id);
   cmd.controller_type(dds::to_wire(m.controller));
   cmd.compensation_mode(dds::to_wire(m.compensation));
+  cmd.speed_m_s(preview.speed_m_s);
+  cmd.preview(static_cast<unsigned char>(preview.preview));
   link.send(cmd);
   m.taken = link.wait_health("controller", [&](const aftc_msgs::ComponentHealth& h) {
-    return h.controller_type() == dds::to_wire(m.controller) && h.compensation_mode() == dds::to_wire(m.compensation);
+    const bool speed = !(preview.speed_m_s > 0) || h.speed_believed() == preview.speed_m_s;
+    return speed && h.controller_type() == dds::to_wire(m.controller) && h.compensation_mode() == dds::to_wire(m.compensation);
   }, timeout_s);
   return m;
 }

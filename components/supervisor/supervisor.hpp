@@ -127,8 +127,15 @@ struct ModeOutcome {
 /// II) and `compensation` (auto, on, off) by name, each empty to keep what the controller reports
 /// now (names checked by the caller: an unknown one keeps it too), with id `id`; then waits up to
 /// timeout_s for its health to show that mode. Shared by `mode` and the dashboard.
+/// What a mode command asks of the wheelbase preview: the believed speed [m/s] (<= 0: unchanged)
+/// and on/off (0 unchanged, 1 on, 2 off).
+struct PreviewRequest {
+  double speed_m_s = 0;
+  int preview = 0;
+};
 ModeOutcome send_mode(SupervisorLink& link, unsigned vehicle_id, const std::string& controller,
-                      const std::string& compensation, const std::string& id, double timeout_s);
+                      const std::string& compensation, const std::string& id, double timeout_s,
+                      const PreviewRequest& preview = {});
 
 /// Before a supervisor command exits: waits until what it sent is delivered (SupervisorLink::delivered,
 /// at most 5 s per topic), and says so on stderr if a reader did not acknowledge it.

@@ -124,6 +124,14 @@ function isolationText(side, s) {
   return t;
 }
 
+/// "preview active, confidence 0.99, 72.0 km/h (measured 71.8)": the wheelbase preview's state
+/// (why it is withheld, if it is), its estimator's confidence and the speed it believes.
+function previewText(v) {
+  let t = `preview ${v.state}, confidence ${v.confidence.toFixed(2)}, ${(3.6 * v.speed_believed_m_s).toFixed(1)} km/h`;
+  if (v.speed_measured_m_s > 0) t += ` (measured ${(3.6 * v.speed_measured_m_s).toFixed(1)})`;
+  return t;
+}
+
 function showHealth(h) {
   const body = $('health').tBodies[0];
   body.innerHTML = '';
@@ -144,6 +152,7 @@ function showHealth(h) {
   if (p && p.last_fault_command.id) parts.push(`last fault command '${p.last_fault_command.id}' ${p.last_fault_command.accepted ? 'accepted' : 'REJECTED: ' + p.last_fault_command.reason}`);
   if (k) parts.push(`controller ${['passive', 'I', 'II'][k.controller_type]}, compensation ${['auto', 'on', 'off'][k.compensation_mode]} (${k.compensation_on ? 'ON' : 'off'})`);
   if (k && k.isolation) parts.push('isolation ' + ['front', 'rear'].map((side) => isolationText(side, k.isolation[side])).join(', '));
+  if (k && k.preview && (k.preview.state !== 'off' || k.preview.speed_believed_m_s > 0)) parts.push(previewText(k.preview));
   $('vehicle').textContent = parts.join('; ');
 }
 

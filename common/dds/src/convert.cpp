@@ -91,6 +91,12 @@ void copy_command(const aftc_msgs::ForceCommand& c, aftc_msgs::PlantTruth& m) {
   m.reconfigured() = c.reconfigured();
   m.command_seen() = c.command_seen();
   m.limited() = c.limited();
+  m.preview() = c.preview();
+  m.preview_weight(c.preview_weight());
+  m.preview_confidence(c.preview_confidence());
+  m.preview_state(c.preview_state());
+  m.speed_measured(c.speed_measured());
+  m.road_estimate(c.road_estimate());
   m.command_stamp_ns(c.stamp_ns());
   m.ctrl_sample_received_ns(c.sample_received_ns());
   m.ctrl_estimate_received_ns(c.estimate_received_ns());
@@ -110,6 +116,12 @@ void clear_controller_part(aftc_msgs::PlantTruth& m) {
   m.uN() = {0.0, 0.0};
   m.uC() = {0.0, 0.0};
   m.compensation_on(false);
+  m.preview() = {0.0, 0.0};
+  m.preview_weight(0);
+  m.preview_confidence(0);
+  m.preview_state(0);
+  m.speed_measured(0);
+  m.road_estimate(0);
 }
 
 void to_message(const ControllerInput& in, const ControllerOutput& out, aftc_msgs::ForceCommand& m) {
@@ -126,7 +138,13 @@ void to_message(const ControllerInput& in, const ControllerOutput& out, aftc_msg
     m.reconfigured()[i] = out.reconfigured[i];
     m.command_seen()[i] = out.command_seen[i];
     m.limited()[i] = out.limited[i];
+    m.preview()[i] = out.preview[i];
   }
+  m.preview_weight(out.preview_weight);
+  m.preview_confidence(out.preview_confidence);
+  m.preview_state(static_cast<unsigned char>(out.preview_state));
+  m.speed_measured(out.preview_speed_measured);
+  m.road_estimate(out.road_height_front);
   m.compensation_weight(out.compensation_weight);
   m.compensation_on(out.compensation_on);
   m.fault_detected(out.fault_detected);

@@ -67,7 +67,6 @@ const std::array<RecordColumn, kRecordColumnCount> kRecordColumns = {{
     real("reconf_r", "1", [](const SimRecord& r) { return r.reconfigured[1]; }),
     flag("limited_f", [](const SimRecord& r) -> long long { return r.limited[0] ? 1 : 0; }),
     flag("limited_r", [](const SimRecord& r) -> long long { return r.limited[1] ? 1 : 0; }),
-    integer("stamp_ns", "ns", [](const SimRecord& r) { return r.stamp_ns; }),
     real("preview_f", "N", [](const SimRecord& r) { return r.preview[0]; }),
     real("preview_r", "N", [](const SimRecord& r) { return r.preview[1]; }),
     real("preview_weight", "1", [](const SimRecord& r) { return r.preview_weight; }),
@@ -75,6 +74,7 @@ const std::array<RecordColumn, kRecordColumnCount> kRecordColumns = {{
     integer("preview_state", "code", [](const SimRecord& r) -> long long { return static_cast<int>(r.preview_state); }),
     real("road_est_f", "m", [](const SimRecord& r) { return r.road_height_front; }),
     real("speed_measured", "m/s", [](const SimRecord& r) { return r.speed_measured; }),
+    integer("stamp_ns", "ns", [](const SimRecord& r) { return r.stamp_ns; }),
 }};
 // clang-format on
 

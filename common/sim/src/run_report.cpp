@@ -87,11 +87,11 @@ void fill_csv_fields(CsvFields& f, const SimRecord& r) {
   for (double v : {iso[0].effectiveness, iso[1].effectiveness, iso[0].stuck_force_n, iso[1].stuck_force_n}) f.add(v);
   f.add(r.reconfigured);
   for (bool flag : r.limited) f.add(flag);
-  f.add(r.stamp_ns);
   f.add(r.preview);
   for (double v : {r.preview_weight, r.preview_confidence}) f.add(v);
   f.add(static_cast<long long>(r.preview_state));
   for (double v : {r.road_height_front, r.speed_measured}) f.add(v);
+  f.add(r.stamp_ns);  // the last column (a DDS run's wall stamps)
 }
 
 }  // namespace
