@@ -2,6 +2,23 @@
 
 #include <cstdio>
 
+namespace {
+/// The wheelbase preview's figures (null without one).
+nlohmann::ordered_json preview_report_json(const aftc::DesignResult& d) {
+  if (!d.preview.given()) return nullptr;
+  nlohmann::ordered_json loops = nlohmann::ordered_json::array();
+  for (const aftc::PreviewLoopCheck& c : d.preview_loops) {
+    loops.push_back({{"speed_m_s", c.speed_m_s}, {"delay_samples", c.delay_samples}, {"spectral_radius", c.spectral_radius}});
+  }
+  return {{"horizon_s", d.preview.horizon_s},
+          {"h2_cost_perfect_preview", d.preview_h2_cost},
+          {"estimator_delay_s", d.preview.estimator_delay_s},
+          {"estimator_gain", d.preview.estimator_gain},
+          {"sampled_loops_rate_hz", aftc::kPreviewCheckRateHz},
+          {"sampled_loops", loops}};
+}
+}  // namespace
+
 nlohmann::ordered_json report_json(const aftc::DesignResult& d, const aftc::SampledFigures& s, double elapsed_s) {
   auto poles = [](const aftc::PoleSummary& p) {
     return nlohmann::ordered_json{{"max_real", p.max_real}, {"min_real", p.min_real},
@@ -33,6 +50,7 @@ nlohmann::ordered_json report_json(const aftc::DesignResult& d, const aftc::Samp
           {"sampled_controller_loop_spectral_radius", s.controller_loop_spectral_radius},
           {"sampled_observer_spectral_radius", s.observer_spectral_radius},
           {"sb10fd_calls", d.sb10fd_calls},
+          {"preview", preview_report_json(d)},
           {"elapsed_s", elapsed_s}};
 }
 
