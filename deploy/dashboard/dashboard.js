@@ -187,6 +187,9 @@ function setupControls() {
     const f = ev.target, body = {};
     if (f.controller.value) body.controller = f.controller.value;
     if (f.compensation.value) body.compensation = f.compensation.value;
+    if (f.preview.value) body.preview = f.preview.value;
+    const v = f.speed_kmh.value.trim();
+    if (v !== '') body.speed_kmh = isNaN(Number(v)) ? v : Number(v);  // a non-number goes as text: the server says why
     api('/api/mode', { method: 'POST', body: JSON.stringify(body) }).then(showResult);
   });
 }

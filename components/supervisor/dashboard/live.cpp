@@ -146,11 +146,15 @@ Reply LiveSystem::mode(const std::string& body) {
   if (!m) return {400, {{"error", error.reason}}};
   std::lock_guard<std::mutex> lock(command_mutex_);
   if (!link_.alive("controller")) return {503, {{"error", "the controller is not alive: no mode command sent"}}};
-  const ModeOutcome taken = send_mode(link_, vehicle_id_, m->controller, m->compensation, make_id("mode"), ack_timeout_s_);
+  const PreviewRequest preview{m->speed_kmh / 3.6, m->preview == "on" ? 1 : m->preview == "off" ? 2 : 0};
+  const ModeOutcome taken =
+      send_mode(link_, vehicle_id_, m->controller, m->compensation, make_id("mode"), ack_timeout_s_, preview);
   if (!taken.taken) return {504, {{"error", "the controller did not take the mode within " + std::to_string(ack_timeout_s_) + " s"}}};
-  return {200, {{"accepted", true},
-                {"message", std::string("controller now: ") + to_string(taken.controller) + ", compensation " +
-                                to_string(taken.compensation)}}};
+  std::string message = std::string("controller now: ") + to_string(taken.controller) + ", compensation " +
+                        to_string(taken.compensation);
+  if (m->speed_kmh > 0) message += ", the preview believes " + std::to_string(m->speed_kmh).substr(0, 5) + " km/h";
+  if (!m->preview.empty()) message += ", preview " + m->preview;
+  return {200, {{"accepted", true}, {"message", message}}};
 }
 
 }  // namespace aftc::supervisor::dashboard

@@ -81,14 +81,23 @@ std::optional<FaultRequest> parse_fault_body(const std::string& body, bool clear
 }
 
 std::optional<ModeRequest> parse_mode_body(const std::string& body, RequestError& error) {
-  const auto j = object_body(body, {"controller", "compensation"}, error);
+  const auto j = object_body(body, {"controller", "compensation", "speed_kmh", "preview"}, error);
   if (!j) return std::nullopt;
   ModeRequest m;
-  if (!read_string(*j, "controller", m.controller, error) || !read_string(*j, "compensation", m.compensation, error)) {
+  if (!read_string(*j, "controller", m.controller, error) || !read_string(*j, "compensation", m.compensation, error) ||
+      !read_number(*j, "speed_kmh", m.speed_kmh, error) || !read_string(*j, "preview", m.preview, error)) {
     return std::nullopt;
   }
-  if (m.controller.empty() && m.compensation.empty()) {
-    error.reason = "give 'controller' (passive, I, II) or 'compensation' (auto, on, off)";
+  if (m.controller.empty() && m.compensation.empty() && m.speed_kmh == 0 && m.preview.empty()) {
+    error.reason = "give 'controller' (passive, I, II), 'compensation' (auto, on, off), 'speed_kmh' or 'preview' (on, off)";
+    return std::nullopt;
+  }
+  if (j->contains("speed_kmh") && !(m.speed_kmh > 0 && m.speed_kmh <= 400)) {
+    error.reason = "speed_kmh " + std::to_string(m.speed_kmh) + " must be in (0, 400] km/h";
+    return std::nullopt;
+  }
+  if (!m.preview.empty() && m.preview != "on" && m.preview != "off") {
+    error.reason = "preview '" + m.preview + "' must be on or off";
     return std::nullopt;
   }
   if (!m.controller.empty() && !parse_controller_type(m.controller)) {

@@ -22,9 +22,12 @@ std::optional<FaultRequest> parse_fault_body(const std::string& body, bool clear
 struct ModeRequest {
   std::string controller;    ///< passive | I | II; empty: keep
   std::string compensation;  ///< auto | on | off; empty: keep
+  double speed_kmh = 0;      ///< the speed the wheelbase preview believes [km/h], in (0, 400]; 0: keep
+  std::string preview;       ///< on | off; empty: keep
 };
 
-/// {"controller": "passive|I|II", "compensation": "auto|on|off"}: at least one of them.
+/// {"controller": "passive|I|II", "compensation": "auto|on|off", "speed_kmh": number,
+///  "preview": "on|off"}: at least one of them.
 std::optional<ModeRequest> parse_mode_body(const std::string& body, RequestError& error);
 
 }  // namespace aftc::supervisor::dashboard

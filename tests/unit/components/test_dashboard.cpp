@@ -127,6 +127,16 @@ TEST(DashboardRequests, ModeNeedsAKnownControllerOrCompensation) {
   ASSERT_TRUE(m);
   EXPECT_EQ(m->compensation, "off");
   EXPECT_TRUE(m->controller.empty());
+  // The wheelbase preview's believed speed and on/off.
+  const auto s = parse_mode_body(R"({"speed_kmh": 40, "preview": "on"})", e);
+  ASSERT_TRUE(s);
+  EXPECT_EQ(s->speed_kmh, 40.0);
+  EXPECT_EQ(s->preview, "on");
+  EXPECT_FALSE(parse_mode_body(R"({"speed_kmh": 0})", e));
+  EXPECT_NE(e.reason.find("speed_kmh"), std::string::npos);
+  EXPECT_FALSE(parse_mode_body(R"({"speed_kmh": "fast"})", e));
+  EXPECT_FALSE(parse_mode_body(R"({"preview": "maybe"})", e));
+  EXPECT_NE(e.reason.find("preview 'maybe'"), std::string::npos);
 }
 
 TEST(FaultRequest, SameChecksAsTheCliWithTheReason) {
