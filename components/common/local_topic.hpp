@@ -24,6 +24,7 @@ class LocalTopic {
   using Sink = std::function<void(const T&, long long)>;
   void subscribe(Sink sink) { sinks_.push_back(std::move(sink)); }
   bool has_readers() const noexcept { return !sinks_.empty(); }
+  std::size_t readers() const noexcept { return sinks_.size(); }
   void deliver(const T& m, long long now_ns) const {
     for (const auto& s : sinks_) s(m, now_ns);
   }

@@ -346,19 +346,38 @@ void PlantNode::autostart() {
   start_run(dds::monotonic_ns());
 }
 
+bool PlantNode::loop_present() const noexcept {
+  const bool controller = links_.command || (command_reader_ && command_reader_->matched() > 0);
+  const std::size_t local = links_.sensor ? links_.sensor->readers() : 0;
+  return controller && local + static_cast<std::size_t>(std::max(0, sensor_writer_.matched())) >= 2;
+}
+
 bool PlantNode::realtime_running() const {
   return lifecycle_.running() && run_.core && lifecycle_.timing() == dds::Timing::Realtime;
 }
 
+bool PlantNode::autostart_when_ready(long long now_ns) noexcept {
+  if (autostart_since_ns_ == 0) autostart_since_ns_ = now_ns;
+  const bool present = loop_present();
+  if (present && loop_present_since_ns_ == 0) loop_present_since_ns_ = now_ns;
+  // The loop seen from here, then a settling time for the links this node cannot see (observer
+  // and controller between themselves).
+  const bool settled = present && now_ns - loop_present_since_ns_ >= kAutostartSettleNs;
+  if (!settled && now_ns - autostart_since_ns_ < kAutostartWaitNs) return false;
+  if (!present) spdlog::info("autostart after {:.0f} s without the whole loop (controller and observer)", kAutostartWaitNs * 1e-9);
+  autostart_pending_ = false;
+  autostart();
+  return true;
+}
+
 app::PollResult PlantNode::poll(long long now_ns) noexcept {
   app::PollResult r;
+  long long step_ns = 0;
   if (autostart_pending_) {
-    autostart_pending_ = false;
-    autostart();
-    r.progressed = true;
+    r.progressed = autostart_when_ready(now_ns);
+    if (!r.progressed) step_ns = now_ns + 10000000;  // look again in 10 ms
   }
   r.progressed = take_inputs(now_ns) || r.progressed;
-  long long step_ns = 0;
   if (realtime_running()) {
     r.progressed = step_realtime(now_ns, step_ns) || r.progressed;
   } else {

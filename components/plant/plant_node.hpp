@@ -18,7 +18,10 @@
 //             inputs, steps, publishes; in real time it asks to be polled again at the next
 //             sample's due time or at the end of the command's budget.
 // Runs      : run control as for every node (../common/run_lifecycle.hpp); a Stop ends the run,
-//             --autostart starts a live run at once (road repeating unless a duration is given).
+//             --autostart starts a live run (road repeating unless a duration is given) once its
+//             command comes from a controller and two readers take its samples (observer and
+//             controller, in this process or over DDS) for kAutostartSettleNs, or after
+//             kAutostartWaitNs without them.
 //             An integration that fails ends the run: actuators at zero force, health `failed`
 //             with the solver's code, the time and the reason, until the next run is prepared.
 #pragma once
@@ -112,6 +115,10 @@ class PlantNode final : public app::RunnerClient {
   /// A batch waits at most this long for more steps [ns]: lockstep (a slow or stalled loop), real
   /// time (10 steps at 1 kHz: the recorder and the dashboard get the truth 10 ms late at most).
   static constexpr long long kTruthBatchWaitNs = 20000000;
+  /// --autostart waits at most this long for its controller and observer [ns].
+  static constexpr long long kAutostartWaitNs = 3000000000LL;
+  /// and once they are there, this long for the links between them [ns].
+  static constexpr long long kAutostartSettleNs = 300000000LL;
   static constexpr long long kRealtimeTruthWaitNs = 10000000;
   /// Real time: the step whose budget ended or whose command came, and the sample due; sets
   /// `next_ns` to when it must look again. True if it did anything.
@@ -164,7 +171,13 @@ class PlantNode final : public app::RunnerClient {
   std::unique_ptr<dds::Reader<aftc_msgs::RunControl, aftc_msgs::RunControlPubSubType>> run_reader_;
   app::LocalLinks links_;
   double command_deadline_ms_ = 0;  ///< of the command stream (its reader's, or the rate's when handed over)
-  bool autostart_pending_ = false;  ///< --autostart: the first poll starts the live run
+  bool autostart_pending_ = false;  ///< --autostart: the live run starts when the loop is there
+  long long autostart_since_ns_ = 0;  ///< the first poll with the autostart pending (0: none yet)
+  long long loop_present_since_ns_ = 0;  ///< since when loop_present() (0: not yet)
+  /// The loop's other nodes are there: a controller's commands and two sample readers.
+  bool loop_present() const noexcept;
+  /// --autostart: starts the live run once the loop is there or the wait is over; true if it did.
+  bool autostart_when_ready(long long now_ns) noexcept;
 
   // Command buffers draw their nodes from this pool: after the first periods every insert reuses
   // a freed node, so the loop does not allocate.

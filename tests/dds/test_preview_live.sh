@@ -25,7 +25,9 @@ wait_preview "p['state'] == 'active' and abs(p['speed_believed_m_s'] - 22 / 3.6)
 # The delay measured from the road shows the vehicle's 20 km/h within 2 %.
 wait_preview "abs(p['speed_measured_m_s'] - 20 / 3.6) < 0.02 * 20 / 3.6" 20
 supervisor status > "$WORK/status_table.txt"
-grep -q "preview active, confidence" "$WORK/status_table.txt" || fail "the status table does not show the preview: $(tail -n 1 "$WORK/status_table.txt")"
+# (its state at that moment: active, or withheld if the loop is disturbed, e.g. a stale estimate)
+grep -Eq "preview [a-z_]+, confidence [0-9.]+, 22.0 km/h \(measured (19|20)\.[0-9]\)" "$WORK/status_table.txt" \
+  || fail "the status table does not show the preview: $(tail -n 1 "$WORK/status_table.txt")"
 supervisor mode --controller II --speed-kmh 24 > "$WORK/mode.txt" || fail "mode --speed-kmh failed"
 grep -q "the preview believes 24.0 km/h" "$WORK/mode.txt" || fail "speed not confirmed: $(cat "$WORK/mode.txt")"
 wait_preview "abs(p['speed_believed_m_s'] - 24 / 3.6) < 1e-9 and abs(p['speed_measured_m_s'] - 20 / 3.6) < 0.02 * 20 / 3.6" 20
