@@ -342,7 +342,13 @@ void PlantNode::flush_truth() {
 void PlantNode::autostart() {
   const auto since_epoch = std::chrono::system_clock::now().time_since_epoch();
   const long long epoch_ms = std::chrono::duration_cast<std::chrono::milliseconds>(since_epoch).count();
-  prepare(app::RunLifecycle::live_run_id(epoch_ms), config_.autostart_timing, config_.autostart_duration_s, "autostart");
+  const unsigned run_id = app::RunLifecycle::live_run_id(epoch_ms);
+  // Faults for "the run in progress" sent while the autostart waited for the loop are this run's.
+  auto& now = pending_faults_[0];
+  auto& mine = pending_faults_[run_id];
+  mine.insert(mine.end(), now.begin(), now.end());
+  now.clear();
+  prepare(run_id, config_.autostart_timing, config_.autostart_duration_s, "autostart");
   start_run(dds::monotonic_ns());
 }
 
@@ -363,8 +369,8 @@ bool PlantNode::autostart_when_ready(long long now_ns) noexcept {
   // The loop seen from here, then a settling time for the links this node cannot see (observer
   // and controller between themselves).
   const bool settled = present && now_ns - loop_present_since_ns_ >= kAutostartSettleNs;
-  if (!settled && now_ns - autostart_since_ns_ < kAutostartWaitNs) return false;
-  if (!present) spdlog::info("autostart after {:.0f} s without the whole loop (controller and observer)", kAutostartWaitNs * 1e-9);
+  if (!settled && now_ns - autostart_since_ns_ < static_cast<long long>(config_.autostart_wait_s * 1e9)) return false;
+  if (!present) spdlog::info("autostart after {:.1f} s without the whole loop (controller and observer)", config_.autostart_wait_s);
   autostart_pending_ = false;
   autostart();
   return true;

@@ -21,7 +21,7 @@
 //             --autostart starts a live run (road repeating unless a duration is given) once its
 //             command comes from a controller and two readers take its samples (observer and
 //             controller, in this process or over DDS) for kAutostartSettleNs, or after
-//             kAutostartWaitNs without them.
+//             autostart_wait_s without them; faults sent for the run in progress meanwhile are its.
 //             An integration that fails ends the run: actuators at zero force, health `failed`
 //             with the solver's code, the time and the reason, until the next run is prepared.
 #pragma once
@@ -58,6 +58,8 @@ struct PlantNodeConfig {
   dds::Timing autostart_timing = dds::Timing::Realtime;
   bool autostart = false;          ///< start a live run at once (no supervisor needed), road repeating
   double autostart_duration_s = 0; ///< <= 0: until stopped
+  /// The autostart waits at most this long for its controller and observer [s] (0: starts at once).
+  double autostart_wait_s = 3.0;
   PlantSettings settings;          ///< budget, safe state, lag (deploy/config/components.yaml)
 };
 
@@ -115,9 +117,8 @@ class PlantNode final : public app::RunnerClient {
   /// A batch waits at most this long for more steps [ns]: lockstep (a slow or stalled loop), real
   /// time (10 steps at 1 kHz: the recorder and the dashboard get the truth 10 ms late at most).
   static constexpr long long kTruthBatchWaitNs = 20000000;
-  /// --autostart waits at most this long for its controller and observer [ns].
-  static constexpr long long kAutostartWaitNs = 3000000000LL;
-  /// and once they are there, this long for the links between them [ns].
+  /// --autostart: once the controller and observer are there, it waits this long for the links
+  /// between them [ns] (at most PlantNodeConfig::autostart_wait_s in all).
   static constexpr long long kAutostartSettleNs = 300000000LL;
   static constexpr long long kRealtimeTruthWaitNs = 10000000;
   /// Real time: the step whose budget ended or whose command came, and the sample due; sets

@@ -4,7 +4,7 @@
 name: preview-random
 description: ISO class C at 72 km/h, rear delayed; comfort controller with and without wheelbase preview; ramp fault 0 -> 4 -> 0 units
 vehicle: ../config/vehicle-preview.yaml
-duration_s: 20
+duration_s: 12
 rate_hz: 1000
 seed: 7
 road: {type: random, speed_kmh: 72, iso_class: C, rear: delayed}

@@ -4,7 +4,7 @@
 name: preview-speed-error
 description: ISO class C at 20 km/h, rear delayed; the controller believes 22 km/h
 vehicle: ../config/vehicle-preview.yaml
-duration_s: 30
+duration_s: 15
 rate_hz: 1000
 seed: 11
 road: {type: random, speed_kmh: 20, iso_class: C, rear: delayed}

@@ -369,6 +369,7 @@ TEST(NodesInProcess, ARealTimePlantSleepsBetweenItsTicks) {
   plant::PlantNodeConfig config;
   config.scenario.road.type = "bump";
   config.autostart = true;
+  config.autostart_wait_s = 0;  // no controller and observer to wait for
   plant::PlantNode node(config, p);
   std::atomic<bool> stop{false};
   app::Runner runner(stop);
