@@ -22,13 +22,12 @@ import argparse
 import csv
 import datetime
 import os
-import platform
 import subprocess
 import tempfile
 
 import yaml
 
-from sim_cases import run_cases
+from sim_cases import machine as measured_on, run_cases
 from write_section import write_section
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -119,7 +118,7 @@ def main():
     p.add_argument("--designs", default=",".join(DESIGNS), help="which of " + ",".join(DESIGNS))
     p.add_argument("--results", help="write the table into this markdown file's section bumpless-release")
     a = p.parse_args()
-    machine = "%d cores, %s, %s %s" % (os.cpu_count(), platform.machine(), platform.system(), platform.release())
+    machine = measured_on()
     lines = ["Measured %s on %s with aftc-sim (sampled, 1 kHz, seed 17; force limit 3000 N). Per controller:"
              " largest |command| [N] / release step [%% of the fault-free force range]; last column: reconfigured"
              " II against I, worst of the six indicators (RMS over the run)." % (datetime.date.today().isoformat(), machine), "",

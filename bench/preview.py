@@ -18,11 +18,10 @@ With --results the table replaces the section preview of that file.
 import argparse
 import datetime
 import os
-import platform
 import subprocess
 import tempfile
 
-from sim_cases import run_cases
+from sim_cases import machine as measured_on, run_cases
 from write_section import write_section
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -71,7 +70,7 @@ def main():
     p.add_argument("--design", required=True)
     p.add_argument("--results", help="write the table into this markdown file's section preview")
     a = p.parse_args()
-    machine = "%d cores, %s, %s %s" % (os.cpu_count(), platform.machine(), platform.system(), platform.release())
+    machine = measured_on()
     lines = ["Measured %s on %s with aftc-sim (sampled, 1 kHz, seed 7; random roads 60 s, rear delayed)."
              " Wk zs'' RMS [m/s^2], its change against passive and against the comfort controller without"
              " preview, and the six indicators against passive." % (datetime.date.today().isoformat(), machine), "",

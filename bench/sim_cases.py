@@ -4,6 +4,7 @@ Used by the benchmark scripts of bench/ that build their scenarios in code.
 """
 import json
 import os
+import platform
 import subprocess
 
 import yaml
@@ -19,3 +20,8 @@ def run_cases(sim, scenario, gains, work):
     out = subprocess.run([sim, "--scenario", path, "--gains", gains, "--out", out_dir, "--json"],
                          check=True, capture_output=True, text=True).stdout
     return {c["name"]: c for c in json.loads(out)["cases"]}, out_dir
+
+
+def machine():
+    """The machine a table was measured on: "2 cores, x86_64, Linux 6.1.0"."""
+    return "%d cores, %s, %s %s" % (os.cpu_count(), platform.machine(), platform.system(), platform.release())

@@ -14,11 +14,10 @@ With --results the table replaces the section takeover of that file.
 import argparse
 import datetime
 import os
-import platform
 import subprocess
 import tempfile
 
-from sim_cases import run_cases
+from sim_cases import machine as measured_on, run_cases
 from write_section import write_section
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -50,7 +49,7 @@ def main():
     p.add_argument("--design", required=True)
     p.add_argument("--results", help="write the table into this markdown file's section takeover")
     a = p.parse_args()
-    machine = "%d cores, %s, %s %s" % (os.cpu_count(), platform.machine(), platform.system(), platform.release())
+    machine = measured_on()
     lines = ["Measured %s on %s with aftc-sim (sampled, 1 kHz, seed 17; 20 s, stuck from 0.5 s). Change of the"
              " reconfigured Controller II against Controller I with the same fault." % (
                  datetime.date.today().isoformat(), machine), "",

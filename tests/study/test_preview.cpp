@@ -10,20 +10,13 @@
 
 #include "aftc/design/design.hpp"
 #include "aftc/sim/simulation.hpp"
+#include "../unit/design_fixture.hpp"
 
 using namespace aftc;
 
 namespace {
 
-const DesignResult& preview_design() {
-  static const DesignResult d = [] {
-    VehicleConfig c;
-    c.design.controller.method = ControllerMethod::IsoH2;
-    c.design.preview.enabled = true;
-    return design(c);
-  }();
-  return d;
-}
+using test::preview_design;
 
 Scenario random_road(const std::string& iso_class, double kmh, double speed_error = 0) {
   Scenario s;
