@@ -9,5 +9,5 @@ plant:
 observer:
   max_bridged_samples: 10        # lost samples bridged by prediction; more restart the estimate
 controller:
-  estimate_stale_samples: 5      # realtime: an older estimate counts as lost (Controller I only)
+  estimate_stale_samples: 4      # realtime: an older estimate counts as lost (Controller I only)
   settle_samples: 500            # fresh estimates needed after a loss before compensating again

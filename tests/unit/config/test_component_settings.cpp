@@ -35,7 +35,7 @@ TEST(ComponentSettings, DeployedFileStatesTheDefaults) {
 TEST(ComponentSettings, PartialFileKeepsDefaults) {
   const ComponentSettings s = load_component_settings(write_temp("partial_settings.yaml", "controller: {settle_samples: 50}\n"));
   EXPECT_EQ(s.controller.settle_samples, 50);
-  EXPECT_EQ(s.controller.estimate_stale_samples, 5);
+  EXPECT_EQ(s.controller.estimate_stale_samples, 4);
   EXPECT_EQ(s.plant.safe_state_periods, 5);
 }
 

@@ -31,7 +31,7 @@ struct ObserverSettings {
 };
 
 struct ControllerSettings {
-  int estimate_stale_samples = 5;
+  int estimate_stale_samples = 4;
   int settle_samples = 500;
 };
 
