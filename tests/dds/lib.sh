@@ -98,6 +98,24 @@ short_scenario() {
 # of the study happen before 6 s), for the slower secured runs.
 short_bump() { short_scenario paper-bump "$1" "$2"; }
 
+# around_fault_events FILE AFTER_S: the scenario FILE ends AFTER_S seconds after its last fault
+# event (or stays as it is, when that is later than its end).
+around_fault_events() {
+  /usr/bin/python3 - "$1" "$2" <<'PY' || fail "could not shorten $1 to its fault events"
+import re, sys, yaml
+path, after = sys.argv[1], float(sys.argv[2])
+text = open(path).read()
+s = yaml.safe_load(text)
+events = (s.get("fault") or {}).get("events") or []
+assert events, "it has no fault events"
+end = min(float(s["duration_s"]), max(float(e["t"]) for e in events) + after)
+text, n = re.subn(r"(?m)^duration_s: [0-9.]+$", f"duration_s: {end:g}", text)
+assert n == 1, "no top-level duration_s"
+open(path, "w").write(text)
+print(f"{path}: {s['duration_s']} s -> {end:g} s")
+PY
+}
+
 # same_csv_but_stamps A B: the recordings A and B are equal in every column but the last one
 # (stamp_ns: the wall time of a DDS run's samples, 0 in aftc-sim), which must be stamp_ns in A.
 same_csv_but_stamps() {

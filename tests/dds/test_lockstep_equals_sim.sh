@@ -9,13 +9,17 @@ SCEN="${SCENARIO_ARG:-$SRC/deploy/scenarios/paper-bump.yaml}"
 # A variant of the gains or of the layout: the bump study at 6 s per case (every fault event in
 # it); the full 10 s study stays with the plain run.
 if [ -z "$SCENARIO_ARG" ] && [ -n "$VEHICLE$CONTROLLER_ARG$LAYOUT_ARG" ]; then short_bump "$WORK/bump6.yaml" 6; SCEN="$WORK/bump6.yaml"; fi
-# A fault scenario beyond the paper's: its three fault cases (passive, I, II). The fault-free
-# cases of its road add nothing here that the paper bump's run does not check.
-if [ -n "$SCENARIO_ARG" ] && ! grep -q '^cases:' "$SCENARIO_ARG"; then
+# A fault scenario beyond the paper's: its three fault cases (passive, I, II), unless it names its
+# own. The fault-free cases of its road add nothing here that the paper bump's run does not check.
+# It runs around its fault events: up to 2.5 s after the last one (the isolation, the
+# reconfiguration and a release all happen in that time).
+if [ -n "$SCENARIO_ARG" ]; then
   SCEN="$WORK/$(basename "$SCENARIO_ARG")"
   sed -e "s|^vehicle: \.\./config/|vehicle: $SRC/deploy/config/|" "$SCENARIO_ARG" > "$SCEN"
-  printf 'cases: [{controller: passive, fault: true}, {controller: I, fault: true}, {controller: II, fault: true}]\n' >> "$SCEN"
+  grep -q '^cases:' "$SCEN" \
+    || printf 'cases: [{controller: passive, fault: true}, {controller: I, fault: true}, {controller: II, fault: true}]\n' >> "$SCEN"
   grep -q "^vehicle: $SRC/" "$SCEN" || fail "could not write the fault cases of $(basename "$SCENARIO_ARG")"
+  around_fault_events "$SCEN" 2.5
 fi
 [ -z "$CONTROLLER_ARG" ] || grep -q "method: user" "$WORK/gains.yaml" || fail "the gains do not record method user"
 if [ -n "$LAYOUT_ARG" ]; then
