@@ -7,3 +7,6 @@ target_compile_definitions(aftc-bench-sim PRIVATE AFTC_SOURCE_DIR="${PROJECT_SOU
 # The DDS floor: round trip of a sample-sized message with aftc's QoS profiles and transport.
 add_executable(aftc-bench-ping bench_ping.cpp)
 target_link_libraries(aftc-bench-ping PRIVATE aftc_component nlohmann_json::nlohmann_json)
+# A fleet's vehicles kept apart by aftc's content filter, by partitions, or not at all (readers drop).
+add_executable(aftc-bench-vehicle-filter bench_vehicle_filter.cpp)
+target_link_libraries(aftc-bench-vehicle-filter PRIVATE aftc_component nlohmann_json::nlohmann_json)

@@ -1,19 +1,30 @@
 #!/usr/bin/env bash
-# Soak benchmark (not a test): a real-time run at 1 kHz over loopback DDS, recorded by the
-# supervisor, with a component killed (or frozen) and restarted every PERIOD seconds, in turn:
-# observer SIGKILL, controller SIGKILL, observer SIGSTOP/SIGCONT. Writes bench/SOAK.md: for each
-# event how fast it was noticed and what was done, the time to recover after the restart, the
-# late commands, and whether the recording is complete (every sample, no gap).
-# The plant is not killed: it is the simulated vehicle and the recorder's source (its loss is
-# covered by tests/dds/test_plant_lost.sh).
-# Usage: bench/soak.sh [build-dir] [duration_s=600] [period_s=30]
+# Soak benchmark (not a test): a real-time run at 1 kHz over loopback DDS in one process layout,
+# recorded by the supervisor, with one of the layout's processes killed (SIGKILL, restarted 1 s
+# later) or frozen (SIGSTOP, SIGCONT 1 s later) every PERIOD seconds, in turn:
+#   separate: observer KILL, controller KILL, observer STOP, controller STOP, plant STOP
+#   ecu:      ECU process (observer + controller) KILL, ECU STOP, plant STOP
+#   single:   the one process (plant, observer, controller) STOP
+# The loop runs with SCHED_FIFO 50 where permitted (as `launch` does). Writes the layout's section
+# of bench/SOAK.md: for each event how fast it was noticed and what was done, the time to recover,
+# the late commands, whether the recording is complete (every sample, no gap), and each process's
+# resident memory (RSS) from 60 s after its start to its end.
+# A killed plant ends the recorded run (a new plant process is a new run): the plant's processes are
+# frozen here; the kill of a plant, its detection and the rejoin are the test dds.plant_lost.
+# Usage: bench/soak.sh [build-dir] [duration_s=600] [period_s=30] [layout=separate] [domain=89]
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-build="${1:-$here/build}"; duration="${2:-600}"; period="${3:-30}"
+build="${1:-$here/build}"; duration="${2:-600}"; period="${3:-30}"; layout="${4:-separate}"; domain="${5:-89}"
+case "$layout" in
+  separate) procs=(observer controller plant); plan=(observer:KILL controller:KILL observer:STOP controller:STOP plant:STOP);;
+  ecu) procs=(ecu plant); plan=(ecu:KILL ecu:STOP plant:STOP);;
+  single) procs=(single); plan=(single:STOP);;
+  *) echo "soak.sh: layout '$layout' is not one of separate, ecu, single" >&2; exit 2;;
+esac
 bin="$build/components"
-work="$build/bench/soak"; rm -rf "$work"; mkdir -p "$work"
-domain=89
+work="$build/bench/soak-$layout"; rm -rf "$work"; mkdir -p "$work"
 common=(--domain "$domain" --topic-prefix "soak$$" --log-level warn)
+rt=(--rt-priority 50)
 pids=()
 cleanup() {
   for p in "${pids[@]:-}"; do kill -CONT "$p" 2>/dev/null || true; kill -TERM "$p" 2>/dev/null || true; done
@@ -34,12 +45,30 @@ cases: [{name: II_soak, controller: II, fault: true}]
 YAML
 "$bin/design/aftc-design" --out "$work/gains.yaml" > /dev/null
 declare -A pid
-start() { "$bin/$1/aftc-$1" "${common[@]}" --scenario "$work/soak.yaml" --gains "$work/gains.yaml" >> "$work/$1.log" 2>&1 &
-          pid[$1]=$!; pids+=($!); }
-for c in observer controller plant; do start "$c"; done
+start() {
+  local exe=("$bin/$1/aftc-$1")
+  case "$1" in
+    ecu) exe=("$bin/node/aftc-node" --components observer,controller);;
+    single) exe=("$bin/node/aftc-node" --components observer,controller,plant);;
+  esac
+  "${exe[@]}" "${common[@]}" "${rt[@]}" --scenario "$work/soak.yaml" --gains "$work/gains.yaml" >> "$work/$1.log" 2>&1 &
+  pid[$1]=$!; pids+=($!)
+}
+for c in "${procs[@]}"; do start "$c"; done
 "$bin/supervisor/aftc-supervisor" "${common[@]}" --gains "$work/gains.yaml" --wait 30 run "$work/soak.yaml" \
   --timing realtime --out "$work/run" > "$work/supervisor.log" 2>&1 &
 run_pid=$!; pids+=($run_pid)
+# Resident memory of every process every 10 s: seconds since the soak began, name, pid, VmRSS [kB].
+( while kill -0 "$run_pid" 2>/dev/null; do
+    for f in "$work"/*.pid; do
+      [ -e "$f" ] || continue; p=$(cat "$f")
+      r=$(awk '/^VmRSS/ {print $2}' "/proc/$p/status" 2>/dev/null) && [ -n "$r" ] && echo "$SECONDS $(basename "$f" .pid) $p $r"
+    done
+    sleep 10
+  done ) > "$work/rss.txt" &
+pids+=($!)
+note_pids() { for c in "${procs[@]}"; do echo "${pid[$c]}" > "$work/$c.pid"; done; echo "$run_pid" > "$work/supervisor.pid"; }
+note_pids
 csv="$work/run/II_soak.csv"
 sim_t() { local t; t=$(tail -n 2 "$csv" 2>/dev/null | head -n 1 | cut -d, -f1) || true; [[ "$t" =~ ^[0-9.]+$ ]] && echo "$t" || echo 0; }
 # The plant runs on absolute deadlines, so simulated time follows the wall clock: once the
@@ -51,63 +80,22 @@ at() { local d; d=$(awk -v t0="$t0" -v t="$1" -v w="${EPOCHREALTIME}" 'BEGIN{d =
 # CLOCK_MONOTONIC [ns], the clock of the recording's stamp_ns: events are placed in simulated
 # time by it (the plant's simulated time lags the wall clock after it re-anchored its schedule).
 mono_ns() { /usr/bin/python3 -c 'import time; print(time.monotonic_ns())'; }
-sim_now() { awk -v t0="$t0" -v w="${EPOCHREALTIME}" 'BEGIN{printf "%.3f", w - t0}'; }
 events="["; n=0
 for ((t = period; t < duration - 5; t += period)); do
   at "$t"; kill -0 "$run_pid" 2>/dev/null || break
-  case $((n % 3)) in
-    0) comp=observer; sig=SIGKILL;;
-    1) comp=controller; sig=SIGKILL;;
-    2) comp=observer; sig=SIGSTOP;;
-  esac
-  t_kill=$(sim_now); s_kill=$(mono_ns)
+  comp=${plan[$((n % ${#plan[@]}))]%%:*}; sig=SIG${plan[$((n % ${#plan[@]}))]##*:}
+  s_kill=$(mono_ns); w_kill=${EPOCHREALTIME}
   if [ "$sig" = SIGKILL ]; then kill -KILL "${pid[$comp]}"; wait "${pid[$comp]}" 2>/dev/null || true; else kill -STOP "${pid[$comp]}"; fi
   at "$((t + 1))"
-  t_restart=$(sim_now); s_restart=$(mono_ns)  # just before: python's own start-up is not counted
-  if [ "$sig" = SIGKILL ]; then start "$comp"; else kill -CONT "${pid[$comp]}"; fi
+  s_restart=$(mono_ns)  # just before: python's own start-up is not counted
+  if [ "$sig" = SIGKILL ]; then start "$comp"; note_pids; else kill -CONT "${pid[$comp]}"; fi
   [ $n -gt 0 ] && events+=","
-  events+="{\"component\": \"$comp\", \"signal\": \"$sig\", \"stamp_kill_ns\": $s_kill, \"stamp_restart_ns\": $s_restart}"
+  events+="{\"component\": \"$comp\", \"signal\": \"$sig\", \"stamp_kill_ns\": $s_kill, \"stamp_restart_ns\": $s_restart, \"wall_kill_s\": $w_kill}"
   n=$((n + 1))
-  echo "$(date +%T) t ~ $t_kill s (wall clock since start): $sig $comp, back at ~ $t_restart s"
+  echo "$(date +%T) $sig $comp, back 1 s later"
 done
 events+="]"; echo "$events" > "$work/events.json"
 wait "$run_pid" || echo "the supervisor's run failed (see $work/supervisor.log)"
-{
-  echo "# Soak: $duration s real time at 1 kHz, a component killed or frozen every $period s"
-  echo
-  echo "Measured $(date -u +%Y-%m-%d) by \`bench/soak.sh\` on $(nproc) cores ($(uname -sr)), loopback UDP."
-  echo "Class-C random road at 20 km/h, Controller II compensating a 300 N offset fault on both actuators."
-  echo "Events in turn: observer SIGKILL, controller SIGKILL, observer SIGSTOP; restarted (SIGCONT) 1 s later."
-  echo "\"noticed after\" counts loop periods from the component's last output to the first sample handled"
-  echo "in the degraded mode. Event times are simulated times: of the first sample the plant published after"
-  echo "the event (CLOCK_MONOTONIC stamps of the recording); they fall behind the wall clock whenever the plant"
-  echo "fell behind its schedule and re-anchored it. Recovery times are wall-clock seconds from the restart."
-  echo
-  python3 "$here/tests/dds/outages.py" report "$csv" --events "$work/events.json" --samples $((duration * 1000)) \
-    > "$work/report.txt" 2>&1 && rc=0 || rc=$?
-  head -n -2 "$work/report.txt"
-  echo
-  if [ $rc -eq 0 ]; then
-    python3 - "$work/report.txt" "$work/run/report.json" <<'PY'
-import json, sys
-totals = json.loads(open(sys.argv[1]).read().strip().splitlines()[-1])
-rep = json.load(open(sys.argv[2]))
-tr = rep["transport"]["cases"][0] if rep.get("transport", {}).get("cases") else {"sensor_to_command_us": {"p50": float("nan"), "p99": float("nan"), "max": float("nan")}}
-if totals["lost"] == 0 and totals["samples"] == totals["expected"]:
-    print(f"Recording complete: {totals['samples']} samples, no gap (checked sample by sample).")
-else:
-    print(f"Recording NOT complete: {totals['samples']} of {totals['expected']} samples, {totals['lost']} lost in "
-          f"{totals['gaps']} gaps (truth samples the recorder never received; the CSV shows the gaps).")
-print(f"Late or missing commands: {totals['late_commands']} in all, {totals['late_outside_outages']} outside the "
-      f"controller outages ({100.0 * totals['late_outside_outages'] / totals['samples']:.2f} %).")
-print(f"Sensor-to-command latency: p50 {tr['sensor_to_command_us']['p50']:.0f} us, p99 {tr['sensor_to_command_us']['p99']:.0f} us, "
-      f"max {tr['sensor_to_command_us']['max']:.0f} us.")
-for c, s in totals["summary"].items():
-    print(f"{c}: {s['events']} events, noticed within {s['noticed_max_ms']:.0f} ms at worst, "
-          f"recovered within {s['recovered_max_s']:.2f} s of the restart at worst.")
-PY
-  else
-    echo "**The recording check failed:** $(tail -n 1 "$work/report.txt")"
-  fi
-} > "$here/bench/SOAK.md"
-cat "$here/bench/SOAK.md"
+python3 "$here/bench/soak_report.py" "$work" "$layout" "$duration" "$period" "${plan[*]}" \
+  | python3 "$here/bench/write_section.py" "$here/bench/SOAK.md" "soak-$layout" bench/soak.sh
+sed -n "/soak-$layout:begin/,/soak-$layout:end/p" "$here/bench/SOAK.md"

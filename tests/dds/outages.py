@@ -23,7 +23,7 @@ import json
 import sys
 
 # The components' settings (deploy/config/components.yaml); --stale/--settle/--safe for others.
-STALE, SETTLE, SAFE = 5, 500, 5
+STALE, SETTLE, SAFE = 4, 500, 5
 
 
 def load(path):
@@ -124,6 +124,53 @@ def sim_time_at(rows, stamp_ns):
     return F(rows[min(i, len(rows) - 1)], "t")
 
 
+def freeze_gap(rows, stamp_kill_ns):
+    """Index of the first sample after the longest pause (> 0.5 s) of the plant's stamps within
+    2 s of a freeze of the plant's process, or None: a frozen plant publishes nothing."""
+    stamps = [int(r["stamp_ns"]) for r in rows]
+    i = max(1, bisect.bisect_left(stamps, stamp_kill_ns - 100_000_000))
+    j = min(len(rows), bisect.bisect_left(stamps, stamp_kill_ns + 2_000_000_000))
+    best = max(range(i, j), key=lambda k: stamps[k] - stamps[k - 1], default=None)
+    return best if best is not None and stamps[best] - stamps[best - 1] > 500_000_000 else None
+
+
+def event_line(rows, ks, est, cmd, e, ms, after_restart):
+    """The table line of one event, the time it was noticed [ms] and the recovery [s] (None, None
+    when the event left no outage in the recording)."""
+    t_kill, comp, sig = e["t_kill"], e["component"], e["signal"]
+    if comp in ("plant", "single"):  # the vehicle's own process frozen: a pause in the recording
+        back = freeze_gap(rows, e["stamp_kill_ns"])
+        if back is None:
+            return f"| {t_kill:.1f} | {sig} {comp} | not seen | | | |", None, None
+        first = next((k for k in range(back, len(rows)) if not I(rows[k], "command_late")), None)
+        rec = after_restart(first, e) if first is not None else float("nan")
+        noticed = e.get("noticed_ms")
+        seen = (f"{noticed:.0f} ms of silence (declared plant lost by {e.get('noticed_by', 'the loop')})"
+                if noticed is not None else "nothing outside the frozen loop acts on it")
+        return (f"| {t_kill:.1f} | {sig} {comp} | {seen} | the loop stops acting | {e['t_restart']:.1f} | "
+                f"{rec:.2f} (commands back) |"), (noticed if noticed is not None else float("nan")), rec
+    k_kill = int(round(t_kill * 1000.0 / ms))
+    outs = est if comp == "observer" else cmd
+    o = next(((a, b) for a, b in outs if ks[b - 1] > k_kill - 200 and ks[b - 1] - ks[a] > 100), None)
+    if o is None:
+        return f"| {t_kill:.1f} | {sig} {comp} | not seen | | | |", None, None
+    a, b = o
+    if comp == "observer":
+        age = I(rows[a], "estimate_age")  # the newest estimate's age when the controller gave up on it
+        before = sorted(I(r, "estimate_age") for r in rows[max(0, a - 1000):a] if not I(r, "command_late"))
+        usual = before[len(before) // 2] if before else 0  # its age when fresh: 1 when it arrives after the command
+        back = resumption(rows, b)
+        rec = after_restart(back, e) if back is not None else float("nan")
+        return (f"| {t_kill:.1f} | {sig} observer | {age * ms:.0f} ms after its last estimate ({age - usual} periods "
+                f"without a new one) | Controller I | {e['t_restart']:.1f} | {rec:.2f} (compensation back) |"), \
+            (age - usual) * ms, rec
+    first_missing = next((k for k in range(a, b) if I(rows[k], "command_missing")), None)
+    noticed = (ks[first_missing] - ks[a] + 1) * ms if first_missing is not None else float("nan")
+    rec = after_restart(b, e) if b < len(rows) else float("nan")
+    return (f"| {t_kill:.1f} | {sig} {comp} | {noticed:.0f} ms after its last command | zero force | "
+            f"{e['t_restart']:.1f} | {rec:.2f} (commands back) |"), noticed, rec
+
+
 def report(rows, events, rate_hz=1000.0, expected=0):
     """One line per event: the outage it caused, how fast it was noticed, how long recovery took.
     Works on recordings with lost samples (sample indices from the times, not row numbers)."""
@@ -132,7 +179,7 @@ def report(rows, events, rate_hz=1000.0, expected=0):
     est, cmd = estimate_outages(rows), command_outages(rows)
     lines = ["| t [s] | event | noticed after | safe action | restarted at [s] | recovered after restart [s] |",
              "|---|---|---|---|---|---|"]
-    detect, recover = {"observer": [], "controller": []}, {"observer": [], "controller": []}
+    detect, recover = {}, {}
     def after_restart(row, e):
         """Recovery time [s] from the restart to `row`: in wall time when the events carry stamps
         (the plant may have lost simulated time around the restart), else in simulated time."""
@@ -143,33 +190,17 @@ def report(rows, events, rate_hz=1000.0, expected=0):
     for e in events:
         if "stamp_kill_ns" in e:  # wall-clock stamps -> simulated times of the recording
             e = dict(e, t_kill=sim_time_at(rows, e["stamp_kill_ns"]), t_restart=sim_time_at(rows, e["stamp_restart_ns"]))
-        t_kill = e["t_kill"]
-        k_kill = int(round(t_kill * rate_hz))
-        outs = est if e["component"] == "observer" else cmd
-        o = next(((a, b) for a, b in outs if ks[b - 1] > k_kill - 200 and ks[b - 1] - ks[a] > 100), None)
-        if o is None:
-            lines.append(f"| {t_kill:.1f} | {e['signal']} {e['component']} | not seen | | | |")
-            continue
-        a, b = o
-        if e["component"] == "observer":
-            noticed = I(rows[a], "estimate_age") * ms  # the newest estimate's age when the controller gave up on it
-            back = resumption(rows, b)
-            rec = after_restart(back, e) if back is not None else float("nan")
-            lines.append(f"| {t_kill:.1f} | {e['signal']} observer | {noticed:.0f} ms after its last estimate | "
-                         f"Controller I | {e['t_restart']:.1f} | {rec:.2f} (compensation back) |")
-        else:
-            first_missing = next((k for k in range(a, b) if I(rows[k], "command_missing")), None)
-            noticed = (ks[first_missing] - ks[a] + 1) * ms if first_missing is not None else float("nan")
-            rec = after_restart(b, e) if b < len(rows) else float("nan")
-            lines.append(f"| {t_kill:.1f} | {e['signal']} controller | {noticed:.0f} ms after its last command | "
-                         f"zero force | {e['t_restart']:.1f} | {rec:.2f} (commands back) |")
-        detect[e["component"]].append(noticed)
-        recover[e["component"]].append(rec)
+        line, noticed, rec = event_line(rows, ks, est, cmd, e, ms, after_restart)
+        lines.append(line)
+        if noticed is not None:
+            detect.setdefault(e["component"], []).append(noticed)
+            recover.setdefault(e["component"], []).append(rec)
     late = sum(1 for r in rows if I(r, "command_late"))
     in_outages = sum(b - a for a, b in cmd if b - a > 100)
     gaps = [(ks[i], ks[i + 1]) for i in range(len(ks) - 1) if ks[i + 1] - ks[i] != 1]
-    summary = {c: {"events": len(detect[c]), "noticed_max_ms": max(detect[c], default=float("nan")),
-                   "recovered_max_s": max(recover[c], default=float("nan"))} for c in detect}
+    worst = lambda xs: max((x for x in xs if x == x), default=float("nan"))  # NaN: not measured
+    summary = {c: {"events": len(detect[c]), "noticed_max_ms": worst(detect[c]),
+                   "recovered_max_s": worst(recover[c])} for c in detect}
     return lines, {"samples": len(rows), "expected": expected or len(rows),
                    "lost": sum(b - a - 1 for a, b in gaps), "gaps": len(gaps),
                    "late_commands": late, "late_outside_outages": late - in_outages, "summary": summary}
