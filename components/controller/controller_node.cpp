@@ -60,7 +60,7 @@ void ControllerNode::on_estimate(const aftc_msgs::FaultEstimate& e, long long re
   if (!latest_estimate_ || e.seq() >= latest_estimate_->msg.seq()) latest_estimate_ = Arrived<aftc_msgs::FaultEstimate>{e, received_ns};
 }
 
-bool ControllerNode::take_inputs(long long now_ns) {
+bool ControllerNode::take_inputs() {
   std::size_t n = 0;
   const unsigned vid = config_.vehicle_id;
   // The latest control of each kind for this vehicle (command-like topics), before the data.
@@ -71,10 +71,10 @@ bool ControllerNode::take_inputs(long long now_ns) {
   if (mode) on_mode(*mode);
   if (control) on_run_control(*control);
   if (estimate_reader_) {
-    n += estimate_reader_->take([&](const aftc_msgs::FaultEstimate& e, const auto&) { on_estimate(e, now_ns); }, estimate_in_);
+    n += estimate_reader_->take([&](const aftc_msgs::FaultEstimate& e, const auto&) { on_estimate(e, dds::monotonic_ns()); }, estimate_in_);
   }
   if (sensor_reader_) {
-    n += sensor_reader_->take([&](const aftc_msgs::SensorSample& s, const auto&) { on_sample(s, now_ns); }, sample_in_);
+    n += sensor_reader_->take([&](const aftc_msgs::SensorSample& s, const auto&) { on_sample(s, dds::monotonic_ns()); }, sample_in_);
   }
   return n > 0;
 }
@@ -310,9 +310,9 @@ void ControllerNode::publish_health() {
   health_.publish();
 }
 
-app::PollResult ControllerNode::poll(long long now_ns) noexcept {
+app::PollResult ControllerNode::poll(long long /*now_ns: each input is stamped when taken*/) noexcept {
   app::PollResult r;
-  r.progressed = take_inputs(now_ns);
+  r.progressed = take_inputs();
   r.progressed = drain() || r.progressed;
   if (health_.due()) publish_health();
   r.next_ns = health_.next_due_ns();

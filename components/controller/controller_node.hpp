@@ -78,7 +78,7 @@ class ControllerNode final : public app::RunnerClient {
   void on_sample(const aftc_msgs::SensorSample& s, long long received_ns);
   void on_estimate(const aftc_msgs::FaultEstimate& e, long long received_ns);
   /// Takes what the readers hold (in order: controls, estimates, samples); true if anything.
-  bool take_inputs(long long now_ns);
+  bool take_inputs();  ///< each message stamped when it is taken (never before it was there)
   /// Answers every sample whose inputs are complete; true if any.
   bool drain();
   void process_sample(const Arrived<aftc_msgs::SensorSample>& s);

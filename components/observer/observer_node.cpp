@@ -50,14 +50,14 @@ void ObserverNode::on_command(const aftc_msgs::ForceCommand& c) {
   commands_[c.seq()] = c;
 }
 
-bool ObserverNode::take_inputs(long long now_ns) {
+bool ObserverNode::take_inputs() {
   std::size_t n = 0;
   std::optional<aftc_msgs::RunControl> control;  // the latest for this vehicle
   n += run_reader_->take([&](const aftc_msgs::RunControl& c, const auto&) { if (c.vehicle_id() == config_.vehicle_id) control = c; }, run_in_);
   const bool controlled = control && on_run_control(*control);
   if (command_reader_) n += command_reader_->take([&](const aftc_msgs::ForceCommand& c, const auto&) { on_command(c); }, command_in_);
   if (sensor_reader_) {
-    n += sensor_reader_->take([&](const aftc_msgs::SensorSample& s, const auto&) { on_sample(s, now_ns); }, sample_in_);
+    n += sensor_reader_->take([&](const aftc_msgs::SensorSample& s, const auto&) { on_sample(s, dds::monotonic_ns()); }, sample_in_);
   }
   if (!controlled && other_run_seen()) {
     reset_for_run(latest_sample_run_, RunEntry::Joined);  // start from the next sample that arrives (state zero there)
@@ -259,9 +259,9 @@ void ObserverNode::publish_health() {
   health_.publish();
 }
 
-app::PollResult ObserverNode::poll(long long now_ns) noexcept {
+app::PollResult ObserverNode::poll(long long /*now_ns: each input is stamped when taken*/) noexcept {
   app::PollResult r;
-  r.progressed = take_inputs(now_ns);
+  r.progressed = take_inputs();
   r.progressed = drain() || r.progressed;
   if (health_.due()) publish_health();
   r.next_ns = health_.next_due_ns();

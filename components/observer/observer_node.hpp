@@ -62,7 +62,7 @@ class ObserverNode final : public app::RunnerClient {
   void on_sample(const aftc_msgs::SensorSample& s, long long received_ns);
   void on_command(const aftc_msgs::ForceCommand& c);
   /// Takes what the readers hold (controls, then commands and samples); true if anything.
-  bool take_inputs(long long now_ns);
+  bool take_inputs();  ///< each message stamped when it is taken (never before it was there)
   bool drain();  // processes every sample whose command is there; true if any
   void publish_estimate(const aftc_msgs::SensorSample& sample, const ObserverOutput& out, bool detected);
   void publish_health();

@@ -147,7 +147,7 @@ void PlantNode::apply_fault(const aftc_msgs::FaultCommand& c) {
   }
 }
 
-bool PlantNode::take_inputs(long long now_ns) {
+bool PlantNode::take_inputs() {
   std::size_t n = 0;
   const unsigned vid = config_.vehicle_id;
   // Faults before the run control: faults for run R are stored as pending and picked up by
@@ -160,7 +160,8 @@ bool PlantNode::take_inputs(long long now_ns) {
     n += command_reader_->take(
         [&](const aftc_msgs::ForceCommand& c, const eprosima::fastdds::dds::SampleInfo& info) {
           if (c.vehicle_id() != vid) return;  // another vehicle on the same domain
-          if (accept_writer(info.publication_handle, now_ns)) on_command(c, now_ns);
+          const long long taken_ns = dds::monotonic_ns();  // when taken: never before it was there
+          if (accept_writer(info.publication_handle, taken_ns)) on_command(c, taken_ns);
         },
         command_in_);
   }
@@ -383,7 +384,7 @@ app::PollResult PlantNode::poll(long long now_ns) noexcept {
     r.progressed = autostart_when_ready(now_ns);
     if (!r.progressed) step_ns = now_ns + 10000000;  // look again in 10 ms
   }
-  r.progressed = take_inputs(now_ns) || r.progressed;
+  r.progressed = take_inputs() || r.progressed;
   if (realtime_running()) {
     r.progressed = step_realtime(now_ns, step_ns) || r.progressed;
   } else {

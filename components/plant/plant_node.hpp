@@ -105,8 +105,9 @@ class PlantNode final : public app::RunnerClient {
 
   /// A command of this vehicle (its writer checked) reached the plant at `received_ns`.
   void on_command(const aftc_msgs::ForceCommand& c, long long received_ns);
-  /// Takes what the readers hold: faults, then the latest run control, then commands. True if anything.
-  bool take_inputs(long long now_ns);
+  /// Takes what the readers hold: faults, then the latest run control, then commands (each stamped
+  /// when it is taken, never before it was there). True if anything.
+  bool take_inputs();
   /// Lockstep: steps while command k of the run is here and the recorder keeps up. True if it stepped.
   bool step_lockstep();
   /// Lockstep: false while the recorder has not acknowledged the truth sent (checked every kTruthCheck).
