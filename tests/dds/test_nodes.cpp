@@ -2,7 +2,8 @@
 // test (own domain and topic prefix): the plant answers run control in its health and steps in
 // lockstep with the commands it gets; the controller answers samples with the commands of the
 // pure core, bit for bit; the observer joins a run it sees on the samples without a prepare;
-// nodes built while a live plant streams act only in their runner.
+// nodes built while a live plant streams act only in their runner; a lockstep command that came
+// before its step may run is stepped when it may.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -197,6 +198,62 @@ TEST(NodesInProcess, PlantAnswersRunControlAndStepsInLockstepWithTheCommands) {
   runner.join();
   EXPECT_TRUE(wait_for([&] { return health.latest()->state() == static_cast<unsigned char>(dds::HealthState::Stopping); }))
       << "no health 'stopping' at the end";
+}
+
+// The lockstep plant steps from the commands it holds at every poll: a command that is there is
+// stepped as soon as its step may run, whatever the order it came in. (A plant that stepped only
+// inside the listener of the command arriving would keep command 1, come before command 0, and
+// never step it: sample 1 answered, never stepped.)
+TEST(NodesInProcess, ALockstepCommandThatCameEarlyIsSteppedWhenItsStepMayRun) {
+  dds::Participant node_participant(options("earlycmd", "plant"));
+  plant::PlantNodeConfig config;
+  config.scenario.road.type = "bump";
+  plant::PlantNode node(config, node_participant);
+  std::atomic<bool> stop{false};
+  std::thread runner([&] { node.run(stop); });
+  dds::Participant feeder(options("earlycmd", "feeder"));
+  Inbox<aftc_msgs::SensorSample> samples;
+  Inbox<aftc_msgs::PlantTruth> truth;
+  Inbox<aftc_msgs::ComponentHealth> health;
+  dds::Reader<aftc_msgs::SensorSample, aftc_msgs::SensorSamplePubSubType> sample_reader(
+      feeder, dds::topic::kSensor, "periodic_reader", [&](const aftc_msgs::SensorSample& s) { samples.put(s); });
+  dds::Reader<aftc_msgs::PlantTruthBatch, aftc_msgs::PlantTruthBatchPubSubType> truth_reader(
+      feeder, dds::topic::kTruthBatch, "truth_batch_reader", [&](const aftc_msgs::PlantTruthBatch& b) {
+        for (const auto& t : b.truths()) truth.put(t);
+      });
+  HealthReader health_reader(feeder, dds::topic::kHealth, "health_reader",
+                             [&](const aftc_msgs::ComponentHealth& h) { health.put(h); });
+  ControlWriter control(feeder, dds::topic::kRunControl, "state_command_writer");
+  dds::Writer<aftc_msgs::ForceCommand, aftc_msgs::ForceCommandPubSubType> commands(feeder, dds::topic::kCommand,
+                                                                                  "periodic_writer", 1000);
+  ASSERT_TRUE(wait_for([&] { return commands.matched() > 0 && sample_reader.matched() > 0 && truth_reader.matched() > 0; }));
+  ASSERT_TRUE(send_until(control, run_control(31, dds::RunAction::Prepare, dds::Timing::Lockstep, 1000.0, 3e-3), [&] {
+    const auto h = health.latest();
+    return h && h->run_id() == 31;
+  })) << "the plant did not prepare run 31";
+  aftc_msgs::RunControl start = run_control(31, dds::RunAction::Start, dds::Timing::Lockstep, 1000.0, 3e-3);
+  control.write(start);
+  ASSERT_TRUE(wait_for([&] { return samples.at(0).has_value(); })) << "no sample 0";
+  auto command = [](unsigned long long k, double u) {
+    aftc_msgs::ForceCommand c;
+    c.vehicle_id(1);
+    c.run_id(31);
+    c.seq(k);
+    c.u() = {u, -u};
+    c.uN() = {u, -u};
+    return c;
+  };
+  aftc_msgs::ForceCommand early = command(1, 20.0), first = command(0, 10.0);
+  commands.write(early);  // before command 0: its step cannot run yet
+  std::this_thread::sleep_for(50ms);
+  EXPECT_FALSE(samples.at(1).has_value()) << "the plant stepped without command 0";
+  commands.write(first);
+  ASSERT_TRUE(wait_for([&] { return samples.at(2).has_value(); })) << "command 1, there before its step, was not stepped";
+  ASSERT_TRUE(wait_for([&] { return truth.at(1).has_value(); }));
+  EXPECT_EQ(truth.at(0)->u_cmd(), (std::array<double, 2>{10.0, -10.0}));
+  EXPECT_EQ(truth.at(1)->u_cmd(), (std::array<double, 2>{20.0, -20.0})) << "step 1 applies the command that came early";
+  stop = true;
+  runner.join();
 }
 
 TEST(NodesInProcess, ControllerAnswersEachSampleWithThePureCoresCommand) {
