@@ -15,6 +15,7 @@
 #include <mutex>
 #include <optional>
 #include <thread>
+#include <tuple>
 #include <vector>
 
 #include "aftc/design/design.hpp"
@@ -109,31 +110,56 @@ bool send_until(Writer& w, aftc_msgs::RunControl rc, Pred answered) {
 using HealthReader = dds::Reader<aftc_msgs::ComponentHealth, aftc_msgs::ComponentHealthPubSubType>;
 using ControlWriter = dds::Writer<aftc_msgs::RunControl, aftc_msgs::RunControlPubSubType>;
 
-TEST(NodesInProcess, PlantAnswersRunControlAndStepsInLockstepWithTheCommands) {
-  dds::Participant node_participant(options("plantnode", "plant"));
+plant::PlantNodeConfig bump_plant() {
   plant::PlantNodeConfig config;
   config.scenario.road.type = "bump";
-  plant::PlantNode node(config, node_participant);
-  std::atomic<bool> stop{false};
-  std::thread runner([&] { node.run(stop); });
+  return config;
+}
 
-  dds::Participant feeder(options("plantnode", "feeder"));
+/// A plant node on the paper bump in its own runner thread, and the test's side of its topics:
+/// samples, truth and health kept, run controls and commands to write.
+struct PlantRig {
+  explicit PlantRig(const std::string& test)
+      : node_participant(options(test, "plant")),
+        node(bump_plant(), node_participant),
+        runner([this] { node.run(stop); }),
+        feeder(options(test, "feeder")),
+        sample_reader(feeder, dds::topic::kSensor, "periodic_reader", [this](const aftc_msgs::SensorSample& s) { samples.put(s); }),
+        // The truth comes in batches (in lockstep at the latest 20 ms after its step).
+        truth_reader(feeder, dds::topic::kTruthBatch, "truth_batch_reader", [this](const aftc_msgs::PlantTruthBatch& b) {
+          for (const auto& t : b.truths()) truth.put(t);
+        }),
+        health_reader(feeder, dds::topic::kHealth, "health_reader", [this](const aftc_msgs::ComponentHealth& h) { health.put(h); }),
+        control(feeder, dds::topic::kRunControl, "state_command_writer"),
+        commands(feeder, dds::topic::kCommand, "periodic_writer", 1000) {}
+  ~PlantRig() { stop_node(); }
+  bool matched() {
+    return wait_for([&] { return commands.matched() > 0 && sample_reader.matched() > 0 && truth_reader.matched() > 0; });
+  }
+  void stop_node() {
+    stop = true;
+    if (runner.joinable()) runner.join();
+  }
+
+  dds::Participant node_participant;
+  plant::PlantNode node;
+  std::atomic<bool> stop{false};
+  std::thread runner;
+  dds::Participant feeder;
   Inbox<aftc_msgs::SensorSample> samples;
   Inbox<aftc_msgs::PlantTruth> truth;
   Inbox<aftc_msgs::ComponentHealth> health;
-  dds::Reader<aftc_msgs::SensorSample, aftc_msgs::SensorSamplePubSubType> sample_reader(
-      feeder, dds::topic::kSensor, "periodic_reader", [&](const aftc_msgs::SensorSample& s) { samples.put(s); });
-  // The truth comes in batches (in lockstep at the latest 20 ms after its step).
-  dds::Reader<aftc_msgs::PlantTruthBatch, aftc_msgs::PlantTruthBatchPubSubType> truth_reader(
-      feeder, dds::topic::kTruthBatch, "truth_batch_reader", [&](const aftc_msgs::PlantTruthBatch& b) {
-        for (const auto& t : b.truths()) truth.put(t);
-      });
-  HealthReader health_reader(feeder, dds::topic::kHealth, "health_reader",
-                             [&](const aftc_msgs::ComponentHealth& h) { health.put(h); });
-  ControlWriter control(feeder, dds::topic::kRunControl, "state_command_writer");
-  dds::Writer<aftc_msgs::ForceCommand, aftc_msgs::ForceCommandPubSubType> commands(feeder, dds::topic::kCommand,
-                                                                                  "periodic_writer", 1000);
-  ASSERT_TRUE(wait_for([&] { return commands.matched() > 0 && sample_reader.matched() > 0 && truth_reader.matched() > 0; }));
+  dds::Reader<aftc_msgs::SensorSample, aftc_msgs::SensorSamplePubSubType> sample_reader;
+  dds::Reader<aftc_msgs::PlantTruthBatch, aftc_msgs::PlantTruthBatchPubSubType> truth_reader;
+  HealthReader health_reader;
+  ControlWriter control;
+  dds::Writer<aftc_msgs::ForceCommand, aftc_msgs::ForceCommandPubSubType> commands;
+};
+
+TEST(NodesInProcess, PlantAnswersRunControlAndStepsInLockstepWithTheCommands) {
+  PlantRig rig("plantnode");
+  auto [samples, truth, health, control, commands] = std::tie(rig.samples, rig.truth, rig.health, rig.control, rig.commands);
+  ASSERT_TRUE(rig.matched());
 
   // A run at another rate is refused, with the reason in the health.
   ASSERT_TRUE(send_until(control, run_control(20, dds::RunAction::Prepare, dds::Timing::Lockstep, 500.0), [&] {
@@ -194,8 +220,7 @@ TEST(NodesInProcess, PlantAnswersRunControlAndStepsInLockstepWithTheCommands) {
   })) << "the plant did not finish run 21";
   EXPECT_FALSE(samples.at(kSamples).has_value());
   EXPECT_NE(truth.at(kSamples - 1)->x(), (std::array<double, 8>{})) << "the bump moved the car";
-  stop = true;
-  runner.join();
+  rig.stop_node();
   EXPECT_TRUE(wait_for([&] { return health.latest()->state() == static_cast<unsigned char>(dds::HealthState::Stopping); }))
       << "no health 'stopping' at the end";
 }
@@ -205,28 +230,9 @@ TEST(NodesInProcess, PlantAnswersRunControlAndStepsInLockstepWithTheCommands) {
 // inside the listener of the command arriving would keep command 1, come before command 0, and
 // never step it: sample 1 answered, never stepped.)
 TEST(NodesInProcess, ALockstepCommandThatCameEarlyIsSteppedWhenItsStepMayRun) {
-  dds::Participant node_participant(options("earlycmd", "plant"));
-  plant::PlantNodeConfig config;
-  config.scenario.road.type = "bump";
-  plant::PlantNode node(config, node_participant);
-  std::atomic<bool> stop{false};
-  std::thread runner([&] { node.run(stop); });
-  dds::Participant feeder(options("earlycmd", "feeder"));
-  Inbox<aftc_msgs::SensorSample> samples;
-  Inbox<aftc_msgs::PlantTruth> truth;
-  Inbox<aftc_msgs::ComponentHealth> health;
-  dds::Reader<aftc_msgs::SensorSample, aftc_msgs::SensorSamplePubSubType> sample_reader(
-      feeder, dds::topic::kSensor, "periodic_reader", [&](const aftc_msgs::SensorSample& s) { samples.put(s); });
-  dds::Reader<aftc_msgs::PlantTruthBatch, aftc_msgs::PlantTruthBatchPubSubType> truth_reader(
-      feeder, dds::topic::kTruthBatch, "truth_batch_reader", [&](const aftc_msgs::PlantTruthBatch& b) {
-        for (const auto& t : b.truths()) truth.put(t);
-      });
-  HealthReader health_reader(feeder, dds::topic::kHealth, "health_reader",
-                             [&](const aftc_msgs::ComponentHealth& h) { health.put(h); });
-  ControlWriter control(feeder, dds::topic::kRunControl, "state_command_writer");
-  dds::Writer<aftc_msgs::ForceCommand, aftc_msgs::ForceCommandPubSubType> commands(feeder, dds::topic::kCommand,
-                                                                                  "periodic_writer", 1000);
-  ASSERT_TRUE(wait_for([&] { return commands.matched() > 0 && sample_reader.matched() > 0 && truth_reader.matched() > 0; }));
+  PlantRig rig("earlycmd");
+  auto [samples, truth, health, control, commands] = std::tie(rig.samples, rig.truth, rig.health, rig.control, rig.commands);
+  ASSERT_TRUE(rig.matched());
   ASSERT_TRUE(send_until(control, run_control(31, dds::RunAction::Prepare, dds::Timing::Lockstep, 1000.0, 3e-3), [&] {
     const auto h = health.latest();
     return h && h->run_id() == 31;
@@ -252,8 +258,7 @@ TEST(NodesInProcess, ALockstepCommandThatCameEarlyIsSteppedWhenItsStepMayRun) {
   ASSERT_TRUE(wait_for([&] { return truth.at(1).has_value(); }));
   EXPECT_EQ(truth.at(0)->u_cmd(), (std::array<double, 2>{10.0, -10.0}));
   EXPECT_EQ(truth.at(1)->u_cmd(), (std::array<double, 2>{20.0, -20.0})) << "step 1 applies the command that came early";
-  stop = true;
-  runner.join();
+  rig.stop_node();
 }
 
 TEST(NodesInProcess, ControllerAnswersEachSampleWithThePureCoresCommand) {
