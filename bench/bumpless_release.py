@@ -18,7 +18,6 @@ Controller II, and reports per case:
       --design build/components/design/aftc-design [--results docs/results.md]
 With --results the table replaces the section bumpless-release of that file .
 """
-import argparse
 import csv
 import datetime
 import os
@@ -27,8 +26,7 @@ import tempfile
 
 import yaml
 
-from sim_cases import machine as measured_on, run_cases
-from write_section import write_section
+from sim_cases import bench_arguments, machine as measured_on, publish, run_cases
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 CONFIG = os.path.join(HERE, "..", "deploy", "config")
@@ -112,12 +110,8 @@ def rows_for(sim, gains, vehicle, variant, work):
 
 
 def main():
-    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--sim", required=True)
-    p.add_argument("--design", required=True)
-    p.add_argument("--designs", default=",".join(DESIGNS), help="which of " + ",".join(DESIGNS))
-    p.add_argument("--results", help="write the table into this markdown file's section bumpless-release")
-    a = p.parse_args()
+    a = bench_arguments(__doc__, "bumpless-release",
+                        lambda p: p.add_argument("--designs", default=",".join(DESIGNS), help="which of " + ",".join(DESIGNS)))
     machine = measured_on()
     lines = ["Measured %s on %s with aftc-sim (sampled, 1 kHz, seed 17; force limit 3000 N). Per controller:"
              " largest |command| [N] / release step [%% of the fault-free force range]; last column: reconfigured"
@@ -132,10 +126,7 @@ def main():
                 subprocess.run([a.design, "--config", vehicle, "--out", gains], check=True, capture_output=True)
                 variant = (design + (", 1/60 s lag, saturating" if lag else ", ideal"), lag)
                 lines += rows_for(a.sim, gains, vehicle, variant, work)
-    text = "\n".join(lines) + "\n"
-    if a.results:
-        write_section(a.results, "bumpless-release", "bench/bumpless_release.py", text)
-    print(text, end="")
+    publish("\n".join(lines) + "\n", a.results, "bumpless-release", "bench/bumpless_release.py")
 
 
 if __name__ == "__main__":

@@ -15,14 +15,12 @@ against passive.
       --design build/components/design/aftc-design [--results docs/results.md]
 With --results the table replaces the section preview of that file.
 """
-import argparse
 import datetime
 import os
 import subprocess
 import tempfile
 
-from sim_cases import machine as measured_on, run_cases
-from write_section import write_section
+from sim_cases import bench_arguments, machine as measured_on, publish, run_cases
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 VEHICLE = os.path.abspath(os.path.join(HERE, "..", "deploy", "config", "vehicle-preview.yaml"))
@@ -65,11 +63,7 @@ def road_rows(sim, gains, work, title, road, duration, variants):
 
 
 def main():
-    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--sim", required=True)
-    p.add_argument("--design", required=True)
-    p.add_argument("--results", help="write the table into this markdown file's section preview")
-    a = p.parse_args()
+    a = bench_arguments(__doc__, "preview")
     machine = measured_on()
     lines = ["Measured %s on %s with aftc-sim (sampled, 1 kHz, seed 7; random roads 60 s, rear delayed)."
              " Wk zs'' RMS [m/s^2], its change against passive and against the comfort controller without"
@@ -85,10 +79,7 @@ def main():
         for rear in ("delayed", "identical"):
             road = {"type": "bump", "speed_kmh": 45, "height_m": 0.1, "length_m": 5, "start_s": 1.0, "rear": rear}
             lines += road_rows(a.sim, gains, work, "paper bump, rear %s" % rear, road, 6, VARIANTS[:1])
-    text = "\n".join(lines) + "\n"
-    if a.results:
-        write_section(a.results, "preview", "bench/preview.py", text)
-    print(text, end="")
+    publish("\n".join(lines) + "\n", a.results, "preview", "bench/preview.py")
 
 
 if __name__ == "__main__":

@@ -25,3 +25,24 @@ def run_cases(sim, scenario, gains, work):
 def machine():
     """The machine a table was measured on: "2 cores, x86_64, Linux 6.1.0"."""
     return "%d cores, %s, %s %s" % (os.cpu_count(), platform.machine(), platform.system(), platform.release())
+
+
+def bench_arguments(doc, section, extra=None):
+    """The arguments of a benchmark script: --sim, --design, --results (the markdown file whose
+    section SECTION gets the table); `extra(parser)` adds the script's own."""
+    import argparse
+    p = argparse.ArgumentParser(description=doc, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--sim", required=True)
+    p.add_argument("--design", required=True)
+    if extra:
+        extra(p)
+    p.add_argument("--results", help="write the table into this markdown file's section " + section)
+    return p.parse_args()
+
+
+def publish(text, results, section, script):
+    """Prints the table, and writes it into the section SECTION of RESULTS when given."""
+    from write_section import write_section
+    if results:
+        write_section(results, section, script, text)
+    print(text, end="")

@@ -11,14 +11,12 @@ with the same fault: Wk-weighted zs'' RMS and the six indicators (RMS over the r
       --design build/components/design/aftc-design [--results docs/results.md]
 With --results the table replaces the section takeover of that file.
 """
-import argparse
 import datetime
 import os
 import subprocess
 import tempfile
 
-from sim_cases import machine as measured_on, run_cases
-from write_section import write_section
+from sim_cases import bench_arguments, machine as measured_on, publish, run_cases
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 CONFIG = os.path.join(HERE, "..", "deploy", "config")
@@ -44,11 +42,7 @@ def change(case, ref):
 
 
 def main():
-    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--sim", required=True)
-    p.add_argument("--design", required=True)
-    p.add_argument("--results", help="write the table into this markdown file's section takeover")
-    a = p.parse_args()
+    a = bench_arguments(__doc__, "takeover")
     machine = measured_on()
     lines = ["Measured %s on %s with aftc-sim (sampled, 1 kHz, seed 17; 20 s, stuck from 0.5 s). Change of the"
              " reconfigured Controller II against Controller I with the same fault." % (
@@ -66,10 +60,7 @@ def main():
                         cases = run(a.sim, gains, vehicle, speed, side, response, work)
                         lines.append("| %s | %s | %d km/h | %s | %s |" % (
                             design, side, speed, response, " | ".join(change(cases["II"], cases["I"]))))
-    text = "\n".join(lines) + "\n"
-    if a.results:
-        write_section(a.results, "takeover", "bench/takeover.py", text)
-    print(text, end="")
+    publish("\n".join(lines) + "\n", a.results, "takeover", "bench/takeover.py")
 
 
 if __name__ == "__main__":
