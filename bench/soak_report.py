@@ -61,14 +61,9 @@ def rss_table(work):
         if len(settled) < 2:
             continue
         drift = (settled[-1] - settled[0]) / 1024.0
-        span = max(1, s[-1][0] - born - RSS_SETTLE_S)
-        if name == "supervisor":  # the recorder keeps the case's samples until the case ends
-            rows.append(f"| {name} (recorder) | {pid} | {s[-1][0] - born} | {settled[0] / 1024.0:.1f} | "
-                        f"{settled[-1] / 1024.0:.1f} | {drift:+.2f}: the recording held, "
-                        f"{(settled[-1] - settled[0]) * 1024.0 / (span * 1000.0):.0f} B a sample |")
-            continue
         worst = max(worst, drift)
-        rows.append(f"| {name} | {pid} | {s[-1][0] - born} | {settled[0] / 1024.0:.1f} | {settled[-1] / 1024.0:.1f} | {drift:+.2f} |")
+        label = f"{name} (recorder)" if name == "supervisor" else name
+        rows.append(f"| {label} | {pid} | {s[-1][0] - born} | {settled[0] / 1024.0:.1f} | {settled[-1] / 1024.0:.1f} | {drift:+.2f} |")
     return rows, worst
 
 
@@ -104,8 +99,8 @@ def main():
         print(f"- {c}: {s['events']} events, {noticed}, recovered within "
               f"{s['recovered_max_s']:.2f} s of the restart at worst.")
     rss, worst = rss_table(work)
-    print(f"\nResident memory (every 10 s; a restarted process is a new instance). Largest drift of the loop's "
-          f"processes: {worst:+.2f} MB.\n")
+    print(f"\nResident memory (every 10 s; a restarted process is a new instance). Largest drift of any "
+          f"process, the recorder included: {worst:+.2f} MB.\n")
     print("\n".join(rss))
     return 0
 

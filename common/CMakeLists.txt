@@ -40,7 +40,7 @@ aftc_area(runtime
   PUBLIC aftc_model
   PRIVATE SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunlinsoldense_shared SUNDIALS::sunmatrixdense_shared)
 aftc_area(sim
-  SOURCES sim/src/scenario.cpp sim/src/sweep.cpp sim/src/batch_summary.cpp sim/src/simulation.cpp sim/src/metrics.cpp
+  SOURCES sim/src/scenario.cpp sim/src/sweep.cpp sim/src/batch_summary.cpp sim/src/simulation.cpp sim/src/case_metrics.cpp sim/src/metrics.cpp
           sim/src/run_report.cpp sim/src/record_columns.cpp sim/src/mat_recording.cpp sim/src/shard.cpp
   PUBLIC aftc_runtime aftc_design nlohmann_json::nlohmann_json
   PRIVATE PkgConfig::MATIO)

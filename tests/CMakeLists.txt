@@ -5,7 +5,7 @@ target_link_libraries(aftc_skip_reasons PUBLIC GTest::gtest)
 # Tier 1: pure unit tests (no DDS).
 file(GLOB_RECURSE AFTC_UNIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
 add_executable(aftc_unit_tests ${AFTC_UNIT_TEST_SOURCES})
-target_link_libraries(aftc_unit_tests PRIVATE aftc_skip_reasons aftc_study aftc_run_lifecycle aftc_dashboard_core aftc_composition spdlog::spdlog
+target_link_libraries(aftc_unit_tests PRIVATE aftc_skip_reasons aftc_study aftc_run_lifecycle aftc_dashboard_core aftc_supervisor_core aftc_composition spdlog::spdlog
                       GTest::gtest_main PkgConfig::MATIO)  # MATIO: reads the MAT recordings back
 # Pure parts of the components (no DDS), e.g. components/plant/realtime_schedule.hpp.
 target_include_directories(aftc_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/components)

@@ -152,28 +152,20 @@ std::optional<aftc_msgs::ComponentHealth> plant_failure(const SupervisorLink& li
   return it->second.msg;
 }
 
-/// Records the running case: its CSV (if CSVs are written) grows in chunks flushed every 100 ms,
-/// so that a killed supervisor leaves a valid prefix (at most a torn last line, which readers
-/// drop). Returns true when every sample was recorded; false when the components stopped
-/// delivering or the plant reported the run failed (then the samples before the failure are
-/// recorded).
-bool record_case(RunContext& ctx, const std::string& csv_path, unsigned run_id) {
-  std::ofstream csv;
-  if (writes_csv(ctx.format)) {
-    csv.open(csv_path, std::ios::trunc);
-    if (!csv) throw std::runtime_error("cannot write " + csv_path);
-    csv << csv_header() << '\n';
-  }
+/// Records the running case through `recorder`: its CSV (if CSVs are written) and stamps grow
+/// as the samples come, flushed every 100 ms, so that a killed supervisor leaves a valid
+/// prefix (at most a torn last line, which readers drop). Returns true when every sample was
+/// recorded; false when the components stopped delivering or the plant reported the run failed
+/// (then the samples before the failure are recorded).
+bool record_case(RunContext& ctx, CaseRecorder& recorder, unsigned run_id) {
   unsigned long long next = 0;
   std::vector<aftc_msgs::PlantTruth> chunk;
   while (true) {
     chunk.clear();
     const bool alive = ctx.link.poll_contiguous(next, 0.1, ctx.lockstep ? 10.0 : 2.0, chunk);
-    if (csv.is_open()) {
-      for (const auto& m : chunk) csv << csv_line(to_record(m, ctx.design.config.design.fault_gain_n)) << '\n';
-      csv.flush();
-    }
-    if (ctx.link.recorded() >= ctx.expected) return true;
+    for (const auto& m : chunk) recorder.add(m);
+    if (!recorder.flush()) throw std::runtime_error("cannot write the recording of run " + std::to_string(run_id));
+    if (recorder.samples() >= ctx.expected) return true;
     if (!alive) return false;
     // A failed plant sends no more samples: the truth it sent before its failure report is in.
     if (plant_failure(ctx.link, run_id) && chunk.empty()) return false;
@@ -243,10 +235,8 @@ void write_run_files(const RunContext& ctx, nlohmann::ordered_json report) {
   write_file_atomically(ctx.out_dir + "/report.json", report.dump(2) + "\n");
 }
 
-/// A recorded case: final CSV, transport figures, its line on stdout, report.json so far.
-void finish_case(RunContext& ctx, CaseResult result, const TransportStats& stats, double wall, const std::string& csv_path,
-                 const StageReport& stages) {
-  if (writes_csv(ctx.format)) write_case_csv(csv_path, result.records);  // the final, complete file (atomic)
+/// A recorded case: transport figures, its line on stdout, report.json so far.
+void finish_case(RunContext& ctx, CaseResult result, const TransportStats& stats, double wall, const StageReport& stages) {
   ctx.transport.push_back(transport_entry(result.sim_case, stats, wall, ctx.lockstep, ctx.link.health(), stages));
   std::printf("case %-16s %zu samples in %.2f s (%.0f steps/s), %zu late commands, latency p50 %.0f us p99 %.0f us\n",
               result.sim_case.name.c_str(), stats.samples, wall, stats.samples / std::max(1e-9, wall), stats.late_commands,
@@ -260,10 +250,10 @@ void finish_case(RunContext& ctx, CaseResult result, const TransportStats& stats
 
 /// Where a case that stopped delivering stands: the last truth's stage stamps (how far its
 /// step got) and each component's own count, so that a stall can be traced to its stage.
-void report_stall(const RunContext& ctx, const std::map<unsigned long long, aftc_msgs::PlantTruth>& truth, unsigned run_id) {
+void report_stall(const RunContext& ctx, const std::optional<aftc_msgs::PlantTruth>& last, unsigned run_id) {
   std::string where = "no truth sample recorded";
-  if (!truth.empty()) {
-    const aftc_msgs::PlantTruth& m = truth.rbegin()->second;
+  if (last) {
+    const aftc_msgs::PlantTruth& m = *last;
     const long long t0 = m.sample_stamp_ns();
     auto rel = [&](long long t) { return t > 0 ? std::to_string((t - t0) / 1000) + " us" : std::string("-"); };
     where = "last truth " + std::to_string(m.seq()) + ": sample published +0, at the controller " +
@@ -286,22 +276,29 @@ int run_attempt(RunContext& ctx, std::size_t i, int attempt, bool& retry) {
   const unsigned run_id = ctx.base_run_id + static_cast<unsigned>(i) * 10 + static_cast<unsigned>(attempt) + 1;
   if (c.fault && !send_fault_schedule(ctx, c, run_id)) return app::kExitNotFound;
   if (const int rc = prepare_case(ctx, c, run_id); rc >= 0) return rc;
+  CaseRecorderOptions recorder_options;
+  if (writes_csv(ctx.format)) recorder_options.csv_path = ctx.out_dir + "/" + c.name + ".csv";
+  std::filesystem::create_directories(ctx.out_dir + "/stamps");
+  recorder_options.stamps_path = ctx.out_dir + "/stamps/" + c.name + ".csv";
+  recorder_options.keep_records = writes_mat(ctx.format);  // run.mat is written from the records
+  recorder_options.fault_unit_n = ctx.design.config.design.fault_gain_n;
+  recorder_options.expected = ctx.expected;
+  CaseRecorder recorder(ctx.s, c, recorder_options);
   ctx.link.start_recording(run_id);
   aftc_msgs::RunControl start = run_control_for(ctx, c, run_id, dds::RunAction::Start);
   ctx.link.send(start);
   const auto t_case = std::chrono::steady_clock::now();
-  const std::string csv_path = ctx.out_dir + "/" + c.name + ".csv";
-  const bool complete = record_case(ctx, csv_path, run_id);
+  const bool complete = record_case(ctx, recorder, run_id);
   const double wall = seconds_since(t_case);
-  const auto truth = ctx.link.take_truth();
-  TransportStats stats;
+  ctx.link.stop_recording();
+  CaseRecording recording = recorder.finish();
+  const TransportStats& stats = recording.stats;
   CaseResult result;
   result.sim_case = c;
-  result.records = to_records(truth, ctx.design.config.design.fault_gain_n, ctx.expected, stats);
-  result.metrics = compute_case_metrics(result.records, ctx.s, c);
-  const StageReport stages = stage_report(truth, ctx.expected);
-  std::filesystem::create_directories(ctx.out_dir + "/stamps");
-  write_file_atomically(ctx.out_dir + "/stamps/" + c.name + ".csv", stamps_csv(truth));
+  result.records = std::move(recording.records);
+  result.streamed_samples = stats.samples;
+  result.metrics = recording.metrics;
+  const StageReport& stages = recording.stages;
   if (!complete) {
     if (const auto failure = plant_failure(ctx.link, run_id)) {
       // Deterministic: a lockstep run would fail again. The case carries the solver's code, as in aftc-sim.
@@ -309,25 +306,25 @@ int run_attempt(RunContext& ctx, std::size_t i, int attempt, bool& retry) {
                    std::string(failure->detail()).c_str());
       result.status = failure->failure_code() != 0 ? failure->failure_code() : kStatusIncomplete;
       ctx.rc = app::kExitFailure;
-      finish_case(ctx, std::move(result), stats, wall, csv_path, stages);
+      finish_case(ctx, std::move(result), stats, wall, stages);
       return -1;
     }
     std::fprintf(stderr, "aftc-supervisor: case %s incomplete: %zu of %zu samples recorded (run %u)\n",
-                 c.name.c_str(), result.records.size(), ctx.expected, run_id);
-    report_stall(ctx, truth, run_id);
+                 c.name.c_str(), stats.samples, ctx.expected, run_id);
+    report_stall(ctx, recording.last, run_id);
     // Lockstep is deterministic: a stalled case (no progress for 10 s) is run once more from
     // scratch with a new run id; the result is the same, and the retry is reported.
     if (ctx.lockstep && attempt == 0 && !app::stop_requested()) {
       ++ctx.retries;
       std::fprintf(stderr, "aftc-supervisor: lockstep stalled at sample %zu: running case %s again\n",
-                   result.records.size(), c.name.c_str());
+                   stats.samples, c.name.c_str());
       retry = true;
       return -1;
     }
     result.status = kStatusIncomplete;
     ctx.rc = app::kExitFailure;
   }
-  finish_case(ctx, std::move(result), stats, wall, csv_path, stages);
+  finish_case(ctx, std::move(result), stats, wall, stages);
   return -1;
 }
 

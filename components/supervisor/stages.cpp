@@ -1,33 +1,63 @@
 #include "stages.hpp"
 
 #include <algorithm>
-#include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <initializer_list>
-#include <numeric>
 
 namespace aftc::supervisor {
 
-StageSummary summarize(std::vector<double> v) {
+namespace {
+constexpr long long kExactBelowNs = 2048;  ///< 1 ns buckets below; 1024 buckets per octave above
+}  // namespace
+
+long long DurationHistogram::key_of(long long ns) {
+  const long long m = ns < 0 ? -ns : ns;
+  long long key = m;
+  if (m >= kExactBelowNs) {
+    const int e = 63 - __builtin_clzll(static_cast<unsigned long long>(m)) - 10;  // m >> e in [1024, 2047]
+    key = kExactBelowNs + (e - 1) * 1024LL + ((m >> e) - 1024);
+  }
+  return ns < 0 ? -key - 1 : key;
+}
+
+double DurationHistogram::middle_ns(long long key) {
+  if (key < 0) return -middle_ns(-key - 1);
+  if (key < kExactBelowNs) return static_cast<double>(key);
+  const long long e = (key - kExactBelowNs) / 1024 + 1;
+  const long long lower = ((key - kExactBelowNs) % 1024 + 1024) << e;
+  return static_cast<double>(lower) + 0.5 * static_cast<double>((1LL << e) - 1);
+}
+
+void DurationHistogram::add(long long ns) {
+  ++buckets_[key_of(ns)];
+  max_ns_ = count_ == 0 ? ns : std::max(max_ns_, ns);
+  ++count_;
+  sum_ns_ += static_cast<double>(ns);
+}
+
+StageSummary DurationHistogram::summary() const {
   StageSummary s;
-  s.count = v.size();
-  if (v.empty()) return s;
-  std::sort(v.begin(), v.end());
-  auto at = [&](double q) { return v[std::min(v.size() - 1, static_cast<std::size_t>(q * (v.size() - 1) + 0.5))]; };
-  s.mean = std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
+  s.count = count_;
+  if (count_ == 0) return s;
+  s.mean = sum_ns_ / static_cast<double>(count_) * 1e-3;
+  s.max = static_cast<double>(max_ns_) * 1e-3;
+  auto at = [&](double q) {
+    const std::size_t rank = std::min(count_ - 1, static_cast<std::size_t>(q * static_cast<double>(count_ - 1) + 0.5));
+    std::size_t below = 0;
+    for (const auto& [key, n] : buckets_) {
+      below += n;
+      if (below > rank) return std::min(middle_ns(key), static_cast<double>(max_ns_)) * 1e-3;
+    }
+    return s.max;
+  };
   s.p50 = at(0.5);
   s.p99 = at(0.99);
   s.p999 = at(0.999);
-  s.max = v.back();
   return s;
 }
 
 namespace {
-
-/// Stamps b - a [us] of one stage, when both were taken.
-void add(std::map<std::string, std::vector<double>>& out, const char* stage, long long a, long long b) {
-  if (a > 0 && b > 0) out[stage].push_back((b - a) * 1e-3);
-}
 
 /// When command k reached the plant: in its budget (truth k), after it (truth k+1), or never (0).
 long long command_arrival(const aftc_msgs::PlantTruth& m, const aftc_msgs::PlantTruth* next) {
@@ -37,60 +67,61 @@ long long command_arrival(const aftc_msgs::PlantTruth& m, const aftc_msgs::Plant
 
 }  // namespace
 
-StageReport stage_report(const std::map<unsigned long long, aftc_msgs::PlantTruth>& truth, std::size_t expected) {
-  std::map<std::string, std::vector<double>> v;
-  StageReport r;
-  for (std::size_t k = 0; k < expected; ++k) {
-    const auto it = truth.find(k);
-    if (it == truth.end()) continue;
-    const aftc_msgs::PlantTruth& m = it->second;
-    const auto nx = truth.find(k + 1);
-    const aftc_msgs::PlantTruth* next = nx == truth.end() ? nullptr : &nx->second;
-    const bool lockstep = m.command_deadline_ns() == 0;
-    const long long ctrl_start = std::max(m.ctrl_sample_received_ns(), m.ctrl_estimate_received_ns());
-    add(v, "sample_to_controller", m.sample_stamp_ns(), m.ctrl_sample_received_ns());
-    if (m.ctrl_estimate_received_ns() > 0) {
-      v["estimate_wait"].push_back(std::max<std::int64_t>(0, m.ctrl_estimate_received_ns() - m.ctrl_sample_received_ns()) * 1e-3);
-    }
-    if (m.ctrl_sample_received_ns() > 0) add(v, "controller_compute", ctrl_start, m.command_stamp_ns());
-    add(v, "command_to_plant", m.command_stamp_ns(), m.command_received_ns());
-    add(v, "plant_wakeup", m.command_received_ns(), m.step_start_ns());
-    add(v, "plant_integrate", m.step_start_ns(), m.step_end_ns());
-    if (lockstep && next) {
-      add(v, "plant_publish", m.step_end_ns(), next->sample_stamp_ns());
-      add(v, "step", m.sample_stamp_ns(), next->sample_stamp_ns());
-    }
-    add(v, "observer_compute", m.estimate_inputs_ns(), m.estimate_stamp_ns());
-    add(v, "estimate_to_controller", m.estimate_stamp_ns(), m.ctrl_estimate_received_ns());
-    const long long arrival = command_arrival(m, next);
-    add(v, "round_trip", m.sample_stamp_ns(), arrival);
-    if (m.command_received_ns() > 0) add(v, "round_trip_applied", m.sample_stamp_ns(), m.step_start_ns());
-    if (m.command_late()) ++r.commands_late;
-    if (!lockstep && (arrival == 0 || arrival > m.command_deadline_ns())) ++r.round_trips_over_budget;
-    if (!lockstep && arrival == 0) ++r.commands_never_arrived;
-    if (!lockstep && m.command_received_ns() > m.command_deadline_ns()) ++r.applied_after_budget;
+void StageAccumulator::add_stage(const char* stage, long long a, long long b) {
+  if (a > 0 && b > 0) stages_[stage].add(b - a);
+}
+
+void StageAccumulator::add(const aftc_msgs::PlantTruth& m, const aftc_msgs::PlantTruth* next) {
+  StageReport& r = counts_;
+  const bool lockstep = m.command_deadline_ns() == 0;
+  const long long ctrl_start = std::max(m.ctrl_sample_received_ns(), m.ctrl_estimate_received_ns());
+  add_stage("sample_to_controller", m.sample_stamp_ns(), m.ctrl_sample_received_ns());
+  if (m.ctrl_estimate_received_ns() > 0) {
+    stages_["estimate_wait"].add(std::max<std::int64_t>(0, m.ctrl_estimate_received_ns() - m.ctrl_sample_received_ns()));
   }
-  for (auto& [name, values] : v) r.stages[name] = summarize(std::move(values));
+  if (m.ctrl_sample_received_ns() > 0) add_stage("controller_compute", ctrl_start, m.command_stamp_ns());
+  add_stage("command_to_plant", m.command_stamp_ns(), m.command_received_ns());
+  add_stage("plant_wakeup", m.command_received_ns(), m.step_start_ns());
+  add_stage("plant_integrate", m.step_start_ns(), m.step_end_ns());
+  if (lockstep && next) {
+    add_stage("plant_publish", m.step_end_ns(), next->sample_stamp_ns());
+    add_stage("step", m.sample_stamp_ns(), next->sample_stamp_ns());
+  }
+  add_stage("observer_compute", m.estimate_inputs_ns(), m.estimate_stamp_ns());
+  add_stage("estimate_to_controller", m.estimate_stamp_ns(), m.ctrl_estimate_received_ns());
+  const long long arrival = command_arrival(m, next);
+  add_stage("round_trip", m.sample_stamp_ns(), arrival);
+  if (m.command_received_ns() > 0) add_stage("round_trip_applied", m.sample_stamp_ns(), m.step_start_ns());
+  if (m.command_late()) ++r.commands_late;
+  if (!lockstep && (arrival == 0 || arrival > m.command_deadline_ns())) ++r.round_trips_over_budget;
+  if (!lockstep && arrival == 0) ++r.commands_never_arrived;
+  if (!lockstep && m.command_received_ns() > m.command_deadline_ns()) ++r.applied_after_budget;
+}
+
+StageReport StageAccumulator::report() const {
+  StageReport r = counts_;
+  for (const auto& [name, histogram] : stages_) r.stages[name] = histogram.summary();
   return r;
 }
 
-std::string stamps_csv(const std::map<unsigned long long, aftc_msgs::PlantTruth>& truth) {
-  std::string out =
-      "seq,command_late,sample_stamp_ns,ctrl_sample_received_ns,ctrl_estimate_received_ns,estimate_inputs_ns,"
-      "estimate_stamp_ns,command_stamp_ns,command_received_ns,command_deadline_ns,late_command_received_ns,"
-      "step_start_ns,step_end_ns,command_arrivals,first_arrival_ns,last_arrival_ns\n";
-  for (const auto& [k, m] : truth) {
-    using I = std::int64_t;
-    for (I v : std::initializer_list<I>{static_cast<I>(k), static_cast<I>(m.command_late()), m.sample_stamp_ns(),
-                        m.ctrl_sample_received_ns(), m.ctrl_estimate_received_ns(), m.estimate_inputs_ns(),
-                        m.estimate_stamp_ns(), m.command_stamp_ns(), m.command_received_ns(), m.command_deadline_ns(),
-                        m.late_command_received_ns(), m.step_start_ns(), m.step_end_ns(),
-                        static_cast<I>(m.command_arrivals()), m.first_arrival_ns(), m.last_arrival_ns()}) {
-      out += std::to_string(v);
-      out += ',';
-    }
-    out.back() = '\n';
+std::string stamps_header() {
+  return "seq,command_late,sample_stamp_ns,ctrl_sample_received_ns,ctrl_estimate_received_ns,estimate_inputs_ns,"
+         "estimate_stamp_ns,command_stamp_ns,command_received_ns,command_deadline_ns,late_command_received_ns,"
+         "step_start_ns,step_end_ns,command_arrivals,first_arrival_ns,last_arrival_ns";
+}
+
+std::string stamps_line(const aftc_msgs::PlantTruth& m) {
+  using I = std::int64_t;
+  std::string out;
+  for (I v : std::initializer_list<I>{static_cast<I>(m.seq()), static_cast<I>(m.command_late()), m.sample_stamp_ns(),
+                      m.ctrl_sample_received_ns(), m.ctrl_estimate_received_ns(), m.estimate_inputs_ns(),
+                      m.estimate_stamp_ns(), m.command_stamp_ns(), m.command_received_ns(), m.command_deadline_ns(),
+                      m.late_command_received_ns(), m.step_start_ns(), m.step_end_ns(),
+                      static_cast<I>(m.command_arrivals()), m.first_arrival_ns(), m.last_arrival_ns()}) {
+    out += std::to_string(v);
+    out += ',';
   }
+  out.pop_back();
   return out;
 }
 

@@ -17,6 +17,7 @@
 //   round_trip_applied      sample k published              -> the plant began the step with command k
 #pragma once
 
+#include <cstddef>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -43,14 +44,40 @@ struct StageReport {
   std::size_t applied_after_budget = 0;
 };
 
-StageSummary summarize(std::vector<double> values_us);
+/// Durations [ns in, us out] one at a time in bounded memory: count, mean and max exact;
+/// percentiles exact below 2048 ns and within 1/1024 of the value above (a bucket's middle).
+/// Negative durations (stamps of different hosts' clocks) are kept as such.
+class DurationHistogram {
+ public:
+  void add(long long ns);
+  /// Percentile q: the value of rank round(q (count - 1)) in ascending order.
+  StageSummary summary() const;
 
-/// The stages of the truth samples 0..expected-1 (missing ones skipped).
-StageReport stage_report(const std::map<unsigned long long, aftc_msgs::PlantTruth>& truth, std::size_t expected);
+ private:
+  static long long key_of(long long ns);
+  static double middle_ns(long long key);
+  std::map<long long, std::size_t> buckets_;  ///< ordered as the values
+  std::size_t count_ = 0;
+  double sum_ns_ = 0;
+  long long max_ns_ = 0;
+};
 
-/// The stage stamps of every recorded step, one line per truth sample (header first): the
-/// recording the figures above are computed from, for checks and analysis (docs/timing.md).
-std::string stamps_csv(const std::map<unsigned long long, aftc_msgs::PlantTruth>& truth);
+/// The stage report of a case, one truth sample at a time (samples in order of seq, each with
+/// its successor when that is the next sample, else null). Bounded memory.
+class StageAccumulator {
+ public:
+  void add(const aftc_msgs::PlantTruth& m, const aftc_msgs::PlantTruth* next);
+  StageReport report() const;
+
+ private:
+  void add_stage(const char* stage, long long a, long long b);
+  std::map<std::string, DurationHistogram> stages_;
+  StageReport counts_;  ///< its counters (stages filled by report())
+};
+
+/// The stage stamps' CSV (docs/timing.md): its header, and the line of one truth sample.
+std::string stamps_header();
+std::string stamps_line(const aftc_msgs::PlantTruth& m);
 
 /// {"stage": {"count", "mean", "p50", "p99", "p999", "max"}, ...} [us] with the late-command check.
 nlohmann::ordered_json to_json(const StageReport& r);

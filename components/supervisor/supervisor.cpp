@@ -31,7 +31,10 @@ SupervisorLink::SupervisorLink(dds::Participant& p, unsigned vehicle_id, const L
           if (b.vehicle_id() != vehicle_id_) return;
           std::lock_guard<std::mutex> lock(mutex_);
           if (!recording_ || b.run_id() != recording_run_) return;
-          for (const auto& t : b.truths()) truth_[t.seq()] = t;
+          for (const auto& t : b.truths()) {
+            if (t.seq() < handed_out_below_) continue;  // a repeat of one already recorded
+            if (truth_.emplace(t.seq(), t).second) ++received_;
+          }
           last_progress_ns_ = dds::monotonic_ns();
           cv_.notify_all();
         },
@@ -106,96 +109,44 @@ void SupervisorLink::start_recording(unsigned run_id) {
   recording_ = true;
   recording_run_ = run_id;
   truth_.clear();
+  handed_out_below_ = 0;
+  received_ = 0;
   last_progress_ns_ = dds::monotonic_ns();
 }
 
 std::size_t SupervisorLink::recorded() const {
   std::lock_guard<std::mutex> lock(mutex_);
-  return truth_.size();
+  return received_;
 }
 
 bool SupervisorLink::poll_contiguous(unsigned long long& next, double wait_s, double stall_timeout_s,
-                                     std::vector<aftc_msgs::PlantTruth>& out) const {
+                                     std::vector<aftc_msgs::PlantTruth>& out) {
   std::unique_lock<std::mutex> lock(mutex_);
   cv_.wait_for(lock, std::chrono::duration<double>(wait_s), [&] { return truth_.count(next) > 0; });
   constexpr unsigned long long kLostAfter = 2000;  // samples: 2 s at 1 kHz, half the writer's history
-  for (auto it = truth_.lower_bound(next); it != truth_.end(); ++it) {
+  auto it = truth_.lower_bound(next);
+  for (; it != truth_.end(); ++it) {
     if (it->first != next) {
       if (truth_.rbegin()->first - next < kLostAfter) break;  // may still come
       next = it->first;
     }
-    out.push_back(it->second);
+    out.push_back(std::move(it->second));
     ++next;
   }
+  truth_.erase(truth_.begin(), it);
+  handed_out_below_ = std::max(handed_out_below_, next);
   if (app::stop_requested()) return false;
   return dds::monotonic_ns() - last_progress_ns_ <= stall_timeout_s * 1e9;
 }
 
-std::map<unsigned long long, aftc_msgs::PlantTruth> SupervisorLink::take_truth() {
+void SupervisorLink::stop_recording() {
   std::lock_guard<std::mutex> lock(mutex_);
   recording_ = false;
-  return std::move(truth_);
+  truth_.clear();
 }
 
 unsigned long long SupervisorLink::truth_deadline_missed() const {
   return truth_batch_reader_ ? truth_batch_reader_->deadline_missed() : 0;
-}
-
-SimRecord to_record(const aftc_msgs::PlantTruth& m, double fault_unit_n) {
-  SimRecord r;
-  r.t = m.t_s();
-  r.road_f = m.road()[0];
-  r.road_r = m.road()[1];
-  for (int i = 0; i < 4; ++i) r.y[i] = m.y()[i];
-  r.truth = dds::to_core(m);
-  const PlantTruth& s = r.truth;
-  // The force really applied decides the record: if the plant held the previous command, the
-  // record shows the held command.
-  r.u = s.u_cmd;
-  r.uN = {m.uN()[0], m.uN()[1]};
-  r.uC = {m.uC()[0], m.uC()[1]};
-  r.f_true = {s.fault_n[0] / fault_unit_n, s.fault_n[1] / fault_unit_n};
-  r.f_hat = {m.f_hat_used()[0], m.f_hat_used()[1]};
-  r.detected = m.fault_detected();
-  r.compensation_on = m.compensation_on();
-  r.estimate_valid = m.estimate_valid();
-  r.estimate_age = static_cast<long long>(m.seq()) - static_cast<long long>(m.estimate_seq());
-  r.command_late = m.command_late();
-  r.command_missing = m.command_missing();
-  r.stamp_ns = m.sample_stamp_ns();
-  r.isolation = dds::isolation_of(m);
-  r.reconfigured = {m.reconfigured()[0], m.reconfigured()[1]};
-  r.command_seen = {m.command_seen()[0], m.command_seen()[1]};
-  r.limited = {m.limited()[0], m.limited()[1]};
-  r.preview = {m.preview()[0], m.preview()[1]};
-  r.preview_weight = m.preview_weight();
-  r.preview_confidence = m.preview_confidence();
-  r.preview_state = m.preview_state() <= 7 ? static_cast<PreviewState>(m.preview_state()) : PreviewState::Off;
-  r.road_height_front = m.road_estimate();
-  r.speed_measured = m.speed_measured();
-  return r;
-}
-
-std::vector<SimRecord> to_records(const std::map<unsigned long long, aftc_msgs::PlantTruth>& truth,
-                                  double fault_unit_n, std::size_t expected, TransportStats& stats) {
-  std::vector<SimRecord> records;
-  records.reserve(expected);
-  LatencyStats latency(std::max<std::size_t>(1, expected));
-  for (std::size_t k = 0; k < expected; ++k) {
-    auto t = truth.find(k);
-    if (t == truth.end()) {
-      ++stats.missing_truth;
-      continue;
-    }
-    const aftc_msgs::PlantTruth& m = t->second;
-    SimRecord r = to_record(m, fault_unit_n);
-    if (m.command_late()) ++stats.late_commands;
-    latency.record(m.command_latency_ns() * 1e-3);
-    records.push_back(r);
-  }
-  stats.samples = records.size();
-  stats.sensor_to_command_us = latency.summary();
-  return records;
 }
 
 namespace {

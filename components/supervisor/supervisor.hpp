@@ -25,6 +25,7 @@
 #include "aftc/runtime/controller_core.hpp"
 #include "aftc/runtime/latency_stats.hpp"
 #include "aftc/sim/simulation.hpp"
+#include "case_recorder.hpp"
 
 namespace aftc::supervisor {
 
@@ -72,15 +73,19 @@ class SupervisorLink {
 
   // Recording (run): truth and commands of one run, by sample index.
   void start_recording(unsigned run_id);
+  /// Distinct truth samples of the recorded run received so far.
   std::size_t recorded() const;
-  /// Waits up to `wait_s` for new truth, then copies the contiguous run from `next` on into `out`
-  /// and advances `next` past it. A sample still missing when 2 s of later ones are here is lost
-  /// for good (beyond the writer's history): it is skipped so that the streamed recording goes
-  /// on; the CSV shows the gap in its times, and the transport stats count it as missing.
-  /// Returns false if the recording stalled for `stall_timeout_s` (or a stop was requested).
+  /// Waits up to `wait_s` for new truth, then moves the contiguous run from `next` on into `out`
+  /// and advances `next` past it; what was handed out is not kept here (nor taken again if it
+  /// comes twice), so the link holds only samples that came ahead of a gap. A sample still
+  /// missing when 2 s of later ones are here is lost for good (beyond the writer's history): it
+  /// is skipped so that the recording goes on; the CSV shows the gap in its times, and the
+  /// transport stats count it as missing. Returns false if the recording stalled for
+  /// `stall_timeout_s` (or a stop was requested).
   bool poll_contiguous(unsigned long long& next, double wait_s, double stall_timeout_s,
-                       std::vector<aftc_msgs::PlantTruth>& out) const;
-  std::map<unsigned long long, aftc_msgs::PlantTruth> take_truth();
+                       std::vector<aftc_msgs::PlantTruth>& out);
+  /// Ends the recording: later truth is ignored, what is held is dropped.
+  void stop_recording();
   unsigned long long truth_deadline_missed() const;
 
   unsigned vehicle_id() const { return vehicle_id_; }
@@ -97,7 +102,9 @@ class SupervisorLink {
   std::map<std::string, HealthEntry> health_;
   unsigned recording_run_ = 0;
   bool recording_ = false;
-  std::map<unsigned long long, aftc_msgs::PlantTruth> truth_;
+  std::map<unsigned long long, aftc_msgs::PlantTruth> truth_;  // received, not yet handed out
+  unsigned long long handed_out_below_ = 0;  // samples below this seq were handed out (or skipped)
+  std::size_t received_ = 0;                  // distinct samples of the run received
   long long last_progress_ns_ = 0;
   std::set<std::string> fault_ids_seen_;                  // live fault commands seen (kept)
   std::vector<aftc_msgs::FaultCommand> pending_republish_;  // to write into our own history
@@ -140,21 +147,5 @@ ModeOutcome send_mode(SupervisorLink& link, unsigned vehicle_id, const std::stri
 /// Before a supervisor command exits: waits until what it sent is delivered (SupervisorLink::delivered,
 /// at most 5 s per topic), and says so on stderr if a reader did not acknowledge it.
 void deliver_before_exit(SupervisorLink& link);
-
-/// Statistics of a recorded run over DDS.
-struct TransportStats {
-  std::size_t samples = 0;
-  std::size_t late_commands = 0;       ///< plant held the previous command
-  std::size_t missing_truth = 0;       ///< samples whose truth/command never arrived
-  LatencySummary sensor_to_command_us; ///< controller stamp - sample stamp (same host)
-  unsigned long long deadline_missed_reader = 0, deadline_missed_writer = 0;
-};
-
-/// One record of aftc-sim's kind from a truth sample (which carries the command it applied).
-SimRecord to_record(const aftc_msgs::PlantTruth& truth, double fault_unit_n);
-
-/// Turns the truth of a run into the records aftc-sim writes. Fills stats.
-std::vector<SimRecord> to_records(const std::map<unsigned long long, aftc_msgs::PlantTruth>& truth,
-                                  double fault_unit_n, std::size_t expected, TransportStats& stats);
 
 }  // namespace aftc::supervisor

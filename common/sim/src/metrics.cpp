@@ -14,34 +14,6 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-using AnalogSection = Iso2631Section;
-
-/// y[k] = b0 x[k] + b1 x[k-1] + b2 x[k-2] - a1 y[k-1] - a2 y[k-2] (transposed direct form II).
-struct Biquad {
-  double b0 = 1, b1 = 0, b2 = 0, a1 = 0, a2 = 0;
-  double z1 = 0, z2 = 0;
-  double step(double x) {
-    const double y = b0 * x + z1;
-    z1 = b1 * x - a1 * y + z2;
-    z2 = b2 * x - a2 * y;
-    return y;
-  }
-};
-
-/// Bilinear transform s = K (z - 1)/(z + 1), K = 2 fs.
-Biquad bilinear(const AnalogSection& s, double K) {
-  const double K2 = K * K;
-  const double n0 = s.b2 * K2 + s.b1 * K + s.b0, n1 = 2 * (s.b0 - s.b2 * K2), n2 = s.b2 * K2 - s.b1 * K + s.b0;
-  const double d0 = s.a2 * K2 + s.a1 * K + s.a0, d1 = 2 * (s.a0 - s.a2 * K2), d2 = s.a2 * K2 - s.a1 * K + s.a0;
-  Biquad q;
-  q.b0 = n0 / d0;
-  q.b1 = n1 / d0;
-  q.b2 = n2 / d0;
-  q.a1 = d1 / d0;
-  q.a2 = d2 / d0;
-  return q;
-}
-
 void require_same_size(std::size_t a, std::size_t b, const char* what) {
   if (a != b) {
     throw std::invalid_argument(std::string(what) + ": series of different lengths (" + std::to_string(a) +
@@ -64,7 +36,7 @@ double peak_abs(const std::vector<double>& x) {
   return p;
 }
 
-std::vector<double> iso2631_wk_filter(const std::vector<double>& accel, double sample_rate_hz) {
+Iso2631WkFilter::Iso2631WkFilter(double sample_rate_hz) {
   const double fs = sample_rate_hz;
   if (!std::isfinite(fs) || fs < 30.0) {
     throw std::invalid_argument("iso2631_wk_filter: sample_rate_hz = " + std::to_string(fs) +
@@ -76,18 +48,33 @@ std::vector<double> iso2631_wk_filter(const std::vector<double>& accel, double s
   // it is not well below Nyquist (fs < 222 Hz).
   const bool with_low_pass = kIso2631BandLimitHighHz < 0.45 * fs;
   const auto warp = [K](double w) { return w < 0.45 * kPi * K ? K * std::tan(w / K) : w; };
-  std::array<Biquad, 4> chain;  // default: identity
   const auto sections = iso2631_wk_sections_warped(warp);
-  for (std::size_t i = 0; i < chain.size(); ++i) {
-    if (i == 1 && !with_low_pass) continue;  // sections[1] is the low pass
-    chain[i] = bilinear(sections[i], K);
+  for (std::size_t i = 0; i < chain_.size(); ++i) {
+    if (i == 1 && !with_low_pass) continue;  // sections[1] is the low pass; identity stays
+    // Bilinear transform s = K (z - 1)/(z + 1), K = 2 fs.
+    const Iso2631Section& a = sections[i];
+    const double K2 = K * K;
+    const double n0 = a.b2 * K2 + a.b1 * K + a.b0, n1 = 2 * (a.b0 - a.b2 * K2), n2 = a.b2 * K2 - a.b1 * K + a.b0;
+    const double d0 = a.a2 * K2 + a.a1 * K + a.a0, d1 = 2 * (a.a0 - a.a2 * K2), d2 = a.a2 * K2 - a.a1 * K + a.a0;
+    chain_[i] = Section{n0 / d0, n1 / d0, n2 / d0, d1 / d0, d2 / d0, 0, 0};
   }
+}
+
+double Iso2631WkFilter::step(double x) noexcept {
+  // y[k] = b0 x[k] + b1 x[k-1] + b2 x[k-2] - a1 y[k-1] - a2 y[k-2] (transposed direct form II).
+  for (Section& q : chain_) {
+    const double y = q.b0 * x + q.z1;
+    q.z1 = q.b1 * x - q.a1 * y + q.z2;
+    q.z2 = q.b2 * x - q.a2 * y;
+    x = y;
+  }
+  return x;
+}
+
+std::vector<double> iso2631_wk_filter(const std::vector<double>& accel, double sample_rate_hz) {
+  Iso2631WkFilter filter(sample_rate_hz);
   std::vector<double> out(accel.size());
-  for (std::size_t k = 0; k < accel.size(); ++k) {
-    double y = accel[k];
-    for (Biquad& q : chain) y = q.step(y);
-    out[k] = y;
-  }
+  for (std::size_t k = 0; k < accel.size(); ++k) out[k] = filter.step(accel[k]);
   return out;
 }
 

@@ -177,7 +177,7 @@ nlohmann::ordered_json make_report(const Scenario& s, const DesignResult& d, con
     e["fault"] = c.sim_case.fault;
     e["compensation"] = to_string(c.sim_case.compensation);
     e["status"] = c.status != 0 ? "failed (" + std::to_string(c.status) + ")" : c.interrupted ? "interrupted" : "ok";
-    e["samples"] = c.records.size();
+    e["samples"] = c.samples();
     nlohmann::ordered_json rms, peak;
     for (const auto& name : kIndicatorNames) {
       rms[name] = c.metrics.rms.at(name);
@@ -217,7 +217,7 @@ void print_tables(std::ostream& out, const Scenario& s, const std::vector<CaseRe
     for (const auto& n : kIndicatorNames) out << std::setw(12) << std::setprecision(5) << c.metrics.rms.at(n);
     out << std::setw(11) << std::setprecision(4) << c.metrics.comfort.wk_rms << std::setw(10) << c.metrics.comfort.vdv;
     if (c.status != 0) out << "  (FAILED " << c.status << ")";
-    if (c.interrupted) out << "  (INTERRUPTED after " << c.records.size() << " samples)";
+    if (c.interrupted) out << "  (INTERRUPTED after " << c.samples() << " samples)";
     out << "\n";
   }
   out << "\nFault estimation [fault units of " << "M]  rms true / rms estimate / error % / max |error| / detection delay\n";

@@ -147,85 +147,6 @@ Eigen::Matrix<double, kMeasurements + 1, 1> ContinuousLoop::single_input(int i, 
 
 namespace {
 
-std::vector<double> column(const std::vector<SimRecord>& r, double (*get)(const SimRecord&)) {
-  std::vector<double> v;
-  v.reserve(r.size());
-  for (const auto& s : r) v.push_back(get(s));
-  return v;
-}
-
-}  // namespace
-
-CaseMetrics compute_metrics(const std::vector<SimRecord>& r, double record_rate_hz) {
-  CaseMetrics m;
-  const std::vector<std::pair<std::string, double (*)(const SimRecord&)>> getters = {
-      {"zs_ddot", [](const SimRecord& s) { return s.truth.zs_ddot; }},
-      {"phi_ddot", [](const SimRecord& s) { return s.truth.phi_ddot; }},
-      {"defl_f", [](const SimRecord& s) { return s.truth.defl_f; }},
-      {"defl_r", [](const SimRecord& s) { return s.truth.defl_r; }},
-      {"tire_load_f", [](const SimRecord& s) { return s.truth.tire_load_f; }},
-      {"tire_load_r", [](const SimRecord& s) { return s.truth.tire_load_r; }},
-      {"u_f", [](const SimRecord& s) { return s.u[0]; }},
-      {"u_r", [](const SimRecord& s) { return s.u[1]; }}};
-  for (const auto& [name, get] : getters) {
-    const std::vector<double> v = column(r, get);
-    m.rms[name] = rms(v);
-    m.peak[name] = peak_abs(v);
-  }
-  m.comfort = iso2631_comfort(column(r, [](const SimRecord& s) { return s.truth.zs_ddot; }), record_rate_hz);
-  const auto ff = column(r, [](const SimRecord& s) { return s.f_true[0]; });
-  const auto fr = column(r, [](const SimRecord& s) { return s.f_true[1]; });
-  m.fault_front = fault_estimation_metrics(ff, column(r, [](const SimRecord& s) { return s.f_hat[0]; }));
-  m.fault_rear = fault_estimation_metrics(fr, column(r, [](const SimRecord& s) { return s.f_hat[1]; }));
-  std::vector<double> t = column(r, [](const SimRecord& s) { return s.t; });
-  std::vector<double> fmax(r.size());
-  std::vector<bool> detected(r.size());
-  std::size_t on = 0;
-  for (std::size_t i = 0; i < r.size(); ++i) {
-    fmax[i] = std::max(std::abs(ff[i]), std::abs(fr[i]));
-    detected[i] = r[i].detected;
-    on += r[i].compensation_on ? 1 : 0;
-  }
-  m.detection_delay_s = detection_delay_s(t, fmax, detected, 1e-9);
-  m.compensation_on_fraction = r.empty() ? 0.0 : static_cast<double>(on) / r.size();
-  for (const SimRecord& s : r) {
-    for (int i = 0; i < 2; ++i) m.limited_samples[i] += s.limited[i] ? 1 : 0;
-  }
-  return m;
-}
-
-IsolationSummary summarize_isolation(const std::vector<SimRecord>& records, int i, double onset_s) {
-  IsolationSummary out;
-  std::array<long, 4> samples{};
-  IsolatedKind last = IsolatedKind::None;
-  for (const SimRecord& r : records) {
-    const IsolatedKind k = r.isolation[i].kind;
-    ++samples[static_cast<int>(k)];
-    if (k != last) ++out.changes;
-    last = k;
-  }
-  long best = 0;
-  for (int k = 1; k < 4; ++k) {  // longest held; the later (more specific) kind wins a tie
-    if (samples[k] > 0 && samples[k] >= best) {
-      best = samples[k];
-      out.kind = static_cast<IsolatedKind>(k);
-    }
-  }
-  if (out.kind == IsolatedKind::None) return out;
-  std::vector<double> values;  // the estimate over the samples of that kind: its median
-  for (const SimRecord& r : records) {
-    if (r.isolation[i].kind != out.kind) continue;
-    if (out.isolated_at_s < 0) out.isolated_at_s = r.t;
-    values.push_back(out.kind == IsolatedKind::Loss ? r.isolation[i].effectiveness : r.isolation[i].stuck_force_n);
-  }
-  std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
-  (out.kind == IsolatedKind::Loss ? out.effectiveness : out.stuck_force_n) = values[values.size() / 2];
-  if (onset_s >= 0) out.delay_s = out.isolated_at_s - onset_s;
-  return out;
-}
-
-namespace {
-
 /// What both time modes of one case share.
 struct CaseSetup {
   const Scenario& scenario;
@@ -414,19 +335,6 @@ CaseResult run_case(const Scenario& s, const DesignResult& design, const SimCase
   }
   result.metrics = compute_case_metrics(result.records, s, sim_case);
   return result;
-}
-
-CaseMetrics compute_case_metrics(const std::vector<SimRecord>& records, const Scenario& s, const SimCase& sim_case) {
-  CaseMetrics m = compute_metrics(records, s.record_rate_hz);
-  for (int i = 0; i < 2; ++i) {
-    double onset = -1;
-    for (const FaultEvent& e : sim_case.fault ? s.faults : std::vector<FaultEvent>{}) {
-      const bool on_i = e.actuator == Actuator::Both || static_cast<int>(e.actuator) == i;
-      if (on_i && e.kind != FaultKind::Clear && (onset < 0 || e.time_s < onset)) onset = e.time_s;
-    }
-    m.isolation[i] = summarize_isolation(records, i, onset);
-  }
-  return m;
 }
 
 }  // namespace aftc

@@ -22,6 +22,22 @@ double peak_abs(const std::vector<double>& x);
 /// 222 Hz the 100 Hz band limit is left to the sampling.
 std::vector<double> iso2631_wk_filter(const std::vector<double>& accel, double sample_rate_hz);
 
+/// The same filter one sample at a time (iso2631_wk_filter runs it over a series): for
+/// recordings whose samples are not kept. Throws std::invalid_argument if sample_rate_hz < 30 Hz.
+class Iso2631WkFilter {
+ public:
+  explicit Iso2631WkFilter(double sample_rate_hz);
+  /// The weighted acceleration of the next sample [m/s^2].
+  double step(double accel) noexcept;
+
+ private:
+  struct Section {
+    double b0 = 1, b1 = 0, b2 = 0, a1 = 0, a2 = 0;  ///< normalized coefficients (identity: b0 = 1)
+    double z1 = 0, z2 = 0;                          ///< transposed direct form II state
+  };
+  std::array<Section, 4> chain_{};
+};
+
 /// Wk-weighted RMS [m/s^2] and vibration dose value VDV = (integral aw^4 dt)^(1/4) [m/s^1.75].
 struct ComfortMetrics {
   double wk_rms = 0;

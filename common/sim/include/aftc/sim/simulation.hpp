@@ -71,11 +71,14 @@ struct CaseMetrics {
 
 struct CaseResult {
   SimCase sim_case;
-  std::vector<SimRecord> records;
+  std::vector<SimRecord> records;  ///< empty for a recording streamed to disk without them
+  std::size_t streamed_samples = 0;  ///< a streamed recording: its samples (records left empty)
   CaseMetrics metrics;
   long integrator_steps = 0;
   int status = 0;  ///< 0 ok, else the plant's failure flag (records hold the valid prefix)
   bool interrupted = false;  ///< stopped early on request (records and metrics cover what ran)
+  /// The samples recorded: the records kept, or those of a streamed recording.
+  std::size_t samples() const { return records.empty() ? streamed_samples : records.size(); }
 };
 
 /// Controller I and the observer as continuous systems integrated with the plant (the paper's
@@ -139,12 +142,12 @@ class ContinuousLoop final : public ContinuousFeedback {
 CaseResult run_case(const Scenario& scenario, const DesignResult& design, const SimCase& sim_case,
                     const std::atomic<bool>* stop = nullptr);
 
+/// The metrics of records sampled at record_rate_hz, without the isolation summaries
+/// (CaseMetricsAccumulator, case_metrics.hpp, computes both one record at a time).
 CaseMetrics compute_metrics(const std::vector<SimRecord>& records, double record_rate_hz);
 /// compute_metrics plus each actuator's isolation summary, its delay counted from the case's
 /// first fault event on that actuator. What a case's report shows (aftc-sim and supervisor run).
 CaseMetrics compute_case_metrics(const std::vector<SimRecord>& records, const Scenario& s, const SimCase& sim_case);
-/// The isolation summary of actuator i; onset_s: time of its first fault event (< 0: none).
-IsolationSummary summarize_isolation(const std::vector<SimRecord>& records, int i, double onset_s);
 
 /// Steps of the loop and record intervals: rate and record rate must be integer multiples of
 /// one another. @throws InvalidSetting (field record_rate_hz) if they are not.
