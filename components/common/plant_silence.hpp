@@ -1,6 +1,9 @@
-// Plant lost, as the observer and controller see it: no sensor sample for 10 loop periods and at
-// least 100 ms while a run is in progress. They act only on samples, so they stop acting at once;
-// this says so (health `degraded`, a log line on each change) and notices the samples' return.
+// Plant lost, as the observer and controller see it: no sensor sample while a run is in progress
+// for 5 loop periods in real time (the plant's own rule for missing commands), or for 10 periods
+// and at least 100 ms in lockstep (which has no real-time pace: a step may wait that long for the
+// recorder). They act only on samples, so they stop acting at once; this says so (health
+// `degraded`, published at the moment the bound passes, and a log line on each change) and
+// notices the samples' return.
 #pragma once
 
 #include <spdlog/spdlog.h>
@@ -12,7 +15,30 @@ namespace aftc::app {
 
 class PlantSilence {
  public:
-  explicit PlantSilence(double rate_hz) : bound_s_(std::max(0.1, 10.0 / rate_hz)) {}
+  /// rate_hz: the loop's rate. The real-time bound applies until set_realtime(false).
+  explicit PlantSilence(double rate_hz)
+      : realtime_bound_s_(5.0 / rate_hz), lockstep_bound_s_(std::max(0.1, 10.0 / rate_hz)), bound_s_(realtime_bound_s_) {}
+
+  /// The bound of a run's timing (call when a run is taken up).
+  void set_realtime(bool realtime) { bound_s_ = realtime ? realtime_bound_s_ : lockstep_bound_s_; }
+
+  /// When the plant is silent if no sample comes after the one handled at `last_sample_ns`
+  /// (CLOCK_MONOTONIC ns): the node's poll is due then. 0 while none was handled, or when the
+  /// silence was already declared.
+  long long silent_at_ns(long long last_sample_ns) const {
+    return last_sample_ns > 0 && !silent_ ? last_sample_ns + static_cast<long long>(bound_s_ * 1e9) + 1 : 0;
+  }
+
+  /// A node's poll at now_ns: the bound has just passed (the silence is to be declared now).
+  bool declare_due(long long now_ns, long long last_sample_ns) const {
+    const long long at = silent_at_ns(last_sample_ns);
+    return at > 0 && now_ns >= at;
+  }
+  /// A node's wake-up: the earlier of `other_ns` (its own next time) and silent_at_ns.
+  long long wake_ns(long long other_ns, long long last_sample_ns) const {
+    const long long at = silent_at_ns(last_sample_ns);
+    return at > 0 && at < other_ns ? at : other_ns;
+  }
 
   /// `last_sample_ns`: wall time of the last sample handled (0: none yet). Returns true while silent.
   bool update(long long now_ns, long long last_sample_ns, unsigned long long last_seq, const char* what_stops) {
@@ -29,10 +55,13 @@ class PlantSilence {
     }
     return silent;
   }
+  bool silent() const { return silent_; }
   const std::string& detail() const { return detail_; }
   double bound_s() const { return bound_s_; }
 
  private:
+  double realtime_bound_s_;
+  double lockstep_bound_s_;
   double bound_s_;
   double silent_s_ = 0;
   bool silent_ = false;

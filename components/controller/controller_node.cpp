@@ -82,6 +82,8 @@ bool ControllerNode::take_inputs() {
 void ControllerNode::reset_for_run(unsigned run_id) {
   core_.reset();
   last_sample_ns_ = 0;  // silence counts from the first sample of this run
+  plant_silence_.set_realtime(lifecycle_.timing() == dds::Timing::Realtime);
+  run_ended_ = false;
   estimates_.clear();
   latest_estimate_.reset();
   while (!samples_.empty() && samples_.front().msg.run_id() != run_id) samples_.pop_front();
@@ -205,7 +207,10 @@ void ControllerNode::process_sample(const Arrived<aftc_msgs::SensorSample>& arri
   command_writer_.write(command_);
   if (links_.command) links_.command->deliver(command_, command_.stamp_ns());
   deadlines_.output.arrived(command_.stamp_ns());
-  if (run_samples_ > 0 && k + 1 >= run_samples_) deadlines_.disarm();  // the run's last sample: its streams end here
+  if (run_samples_ > 0 && k + 1 >= run_samples_) {  // the run's last sample: its streams end here
+    deadlines_.disarm();
+    run_ended_ = true;
+  }
   latency_us_.record((command_.stamp_ns() - s.stamp_ns()) * 1e-3);
   last_seq_ = k;
   processed_in_run_ = true;
@@ -272,8 +277,8 @@ void ControllerNode::arm_deadlines(dds::Timing timing, double duration_s) {
 void ControllerNode::publish_health() {
   const long long now = dds::monotonic_ns();
   const bool holds = lifecycle_.holds_run();
-  // Plant lost (or a run ended): no sample for 10 periods and at least 100 ms.
-  const bool plant_silent = holds && plant_silence_.update(now, last_sample_ns_, last_seq_, "no commands");
+  // Plant lost (or a run ended): no sample for 5 periods (lockstep: 10 and at least 100 ms).
+  const bool plant_silent = holds && !run_ended_ && plant_silence_.update(now, last_sample_ns_, last_seq_, "no commands");
   const std::string run = std::to_string(lifecycle_.run_id());
   health_.set_state(!holds                           ? dds::HealthState::Ready
                     : (gate_.lost() || plant_silent) ? dds::HealthState::Degraded
@@ -310,12 +315,14 @@ void ControllerNode::publish_health() {
   health_.publish();
 }
 
-app::PollResult ControllerNode::poll(long long /*now_ns: each input is stamped when taken*/) noexcept {
+app::PollResult ControllerNode::poll(long long now_ns) noexcept {  // each input is stamped when taken
   app::PollResult r;
   r.progressed = take_inputs();
   r.progressed = drain() || r.progressed;
-  if (health_.due()) publish_health();
-  r.next_ns = health_.next_due_ns();
+  // A silent plant is declared (health published) the moment its bound passes.
+  const bool watch = lifecycle_.holds_run() && !run_ended_;
+  if (health_.due() || (watch && plant_silence_.declare_due(now_ns, last_sample_ns_))) publish_health();
+  r.next_ns = watch ? plant_silence_.wake_ns(health_.next_due_ns(), last_sample_ns_) : health_.next_due_ns();
   return r;
 }
 

@@ -131,6 +131,7 @@ class ControllerNode final : public app::RunnerClient {
   LatencyStats latency_us_;
   app::StreamDeadlines deadlines_;    ///< samples in, commands out (real-time runs)
   unsigned long long run_samples_ = 0; ///< samples of the run prepared (0: until stopped)
+  bool run_ended_ = false;             ///< its last sample was handled: no plant silence after it
   unsigned long long rejected_inputs_ = 0, stale_estimates_ = 0, processed_ = 0;
   app::RateMeter rate_;  ///< commands per second (health loop_rate_hz)
 };

@@ -93,6 +93,8 @@ void ObserverNode::reset_for_run(unsigned run_id, RunEntry entry, dds::Timing ti
   core_.reset();
   diagnosis_.reset();
   last_sample_ns_ = 0;  // silence counts from the first sample of this run
+  plant_silence_.set_realtime(entry == RunEntry::Joined || timing == dds::Timing::Realtime);
+  run_ended_ = false;
   if (entry == RunEntry::Prepared) {
     lifecycle_.prepared(run_id, timing, dds::monotonic_ns());
   } else {
@@ -180,7 +182,10 @@ void ObserverNode::publish_estimate(const aftc_msgs::SensorSample& sample, const
   estimate_writer_.write(estimate_);
   if (links_.estimate) links_.estimate->deliver(estimate_, estimate_.stamp_ns());
   deadlines_.output.arrived(estimate_.stamp_ns());
-  if (run_samples_ > 0 && sample.seq() + 1 >= run_samples_) deadlines_.disarm();  // the run's last sample
+  if (run_samples_ > 0 && sample.seq() + 1 >= run_samples_) {  // the run's last sample: its streams end here
+    deadlines_.disarm();
+    run_ended_ = true;
+  }
   last_sample_ns_ = dds::monotonic_ns();
   ++processed_;
   rate_.count();
@@ -238,7 +243,7 @@ bool ObserverNode::other_run_seen() const {
 void ObserverNode::publish_health() {
   const long long now = dds::monotonic_ns();
   const bool holds = lifecycle_.holds_run();
-  const bool plant_silent = holds && plant_silence_.update(now, last_sample_ns_,
+  const bool plant_silent = holds && !run_ended_ && plant_silence_.update(now, last_sample_ns_,
                                                            next_k_ == kUnaligned || next_k_ == 0 ? 0 : next_k_ - 1,
                                                            "no estimates");
   const std::string run = "run " + std::to_string(lifecycle_.run_id());
@@ -259,12 +264,14 @@ void ObserverNode::publish_health() {
   health_.publish();
 }
 
-app::PollResult ObserverNode::poll(long long /*now_ns: each input is stamped when taken*/) noexcept {
+app::PollResult ObserverNode::poll(long long now_ns) noexcept {  // each input is stamped when taken
   app::PollResult r;
   r.progressed = take_inputs();
   r.progressed = drain() || r.progressed;
-  if (health_.due()) publish_health();
-  r.next_ns = health_.next_due_ns();
+  // A silent plant is declared (health published) the moment its bound passes.
+  const bool watch = lifecycle_.holds_run() && !run_ended_;
+  if (health_.due() || (watch && plant_silence_.declare_due(now_ns, last_sample_ns_))) publish_health();
+  r.next_ns = watch ? plant_silence_.wake_ns(health_.next_due_ns(), last_sample_ns_) : health_.next_due_ns();
   return r;
 }
 

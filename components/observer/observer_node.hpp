@@ -112,6 +112,7 @@ class ObserverNode final : public app::RunnerClient {
   app::RateMeter rate_;  ///< estimates per second (health loop_rate_hz)
   app::StreamDeadlines deadlines_;     ///< samples in, estimates out (real-time runs)
   unsigned long long run_samples_ = 0; ///< samples of the run prepared (0: until stopped)
+  bool run_ended_ = false;             ///< its last sample was handled: no plant silence after it
 };
 
 }  // namespace aftc::observer

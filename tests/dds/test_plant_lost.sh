@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
 # Plant lost (SIGKILL) in a live real-time system: observer and controller stop acting (they act
-# only on samples) and say so in their health within a bound: no sample for 10 periods and at
-# least 100 ms (here 100 ms), checked at the 10 Hz health. Measured from their logs: the silence
-# each reports when it declares the plant lost is at least 100 ms (never earlier), and its log
-# stamp is at most 500 ms after the kill (100 ms of silence + one 100 ms health period + 300 ms
-# for scheduling on a loaded 2-core machine). When a plant comes back they join its run and the
+# only on samples) and say so in their health the moment the bound passes: no sample for 5
+# periods (5 ms at 1 kHz). Measured from their logs: the silence each reports when it declares the
+# plant lost is at least 5 ms (never earlier), and its log stamp is at most 305 ms after the kill
+# (5 ms of silence + 300 ms for scheduling on a loaded 2-core machine; the 10 Hz health is not
+# waited for). When a plant comes back they join its run and the
 # loop is whole again (the plant follows the controller's commands: not in the safe state).
 source "$(dirname "$0")/lib.sh"
 start_live_system
@@ -30,8 +30,8 @@ lt = time.localtime(t_kill)  # the log stamps: local time of day, to the millise
 kill_of_day = lt.tm_hour * 3600 + lt.tm_min * 60 + lt.tm_sec + t_kill % 1
 delay = (hh * 3600 + mm * 60 + ss - kill_of_day) % 86400
 print(f"{name}: plant lost declared after {silent:.3f} s of silence, logged {delay * 1e3:.0f} ms after the kill")
-assert silent >= 0.100, f"declared after {silent} s of silence: earlier than 10 periods and 100 ms"
-assert delay <= 0.500, f"logged {delay:.3f} s after the kill: later than 500 ms"
+assert silent >= 0.005, f"declared after {silent} s of silence: earlier than 5 periods"
+assert delay <= 0.305, f"logged {delay:.3f} s after the kill: later than 305 ms"
 PY
 done
 seq_c=$(status_get "$WORK/s.json" "comp('controller')['seq']"); seq_o=$(status_get "$WORK/s.json" "comp('observer')['seq']")
