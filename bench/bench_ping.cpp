@@ -39,16 +39,17 @@ using SampleWriter = dds::Writer<aftc_msgs::SensorSample, aftc_msgs::SensorSampl
 using SampleReader = dds::Reader<aftc_msgs::SensorSample, aftc_msgs::SensorSamplePubSubType>;
 constexpr const char* kWriterProfile = "periodic_writer";
 constexpr const char* kReaderProfile = "periodic_reader";
+constexpr unsigned kVehicle = 1;  ///< the endpoints are one vehicle's (its partition), as the loop's are
 
 /// Echoes every ping back, from the reader's listener thread.
 class Echo {
  public:
   Echo(dds::Participant& p, double rate_hz)
-      : writer_(p, "pong", kWriterProfile, rate_hz),
+      : writer_(p, "pong", kWriterProfile, rate_hz, kVehicle),
         reader_(p, "ping", kReaderProfile, [this](const aftc_msgs::SensorSample& s) {
           aftc_msgs::SensorSample copy = s;
           writer_.write(copy);
-        }, rate_hz) {}
+        }, rate_hz, kVehicle) {}
   bool matched() const noexcept { return writer_.matched() > 0 && reader_.matched() > 0; }
 
  private:
@@ -65,13 +66,13 @@ struct Figures {
 class Pinger {
  public:
   Pinger(dds::Participant& p, double rate_hz)
-      : writer_(p, "ping", kWriterProfile, rate_hz),
+      : writer_(p, "ping", kWriterProfile, rate_hz, kVehicle),
         reader_(p, "pong", kReaderProfile, [this](const aftc_msgs::SensorSample& s) {
           std::lock_guard<std::mutex> lock(mutex_);
           last_echo_seq_ = s.seq();
           last_echo_ns_ = dds::monotonic_ns();
           cv_.notify_all();
-        }, rate_hz) {}
+        }, rate_hz, kVehicle) {}
 
   bool matched() const noexcept { return writer_.matched() > 0 && reader_.matched() > 0; }
 

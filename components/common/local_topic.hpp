@@ -43,7 +43,7 @@ struct LocalLinks {
 
 /// A node's loop input `topic` for vehicle `vehicle_id`: handed over by `local` when given (then
 /// `sink(message, now_ns)` stores what arrives, and there is no reader: null is returned), else a
-/// polled DDS reader of that vehicle's samples only (content filter) with the profile
+/// polled DDS reader of that vehicle's samples only (its partition) with the profile
 /// periodic_reader at the loop rate.
 template <class T, class PubSubType, class Sink>
 std::unique_ptr<dds::Reader<T, PubSubType>> loop_input(LocalTopic<T>* local, dds::Participant& p, const std::string& topic,

@@ -15,7 +15,7 @@ ControllerNode::ControllerNode(const ControllerNodeConfig& config, const LoopGai
     : config_(config),
       core_(design, config.rate_hz, config.diagnosis, config.type, config.mode, config.isolation, config.preview),
       plant_silence_(config.rate_hz),
-      command_writer_(p, dds::topic::kCommand, "periodic_writer", config.rate_hz),
+      command_writer_(p, dds::topic::kCommand, "periodic_writer", config.rate_hz, config.vehicle_id),
       health_(p, config.vehicle_id, "controller"),
       links_(links),
       lifecycle_(app::RunLifecycle::Options{config.rate_hz}),

@@ -16,7 +16,7 @@ ObserverNode::ObserverNode(const ObserverNodeConfig& config, const LoopGains& de
       core_(design, config.rate_hz),
       diagnosis_(config.diagnosis, config.rate_hz),
       plant_silence_(config.rate_hz),
-      estimate_writer_(p, dds::topic::kEstimate, "periodic_writer", config.rate_hz),
+      estimate_writer_(p, dds::topic::kEstimate, "periodic_writer", config.rate_hz, config.vehicle_id),
       health_(p, config.vehicle_id, "observer"),
       links_(links),
       lifecycle_(app::RunLifecycle::Options{config.rate_hz}) {

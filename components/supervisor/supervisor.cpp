@@ -12,18 +12,19 @@ namespace aftc::supervisor {
 SupervisorLink::SupervisorLink(dds::Participant& p, unsigned vehicle_id, const LinkOptions& options)
     : vehicle_id_(vehicle_id) {
   fault_writer_ = std::make_unique<dds::Writer<aftc_msgs::FaultCommand, aftc_msgs::FaultCommandPubSubType>>(
-      p, dds::topic::kFaultCommand, "fault_command_writer");
+      p, dds::topic::kFaultCommand, "fault_command_writer", 0, vehicle_id);
   mode_writer_ = std::make_unique<dds::Writer<aftc_msgs::ModeCommand, aftc_msgs::ModeCommandPubSubType>>(
-      p, dds::topic::kModeCommand, "state_command_writer");
+      p, dds::topic::kModeCommand, "state_command_writer", 0, vehicle_id);
   run_writer_ = std::make_unique<dds::Writer<aftc_msgs::RunControl, aftc_msgs::RunControlPubSubType>>(
-      p, dds::topic::kRunControl, "state_command_writer");
+      p, dds::topic::kRunControl, "state_command_writer", 0, vehicle_id);
   health_reader_ = std::make_unique<dds::Reader<aftc_msgs::ComponentHealth, aftc_msgs::ComponentHealthPubSubType>>(
       p, dds::topic::kHealth, "health_reader", [this](const aftc_msgs::ComponentHealth& h) {
         if (h.vehicle_id() != vehicle_id_) return;
         std::lock_guard<std::mutex> lock(mutex_);
         health_[std::string(h.component_name())] = HealthEntry{h, dds::monotonic_ns()};
         cv_.notify_all();
-      });
+      },
+      0, vehicle_id_);
   if (options.record_truth) {
     // The truth of every step, in batches (the plant's truth_batch).
     truth_batch_reader_ = std::make_unique<dds::Reader<aftc_msgs::PlantTruthBatch, aftc_msgs::PlantTruthBatchPubSubType>>(
@@ -48,7 +49,8 @@ SupervisorLink::SupervisorLink(dds::Participant& p, unsigned vehicle_id, const L
           // write happens later on the supervisor's thread, never inside this listener.
           std::lock_guard<std::mutex> lock(mutex_);
           if (fault_ids_seen_.insert(std::string(c.id())).second) pending_republish_.push_back(c);
-        });
+        },
+        0, vehicle_id_);
   }
 }
 

@@ -121,6 +121,8 @@ cat > "$out/governance.xml" <<XML
 XML
 
 topics_xml() { for t in $1; do printf '<topic>%s/%s</topic>' "$prefix" "$t"; done; }
+# Every endpoint is in its vehicle's partition vehicle_<id>; a reader of every vehicle in vehicle_*.
+partitions_xml='<partitions><partition>vehicle_*</partition></partitions>'
 not_before="$(date -u -d '-1 hour' +%Y-%m-%dT%H:%M:%S)"   # an hour of clock skew between hosts
 not_after="$(date -u -d "+$days days" +%Y-%m-%dT%H:%M:%S)"
 for c in "${components[@]}"; do
@@ -143,8 +145,8 @@ for c in "${components[@]}"; do
       <validity><not_before>$not_before</not_before><not_after>$not_after</not_after></validity>
       <allow_rule>
         $domain_xml
-        <publish><topics>$(topics_xml "${publish[$c]}")</topics></publish>
-        <subscribe><topics>$(topics_xml "${subscribe[$c]}")</topics></subscribe>
+        <publish><topics>$(topics_xml "${publish[$c]}")</topics>$partitions_xml</publish>
+        <subscribe><topics>$(topics_xml "${subscribe[$c]}")</topics>$partitions_xml</subscribe>
       </allow_rule>
       <default>DENY</default>
     </grant>

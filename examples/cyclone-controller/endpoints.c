@@ -42,7 +42,7 @@ static dds_entity_t endpoint_of(const cyc_endpoints *e, int reader, const dds_to
   const dds_entity_t t = topic_of(e->participant, desc, prefix, name);
   if (t < 0) return t;
   dds_qos_t *q = qos_of(kind, rate_hz);
-  const dds_entity_t x = reader ? dds_create_reader(e->participant, t, q, NULL) : dds_create_writer(e->participant, t, q, NULL);
+  const dds_entity_t x = reader ? dds_create_reader(e->subscriber, t, q, NULL) : dds_create_writer(e->publisher, t, q, NULL);
   dds_delete_qos(q);
   if (reader && x >= 0) {
     dds_set_status_mask(x, DDS_DATA_AVAILABLE_STATUS);
@@ -51,7 +51,8 @@ static dds_entity_t endpoint_of(const cyc_endpoints *e, int reader, const dds_to
   return x;
 }
 
-int cyc_endpoints_create(cyc_endpoints *e, int domain, const char *prefix, double rate_hz, char *err, size_t err_len) {
+int cyc_endpoints_create(cyc_endpoints *e, int domain, const char *prefix, unsigned vehicle_id, double rate_hz,
+                         char *err, size_t err_len) {
   if (!getenv("CYCLONEDDS_URI")) {
     const dds_entity_t d = dds_create_domain((dds_domainid_t)domain, kLoopbackConfig);
     if (d < 0) {
@@ -65,6 +66,17 @@ int cyc_endpoints_create(cyc_endpoints *e, int domain, const char *prefix, doubl
     return -1;
   }
   e->waitset = dds_create_waitset(e->participant);
+  char partition[32];
+  snprintf(partition, sizeof partition, "vehicle_%u", vehicle_id);  /* aftc's vehicle partition */
+  dds_qos_t *pq = dds_create_qos();
+  dds_qset_partition1(pq, partition);
+  e->publisher = dds_create_publisher(e->participant, pq, NULL);
+  e->subscriber = dds_create_subscriber(e->participant, pq, NULL);
+  dds_delete_qos(pq);
+  if (e->publisher < 0 || e->subscriber < 0) {
+    snprintf(err, err_len, "cannot create the publisher and subscriber of partition %s", partition);
+    return -1;
+  }
   e->sensor = endpoint_of(e, 1, &aftc_msgs_SensorSample_desc, prefix, "sensor", PERIODIC, rate_hz);
   e->estimate = endpoint_of(e, 1, &aftc_msgs_FaultEstimate_desc, prefix, "estimate", PERIODIC, rate_hz);
   e->mode = endpoint_of(e, 1, &aftc_msgs_ModeCommand_desc, prefix, "mode_command", STATE_COMMAND, rate_hz);

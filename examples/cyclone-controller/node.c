@@ -312,7 +312,7 @@ int cyc_run_node(const cyc_options *o, const cyc_gains *g, volatile sig_atomic_t
   if (!n) return 1;
   n->o = o;
   char err[256];
-  if (cyc_endpoints_create(&n->dds, o->domain, o->topic_prefix, g->rate_hz, err, sizeof err) != 0) {
+  if (cyc_endpoints_create(&n->dds, o->domain, o->topic_prefix, o->vehicle_id, g->rate_hz, err, sizeof err) != 0) {
     say("error: %s", err);
     cyc_endpoints_delete(&n->dds);
     free(n);

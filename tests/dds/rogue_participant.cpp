@@ -47,7 +47,7 @@ int inject_fault(dds::Participant& p, const std::string& id, double seconds) {
   using FaultWriter = dds::Writer<aftc_msgs::FaultCommand, aftc_msgs::FaultCommandPubSubType>;
   std::unique_ptr<FaultWriter> writer;
   try {
-    writer = std::make_unique<FaultWriter>(p, dds::topic::kFaultCommand, "fault_command_writer");
+    writer = std::make_unique<FaultWriter>(p, dds::topic::kFaultCommand, "fault_command_writer", 0, 1);
   } catch (const dds::DdsError& e) {
     std::printf("rogue: fault command writer refused by access control: %s\n", e.what());
     return 11;
@@ -73,7 +73,7 @@ int send_run_control(dds::Participant& p, const std::string& spec, double second
     return 2;
   }
   dds::Writer<aftc_msgs::RunControl, aftc_msgs::RunControlPubSubType> writer(p, dds::topic::kRunControl,
-                                                                            "state_command_writer");
+                                                                            "state_command_writer", 0, 1);
   const bool matched = wait_for(seconds, [&] { return writer.matched() >= 3; });
   aftc_msgs::RunControl c;
   c.vehicle_id(1);

@@ -38,7 +38,7 @@ int rogue_main(int argc, char** argv) {
         ++seen;
       });
   // Offer the same 3 ms deadline as the plant: a writer offering none would not match the readers.
-  dds::Writer<aftc_msgs::SensorSample, aftc_msgs::SensorSamplePubSubType> writer(p, dds::topic::kSensor, "periodic_writer", 1000.0);
+  dds::Writer<aftc_msgs::SensorSample, aftc_msgs::SensorSamplePubSubType> writer(p, dds::topic::kSensor, "periodic_writer", 1000.0, 1);
   // Its readers: the rogue's own sample reader (same participant), the observer's, the controller's.
   constexpr int kReaders = 3;
   for (int i = 0; i < 500 && (seen < 100 || writer.matched() < kReaders); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));

@@ -57,7 +57,7 @@ TEST(DdsInProcess, SensorSampleRoundTrip) {
         last = s;
         ++got;
       });
-  dds::Writer<aftc_msgs::SensorSample, aftc_msgs::SensorSamplePubSubType> writer(a, dds::topic::kSensor, "periodic_writer", 1000.0);
+  dds::Writer<aftc_msgs::SensorSample, aftc_msgs::SensorSamplePubSubType> writer(a, dds::topic::kSensor, "periodic_writer", 1000.0, 7);
   ASSERT_TRUE(wait_for([&] { return writer.matched() > 0 && reader.matched() > 0; }, 5000ms));
   aftc_msgs::SensorSample s;
   s.vehicle_id(7);
@@ -129,7 +129,7 @@ TEST(DdsInProcess, ProfilesGiveTheIntendedQos) {
   EXPECT_EQ(dds::derived_deadline(1000.0).to_ns(), 3000000LL);
   EXPECT_EQ(dds::derived_deadline(5000.0).to_ns(), 3000000LL);
   EXPECT_EQ(dds::derived_deadline(100.0).to_ns(), 30000000LL);
-  dds::Writer<aftc_msgs::SensorSample, aftc_msgs::SensorSamplePubSubType> w(p, dds::topic::kSensor, "periodic_writer", 1000.0);
+  dds::Writer<aftc_msgs::SensorSample, aftc_msgs::SensorSamplePubSubType> w(p, dds::topic::kSensor, "periodic_writer", 1000.0, 1);
   EXPECT_TRUE(w.info().deadline_derived);
   EXPECT_DOUBLE_EQ(w.info().deadline_ms, 3.0);
   EXPECT_THROW(p.writer_qos("no_such_profile"), dds::DdsError);
@@ -162,7 +162,7 @@ TEST(DdsInProcess, StoppedWriterProducesCountedDeadlineMisses) {
   std::atomic<int> got{0};
   dds::Reader<aftc_msgs::SensorSample, aftc_msgs::SensorSamplePubSubType> reader(
       b, dds::topic::kSensor, "periodic_reader", [&](const aftc_msgs::SensorSample&) { ++got; }, 1000.0);
-  dds::Writer<aftc_msgs::SensorSample, aftc_msgs::SensorSamplePubSubType> writer(a, dds::topic::kSensor, "periodic_writer", 1000.0);
+  dds::Writer<aftc_msgs::SensorSample, aftc_msgs::SensorSamplePubSubType> writer(a, dds::topic::kSensor, "periodic_writer", 1000.0, 1);
   ASSERT_TRUE(wait_for([&] { return writer.matched() > 0 && reader.matched() > 0; }, 5000ms));
   aftc_msgs::SensorSample s;
   s.vehicle_id(1);
@@ -200,7 +200,7 @@ TEST(DdsInProcess, ACallbackThatThrowsDropsOnlyThatSampleAndIsReported) {
         if (s.seq() == 1) throw std::runtime_error("sample 1 cannot be handled");
         ++handled;
       });
-  dds::Writer<aftc_msgs::SensorSample, aftc_msgs::SensorSamplePubSubType> writer(a, dds::topic::kSensor, "periodic_writer", 1000.0);
+  dds::Writer<aftc_msgs::SensorSample, aftc_msgs::SensorSamplePubSubType> writer(a, dds::topic::kSensor, "periodic_writer", 1000.0, 1);
   ASSERT_TRUE(wait_for([&] { return writer.matched() > 0 && reader.matched() > 0; }, 5000ms));
   aftc_msgs::SensorSample s;
   s.vehicle_id(1);
@@ -215,5 +215,38 @@ TEST(DdsInProcess, ACallbackThatThrowsDropsOnlyThatSampleAndIsReported) {
   std::lock_guard<std::mutex> lock(m);
   ASSERT_EQ(reported.size(), 1u);
   EXPECT_EQ(reported[0], "sample 1 cannot be handled");
+}
+}  // namespace aftc
+
+namespace aftc {
+// A vehicle's endpoints are in its partition vehicle_<id>: a reader of vehicle 1 matches vehicle
+// 1's writer only, a reader of every vehicle (vehicle_*) matches both vehicles' writers, and a
+// writer of no vehicle (the default partition) matches none of them.
+TEST(DdsInProcess, AVehicleMatchesOnlyItsOwnPartitionAndAMonitorMatchesEvery) {
+  dds::Participant a(options(4, "writers")), b(options(4, "readers"));
+  using SampleReader = dds::Reader<aftc_msgs::SensorSample, aftc_msgs::SensorSamplePubSubType>;
+  using SampleWriter = dds::Writer<aftc_msgs::SensorSample, aftc_msgs::SensorSamplePubSubType>;
+  std::atomic<int> got_one{0}, got_all{0};
+  SampleReader vehicle_one(b, dds::topic::kSensor, "periodic_reader", [&](const aftc_msgs::SensorSample&) { ++got_one; }, 0, 1);
+  SampleReader every(b, dds::topic::kSensor, "periodic_reader", [&](const aftc_msgs::SensorSample&) { ++got_all; });
+  SampleWriter one(a, dds::topic::kSensor, "periodic_writer", 0, 1);
+  SampleWriter two(a, dds::topic::kSensor, "periodic_writer", 0, 2);
+  SampleWriter none(a, dds::topic::kSensor, "periodic_writer", 0, std::nullopt);
+  ASSERT_TRUE(wait_for([&] { return one.matched() == 2 && two.matched() == 1; }, 5000ms))
+      << "vehicle 1's writer matched " << one.matched() << ", vehicle 2's " << two.matched();
+  std::this_thread::sleep_for(300ms);  // discovery settled: nothing more matches
+  EXPECT_EQ(one.matched(), 2);   // its own vehicle's reader and the monitor
+  EXPECT_EQ(two.matched(), 1);   // the monitor only
+  EXPECT_EQ(none.matched(), 0);  // no aftc reader is in the default partition
+  EXPECT_EQ(vehicle_one.matched(), 1);
+  EXPECT_EQ(every.matched(), 2);
+  aftc_msgs::SensorSample s;
+  s.vehicle_id(1);
+  ASSERT_TRUE(one.write(s));
+  s.vehicle_id(2);
+  ASSERT_TRUE(two.write(s));
+  ASSERT_TRUE(wait_for([&] { return got_all.load() == 2 && got_one.load() == 1; }, 2000ms))
+      << "vehicle 1's reader got " << got_one.load() << ", the monitor " << got_all.load();
+  EXPECT_EQ(dds::vehicle_partition(12), "vehicle_12");
 }
 }  // namespace aftc

@@ -130,8 +130,8 @@ struct PlantRig {
           for (const auto& t : b.truths()) truth.put(t);
         }),
         health_reader(feeder, dds::topic::kHealth, "health_reader", [this](const aftc_msgs::ComponentHealth& h) { health.put(h); }),
-        control(feeder, dds::topic::kRunControl, "state_command_writer"),
-        commands(feeder, dds::topic::kCommand, "periodic_writer", 1000) {}
+        control(feeder, dds::topic::kRunControl, "state_command_writer", 0, 1),
+        commands(feeder, dds::topic::kCommand, "periodic_writer", 1000, 1) {}
   ~PlantRig() { stop_node(); }
   bool matched() {
     return wait_for([&] { return commands.matched() > 0 && sample_reader.matched() > 0 && truth_reader.matched() > 0; });
@@ -276,11 +276,11 @@ TEST(NodesInProcess, ControllerAnswersEachSampleWithThePureCoresCommand) {
       feeder, dds::topic::kCommand, "periodic_reader", [&](const aftc_msgs::ForceCommand& c) { commands.put(c); });
   HealthReader health_reader(feeder, dds::topic::kHealth, "health_reader",
                              [&](const aftc_msgs::ComponentHealth& h) { health.put(h); });
-  ControlWriter control(feeder, dds::topic::kRunControl, "state_command_writer");
+  ControlWriter control(feeder, dds::topic::kRunControl, "state_command_writer", 0, 1);
   dds::Writer<aftc_msgs::SensorSample, aftc_msgs::SensorSamplePubSubType> samples(feeder, dds::topic::kSensor,
-                                                                                 "periodic_writer", 1000);
+                                                                                 "periodic_writer", 1000, 1);
   dds::Writer<aftc_msgs::FaultEstimate, aftc_msgs::FaultEstimatePubSubType> estimates(feeder, dds::topic::kEstimate,
-                                                                                     "periodic_writer", 1000);
+                                                                                     "periodic_writer", 1000, 1);
   ASSERT_TRUE(wait_for([&] { return samples.matched() > 0 && estimates.matched() > 0 && command_reader.matched() > 0; }));
   ASSERT_TRUE(send_until(control, run_control(31, dds::RunAction::Prepare, dds::Timing::Lockstep, 1000.0, 1.0), [&] {
     const auto h = health.latest();
@@ -346,7 +346,7 @@ TEST(NodesInProcess, ControllerAnswersEachSampleWithThePureCoresCommand) {
 /// A live run's samples at about 1 kHz from a thread of its own, while it exists.
 class LivePlant {
  public:
-  explicit LivePlant(dds::Participant& p) : samples_(p, dds::topic::kSensor, "periodic_writer", 1000) {
+  explicit LivePlant(dds::Participant& p) : samples_(p, dds::topic::kSensor, "periodic_writer", 1000, 1) {
     thread_ = std::thread([this] {
       for (unsigned long long k = 0; streaming_; ++k) {
         aftc_msgs::SensorSample s;
@@ -464,9 +464,9 @@ TEST(NodesInProcess, ObserverJoinsARunSeenOnItsSamplesWithoutAPrepare) {
   HealthReader health_reader(feeder, dds::topic::kHealth, "health_reader",
                              [&](const aftc_msgs::ComponentHealth& h) { health.put(h); });
   dds::Writer<aftc_msgs::SensorSample, aftc_msgs::SensorSamplePubSubType> samples(feeder, dds::topic::kSensor,
-                                                                                 "periodic_writer", 1000);
+                                                                                 "periodic_writer", 1000, 1);
   dds::Writer<aftc_msgs::ForceCommand, aftc_msgs::ForceCommandPubSubType> commands(feeder, dds::topic::kCommand,
-                                                                                  "periodic_writer", 1000);
+                                                                                  "periodic_writer", 1000, 1);
   ASSERT_TRUE(wait_for([&] { return samples.matched() > 0 && commands.matched() > 0 && estimate_reader.matched() > 0; }));
   ASSERT_TRUE(wait_for([&] { return health.latest().has_value(); }));
   EXPECT_EQ(std::string(health.latest()->detail()), "waiting for samples");
@@ -502,7 +502,10 @@ TEST(NodesInProcess, ObserverJoinsARunSeenOnItsSamplesWithoutAPrepare) {
   for (int i = 0; i < 10; ++i) send();
   ASSERT_TRUE(wait_for([&] { return estimates.at(k).has_value(); })) << "no estimate " << k;
   for (unsigned long long seq = first; seq <= k; ++seq) EXPECT_TRUE(estimates.at(seq).has_value()) << "estimate " << seq;
+  // While the live plant streams (a pause of 5 periods is a silent plant), its health shows the run.
   ASSERT_TRUE(wait_for([&] {
+    send();
+    std::this_thread::sleep_for(1ms);
     const auto h = health.latest();
     return h && h->run_id() == live_run && h->state() == static_cast<unsigned char>(dds::HealthState::Running);
   })) << "the observer's health does not show the joined run";

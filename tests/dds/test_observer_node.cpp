@@ -38,8 +38,8 @@ TEST(ObserverNodeInProcess, LostSamplesAreBridgedOrRestartedAndTheObserverGoesOn
 
   o.name = "feeder";
   dds::Participant feeder(o);
-  dds::Writer<aftc_msgs::SensorSample, aftc_msgs::SensorSamplePubSubType> samples(feeder, dds::topic::kSensor, "periodic_writer", 1000);
-  dds::Writer<aftc_msgs::ForceCommand, aftc_msgs::ForceCommandPubSubType> commands(feeder, dds::topic::kCommand, "periodic_writer", 1000);
+  dds::Writer<aftc_msgs::SensorSample, aftc_msgs::SensorSamplePubSubType> samples(feeder, dds::topic::kSensor, "periodic_writer", 1000, 1);
+  dds::Writer<aftc_msgs::ForceCommand, aftc_msgs::ForceCommandPubSubType> commands(feeder, dds::topic::kCommand, "periodic_writer", 1000, 1);
   std::mutex m;
   std::map<unsigned long long, std::array<double, 2>> estimates;
   dds::Reader<aftc_msgs::FaultEstimate, aftc_msgs::FaultEstimatePubSubType> reader(
@@ -49,7 +49,7 @@ TEST(ObserverNodeInProcess, LostSamplesAreBridgedOrRestartedAndTheObserverGoesOn
       });
   // Prepare run 7 (realtime) so that the observer starts at sample 0, and wait until its health
   // says it is prepared and every path is matched.
-  dds::Writer<aftc_msgs::RunControl, aftc_msgs::RunControlPubSubType> control(feeder, dds::topic::kRunControl, "state_command_writer");
+  dds::Writer<aftc_msgs::RunControl, aftc_msgs::RunControlPubSubType> control(feeder, dds::topic::kRunControl, "state_command_writer", 0, 1);
   std::atomic<unsigned> prepared_run{0}, refused_run{0};
   std::mutex reason_mutex;
   std::string refusal_reason;

@@ -58,7 +58,7 @@ TEST(Runner, EverySampleWakesItAtOnceAlsoWhileItIsBusy) {
   // Each poll sleeps 300 us, and samples come every 500 us, so many arrive during a poll, the
   // moment at which a wake-up can be lost (the status reset by take).
   dds::Participant p(options("runner"));
-  dds::Writer<aftc_msgs::SensorSample, aftc_msgs::SensorSamplePubSubType> writer(p, dds::topic::kSensor, "periodic_writer", 1000);
+  dds::Writer<aftc_msgs::SensorSample, aftc_msgs::SensorSamplePubSubType> writer(p, dds::topic::kSensor, "periodic_writer", 1000, 1);
   TakingClient::Reader reader(dds::Polled{}, p, dds::topic::kSensor, "periodic_reader", 1000);
   std::atomic<bool> stop{false};
   TakingClient client(reader, 300us);

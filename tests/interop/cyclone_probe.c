@@ -1,6 +1,6 @@
-/* Interoperability probe: one Cyclone DDS writer on one of aftc's topics, with one thing varied
- * against aftc's contract (docs/interface.md); it waits for the Fast DDS readers of the running
- * aftc components and prints what matched:
+/* Interoperability probe: one Cyclone DDS writer on one of aftc's topics, in vehicle 1's
+ * partition "vehicle_1", with one thing varied against aftc's contract (docs/interface.md); it
+ * waits for the Fast DDS readers of the running aftc components and prints what matched:
  *
  *   matched=N incompatible=N policy=NAME   (the last incompatible QoS policy; none: there was none)
  *
@@ -106,7 +106,11 @@ int main(int argc, char **argv) {
   const dds_data_representation_id_t rep = !strcmp(c, "sensor_xcdr2") ? DDS_DATA_REPRESENTATION_XCDR2 : DDS_DATA_REPRESENTATION_XCDR1;
   dds_qset_data_representation(q, 1, &rep);
   if (!fault && strcmp(c, "sensor_no_deadline") != 0) dds_qset_deadline(q, DDS_MSECS(3));
-  const dds_entity_t w = dds_create_writer(p, t, q, NULL);
+  dds_qos_t *pq = dds_create_qos();
+  dds_qset_partition1(pq, "vehicle_1");  /* vehicle 1's endpoints */
+  const dds_entity_t pub = dds_create_publisher(p, pq, NULL);
+  dds_delete_qos(pq);
+  const dds_entity_t w = dds_create_writer(pub, t, q, NULL);
   dds_delete_qos(q);
   if (p < 0 || t < 0 || w < 0) {
     fprintf(stderr, "aftc-interop-probe: cannot create the writer: %s\n", dds_strretcode(w < 0 ? w : t < 0 ? t : p));

@@ -88,6 +88,34 @@ Topic* Participant::topic(const std::string& name, TypeSupport type) {
   return t;
 }
 
+std::string vehicle_partition(unsigned vehicle_id) { return "vehicle_" + std::to_string(vehicle_id); }
+
+Publisher* Participant::publisher(std::optional<unsigned> vehicle) {
+  if (!vehicle) return publisher_;
+  std::lock_guard<std::mutex> lock(mutex_);
+  auto it = vehicle_publishers_.find(*vehicle);
+  if (it != vehicle_publishers_.end()) return it->second;
+  PublisherQos qos = PUBLISHER_QOS_DEFAULT;
+  qos.partition().push_back(vehicle_partition(*vehicle).c_str());
+  Publisher* pub = participant_->create_publisher(qos);
+  if (!pub) throw DdsError("cannot create the publisher of partition " + vehicle_partition(*vehicle));
+  vehicle_publishers_[*vehicle] = pub;
+  return pub;
+}
+
+Subscriber* Participant::subscriber(std::optional<unsigned> vehicle) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  auto it = vehicle_subscribers_.find(vehicle);
+  if (it != vehicle_subscribers_.end()) return it->second;
+  const std::string partition = vehicle ? vehicle_partition(*vehicle) : std::string(kEveryVehiclePartition);
+  SubscriberQos qos = SUBSCRIBER_QOS_DEFAULT;
+  qos.partition().push_back(partition.c_str());
+  Subscriber* sub = participant_->create_subscriber(qos);
+  if (!sub) throw DdsError("cannot create the subscriber of partition " + partition);
+  vehicle_subscribers_[vehicle] = sub;
+  return sub;
+}
+
 TopicDescription* Participant::vehicle_topic(const std::string& name, TypeSupport type, unsigned vehicle_id) {
   Topic* related = topic(name, type);
   std::lock_guard<std::mutex> lock(mutex_);

@@ -39,15 +39,19 @@ template <class T, class PubSubType>
 class Writer final : public eprosima::fastdds::dds::DataWriterListener {
  public:
   /// rate_hz > 0: periodic topic, deadline derived from it if the profile has none.
-  Writer(Participant& p, const std::string& topic, const std::string& profile, double rate_hz = 0) {
+  /// `vehicle`: the vehicle whose samples it writes, in that vehicle's partition
+  /// (Participant::publisher; its readers are there, or in every vehicle's); std::nullopt: the
+  /// default partition, for a topic that belongs to no vehicle (benchmarks).
+  Writer(Participant& p, const std::string& topic, const std::string& profile, double rate_hz,
+         std::optional<unsigned> vehicle) {
     using namespace eprosima::fastdds::dds;
     auto* t = p.topic(topic, TypeSupport(new PubSubType()));
     DataWriterQos qos = p.writer_qos(profile);
     info_ = apply_deadline(qos.deadline(), rate_hz, topic, profile);
-    writer_ = p.publisher()->create_datawriter(
+    publisher_ = p.publisher(vehicle);
+    writer_ = publisher_->create_datawriter(
         t, qos, this, StatusMask::offered_deadline_missed() << StatusMask::publication_matched());
     if (!writer_) throw DdsError("cannot create a writer on '" + topic + "' with profile '" + profile + "'" + refusal_hint(p));
-    publisher_ = p.publisher();
   }
   ~Writer() override {
     if (writer_) {
@@ -108,7 +112,7 @@ class Reader final : public eprosima::fastdds::dds::DataReaderListener {
   using Callback = std::function<void(const T&, const eprosima::fastdds::dds::SampleInfo&)>;
 
   /// `callback` takes (const T&) or (const T&, const SampleInfo&). `vehicle`: only that
-  /// vehicle's samples, through a content filter (Participant::vehicle_topic).
+  /// vehicle's samples (its partition, Participant::subscriber); std::nullopt: every vehicle's.
   template <class F>
   Reader(Participant& p, const std::string& topic, const std::string& profile, F&& callback, double rate_hz = 0,
          std::optional<unsigned> vehicle = std::nullopt)
@@ -125,7 +129,7 @@ class Reader final : public eprosima::fastdds::dds::DataReaderListener {
   /// condition: the runner resets it before it takes, so a sample that arrives while it takes
   /// triggers it again (Fast DDS resets the data-available status inside take, which can swallow
   /// the wake-up of a sample arriving at that moment).
-  /// `vehicle`: only that vehicle's samples, through a content filter (Participant::vehicle_topic).
+  /// `vehicle`: only that vehicle's samples (its partition); std::nullopt: every vehicle's.
   Reader(Polled, Participant& p, const std::string& topic, const std::string& profile, double rate_hz = 0,
          std::optional<unsigned> vehicle = std::nullopt)
       : participant_(&p), polled_(true) {
@@ -214,13 +218,12 @@ class Reader final : public eprosima::fastdds::dds::DataReaderListener {
   void create(Participant& p, const std::string& topic, const std::string& profile, double rate_hz,
               const eprosima::fastdds::dds::StatusMask& mask, std::optional<unsigned> vehicle = std::nullopt) {
     using namespace eprosima::fastdds::dds;
-    TopicDescription* t = vehicle ? p.vehicle_topic(topic, TypeSupport(new PubSubType()), *vehicle)
-                                  : static_cast<TopicDescription*>(p.topic(topic, TypeSupport(new PubSubType())));
+    TopicDescription* t = p.topic(topic, TypeSupport(new PubSubType()));
     DataReaderQos qos = p.reader_qos(profile);
     info_ = Writer<T, PubSubType>::apply_deadline(qos.deadline(), rate_hz, topic, profile);
-    reader_ = p.subscriber()->create_datareader(t, qos, this, mask);
+    subscriber_ = p.subscriber(vehicle);
+    reader_ = subscriber_->create_datareader(t, qos, this, mask);
     if (!reader_) throw DdsError("cannot create a reader on '" + topic + "' with profile '" + profile + "'" + refusal_hint(p));
-    subscriber_ = p.subscriber();
     p.count_unmatched_reader(+1);
   }
   template <class F>

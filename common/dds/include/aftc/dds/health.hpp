@@ -12,7 +12,7 @@ namespace aftc::dds {
 class HealthPublisher {
  public:
   HealthPublisher(Participant& p, unsigned vehicle_id, const std::string& component, double rate_hz = 10.0)
-      : participant_(&p), writer_(p, topic::kHealth, "health_writer", 0), period_ns_(static_cast<long long>(1e9 / rate_hz)) {
+      : participant_(&p), writer_(p, topic::kHealth, "health_writer", 0, vehicle_id), period_ns_(static_cast<long long>(1e9 / rate_hz)) {
     msg_.vehicle_id(vehicle_id);
     msg_.component_name(component);
     msg_.host(host_name());

@@ -56,8 +56,15 @@ class Participant {
   Participant& operator=(const Participant&) = delete;
 
   eprosima::fastdds::dds::DomainParticipant* get() const noexcept { return participant_; }
+  /// The default publisher and subscriber (no partition): for topics that belong to no vehicle.
   eprosima::fastdds::dds::Publisher* publisher() const noexcept { return publisher_; }
   eprosima::fastdds::dds::Subscriber* subscriber() const noexcept { return subscriber_; }
+  /// The publisher of a vehicle's writers: in the partition "vehicle_<id>" (vehicle_partition),
+  /// created once. Without a vehicle, the default publisher. Throws DdsError if it cannot be made.
+  eprosima::fastdds::dds::Publisher* publisher(std::optional<unsigned> vehicle);
+  /// The subscriber of a vehicle's readers (partition "vehicle_<id>"), or without a vehicle the
+  /// one of readers that hear every vehicle (partition "vehicle_*"); created once. Throws DdsError.
+  eprosima::fastdds::dds::Subscriber* subscriber(std::optional<unsigned> vehicle);
   const ParticipantOptions& options() const noexcept { return options_; }
   /// How many of its DataReaders (made by dds::Reader) have no matched writer.
   int unmatched_readers() const noexcept { return unmatched_readers_.load(); }
@@ -103,7 +110,15 @@ class Participant {
   std::mutex mutex_;
   std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
   std::map<std::string, eprosima::fastdds::dds::TopicDescription*> filtered_;
+  std::map<unsigned, eprosima::fastdds::dds::Publisher*> vehicle_publishers_;
+  std::map<std::optional<unsigned>, eprosima::fastdds::dds::Subscriber*> vehicle_subscribers_;
 };
+
+/// The partition of a vehicle's endpoints: "vehicle_<id>". Every endpoint of a vehicle (its
+/// loop, health, commands and truth) is in it; a reader of every vehicle is in "vehicle_*".
+std::string vehicle_partition(unsigned vehicle_id);
+/// The partition pattern of readers of every vehicle.
+inline constexpr const char* kEveryVehiclePartition = "vehicle_*";
 
 /// Deadline for a periodic topic at a loop rate, used only when the XML profile leaves the
 /// deadline infinite: 3 periods, and at least 3 ms (2.9.1 rounds the deadline timer down to

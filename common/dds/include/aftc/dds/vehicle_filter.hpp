@@ -4,7 +4,8 @@
 // construction ~1000x slower: NOTES.md). Registered by every aftc participant under the filter
 // class kVehicleFilterClass: a writer that knows a reader's filter evaluates it and does not send
 // it the other vehicles' samples (writer-side filtering); a foreign writer's samples are filtered
-// by the reader.
+// by the reader. aftc keeps vehicles apart by partitions (Participant::publisher(vehicle)); this
+// filter is the alternative bench/bench_vehicle_filter.cpp measures against them.
 #pragma once
 
 #include <fastdds/dds/topic/IContentFilter.hpp>
