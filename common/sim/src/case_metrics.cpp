@@ -54,9 +54,25 @@ void CaseMetricsAccumulator::add(const SimRecord& r) {
     iso.last = k;
     if (k == IsolatedKind::None) continue;
     if (iso.first_t[ki] < 0) iso.first_t[ki] = r.t;
-    iso.estimates[ki].push_back(k == IsolatedKind::Loss ? r.isolation[i].effectiveness : r.isolation[i].stuck_force_n);
+    if (k == IsolatedKind::Loss) iso.factor.add(r.isolation[i].effectiveness);
+    if (k == IsolatedKind::Stuck) iso.force.add(r.isolation[i].stuck_force_n);
   }
   ++n_;
+}
+
+void CaseMetricsAccumulator::RoundedMedian::add(double v) {
+  if (!std::isfinite(v) || std::abs(v / step) > 9e15) return;  // no number (or none a count can hold): no rank
+  ++count[std::llround(v / step)];
+  ++n;
+}
+
+double CaseMetricsAccumulator::RoundedMedian::median() const {
+  long below = 0;
+  for (const auto& [key, k] : count) {
+    below += k;
+    if (below > n / 2) return static_cast<double>(key) * step;
+  }
+  return 0.0;
 }
 
 double CaseMetricsAccumulator::rms_of(const Series& s) const {
@@ -77,9 +93,8 @@ IsolationSummary CaseMetricsAccumulator::summary(int i) const {
   if (out.kind == IsolatedKind::None) return out;
   const int ki = static_cast<int>(out.kind);
   out.isolated_at_s = iso.first_t[ki];
-  std::vector<double> values = iso.estimates[ki];  // their median
-  std::nth_element(values.begin(), values.begin() + static_cast<long>(values.size() / 2), values.end());
-  (out.kind == IsolatedKind::Loss ? out.effectiveness : out.stuck_force_n) = values[values.size() / 2];
+  if (out.kind == IsolatedKind::Loss) out.effectiveness = iso.factor.median();
+  if (out.kind == IsolatedKind::Stuck) out.stuck_force_n = iso.force.median();
   if (onset_s_[i] >= 0) out.delay_s = out.isolated_at_s - onset_s_[i];
   return out;
 }

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <random>
 
 #include "aftc/sim/case_metrics.hpp"
@@ -86,7 +87,8 @@ TEST(CaseMetricsAccumulator, EqualsTheSeriesFunctionsToTheBit) {
     if (s.isolation[1].kind == IsolatedKind::Loss) factors.push_back(s.isolation[1].effectiveness);
   }
   std::sort(factors.begin(), factors.end());
-  EXPECT_EQ(rear.effectiveness, factors[factors.size() / 2]);
+  EXPECT_DOUBLE_EQ(rear.effectiveness, std::round(factors[factors.size() / 2] / 1e-4) * 1e-4);  // the median, to 1e-4
+  EXPECT_NE(rear.effectiveness, factors[factors.size() / 2]);  // rounded indeed (a random value)
   EXPECT_EQ(m.isolation[0].kind, IsolatedKind::None);
   EXPECT_EQ(m.limited_samples[0], 429);  // k % 7 == 0 for k < 3000
   EXPECT_EQ(m.limited_samples[1], 273);
@@ -115,6 +117,26 @@ TEST(CaseMetricsAccumulator, TheWkFilterOneSampleAtATimeIsTheSeriesFilter) {
   }
   EXPECT_THROW(Iso2631WkFilter(20.0), std::invalid_argument);
   EXPECT_THROW(CaseMetricsAccumulator(20.0), std::invalid_argument);
+}
+
+TEST(CaseMetricsAccumulator, TheStuckForceIsTheMedianToACentinewtonInMemoryOfItsRange) {
+  // An hour at 1 kHz stuck near -700 N: the median of the estimates rounded to 0.01 N, counted
+  // per rounded value (at most 2001 of them here) instead of kept per sample.
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-710.0, -690.0);
+  CaseMetricsAccumulator acc(1000.0);
+  for (int k = 0; k < 3600 * 1000; ++k) {
+    SimRecord r;
+    r.t = k * 1e-3;
+    r.isolation[0] = {IsolatedKind::Stuck, 1.0, u(rng), 0.0};
+    if (k % 100 == 0) r.isolation[0].stuck_force_n = std::nan("");  // no rank, not counted
+    acc.add(r);
+  }
+  const IsolationSummary s = acc.result().isolation[0];
+  EXPECT_EQ(s.kind, IsolatedKind::Stuck);
+  EXPECT_NEAR(s.stuck_force_n, -700.0, 0.1);  // uniform on [-710, -690]: its median is -700
+  EXPECT_DOUBLE_EQ(s.stuck_force_n, std::round(s.stuck_force_n / 1e-2) * 1e-2);
+  EXPECT_EQ(s.effectiveness, 1.0);  // a loss was never isolated
 }
 
 }  // namespace

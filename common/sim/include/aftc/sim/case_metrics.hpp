@@ -3,13 +3,14 @@
 // records are not kept (a long run over DDS) gets the same figures, to the bit, as one that
 // keeps them (compute_case_metrics runs this over the records).
 //
-// Memory: constant, except the isolation estimates: one double per sample while an actuator
-// is isolated, for the median of its factor or stuck force.
+// Memory: bounded by the ranges of the values, not by the number of records: the isolation
+// summary's median factor (loss) and stuck force (stuck) are counted per rounded value (1e-4 of
+// the factor, 0.01 N), so the median reported is the exact median of the estimates rounded so.
 #pragma once
 
 #include <array>
 #include <cstddef>
-#include <vector>
+#include <map>
 
 #include "aftc/sim/simulation.hpp"
 
@@ -44,10 +45,20 @@ class CaseMetricsAccumulator {
     Series truth, estimate, error;
     double max_abs_error = 0;
   };
+  /// The median of a series of values rounded to `step`, in memory bounded by their range.
+  struct RoundedMedian {
+    double step = 1;
+    std::map<long long, long> count;  ///< by rounded value / step
+    long n = 0;
+    void add(double v);
+    /// The value of rank n/2 (0-based) of the sorted series, rounded (0 if none).
+    double median() const;
+  };
   struct Isolation {  ///< one actuator's isolated kinds
     std::array<long, 4> samples{};
     std::array<double, 4> first_t{-1.0, -1.0, -1.0, -1.0};
-    std::array<std::vector<double>, 4> estimates;  ///< factor (loss) or force (stuck, additive) per sample
+    RoundedMedian factor{1e-4, {}, 0};   ///< the estimated factor while isolated as a loss
+    RoundedMedian force{1e-2, {}, 0};    ///< the estimated force [N] while isolated as stuck
     IsolatedKind last = IsolatedKind::None;
     int changes = 0;
   };

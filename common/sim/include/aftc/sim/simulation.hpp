@@ -52,8 +52,8 @@ struct IsolationSummary {
   IsolatedKind kind = IsolatedKind::None;
   double isolated_at_s = -1;  ///< first time that kind was isolated (< 0: never)
   double delay_s = -1;        ///< isolated_at_s - the first fault event on that actuator (< 0: none)
-  double effectiveness = 1;   ///< loss: median of the estimated factor over the samples of that kind
-  double stuck_force_n = 0;   ///< stuck: median of the estimated force over the samples of that kind
+  double effectiveness = 1;   ///< loss: median of the estimated factor over the samples of that kind (to 1e-4)
+  double stuck_force_n = 0;   ///< stuck: median of the estimated force over the samples of that kind (to 0.01 N)
   int changes = 0;            ///< number of kind changes over the case
 };
 
