@@ -8,29 +8,32 @@
 namespace aftc::supervisor {
 
 namespace {
-constexpr long long kExactBelowNs = 2048;  ///< 1 ns buckets below; 1024 buckets per octave above
+constexpr unsigned kSubBuckets = 128;                          ///< buckets per octave above the exact range
+constexpr unsigned long long kExactBelowNs = 2 * kSubBuckets;  ///< 1 ns buckets below: 256 ns
+constexpr std::size_t kBuckets = kExactBelowNs + 56 * kSubBuckets;  ///< up to 2^63 ns
 }  // namespace
 
-long long DurationHistogram::key_of(long long ns) {
-  const long long m = ns < 0 ? -ns : ns;
-  long long key = m;
-  if (m >= kExactBelowNs) {
-    const int e = 63 - __builtin_clzll(static_cast<unsigned long long>(m)) - 10;  // m >> e in [1024, 2047]
-    key = kExactBelowNs + (e - 1) * 1024LL + ((m >> e) - 1024);
-  }
-  return ns < 0 ? -key - 1 : key;
+DurationHistogram::DurationHistogram() : positive_(kBuckets, 0) {}
+
+std::size_t DurationHistogram::index_of(unsigned long long m) {
+  if (m < kExactBelowNs) return static_cast<std::size_t>(m);
+  const int e = 63 - __builtin_clzll(m) - 7;  // m >> e in [128, 255]
+  return static_cast<std::size_t>(kExactBelowNs + (e - 1) * kSubBuckets + ((m >> e) - kSubBuckets));
 }
 
-double DurationHistogram::middle_ns(long long key) {
-  if (key < 0) return -middle_ns(-key - 1);
-  if (key < kExactBelowNs) return static_cast<double>(key);
-  const long long e = (key - kExactBelowNs) / 1024 + 1;
-  const long long lower = ((key - kExactBelowNs) % 1024 + 1024) << e;
-  return static_cast<double>(lower) + 0.5 * static_cast<double>((1LL << e) - 1);
+double DurationHistogram::middle_ns(std::size_t index) {
+  if (index < kExactBelowNs) return static_cast<double>(index);
+  const std::size_t e = (index - kExactBelowNs) / kSubBuckets + 1;
+  const unsigned long long lower = static_cast<unsigned long long>((index - kExactBelowNs) % kSubBuckets + kSubBuckets) << e;
+  return static_cast<double>(lower) + 0.5 * static_cast<double>((1ULL << e) - 1);
 }
 
 void DurationHistogram::add(long long ns) {
-  ++buckets_[key_of(ns)];
+  if (ns >= 0) {
+    ++positive_[index_of(static_cast<unsigned long long>(ns))];
+  } else {
+    ++negative_[index_of(0ULL - static_cast<unsigned long long>(ns))];
+  }
   max_ns_ = count_ == 0 ? ns : std::max(max_ns_, ns);
   ++count_;
   sum_ns_ += static_cast<double>(ns);
@@ -42,12 +45,17 @@ StageSummary DurationHistogram::summary() const {
   if (count_ == 0) return s;
   s.mean = sum_ns_ / static_cast<double>(count_) * 1e-3;
   s.max = static_cast<double>(max_ns_) * 1e-3;
+  // Ascending: the negative durations from the largest magnitude down, then the others up.
   auto at = [&](double q) {
     const std::size_t rank = std::min(count_ - 1, static_cast<std::size_t>(q * static_cast<double>(count_ - 1) + 0.5));
     std::size_t below = 0;
-    for (const auto& [key, n] : buckets_) {
-      below += n;
-      if (below > rank) return std::min(middle_ns(key), static_cast<double>(max_ns_)) * 1e-3;
+    for (auto it = negative_.rbegin(); it != negative_.rend(); ++it) {
+      below += it->second;
+      if (below > rank) return -middle_ns(it->first) * 1e-3;
+    }
+    for (std::size_t i = 0; i < positive_.size(); ++i) {
+      below += positive_[i];
+      if (below > rank) return std::min(middle_ns(i), static_cast<double>(max_ns_)) * 1e-3;
     }
     return s.max;
   };

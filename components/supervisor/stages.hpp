@@ -18,6 +18,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -44,19 +45,22 @@ struct StageReport {
   std::size_t applied_after_budget = 0;
 };
 
-/// Durations [ns in, us out] one at a time in bounded memory: count, mean and max exact;
-/// percentiles exact below 2048 ns and within 1/1024 of the value above (a bucket's middle).
-/// Negative durations (stamps of different hosts' clocks) are kept as such.
+/// Durations [ns in, us out] one at a time in memory fixed at construction (~58 kB): count, mean
+/// and maximum exact; percentiles exact below 256 ns and within 1/256 of the value above (the
+/// middle of a bucket 1/128 of an octave wide). Negative durations (stamps of different hosts'
+/// clocks) are kept as such, in a map of their buckets.
 class DurationHistogram {
  public:
+  DurationHistogram();
   void add(long long ns);
   /// Percentile q: the value of rank round(q (count - 1)) in ascending order.
   StageSummary summary() const;
 
  private:
-  static long long key_of(long long ns);
-  static double middle_ns(long long key);
-  std::map<long long, std::size_t> buckets_;  ///< ordered as the values
+  static std::size_t index_of(unsigned long long magnitude_ns);
+  static double middle_ns(std::size_t index);
+  std::vector<std::uint64_t> positive_;          ///< counts of durations >= 0 by bucket index
+  std::map<std::size_t, std::uint64_t> negative_; ///< counts of durations < 0 by the index of |d|
   std::size_t count_ = 0;
   double sum_ns_ = 0;
   long long max_ns_ = 0;

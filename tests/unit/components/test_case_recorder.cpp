@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <random>
 #include <sstream>
 
@@ -20,16 +21,16 @@ std::string read_file(const std::string& path) {
   return s.str();
 }
 
-TEST(DurationHistogram, ExactBelowTwoMicrosecondsAndWithinAThousandthAbove) {
+TEST(DurationHistogram, ExactBelow256NsAndWithinA256thAbove) {
   DurationHistogram small;
-  for (long long ns : {5, 1999, 700, 700, 12}) small.add(ns);
+  for (long long ns : {5, 1999, 200, 200, 12}) small.add(ns);
   StageSummary s = small.summary();
   EXPECT_EQ(s.count, 5u);
-  EXPECT_DOUBLE_EQ(s.p50, 0.7);   // sorted 5 12 700 700 1999: rank 2
+  EXPECT_DOUBLE_EQ(s.p50, 0.2);   // sorted 5 12 200 200 1999: rank 2
   EXPECT_DOUBLE_EQ(s.max, 1.999);
-  EXPECT_DOUBLE_EQ(s.mean, (5 + 1999 + 700 + 700 + 12) / 5.0 * 1e-3);
+  EXPECT_DOUBLE_EQ(s.mean, (5 + 1999 + 200 + 200 + 12) / 5.0 * 1e-3);
 
-  // Seeded log-uniform durations from 1 us to 10 s: each percentile within 1/1024 of the exact one.
+  // Seeded log-uniform durations from 1 us to 10 s: each percentile within 1/256 of the exact one.
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> exponent(3.0, 10.0);
   DurationHistogram h;
@@ -43,7 +44,7 @@ TEST(DurationHistogram, ExactBelowTwoMicrosecondsAndWithinAThousandthAbove) {
   s = h.summary();
   auto exact = [&](double q) { return v[static_cast<std::size_t>(q * (v.size() - 1) + 0.5)] * 1e-3; };
   for (auto [got, q] : {std::pair{s.p50, 0.5}, {s.p99, 0.99}, {s.p999, 0.999}}) {
-    EXPECT_NEAR(got, exact(q), exact(q) / 1024) << q;
+    EXPECT_NEAR(got, exact(q), exact(q) / 256) << q;
   }
   EXPECT_DOUBLE_EQ(s.max, v.back() * 1e-3);
 
@@ -51,8 +52,12 @@ TEST(DurationHistogram, ExactBelowTwoMicrosecondsAndWithinAThousandthAbove) {
   DurationHistogram neg;
   for (long long ns : {-5000000, 4000, -3000}) neg.add(ns);
   s = neg.summary();
-  EXPECT_NEAR(s.p50, -3.0, 3.0 / 1024);  // sorted -5000000 -3000 4000: rank 1
-  EXPECT_NEAR(s.p999, 4.0, 4.0 / 1024);
+  EXPECT_NEAR(s.p50, -3.0, 3.0 / 256);  // sorted -5000000 -3000 4000: rank 1
+  EXPECT_NEAR(s.p999, 4.0, 4.0 / 256);
+  DurationHistogram extremes;  // the whole range of a long long has a bucket
+  for (long long ns : {std::numeric_limits<long long>::min(), 0LL, std::numeric_limits<long long>::max()}) extremes.add(ns);
+  EXPECT_NEAR(extremes.summary().p50, 0.0, 1e-12);
+  EXPECT_NEAR(extremes.summary().p999, 9.223372e15, 9.223372e15 / 256);  // [us]: the top value's bucket
   EXPECT_DOUBLE_EQ(s.max, 4.0);
   EXPECT_EQ(DurationHistogram{}.summary().count, 0u);
 }
@@ -124,9 +129,9 @@ TEST(CaseRecorder, StreamsTheCsvAndTheMetricsOfTheRecordsWithoutKeepingThem) {
   const std::string stamps = read_file(o.stamps_path);
   EXPECT_EQ(std::count(stamps.begin(), stamps.end(), '\n'), 1000);  // header + 999
   EXPECT_EQ(out.stages.stages.at("plant_integrate").count, 999u);
-  EXPECT_NEAR(out.stages.stages.at("plant_integrate").p50, 19.0, 19.0 / 1024);
+  EXPECT_NEAR(out.stages.stages.at("plant_integrate").p50, 19.0, 19.0 / 256);
   EXPECT_EQ(out.stages.stages.at("step").count, 997u);
-  EXPECT_NEAR(out.stages.stages.at("step").p50, 1000.0, 1000.0 / 1024);
+  EXPECT_NEAR(out.stages.stages.at("step").p50, 1000.0, 1000.0 / 256);
   EXPECT_EQ(out.stages.commands_late, 11u);
   std::filesystem::remove_all(dir);
 }
