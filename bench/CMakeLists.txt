@@ -10,3 +10,6 @@ target_link_libraries(aftc-bench-ping PRIVATE aftc_component nlohmann_json::nloh
 # A fleet's vehicles kept apart by aftc's content filter, by partitions, or not at all (readers drop).
 add_executable(aftc-bench-vehicle-filter bench_vehicle_filter.cpp)
 target_link_libraries(aftc-bench-vehicle-filter PRIVATE aftc_component nlohmann_json::nlohmann_json)
+# The supervisor's recorder: CPU per recorded sample (CSV, stamps, metrics, stage figures).
+add_executable(aftc-bench-recorder bench_recorder.cpp)
+target_link_libraries(aftc-bench-recorder PRIVATE aftc_supervisor_core)
