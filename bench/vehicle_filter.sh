@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# A fleet's vehicles kept apart: aftc's content filter on vehicle_id, partitions per vehicle, or
+# A fleet's vehicles kept apart: a content filter on vehicle_id, partitions per vehicle (aftc's way), or
 # no filtering (each reader drops the other vehicles' samples). Runs aftc-bench-vehicle-filter's
 # two processes (N vehicles' 1 kHz sensor streams out, one echoing reader per vehicle back) for
 # each mode and fleet size, and writes the section "vehicle-filter" of bench/RESULTS.md: the CPU

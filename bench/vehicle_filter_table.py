@@ -29,9 +29,10 @@ def main():
     print(f"Measured {datetime.date.today().isoformat()} by `bench/vehicle_filter.sh` on {os.cpu_count()} cores "
           f"({platform.system()} {platform.release()}), loopback UDP, aftc's periodic QoS profiles.")
     print(f"N vehicles' SensorSample streams at 1 kHz each ({seconds} s) from one process to N readers in another, "
-          "one per vehicle, each echoing its own vehicle's samples back (aftc-bench-vehicle-filter). filter: aftc's "
-          "content filter on vehicle_id (writer-side); partition: one publisher and subscriber per vehicle in the "
-          "partition vehicle_<id>; none: every reader hears every vehicle and drops the others' samples. CPU in cores "
+          "one per vehicle, each echoing its own vehicle's samples back (aftc-bench-vehicle-filter). filter: a "
+          "content filter on vehicle_id (writer-side, aftc's VehicleFilterFactory); partition: one publisher and subscriber "
+          "per vehicle in the "
+          "partition vehicle_<id> (what aftc uses); none: every reader hears every vehicle and drops the others' samples. CPU in cores "
           "over the span; foreign: samples received for other vehicles and dropped.\n")
     print("| vehicles | mode | CPU sender | CPU readers | round trip p50 / p99 / max [us] | foreign samples | without echo |")
     print("|---|---|---|---|---|---|---|")
