@@ -75,7 +75,15 @@ long long command_arrival(const aftc_msgs::PlantTruth& m, const aftc_msgs::Plant
 
 }  // namespace
 
-void StageAccumulator::add_stage(const char* stage, long long a, long long b) {
+namespace {
+/// The names of StageAccumulator's stages, in the order of its Stage (stages.hpp's list).
+constexpr const char* kStageNames[] = {"sample_to_controller", "estimate_wait", "controller_compute",
+                                       "command_to_plant", "plant_wakeup", "plant_integrate", "plant_publish",
+                                       "step", "observer_compute", "estimate_to_controller", "round_trip",
+                                       "round_trip_applied"};
+}  // namespace
+
+void StageAccumulator::add_stage(Stage stage, long long a, long long b) {
   if (a > 0 && b > 0) stages_[stage].add(b - a);
 }
 
@@ -83,23 +91,23 @@ void StageAccumulator::add(const aftc_msgs::PlantTruth& m, const aftc_msgs::Plan
   StageReport& r = counts_;
   const bool lockstep = m.command_deadline_ns() == 0;
   const long long ctrl_start = std::max(m.ctrl_sample_received_ns(), m.ctrl_estimate_received_ns());
-  add_stage("sample_to_controller", m.sample_stamp_ns(), m.ctrl_sample_received_ns());
+  add_stage(kSampleToController, m.sample_stamp_ns(), m.ctrl_sample_received_ns());
   if (m.ctrl_estimate_received_ns() > 0) {
-    stages_["estimate_wait"].add(std::max<std::int64_t>(0, m.ctrl_estimate_received_ns() - m.ctrl_sample_received_ns()));
+    stages_[kEstimateWait].add(std::max<std::int64_t>(0, m.ctrl_estimate_received_ns() - m.ctrl_sample_received_ns()));
   }
-  if (m.ctrl_sample_received_ns() > 0) add_stage("controller_compute", ctrl_start, m.command_stamp_ns());
-  add_stage("command_to_plant", m.command_stamp_ns(), m.command_received_ns());
-  add_stage("plant_wakeup", m.command_received_ns(), m.step_start_ns());
-  add_stage("plant_integrate", m.step_start_ns(), m.step_end_ns());
+  if (m.ctrl_sample_received_ns() > 0) add_stage(kControllerCompute, ctrl_start, m.command_stamp_ns());
+  add_stage(kCommandToPlant, m.command_stamp_ns(), m.command_received_ns());
+  add_stage(kPlantWakeup, m.command_received_ns(), m.step_start_ns());
+  add_stage(kPlantIntegrate, m.step_start_ns(), m.step_end_ns());
   if (lockstep && next) {
-    add_stage("plant_publish", m.step_end_ns(), next->sample_stamp_ns());
-    add_stage("step", m.sample_stamp_ns(), next->sample_stamp_ns());
+    add_stage(kPlantPublish, m.step_end_ns(), next->sample_stamp_ns());
+    add_stage(kStep, m.sample_stamp_ns(), next->sample_stamp_ns());
   }
-  add_stage("observer_compute", m.estimate_inputs_ns(), m.estimate_stamp_ns());
-  add_stage("estimate_to_controller", m.estimate_stamp_ns(), m.ctrl_estimate_received_ns());
+  add_stage(kObserverCompute, m.estimate_inputs_ns(), m.estimate_stamp_ns());
+  add_stage(kEstimateToController, m.estimate_stamp_ns(), m.ctrl_estimate_received_ns());
   const long long arrival = command_arrival(m, next);
-  add_stage("round_trip", m.sample_stamp_ns(), arrival);
-  if (m.command_received_ns() > 0) add_stage("round_trip_applied", m.sample_stamp_ns(), m.step_start_ns());
+  add_stage(kRoundTrip, m.sample_stamp_ns(), arrival);
+  if (m.command_received_ns() > 0) add_stage(kRoundTripApplied, m.sample_stamp_ns(), m.step_start_ns());
   if (m.command_late()) ++r.commands_late;
   if (!lockstep && (arrival == 0 || arrival > m.command_deadline_ns())) ++r.round_trips_over_budget;
   if (!lockstep && arrival == 0) ++r.commands_never_arrived;
@@ -108,7 +116,10 @@ void StageAccumulator::add(const aftc_msgs::PlantTruth& m, const aftc_msgs::Plan
 
 StageReport StageAccumulator::report() const {
   StageReport r = counts_;
-  for (const auto& [name, histogram] : stages_) r.stages[name] = histogram.summary();
+  static_assert(sizeof kStageNames / sizeof kStageNames[0] == kStageCount, "a name for every stage");
+  for (std::size_t i = 0; i < kStageCount; ++i) {
+    if (const StageSummary summary = stages_[i].summary(); summary.count > 0) r.stages[kStageNames[i]] = summary;
+  }
   return r;
 }
 

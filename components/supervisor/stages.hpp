@@ -17,6 +17,7 @@
 //   round_trip_applied      sample k published              -> the plant began the step with command k
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <map>
@@ -74,8 +75,13 @@ class StageAccumulator {
   StageReport report() const;
 
  private:
-  void add_stage(const char* stage, long long a, long long b);
-  std::map<std::string, DurationHistogram> stages_;
+  /// The stages above, in this order (their names: kStageNames in stages.cpp).
+  enum Stage : std::size_t {
+    kSampleToController, kEstimateWait, kControllerCompute, kCommandToPlant, kPlantWakeup, kPlantIntegrate,
+    kPlantPublish, kStep, kObserverCompute, kEstimateToController, kRoundTrip, kRoundTripApplied, kStageCount
+  };
+  void add_stage(Stage stage, long long a, long long b);
+  std::array<DurationHistogram, kStageCount> stages_;  ///< by Stage
   StageReport counts_;  ///< its counters (stages filled by report())
 };
 
