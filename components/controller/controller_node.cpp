@@ -29,7 +29,7 @@ ControllerNode::ControllerNode(const ControllerNodeConfig& config, const LoopGai
   sensor_deadline_ms_ = (sensor_reader_ ? sensor_reader_->info() : command_writer_.info()).deadline_ms;
   estimate_reader_ = app::loop_input<aftc_msgs::FaultEstimate, aftc_msgs::FaultEstimatePubSubType>(
       links_.estimate, p, dds::topic::kEstimate, config.rate_hz, config.vehicle_id,
-      [this](const aftc_msgs::FaultEstimate& e, long long now) { on_estimate(e, now); });
+      [this](const aftc_msgs::FaultEstimate& e, long long now) { on_estimate(e, now, WriterId{}); });
   mode_reader_ = std::make_unique<dds::Reader<aftc_msgs::ModeCommand, aftc_msgs::ModeCommandPubSubType>>(
       Polled{}, p, dds::topic::kModeCommand, "state_command_reader", 0, config.vehicle_id);
   run_reader_ = std::make_unique<dds::Reader<aftc_msgs::RunControl, aftc_msgs::RunControlPubSubType>>(
@@ -53,11 +53,16 @@ void ControllerNode::on_sample(const aftc_msgs::SensorSample& s, long long recei
   samples_.push_back({s, received_ns});
 }
 
-void ControllerNode::on_estimate(const aftc_msgs::FaultEstimate& e, long long received_ns) {
+void ControllerNode::on_estimate(const aftc_msgs::FaultEstimate& e, long long received_ns, const WriterId& writer) {
   if (e.vehicle_id() != config_.vehicle_id || e.run_id() != lifecycle_.run_id()) return;
   if (estimates_.size() > 256) estimates_.erase(estimates_.begin());
   estimates_[e.seq()] = {e, received_ns};
-  if (!latest_estimate_ || e.seq() >= latest_estimate_->msg.seq()) latest_estimate_ = Arrived<aftc_msgs::FaultEstimate>{e, received_ns};
+  if (latest_estimate_ && e.seq() <= latest_estimate_->msg.seq()) return;  // not newer (a repeat)
+  if (!latest_estimate_ || writer != estimate_writer_ || e.seq() != latest_estimate_->msg.seq() + 1) {
+    unbroken_since_ = e.seq();  // another writer or a sample missing: a new stretch
+  }
+  estimate_writer_ = writer;
+  latest_estimate_ = Arrived<aftc_msgs::FaultEstimate>{e, received_ns};
 }
 
 bool ControllerNode::take_inputs() {
@@ -71,7 +76,11 @@ bool ControllerNode::take_inputs() {
   if (mode) on_mode(*mode);
   if (control) on_run_control(*control);
   if (estimate_reader_) {
-    n += estimate_reader_->take([&](const aftc_msgs::FaultEstimate& e, const auto&) { on_estimate(e, dds::monotonic_ns()); }, estimate_in_);
+    n += estimate_reader_->take([&](const aftc_msgs::FaultEstimate& e, const auto& info) {
+      WriterId writer;
+      for (std::size_t i = 0; i < writer.size(); ++i) writer[i] = info.publication_handle.value[i];
+      on_estimate(e, dds::monotonic_ns(), writer);
+    }, estimate_in_);
   }
   if (sensor_reader_) {
     n += sensor_reader_->take([&](const aftc_msgs::SensorSample& s, const auto&) { on_sample(s, dds::monotonic_ns()); }, sample_in_);
@@ -157,7 +166,7 @@ unsigned long long ControllerNode::choose_estimate(unsigned long long k, Control
   }
   // Realtime: the newest estimate, if fresh (EstimateGate: staleness and settling).
   const unsigned long long estimate_seq = latest_estimate_ ? latest_estimate_->msg.seq() : 0;
-  const auto v = gate_.update(k, latest_estimate_.has_value(), estimate_seq);
+  const auto v = gate_.update(k, latest_estimate_.has_value(), estimate_seq, unbroken_since_);
   if (v.fresh) {
     dds::set_estimate(latest_estimate_->msg, in);
     set_estimate_stamps(*latest_estimate_);
@@ -168,6 +177,9 @@ unsigned long long ControllerNode::choose_estimate(unsigned long long k, Control
   if (v.change == EstimateGate::Change::Settled) {
     spdlog::info("observer estimates settled at sample {} ({} fresh samples): compensation allowed again", k,
                  gate_.fresh_streak());
+  } else if (v.change == EstimateGate::Change::Resumed) {
+    spdlog::info("observer estimates back at sample {}, unbroken since sample {}: compensation allowed again", k,
+                 unbroken_since_);
   } else if (v.change == EstimateGate::Change::Lost) {
     spdlog::warn("no fresh fault estimate at sample {}: observer lost, Controller I only", k);
   }

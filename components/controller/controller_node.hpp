@@ -11,12 +11,14 @@
 // Rates     : driven by the samples (the loop rate). lockstep: command k waits for estimate k;
 //             realtime: the latest estimate is used if it is at most `settings.estimate_stale_samples` old,
 //             else the observer counts as lost: compensation is withheld (Controller I only), the
-//             commands and the health say so, and it resumes only after `settle_samples` fresh
-//             estimates of a returning observer.
+//             commands and the health say so. It resumes at once when the estimates come back
+//             unbroken (one writer, every sample: the observer was late), else after
+//             `settle_samples` fresh estimates of a restarted observer.
 // Runs      : run control as for every node (../common/run_lifecycle.hpp); a run seen on the
 //             samples without a prepare is joined (realtime) at its first sample here.
 #pragma once
 
+#include <array>
 #include <atomic>
 #include <deque>
 #include <map>
@@ -76,7 +78,9 @@ class ControllerNode final : public app::RunnerClient {
   /// The node's state for a run the lifecycle now holds (prepared or joined).
   void reset_for_run(unsigned run_id);
   void on_sample(const aftc_msgs::SensorSample& s, long long received_ns);
-  void on_estimate(const aftc_msgs::FaultEstimate& e, long long received_ns);
+  /// The writer an estimate came from (its publication handle; all zeros: this process's observer).
+  using WriterId = std::array<unsigned char, 16>;
+  void on_estimate(const aftc_msgs::FaultEstimate& e, long long received_ns, const WriterId& writer);
   /// Takes what the readers hold (in order: controls, estimates, samples); true if anything.
   bool take_inputs();  ///< each message stamped when it is taken (never before it was there)
   /// Answers every sample whose inputs are complete; true if any.
@@ -114,6 +118,10 @@ class ControllerNode final : public app::RunnerClient {
   std::pmr::deque<Arrived<aftc_msgs::SensorSample>> samples_{&pool_};
   std::pmr::map<unsigned long long, Arrived<aftc_msgs::FaultEstimate>> estimates_{&pool_};  // current run, by seq
   std::optional<Arrived<aftc_msgs::FaultEstimate>> latest_estimate_;
+  // The stretch of consecutive estimates (one writer, no sample missing) the newest ends: the
+  // gate resumes compensation at once when it spans a loss (the observer was late, not reset).
+  WriterId estimate_writer_{};
+  unsigned long long unbroken_since_ = 0;
   // Scratch of the polled readers (take)
   aftc_msgs::SensorSample sample_in_;
   aftc_msgs::FaultEstimate estimate_in_;

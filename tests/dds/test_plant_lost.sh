@@ -12,8 +12,8 @@ wait_status "all(comp(n)['state'] == 'running' for n in ('plant', 'controller', 
   || fail "the live system did not run: $(cat "$WORK/s.json")"
 run_before=$(status_get "$WORK/s.json" "comp('plant')['run_id']")
 lines_o=$(wc -l < "$WORK/observer.log"); lines_c=$(wc -l < "$WORK/controller.log")
+t_kill=$(date +%s.%N)  # stamped before the kill: a log stamp can then never precede it
 kill -KILL "$PID_plant"
-t_kill=$(date +%s.%N)
 wait_status "all(comp(n)['state'] == 'degraded' and 'no samples from the plant' in comp(n)['detail'] for n in ('observer', 'controller'))" 10 "$WORK/s.json" \
   || fail "observer and controller did not report the lost plant: $(cat "$WORK/s.json")"
 # The detection bound, from each log's first "no samples from the plant for S s" after the kill.
@@ -28,9 +28,10 @@ m = re.match(r"\[(\d+):(\d+):(\d+\.\d+)\].*no samples from the plant for ([0-9.]
 hh, mm, ss, silent = int(m[1]), int(m[2]), float(m[3]), float(m[4])
 lt = time.localtime(t_kill)  # the log stamps: local time of day, to the millisecond
 kill_of_day = lt.tm_hour * 3600 + lt.tm_min * 60 + lt.tm_sec + t_kill % 1
-delay = (hh * 3600 + mm * 60 + ss - kill_of_day) % 86400
+delay = (hh * 3600 + mm * 60 + ss - kill_of_day + 43200) % 86400 - 43200  # across midnight too
 print(f"{name}: plant lost declared after {silent:.3f} s of silence, logged {delay * 1e3:.0f} ms after the kill")
 assert silent >= 0.005, f"declared after {silent} s of silence: earlier than 5 periods"
+assert delay >= -0.001, f"logged {-delay:.3f} s before the kill"  # log stamps: truncated to 1 ms
 assert delay <= 0.305, f"logged {delay:.3f} s after the kill: later than 305 ms"
 PY
 done
