@@ -73,7 +73,7 @@ add_executable(aftc-test-rogue dds/rogue_participant.cpp)
 target_link_libraries(aftc-test-rogue PRIVATE aftc_dds)
 set(AFTC_DDS_TEST_DOMAIN 60)
 foreach(t lockstep_equals_sim realtime_inject stopped_writer supervisor_cli controller_lost observer_lost recording_survives_kill second_controller bad_samples
-          detection_bounds plant_lost supervisor_lost run_control plant_failure realtime_isolation)
+          detection_bounds plant_lost supervisor_lost run_control plant_failure realtime_isolation plant_replaced)
   add_test(NAME dds.${t} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dds/test_${t}.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${AFTC_DDS_TEST_DOMAIN})
   set_tests_properties(dds.${t} PROPERTIES LABELS multiprocess TIMEOUT 300)
   math(EXPR AFTC_DDS_TEST_DOMAIN "${AFTC_DDS_TEST_DOMAIN} + 1")

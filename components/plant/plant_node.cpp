@@ -180,6 +180,18 @@ void PlantNode::on_run_control(const aftc_msgs::RunControl& c) {
   // A run this plant cannot do is refused (health refused_run_id and refusal_reason), and the
   // plant carries on as it was.
   if (d.refused) return;
+  if (d.prepare && d.start) {
+    // A Start of a run this plant never prepared: the run began with another plant process (a
+    // supervisor starts a run only once its plant acknowledged the prepare; a restarted plant
+    // receives the last Start as a late joiner). The vehicle's state died with that plant: this
+    // one does not re-run the run from its beginning under the same id, and waits, at rest, for a
+    // new run.
+    const std::string reason = "run " + std::to_string(c.run_id()) +
+                               " was started with another plant process: a plant steps only a run it prepared";
+    lifecycle_.refuse(c.run_id(), reason);
+    spdlog::warn("{}", reason);
+    return;
+  }
   if (d.prepare && !try_prepare(c.run_id(), dds::timing_of(c.timing()), c.duration_s(), std::string(c.case_name()))) {
     return;
   }

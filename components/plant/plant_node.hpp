@@ -18,6 +18,8 @@
 //             inputs, steps, publishes; in real time it asks to be polled again at the next
 //             sample's due time or at the end of the command's budget.
 // Runs      : run control as for every node (../common/run_lifecycle.hpp); a Stop ends the run,
+//             a Start of a run this process did not prepare is refused (another plant process
+//             began it: a restarted plant waits at rest for a new run),
 //             --autostart starts a live run (road repeating unless a duration is given) once its
 //             command comes from a controller and two readers take its samples (observer and
 //             controller, in this process or over DDS) for kAutostartSettleNs, or after

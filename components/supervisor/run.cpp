@@ -143,6 +143,14 @@ int prepare_case(RunContext& ctx, const SimCase& c, unsigned run_id) {
   return -1;
 }
 
+/// The plant's refusal of run `run_id` (e.g. a restarted plant: the run began with another), if any.
+std::optional<std::string> plant_refusal(const SupervisorLink& link, unsigned run_id) {
+  const auto& health = link.health();
+  const auto it = health.find("plant");
+  if (it == health.end() || it->second.msg.refused_run_id() != run_id) return std::nullopt;
+  return std::string(it->second.msg.refusal_reason());
+}
+
 /// The plant's report of run `run_id` failing (its integration), if it did.
 std::optional<aftc_msgs::ComponentHealth> plant_failure(const SupervisorLink& link, unsigned run_id) {
   const auto health = link.health();
@@ -168,6 +176,8 @@ bool record_case(RunContext& ctx, CaseRecorder& recorder, unsigned run_id) {
     if (!alive) return false;
     // A failed plant sends no more samples: the truth it sent before its failure report is in.
     if (plant_failure(ctx.link, run_id) && chunk.empty()) return false;
+    // Nor does a plant that refused the run (a new plant process: the run died with the old one).
+    if (plant_refusal(ctx.link, run_id) && chunk.empty()) return false;
   }
 }
 
@@ -310,6 +320,9 @@ int run_attempt(RunContext& ctx, std::size_t i, int attempt, bool& retry) {
     }
     std::fprintf(stderr, "aftc-supervisor: case %s incomplete: %zu of %zu samples recorded (run %u)\n",
                  c.name.c_str(), stats.samples, ctx.expected, run_id);
+    if (const auto refusal = plant_refusal(ctx.link, run_id)) {
+      std::fprintf(stderr, "aftc-supervisor: the plant refused run %u: %s\n", run_id, refusal->c_str());
+    }
     report_stall(ctx, recording.last, run_id);
     // Lockstep is deterministic: a stalled case (no progress for 10 s) is run once more from
     // scratch with a new run id; the result is the same, and the retry is reported.

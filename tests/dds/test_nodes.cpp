@@ -261,6 +261,34 @@ TEST(NodesInProcess, ALockstepCommandThatCameEarlyIsSteppedWhenItsStepMayRun) {
   rig.stop_node();
 }
 
+// A plant that receives a Start for a run it never prepared (a restarted plant gets the last
+// Start of the run in progress as a late joiner) refuses it and stays at rest: that run began
+// with another plant process, and re-running it from its start under the same id would splice a
+// second vehicle onto the recording. A run it prepares itself then runs.
+TEST(NodesInProcess, APlantRefusesToStartARunItNeverPrepared) {
+  PlantRig rig("unprepared");
+  auto [samples, truth, health, control, commands] = std::tie(rig.samples, rig.truth, rig.health, rig.control, rig.commands);
+  ASSERT_TRUE(rig.matched());
+  ASSERT_TRUE(send_until(control, run_control(41, dds::RunAction::Start, dds::Timing::Realtime, 1000.0, 0.5), [&] {
+    const auto h = health.latest();
+    return h && h->refused_run_id() == 41;
+  })) << "the plant did not refuse a Start of a run it never prepared";
+  EXPECT_NE(std::string(health.latest()->refusal_reason()).find("started with another plant process"), std::string::npos)
+      << health.latest()->refusal_reason();
+  std::this_thread::sleep_for(50ms);
+  EXPECT_FALSE(samples.latest().has_value()) << "the plant stepped a run it never prepared";
+  ASSERT_TRUE(send_until(control, run_control(42, dds::RunAction::Prepare, dds::Timing::Lockstep, 1000.0, 1e-3), [&] {
+    const auto h = health.latest();
+    return h && h->run_id() == 42;
+  })) << "the plant did not prepare run 42";
+  EXPECT_EQ(health.latest()->refused_run_id(), 0u);
+  aftc_msgs::RunControl start = run_control(42, dds::RunAction::Start, dds::Timing::Lockstep, 1000.0, 1e-3);
+  control.write(start);
+  ASSERT_TRUE(wait_for([&] { return samples.at(0).has_value(); })) << "the run it prepared did not start";
+  EXPECT_EQ(samples.at(0)->run_id(), 42u);
+  rig.stop_node();
+}
+
 TEST(NodesInProcess, ControllerAnswersEachSampleWithThePureCoresCommand) {
   const DesignResult d = design(VehicleConfig{});
   dds::Participant node_participant(options("ctlnode", "controller"));
