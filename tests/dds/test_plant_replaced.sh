@@ -6,18 +6,7 @@
 # recording of the old plant up to its kill: one plant lifetime, every sample from 0, no sample
 # repeated, no splice of a second run. A new run then goes with the new plant.
 source "$(dirname "$0")/lib.sh"
-cat > "$WORK/live.yaml" <<YAML
-name: plant-replaced
-vehicle: $SRC/deploy/config/vehicle.yaml
-duration_s: 8
-rate_hz: 1000
-road: {type: random, speed_kmh: 20, iso_class: C}
-cases:
-  - {name: II_live, controller: II, fault: false}
-YAML
-for c in observer controller plant; do start "$c" --scenario "$WORK/live.yaml" --gains "$WORK/gains.yaml"; done
-supervisor_bg "$WORK/supervisor.log" --gains "$WORK/gains.yaml" --wait 30 run "$WORK/live.yaml" --timing realtime --out "$WORK/run"
-RUN_PID=$SUP_PID
+start_random_road_run "$WORK/live.yaml" plant-replaced  # 8 s, case II_live
 CSV="$WORK/run/II_live.csv"
 until_t 2.0
 kill -KILL "$PID_plant"; wait "$PID_plant" 2>/dev/null || true
