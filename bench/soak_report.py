@@ -75,15 +75,15 @@ def kill_line(e, rows, next_rows):
     """The table line of a plant killed (its run ends with it), its detection [ms] and the time
     from the restart to the new run's first sample [s]."""
     last = rows[-1] if rows else None
-    before_ms = (e["stamp_kill_ns"] - int(last["stamp_ns"])) * 1e-6 if last else float("nan")
+    after_ms = (int(last["stamp_ns"]) - e["stamp_kill_ns"]) * 1e-6 if last else float("nan")
     noticed = e.get("noticed_ms")
     seen = (f"{noticed:.0f} ms of silence (declared plant lost by {e['noticed_by']})" if noticed is not None
             else "nothing outside the killed loop acts on it")
     rec = ((int(next_rows[0]["stamp_ns"]) - e["stamp_restart_ns"]) * 1e-9 if next_rows else float("nan"))
     t = float(last["t"]) if last else 0.0
     line = (f"| {t:.1f} | {e['signal']} {e['component']} | {seen} | the loop stops acting; the run's recording ends "
-            f"{before_ms:.0f} ms before the kill (the truth the plant had sent) | +1 s | {rec:.2f} (the next run's "
-            f"first sample) |")
+            f"with the last truth the plant sent, {after_ms:+.0f} ms from the kill's stamp (taken just before it) | +1 s | "
+            f"{rec:.2f} (the next run's first sample) |")
     return line, (noticed if noticed is not None else float("nan")), rec
 
 
