@@ -10,4 +10,4 @@ observer:
   max_bridged_samples: 10        # lost samples bridged by prediction; more restart the estimate
 controller:
   estimate_stale_samples: 4      # realtime: an older estimate counts as lost (Controller I only)
-  settle_samples: 500            # fresh estimates needed after a loss before compensating again
+  settle_samples: 500            # fresh estimates needed after a restarted observer compensates (a late one whose estimates come back unbroken: none)

@@ -13,7 +13,8 @@
 //   controller: estimate_stale_samples   (1..1000) realtime: an estimate older than this many
 //                                        samples counts as lost (Controller I only)
 //               settle_samples           (0..1000000) fresh estimates needed after a loss before
-//                                        compensation acts again
+//                                        compensation acts again (none when the estimates come
+//                                        back unbroken: the observer was late, not restarted)
 #pragma once
 
 #include <string>
