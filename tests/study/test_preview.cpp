@@ -106,7 +106,9 @@ TEST(Preview, OnThePaperBumpNoWorseThanWithout) {
     const double comfort = figures(s, kComfort).wk;
     const CaseResult r = run_case(s, preview_design(), kPreview);
     EXPECT_LE(r.metrics.comfort.wk_rms, comfort * (delayed ? 1.0 : 1.001)) << (delayed ? "delayed" : "same time");
-    if (!delayed) EXPECT_EQ(r.records.back().preview_state, PreviewState::NotDelayed);
+    if (!delayed) {
+      EXPECT_EQ(r.records.back().preview_state, PreviewState::NotDelayed);
+    }
   }
 }
 
@@ -140,7 +142,9 @@ TEST(Preview, IsWithheldWhileAnActuatorIsStuck) {
   const double withheld_by = r.metrics.isolation[0].isolated_at_s + s.preview.fade_out_s + 1e-3;
   long checked = 0;
   for (const SimRecord& x : r.records) {
-    if (x.t > 0.5 && x.t < 4.9) EXPECT_EQ(x.preview_state, PreviewState::Active) << x.t;  // after the line filled
+    if (x.t > 0.5 && x.t < 4.9) {  // after the line filled
+      EXPECT_EQ(x.preview_state, PreviewState::Active) << x.t;
+    }
     if (x.t < withheld_by || x.isolation[0].kind != IsolatedKind::Stuck) continue;
     EXPECT_EQ(x.preview_state, PreviewState::Stuck) << x.t;
     EXPECT_EQ(x.preview_weight, 0.0) << x.t;

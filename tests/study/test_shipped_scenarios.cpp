@@ -49,7 +49,9 @@ TEST_P(ShippedScenario, EveryCaseRunsToTheEndInBothTimeModes) {
       const auto previewed = std::find_if(s.cases.begin(), s.cases.end(), [](const SimCase& c) {
         return c.preview && c.controller != ControllerType::Passive;
       });
-      if (previewed != s.cases.end()) EXPECT_THROW(run_case(s, d, *previewed), InvalidSetting) << s.name;
+      if (previewed != s.cases.end()) {
+        EXPECT_THROW(run_case(s, d, *previewed), InvalidSetting) << s.name;
+      }
       s.preview.enabled = false;
     }
     for (const SimCase& c : s.cases) {

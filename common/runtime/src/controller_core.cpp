@@ -110,6 +110,7 @@ Reconfiguration::Reconfiguration(const IsolationConfig& config, double rate_hz) 
 void Reconfiguration::reset() noexcept {
   gate_ = {1, 1};
   settle_ = {0, 0};
+  after_other_stuck_ = {0, 0};
   was_stuck_ = {false, false};
   weight_ = {0, 0};
   divisor_ = {1, 1};
@@ -125,14 +126,21 @@ void Reconfiguration::update(const IsolationState& front, const IsolationState& 
                               const std::array<double, 2>& uN_prev) noexcept {
   const IsolationState* st[2] = {&front, &rear};
   const bool any_stuck = front.kind == IsolatedKind::Stuck || rear.kind == IsolatedKind::Stuck;
+  // The sample an actuator is isolated stuck, the other's estimate and isolation still hold the
+  // transient of the stuck gap (Controller II compensated it as additive until now, and the
+  // command's step to the stuck force moves it again): the other is not compensated for settle_s.
+  const bool became_stuck[2] = {front.kind == IsolatedKind::Stuck && !was_stuck_[0],
+                                rear.kind == IsolatedKind::Stuck && !was_stuck_[1]};
   for (int i = 0; i < 2; ++i) {
+    if (became_stuck[1 - i]) after_other_stuck_[i] = settle_samples_;
     const IsolatedKind k = st[i]->kind;
     const bool rescale = k == IsolatedKind::Loss && config_.loss_response == LossResponse::Rescale;
     // While an actuator is stuck, a healthy one is not compensated, nor a freed one settling.
     const bool is_stuck = k == IsolatedKind::Stuck;
     if (was_stuck_[i] && !is_stuck) settle_[i] = settle_samples_;
     was_stuck_[i] = is_stuck;
-    const bool off = is_stuck || ((any_stuck || settle_[i] > 0) && k == IsolatedKind::None);
+    const bool off = is_stuck || ((any_stuck || settle_[i] > 0) && k == IsolatedKind::None) || after_other_stuck_[i] > 0;
+    if (after_other_stuck_[i] > 0) --after_other_stuck_[i];
     if (settle_[i] > 0) --settle_[i];
     // The stuck hold: from the sample it is isolated stuck, the command holds the stuck force
     // plus Controller I's fast part (its low-pass starts at the last uN: no jump), so that the
@@ -281,7 +289,14 @@ void ControllerCore::condition(const std::array<double, kInputs>& u_unlimited, c
   if (Gd_.size() == 0) return;
   bool active = false;
   for (int i = 0; i < kInputs; ++i) {
-    condition_in_(i) = out.u[i] - u_unlimited[i];  // exactly zero while nothing is limited
+    const double total_cut = out.u[i] - u_unlimited[i];  // exactly zero while nothing is limited
+    if (total_cut == 0.0) {
+      condition_in_(i) = 0.0;
+      continue;
+    }
+    double own = std::clamp(out.uN[i], -force_limit_n_, force_limit_n_);
+    if (rate_step_n_ > 0 && has_last_command_) own = std::clamp(own, last_u_[i] - rate_step_n_, last_u_[i] + rate_step_n_);
+    condition_in_(i) = controller_i_deficit(total_cut, own - out.uN[i]);
     active = active || condition_in_(i) != 0.0;
   }
   if (active) xc_next_.noalias() += Gd_ * condition_in_;

@@ -58,14 +58,6 @@ ContinuousLoop::ContinuousLoop(const DesignResult& d, ControllerType type, bool 
   if (d.K_conditioning.rows() == n && d.K_conditioning.cols() == kInputs) Lc_ = d.K_conditioning;
 }
 
-void ContinuousLoop::command(const double* xf, const double* y, Eigen::Vector2d& unlimited,
-                             Eigen::Vector2d& limited) const noexcept {
-  Eigen::Vector2d uN, uC;
-  parts(xf, y, uN, uC);
-  unlimited = uN + uC;
-  for (int i = 0; i < kInputs; ++i) limited(i) = std::clamp(unlimited(i), -force_limit_n_, force_limit_n_);
-}
-
 void ContinuousLoop::parts(const double* xf, const double* y, Eigen::Vector2d& uN,
                            Eigen::Vector2d& uC) const noexcept {
   const Eigen::Map<const Eigen::VectorXd> xc(xf, order_);
@@ -115,12 +107,15 @@ void ContinuousLoop::derivative(const double* xf, const double* y, const double*
   dxc.noalias() = Ac_ * xc;
   dxc.noalias() += Bc_ * yv;
   if (Lc_.size() > 0 && type_ != ControllerType::Passive) {
-    // Anti-windup conditioning (anti_windup.hpp): Controller I's state follows the limited command.
-    Eigen::Vector2d unlimited, limited;
-    command(xf, y, unlimited, limited);
+    // Anti-windup conditioning (anti_windup.hpp): Controller I's state follows the limited
+    // command, as far as its own part was cut (controller_i_deficit).
+    Eigen::Vector2d uN, uC;
+    parts(xf, y, uN, uC);
     Eigen::Vector2d d;
     for (int i = 0; i < kInputs; ++i) {
-      d(i) = limited(i) - unlimited(i);
+      const double unlimited = uN(i) + uC(i);
+      const double total_cut = std::clamp(unlimited, -force_limit_n_, force_limit_n_) - unlimited;
+      d(i) = controller_i_deficit(total_cut, std::clamp(uN(i), -force_limit_n_, force_limit_n_) - uN(i));
     }
     if (d(0) != 0.0 || d(1) != 0.0) dxc.noalias() += Lc_ * d;
   }

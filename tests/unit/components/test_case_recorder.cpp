@@ -103,7 +103,9 @@ TEST(CaseRecorder, StreamsTheCsvAndTheMetricsOfTheRecordsWithoutKeepingThem) {
     const aftc_msgs::PlantTruth m = truth(k);
     ASSERT_TRUE(recorder.add(m));
     records.push_back(to_record(m, o.fault_unit_n));
-    if (k % 100 == 0) ASSERT_TRUE(recorder.flush());
+    if (k % 100 == 0) {
+      ASSERT_TRUE(recorder.flush());
+    }
   }
   EXPECT_EQ(recorder.samples(), 999u);
   const CaseRecording out = recorder.finish();

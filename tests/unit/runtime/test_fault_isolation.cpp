@@ -117,7 +117,9 @@ TEST(FaultIsolation, HeldStuckStaysStuckUntilItFollowsTheCommandAgain) {
       in.a = {uN, a};
       in.g = {0.0, a - u};
       iso.step(in, t);
-      if (t >= 1.8 && t < freed_at) ASSERT_EQ(iso.state(1).kind, IsolatedKind::Stuck) << "t = " << t;
+      if (t >= 1.8 && t < freed_at) {
+        ASSERT_EQ(iso.state(1).kind, IsolatedKind::Stuck) << "t = " << t;
+      }
     }
     EXPECT_EQ(iso.state(1).kind, freed_at < 6.0 ? IsolatedKind::None : IsolatedKind::Stuck) << freed_at;
     EXPECT_EQ(iso.state(0).kind, IsolatedKind::None);

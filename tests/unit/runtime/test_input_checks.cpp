@@ -17,7 +17,9 @@ const InputLimits kDefault;
 /// tests below call the rule).
 std::string problem(const std::array<double, 4>& y, const InputLimits& l = kDefault) {
   const Status s = check_measurement(y, l);
-  if (!s) EXPECT_EQ(s.code, StatusCode::kInvalidInput);
+  if (!s) {
+    EXPECT_EQ(s.code, StatusCode::kInvalidInput);
+  }
   return s.reason;
 }
 }  // namespace

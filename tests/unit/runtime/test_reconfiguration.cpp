@@ -106,3 +106,33 @@ TEST(Reconfiguration, RescaleDividesByTheBoundedFactor) {
   EXPECT_DOUBLE_EQ(u[0], 20.0);  // 10 / 0.5
   EXPECT_DOUBLE_EQ(u[1], 50.0);  // 10 / 0.2
 }
+
+TEST(Reconfiguration, TheOtherActuatorSettlesAfterOneIsIsolatedStuck) {
+  // The rear shows a fault (the transient of the front's stuck gap in its estimate) when the
+  // front is isolated stuck: no compensation on the rear for settle_s (faded out and back in
+  // over return_fade_s), then its own isolation decides again.
+  IsolationConfig c;
+  Reconfiguration r(c, kRate);
+  const double uN[2] = {20, 30}, uC[2] = {-500, 40};
+  double u[2], used[2];
+  r.update(kind(IsolatedKind::Additive), kind(IsolatedKind::Additive), {20, 30});
+  r.apply(uN, uC, u, used);
+  EXPECT_EQ(u[1], uN[1] + uC[1]);  // compensated before
+  const long settle = std::lround(c.settle_s * kRate), fade = std::lround(c.return_fade_s * kRate);
+  for (long k = 0; k < settle + fade + 2; ++k) {
+    r.update(kind(IsolatedKind::Stuck), kind(IsolatedKind::Additive), {20, 30});
+    r.apply(uN, uC, u, used);
+    if (k >= fade && k < settle) {
+      EXPECT_EQ(u[1], uN[1]) << k;
+      EXPECT_EQ(used[1], 0.0) << k;
+    }
+  }
+  EXPECT_EQ(u[1], uN[1] + uC[1]) << "compensated again: its own isolation still shows a fault";
+  // Without a fault of its own the rear stays uncompensated while the front is stuck.
+  Reconfiguration quiet(c, kRate);
+  for (long k = 0; k < 2 * settle; ++k) {
+    quiet.update(kind(IsolatedKind::Stuck), kind(IsolatedKind::None), {20, 30});
+    quiet.apply(uN, uC, u, used);
+  }
+  EXPECT_EQ(u[1], uN[1]);
+}

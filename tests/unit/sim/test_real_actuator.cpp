@@ -186,3 +186,59 @@ TEST(RealActuator, AStuckActuatorLeavesEveryCommandWithinTheLimit) {
     EXPECT_LT(r.metrics.peak.at("zs_ddot"), 10.0) << c.name << ": bounded (m/s^2)";
   }
 }
+
+TEST(RealActuator, ConditioningTakesOnlyTheCutOfControllerIsOwnCommand) {
+  EXPECT_EQ(controller_i_deficit(0.0, -50.0), 0.0);      // the total is within the limits
+  EXPECT_EQ(controller_i_deficit(-800.0, 0.0), 0.0);     // only the compensation was cut
+  EXPECT_EQ(controller_i_deficit(-800.0, -200.0), -200.0);
+  EXPECT_EQ(controller_i_deficit(-300.0, -500.0), -300.0);  // never more than the total cut
+  EXPECT_EQ(controller_i_deficit(300.0, -200.0), 0.0);      // nor of the other sign
+  EXPECT_EQ(controller_i_deficit(250.0, 250.0), 250.0);     // no compensation: the whole cut
+}
+
+TEST(RealActuator, ACompensationTheLimitCutsLeavesControllerIAsItIs) {
+  // Controller II compensating an estimate far beyond what the actuator can give (as through a
+  // stuck actuator before its isolation): the total command sits at the force limit, Controller
+  // I's own part is within it, and Controller I's part stays bit for bit that of Controller I
+  // alone. Controller I's own command beyond the limit is still conditioned.
+  IsolationConfig no_isolation;
+  no_isolation.enabled = false;
+  for (const DesignResult* d : {&paper_design(), &comfort_design()}) {
+    const double limit = d->config.actuator.force_limit_n;
+    ControllerCore ii(*d, 1000.0, DiagnosisConfig{}, ControllerType::II, CompensationMode::On, no_isolation);
+    ControllerCore i(*d, 1000.0, DiagnosisConfig{}, ControllerType::I, CompensationMode::Auto, no_isolation);
+    ASSERT_TRUE(ii.conditioned());
+    ControllerInput in, in_i;
+    ControllerOutput o2, o1;
+    long at_limit = 0;
+    for (int k = 0; k < 500; ++k) {
+      in.y = {0.05 * std::sin(0.01 * k), 0.01 * std::cos(0.02 * k), 0.002 * std::sin(0.03 * k), 0.001};
+      in.f_hat = {-200.0, 150.0};  // fault units: uC = -M f_hat, many times the force limit
+      in_i.y = in.y;
+      ASSERT_TRUE(ii.step(in, k * 1e-3, o2));
+      ASSERT_TRUE(i.step(in_i, k * 1e-3, o1));
+      ASSERT_LT(std::abs(o1.u[0]), limit);
+      ASSERT_LT(std::abs(o1.u[1]), limit);
+      EXPECT_EQ(o2.uN, o1.uN) << k;
+      at_limit += std::abs(o2.u[0]) == limit && std::abs(o2.u[1]) == limit;
+    }
+    EXPECT_EQ(at_limit, 500);
+  }
+  // Controller I's own command beyond a low limit: its state is conditioned (the next part differs).
+  const DesignResult low = with_actuator(comfort_design(), 0.0, 20.0);
+  DesignResult plain = low;
+  plain.K_conditioning = Matrix();
+  ControllerCore a(low, 1000.0, DiagnosisConfig{}, ControllerType::II, CompensationMode::On, no_isolation);
+  ControllerCore b(plain, 1000.0, DiagnosisConfig{}, ControllerType::II, CompensationMode::On, no_isolation);
+  ControllerInput in;
+  ControllerOutput oa, ob;
+  bool differs = false;
+  for (int k = 0; k < 300 && !differs; ++k) {
+    in.y = {0.5 * std::sin(0.01 * k), 0.1, 0.02, 0.01};
+    in.f_hat = {0.1, -0.1};
+    ASSERT_TRUE(a.step(in, k * 1e-3, oa));
+    ASSERT_TRUE(b.step(in, k * 1e-3, ob));
+    differs = oa.uN != ob.uN;
+  }
+  EXPECT_TRUE(differs);
+}

@@ -4,7 +4,10 @@
 // where a is the force the actuator really applies as far as the controller knows it; aftc's
 // controller core gives it the command as limited to the actuator's force and rate limits. While
 // a = u it is Controller I unchanged; otherwise its state follows the force applied instead of
-// integrating what the limit took away.
+// integrating what the limit took away. Controller II's command is u + uC: a - u is then the part
+// of the limit's cut that Controller I's own command causes (controller_i_deficit in
+// controller_core.hpp), so that a compensation the actuator cannot give (Controller II pushing a
+// stuck actuator to its limit before the isolation) does not move Controller I's state.
 #pragma once
 
 #include "aftc/model/gains.hpp"

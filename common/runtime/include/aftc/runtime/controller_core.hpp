@@ -18,8 +18,9 @@
 //           constant stuck_hold_s) and a probe p_i = stuck_probe_n sin(2 pi stuck_probe_hz t),
 //           which is also in the isolator's instrument: a release moves the force by these only,
 //           and the isolator sees the freed actuator follow them; while an actuator is stuck the other one is
-//           compensated only if its own isolation shows a fault, and after a release the freed
-//           one only after settle_s (its estimate still holds the stuck gap as it decays);
+//           compensated only if its own isolation shows a fault, and not in the settle_s after
+//           the stuck isolation (its estimate still holds the transient of the stuck gap); after
+//           a release the freed one only after settle_s (its estimate still holds the stuck gap as it decays);
 //           compensation fades in and out over return_fade_s
 // The isolator compares M f_hat with the command filtered as the estimate is: by linearity of
 // the observer, f_hat(y, u) = f_hat(y, 0) + f_hat(0, u), and -M f_hat(0, u) is the command through
@@ -31,10 +32,12 @@
 // tells which were limited. Anti-windup by conditioning (anti_windup.hpp; Kothare et al. 1994):
 //   xc_{k+1} = Ad xc_k + Bd y_k + Gd (u_lim,k - u_k),
 // Gd the ZOH of the gains' Lc at the loop rate: Controller I's state follows the command the
-// actuator can apply instead of integrating what the limit took away. While nothing is limited
-// Controller I runs bit for bit as without it.
+// actuator can apply instead of integrating what the limit took away; of Controller II's cut,
+// only the part Controller I's own command causes (controller_i_deficit). While nothing is
+// limited Controller I runs bit for bit as without it.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <optional>
 #include <string>
@@ -51,6 +54,14 @@
 #include "aftc/model/sampled_gains.hpp"
 
 namespace aftc {
+
+/// The conditioning input a - u of one actuator [N]: of the total command's cut by the limits
+/// (limited - unlimited total, total_cut_n), the part that Controller I's command alone would
+/// suffer (the same limits applied to it alone, own_cut_n), never more than the total cut nor of
+/// the other sign. 0 when the total is not limited; total_cut_n when there is no compensation.
+inline double controller_i_deficit(double total_cut_n, double own_cut_n) noexcept {
+  return std::clamp(own_cut_n, std::min(total_cut_n, 0.0), std::max(total_cut_n, 0.0));
+}
 
 enum class ControllerType { Passive, I, II };
 enum class CompensationMode { Auto, On, Off };
@@ -145,6 +156,7 @@ class Reconfiguration {
   double return_per_step_ = 1.0;
   std::array<double, 2> gate_{1, 1};          // Controller II's compensation on i, faded [0, 1]
   std::array<long, 2> settle_{0, 0};          // samples left with compensation held off after stuck
+  std::array<long, 2> after_other_stuck_{0, 0};  // the same, after the other was isolated stuck
   std::array<bool, 2> was_stuck_{false, false};
   long settle_samples_ = 1;
   std::array<double, 2> weight_{};            // weight of the reconfigured law on i

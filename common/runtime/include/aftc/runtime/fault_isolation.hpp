@@ -87,7 +87,9 @@ struct IsolationConfig {
   /// smooth road (it is also in the isolator's instrument; 0: none).
   double stuck_probe_n = 25.0;
   double stuck_probe_hz = 1.0;
-  double settle_s = 0.5;            ///< after a release, no compensation on it for this long [s]
+  /// No compensation for this long [s] on a freed actuator after its release, and on the other
+  /// actuator after one is isolated stuck (their estimates still hold the stuck gap's transient).
+  double settle_s = 0.5;
 };
 /// @throws InvalidSetting naming the field and the rule broken.
 void validate_isolation_config(const IsolationConfig& c);

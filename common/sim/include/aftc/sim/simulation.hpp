@@ -110,8 +110,6 @@ class ContinuousLoop final : public ContinuousFeedback {
   void derivative(const double* xf, const double* y, const double* u, double* dxf) const noexcept override;
 
  private:
-  /// The command before and after the force limit.
-  void command(const double* xf, const double* y, Eigen::Vector2d& unlimited, Eigen::Vector2d& limited) const noexcept;
   int order_ = 0;  // n
   int single_order_ = 0;  // order of each single-actuator controller (takeover only)
   Matrix Ac_;      // n x n
