@@ -139,7 +139,8 @@ void Reconfiguration::update(const IsolationState& front, const IsolationState& 
     const bool is_stuck = k == IsolatedKind::Stuck;
     if (was_stuck_[i] && !is_stuck) settle_[i] = settle_samples_;
     was_stuck_[i] = is_stuck;
-    const bool off = is_stuck || ((any_stuck || settle_[i] > 0) && k == IsolatedKind::None) || after_other_stuck_[i] > 0;
+    const bool off = is_stuck || after_other_stuck_[i] > 0 ||
+                     ((any_stuck || settle_[i] > 0) && k == IsolatedKind::None);
     if (after_other_stuck_[i] > 0) --after_other_stuck_[i];
     if (settle_[i] > 0) --settle_[i];
     // The stuck hold: from the sample it is isolated stuck, the command holds the stuck force
@@ -273,10 +274,15 @@ void ControllerCore::apply_preview(const ControllerInput& in, Eigen::Vector2d& u
   out.preview_speed_measured = preview_->measured_speed();
 }
 
+double ControllerCore::within_limits(int i, double u) const noexcept {
+  u = std::clamp(u, -force_limit_n_, force_limit_n_);
+  if (rate_step_n_ > 0 && has_last_command_) u = std::clamp(u, last_u_[i] - rate_step_n_, last_u_[i] + rate_step_n_);
+  return u;
+}
+
 void ControllerCore::limit_command(ControllerOutput& out) noexcept {
   for (int i = 0; i < kInputs; ++i) {
-    double u = std::clamp(out.u[i], -force_limit_n_, force_limit_n_);
-    if (rate_step_n_ > 0 && has_last_command_) u = std::clamp(u, last_u_[i] - rate_step_n_, last_u_[i] + rate_step_n_);
+    const double u = within_limits(i, out.u[i]);
     out.limited[i] = u != out.u[i];
     if (out.limited[i]) {
       ++limited_samples_[i];
@@ -294,9 +300,7 @@ void ControllerCore::condition(const std::array<double, kInputs>& u_unlimited, c
       condition_in_(i) = 0.0;
       continue;
     }
-    double own = std::clamp(out.uN[i], -force_limit_n_, force_limit_n_);
-    if (rate_step_n_ > 0 && has_last_command_) own = std::clamp(own, last_u_[i] - rate_step_n_, last_u_[i] + rate_step_n_);
-    condition_in_(i) = controller_i_deficit(total_cut, own - out.uN[i]);
+    condition_in_(i) = controller_i_deficit(total_cut, within_limits(i, out.uN[i]) - out.uN[i]);
     active = active || condition_in_(i) != 0.0;
   }
   if (active) xc_next_.noalias() += Gd_ * condition_in_;

@@ -94,8 +94,8 @@ void ContinuousLoop::parts(const double* xf, const double* y, Eigen::Vector2d& u
 void ContinuousLoop::output(const double* xf, const double* y, double* u) const noexcept {
   Eigen::Vector2d uN, uC;
   parts(xf, y, uN, uC);
-  u[0] = std::clamp(uN(0) + uC(0), -force_limit_n_, force_limit_n_);
-  u[1] = std::clamp(uN(1) + uC(1), -force_limit_n_, force_limit_n_);
+  u[0] = within_limit(uN(0) + uC(0));
+  u[1] = within_limit(uN(1) + uC(1));
 }
 
 void ContinuousLoop::derivative(const double* xf, const double* y, const double* u, double* dxf) const noexcept {
@@ -114,8 +114,7 @@ void ContinuousLoop::derivative(const double* xf, const double* y, const double*
     Eigen::Vector2d d;
     for (int i = 0; i < kInputs; ++i) {
       const double unlimited = uN(i) + uC(i);
-      const double total_cut = std::clamp(unlimited, -force_limit_n_, force_limit_n_) - unlimited;
-      d(i) = controller_i_deficit(total_cut, std::clamp(uN(i), -force_limit_n_, force_limit_n_) - uN(i));
+      d(i) = controller_i_deficit(within_limit(unlimited) - unlimited, within_limit(uN(i)) - uN(i));
     }
     if (d(0) != 0.0 || d(1) != 0.0) dxc.noalias() += Lc_ * d;
   }

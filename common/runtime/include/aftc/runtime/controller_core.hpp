@@ -291,6 +291,8 @@ class ControllerCore {
   /// Controller II's reconfigured law: the takeover blend into uN_used, then the law per actuator.
   void reconfigure_command(const std::array<double, kInputs>& u_single, Eigen::Vector2d& uN_used,
                            const Eigen::Vector2d& uC, ControllerOutput& out) noexcept;
+  /// u within the force limit and, from the last command of actuator i, the rate limit [N].
+  double within_limits(int i, double u) const noexcept;
   /// Clips out.u to the force and rate limits; sets out.limited and counts.
   void limit_command(ControllerOutput& out) noexcept;
   /// The preview's sample: its gate from the loop's state, and its part added to uN and to

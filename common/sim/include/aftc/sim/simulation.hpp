@@ -3,6 +3,7 @@
 // the plant by CVODE (continuous mode, the paper's setting).
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <atomic>
 #include <string>
@@ -122,6 +123,7 @@ class ContinuousLoop final : public ContinuousFeedback {
   Matrix obs_B_;                  // obs_n_ x (2 + 4)
   Matrix Lc_;                     // n x 2 anti-windup conditioning (empty: none)
   double force_limit_n_ = 3000.0;
+  double within_limit(double u) const noexcept { return std::clamp(u, -force_limit_n_, force_limit_n_); }
   ControllerType type_;
   double weight_ = 0.0;
   const Reconfiguration* reconfiguration_ = nullptr;
