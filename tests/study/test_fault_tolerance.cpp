@@ -95,9 +95,9 @@ void check_stuck_rear(double tolerance) {
 }  // namespace
 
 // The reconfigured Controller II against Controller I with the same fault, on each indicator.
-// Measured: phi'' +4.4 %, the others below Controller I's. Two costs: before the isolation, 0.74 s
-// after the fault, Controller II compensates, and the front estimate, disturbed by the rear gap,
-// moves the front force; after the release the rear holds the stuck force until the isolator sees
+// Measured: phi'' +3.4 %, defl_f and tyre load front +0.1 %, the others below Controller I's. Two
+// costs: before the isolation, 0.73 s after the fault, Controller II compensates, and the front
+// estimate, disturbed by the rear gap, moves the front force; after the release the rear holds the stuck force until the isolator sees
 // it follow again (0.4-0.7 s), where Controller I's command applies at once with a step of 42 % of
 // the fault-free range.
 TEST(FaultTolerance, StuckRearIsIsolatedAndHeldWithinFivePercentOfControllerI) { check_stuck_rear(0.05); }
@@ -182,12 +182,13 @@ TEST(FaultTolerance, NewScenariosIsolateTheirFault) {
   const CaseResult& front = run("stuck-front", "II_fault");
   EXPECT_EQ(front.metrics.isolation[0].kind, IsolatedKind::Stuck);
   for (const auto& [name, eff] : {std::pair<std::string, double>{"loss-front-30", 0.3}, {"loss-front-70", 0.7}}) {
-    // The factor is estimated best without compensation (Controller I); under Controller II's
-    // compensation the loss is isolated too, its factor less well (loss-front-30: 0.58).
-    const CaseResult& one = run(name, "I_fault");
-    EXPECT_EQ(one.metrics.isolation[0].kind, IsolatedKind::Loss) << name;
-    EXPECT_NEAR(one.metrics.isolation[0].effectiveness, eff, 0.1) << name;
-    EXPECT_EQ(run(name, "II_fault").metrics.isolation[0].kind, IsolatedKind::Loss) << name;
+    // Under Controller I and under Controller II's compensation alike (measured: 0.304 / 0.303 and
+    // 0.699 / 0.701; judged on both actuators' shares together, II read 0.58 for 0.3).
+    for (const char* c : {"I_fault", "II_fault"}) {
+      const CaseResult& r = run(name, c);
+      EXPECT_EQ(r.metrics.isolation[0].kind, IsolatedKind::Loss) << name << " " << c;
+      EXPECT_NEAR(r.metrics.isolation[0].effectiveness, eff, 0.02) << name << " " << c;
+    }
   }
   const CaseResult& ramp = run("ramp-then-stuck", "II_fault");
   EXPECT_EQ(ramp.metrics.isolation[1].kind, IsolatedKind::Stuck);

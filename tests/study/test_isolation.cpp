@@ -79,14 +79,8 @@ TEST(Isolation, LossFactorWithinFiveHundredthsOnceIsolated) {
             }
             ASSERT_FALSE(factor.empty()) << what;
             std::nth_element(factor.begin(), factor.begin() + factor.size() / 2, factor.end());
-            // Not met by 0.0004 in one case: the paper's Controller I, rear at 30 %: 0.3504.
-            const bool paper = std::string(v.name) == "paper";
-            const bool known_bias = paper && c.controller == ControllerType::I && eff == 0.3 && i == 1;
-            EXPECT_NEAR(factor[factor.size() / 2], eff, known_bias ? 0.051 : 0.05) << what;
-            // Not met in one case: the paper's Controller II takes the front at 30 % for stuck for
-            // 0.28 s from 2.0 s (e_a below stuck_max_eff while the compensation steps in).
-            const bool known_stuck = paper && c.controller == ControllerType::II && eff == 0.3 && i == 0;
-            EXPECT_LE(stuck, known_stuck ? 300 : 0) << what << ": samples isolated as stuck a second after the onset";
+            EXPECT_NEAR(factor[factor.size() / 2], eff, 0.05) << what;
+            EXPECT_EQ(stuck, 0) << what << ": samples isolated as stuck a second after the onset";
           }
         }
       }

@@ -18,12 +18,13 @@ bool takes_over(const IsolationConfig& isolation, const LoopGains& design) noexc
 
 IsolationPipeline::IsolationPipeline(const LoopGains& design, const IsolationConfig& config, double rate_hz)
     : M_(design.M), isolator_(config, rate_hz), reconfiguration_(config, rate_hz),
-      command_response_(design, rate_hz), nominal_response_(design, rate_hz) {}
+      command_response_{ObserverCore(design, rate_hz), ObserverCore(design, rate_hz)},
+      nominal_response_(design, rate_hz) {}
 
 void IsolationPipeline::reset() noexcept {
   isolator_.reset();
   reconfiguration_.reset();
-  command_response_.reset();
+  for (ObserverCore& response : command_response_) response.reset();
   nominal_response_.reset();
   sample_ = FaultIsolator::Sample{};
   command_seen_ = {0, 0};
@@ -33,7 +34,11 @@ void IsolationPipeline::reset() noexcept {
 void IsolationPipeline::advance(const std::array<double, kInputs>& u_prev,
                                 const std::array<double, kInputs>& uN_prev) noexcept {
   ObserverOutput response;  // inputs finite: checked by the caller (the command it computed)
-  (void)command_response_.step({0, 0, 0, 0}, u_prev, response);
+  for (int j = 0; j < kInputs; ++j) {
+    std::array<double, kInputs> alone{0, 0};
+    alone[j] = u_prev[j];
+    (void)command_response_[j].step({0, 0, 0, 0}, alone, response);
+  }
   // The instrument: Controller I's part, with the probe a held actuator was given.
   const std::array<double, kInputs> instrument{uN_prev[0] + reconfiguration_.probe(0), uN_prev[1] + reconfiguration_.probe(1)};
   (void)nominal_response_.step({0, 0, 0, 0}, instrument, response);
@@ -43,15 +48,22 @@ void IsolationPipeline::advance(const std::array<double, kInputs>& u_prev,
 void IsolationPipeline::isolate(const std::array<double, kFaults>& f_hat, bool estimate_valid, double t_s,
                                 bool reconfigures) noexcept {
   if (estimate_valid) {
+    // Seen[j](i) = T_ij u_j: actuator j's command as actuator i's fault estimate sees it.
+    auto seen = [this](const std::array<ObserverCore, kInputs>& responses, int j) -> Eigen::Vector2d {
+      const std::array<double, kFaults> f = responses[j].f_hat();
+      return -(M_ * Eigen::Vector2d(f[0], f[1]));
+    };
     const Eigen::Vector2d g = M_ * Eigen::Vector2d(f_hat[0], f_hat[1]);
-    const std::array<double, kFaults> fu = command_response_.f_hat(), fn = nominal_response_.f_hat();
-    const Eigen::Vector2d u_seen = -(M_ * Eigen::Vector2d(fu[0], fu[1]));
+    const Eigen::Vector2d u_seen[2] = {seen(command_response_, 0), seen(command_response_, 1)};
+    const std::array<double, kFaults> fn = nominal_response_.f_hat();
     const Eigen::Vector2d x_seen = -(M_ * Eigen::Vector2d(fn[0], fn[1]));
     for (int i = 0; i < kInputs; ++i) {
+      const int j = 1 - i;
       sample_.x[i] = x_seen(i);
-      sample_.a[i] = u_seen(i) + g(i);
+      sample_.c[i] = u_seen[i](i);
+      sample_.c_cross[i] = u_seen[j](i);
       sample_.g[i] = g(i);
-      command_seen_[i] = u_seen(i);
+      command_seen_[i] = u_seen[i](i) + u_seen[j](i);
     }
     isolator_.step(sample_, t_s);
   }

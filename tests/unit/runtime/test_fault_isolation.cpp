@@ -2,6 +2,7 @@
 // recovery, the isolation delay, the config rules, and no allocation in step().
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <functional>
 
@@ -30,7 +31,7 @@ FaultIsolator run(const std::function<double(double, double)>& applied, double u
     const double a = t < 1.0 ? u : applied(u, t);
     FaultIsolator::Sample in;
     in.x = {u, u};
-    in.a = {u, a};
+    in.c = {u, u};
     in.g = {0.0, a - u};
     iso.step(in, t);
   }
@@ -61,6 +62,67 @@ TEST(FaultIsolation, LossEstimatesTheEffectiveness) {
   }
 }
 
+namespace {
+
+/// Two actuators whose estimates see a share `cross` of the other's command (T is not diagonal),
+/// with correlated commands like Controller I's on a road. applied(i, u_i, t) is actuator i's
+/// force; runs until_s under Controller I (u = uN).
+FaultIsolator run_coupled(const std::function<double(int, double, double)>& applied, double cross,
+                          double until_s = 4.0) {
+  FaultIsolator iso(IsolationConfig{}, kRate);
+  for (long k = 0; k < std::lround(until_s * kRate); ++k) {
+    const double t = k / kRate;
+    const std::array<double, 2> u{command(t), 0.6 * command(t) + 60 * std::sin(2 * M_PI * 2.3 * t + 2)};
+    const std::array<double, 2> v{applied(0, u[0], t), applied(1, u[1], t)};
+    FaultIsolator::Sample in;
+    for (int i = 0; i < 2; ++i) {
+      const int j = 1 - i;
+      in.x[i] = u[i] + cross * u[j];
+      in.c[i] = u[i];
+      in.c_cross[i] = cross * u[j];
+      in.g[i] = v[i] + cross * v[j] - u[i] - cross * u[j];  // the applied forces as estimate i sees them
+    }
+    iso.step(in, t);
+  }
+  return iso;
+}
+
+}  // namespace
+
+TEST(FaultIsolation, TheOtherActuatorsShareIsTakenOutOfAOneSidedLoss) {
+  // Rear at 30 % from 1 s, the front healthy, each estimate seeing 10 % of the other's command.
+  // Judged against its own and the other's share together (a on c + co), the rear reads
+  // (0.3 <x, c> + <x, co>) / (<x, c> + <x, co>); taken apart, 0.3.
+  const double eff = 0.3, cross = 0.1;
+  const FaultIsolator iso = run_coupled([&](int i, double u, double t) { return i == 1 && t >= 1.0 ? eff * u : u; }, cross);
+  ASSERT_EQ(iso.state(1).kind, IsolatedKind::Loss);
+  EXPECT_NEAR(iso.state(1).effectiveness, eff, 0.005);
+  EXPECT_EQ(iso.state(0).kind, IsolatedKind::None);
+  // The same share judged together would be off by more than the goal's 0.05.
+  double xc = 0, xco = 0;
+  for (long k = 0; k < 4000; ++k) {
+    const double t = k / kRate, uf = command(t), ur = 0.6 * command(t) + 60 * std::sin(2 * M_PI * 2.3 * t + 2);
+    xc += (ur + cross * uf) * ur;
+    xco += (ur + cross * uf) * cross * uf;
+  }
+  EXPECT_GT((eff * xc + xco) / (xc + xco) - eff, 0.05);
+}
+
+TEST(FaultIsolation, BothStuckAtOnceAreStuckOnBoth) {
+  // Both stuck from 1 s (88 N front, -60 N rear): neither is isolated when the other is first
+  // judged, so each must be judged against the other's window, not against a healthy other.
+  const std::array<double, 2> held{88.0, -60.0};
+  const double cross = 0.1;
+  const FaultIsolator iso = run_coupled([&](int i, double u, double t) { return t >= 1.0 ? held[i] : u; }, cross);
+  for (int i = 0; i < 2; ++i) {
+    ASSERT_EQ(iso.state(i).kind, IsolatedKind::Stuck) << i;
+    // As estimate i sees it: with the other's held force through the cross share (which the
+    // observer's T, of DC gain I, does not have).
+    EXPECT_NEAR(iso.state(i).stuck_force_n, held[i] + cross * held[1 - i], 1.0) << i;
+    EXPECT_LE(iso.state(i).since_s - 1.0, IsolationConfig{}.window_s + IsolationConfig{}.confirm_s + 1e-9) << i;
+  }
+}
+
 TEST(FaultIsolation, CompensatedLossIsFoundWhateverTheLaw) {
   // u = uN - M f_hat (the compensation): a loss eff gives u = uN / eff, M f_hat = (eff - 1) / eff uN
   // and an applied force equal to uN; the isolator is not told the law.
@@ -70,7 +132,7 @@ TEST(FaultIsolation, CompensatedLossIsFoundWhateverTheLaw) {
     const double t = k / kRate, uN = command(t);
     FaultIsolator::Sample in;
     in.x = {uN, uN};
-    in.a = {uN, uN};
+    in.c = {uN, uN / eff};
     in.g = {0.0, (eff - 1) / eff * uN};
     iso.step(in, t);
   }
@@ -114,7 +176,7 @@ TEST(FaultIsolation, HeldStuckStaysStuckUntilItFollowsTheCommandAgain) {
       const double a = t < 1.0 || t >= freed_at ? u : 88.0;
       FaultIsolator::Sample in;
       in.x = {uN, held ? uN + probe : uN};  // the instrument: Controller I's part and the probe
-      in.a = {uN, a};
+      in.c = {uN, u};
       in.g = {0.0, a - u};
       iso.step(in, t);
       if (t >= 1.8 && t < freed_at) {
@@ -136,6 +198,9 @@ TEST(FaultIsolation, RejectsBadSettings) {
   c = IsolationConfig{};
   c.min_effectiveness = 0;
   EXPECT_THROW(validate_isolation_config(c), InvalidSetting);
+  c = IsolationConfig{};
+  c.min_instrument_correlation = 1.0;
+  EXPECT_THROW(validate_isolation_config(c), InvalidSetting);
   EXPECT_THROW(FaultIsolator(IsolationConfig{}, 0.0), std::invalid_argument);
 }
 
@@ -146,7 +211,7 @@ TEST(FaultIsolation, StepDoesNotAllocate) {
   FaultIsolator::Sample in;
   for (int k = 0; k < 1000; ++k) {
     in.x = {command(k / kRate), command(k / kRate)};
-    in.a = {88.0, 88.0};
+    in.c = in.x;
     in.g = {88.0 - in.x[0], 88.0 - in.x[1]};
     iso.step(in, k / kRate);
   }

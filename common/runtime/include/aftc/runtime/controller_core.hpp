@@ -208,8 +208,10 @@ class IsolationPipeline {
   FaultIsolator isolator_;
   Reconfiguration reconfiguration_;
   // The observer's response to a command alone (y = 0): -M f_hat of it is that command as the
-  // fault estimate sees it (the same filter T). For the total command and for uN.
-  ObserverCore command_response_, nominal_response_;
+  // fault estimate sees it (the same 2 x 2 filter T). Per actuator j for the total command
+  // (element i of actuator j's response is T_ij u_j), and for uN (the instrument, T uN).
+  std::array<ObserverCore, kInputs> command_response_;
+  ObserverCore nominal_response_;
   FaultIsolator::Sample sample_;
   std::array<double, kInputs> command_seen_{};
   std::array<double, kInputs> uN_prev_{};  // Controller I's part of the last command [N]
