@@ -149,6 +149,21 @@ TEST(FaultIsolation, StuckEstimatesTheForceWithinTheDocumentedDelay) {
   EXPECT_LE(iso.state(1).since_s - 1.0, c.window_s + c.confirm_s + 1e-9);
 }
 
+TEST(FaultIsolation, AForceThatDoesNotMoveIsStuckWhateverItsLevel) {
+  // A total loss (0 N) and a force held just under the active threshold (10 N) leave nothing
+  // for the intercept to tell from a command the estimate follows; the flat force still says
+  // stuck. Compensating either as a loss would wind the command up.
+  for (const double held : {0.0, 10.0}) {
+    const FaultIsolator iso = run([held](double, double) { return held; });
+    ASSERT_EQ(iso.state(1).kind, IsolatedKind::Stuck) << held;
+    EXPECT_NEAR(iso.state(1).stuck_force_n, held, 0.5) << held;
+  }
+  // Without the flat rule the same 10 N reads as a loss at 0.
+  IsolationConfig c;
+  c.stuck_flat_ratio = 0;
+  EXPECT_EQ(run([](double, double) { return 10.0; }, 4.0, c).state(1).kind, IsolatedKind::Loss);
+}
+
 TEST(FaultIsolation, StuckThenFreedReturnsToNone) {
   // Freed at 2 s: stuck is left once the window follows the command again (about window_s),
   // then none after release_s.
