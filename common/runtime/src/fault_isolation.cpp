@@ -149,27 +149,28 @@ IsolatedKind FaultIsolator::candidate(int i, const Window& w, double other, doub
   // A loss applies a fraction of the command and adds nothing the command does not explain: an
   // offset that steps within the window correlates with x by chance, but its intercept carries
   // the offset, most of the fault's rms.
+  auto intercept = [&](double factor) { return mean_own - factor * S.sum[kC] / n; };
   auto explained = [&](double factor) {
-    return std::abs(mean_own - factor * S.sum[kC] / n) < std::max(config_.active_threshold_n, 0.5 * w.rms_g);
+    return std::abs(intercept(factor)) < std::max(config_.active_threshold_n, 0.5 * w.rms_g);
   };
   if (weak && current == IsolatedKind::Loss) {
     value = state_[i].effectiveness;
     return explained(value) ? current : IsolatedKind::Additive;
   }
-  const double e_a = weak ? 0.0 : own_factor(w, other);
+  const double e_window = own_factor(w, other);
+  const double e_a = weak ? 0.0 : e_window;
   const double sigma_x = std::sqrt(w.cxx / n);
   const double sigma_a = std::sqrt(std::max(0.0, w.caa - 2 * other * w.caco + other * other * w.ccoco) / n);
   // Stuck: the force does not follow the command and is not what it commands; or it does not
   // move at all, whatever its level (a total loss is stuck at 0 N: compensating it would only
   // wind the command up).
-  const double unexplained = mean_own - e_a * S.sum[kC] / n;
   const bool flat = sigma_a < config_.stuck_flat_ratio * sigma_x;
   if (!quiet && std::abs(e_a) < config_.stuck_max_eff && sigma_a < config_.stuck_ratio * sigma_x &&
-      (flat || std::abs(unexplained) > config_.active_threshold_n)) {
+      (flat || std::abs(intercept(e_a)) > config_.active_threshold_n)) {
     value = mean_own;
     return IsolatedKind::Stuck;
   }
-  if (current == IsolatedKind::Stuck && !(own_factor(w, other) > config_.recover_min_eff)) {
+  if (current == IsolatedKind::Stuck && !(e_window > config_.recover_min_eff)) {
     value = quiet ? mean_own : state_[i].stuck_force_n;
     return current;
   }
