@@ -3,18 +3,24 @@
 # N = 1, 2, 4, 8 in lockstep and real time — steps/s per vehicle, late commands, CPU per vehicle.
 # Not a test (numbers, not pass/fail); writes the fleet section of bench/RESULTS.md.
 # Layout node: one aftc-node runs the whole fleet (--vehicles 1-N: each vehicle's plant, observer
-# and controller on its one runner thread); its CPU is shared out evenly among the vehicles.
+# and controller on one runner thread, the vehicles spread over --runner-threads, default
+# aftc-node's: one per vehicle up to the cores); its CPU is shared out evenly among the vehicles.
 # --rt-priority N: the components' loop threads at SCHED_FIFO N (default 0: normal scheduling).
-# Usage: bench/fleet_benchmarks.sh [--layout separate|ecu|single|node] [--sizes "1 2 4 8"] [--rt-priority N] [build-dir]
+# A lockstep case is 30 s of the road (--lockstep-s), long enough that a run's start-up does not
+# weigh on its CPU per step; a real-time case 5 s.
+# Usage: bench/fleet_benchmarks.sh [--layout separate|ecu|single|node] [--sizes "1 2 4 8"] [--rt-priority N]
+#        [--runner-threads N] [--lockstep-s S] [build-dir]
 # (about 4 minutes with the defaults)
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-layout=separate; sizes="1 2 4 8"; build="$here/build"; rt_priority=0
+layout=separate; sizes="1 2 4 8"; build="$here/build"; rt_priority=0; runner_threads=0; lockstep_s=30
 while [ $# -gt 0 ]; do
   case "$1" in
     --layout) layout="$2"; shift 2 ;;
     --sizes) sizes="$2"; shift 2 ;;
     --rt-priority) rt_priority="$2"; shift 2 ;;
+    --runner-threads) runner_threads="$2"; shift 2 ;;
+    --lockstep-s) lockstep_s="$2"; shift 2 ;;
     *) build="$1"; shift ;;
   esac
 done
@@ -29,7 +35,8 @@ results="$here/bench/RESULTS.md"
 suffix=""; [ "$layout" = separate ] || suffix="-$layout"
 [ "$rt_priority" = 0 ] || suffix+="-fifo"
 "$bin/design/aftc-design" --out "$work/gains.yaml" > /dev/null
-random_road_scenario "$work/fleet.yaml" bench-fleet 1000 5
+random_road_scenario "$work/fleet-lockstep.yaml" bench-fleet 1000 "$lockstep_s"
+random_road_scenario "$work/fleet-realtime.yaml" bench-fleet 1000 5
 rows="$work/fleet.rows"; : > "$rows"
 tck=$(getconf CLK_TCK)
 load_before="$(cut -d' ' -f1-3 /proc/loadavg)"
@@ -38,11 +45,11 @@ for timing in lockstep realtime; do
     vehicle_pids=()
     if [ "$layout" = node ]; then
       "$bin/node/aftc-node" --components plant,observer,controller --vehicles "1-$n" --domain "$domain" \
-        --scenario "$work/fleet.yaml" --rate 1000 --gains "$work/gains.yaml" --rt-priority "$rt_priority" --log-level warn \
+        --runner-threads "$runner_threads" --scenario "$work/fleet-$timing.yaml" --rate 1000 --gains "$work/gains.yaml" --rt-priority "$rt_priority" --log-level warn \
         > "$work/node$n.log" 2>&1 &
       pids+=($!); for v in $(seq "$n"); do vehicle_pids[$v]=$!; done
     else
-      for v in $(seq "$n"); do start_vehicle "$layout" "$v" "$work/fleet.yaml" 1000 --rt-priority "$rt_priority"; done
+      for v in $(seq "$n"); do start_vehicle "$layout" "$v" "$work/fleet-$timing.yaml" 1000 --rt-priority "$rt_priority"; done
     fi
     # every vehicle's components up before the clock starts
     for v in $(seq "$n"); do
@@ -54,7 +61,7 @@ for timing in lockstep realtime; do
     sups=()
     for v in $(seq "$n"); do
       "$bin/supervisor/aftc-supervisor" --domain "$domain" --vehicle-id "$v" --gains "$work/gains.yaml" --log-level warn \
-        --wait 60 run "$work/fleet.yaml" --timing "$timing" --out "$work/$timing$n-$v" > "$work/sup-$timing$n-$v.log" 2>&1 &
+        --wait 60 run "$work/fleet-$timing.yaml" --timing "$timing" --out "$work/$timing$n-$v" > "$work/sup-$timing$n-$v.log" 2>&1 &
       sups+=($!)
     done
     for p in "${sups[@]}"; do wait "$p" || true; done
@@ -71,7 +78,7 @@ for timing in lockstep realtime; do
     /usr/bin/python3 "$here/bench/fleet_table.py" row "$timing" "$n" "$t0" "$t1" "$tck" "$cpu" "${reports[@]}" >> "$rows"
   done
 done
-FLEET_RT_PRIORITY="$rt_priority" /usr/bin/python3 "$here/bench/fleet_table.py" table "$rows" "$layout" "$(machine)" "$load_before" "$(cut -d' ' -f1-3 /proc/loadavg)" \
+FLEET_RT_PRIORITY="$rt_priority" FLEET_RUNNER_THREADS="$runner_threads" FLEET_LOCKSTEP_S="$lockstep_s" /usr/bin/python3 "$here/bench/fleet_table.py" table "$rows" "$layout" "$(machine)" "$load_before" "$(cut -d' ' -f1-3 /proc/loadavg)" \
   | /usr/bin/python3 "$here/bench/write_section.py" "$results" "fleet$suffix" bench/fleet_benchmarks.sh
 { echo "Runs of the fleet table above that did not complete:"; [ -f "$work/failures" ] && sed 's/^/- /' "$work/failures" || echo "- none"; } \
   | /usr/bin/python3 "$here/bench/write_section.py" "$results" "fleet$suffix-failures" bench/fleet_benchmarks.sh

@@ -14,7 +14,7 @@ import sys
 def row(timing, n, t0, t1, tck, cpu, *reports):
     wall = float(t1) - float(t0)
     ticks = [int(x) for x in cpu.split()]
-    per, late, samples, done = [], 0, 0, 0
+    per, late, samples, done, case_wall = [], 0, 0, 0, 0.0
     for r in reports:
         try:
             t = json.load(open(r))["transport"]["cases"][0]
@@ -24,8 +24,11 @@ def row(timing, n, t0, t1, tck, cpu, *reports):
         per.append(t["steps_per_s"])
         late += t["late_commands"]
         samples += t["samples"]
-    cores = [x / int(tck) / wall for x in ticks]
-    print(json.dumps({"timing": timing, "n": int(n), "done": done, "wall": wall, "steps_per_s": per,
+        case_wall = max(case_wall, t["wall_s"])
+    # CPU over the cases' own span (the slowest case), not the supervisors' start-up before it
+    span = case_wall if case_wall > 0 else wall
+    cores = [x / int(tck) / span for x in ticks]
+    print(json.dumps({"timing": timing, "n": int(n), "done": done, "wall": wall, "span": span, "steps_per_s": per,
                       "late": late, "samples": samples, "cores": cores}))
 
 
@@ -39,13 +42,18 @@ def table(rows_file, layout, machine, load_before, load_after):
           + ("normal scheduling." if prio == "0" else f"SCHED_FIFO {prio}."))
     print(f"Load average {load_before} before, {load_after} after (other work shares the cores). N vehicles")
     if layout == "node":
-        print("(ids 1..N), all their plants, observers and controllers in one aftc-node (--vehicles 1-N, one runner")
-        print("thread), each vehicle its own supervisor, all started together;")
+        threads = int(os.environ.get("FLEET_RUNNER_THREADS", "0"))
+        spread = (f"--runner-threads {threads}" if threads > 0 else
+                  f"aftc-node's default: one runner thread per vehicle up to the {os.cpu_count()} cores")
+        print("(ids 1..N), all their plants, observers and controllers in one aftc-node (--vehicles 1-N; each vehicle's")
+        print(f"nodes on one runner thread, {spread}), each vehicle its own supervisor, all started together;")
     else:
         print("(ids 1..N), each with its own plant, observer, controller and supervisor, all started together;")
-    print("one case of 5 s of the random road at 1 kHz, Controller II. Steps/s per vehicle: median (slowest);")
-    print("in real time 1000 is the schedule kept. CPU per vehicle: the cores its components used during")
-    print("the run (user + system time over the wall time of the whole fleet's run).")
+    lockstep_s = os.environ.get("FLEET_LOCKSTEP_S", "30")
+    print(f"one case of the random road at 1 kHz, Controller II: {lockstep_s} s in lockstep, 5 s in real time.")
+    print("Steps/s per vehicle: median (slowest); in real time 1000 is the schedule kept. CPU per vehicle: the")
+    print("cores its components used (user + system time from the supervisors' start to the last case's end,")
+    print("over the slowest case's wall time).")
     print()
     print("| vehicles | timing | cases completed | steps/s per vehicle | late commands | CPU per vehicle | CPU, all vehicles |")
     print("|---|---|---|---|---|---|---|")

@@ -1,5 +1,6 @@
 #include "composition.hpp"
 
+#include <algorithm>
 #include <set>
 #include <sstream>
 
@@ -45,6 +46,14 @@ std::vector<unsigned> parse_vehicles(const std::string& list) {
   if (ids.empty()) throw bad("name at least one vehicle");
   if (ids.size() > 256) throw bad("more than 256 vehicles");
   return {ids.begin(), ids.end()};
+}
+
+unsigned runner_threads(unsigned requested, std::size_t vehicles, unsigned cores) {
+  if (requested > 64) {
+    throw ConfigError("--runner-threads", "--runner-threads", std::to_string(requested), "at most 64 runner threads");
+  }
+  const std::size_t wanted = requested > 0 ? requested : std::max(1u, cores);
+  return static_cast<unsigned>(std::max<std::size_t>(1, std::min(wanted, vehicles)));
 }
 
 Composition parse_composition(const std::vector<std::string>& names) {

@@ -2,6 +2,7 @@
 // list: the process's log and participant name and its DDS Security identity. Pure, no DDS.
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,12 @@ struct Composition {
 /// id once, at most 256 vehicles (the loop readers keep 256 instances); throws ConfigError naming
 /// --vehicles and the value otherwise. Ascending.
 std::vector<unsigned> parse_vehicles(const std::string& list);
+
+/// How many runner threads a process of `vehicles` vehicles uses: `requested` (--runner-threads)
+/// if given (> 0), else one per vehicle up to `cores`; never more threads than vehicles, at least
+/// one. A vehicle's nodes always share one thread (their hand-over needs it); vehicle i of the
+/// list runs on thread i % threads. Throws ConfigError naming --runner-threads for more than 64.
+unsigned runner_threads(unsigned requested, std::size_t vehicles, unsigned cores);
 
 /// Parses the list given to --components (names plant, observer, controller); throws ConfigError
 /// naming --components and the value for an unknown or repeated name or an empty list.

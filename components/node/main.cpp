@@ -3,10 +3,12 @@
 //   aftc-node --components observer,controller [common options] [--controller T] [--compensation M]
 //   aftc-node --components plant,observer,controller --scenario S [--autostart ...]
 //   aftc-node --components plant,observer,controller --vehicles 1-8 --scenario S   (a fleet: each
-//             vehicle its own nodes, all on the one runner thread)
+//             vehicle its own nodes; the vehicles spread over --runner-threads, default one per
+//             vehicle up to the cores)
 //
-// Threads: one runner thread drives every node of the process (../common/runner.hpp). A message
-// between them is handed over in that thread (local_topic.hpp: plant step -> observer ->
+// Threads: one runner thread drives every node of a vehicle (../common/runner.hpp); a fleet's
+// vehicles share the runner threads, vehicle i of the list on thread i % threads. A message
+// between a vehicle's nodes is handed over in its thread (local_topic.hpp: plant step -> observer ->
 // controller -> plant, no thread switch, no DDS hop) and is also written on DDS for every reader
 // outside the process (supervisor, dashboard, other hosts); the nodes have no DDS reader on a
 // topic that another node of the process writes. --rt-priority applies to the runner thread,
@@ -15,6 +17,8 @@
 
 #include <memory>
 #include <optional>
+#include <thread>
+#include <vector>
 
 #include "../common/process.hpp"
 #include "../controller/controller_options.hpp"
@@ -34,7 +38,8 @@ namespace {
 
 struct NodeOptions {
   std::vector<std::string> components;
-  std::string vehicles;  ///< --vehicles LIST (empty: the one of --vehicle-id)
+  std::string vehicles;         ///< --vehicles LIST (empty: the one of --vehicle-id)
+  unsigned runner_threads = 0;  ///< --runner-threads (0: one per vehicle up to the cores)
   plant::PlantOptions plant;
   controller::ControllerOptions controller;
 };
@@ -138,12 +143,32 @@ int run_nodes(const app::CommonOptions& common, const NodeOptions& o, const node
   dds::Participant participant(node_participant_options(common, c));
   std::vector<std::unique_ptr<VehicleNodes>> fleet;
   for (const unsigned v : vehicles) fleet.push_back(make_vehicle(configs, v, c, design ? &*design : nullptr, participant));
-  app::Runner runner(app::stop_flag());
-  for (auto& v : fleet) v->attach(runner);
-  spdlog::info("nodes up: {} in one process on one runner thread, domain {}, vehicle{} {}", c.name(), common.domain,
-               vehicles.size() > 1 ? "s" : "", vehicles.size() > 1 ? o.vehicles : std::to_string(vehicles.front()));
-  app::apply_thread_priority(common.rt_priority);  // this thread only: the DDS threads exist already
-  return runner.run();  // the runner goes first, then the nodes, then the participant
+  // Each vehicle's nodes on one runner (their hand-over needs one thread); vehicles spread over
+  // the runners, the first runner in this thread.
+  const unsigned threads = node::runner_threads(o.runner_threads, fleet.size(), std::thread::hardware_concurrency());
+  std::vector<std::unique_ptr<app::Runner>> runners;
+  for (unsigned i = 0; i < threads; ++i) runners.push_back(std::make_unique<app::Runner>(app::stop_flag()));
+  for (std::size_t i = 0; i < fleet.size(); ++i) fleet[i]->attach(*runners[i % threads]);
+  spdlog::info("nodes up: {} in one process on {} runner thread{}, domain {}, vehicle{} {}", c.name(), threads,
+               threads > 1 ? "s" : "", common.domain, vehicles.size() > 1 ? "s" : "",
+               vehicles.size() > 1 ? o.vehicles : std::to_string(vehicles.front()));
+  // --rt-priority applies to the runner threads only: the DDS threads exist already.
+  std::vector<std::thread> workers;
+  struct JoinAll {  // a runner that could not start stops the others and waits for them
+    std::vector<std::thread>& w;
+    ~JoinAll() {
+      app::request_stop();
+      for (auto& t : w) t.join();
+    }
+  } join_all{workers};
+  for (unsigned i = 1; i < threads; ++i) {
+    workers.emplace_back([&runners, i, priority = common.rt_priority] {
+      app::apply_thread_priority(priority);
+      runners[i]->run();
+    });
+  }
+  app::apply_thread_priority(common.rt_priority);
+  return runners.front()->run();  // the runners go first, then the nodes, then the participant
 }
 
 }  // namespace
@@ -160,6 +185,10 @@ int component_main(int argc, char** argv) {
                  "run these vehicles' nodes, e.g. 1-8 or 1,3,5 (one set of the nodes per vehicle, one runner thread; "
                  "default: the one of --vehicle-id)")
       ->excludes("--vehicle-id");
+  cli.add_option("--runner-threads", o.runner_threads,
+                 "runner threads for the vehicles of --vehicles (each vehicle's nodes on one of them; "
+                 "default 0: one per vehicle up to the cores)")
+      ->check(CLI::Range(0u, 64u));
   plant::add_plant_options(cli, o.plant);
   controller::add_controller_options(cli, o.controller);
   if (const int rc = app::parse(cli, argc, argv); rc >= 0) return rc;
