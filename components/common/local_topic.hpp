@@ -1,7 +1,8 @@
 // Hand-over of a loop topic between nodes driven by one runner (runner.hpp): a message written
 // by one node of the process is given to the others that read it, in the writing thread, as a
 // call that stores it in their inbox (they act on it at their next poll). It is also written on
-// DDS for every reader outside the process (supervisor, dashboard, other hosts). A node whose
+// DDS while a reader outside the process is matched (dashboard, monitors, other hosts;
+// write_loop_message). A node whose
 // input topic comes this way has no DDS reader on it: it takes that topic from its own process
 // only (a second controller on the domain is then never heard by a composed plant).
 #pragma once
@@ -40,6 +41,19 @@ struct LocalLinks {
   LocalTopic<aftc_msgs::ForceCommand>* command = nullptr;
   LocalTopic<aftc_msgs::FaultEstimate>* estimate = nullptr;
 };
+
+/// Writes loop message `m` on DDS: always when its topic is not handed over in this process
+/// (`local` null); when it is, only while a reader outside the process is matched
+/// (Writer::write_if_read): the nodes of the process have it already, and an unread write costs
+/// the write path and a wake-up of Fast DDS's event thread (its deadline timer) every period.
+template <class Writer, class T>
+void write_loop_message(Writer& writer, const LocalTopic<T>* local, T& m) noexcept {
+  if (local) {
+    writer.write_if_read(m);
+  } else {
+    writer.write(m);
+  }
+}
 
 /// A node's loop input `topic` for vehicle `vehicle_id`: handed over by `local` when given (then
 /// `sink(message, now_ns)` stores what arrives, and there is no reader: null is returned), else a

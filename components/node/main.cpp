@@ -9,8 +9,8 @@
 // Threads: one runner thread drives every node of a vehicle (../common/runner.hpp); a fleet's
 // vehicles share the runner threads, vehicle i of the list on thread i % threads. A message
 // between a vehicle's nodes is handed over in its thread (local_topic.hpp: plant step -> observer ->
-// controller -> plant, no thread switch, no DDS hop) and is also written on DDS for every reader
-// outside the process (supervisor, dashboard, other hosts); the nodes have no DDS reader on a
+// controller -> plant, no thread switch, no DDS hop) and is also written on DDS while a reader
+// outside the process is matched (dashboard, monitors, other hosts); the nodes have no DDS reader on a
 // topic that another node of the process writes. --rt-priority applies to the runner thread,
 // not to Fast DDS's threads (docs/architecture.md, the execution model).
 #include <spdlog/spdlog.h>

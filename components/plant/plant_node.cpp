@@ -209,7 +209,7 @@ void PlantNode::publish_sample() {
   for (int i = 0; i < 4; ++i) sample_.y()[i] = y[i];
   sample_.u_applied_prev() = {u_held_[0], u_held_[1]};
   sample_.stamp_ns(dds::monotonic_ns());
-  sensor_writer_.write(sample_);
+  app::write_loop_message(sensor_writer_, links_.sensor, sample_);
   deadlines_.output.arrived(sample_.stamp_ns());
   if (lifecycle_.timing() == dds::Timing::Realtime) {
     phase_ = Phase::AwaitCommand;

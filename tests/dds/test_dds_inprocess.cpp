@@ -179,6 +179,35 @@ TEST(DdsInProcess, StoppedWriterProducesCountedDeadlineMisses) {
   EXPECT_GE(writer.deadline_missed(), 5u);
 }
 
+// A composed process hands its loop samples over in its own thread and writes them on DDS only
+// while a reader outside it is matched: without one, write_if_read writes nothing (its offered
+// deadline never starts, where a plain write's does); a reader that matches gets what follows.
+TEST(DdsInProcess, WriteIfReadWritesOnlyWhileAReaderIsMatched) {
+  dds::Participant a(options(12, "writer")), b(options(12, "reader"));
+  using SensorWriter = dds::Writer<aftc_msgs::SensorSample, aftc_msgs::SensorSamplePubSubType>;
+  SensorWriter unread(a, dds::topic::kSensor, "periodic_writer", 1000.0, 2);
+  SensorWriter plain(a, dds::topic::kSensor, "periodic_writer", 1000.0, 3);
+  aftc_msgs::SensorSample s;
+  for (int k = 0; k < 5; ++k) {
+    s.seq(k);
+    EXPECT_TRUE(unread.write_if_read(s));
+    EXPECT_TRUE(plain.write(s));
+  }
+  std::this_thread::sleep_for(50ms);  // 3 ms deadlines
+  EXPECT_EQ(unread.deadline_missed(), 0u) << "a writer without readers wrote";
+  EXPECT_GE(plain.deadline_missed(), 5u) << "a plain write did not start the offered deadline (the check above means nothing)";
+  std::atomic<int> got{0};
+  dds::Reader<aftc_msgs::SensorSample, aftc_msgs::SensorSamplePubSubType> reader(
+      b, dds::topic::kSensor, "periodic_reader", [&](const aftc_msgs::SensorSample&) { ++got; }, 0.0, 2);
+  ASSERT_TRUE(wait_for([&] { return unread.matched() > 0 && reader.matched() > 0; }, 5000ms));
+  s.vehicle_id(2);
+  for (int k = 5; k < 10; ++k) {
+    s.seq(k);
+    EXPECT_TRUE(unread.write_if_read(s));
+  }
+  EXPECT_TRUE(wait_for([&] { return got.load() == 5; }, 2000ms)) << got.load() << " of 5 samples after the match";
+}
+
 }  // namespace aftc
 
 namespace aftc {

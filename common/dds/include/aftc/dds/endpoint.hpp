@@ -63,6 +63,10 @@ class Writer final : public eprosima::fastdds::dds::DataWriterListener {
   Writer& operator=(const Writer&) = delete;
 
   bool write(T& sample) noexcept { return writer_->write(&sample); }
+  /// Writes only while a reader is matched (true otherwise): for a sample that has already
+  /// reached the readers of its own process another way (local_topic.hpp). A reader that
+  /// matches gets the samples written after its match (volatile durability, as for write).
+  bool write_if_read(T& sample) noexcept { return matched_.load(std::memory_order_relaxed) <= 0 || write(sample); }
   /// Waits until every matched reader has acknowledged what was written (reliable topics), at
   /// most `timeout_s`. False on timeout. Before a process exits: its last samples delivered.
   bool wait_acknowledged(double timeout_s) noexcept {
