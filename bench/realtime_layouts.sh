@@ -27,9 +27,10 @@ hz="$(getconf CLK_TCK)"
 # prints "late_share_percent p99_us max_us", late: later than the command budget (0.8 periods)
 cyclictest_late() {
   local period="${2:-1000}"
-  cyclictest -q -m -p 50 -i "$period" -l $((10000000 / period)) -t 1 -h 4000 > "$1" 2>&1
+  /usr/bin/time -f "%U %S" -o "$1.cpu" cyclictest -q -m -p 50 -i "$period" -l $((10000000 / period)) -t 1 -h 4000 > "$1" 2>&1
   /usr/bin/python3 - "$1" "$period" <<'PY'
 import re, sys
+user, system = (float(x) for x in open(sys.argv[1] + ".cpu").read().split()[:2])
 total = late = 0; p99 = None; hist = []; budget = 0.8 * int(sys.argv[2])
 for line in open(sys.argv[1]):
     m = re.match(r"^(\d{6})\s+(\d+)", line)
@@ -44,7 +45,7 @@ acc = 0
 for us, n in hist:
     acc += n
     if p99 is None and acc >= 0.99 * total: p99 = us
-print(f"{100 * late / max(total, 1):.3f} {p99} {mx}")
+print(f"{100 * late / max(total, 1):.3f} {p99} {mx} {(user + system) / 10:.3f}")
 PY
 }
 
@@ -67,21 +68,22 @@ loop_run() {
   /usr/bin/python3 - "$work/$name/report.json" "$c0" "$c1" "$t0" "$t1" "$hz" "$entries" <<'PY'
 import json, sys
 c = json.load(open(sys.argv[1]))["transport"]["cases"][0]
-cpu = (int(sys.argv[3]) - int(sys.argv[2])) / int(sys.argv[6]) / (float(sys.argv[5]) - float(sys.argv[4]))
+# per second of the case itself, not of the supervisor's start-up before it
+cpu = (int(sys.argv[3]) - int(sys.argv[2])) / int(sys.argv[6]) / c["wall_s"]
 print(f"{100 * c['late_commands'] / c['samples']:.3f} {cpu:.3f} {sys.argv[7]} {c['samples']}")
 PY
 }
 
 rows=()
 for layout in separate ecu single; do
-  read -r ct_late ct_p99 ct_max < <(cyclictest_late "$work/cyclic_$layout.txt")
+  read -r ct_late ct_p99 ct_max ct_cpu < <(cyclictest_late "$work/cyclic_$layout.txt")
   read -r late cpu entries samples < <(loop_run "$layout" 50 10 "rt_$layout")
-  rows+=("$layout|$ct_late|$ct_p99|$ct_max|$late|$cpu|$entries|$samples")
+  rows+=("$layout|$ct_late|$ct_p99|$ct_max|$late|$cpu|$entries|$samples|$ct_cpu")
 done
-read -r ct_late ct_p99 ct_max < <(cyclictest_late "$work/cyclic_normal.txt")
+read -r ct_late ct_p99 ct_max ct_cpu < <(cyclictest_late "$work/cyclic_normal.txt")
 read -r late cpu entries samples < <(loop_run single 0 60 normal_single)
 normal_row="$ct_late|$late|$cpu|$entries|$samples"
-read -r ct_late ct_p99 ct_max < <(cyclictest_late "$work/cyclic_5k.txt" 200)
+read -r ct_late ct_p99 ct_max ct_cpu < <(cyclictest_late "$work/cyclic_5k.txt" 200)
 read -r late cpu entries samples < <(loop_run single 50 10 fast_single 5000)
 fast_row="$ct_late|$late|$cpu|$entries|$samples"
 
@@ -95,16 +97,17 @@ print(f"Measured {datetime.date.today()} on {sys.argv[1]}. 1 kHz, 10 s of the C-
 print("loop threads at SCHED_FIFO 50 (Fast DDS's threads at normal scheduling). Before each layout's run, cyclictest")
 print("at the loop's period and priority for 10 s: its share of wake-ups later than the command budget (800 us) is")
 print("the platform's limit. Late commands: not at the plant at the end of their budget. CPU: user + system time of the")
-print("vehicle's processes (all threads) per second of run. Goals: late <= max(1.5 x cyclictest's share, 0.02 %);")
+print("vehicle's processes (all threads) per second of the case. cyclictest CPU: its own, a thread that only wakes once a")
+print("period: what one wake-up a period costs on this platform. Goals: late <= max(1.5 x cyclictest's share, 0.02 %);")
 print("CPU <= 0.08 cores (single), <= 0.25 (separate).")
 print()
-print("| layout | cyclictest > 800 us | cyclictest p99 / max | late commands | late goal | CPU (cores) | CPU goal | safe-state entries |")
-print("|---|---|---|---|---|---|---|---|")
+print("| layout | cyclictest > 800 us | cyclictest p99 / max | cyclictest CPU | late commands | late goal | CPU (cores) | CPU goal | safe-state entries |")
+print("|---|---|---|---|---|---|---|---|---|")
 for row in sys.argv[4:]:
-    layout, ct, p99, mx, late, cpu, entries, samples = row.split("|")
+    layout, ct, p99, mx, late, cpu, entries, samples, ct_cpu = row.split("|")
     bound = max(1.5 * float(ct), 0.02)
     cg = goal_cpu[layout]
-    print(f"| {layout} | {float(ct):.3f} % | {p99} / {mx} us | {float(late):.3f} % of {samples} | <= {bound:.3f} %: "
+    print(f"| {layout} | {float(ct):.3f} % | {p99} / {mx} us | {float(ct_cpu):.3f} | {float(late):.3f} % of {samples} | <= {bound:.3f} %: "
           f"{'met' if float(late) <= bound else 'missed'} | {float(cpu):.3f} | <= {cg}: {'met' if float(cpu) <= cg else 'missed'} | {entries} |")
 ct, late, cpu, entries, samples = sys.argv[2].split("|")
 print()
