@@ -4,7 +4,8 @@
 # Not a test (numbers, not pass/fail); writes the fleet section of bench/RESULTS.md.
 # Layout node: one aftc-node runs the whole fleet (--vehicles 1-N: each vehicle's plant, observer
 # and controller on one runner thread, the vehicles spread over --runner-threads, default
-# aftc-node's: one per vehicle up to the cores); its CPU is shared out evenly among the vehicles.
+# aftc-node's: one per vehicle up to the cores, one fewer with --rt-priority); its CPU is shared
+# out evenly among the vehicles.
 # --rt-priority N: the components' loop threads at SCHED_FIFO N (default 0: normal scheduling).
 # A lockstep case is 30 s of the road (--lockstep-s), long enough that a run's start-up does not
 # weigh on its CPU per step; a real-time case 5 s.

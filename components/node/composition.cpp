@@ -48,11 +48,12 @@ std::vector<unsigned> parse_vehicles(const std::string& list) {
   return {ids.begin(), ids.end()};
 }
 
-unsigned runner_threads(unsigned requested, std::size_t vehicles, unsigned cores) {
+unsigned runner_threads(unsigned requested, std::size_t vehicles, unsigned cores, bool fifo) {
   if (requested > 64) {
     throw ConfigError("--runner-threads", "--runner-threads", std::to_string(requested), "at most 64 runner threads");
   }
-  const std::size_t wanted = requested > 0 ? requested : std::max(1u, cores);
+  const unsigned usable = fifo && cores > 1 ? cores - 1 : cores;
+  const std::size_t wanted = requested > 0 ? requested : std::max(1u, usable);
   return static_cast<unsigned>(std::max<std::size_t>(1, std::min(wanted, vehicles)));
 }
 

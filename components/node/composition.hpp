@@ -26,10 +26,13 @@ struct Composition {
 std::vector<unsigned> parse_vehicles(const std::string& list);
 
 /// How many runner threads a process of `vehicles` vehicles uses: `requested` (--runner-threads)
-/// if given (> 0), else one per vehicle up to `cores`; never more threads than vehicles, at least
-/// one. A vehicle's nodes always share one thread (their hand-over needs it); vehicle i of the
-/// list runs on thread i % threads. Throws ConfigError naming --runner-threads for more than 64.
-unsigned runner_threads(unsigned requested, std::size_t vehicles, unsigned cores);
+/// if given (> 0), else one per vehicle up to `cores`, or up to `cores` - 1 when the runners run
+/// at SCHED_FIFO (`fifo`): a core is left to Fast DDS's threads and the rest of the system, which
+/// FIFO threads busy on every core would starve (an overloaded real-time fleet then lost whole
+/// recordings). Never more threads than vehicles, at least one. A vehicle's nodes always share
+/// one thread (their hand-over needs it); vehicle i of the list runs on thread i % threads.
+/// Throws ConfigError naming --runner-threads for more than 64.
+unsigned runner_threads(unsigned requested, std::size_t vehicles, unsigned cores, bool fifo);
 
 /// Parses the list given to --components (names plant, observer, controller); throws ConfigError
 /// naming --components and the value for an unknown or repeated name or an empty list.

@@ -4,7 +4,7 @@
 //   aftc-node --components plant,observer,controller --scenario S [--autostart ...]
 //   aftc-node --components plant,observer,controller --vehicles 1-8 --scenario S   (a fleet: each
 //             vehicle its own nodes; the vehicles spread over --runner-threads, default one per
-//             vehicle up to the cores)
+//             vehicle up to the cores, one core fewer with --rt-priority)
 //
 // Threads: one runner thread drives every node of a vehicle (../common/runner.hpp); a fleet's
 // vehicles share the runner threads, vehicle i of the list on thread i % threads. A message
@@ -145,7 +145,8 @@ int run_nodes(const app::CommonOptions& common, const NodeOptions& o, const node
   for (const unsigned v : vehicles) fleet.push_back(make_vehicle(configs, v, c, design ? &*design : nullptr, participant));
   // Each vehicle's nodes on one runner (their hand-over needs one thread); vehicles spread over
   // the runners, the first runner in this thread.
-  const unsigned threads = node::runner_threads(o.runner_threads, fleet.size(), std::thread::hardware_concurrency());
+  const unsigned threads =
+      node::runner_threads(o.runner_threads, fleet.size(), std::thread::hardware_concurrency(), common.rt_priority > 0);
   std::vector<std::unique_ptr<app::Runner>> runners;
   for (unsigned i = 0; i < threads; ++i) runners.push_back(std::make_unique<app::Runner>(app::stop_flag()));
   for (std::size_t i = 0; i < fleet.size(); ++i) fleet[i]->attach(*runners[i % threads]);
@@ -187,7 +188,7 @@ int component_main(int argc, char** argv) {
       ->excludes("--vehicle-id");
   cli.add_option("--runner-threads", o.runner_threads,
                  "runner threads for the vehicles of --vehicles (each vehicle's nodes on one of them; "
-                 "default 0: one per vehicle up to the cores)")
+                 "default 0: one per vehicle up to the cores, one core fewer with --rt-priority)")
       ->check(CLI::Range(0u, 64u));
   plant::add_plant_options(cli, o.plant);
   controller::add_controller_options(cli, o.controller);

@@ -51,15 +51,19 @@ TEST(Composition, VehiclesAreIdsAndRangesEachOnce) {
 }
 
 TEST(Composition, RunnerThreadsAreOnePerVehicleUpToTheCoresUnlessGiven) {
-  EXPECT_EQ(runner_threads(0, 1, 2), 1u);    // one vehicle: one thread, whatever the cores
-  EXPECT_EQ(runner_threads(0, 8, 2), 2u);    // a fleet: the cores
-  EXPECT_EQ(runner_threads(0, 3, 16), 3u);   // never more threads than vehicles
-  EXPECT_EQ(runner_threads(0, 4, 0), 1u);    // cores unknown: one
-  EXPECT_EQ(runner_threads(1, 8, 2), 1u);    // given: as given
-  EXPECT_EQ(runner_threads(4, 8, 2), 4u);
-  EXPECT_EQ(runner_threads(6, 2, 2), 2u);
+  EXPECT_EQ(runner_threads(0, 1, 2, false), 1u);    // one vehicle: one thread, whatever the cores
+  EXPECT_EQ(runner_threads(0, 8, 2, false), 2u);    // a fleet: the cores
+  EXPECT_EQ(runner_threads(0, 3, 16, false), 3u);   // never more threads than vehicles
+  EXPECT_EQ(runner_threads(0, 4, 0, false), 1u);    // cores unknown: one
+  EXPECT_EQ(runner_threads(0, 8, 2, true), 1u);     // SCHED_FIFO: a core left to the rest
+  EXPECT_EQ(runner_threads(0, 8, 4, true), 3u);
+  EXPECT_EQ(runner_threads(0, 8, 1, true), 1u);
+  EXPECT_EQ(runner_threads(1, 8, 2, false), 1u);    // given: as given
+  EXPECT_EQ(runner_threads(4, 8, 2, false), 4u);
+  EXPECT_EQ(runner_threads(2, 8, 2, true), 2u);
+  EXPECT_EQ(runner_threads(6, 2, 2, false), 2u);
   try {
-    runner_threads(65, 100, 2);
+    runner_threads(65, 100, 2, false);
     FAIL() << "65 runner threads were accepted";
   } catch (const ConfigError& e) {
     EXPECT_EQ(e.field(), "--runner-threads");
