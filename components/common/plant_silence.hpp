@@ -3,7 +3,7 @@
 // and at least 100 ms in lockstep (which has no real-time pace: a step may wait that long for the
 // recorder). They act only on samples, so they stop acting at once; this says so (health
 // `degraded`, published at the moment the bound passes, and a log line on each change) and
-// notices the samples' return.
+// notices the samples' return at the first one.
 #pragma once
 
 #include <spdlog/spdlog.h>
@@ -38,6 +38,14 @@ class PlantSilence {
   long long wake_ns(long long other_ns, long long last_sample_ns) const {
     const long long at = silent_at_ns(last_sample_ns);
     return at > 0 && at < other_ns ? at : other_ns;
+  }
+
+  /// A sample was handled: a declared silence is over now (logged), not at the next health
+  /// update, so the bound is armed again from this sample (a plant lost right after a short
+  /// silence is declared 5 periods after its last sample, like any other).
+  void sample_handled() {
+    if (silent_) spdlog::info("samples from the plant are back");
+    silent_ = false;
   }
 
   /// `last_sample_ns`: wall time of the last sample handled (0: none yet). Returns true while silent.

@@ -227,6 +227,7 @@ void ControllerNode::process_sample(const Arrived<aftc_msgs::SensorSample>& arri
   last_seq_ = k;
   processed_in_run_ = true;
   last_sample_ns_ = dds::monotonic_ns();
+  plant_silence_.sample_handled();
   ++processed_;
   rate_.count();
 }
@@ -292,13 +293,15 @@ void ControllerNode::publish_health() {
   // Plant lost (or a run ended): no sample for 5 periods (lockstep: 10 and at least 100 ms).
   const bool plant_silent = holds && !run_ended_ && plant_silence_.update(now, last_sample_ns_, last_seq_, "no commands");
   const std::string run = std::to_string(lifecycle_.run_id());
+  const std::string observer_lost = "observer lost: Controller I only (run " + run + ")";
   health_.set_state(!holds                           ? dds::HealthState::Ready
                     : (gate_.lost() || plant_silent) ? dds::HealthState::Degraded
                                                      : dds::HealthState::Running,
-                    !holds         ? std::string("waiting for samples")
-                    : plant_silent ? plant_silence_.detail()
-                    : gate_.lost() ? "observer lost: Controller I only (run " + run + ")"
-                                   : "run " + run);
+                    !holds                         ? std::string("waiting for samples")
+                    : plant_silent && gate_.lost() ? plant_silence_.detail() + "; " + observer_lost
+                    : plant_silent                 ? plant_silence_.detail()
+                    : gate_.lost()                 ? observer_lost
+                                                   : "run " + run);
   auto& h = health_.message();
   app::report_run(lifecycle_, h);
   h.seq(last_seq_);

@@ -187,6 +187,7 @@ void ObserverNode::publish_estimate(const aftc_msgs::SensorSample& sample, const
     run_ended_ = true;
   }
   last_sample_ns_ = dds::monotonic_ns();
+  plant_silence_.sample_handled();
   ++processed_;
   rate_.count();
 }

@@ -37,12 +37,14 @@ k_lost=$(echo "$lost_line" | sed -E 's/.*at sample ([0-9]+).*/\1/'); k_back=$(ec
 since=$(echo "$back" | sed -E 's/.*unbroken since sample ([0-9]+).*/\1/')
 [ "$since" -lt "$k_lost" ] || fail "estimates unbroken since sample $since, after the loss at sample $k_lost"
 [ $((k_back - k_lost)) -lt 500 ] || fail "trusted again $((k_back - k_lost)) samples after the loss: as slow as settling"
-tail -n +"$((lines + 1))" "$WORK/controller.log" | grep -q "observer estimates settled" && fail "the late observer's estimates were made to settle"
+# Up to the line that trusts them again: a later loss (a stalled host dropping samples in transport)
+# rightly makes the estimates settle, and is not this freeze.
+awk -v skip="$lines" 'NR > skip { print } NR > skip && /observer estimates back at sample/ { exit }' "$WORK/controller.log" \
+  | grep -q "observer estimates settled" && fail "the late observer's estimates were made to settle"
 echo "observer frozen 6 ms: lost at sample $k_lost, trusted again at sample $k_back (unbroken since $since)"
 kill -KILL "$PID_observer"
-wait_status "$C['state'] == 'degraded' and not $C['compensation_on']" 8 "$WORK/s.json" \
-  || fail "the controller did not fall back to Controller I when the observer was lost: $(status_get "$WORK/s.json" "$C['detail']")"
-status_get "$WORK/s.json" "$C['detail']" | grep -q "observer lost" || fail "degraded mode not explained"
+wait_status "$C['state'] == 'degraded' and not $C['compensation_on'] and 'observer lost' in $C['detail']" 8 "$WORK/s.json" \
+  || fail "the controller did not fall back to Controller I, saying the observer is lost: $(status_get "$WORK/s.json" "$C['detail']")"
 t_restart=$SECONDS; lines=$(wc -l < "$WORK/controller.log")
 start observer --scenario "$SCEN" --gains "$WORK/gains.yaml"
 wait_status "$C['state'] == 'running' and $C['compensation_on']" 20 "$WORK/s.json" \

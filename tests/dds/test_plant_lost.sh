@@ -16,23 +16,36 @@ t_kill=$(date +%s.%N)  # stamped before the kill: a log stamp can then never pre
 kill -KILL "$PID_plant"
 wait_status "all(comp(n)['state'] == 'degraded' and 'no samples from the plant' in comp(n)['detail'] for n in ('observer', 'controller'))" 10 "$WORK/s.json" \
   || fail "observer and controller did not report the lost plant: $(cat "$WORK/s.json")"
-# The detection bound, from each log's first "no samples from the plant for S s" after the kill.
+# The detection bound, from each log's first "no samples from the plant for S s" stamped at or after
+# the kill (a stall of the loaded host can make a live plant's samples late for 5 periods before it).
 for n in observer controller; do
   eval "skip=\$lines_${n:0:1}"
-  line=$(awk -v skip="$skip" 'NR > skip && /no samples from the plant for/ { print; exit }' "$WORK/$n.log")
-  [ -n "$line" ] || fail "$n logged no lost plant"
-  /usr/bin/python3 - "$line" "$t_kill" "$n" <<'PY' || fail "$n: the lost plant was not detected within its bound: $line"
+  /usr/bin/python3 - "$WORK/$n.log" "$skip" "$t_kill" "$n" <<'PY' || fail "$n: the lost plant was not detected within its bound"
 import re, sys, time
-line, t_kill, name = sys.argv[1], float(sys.argv[2]), sys.argv[3]
-m = re.match(r"\[(\d+):(\d+):(\d+\.\d+)\].*no samples from the plant for ([0-9.]+) s", line)
-hh, mm, ss, silent = int(m[1]), int(m[2]), float(m[3]), float(m[4])
+path, skip, t_kill, name = sys.argv[1], int(sys.argv[2]), float(sys.argv[3]), sys.argv[4]
 lt = time.localtime(t_kill)  # the log stamps: local time of day, to the millisecond
 kill_of_day = lt.tm_hour * 3600 + lt.tm_min * 60 + lt.tm_sec + t_kill % 1
-delay = (hh * 3600 + mm * 60 + ss - kill_of_day + 43200) % 86400 - 43200  # across midnight too
+found, open_loss = None, None  # open_loss: a loss declared before the kill and not over at it
+with open(path) as log:
+    for line in list(log)[skip:]:
+        if "samples from the plant are back" in line:
+            open_loss = None
+        m = re.match(r"\[(\d+):(\d+):(\d+\.\d+)\].*no samples from the plant for ([0-9.]+) s", line)
+        if not m:
+            continue
+        hh, mm, ss, silent = int(m[1]), int(m[2]), float(m[3]), float(m[4])
+        delay = (hh * 3600 + mm * 60 + ss - kill_of_day + 43200) % 86400 - 43200  # across midnight too
+        if delay >= -0.001:  # log stamps: truncated to 1 ms
+            found = (line.strip(), silent, delay)
+            break
+        print(f"{name}: before the kill ({-delay * 1e3:.0f} ms): {line.strip()}")
+        open_loss = (line.strip(), silent, 0.0)
+found = found or open_loss  # the plant was already counted lost when it was killed
+assert found, f"{name} logged no lost plant after the kill"
+line, silent, delay = found
 print(f"{name}: plant lost declared after {silent:.3f} s of silence, logged {delay * 1e3:.0f} ms after the kill")
-assert silent >= 0.005, f"declared after {silent} s of silence: earlier than 5 periods"
-assert delay >= -0.001, f"logged {-delay:.3f} s before the kill"  # log stamps: truncated to 1 ms
-assert delay <= 0.305, f"logged {delay:.3f} s after the kill: later than 305 ms"
+assert silent >= 0.005, f"declared after {silent} s of silence: earlier than 5 periods: {line}"
+assert delay <= 0.305, f"logged {delay:.3f} s after the kill: later than 305 ms: {line}"
 PY
 done
 seq_c=$(status_get "$WORK/s.json" "comp('controller')['seq']"); seq_o=$(status_get "$WORK/s.json" "comp('observer')['seq']")

@@ -86,3 +86,21 @@ TEST_F(PlantSilenceTest, LongSilencesAreReportedWithAllTheirDigits) {
   ASSERT_TRUE(s.update(kT0 + 123456 * 1000 * kMs, kT0, 5, "no commands"));
   EXPECT_NE(s.detail().find("for 123456"), std::string::npos) << s.detail();  // "for 12345 s"
 }
+
+// A sample ends a declared silence at once: the bound is armed again from it, so a plant lost
+// right after a short silence is declared 5 periods after its last sample, not at the next
+// health update.
+TEST_F(PlantSilenceTest, ASampleEndsTheSilenceAndArmsTheBoundAgain) {
+  PlantSilence s(1000.0);
+  ASSERT_TRUE(s.update(kT0 + 6 * kMs, kT0, 41, "no commands"));
+  EXPECT_EQ(s.silent_at_ns(kT0), 0);  // declared: not due again
+  s.sample_handled();                  // sample 42 at kT0 + 7 ms
+  EXPECT_FALSE(s.silent());
+  EXPECT_EQ(s.silent_at_ns(kT0 + 7 * kMs), kT0 + 12 * kMs + 1);
+  EXPECT_TRUE(s.declare_due(kT0 + 12 * kMs + 1, kT0 + 7 * kMs));
+  ASSERT_TRUE(s.update(kT0 + 13 * kMs, kT0 + 7 * kMs, 42, "no commands"));
+  EXPECT_EQ(s.detail(), "no samples from the plant for 0.006 s (last sample 42): no commands");
+  s.sample_handled();
+  s.sample_handled();  // no silence to end: nothing changes
+  EXPECT_FALSE(s.silent());
+}
