@@ -10,10 +10,18 @@ include(AftcDependencies)
 set(AFTC_AREAS config model design runtime sim)
 set(AFTC_SOURCES)
 set(AFTC_INCLUDES)
+# Sources no fuzzer links (the batch and recording formats, the designs no parser reaches): left out of the build, which dominates the test's time. A fuzzer that comes to
+# need one fails to link, naming the symbol.
+set(AFTC_NOT_FUZZED sim/src/batch_summary.cpp sim/src/mat_recording.cpp sim/src/record_columns.cpp
+  sim/src/run_report.cpp sim/src/shard.cpp config/src/component_settings.cpp
+  design/src/body_acceleration_gain.cpp design/src/user_gains.cpp)
 foreach(area ${AFTC_AREAS})
   file(GLOB area_sources ${AFTC}/common/${area}/src/*.cpp)
   list(APPEND AFTC_SOURCES ${area_sources})
   list(APPEND AFTC_INCLUDES ${AFTC}/common/${area}/include)
+endforeach()
+foreach(source ${AFTC_NOT_FUZZED})
+  list(REMOVE_ITEM AFTC_SOURCES ${AFTC}/common/${source})
 endforeach()
 add_library(aftc_fuzz_core STATIC ${AFTC_SOURCES})
 target_include_directories(aftc_fuzz_core PUBLIC ${AFTC_INCLUDES} PRIVATE ${DSDP_INCLUDE_DIR})

@@ -71,19 +71,23 @@ check_done() {
 }
 
 for t in config scenario gains sample; do seed "$t"; done
-# Two fuzzers at a time (the test runs alone, both cores are its own); each is single-threaded.
-failed=0
-for pair in "config scenario" "gains sample"; do
-  pids=()
-  for t in $pair; do fuzz_one "$t" & pids+=("$!:$t"); done
-  for p in "${pids[@]}"; do
-    t="${p#*:}"
-    if wait "${p%%:*}"; then
-      check_done "$t" || failed=1
+# Two lanes, one per core (the test runs alone; each fuzzer is single-threaded): the gains fuzzer,
+# the slowest, in one; the three others one after another in the other.
+lane() {
+  local t bad=0
+  for t in "$@"; do
+    if fuzz_one "$t"; then
+      check_done "$t" || bad=1
     else
-      tail -40 "$BUILD/fuzz_$t.log"; echo "FAIL: fuzz_$t found a crash (input saved in $BUILD)"; failed=1
+      tail -40 "$BUILD/fuzz_$t.log"; echo "FAIL: fuzz_$t found a crash (input saved in $BUILD)"; bad=1
     fi
   done
-done
+  return "$bad"
+}
+failed=0
+lane gains > "$BUILD/lane_gains.log" 2>&1 & gains_lane=$!
+lane config scenario sample || failed=1
+wait "$gains_lane" || failed=1
+cat "$BUILD/lane_gains.log"
 [ "$failed" -eq 0 ] || exit 1
 echo "fuzzing: no crash, every fuzzer did all its runs"

@@ -6,7 +6,6 @@
 #include <string>
 
 #include <Eigen/Cholesky>
-#include <Eigen/Eigenvalues>
 
 #include "aftc/config/config_error.hpp"
 #include "aftc/design/comfort_synthesis.hpp"
@@ -209,7 +208,7 @@ std::vector<PreviewLoopCheck> verify_preview_loop(const LoopGains& gains, double
     c.speed_m_s = v;
     c.delay_samples = preview_delay_samples(gains.preview, v, rate_hz);
     const Matrix Z = sampled_preview_loop(gains, rate_hz, c.delay_samples);
-    c.spectral_radius = Eigen::EigenSolver<Matrix>(Z, false).eigenvalues().cwiseAbs().maxCoeff();
+    c.spectral_radius = eigenvalues(Z).cwiseAbs().maxCoeff();
     if (!(c.spectral_radius < 1.0)) {
       throw DesignError("wheelbase preview: the sampled loop at " + std::to_string(v) + " m/s is not stable (spectral radius " +
                         std::to_string(c.spectral_radius) + ")");

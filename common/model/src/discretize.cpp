@@ -1,7 +1,7 @@
 #include "aftc/model/discretize.hpp"
+#include "aftc/model/state_space.hpp"
 
 #include <unsupported/Eigen/MatrixFunctions>
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -35,7 +35,7 @@ StateSpace continuous_equivalent_zoh(const DiscreteStateSpace& d) {
   }
   const Eigen::Index n = d.Ad.rows(), m = d.Bd.cols();
   if (n > 0) {
-    const Eigen::VectorXcd ev = Eigen::EigenSolver<Matrix>(d.Ad, false).eigenvalues();
+    const Eigen::VectorXcd ev = eigenvalues(d.Ad);
     for (Eigen::Index i = 0; i < n; ++i) {
       const double scale = std::max(1.0, std::abs(ev(i)));
       if (ev(i).real() <= 0 && std::abs(ev(i).imag()) <= 1e-12 * scale) {

@@ -170,6 +170,16 @@ void Reconfiguration::update(const IsolationState& front, const IsolationState& 
   }
 }
 
+Reconfiguration::Law Reconfiguration::law() const noexcept {
+  Law l{weight_, gate_, divisor_, hold_force_, lowpass_, probe_, takeover_, hold_};
+  for (int i = 0; i < 2; ++i) {
+    const bool unchanged = weight_[i] == 0 && gate_[i] == 1.0;  // apply(): Controller II bit for bit
+    if (unchanged) l.divisor[i] = 1.0, l.hold[i] = false;
+    if (unchanged || !hold_[i]) l.hold_force[i] = l.lowpass[i] = l.probe[i] = 0.0;
+  }
+  return l;
+}
+
 void Reconfiguration::apply(const double* uN, const double* uC, double* u, double* uC_used) const noexcept {
   for (int i = 0; i < 2; ++i) {
     const double r = weight_[i];

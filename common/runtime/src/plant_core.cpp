@@ -257,7 +257,7 @@ double PlantCore::next_restart(double t, double t1) const noexcept {
   return t_next;
 }
 
-int PlantCore::integrate(double t0, double t1, bool continuous) noexcept {
+int PlantCore::integrate(double t0, double t1, bool continuous, bool restart) noexcept {
   // Restart at t0 (the held command jumps here) and at every discontinuity inside the step.
   constexpr double tol = kTimeToleranceS;
   faults_.advance_to(t0 + tol, actuator_now(continuous));
@@ -265,7 +265,7 @@ int PlantCore::integrate(double t0, double t1, bool continuous) noexcept {
     integrate_exact(t0, t1);
     return 0;
   }
-  int flag = ode_->reset(t0, z_.data());
+  int flag = restart || std::abs(ode_->time() - t0) > tol ? ode_->reset(t0, z_.data()) : 0;
   if (flag < 0) return flag;
   double t = t0;
   while (t < t1) {
@@ -369,13 +369,21 @@ Status PlantCore::step(const std::array<double, 2>& u_cmd, double t0, double t1)
   return Status::Ok();
 }
 
-Status PlantCore::step_continuous(double t0, double t1) noexcept {
+Status PlantCore::step_continuous(double t0, double t1, bool restart) noexcept {
   if (!feedback_) return Status::InvalidInterval("continuous step on a plant without feedback");
   if (!(t1 - t0 > kTimeToleranceS)) return Status::InvalidInterval("step interval is empty, reversed or shorter than the time tolerance");
   t_ = t0;
-  faults_.advance_to(t0 + kTimeToleranceS, command_at(z_.data()));
+  // A fault event, a road breakpoint or a kink of the road's interpolation at t0 (a random
+  // road's grid point, a track's row) is a jump of the plant's right-hand side or its slope.
+  constexpr double tol = kTimeToleranceS;
+  if (faults_.next_event_time() <= t0 + tol) restart = true;
+  for (double b : road_.breakpoints()) {
+    if (std::abs(b - t0) <= tol) restart = true;
+  }
+  if (std::abs(road_.next_kink_after(t0 - 2 * tol, tol) - t0) <= tol) restart = true;
+  faults_.advance_to(t0 + tol, command_at(z_.data()));
   truth_ = truth_now({0, 0});
-  const int flag = integrate(t0, t1, true);
+  const int flag = integrate(t0, t1, true, restart);
   if (flag < 0) return Status::IntegrationFailed(flag, cvode_failure_text(flag));
   t_ = t1;
   measure();

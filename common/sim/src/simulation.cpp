@@ -91,6 +91,13 @@ void ContinuousLoop::parts(const double* xf, const double* y, Eigen::Vector2d& u
   }
 }
 
+bool ContinuousLoop::settings_changed() noexcept {
+  Settings now{weight_, stuck_force_n_, reconfiguration_ ? reconfiguration_->law() : Reconfiguration::Law::unchanged()};
+  const bool changed = !last_settings_ || !(*last_settings_ == now);
+  last_settings_ = now;
+  return changed;
+}
+
 void ContinuousLoop::output(const double* xf, const double* y, double* u) const noexcept {
   Eigen::Vector2d uN, uC;
   parts(xf, y, uN, uC);
@@ -192,7 +199,8 @@ void run_continuous(const CaseSetup& c, CaseResult& result) {
     double u_cmd[2];
     loop.output(xf, rec.y.data(), u_cmd);  // limited to the actuator's force
     isolation.advance({u_cmd[0], u_cmd[1]}, {uN(0), uN(1)});
-    const Status stepped = plant.step_continuous(t, t + Tr);
+    // The integration goes on across the record where nothing the right-hand side reads jumped.
+    const Status stepped = plant.step_continuous(t, t + Tr, loop.settings_changed());
     if (!stepped) {
       result.status = report_code(stepped);
       break;

@@ -71,12 +71,62 @@ TEST(ContinuousLoop, ContinuousPlantStepsDoNotAllocate) {
   long allocations = 0;
   {
     test::AllocationCounter counter;
-    for (int k = 1; k < 300; ++k) ASSERT_TRUE(plant.step_continuous(k * 1e-3, (k + 1) * 1e-3));
+    for (int k = 1; k < 300; ++k) {  // restarted (odd k) and going on across the record (even k)
+      ASSERT_TRUE(plant.step_continuous(k * 1e-3, (k + 1) * 1e-3, k % 2 == 1 || loop.settings_changed()));
+    }
     allocations = counter.count();
   }
   EXPECT_EQ(allocations, 0);
   EXPECT_GT(plant.integrator_steps(), 0);
   EXPECT_NE(plant.truth().u_cmd[0], 0.0);  // the loop really commanded the actuators
+}
+
+TEST(ContinuousLoop, SettingsChangeOnlyWhenWhatTheRightHandSideReadsChanges) {
+  const DesignResult& d = paper_design();
+  ContinuousLoop loop(d, ControllerType::II);
+  EXPECT_TRUE(loop.settings_changed());  // the first: the integration starts
+  EXPECT_FALSE(loop.settings_changed());
+  loop.set_compensation_weight(0.5);
+  EXPECT_TRUE(loop.settings_changed());
+  loop.set_compensation_weight(0.5);
+  EXPECT_FALSE(loop.settings_changed());
+  loop.set_stuck_force({0.0, 120.0});
+  EXPECT_TRUE(loop.settings_changed());
+  EXPECT_FALSE(loop.settings_changed());
+  // The reconfigured law: unchanged while Controller II is unchanged, a change once it is not.
+  IsolationConfig iso;
+  iso.enabled = true;
+  Reconfiguration r(iso, 1000.0);
+  loop.set_reconfiguration(&r);
+  EXPECT_FALSE(loop.settings_changed());  // a law that leaves Controller II as it is
+  IsolationState stuck;
+  stuck.kind = IsolatedKind::Stuck;
+  stuck.stuck_force_n = 300.0;
+  r.update(IsolationState{}, stuck, {10.0, 20.0});
+  EXPECT_TRUE(loop.settings_changed());
+}
+
+// Continuous mode on a smooth road (the paper's bump) integrates across the records: at the
+// default tolerances its RMS agree with a converged run (rtol 1e-10) within 1e-5 relative.
+// (Restarting CVODE at every 1 ms record, where nothing jumps, left errors of ~1.4e-4.)
+TEST(RunCase, ContinuousOnASmoothRoadAgreesWithConvergedCvode) {
+  Scenario s;
+  s.duration_s = 3.0;
+  s.road.type = "bump";
+  s.time_mode = TimeMode::Continuous;
+  const SimCase c{"I_nofault", ControllerType::I, false, CompensationMode::Auto};
+  const CaseResult r = run_case(s, paper_design(), c);
+  s.plant.tolerances.relative = 1e-10;
+  s.plant.tolerances.absolute = 1e-13;
+  s.plant.tolerances.max_steps_per_call = 10000000;
+  const CaseResult converged = run_case(s, paper_design(), c);
+  ASSERT_EQ(r.status, 0);
+  ASSERT_EQ(converged.status, 0);
+  ASSERT_FALSE(converged.metrics.rms.empty());
+  for (const auto& [name, value] : converged.metrics.rms) {
+    if (std::abs(value) < 1e-9) continue;
+    EXPECT_NEAR(r.metrics.rms.at(name), value, 1e-5 * std::abs(value)) << name;
+  }
 }
 
 TEST(RunCase, StopsAtTheNextStepWhenAskedInBothTimeModes) {

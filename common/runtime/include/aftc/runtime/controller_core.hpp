@@ -150,6 +150,23 @@ class Reconfiguration {
   double takeover(int i) const noexcept { return takeover_[i]; }
   /// The probe added to actuator i's command this sample [N] (0 unless it holds a stuck force).
   double probe(int i) const noexcept { return probe_[i]; }
+  /// Everything apply() and takeover() read besides their arguments: two equal laws give the
+  /// same command for the same parts (the continuous loop restarts its integration only when
+  /// the law changed).
+  struct Law {
+    std::array<double, 2> weight, gate, divisor, hold_force, lowpass, probe, takeover;
+    std::array<bool, 2> hold;
+    bool operator==(const Law& o) const noexcept {
+      return weight == o.weight && gate == o.gate && divisor == o.divisor && hold_force == o.hold_force &&
+             lowpass == o.lowpass && probe == o.probe && takeover == o.takeover && hold == o.hold;
+    }
+    bool operator!=(const Law& o) const noexcept { return !(*this == o); }
+    /// The law that leaves Controller II as it is (a fresh Reconfiguration's, or none).
+    static Law unchanged() noexcept { return {{0, 0}, {1, 1}, {1, 1}, {0, 0}, {0, 0}, {0, 0}, {0, 0}, {false, false}}; }
+  };
+  /// The law, with what apply() does not read for it left at zero (a stuck hold's force,
+  /// low-pass and probe while no hold is on; all of the law where Controller II is unchanged).
+  Law law() const noexcept;
 
  private:
   IsolationConfig config_;

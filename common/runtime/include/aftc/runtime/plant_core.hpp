@@ -120,8 +120,11 @@ class PlantCore {
   Status step(const std::array<double, 2>& u_cmd, double t0, double t1) noexcept;
 
   /// Continuous mode (feedback given): integrates plant and feedback together over [t0, t1].
+  /// restart: the feedback's right-hand side jumps at t0 (its settings changed), so CVODE
+  /// restarts there; with false it goes on from the last step's end, t0, unless a fault event
+  /// or road breakpoint falls at t0 (the sampled mode restarts every step: its command jumps).
   /// Returns as step() does.
-  Status step_continuous(double t0, double t1) noexcept;
+  Status step_continuous(double t0, double t1, bool restart = true) noexcept;
 
   /// y at the current time (after the last step), with sensor noise if configured.
   const std::array<double, kMeasurements>& measurement() const noexcept { return y_; }
@@ -144,7 +147,7 @@ class PlantCore {
   void derivatives(double t, const double* z, const std::array<double, 2>& u_cmd, double* dz,
                    PlantTruth* truth) const noexcept;
   std::array<double, 2> command_at(const double* z) const noexcept;
-  int integrate(double t0, double t1, bool continuous) noexcept;
+  int integrate(double t0, double t1, bool continuous, bool restart = true) noexcept;
   /// The next restart after t, at most t1: a fault event or road breakpoint.
   double next_restart(double t, double t1) const noexcept;
   std::array<double, 2> actuator_now(bool continuous) const noexcept;

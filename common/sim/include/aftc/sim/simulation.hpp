@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <atomic>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -105,6 +106,10 @@ class ContinuousLoop final : public ContinuousFeedback {
   void set_compensation_weight(double w) noexcept { weight_ = w; }
   /// Reconfigured law applied to the parts (nullptr: Controller II as the paper's).
   void set_reconfiguration(const Reconfiguration* r) noexcept { reconfiguration_ = r; }
+  /// True when a setting the right-hand side reads (compensation weight, stuck forces, the
+  /// reconfigured law) differs from the one at the last call (always at the first): the
+  /// integration must restart here, the right-hand side jumps.
+  bool settings_changed() noexcept;
   /// The two parts of the command for feedback state xf and measurement y.
   void parts(const double* xf, const double* y, Eigen::Vector2d& uN, Eigen::Vector2d& uC) const noexcept;
   void output(const double* xf, const double* y, double* u) const noexcept override;
@@ -130,6 +135,15 @@ class ContinuousLoop final : public ContinuousFeedback {
   bool takeover_ = false;
   std::array<Controller, 2> single_;     // the design's single-actuator controllers (takeover_)
   std::array<double, 2> stuck_force_n_{};
+  struct Settings {
+    double weight;
+    std::array<double, 2> stuck_force_n;
+    Reconfiguration::Law law;
+    bool operator==(const Settings& o) const noexcept {
+      return weight == o.weight && stuck_force_n == o.stuck_force_n && law == o.law;
+    }
+  };
+  std::optional<Settings> last_settings_;  // at the last settings_changed()
   /// The single-actuator controller of i: its input [y; stuck force of the other / M_jj].
   Eigen::Matrix<double, kMeasurements + 1, 1> single_input(int i, const double* y) const noexcept;
 };
