@@ -2,7 +2,7 @@
 // by one node of the process is given to the others that read it, in the writing thread, as a
 // call that stores it in their inbox (they act on it at their next poll). It is also written on
 // DDS while a reader outside the process is matched (dashboard, monitors, other hosts;
-// write_loop_message). A node whose
+// publish_loop_message). A node whose
 // input topic comes this way has no DDS reader on it: it takes that topic from its own process
 // only (a second controller on the domain is then never heard by a composed plant).
 #pragma once
@@ -42,14 +42,16 @@ struct LocalLinks {
   LocalTopic<aftc_msgs::FaultEstimate>* estimate = nullptr;
 };
 
-/// Writes loop message `m` on DDS: always when its topic is not handed over in this process
-/// (`local` null); when it is, only while a reader outside the process is matched
-/// (Writer::write_if_read): the nodes of the process have it already, and an unread write costs
-/// the write path and a wake-up of Fast DDS's event thread (its deadline timer) every period.
+/// Publishes loop message `m` (stamped: its stamp_ns is the hand-over's time): to the nodes of
+/// this process that read it when its topic is handed over here (`local`), and on DDS: always
+/// when it is not handed over (`local` null); when it is, only while a reader outside the
+/// process is matched (Writer::write_if_read): an unread write costs the write path and a
+/// wake-up of Fast DDS's event thread (its deadline timer) every period.
 template <class Writer, class T>
-void write_loop_message(Writer& writer, const LocalTopic<T>* local, T& m) noexcept {
+void publish_loop_message(Writer& writer, const LocalTopic<T>* local, T& m) {
   if (local) {
     writer.write_if_read(m);
+    local->deliver(m, m.stamp_ns());
   } else {
     writer.write(m);
   }

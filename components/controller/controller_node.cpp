@@ -216,8 +216,7 @@ void ControllerNode::process_sample(const Arrived<aftc_msgs::SensorSample>& arri
   command_.compensation_mode(dds::to_wire(core_.mode()));
   command_.reconfigure(core_.reconfigure());
   command_.stamp_ns(dds::monotonic_ns());
-  app::write_loop_message(command_writer_, links_.command, command_);
-  if (links_.command) links_.command->deliver(command_, command_.stamp_ns());
+  app::publish_loop_message(command_writer_, links_.command, command_);
   deadlines_.output.arrived(command_.stamp_ns());
   if (run_samples_ > 0 && k + 1 >= run_samples_) {  // the run's last sample: its streams end here
     deadlines_.disarm();

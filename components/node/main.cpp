@@ -138,15 +138,15 @@ int run_nodes(const app::CommonOptions& common, const NodeOptions& o, const node
   if (c.observer) configs.observer = observer::observer_node_config(common);
   if (c.controller) configs.controller = controller::controller_node_config(common, o.controller);
   const std::vector<unsigned> vehicles = o.vehicles.empty() ? std::vector<unsigned>{common.vehicle_id} : node::parse_vehicles(o.vehicles);
+  // Each vehicle's nodes on one runner (their hand-over needs one thread); vehicles spread over
+  // the runners, the first runner in this thread.
+  const unsigned threads =
+      node::runner_threads(o.runner_threads, vehicles.size(), std::thread::hardware_concurrency(), common.rt_priority > 0);
   std::optional<DesignResult> design;  // the gains once, for every vehicle
   if (c.observer || c.controller) design = app::load_design(common, app::vehicle_config(common));
   dds::Participant participant(node_participant_options(common, c));
   std::vector<std::unique_ptr<VehicleNodes>> fleet;
   for (const unsigned v : vehicles) fleet.push_back(make_vehicle(configs, v, c, design ? &*design : nullptr, participant));
-  // Each vehicle's nodes on one runner (their hand-over needs one thread); vehicles spread over
-  // the runners, the first runner in this thread.
-  const unsigned threads =
-      node::runner_threads(o.runner_threads, fleet.size(), std::thread::hardware_concurrency(), common.rt_priority > 0);
   std::vector<std::unique_ptr<app::Runner>> runners;
   for (unsigned i = 0; i < threads; ++i) runners.push_back(std::make_unique<app::Runner>(app::stop_flag()));
   for (std::size_t i = 0; i < fleet.size(); ++i) fleet[i]->attach(*runners[i % threads]);
@@ -188,8 +188,7 @@ int component_main(int argc, char** argv) {
       ->excludes("--vehicle-id");
   cli.add_option("--runner-threads", o.runner_threads,
                  "runner threads for the vehicles of --vehicles (each vehicle's nodes on one of them; "
-                 "default 0: one per vehicle up to the cores, one core fewer with --rt-priority)")
-      ->check(CLI::Range(0u, 64u));
+                 "default 0: one per vehicle up to the cores, one core fewer with --rt-priority; at most 64)");
   plant::add_plant_options(cli, o.plant);
   controller::add_controller_options(cli, o.controller);
   if (const int rc = app::parse(cli, argc, argv); rc >= 0) return rc;

@@ -179,8 +179,7 @@ void ObserverNode::publish_estimate(const aftc_msgs::SensorSample& sample, const
   estimate_.detected(detected);
   estimate_.inputs_ns(inputs_ns_);
   estimate_.stamp_ns(dds::monotonic_ns());
-  app::write_loop_message(estimate_writer_, links_.estimate, estimate_);
-  if (links_.estimate) links_.estimate->deliver(estimate_, estimate_.stamp_ns());
+  app::publish_loop_message(estimate_writer_, links_.estimate, estimate_);
   deadlines_.output.arrived(estimate_.stamp_ns());
   if (run_samples_ > 0 && sample.seq() + 1 >= run_samples_) {  // the run's last sample: its streams end here
     deadlines_.disarm();

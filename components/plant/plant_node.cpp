@@ -209,13 +209,12 @@ void PlantNode::publish_sample() {
   for (int i = 0; i < 4; ++i) sample_.y()[i] = y[i];
   sample_.u_applied_prev() = {u_held_[0], u_held_[1]};
   sample_.stamp_ns(dds::monotonic_ns());
-  app::write_loop_message(sensor_writer_, links_.sensor, sample_);
+  app::publish_loop_message(sensor_writer_, links_.sensor, sample_);
   deadlines_.output.arrived(sample_.stamp_ns());
   if (lifecycle_.timing() == dds::Timing::Realtime) {
     phase_ = Phase::AwaitCommand;
     budget_ns_ = schedule_.command_deadline_ns(run_.k, sample_.stamp_ns());
   }
-  if (links_.sensor) links_.sensor->deliver(sample_, sample_.stamp_ns());
 }
 
 bool PlantNode::step_realtime(long long now_ns, long long& next_ns) {

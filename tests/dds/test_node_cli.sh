@@ -13,6 +13,8 @@ expect2 "--autostart" --components observer,controller --autostart
 expect2 "applies to the controller" --components plant,observer --scenario "$SCEN" --compensation off
 expect2 "--components is required" --scenario "$SCEN"
 expect2 "the plant needs a scenario" --components plant,observer,controller --gains "$WORK/gains.yaml"
+expect2 "'--runner-threads' = 65: at most 64 runner threads" --components plant,observer,controller --vehicles 1-3 \
+  --runner-threads 65 --scenario "$SCEN" --gains "$WORK/gains.yaml"
 expect_refused badlayout "pairs" supervisor --scenario "$SCEN" launch --layout pairs
 
 # A live system in one process: all three report from the same pid, the loop runs at 1 kHz.
