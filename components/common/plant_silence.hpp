@@ -43,31 +43,30 @@ class PlantSilence {
   /// A sample was handled: a declared silence is over now (logged), not at the next health
   /// update, so the bound is armed again from this sample (a plant lost right after a short
   /// silence is declared 5 periods after its last sample, like any other).
-  void sample_handled() {
-    if (silent_) spdlog::info("samples from the plant are back");
-    silent_ = false;
-  }
+  void sample_handled() { end_silence(); }
 
   /// `last_sample_ns`: wall time of the last sample handled (0: none yet). Returns true while silent.
   bool update(long long now_ns, long long last_sample_ns, unsigned long long last_seq, const char* what_stops) {
     silent_s_ = last_sample_ns > 0 ? (now_ns - last_sample_ns) * 1e-9 : 0.0;
     const bool silent = last_sample_ns > 0 && silent_s_ > bound_s_;
-    if (silent && !silent_) {
-      spdlog::warn("no samples from the plant for {:.3f} s (last sample {}): {}", silent_s_, last_seq, what_stops);
-    } else if (!silent && silent_) {
-      spdlog::info("samples from the plant are back");
+    if (!silent) {
+      end_silence();
+      return false;
     }
-    silent_ = silent;
-    if (silent) {
-      detail_ = fmt::format("no samples from the plant for {:.3f} s (last sample {}): {}", silent_s_, last_seq, what_stops);
-    }
-    return silent;
+    if (!silent_) spdlog::warn("no samples from the plant for {:.3f} s (last sample {}): {}", silent_s_, last_seq, what_stops);
+    silent_ = true;
+    detail_ = fmt::format("no samples from the plant for {:.3f} s (last sample {}): {}", silent_s_, last_seq, what_stops);
+    return true;
   }
   bool silent() const { return silent_; }
   const std::string& detail() const { return detail_; }
   double bound_s() const { return bound_s_; }
 
  private:
+  void end_silence() {
+    if (silent_) spdlog::info("samples from the plant are back");
+    silent_ = false;
+  }
   double realtime_bound_s_;
   double lockstep_bound_s_;
   double bound_s_;

@@ -296,11 +296,10 @@ void ControllerNode::publish_health() {
   health_.set_state(!holds                           ? dds::HealthState::Ready
                     : (gate_.lost() || plant_silent) ? dds::HealthState::Degraded
                                                      : dds::HealthState::Running,
-                    !holds                         ? std::string("waiting for samples")
-                    : plant_silent && gate_.lost() ? plant_silence_.detail() + "; " + observer_lost
-                    : plant_silent                 ? plant_silence_.detail()
-                    : gate_.lost()                 ? observer_lost
-                                                   : "run " + run);
+                    !holds         ? std::string("waiting for samples")
+                    : plant_silent ? plant_silence_.detail() + (gate_.lost() ? "; " + observer_lost : std::string())
+                    : gate_.lost() ? observer_lost
+                                   : "run " + run);
   auto& h = health_.message();
   app::report_run(lifecycle_, h);
   h.seq(last_seq_);

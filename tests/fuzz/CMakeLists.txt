@@ -10,8 +10,9 @@ include(AftcDependencies)
 set(AFTC_AREAS config model design runtime sim)
 set(AFTC_SOURCES)
 set(AFTC_INCLUDES)
-# Sources no fuzzer links (the batch and recording formats, the designs no parser reaches): left out of the build, which dominates the test's time. A fuzzer that comes to
-# need one fails to link, naming the symbol.
+# Sources no fuzzer links (the batch and recording formats, the designs no parser reaches): left
+# out of the build, which dominates the test's time. A fuzzer that comes to need one fails to
+# link, naming the symbol.
 set(AFTC_NOT_FUZZED sim/src/batch_summary.cpp sim/src/mat_recording.cpp sim/src/record_columns.cpp
   sim/src/run_report.cpp sim/src/shard.cpp config/src/component_settings.cpp
   design/src/body_acceleration_gain.cpp design/src/user_gains.cpp)

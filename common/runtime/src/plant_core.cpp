@@ -257,6 +257,15 @@ double PlantCore::next_restart(double t, double t1) const noexcept {
   return t_next;
 }
 
+bool PlantCore::plant_jumps_at(double t) const noexcept {
+  constexpr double tol = kTimeToleranceS;
+  if (faults_.next_event_time() <= t + tol) return true;
+  for (double b : road_.breakpoints()) {
+    if (std::abs(b - t) <= tol) return true;
+  }
+  return std::abs(road_.next_kink_after(t - 2 * tol, tol) - t) <= tol;
+}
+
 int PlantCore::integrate(double t0, double t1, bool continuous, bool restart) noexcept {
   // Restart at t0 (the held command jumps here) and at every discontinuity inside the step.
   constexpr double tol = kTimeToleranceS;
@@ -373,15 +382,8 @@ Status PlantCore::step_continuous(double t0, double t1, bool restart) noexcept {
   if (!feedback_) return Status::InvalidInterval("continuous step on a plant without feedback");
   if (!(t1 - t0 > kTimeToleranceS)) return Status::InvalidInterval("step interval is empty, reversed or shorter than the time tolerance");
   t_ = t0;
-  // A fault event, a road breakpoint or a kink of the road's interpolation at t0 (a random
-  // road's grid point, a track's row) is a jump of the plant's right-hand side or its slope.
-  constexpr double tol = kTimeToleranceS;
-  if (faults_.next_event_time() <= t0 + tol) restart = true;
-  for (double b : road_.breakpoints()) {
-    if (std::abs(b - t0) <= tol) restart = true;
-  }
-  if (std::abs(road_.next_kink_after(t0 - 2 * tol, tol) - t0) <= tol) restart = true;
-  faults_.advance_to(t0 + tol, command_at(z_.data()));
+  restart = restart || plant_jumps_at(t0);  // before the fault events at t0 are applied
+  faults_.advance_to(t0 + kTimeToleranceS, command_at(z_.data()));
   truth_ = truth_now({0, 0});
   const int flag = integrate(t0, t1, true, restart);
   if (flag < 0) return Status::IntegrationFailed(flag, cvode_failure_text(flag));

@@ -160,7 +160,6 @@ class Reconfiguration {
       return weight == o.weight && gate == o.gate && divisor == o.divisor && hold_force == o.hold_force &&
              lowpass == o.lowpass && probe == o.probe && takeover == o.takeover && hold == o.hold;
     }
-    bool operator!=(const Law& o) const noexcept { return !(*this == o); }
     /// The law that leaves Controller II as it is (a fresh Reconfiguration's, or none).
     static Law unchanged() noexcept { return {{0, 0}, {1, 1}, {1, 1}, {0, 0}, {0, 0}, {0, 0}, {0, 0}, {false, false}}; }
   };

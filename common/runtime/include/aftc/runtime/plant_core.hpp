@@ -148,6 +148,10 @@ class PlantCore {
                    PlantTruth* truth) const noexcept;
   std::array<double, 2> command_at(const double* z) const noexcept;
   int integrate(double t0, double t1, bool continuous, bool restart = true) noexcept;
+  /// A fault event not yet applied at t, a road breakpoint or a kink of the road's interpolation
+  /// at t (a random road's grid point, a track's row): the plant's right-hand side or its slope
+  /// jumps there.
+  bool plant_jumps_at(double t) const noexcept;
   /// The next restart after t, at most t1: a fault event or road breakpoint.
   double next_restart(double t, double t1) const noexcept;
   std::array<double, 2> actuator_now(bool continuous) const noexcept;
