@@ -28,6 +28,9 @@ void validate_isolation_config(const IsolationConfig& c) {
   auto fraction = [](double v) { return v > 0 && v < 1; };
   if (!positive(c.window_s) || c.window_s > 10) throw InvalidSetting("window_s", "must be in (0, 10] s");
   if (!(c.confirm_s >= 0) || c.confirm_s > 10) throw InvalidSetting("confirm_s", "must be in [0, 10] s");
+  if (!(c.recover_confirm_s >= 0) || c.recover_confirm_s > 10) {
+    throw InvalidSetting("recover_confirm_s", "must be in [0, 10] s");
+  }
   if (!(c.release_s >= 0) || c.release_s > 10) throw InvalidSetting("release_s", "must be in [0, 10] s");
   if (!positive(c.active_threshold_n)) throw InvalidSetting("active_threshold_n", "must be > 0");
   if (!positive(c.min_excitation_n)) throw InvalidSetting("min_excitation_n", "must be > 0");
@@ -55,6 +58,7 @@ FaultIsolator::FaultIsolator(const IsolationConfig& config, double rate_hz) : co
   if (!(rate_hz > 0) || !std::isfinite(rate_hz)) throw std::invalid_argument("isolation: rate must be > 0 Hz");
   n_ = std::max(3, static_cast<int>(std::lround(config.window_s * rate_hz)));
   confirm_ = std::max(1, static_cast<int>(std::lround(config.confirm_s * rate_hz)));
+  recover_confirm_ = std::max(1, static_cast<int>(std::lround(config.recover_confirm_s * rate_hz)));
   release_ = std::max(1, static_cast<int>(std::lround(config.release_s * rate_hz)));
   for (auto& rings : ring_) {
     for (auto& ring : rings) ring.assign(n_, 0.0);
@@ -255,7 +259,8 @@ void FaultIsolator::step(const Sample& in, double t_s) noexcept {
     pending_count_[i] = cand == pending_[i] ? pending_count_[i] + 1 : 1;
     pending_[i] = cand;
     const bool to_none = cand == IsolatedKind::None && s.kind != IsolatedKind::Stuck;
-    if (pending_count_[i] < (to_none ? release_ : confirm_)) continue;
+    const int needed = to_none ? release_ : s.kind == IsolatedKind::Stuck ? recover_confirm_ : confirm_;
+    if (pending_count_[i] < needed) continue;
     s.kind = cand;
     s.since_s = t_s;
     s.effectiveness = cand == IsolatedKind::Loss ? value : 1.0;

@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 #include <functional>
+#include <utility>
 
 #include "aftc/runtime/fault_isolation.hpp"
 #include "../alloc_counter.hpp"
@@ -23,8 +24,10 @@ double command(double t) {
 
 /// Runs until_s: healthy until 1 s, then applied(u, t) on the rear with Controller I's law
 /// (u = uN, no compensation; the signals taken as already seen through the estimation filter).
+/// after_step(iso, t), when given, sees the isolator after each sample.
 FaultIsolator run(const std::function<double(double, double)>& applied, double until_s = 4.0,
-                  const IsolationConfig& c = IsolationConfig{}) {
+                  const IsolationConfig& c = IsolationConfig{},
+                  const std::function<void(const FaultIsolator&, double)>& after_step = nullptr) {
   FaultIsolator iso(c, kRate);
   for (long k = 0; k < std::lround(until_s * kRate); ++k) {
     const double t = k / kRate, u = command(t);
@@ -34,6 +37,7 @@ FaultIsolator run(const std::function<double(double, double)>& applied, double u
     in.c = {u, u};
     in.g = {0.0, a - u};
     iso.step(in, t);
+    if (after_step) after_step(iso, t);
   }
   return iso;
 }
@@ -174,6 +178,34 @@ TEST(FaultIsolation, StuckThenFreedReturnsToNone) {
   EXPECT_GT(iso.state(1).since_s, 2.0);
 }
 
+TEST(FaultIsolation, AFreedActuatorIsLetGoAfterRecoverConfirmSAndStuckStillAfterConfirmS) {
+  // Stuck at 88 N from 1 s, freed at 2 s. The stuck isolation waits confirm_s, whatever
+  // recover_confirm_s; the return waits recover_confirm_s, whatever confirm_s.
+  const auto freed = [](double u, double t) { return t < 2.0 ? 88.0 : u; };
+  auto times = [&](const IsolationConfig& c) {
+    double stuck_at = -1, left_at = -1;
+    run(freed, 3.0, c, [&](const FaultIsolator& iso, double t) {
+      const bool stuck = iso.state(1).kind == IsolatedKind::Stuck;
+      if (stuck && stuck_at < 0) stuck_at = t;
+      if (!stuck && stuck_at >= 0 && left_at < 0) left_at = t;
+    });
+    return std::make_pair(stuck_at, left_at);
+  };
+  IsolationConfig slow_return;
+  slow_return.recover_confirm_s = 0.15;
+  IsolationConfig slow_entry;
+  slow_entry.confirm_s = 0.25;
+  const auto base = times(IsolationConfig{});
+  const auto a = times(slow_return);
+  const auto b = times(slow_entry);
+  ASSERT_GT(base.first, 1.0);
+  ASSERT_GT(base.second, 2.0);
+  EXPECT_NEAR(a.first, base.first, 1e-9);
+  EXPECT_NEAR(a.second - base.second, 0.15 - IsolationConfig{}.recover_confirm_s, 1.5e-3);
+  EXPECT_NEAR(b.first - base.first, 0.25 - IsolationConfig{}.confirm_s, 1.5e-3);
+  EXPECT_NEAR(b.second, base.second, 1e-9);
+}
+
 TEST(FaultIsolation, HeldStuckStaysStuckUntilItFollowsTheCommandAgain) {
   // Stuck at 88 N from 1 s; once isolated (1.8 s) the command holds 88 N plus a probe (the
   // reconfiguration's stuck hold), so the fault estimate shows almost nothing (|g| <= 10 N, under
@@ -216,6 +248,14 @@ TEST(FaultIsolation, RejectsBadSettings) {
   c = IsolationConfig{};
   c.min_instrument_correlation = 1.0;
   EXPECT_THROW(validate_isolation_config(c), InvalidSetting);
+  c = IsolationConfig{};
+  c.recover_confirm_s = -0.1;
+  try {
+    validate_isolation_config(c);
+    ADD_FAILURE() << "recover_confirm_s < 0 accepted";
+  } catch (const InvalidSetting& e) {
+    EXPECT_EQ(e.field(), "recover_confirm_s");
+  }
   EXPECT_THROW(FaultIsolator(IsolationConfig{}, 0.0), std::invalid_argument);
 }
 

@@ -128,13 +128,17 @@ TEST(Scenario, IsolationSectionIsReadAndValidated) {
   const Scenario d = load_scenario(write("iso_default.yaml", kRoad));
   EXPECT_TRUE(d.isolation.enabled);
   EXPECT_EQ(d.isolation.loss_response, LossResponse::Compensate);
-  const Scenario s = load_scenario(write("iso.yaml", kRoad + "isolation: {window_s: 0.3, loss_response: rescale, enabled: false}\n"
-                                                            "cases:\n  - {controller: II, fault: true, reconfigure: false}\n"));
+  const Scenario s = load_scenario(write("iso.yaml", kRoad +
+                                                        "isolation: {window_s: 0.3, recover_confirm_s: 0.08, "
+                                                        "loss_response: rescale, enabled: false}\n"
+                                                        "cases:\n  - {controller: II, fault: true, reconfigure: false}\n"));
   EXPECT_DOUBLE_EQ(s.isolation.window_s, 0.3);
+  EXPECT_DOUBLE_EQ(s.isolation.recover_confirm_s, 0.08);
   EXPECT_EQ(s.isolation.loss_response, LossResponse::Rescale);
   EXPECT_FALSE(s.isolation.enabled);
   EXPECT_FALSE(s.cases.at(0).reconfigure);
   expect_error(kRoad + "isolation: {stuck_ratio: 2}\n", "isolation.stuck_ratio", "2");
+  expect_error(kRoad + "isolation: {recover_confirm_s: -1}\n", "isolation.recover_confirm_s", "-1");
   expect_error(kRoad + "isolation: {loss_response: scale}\n", "isolation.loss_response", "scale");
   expect_error(kRoad + "isolation: {windows_s: 1}\n", "isolation.windows_s", "windows_s");
 }

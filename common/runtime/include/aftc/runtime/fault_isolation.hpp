@@ -50,7 +50,8 @@
 //   eff < loss_max_eff, r2 > loss_min_r2 and explained(e_a)   -> loss, factor = eff in [0, 1]
 //   otherwise                                                 -> additive
 // A candidate becomes the isolated kind after confirm_s of consecutive samples with that
-// candidate (to none from additive/loss: after release_s). Isolation delay: the window must
+// candidate (to none from additive/loss: after release_s; from stuck to any other kind: after
+// recover_confirm_s, since a freed actuator holds the stuck force until then). Isolation delay: the window must
 // hold mostly faulty samples and the estimate must have converged: measured 0.3-0.8 s on the
 // shipped scenarios (docs/fault_tolerance_table.md).
 #pragma once
@@ -83,6 +84,9 @@ struct IsolationConfig {
   bool enabled = true;              ///< false: every fault is treated as additive (Controller II)
   double window_s = 0.5;            ///< sliding window [s]
   double confirm_s = 0.15;          ///< a candidate must persist this long [s]
+  /// ... except the return of a stuck actuator to its command, confirmed after this long [s]:
+  /// until then the freed actuator keeps the stuck force where the nominal law would already act
+  double recover_confirm_s = 0.05;
   double release_s = 0.5;           ///< back to none after this long without a fault [s]
   double active_threshold_n = 12.5; ///< [N] (0.25 fault units of 50 N, the diagnosis threshold)
   double min_excitation_n = 3.0;    ///< [N] sigma_x needed to judge
@@ -173,6 +177,7 @@ class FaultIsolator {
   IsolationConfig config_;
   int n_ = 1;
   int confirm_ = 1;
+  int recover_confirm_ = 1;
   int release_ = 1;
   long count_ = 0;   // samples seen (the window is full once count_ >= n_)
   int head_ = 0;     // ring position of the next sample
