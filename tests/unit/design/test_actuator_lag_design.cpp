@@ -10,6 +10,7 @@
 #include "aftc/design/design.hpp"
 #include "aftc/design/hinf_norm.hpp"
 #include "aftc/design/single_actuator.hpp"
+#include "aftc/model/state_space.hpp"
 #include "../design_fixture.hpp"
 
 using namespace aftc;
@@ -107,6 +108,10 @@ TEST(ActuatorLagDesign, ComfortDesignIsMadeAndVerifiedBehindTheLag) {
   EXPECT_EQ(d.K.Ac.rows(), kStates + 6);  // plant, Wk's 2, slow loads' 2, actuators' 2
   EXPECT_LT(d.controller_loop_poles.max_real, 0);
   EXPECT_LE(d.h2_cost, d.h2_cost_optimal * (1 + 1e-6));
+  // Conditioned against the force limit: its slowest mode recovers at least twice as fast as
+  // Controller I's own (the cap on the fastest conditioned pole used to leave this design with
+  // no conditioning at all).
+  EXPECT_LT(spectral_abscissa(d.K.Ac - d.K_conditioning * d.K.Cc), 2 * spectral_abscissa(d.K.Ac));
   // The comfort controller designed for the ideal actuator, behind the lag, costs more on the
   // lagged plant than the one designed for it (the H2 optimum is the optimum).
   const GeneralizedPlant lagged = build_iso_generalized_plant(lagged_model(), d.config.design.controller.iso);

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "aftc/design/anti_windup.hpp"
+#include "aftc/model/state_space.hpp"
 #include "aftc/runtime/controller_core.hpp"
 #include "aftc/sim/simulation.hpp"
 #include "../design_fixture.hpp"
@@ -144,9 +145,11 @@ TEST(RealActuator, ARunCountsItsLimitedCommandsInBothTimeModes) {
 }
 
 TEST(RealActuator, ConditioningIsHurwitzAndSilentWithoutALimit) {
-  for (const DesignResult* d : {&paper_design(), &comfort_design()}) {
+  for (const DesignResult* d : {&paper_design(), &comfort_design(), &test::lagged_paper_design()}) {
     const AntiWindupGain g = design_anti_windup(d->K);
     EXPECT_LT(g.spectral_abscissa, 0);
+    // The conditioning acts: the slowest mode recovers at least twice as fast as Controller I's own.
+    EXPECT_LT(g.spectral_abscissa, 2 * spectral_abscissa(d->K.Ac));
     EXPECT_EQ(g.Lc.rows(), d->K.Ac.rows());
     ASSERT_EQ(d->K_conditioning.rows(), d->K.Ac.rows());
     // With nothing limited and nothing isolated, Controller I is bit for bit the unconditioned one.

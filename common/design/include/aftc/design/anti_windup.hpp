@@ -26,10 +26,12 @@ struct AntiWindupGain {
 ///   Ac X + X Ac' + I - X Cc' Cc X / rho^2 = 0,
 /// so that Ac - Lc Cc is Hurwitz. rho is the smallest (strongest conditioning) on a log grid
 /// 1e-6..1e6 for which the fastest pole of Ac - Lc Cc is at most max(max_speed_rad_s, the
-/// fastest pole of Ac): the conditioned controller stays as fast as the loop rate allows.
+/// fastest pole of Ac): the conditioned controller stays as fast as the loop rate allows (500
+/// rad/s: 0.5 rad per sample at 1 kHz). A cap at Ac's own fastest pole leaves a controller whose
+/// fastest pole any conditioning raises a little unconditioned (the comfort design behind a lag).
 /// Preconditions: K of order n >= 1 with 2 outputs; (Ac, Cc) detectable.
 /// @throws DesignError if no rho gives a stable conditioned controller (SB02MD fails throughout).
 /// @throws std::invalid_argument for an empty controller or max_speed_rad_s <= 0.
-AntiWindupGain design_anti_windup(const Controller& K, double max_speed_rad_s = 200.0);
+AntiWindupGain design_anti_windup(const Controller& K, double max_speed_rad_s = 500.0);
 
 }  // namespace aftc
