@@ -120,10 +120,12 @@ void Reconfiguration::reset() noexcept {
   lowpass_ = {0, 0};
   probe_samples_ = {0, 0};
   probe_ = {0, 0};
+  frozen_ = {false, false};
+  frozen_uC_ = {0, 0};
 }
 
 void Reconfiguration::update(const IsolationState& front, const IsolationState& rear,
-                              const std::array<double, 2>& uN_prev) noexcept {
+                              const std::array<double, 2>& uN_prev, const std::array<double, 2>& uC_now) noexcept {
   const IsolationState* st[2] = {&front, &rear};
   const bool any_stuck = front.kind == IsolatedKind::Stuck || rear.kind == IsolatedKind::Stuck;
   // The sample an actuator is isolated stuck, the other's estimate and isolation still hold the
@@ -132,7 +134,10 @@ void Reconfiguration::update(const IsolationState& front, const IsolationState& 
   const bool became_stuck[2] = {front.kind == IsolatedKind::Stuck && !was_stuck_[0],
                                 rear.kind == IsolatedKind::Stuck && !was_stuck_[1]};
   for (int i = 0; i < 2; ++i) {
-    if (became_stuck[1 - i]) after_other_stuck_[i] = settle_samples_;
+    if (became_stuck[1 - i]) {
+      after_other_stuck_[i] = settle_samples_;
+      if (gate_[i] > 0 && !frozen_[i]) frozen_[i] = true, frozen_uC_[i] = uC_now[i];
+    }
     const IsolatedKind k = st[i]->kind;
     const bool rescale = k == IsolatedKind::Loss && config_.loss_response == LossResponse::Rescale;
     // While an actuator is stuck, a healthy one is not compensated, nor a freed one settling.
@@ -155,6 +160,7 @@ void Reconfiguration::update(const IsolationState& front, const IsolationState& 
     }
     if (is_stuck) hold_force_[i] = st[i]->stuck_force_n;
     gate_[i] = off ? std::max(0.0, gate_[i] - return_per_step_) : std::min(1.0, gate_[i] + return_per_step_);
+    if (gate_[i] == 0) frozen_[i] = false, frozen_uC_[i] = 0;
     if (k == IsolatedKind::Stuck || rescale) {
       weight_[i] = 1.0;
       divisor_[i] = rescale ? std::max(config_.min_effectiveness, st[i]->effectiveness) : 1.0;
@@ -171,7 +177,7 @@ void Reconfiguration::update(const IsolationState& front, const IsolationState& 
 }
 
 Reconfiguration::Law Reconfiguration::law() const noexcept {
-  Law l{weight_, gate_, divisor_, hold_force_, lowpass_, probe_, takeover_, hold_};
+  Law l{weight_, gate_, divisor_, hold_force_, lowpass_, probe_, takeover_, frozen_uC_, hold_, frozen_};
   for (int i = 0; i < 2; ++i) {
     const bool unchanged = weight_[i] == 0 && gate_[i] == 1.0;  // apply(): Controller II bit for bit
     if (unchanged) l.divisor[i] = 1.0, l.hold[i] = false;
@@ -188,12 +194,13 @@ void Reconfiguration::apply(const double* uN, const double* uC, double* u, doubl
       uC_used[i] = uC[i];
       continue;
     }
-    if (uC[i] == 0.0 && divisor_[i] == 1.0 && !hold_[i]) {  // nothing to compensate, rescale or hold: u is uN
+    const double compensation = frozen_[i] ? frozen_uC_[i] : uC[i];
+    if (compensation == 0.0 && divisor_[i] == 1.0 && !hold_[i]) {  // nothing to compensate, rescale or hold: u is uN
       u[i] = uN[i];
       uC_used[i] = 0.0;
       continue;
     }
-    const double nominal = uN[i] + gate_[i] * uC[i];
+    const double nominal = uN[i] + gate_[i] * compensation;
     const double law = hold_[i] ? hold_force_[i] + uN[i] - lowpass_[i] + probe_[i] : uN[i] / divisor_[i];
     u[i] = r > 0 ? (1 - r) * nominal + r * law : nominal;
     uC_used[i] = u[i] - uN[i];
@@ -355,7 +362,7 @@ Status ControllerCore::step(const ControllerInput& in, double t_s, ControllerOut
   const double weight = switch_.update(magnitude, in.estimate_valid);
   const Eigen::Vector2d uC = weight > 0 ? Eigen::Vector2d(-weight * (M_ * f_hat)) : Eigen::Vector2d::Zero();
   const bool reconfigures = switch_.type() == ControllerType::II && reconfigure_;
-  isolation_.isolate(in.f_hat, in.estimate_valid, t_s, reconfigures);
+  isolation_.isolate(in.f_hat, in.estimate_valid, t_s, reconfigures, {uC(0), uC(1)});
   apply_preview(in, uN, out);
   Eigen::Vector2d uN_used = switch_.type() == ControllerType::Passive ? Eigen::Vector2d::Zero() : uN;
   if (in.estimate_valid) out.command_seen = isolation_.command_seen();

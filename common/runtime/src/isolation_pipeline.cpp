@@ -46,7 +46,7 @@ void IsolationPipeline::advance(const std::array<double, kInputs>& u_prev,
 }
 
 void IsolationPipeline::isolate(const std::array<double, kFaults>& f_hat, bool estimate_valid, double t_s,
-                                bool reconfigures) noexcept {
+                                bool reconfigures, const std::array<double, kInputs>& uC_now) noexcept {
   if (estimate_valid) {
     // Seen[j](i) = T_ij u_j: actuator j's command as actuator i's fault estimate sees it.
     auto seen = [this](const std::array<ObserverCore, kInputs>& responses, int j) -> Eigen::Vector2d {
@@ -68,7 +68,7 @@ void IsolationPipeline::isolate(const std::array<double, kFaults>& f_hat, bool e
     isolator_.step(sample_, t_s);
   }
   // The reconfigured law only for Controller II with reconfiguration on.
-  if (reconfigures) reconfiguration_.update(isolator_.state(0), isolator_.state(1), uN_prev_);
+  if (reconfigures) reconfiguration_.update(isolator_.state(0), isolator_.state(1), uN_prev_, uC_now);
 }
 
 std::array<double, kInputs> IsolationPipeline::stuck_forces() const noexcept {

@@ -190,7 +190,8 @@ void run_continuous(const CaseSetup& c, CaseResult& result) {
     // Continuous mode has no residual signal: the diagnosis always watches |f_hat|.
     const double weight = compensation.update(std::max(std::abs(f_hat[0]), std::abs(f_hat[1])), true);
     loop.set_compensation_weight(weight);
-    isolation.isolate(f_hat, true, t, reconfigures);  // the continuous estimate is always valid
+    const Eigen::Vector2d uC_now = -weight * (c.design.M * Eigen::Vector2d(f_hat[0], f_hat[1]));
+    isolation.isolate(f_hat, true, t, reconfigures, {uC_now(0), uC_now(1)});  // the continuous estimate is always valid
     loop.set_stuck_force(isolation.stuck_forces());
     SimRecord rec;
     rec.y = plant.measurement();

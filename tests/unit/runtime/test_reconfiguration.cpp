@@ -28,7 +28,7 @@ TEST(Reconfiguration, AdditiveAndLossLeaveControllerIIBitForBit) {
   Reconfiguration r(IsolationConfig{}, kRate);
   const double uN[2] = {0.1 + 0.2, -7.3}, uC[2] = {3.3, 1e-17};
   for (IsolatedKind k : {IsolatedKind::None, IsolatedKind::Additive, IsolatedKind::Loss}) {
-    r.update(kind(k), kind(k), {0, 0});
+    r.update(kind(k), kind(k), {0, 0}, {0, 0});
     double u[2], used[2];
     r.apply(uN, uC, u, used);
     for (int i = 0; i < 2; ++i) {
@@ -45,7 +45,7 @@ TEST(Reconfiguration, StuckHoldsItsForceWithTheProbeAndReturnsBumplessly) {
   const std::array<double, 2> uN_prev{20, 30};
   const double held = kind(IsolatedKind::Stuck).stuck_force_n;
   double u[2], used[2];
-  r.update(kind(IsolatedKind::None), kind(IsolatedKind::Stuck), uN_prev);
+  r.update(kind(IsolatedKind::None), kind(IsolatedKind::Stuck), uN_prev, {0, 0});
   r.apply(uN, uC, u, used);
   // The stuck actuator: its stuck force (Controller I's part has no fast part here), the probe,
   // no compensation; the healthy one's compensation fades out.
@@ -56,7 +56,7 @@ TEST(Reconfiguration, StuckHoldsItsForceWithTheProbeAndReturnsBumplessly) {
   // The probe: a sine of stuck_probe_n at stuck_probe_hz.
   double peak = 0;
   for (int k = 0; k < std::lround(kRate / c.stuck_probe_hz); ++k) {
-    r.update(kind(IsolatedKind::None), kind(IsolatedKind::Stuck), uN_prev);
+    r.update(kind(IsolatedKind::None), kind(IsolatedKind::Stuck), uN_prev, {0, 0});
     r.apply(uN, uC, u, used);
     EXPECT_NEAR(u[1], held + r.probe(1), 1e-12) << k;
     peak = std::max(peak, std::abs(r.probe(1)));
@@ -65,10 +65,10 @@ TEST(Reconfiguration, StuckHoldsItsForceWithTheProbeAndReturnsBumplessly) {
   // Controller I's fast part passes: uN steps by 10 N, the command at once by 10 N, then the
   // step decays with stuck_hold_s (the low-pass catches up).
   const double uN_up[2] = {20, 40};
-  r.update(kind(IsolatedKind::None), kind(IsolatedKind::Stuck), {20, 40});
+  r.update(kind(IsolatedKind::None), kind(IsolatedKind::Stuck), {20, 40}, {0, 0});
   r.apply(uN_up, uC, u, used);
   EXPECT_NEAR(u[1] - r.probe(1), held + 10 * (1 - 1 / (c.stuck_hold_s * kRate + 1)), 1e-9);
-  for (int k = 0; k < 1000; ++k) r.update(kind(IsolatedKind::None), kind(IsolatedKind::Stuck), uN_prev);
+  for (int k = 0; k < 1000; ++k) r.update(kind(IsolatedKind::None), kind(IsolatedKind::Stuck), uN_prev, {0, 0});
   r.apply(uN, uC, u, used);
   EXPECT_EQ(u[0], uN[0]);
   EXPECT_NEAR(u[1] - r.probe(1), held, 1e-9);
@@ -80,7 +80,7 @@ TEST(Reconfiguration, StuckHoldsItsForceWithTheProbeAndReturnsBumplessly) {
   const double max_step = (std::abs(held - uN[1]) + c.stuck_probe_n) / fade +
                           2 * M_PI * c.stuck_probe_n * c.stuck_probe_hz / kRate + 1e-9;
   for (long k = 0; k < settle + fade + 5; ++k) {
-    r.update(kind(IsolatedKind::None), kind(IsolatedKind::None), uN_prev);
+    r.update(kind(IsolatedKind::None), kind(IsolatedKind::None), uN_prev, {0, 0});
     r.apply(uN, uC, u, used);
     EXPECT_LE(std::abs(u[1] - last), max_step) << k;
     if (k >= fade && k < settle - 1) {
@@ -99,7 +99,7 @@ TEST(Reconfiguration, RescaleDividesByTheBoundedFactor) {
   Reconfiguration r(c, kRate);
   IsolationState low = kind(IsolatedKind::Loss);
   low.effectiveness = 0.05;  // below min_effectiveness = 0.2
-  r.update(kind(IsolatedKind::Loss), low, {0, 0});
+  r.update(kind(IsolatedKind::Loss), low, {0, 0}, {0, 0});
   const double uN[2] = {10, 10}, uC[2] = {5, 5};
   double u[2], used[2];
   r.apply(uN, uC, u, used);
@@ -115,12 +115,12 @@ TEST(Reconfiguration, TheOtherActuatorSettlesAfterOneIsIsolatedStuck) {
   Reconfiguration r(c, kRate);
   const double uN[2] = {20, 30}, uC[2] = {-500, 40};
   double u[2], used[2];
-  r.update(kind(IsolatedKind::Additive), kind(IsolatedKind::Additive), {20, 30});
+  r.update(kind(IsolatedKind::Additive), kind(IsolatedKind::Additive), {20, 30}, {0, 0});
   r.apply(uN, uC, u, used);
   EXPECT_EQ(u[1], uN[1] + uC[1]);  // compensated before
   const long settle = std::lround(c.settle_s * kRate), fade = std::lround(c.return_fade_s * kRate);
   for (long k = 0; k < settle + fade + 2; ++k) {
-    r.update(kind(IsolatedKind::Stuck), kind(IsolatedKind::Additive), {20, 30});
+    r.update(kind(IsolatedKind::Stuck), kind(IsolatedKind::Additive), {20, 30}, {0, 0});
     r.apply(uN, uC, u, used);
     if (k >= fade && k < settle) {
       EXPECT_EQ(u[1], uN[1]) << k;
@@ -131,8 +131,36 @@ TEST(Reconfiguration, TheOtherActuatorSettlesAfterOneIsIsolatedStuck) {
   // Without a fault of its own the rear stays uncompensated while the front is stuck.
   Reconfiguration quiet(c, kRate);
   for (long k = 0; k < 2 * settle; ++k) {
-    quiet.update(kind(IsolatedKind::Stuck), kind(IsolatedKind::None), {20, 30});
+    quiet.update(kind(IsolatedKind::Stuck), kind(IsolatedKind::None), {20, 30}, {0, 0});
     quiet.apply(uN, uC, u, used);
   }
+  EXPECT_EQ(u[1], uN[1]);
+}
+
+TEST(Reconfiguration, TheOtherActuatorsCompensationFadesOutFromItsValueAtTheStuckIsolation) {
+  // The sample the front is isolated stuck the rear's compensation is 40 N; from then on its
+  // estimate carries the stuck gap's transient (here +-300 N every sample). The rear's fade-out
+  // runs from the 40 N and never passes the transient on.
+  IsolationConfig c;
+  Reconfiguration r(c, kRate);
+  const double uN[2] = {20, 30};
+  double u[2], used[2];
+  const double before[2] = {-500, 40};
+  r.update(kind(IsolatedKind::Additive), kind(IsolatedKind::Additive), {20, 30}, {-500, 40});
+  r.apply(uN, before, u, used);
+  EXPECT_EQ(used[1], 40.0);
+  const long fade = std::lround(c.return_fade_s * kRate);
+  double last = 40.0;
+  for (long k = 0; k <= fade + 5; ++k) {
+    const double live = k == 0 ? 40.0 : 40.0 + (k % 2 ? 300.0 : -300.0);
+    r.update(kind(IsolatedKind::Stuck), kind(IsolatedKind::Additive), {20, 30}, {-500, live});
+    const double now[2] = {-500, live};
+    r.apply(uN, now, u, used);
+    EXPECT_GE(used[1], 0.0) << k;
+    EXPECT_LE(used[1], last + 1e-12) << k;
+    EXPECT_NEAR(used[1], 40.0 * std::max(0.0, 1.0 - (k + 1.0) / fade), 1e-9) << k;
+    last = used[1];
+  }
+  EXPECT_EQ(used[1], 0.0);
   EXPECT_EQ(u[1], uN[1]);
 }

@@ -67,15 +67,15 @@ TEST(SingleActuatorControl, TakeoverFadesInWhileTheOtherIsStuckAndOutAfter) {
   r.enable_takeover(0, true);
   r.enable_takeover(1, true);
   for (int k = 1; k <= 12; ++k) {
-    r.update(of(IsolatedKind::None), of(IsolatedKind::Stuck), {0, 0});
+    r.update(of(IsolatedKind::None), of(IsolatedKind::Stuck), {0, 0}, {0, 0});
     EXPECT_NEAR(r.takeover(0), std::min(1.0, 0.1 * k), 1e-12);
     EXPECT_EQ(r.takeover(1), 0.0);  // the stuck one is not taken over
   }
   for (int k = 1; k <= 12; ++k) {
-    r.update(of(IsolatedKind::None), of(IsolatedKind::None), {0, 0});
+    r.update(of(IsolatedKind::None), of(IsolatedKind::None), {0, 0}, {0, 0});
     EXPECT_NEAR(r.takeover(0), std::max(0.0, 1.0 - 0.1 * k), 1e-12);
   }
   Reconfiguration without(c, kRate);  // no single-actuator controller: no takeover
-  without.update(of(IsolatedKind::None), of(IsolatedKind::Stuck), {0, 0});
+  without.update(of(IsolatedKind::None), of(IsolatedKind::Stuck), {0, 0}, {0, 0});
   EXPECT_EQ(without.takeover(0), 0.0);
 }

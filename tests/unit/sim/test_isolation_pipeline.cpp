@@ -42,8 +42,9 @@ long expect_replay_matches(const Scenario& s, const CaseResult& r, const std::st
   for (std::size_t k = 0; k < r.records.size(); ++k) {
     const SimRecord& rec = r.records[k];
     if (k > 0) pipeline.advance(r.records[k - 1].u, r.records[k - 1].uN);
-    (void)compensation.update(std::max(std::abs(rec.f_hat[0]), std::abs(rec.f_hat[1])), true);
-    pipeline.isolate(rec.f_hat, true, rec.t, reconfigures);
+    const double weight = compensation.update(std::max(std::abs(rec.f_hat[0]), std::abs(rec.f_hat[1])), true);
+    const Eigen::Vector2d uC = -weight * (d.M * Eigen::Vector2d(rec.f_hat[0], rec.f_hat[1]));
+    pipeline.isolate(rec.f_hat, true, rec.t, reconfigures, {uC(0), uC(1)});
     for (int i = 0; i < 2; ++i) {
       const IsolationState& got = pipeline.state(i);
       const IsolationState& want = rec.isolation[i];

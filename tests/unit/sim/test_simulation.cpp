@@ -102,7 +102,7 @@ TEST(ContinuousLoop, SettingsChangeOnlyWhenWhatTheRightHandSideReadsChanges) {
   IsolationState stuck;
   stuck.kind = IsolatedKind::Stuck;
   stuck.stuck_force_n = 300.0;
-  r.update(IsolationState{}, stuck, {10.0, 20.0});
+  r.update(IsolationState{}, stuck, {10.0, 20.0}, {0.0, 0.0});
   EXPECT_TRUE(loop.settings_changed());
 }
 

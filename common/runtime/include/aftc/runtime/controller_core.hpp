@@ -21,7 +21,9 @@
 //           compensated only if its own isolation shows a fault, and not in the settle_s after
 //           the stuck isolation (its estimate still holds the transient of the stuck gap); after
 //           a release the freed one only after settle_s (its estimate still holds the stuck gap as it decays);
-//           compensation fades in and out over return_fade_s
+//           compensation fades in and out over return_fade_s (the other's out from its value
+//           the sample one is isolated stuck: the live estimate then carries the stuck gap's
+//           transient)
 // The isolator compares M f_hat with the command filtered as the estimate is: by linearity of
 // the observer, f_hat(y, u) = f_hat(y, 0) + f_hat(0, u), and -M f_hat(0, u) is the command through
 // the fault-estimation filter T (DC gain 1); u_T + M f_hat is then T applied to the applied force.
@@ -135,10 +137,12 @@ class Reconfiguration {
  public:
   Reconfiguration(const IsolationConfig& config, double rate_hz);
   void reset() noexcept;
-  /// One sample: the isolation states after this sample and Controller I's part of the last
-  /// command [N] (the stuck hold's low-pass follows it).
-  void update(const IsolationState& front, const IsolationState& rear,
-              const std::array<double, 2>& uN_prev) noexcept;
+  /// One sample: the isolation states after this sample, Controller I's part of the last
+  /// command [N] (the stuck hold's low-pass follows it) and Controller II's compensation of this
+  /// sample [N] (the sample one actuator is isolated stuck, the other's is frozen at it and faded
+  /// out from there: the live estimate then carries the stuck gap's transient).
+  void update(const IsolationState& front, const IsolationState& rear, const std::array<double, 2>& uN_prev,
+              const std::array<double, 2>& uC_now) noexcept;
   /// From the two parts of Controller II, the command u and the compensation part actually used
   /// (uC_used = u - uN where the law differs from Controller II, else uC bit for bit).
   void apply(const double* uN, const double* uC, double* u, double* uC_used) const noexcept;
@@ -154,14 +158,17 @@ class Reconfiguration {
   /// same command for the same parts (the continuous loop restarts its integration only when
   /// the law changed).
   struct Law {
-    std::array<double, 2> weight, gate, divisor, hold_force, lowpass, probe, takeover;
-    std::array<bool, 2> hold;
+    std::array<double, 2> weight, gate, divisor, hold_force, lowpass, probe, takeover, frozen_uC;
+    std::array<bool, 2> hold, frozen;
     bool operator==(const Law& o) const noexcept {
       return weight == o.weight && gate == o.gate && divisor == o.divisor && hold_force == o.hold_force &&
-             lowpass == o.lowpass && probe == o.probe && takeover == o.takeover && hold == o.hold;
+             lowpass == o.lowpass && probe == o.probe && takeover == o.takeover && frozen_uC == o.frozen_uC &&
+             hold == o.hold && frozen == o.frozen;
     }
     /// The law that leaves Controller II as it is (a fresh Reconfiguration's, or none).
-    static Law unchanged() noexcept { return {{0, 0}, {1, 1}, {1, 1}, {0, 0}, {0, 0}, {0, 0}, {0, 0}, {false, false}}; }
+    static Law unchanged() noexcept {
+      return {{0, 0}, {1, 1}, {1, 1}, {0, 0}, {0, 0}, {0, 0}, {0, 0}, {0, 0}, {false, false}, {false, false}};
+    }
   };
   /// The law, with what apply() does not read for it left at zero (a stuck hold's force,
   /// low-pass and probe while no hold is on; all of the law where Controller II is unchanged).
@@ -187,6 +194,10 @@ class Reconfiguration {
   std::array<double, 2> probe_{0, 0};
   std::array<bool, 2> takeover_available_{false, false};
   std::array<double, 2> takeover_{0, 0};
+  // The compensation frozen the sample the other actuator was isolated stuck [N], faded out by
+  // the gate in place of the live one until the gate is 0.
+  std::array<bool, 2> frozen_{false, false};
+  std::array<double, 2> frozen_uC_{0, 0};
 };
 
 /// Controller II's isolation pipeline, the one every loop runs (ControllerCore and the continuous
@@ -194,7 +205,7 @@ class Reconfiguration {
 /// isolator on them and on the estimate, and the reconfiguration on the isolated kinds. Per
 /// sample, in this order:
 ///   advance(u_prev, uN_prev)            the last command (as applied) and its Controller I part
-///   isolate(f_hat, valid, t, reconfig)  isolator on a valid estimate; reconfiguration if reconfig
+///   isolate(f_hat, valid, t, reconfig, uC)  isolator on a valid estimate; reconfiguration if reconfig
 ///   (then the command is formed: reconfiguration().apply, the takeover, the limits)
 /// Pure; noexcept after construction; does not allocate.
 /// Whether the healthy actuator takes the design's single-actuator controller while the other
@@ -209,7 +220,9 @@ class IsolationPipeline {
   void reset() noexcept;
   void advance(const std::array<double, kInputs>& u_prev, const std::array<double, kInputs>& uN_prev) noexcept;
   /// f_hat [fault units]; an invalid estimate is not isolated on (the states hold).
-  void isolate(const std::array<double, kFaults>& f_hat, bool estimate_valid, double t_s, bool reconfigures) noexcept;
+  /// uC_now: Controller II's compensation of this sample [N] (Reconfiguration::update).
+  void isolate(const std::array<double, kFaults>& f_hat, bool estimate_valid, double t_s, bool reconfigures,
+               const std::array<double, kInputs>& uC_now) noexcept;
   const IsolationState& state(int i) const noexcept { return isolator_.state(i); }
   /// The stuck force each actuator holds as isolated [N] (0: not stuck).
   std::array<double, kInputs> stuck_forces() const noexcept;
