@@ -160,7 +160,7 @@ void Reconfiguration::update(const IsolationState& front, const IsolationState& 
     }
     if (is_stuck) hold_force_[i] = st[i]->stuck_force_n;
     gate_[i] = off ? std::max(0.0, gate_[i] - return_per_step_) : std::min(1.0, gate_[i] + return_per_step_);
-    if (gate_[i] == 0) frozen_[i] = false, frozen_uC_[i] = 0;
+    if (!off || gate_[i] == 0) frozen_[i] = false, frozen_uC_[i] = 0;  // frozen only while fading out
     if (k == IsolatedKind::Stuck || rescale) {
       weight_[i] = 1.0;
       divisor_[i] = rescale ? std::max(config_.min_effectiveness, st[i]->effectiveness) : 1.0;

@@ -175,9 +175,10 @@ void read_diagnosis(const YamlMap& d, DiagnosisConfig& c) {
 
 void read_isolation(const YamlMap& d, IsolationConfig& c) {
   d.reject_unknown({"enabled", "window_s", "confirm_s", "recover_confirm_s", "release_s", "active_threshold_n",
-                    "min_excitation_n", "min_instrument_correlation", "stuck_ratio", "stuck_flat_ratio", "stuck_max_eff", "loss_max_eff",
-                    "loss_min_r2", "recover_min_eff", "loss_response", "min_effectiveness", "return_fade_s", "settle_s",
-                    "stuck_hold_s", "stuck_probe_n", "stuck_probe_hz", "stuck_response"});
+                    "min_excitation_n", "min_instrument_correlation", "stuck_ratio", "stuck_flat_ratio",
+                    "stuck_max_eff", "loss_max_eff", "loss_min_r2", "recover_min_eff", "loss_response",
+                    "min_effectiveness", "return_fade_s", "settle_s", "stuck_hold_s", "stuck_probe_n",
+                    "stuck_probe_hz", "stuck_response"});
   d.read("enabled", c.enabled);
   for (auto [key, value] : {std::pair<const char*, double*>{"window_s", &c.window_s}, {"confirm_s", &c.confirm_s},
                             {"recover_confirm_s", &c.recover_confirm_s},

@@ -164,3 +164,23 @@ TEST(Reconfiguration, TheOtherActuatorsCompensationFadesOutFromItsValueAtTheStuc
   EXPECT_EQ(used[1], 0.0);
   EXPECT_EQ(u[1], uN[1]);
 }
+
+TEST(Reconfiguration, AFadeBackInAfterAShortSettleUsesTheLiveCompensation) {
+  // settle_s shorter than return_fade_s: the rear's fade-out (from the frozen 40 N) is cut short
+  // and it fades back in, on the live compensation (here 100 N), not on the frozen value.
+  IsolationConfig c;
+  c.settle_s = 0.05;
+  c.return_fade_s = 0.2;
+  Reconfiguration r(c, kRate);
+  const double uN[2] = {20, 30}, live[2] = {-500, 100};
+  double u[2], used[2];
+  r.update(kind(IsolatedKind::Additive), kind(IsolatedKind::Additive), {20, 30}, {-500, 40});
+  const long settle = std::lround(c.settle_s * kRate), fade = std::lround(c.return_fade_s * kRate);
+  r.update(kind(IsolatedKind::Stuck), kind(IsolatedKind::Additive), {20, 30}, {-500, 40});
+  for (long k = 1; k < settle + 5; ++k) {
+    r.update(kind(IsolatedKind::Stuck), kind(IsolatedKind::Additive), {20, 30}, {-500, 100});
+  }
+  r.apply(uN, live, u, used);
+  const double gate = 1.0 - static_cast<double>(settle) / fade + 5.0 / fade;  // down settle samples, up 5
+  EXPECT_NEAR(used[1], gate * 100.0, 1e-9);
+}

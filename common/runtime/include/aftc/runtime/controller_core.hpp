@@ -195,7 +195,7 @@ class Reconfiguration {
   std::array<bool, 2> takeover_available_{false, false};
   std::array<double, 2> takeover_{0, 0};
   // The compensation frozen the sample the other actuator was isolated stuck [N], faded out by
-  // the gate in place of the live one until the gate is 0.
+  // the gate in place of the live one until the gate is 0 (a fade back in uses the live one).
   std::array<bool, 2> frozen_{false, false};
   std::array<double, 2> frozen_uC_{0, 0};
 };

@@ -51,9 +51,9 @@
 //   otherwise                                                 -> additive
 // A candidate becomes the isolated kind after confirm_s of consecutive samples with that
 // candidate (to none from additive/loss: after release_s; from stuck to any other kind: after
-// recover_confirm_s, since a freed actuator holds the stuck force until then). Isolation delay: the window must
-// hold mostly faulty samples and the estimate must have converged: measured 0.3-0.8 s on the
-// shipped scenarios (docs/fault_tolerance_table.md).
+// recover_confirm_s, since a freed actuator holds the stuck force until then). Isolation delay:
+// the window must hold mostly faulty samples and the estimate must have converged: measured
+// 0.3-0.8 s on the shipped scenarios (docs/fault_tolerance_table.md).
 #pragma once
 
 #include <array>
